@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(rendezvous VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Bearing-only adaptive rendezvous of networked Euler-Lagrange robots")
+
+option(RENDEZVOUS_BUILD_TESTS "Build the unit and integration tests" ON)
+option(RENDEZVOUS_BUILD_APPS "Build the rendezvous command-line tools" ON)
+option(RENDEZVOUS_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# ---------------------------------------------------------------------------
+# The core library: models, graph, sensing, control (Sections II to IV).
+# One concept per header; sources mirror include/.
+# ---------------------------------------------------------------------------
+file(GLOB RENDEZVOUS_CORE_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/model/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/graph/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/sensing/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/control/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
+add_library(rendezvous ${RENDEZVOUS_CORE_SOURCES})
+add_library(rendezvous::rendezvous ALIAS rendezvous)
+target_compile_features(rendezvous PUBLIC cxx_std_20)
+target_include_directories(rendezvous PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(rendezvous PUBLIC Eigen3::Eigen)
+target_compile_options(rendezvous PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(rendezvous PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+install(TARGETS rendezvous EXPORT rendezvousTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/rendezvous DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT rendezvousTargets NAMESPACE rendezvous::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rendezvous)
+configure_package_config_file(cmake/rendezvousConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/rendezvousConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rendezvous)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/rendezvousConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/rendezvousConfig.cmake
+              ${PROJECT_BINARY_DIR}/rendezvousConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rendezvous)
+
+if(RENDEZVOUS_BUILD_APPS)
+  add_subdirectory(apps)
+endif()
+
+if(RENDEZVOUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(RENDEZVOUS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+# Command-line tools are added here by the simulator/CLI work.

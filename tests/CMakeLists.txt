@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file: tests/<area>/<name>_test.cpp -> <area>_<name>_test.
+file(GLOB RENDEZVOUS_TEST_SOURCES CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/model/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/graph/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sensing/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp)
+foreach(src ${RENDEZVOUS_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  get_filename_component(dir ${src} DIRECTORY)
+  get_filename_component(area ${dir} NAME)
+  set(target ${area}_${name})
+  add_executable(${target} ${src})
+  target_link_libraries(${target} PRIVATE rendezvous::rendezvous GTest::gtest_main)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${target} PRIVATE
+    RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RENDEZVOUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+endforeach()
+
+add_subdirectory(packaging)
