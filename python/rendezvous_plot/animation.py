@@ -1,0 +1,182 @@
+"""Animation of the head points: H.264 MP4 through ffmpeg, GIF (Pillow) as fallback."""
+import math
+import shutil
+import subprocess
+
+import matplotlib
+matplotlib.use("Agg")
+import numpy as np  # noqa: E402
+from matplotlib import animation as mpl_animation  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from matplotlib.patches import Circle, Polygon  # noqa: E402
+
+from .figures import _position_labels, robot_color  # noqa: E402
+
+MAX_FRAMES = 300
+FPS = 15
+NEAR_COLOR = "#2ca02c"   # edge with |q_i - q_j| <= delta
+FAR_COLOR = "#b0b0b0"    # edge longer than delta
+
+
+def ffmpeg_h264_available():
+    """True when matplotlib finds ffmpeg and that ffmpeg has an H.264 encoder."""
+    if not mpl_animation.FFMpegWriter.isAvailable():
+        return False
+    exe = matplotlib.rcParams["animation.ffmpeg_path"]
+    exe = shutil.which(exe) or exe
+    try:
+        out = subprocess.run([exe, "-hide_banner", "-encoders"], capture_output=True,
+                             text=True, timeout=20).stdout
+    except (OSError, subprocess.SubprocessError):
+        return False
+    return "libx264" in out or " h264" in out
+
+
+def frame_indices(t, max_frames=MAX_FRAMES, fps=FPS):
+    """Sample indices to draw: at most fps frames per simulated second and max_frames."""
+    n = len(t)
+    if n == 0:
+        return np.zeros(0, int)
+    duration = float(t[-1] - t[0])
+    nf = int(min(max_frames, max(2, math.ceil(fps * duration) + 1), n))
+    targets = np.linspace(t[0], t[-1], nf)
+    idx = np.searchsorted(t, targets, side="left")
+    idx = np.clip(idx, 0, n - 1)
+    return np.unique(idx)
+
+
+def _triangle(p, phi, size):
+    d = np.array([math.cos(phi), math.sin(phi)])
+    n = np.array([-d[1], d[0]])
+    back = p - 1.6 * size * d
+    return np.array([p + 0.2 * size * d, back + 0.5 * size * n, back - 0.5 * size * n])
+
+
+def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=None):
+    """Write path_stem + '.mp4' (or '.gif' as fallback). Returns (path, n_frames)."""
+    robots = run.robots
+    t = robots[0].t
+    idx = frame_indices(t)
+    delta = run.delta or 0.0
+    P = np.stack([np.nan_to_num(r.q[:, :2] if r.q.shape[1] >= 2 else
+                                np.column_stack([r.q[:, 0], np.zeros(len(r.t))]),
+                                nan=0.0, posinf=0.0, neginf=0.0) for r in robots])  # (N, T, 2)
+    lo = P[:, idx].reshape(-1, 2).min(axis=0) - max(delta, 0.1)
+    hi = P[:, idx].reshape(-1, 2).max(axis=0) + max(delta, 0.1)
+    c, half = (lo + hi) / 2, max(hi - lo) / 2 * 1.05
+    tri = 0.035 * 2 * half
+
+    fig = Figure(figsize=(size_in, size_in), dpi=dpi)
+    FigureCanvasAgg(fig)
+    ax = fig.add_axes([0.13, 0.1, 0.84, 0.82])
+    ax.set_xlim(c[0] - half, c[0] + half)
+    ax.set_ylim(c[1] - half, c[1] + half)
+    ax.set_aspect("equal")
+    xl, yl = _position_labels(run)
+    ax.set_xlabel(xl, fontsize=8)
+    ax.set_ylabel(yl, fontsize=8)
+    ax.tick_params(labelsize=7)
+    ax.grid(True, lw=0.3, alpha=0.5)
+    edges = [(i, j) for i, j, _ in run.edges if i < len(robots) and j < len(robots)]
+    lc = LineCollection([], linewidths=1.2, zorder=1, animated=True)
+    ax.add_collection(lc)
+    tris, dots, circles = [], [], []
+    for r in robots:
+        col = robot_color(r.index)
+        if r.heading is not None:
+            poly = Polygon(np.zeros((3, 2)), closed=True, fc=col, ec="k", lw=0.4, alpha=0.85,
+                           zorder=3, animated=True)
+            ax.add_patch(poly)
+            tris.append(poly)
+        else:
+            tris.append(None)
+        circ = Circle((0, 0), delta, fill=False, ec=col, lw=0.6, ls=":", zorder=2, animated=True)
+        if delta > 0:
+            ax.add_patch(circ)
+        circles.append(circ)
+        (dot,) = ax.plot([], [], "o", color=col, ms=3.5, zorder=4, label=r.name,
+                         animated=True)
+        dots.append(dot)
+    ax.legend(fontsize=6, loc="upper right", ncol=min(3, len(robots)), framealpha=0.7)
+    stamp = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8,
+                    family="monospace", animated=True)
+    title = run.title + ("  (x-y projection)" if run.dofs >= 3 else "")
+    ax.set_title(title, fontsize=8)
+    duration = float(t[-1] - t[0]) if len(t) else 0.0
+    speedup = duration / (len(idx) / FPS) if len(idx) else 1.0
+    ev_times = [(e.time, e.label) for e in run.events]
+
+    def draw(k):
+        pos = P[:, k]
+        segs, cols = [], []
+        for i, j in edges:
+            segs.append([pos[i], pos[j]])
+            cols.append(NEAR_COLOR if np.linalg.norm(robots[i].q[k] - robots[j].q[k]) <= delta
+                        else FAR_COLOR)
+        lc.set_segments(segs)
+        lc.set_color(cols)
+        for r, poly, dot, circ in zip(robots, tris, dots, circles):
+            p = pos[r.index]
+            dot.set_data([p[0]], [p[1]])
+            circ.center = (p[0], p[1])
+            if poly is not None:
+                ph = r.heading[k]
+                poly.set_xy(_triangle(p, ph if np.isfinite(ph) else 0.0, tri))
+        txt = "t = %6.2f s" % t[k]
+        if "rendezvous_flag" in run.ts and k < len(run.ts["rendezvous_flag"]):
+            txt += "  Delta = %d" % int(run.ts["rendezvous_flag"][k] > 0.5)
+        for te, lab in ev_times:
+            if te <= t[k] < te + 2.0:
+                txt += "\n" + lab
+        stamp.set_text(txt)
+
+    use_mp4 = prefer == "mp4" and ffmpeg_h264_available()
+    if prefer == "mp4" and not use_mp4 and warn:
+        warn("ffmpeg with an H.264 encoder not found; writing %s.gif instead of .mp4"
+             % path_stem)
+    if use_mp4:
+        path = path_stem + ".mp4"
+        writer = mpl_animation.FFMpegWriter(
+            fps=FPS, codec="libx264", bitrate=-1,
+            extra_args=["-pix_fmt", "yuv420p", "-preset", "veryfast", "-crf", "26",
+                        "-movflags", "+faststart"],
+            metadata={"comment": "speed-up x%.2f" % speedup})
+    else:
+        path = path_stem + ".gif"
+        writer = mpl_animation.PillowWriter(fps=FPS)
+    dynamic = [lc] + [c for c in circles if delta > 0] + [p for p in tris if p is not None] \
+        + dots + [stamp]
+    canvas = fig.canvas
+    with writer.saving(fig, path, dpi):
+        # Blitting: the axes, ticks and legend are rendered once; every frame restores
+        # that background and draws only the moving artists (about 10x faster than a
+        # full savefig per frame).
+        canvas.draw()
+        background = canvas.copy_from_bbox(fig.bbox)
+        for k in idx:
+            draw(int(k))
+            canvas.restore_region(background)
+            for a in dynamic:
+                ax.draw_artist(a)
+            _emit_frame(writer, canvas, dynamic)
+    return path, len(idx)
+
+
+def _emit_frame(writer, canvas, dynamic):
+    """Hand the blitted canvas buffer to the writer without a full redraw."""
+    buf = canvas.buffer_rgba()
+    if isinstance(writer, mpl_animation.FFMpegWriter) and getattr(writer, "_proc", None) \
+            and writer.frame_format == "rgba":
+        writer._proc.stdin.write(bytes(buf))
+    elif isinstance(writer, mpl_animation.PillowWriter) and hasattr(writer, "_frames"):
+        from PIL import Image
+        h, w = buf.shape[0], buf.shape[1]
+        writer._frames.append(Image.frombuffer("RGBA", (w, h), bytes(buf), "raw", "RGBA", 0, 1))
+    else:  # unknown writer internals: slow but correct full redraw
+        for a in dynamic:
+            a.set_animated(False)
+        writer.grab_frame()
+        for a in dynamic:
+            a.set_animated(True)
