@@ -24,3 +24,4 @@ foreach(src ${RENDEZVOUS_TEST_SOURCES})
 endforeach()
 
 add_subdirectory(packaging)
+add_subdirectory(plots)

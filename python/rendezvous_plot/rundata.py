@@ -7,19 +7,10 @@ import os
 import numpy as np
 
 from . import RunDirError
+from .rundata_check import REQUIRED_FILES, check_run_dir  # noqa: F401
 
-REQUIRED_FILES = ("summary.json", "timeseries.csv", "robots.csv")
 TIMESERIES_REQUIRED = ("t", "total_distance_m", "rendezvous_flag")
 ROBOTS_REQUIRED = ("t", "robot", "name", "model", "q_0", "speed_mps")
-
-
-def check_run_dir(directory):
-    """Cheap stdlib-only check; raises RunDirError naming the first missing file."""
-    if not os.path.isdir(directory):
-        raise RunDirError("%s is not a rendezvous run output (not a directory)" % directory)
-    for name in REQUIRED_FILES:
-        if not os.path.isfile(os.path.join(directory, name)):
-            raise RunDirError("%s is not a rendezvous run output (missing %s)" % (directory, name))
 
 
 def _read_csv(path):

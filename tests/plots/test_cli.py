@@ -1,0 +1,167 @@
+"""The command line: outputs, exit codes and degradation."""
+import json
+import os
+import shutil
+import subprocess
+import tempfile
+import unittest
+
+import plot_test_support as sup
+
+
+class Degradation(unittest.TestCase):
+    def test_not_a_run_dir(self):
+        d = tempfile.mkdtemp()
+        p = sup.plot_cli([d])
+        self.assertEqual(p.returncode, 2)
+        self.assertEqual(p.stderr.strip(), "rendezvous plot: error: %s is not a rendezvous run "
+                         "output (missing summary.json)" % d)
+        self.assertEqual(p.stdout, "")
+        self.assertFalse(os.path.exists(os.path.join(d, "figures")))
+
+    def test_missing_csv(self):
+        d = tempfile.mkdtemp()
+        shutil.copy(os.path.join(sup.synthetic_dir(duration=2.0), "summary.json"), d)
+        p = sup.plot_cli([d])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("(missing timeseries.csv)", p.stderr)
+        self.assertEqual(len(p.stderr.strip().splitlines()), 1)
+
+    def test_not_a_directory(self):
+        p = sup.plot_cli([os.path.join(tempfile.mkdtemp(), "nope")])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("is not a rendezvous run output", p.stderr)
+
+    def test_corrupt_summary(self):
+        d = tempfile.mkdtemp()
+        src = sup.synthetic_dir(duration=2.0)
+        for f in os.listdir(src):
+            if os.path.isfile(os.path.join(src, f)):
+                shutil.copy(os.path.join(src, f), d)
+        with open(os.path.join(d, "summary.json"), "w") as f:
+            f.write("{not json")
+        p = sup.plot_cli([d, "--no-animation"])
+        self.assertEqual(p.returncode, 2)
+        self.assertRegex(p.stderr, r"^rendezvous plot: error: .*summary.json is not valid JSON")
+
+    def test_bad_format_is_usage_error(self):
+        p = sup.plot_cli([sup.synthetic_dir(duration=2.0), "--formats", "gif"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("unknown format 'gif'", p.stderr)
+
+    def test_help(self):
+        p = sup.plot_cli(["--help"])
+        self.assertEqual(p.returncode, 0)
+        self.assertIn("exit status", p.stdout)
+        self.assertIn("--no-animation", p.stdout)
+
+    def test_missing_matplotlib_is_exit_3(self):
+        block = tempfile.mkdtemp()
+        os.makedirs(os.path.join(block, "matplotlib"))
+        with open(os.path.join(block, "matplotlib", "__init__.py"), "w") as f:
+            f.write("raise ImportError('matplotlib blocked by the test')\n")
+        d = sup.synthetic_dir(duration=2.0)
+        p = sup.plot_cli([d], pythonpath_prefix=block)
+        self.assertEqual(p.returncode, 3)
+        lines = p.stderr.strip().splitlines()
+        self.assertEqual(len(lines), 1, p.stderr)
+        self.assertTrue(lines[0].startswith("rendezvous plot: warning:"))
+        self.assertIn("matplotlib", lines[0])
+
+    def test_missing_matplotlib_still_reports_bad_dir(self):
+        block = tempfile.mkdtemp()
+        os.makedirs(os.path.join(block, "matplotlib"))
+        with open(os.path.join(block, "matplotlib", "__init__.py"), "w") as f:
+            f.write("raise ImportError('blocked')\n")
+        p = sup.plot_cli([tempfile.mkdtemp()], pythonpath_prefix=block)
+        self.assertEqual(p.returncode, 2)
+
+    def test_incomplete_run_warns_and_plots(self):
+        d = tempfile.mkdtemp()
+        import synthetic_run
+        synthetic_run.generate(d, duration=2.0, event=False, incomplete=True)
+        p = sup.plot_cli([d, "--no-animation", "--formats", "png"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("warning:", p.stderr)
+        self.assertIn("INCOMPLETE", p.stderr)
+        with open(os.path.join(d, "report.html")) as f:
+            self.assertIn("INCOMPLETE run", f.read())
+
+
+class FullOutput(unittest.TestCase):
+    """The files a plot of the test run leaves behind (the run is plotted by this test
+    unless RENDEZVOUS_PLOT_ALREADY_PLOTTED is set by CTest's fixture)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir, cls.kind = sup.run_dir()
+        if not os.environ.get("RENDEZVOUS_PLOT_ALREADY_PLOTTED"):
+            p = sup.plot_cli([cls.dir, "--timing"])
+            assert p.returncode == 0, p.stderr
+        cls.fig = os.path.join(cls.dir, "figures")
+
+    def test_figure_files(self):
+        for name in ("trajectories", "total_distance", "linear_velocity", "rendezvous_flag",
+                     "lyapunov", "theta_hat", "control_inputs"):
+            for ext in ("png", "svg"):
+                p = os.path.join(self.fig, "%s.%s" % (name, ext))
+                self.assertTrue(os.path.getsize(p) > 1000, p)
+            with open(os.path.join(self.fig, name + ".png"), "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            with open(os.path.join(self.fig, name + ".svg")) as f:
+                self.assertIn("<svg", f.read(2000))
+
+    def test_png_dpi_150(self):
+        import struct
+        with open(os.path.join(self.fig, "total_distance.png"), "rb") as f:
+            data = f.read()
+        k = data.find(b"pHYs")
+        self.assertGreater(k, 0)
+        ppm = struct.unpack(">I", data[k + 4:k + 8])[0]
+        self.assertAlmostEqual(ppm * 0.0254, 150, delta=1)
+
+    def test_animation_is_browser_h264(self):
+        mp4 = os.path.join(self.fig, "animation.mp4")
+        if not shutil.which("ffprobe"):
+            self.skipTest("ffprobe missing")
+        out = subprocess.run(["ffprobe", "-v", "error", "-select_streams", "v:0",
+                              "-show_entries", "stream=codec_name,pix_fmt,width,height,nb_frames",
+                              "-of", "json", mp4], capture_output=True, text=True, check=True)
+        s = json.loads(out.stdout)["streams"][0]
+        self.assertEqual(s["codec_name"], "h264")
+        self.assertEqual(s["pix_fmt"], "yuv420p")
+        self.assertEqual(s["width"] % 2, 0)
+        summary = sup.load_summary(self.dir)
+        duration = summary["end_time_s"]
+        self.assertLessEqual(int(s["nb_frames"]), min(300, 15 * duration + 1))
+
+    def test_report_numbers_in_html(self):
+        # the browser test reads the same values from the rendered DOM
+        import html.parser
+
+        class P(html.parser.HTMLParser):
+            def __init__(self):
+                super().__init__()
+                self.values = {}
+
+            def handle_starttag(self, tag, attrs):
+                a = dict(attrs)
+                if "id" in a and "data-value" in a:
+                    self.values[a["id"]] = json.loads(a["data-value"])
+
+        p = P()
+        with open(os.path.join(self.dir, "report.html")) as f:
+            text = f.read()
+        p.feed(text)
+        s = sup.load_summary(self.dir)
+        for k in ("status", "rendezvous_time_s", "final_total_distance_m", "final_spread_m",
+                  "rendezvous_reached", "delta_m"):
+            self.assertEqual(p.values[k], s[k], k)
+        for i, v in enumerate(s["peak_speed_mps"]):
+            self.assertEqual(p.values["peak_speed_mps_%d" % i], v)
+        self.assertNotRegex(text, r"(src|href)=\"https?:")
+        self.assertNotIn("<script src", text)
+
+
+if __name__ == "__main__":
+    unittest.main()
