@@ -65,8 +65,9 @@ def mark_events(ax, run, label=True):
         ax.axvline(ev.time, color="0.25", ls="--", lw=0.9, gid="event:%d" % k,
                    label="_nolegend_", zorder=1)
         if label:
-            ax.text(ev.time, 0.97, " " + ev.label, transform=trans, ha="left", va="top",
-                    fontsize=7, color="0.25", gid="event_label:%d" % k)
+            ax.text(ev.time, 0.97, " " + ev.label + " ", transform=trans, ha="right",
+                    va="top", rotation=90, fontsize=7, color="0.25",
+                    gid="event_label:%d" % k)
 
 
 def _time_axes(ax, run):
@@ -252,7 +253,7 @@ def fig_lyapunov(run, scale="auto"):
         ax.set_yscale("log")
     mark_events(ax, run)
     _time_axes(ax, run)
-    ax.set_ylabel("V [J]  (log scale)" if use_log else "V [J]")
+    ax.set_ylabel("V [J-like]  (log scale)" if use_log else "V [J-like]")
     note = ""
     if run.summary.get("lyapunov_nonincreasing_without_switch") is False:
         note = " (V increased over a step without an edge switch)"

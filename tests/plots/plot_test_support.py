@@ -9,8 +9,10 @@ module also runs by hand with `/usr/bin/python3 -m unittest` from this folder):
   RENDEZVOUS_PLOT_RUN_KIND    "real" (made by the rendezvous CLI) or "synthetic"
   RENDEZVOUS_PLOT_OUT         where tests write artefacts (screenshots)
 """
+import atexit
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -26,6 +28,20 @@ if HERE not in sys.path:
 import synthetic_run  # noqa: E402
 
 _cache = {}
+_made = []
+
+
+@atexit.register
+def _cleanup():
+    for d in _made:
+        shutil.rmtree(d, ignore_errors=True)
+
+
+def temp_dir(prefix="rv-plot-test-"):
+    """A temporary directory removed when the test process exits."""
+    d = tempfile.mkdtemp(prefix=prefix)
+    _made.append(d)
+    return d
 
 
 def out_dir():
@@ -41,7 +57,7 @@ def run_dir():
     if d:
         return d, os.environ.get("RENDEZVOUS_PLOT_RUN_KIND", "real")
     if "synthetic" not in _cache:
-        d = tempfile.mkdtemp(prefix="rv-synthetic-run-")
+        d = temp_dir("rv-synthetic-run-")
         synthetic_run.generate(d)
         _cache["synthetic"] = d
     return _cache["synthetic"], "synthetic"
@@ -50,7 +66,7 @@ def run_dir():
 def synthetic_dir(**kw):
     key = json.dumps(kw, sort_keys=True)
     if key not in _cache:
-        d = tempfile.mkdtemp(prefix="rv-synthetic-")
+        d = temp_dir("rv-synthetic-")
         synthetic_run.generate(d, **kw)
         _cache[key] = d
     return _cache[key]

@@ -3,7 +3,6 @@ import json
 import os
 import shutil
 import subprocess
-import tempfile
 import unittest
 
 import plot_test_support as sup
@@ -11,7 +10,7 @@ import plot_test_support as sup
 
 class Degradation(unittest.TestCase):
     def test_not_a_run_dir(self):
-        d = tempfile.mkdtemp()
+        d = sup.temp_dir()
         p = sup.plot_cli([d])
         self.assertEqual(p.returncode, 2)
         self.assertEqual(p.stderr.strip(), "rendezvous plot: error: %s is not a rendezvous run "
@@ -20,7 +19,7 @@ class Degradation(unittest.TestCase):
         self.assertFalse(os.path.exists(os.path.join(d, "figures")))
 
     def test_missing_csv(self):
-        d = tempfile.mkdtemp()
+        d = sup.temp_dir()
         shutil.copy(os.path.join(sup.synthetic_dir(duration=2.0), "summary.json"), d)
         p = sup.plot_cli([d])
         self.assertEqual(p.returncode, 2)
@@ -28,12 +27,12 @@ class Degradation(unittest.TestCase):
         self.assertEqual(len(p.stderr.strip().splitlines()), 1)
 
     def test_not_a_directory(self):
-        p = sup.plot_cli([os.path.join(tempfile.mkdtemp(), "nope")])
+        p = sup.plot_cli([os.path.join(sup.temp_dir(), "nope")])
         self.assertEqual(p.returncode, 2)
         self.assertIn("is not a rendezvous run output", p.stderr)
 
     def test_corrupt_summary(self):
-        d = tempfile.mkdtemp()
+        d = sup.temp_dir()
         src = sup.synthetic_dir(duration=2.0)
         for f in os.listdir(src):
             if os.path.isfile(os.path.join(src, f)):
@@ -56,7 +55,7 @@ class Degradation(unittest.TestCase):
         self.assertIn("--no-animation", p.stdout)
 
     def test_missing_matplotlib_is_exit_3(self):
-        block = tempfile.mkdtemp()
+        block = sup.temp_dir()
         os.makedirs(os.path.join(block, "matplotlib"))
         with open(os.path.join(block, "matplotlib", "__init__.py"), "w") as f:
             f.write("raise ImportError('matplotlib blocked by the test')\n")
@@ -69,15 +68,15 @@ class Degradation(unittest.TestCase):
         self.assertIn("matplotlib", lines[0])
 
     def test_missing_matplotlib_still_reports_bad_dir(self):
-        block = tempfile.mkdtemp()
+        block = sup.temp_dir()
         os.makedirs(os.path.join(block, "matplotlib"))
         with open(os.path.join(block, "matplotlib", "__init__.py"), "w") as f:
             f.write("raise ImportError('blocked')\n")
-        p = sup.plot_cli([tempfile.mkdtemp()], pythonpath_prefix=block)
+        p = sup.plot_cli([sup.temp_dir()], pythonpath_prefix=block)
         self.assertEqual(p.returncode, 2)
 
     def test_incomplete_run_warns_and_plots(self):
-        d = tempfile.mkdtemp()
+        d = sup.temp_dir()
         import synthetic_run
         synthetic_run.generate(d, duration=2.0, event=False, incomplete=True)
         p = sup.plot_cli([d, "--no-animation", "--formats", "png"])
