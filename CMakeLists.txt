@@ -50,6 +50,8 @@ install(FILES ${PROJECT_BINARY_DIR}/rendezvousConfig.cmake
               ${PROJECT_BINARY_DIR}/rendezvousConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rendezvous)
 
+add_subdirectory(src/io)
+
 if(RENDEZVOUS_BUILD_APPS)
   add_subdirectory(apps)
 endif()

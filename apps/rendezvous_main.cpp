@@ -1,0 +1,95 @@
+// `rendezvous`: run and check scenarios of bearing-only adaptive rendezvous
+// (docs/cli.md). A thin shell: parse, build, run, map the outcome to an exit code.
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "rendezvous/error.hpp"
+#include "rendezvous/io/run_output.hpp"
+#include "rendezvous/io/scenario.hpp"
+
+#ifndef RENDEZVOUS_VERSION
+#define RENDEZVOUS_VERSION "unknown"
+#endif
+
+namespace rendezvous::cli {
+
+void print_error(const std::string& message) {
+  std::string line = message;
+  for (char& c : line) {
+    if (c == '\n' || c == '\r') c = ' ';
+  }
+  std::fflush(stdout);
+  std::cerr << "rendezvous: error: " << line << std::endl;
+}
+
+namespace {
+
+int run_main(int argc, char** argv) {
+  CLI::App app{"Bearing-only adaptive rendezvous of networked Euler-Lagrange robots.\n"
+               "Exit codes: 0 ok, 1 internal error, 2 invalid input, 3 diverged,\n"
+               "4 coincidence stop, 5 output not writable (docs/cli.md).",
+               "rendezvous"};
+  app.set_version_flag("--version", std::string("rendezvous ") + RENDEZVOUS_VERSION);
+  app.require_subcommand(1);
+  app.fallthrough(false);
+
+  // One entry per subcommand; a new one (plot, sweep) is one more function.
+  const std::vector<Subcommand> commands = {
+      add_run_command(app),
+      add_validate_command(app),
+  };
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) {
+      return app.exit(e);  // --help, --version: printed on stdout
+    }
+    if (argc > 1 && argv[1][0] != '-' && app.get_subcommands().empty()) {
+      std::string known;
+      for (const Subcommand& c : commands) {
+        if (!known.empty()) known += ", ";
+        known += c.app->get_name();
+      }
+      print_error(std::string("unknown subcommand '") + argv[1] + "' (expected one of: " + known +
+                  "; see rendezvous --help)");
+      return kExitInvalidInput;
+    }
+    print_error(std::string(e.what()) + " (see rendezvous --help)");
+    return kExitInvalidInput;
+  }
+  for (const Subcommand& c : commands) {
+    if (c.app->parsed()) return c.run();
+  }
+  print_error("no subcommand given (see rendezvous --help)");
+  return kExitInvalidInput;
+}
+
+}  // namespace
+}  // namespace rendezvous::cli
+
+int main(int argc, char** argv) {
+  using namespace rendezvous::cli;
+  try {
+    return run_main(argc, argv);
+  } catch (const rendezvous::OutputError& e) {
+    print_error(e.what());
+    return kExitOutput;
+  } catch (const rendezvous::InvalidArgument& e) {  // includes ScenarioError
+    print_error(e.what());
+    return kExitInvalidInput;
+  } catch (const std::exception& e) {
+    print_error(std::string("internal error: ") + e.what());
+    return kExitInternal;
+  } catch (...) {
+    print_error("internal error: unknown exception");
+    return kExitInternal;
+  }
+}

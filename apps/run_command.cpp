@@ -1,0 +1,151 @@
+// `rendezvous run SCENARIO`: simulate and write the outputs of docs/file-formats.md.
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "rendezvous/io/run_output.hpp"
+#include "rendezvous/io/scenario.hpp"
+#include "rendezvous/sim/simulator.hpp"
+
+namespace rendezvous::cli {
+namespace {
+
+std::string seconds(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.2f", t);
+  return buf;
+}
+
+/// e.g. "rendezvous reached at t = 4.12 s; lost at 28.00 s (event: relocate tb3_5);
+/// regained at 33.90 s; final total distance 1.71 m, spread 0.58 m"
+std::string describe_run(const Scenario& sc, const RunSummary& s) {
+  std::string out;
+  if (s.rendezvous_time) {
+    out = "rendezvous reached at t = " + seconds(*s.rendezvous_time) + " s";
+  } else {
+    out = "rendezvous not reached by t = " + seconds(s.end_time) + " s";
+  }
+  for (const EventOutcome& e : s.events) {
+    const std::string what =
+        "(event: relocate " + sc.setup.robots[static_cast<std::size_t>(e.robot)].name + ")";
+    if (e.lost) {
+      out += "; lost at " + seconds(e.time) + " s " + what;
+    } else {
+      out += "; event at " + seconds(e.time) + " s " + what;
+    }
+    if (e.regained_time) {
+      out += e.lost ? "; regained at " + seconds(*e.regained_time) + " s"
+                    : "; rendezvous at " + seconds(*e.regained_time) + " s";
+    } else {
+      out += "; not regained by " + seconds(s.end_time) + " s";
+    }
+  }
+  // Joint-space teams (arms) measure distances in radians.
+  const bool joint_space = std::all_of(sc.setup.robots.begin(), sc.setup.robots.end(),
+                                       [](const RobotSetup& r) { return r.model->name() == "two_link_arm"; });
+  const char* unit = joint_space ? " rad" : " m";
+  out += "; final total distance " + seconds(s.final_total_distance) + unit + ", spread " +
+         seconds(s.final_spread) + unit;
+  return out;
+}
+
+/// A progress line on stderr, only when stderr is a terminal.
+class ProgressLine {
+ public:
+  explicit ProgressLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO) == 1) {}
+  ~ProgressLine() {
+    if (shown_) std::fprintf(stderr, "\r\033[K");
+  }
+  Simulator::Progress callback() {
+    if (!enabled_) return {};
+    return [this](double t, double duration) {
+      const auto now = std::chrono::steady_clock::now();
+      if (shown_ && now - last_ < std::chrono::milliseconds(100)) return;
+      last_ = now;
+      shown_ = true;
+      std::fprintf(stderr, "\rrendezvous: simulating t = %.2f / %.2f s", t, duration);
+      std::fflush(stderr);
+    };
+  }
+
+ private:
+  bool enabled_;
+  bool shown_ = false;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace
+
+Subcommand add_run_command(CLI::App& parent) {
+  struct Options {
+    std::string scenario;
+    std::string out;
+    std::vector<std::string> sets;
+    bool no_timing = false;
+    bool quiet = false;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "run", "Simulate a scenario and write timeseries.csv, robots.csv, summary.json and "
+             "scenario.yaml (docs/file-formats.md)");
+  app->add_option("scenario", options->scenario, "Scenario file (docs/scenario-format.md)")
+      ->required();
+  app->add_option("--out", options->out, "Output directory (default: out/<scenario name>)")
+      ->type_name("DIR");
+  app->add_option("--set", options->sets,
+                  "Override a scenario value, key.path=value (repeatable), e.g. "
+                  "--set controller.k_c=2 --set robots[2].model.mass=1.5")
+      ->allow_extra_args(false)
+      ->type_name("KEY=VALUE");
+  app->add_flag("--no-timing", options->no_timing,
+                "Write wall_time_s as null so identical runs give byte-identical files");
+  app->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+
+  return {app, [options]() {
+            const Scenario sc = load_scenario(options->scenario, options->sets);
+            const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
+            check_output_dir(dir);  // fail before a long simulation, not after
+            const Simulator simulator(sc.setup);
+            RunResult result;
+            {
+              ProgressLine progress(!options->quiet);
+              result = simulator.run(progress.callback());
+            }
+            WriteOptions write;
+            write.timing = !options->no_timing;
+            write_run_output(dir, sc, result, write);
+
+            const RunSummary& s = result.summary;
+            if (!options->quiet || s.status != RunStatus::kOk) {
+              std::cout << describe_run(sc, s) << "\n";
+              std::cout << "results in " << dir << "\n";
+            }
+            std::string where = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
+            if (s.failed_robot) {
+              where += " (robot " +
+                       sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
+            }
+            switch (s.status) {
+              case RunStatus::kOk: return static_cast<int>(kExitOk);
+              case RunStatus::kDiverged:
+                print_error("run diverged " + where + ": " + s.message + "; partial results in " +
+                            dir);
+                return static_cast<int>(kExitDiverged);
+              case RunStatus::kCoincidence:
+                print_error("run stopped " + where + ": " + s.message + "; partial results in " +
+                            dir);
+                return static_cast<int>(kExitCoincidence);
+            }
+            return static_cast<int>(kExitInternal);
+          }};
+}
+
+}  // namespace rendezvous::cli

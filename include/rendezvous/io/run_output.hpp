@@ -1,0 +1,45 @@
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "rendezvous/io/scenario.hpp"
+#include "rendezvous/sim/run_result.hpp"
+
+namespace rendezvous {
+
+/// The output directory cannot be created or written. One line naming the path
+/// and the operating system's reason.
+class OutputError : public std::runtime_error {
+ public:
+  explicit OutputError(const std::string& what) : std::runtime_error(what) {}
+};
+
+struct WriteOptions {
+  /// Write the measured wall time into summary.json; false writes null, so two
+  /// identical runs give byte-identical files.
+  bool timing = true;
+};
+
+/// Writes timeseries.csv, robots.csv, scenario.yaml and summary.json into `dir`
+/// as docs/file-formats.md specifies. Files are staged in dir/.partial/ and moved
+/// into dir only when all are complete (summary.json last); an earlier run's
+/// files in dir survive until then. Throws OutputError.
+void write_run_output(const std::string& dir, const Scenario& scenario, const RunResult& result,
+                      const WriteOptions& options = {});
+
+/// Creates `dir` if needed and checks that files can be written in it, so a run
+/// can fail fast before simulating. Throws OutputError.
+void check_output_dir(const std::string& dir);
+
+/// The content of summary.json (with "complete": true).
+nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummary& summary,
+                                       bool timing);
+
+/// Column names of timeseries.csv and robots.csv for this scenario's team.
+std::vector<std::string> timeseries_columns();
+std::vector<std::string> robots_columns(const SimulationSetup& setup);
+
+}  // namespace rendezvous

@@ -1,0 +1,61 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous {
+
+/// A scenario file is invalid: malformed YAML, an unknown key, a bad value or a
+/// bad --set override. The message is one line that names where and why, e.g.
+/// "controller.k_c: must be > 0, got -1" or
+/// "scenario.yaml:3:5: malformed YAML: illegal map value".
+class ScenarioError : public InvalidArgument {
+ public:
+  explicit ScenarioError(const std::string& what) : InvalidArgument(what) {}
+};
+
+/// A parsed and validated scenario (format: docs/scenario-format.md).
+struct Scenario {
+  std::string name;         ///< names the default output directory out/<name>
+  std::string description;
+  std::uint64_t seed = 0;   ///< drives every random draw (initial poses, random graphs)
+  SimulationSetup setup;    ///< ready for Simulator; setup.validate() has passed
+  /// The resolved scenario: every default and every random draw written out
+  /// (explicit robots with full model parameters and initial_state, the graph as
+  /// an edge list). Parsing it again gives the same setup, bit for bit.
+  YAML::Node resolved;
+};
+
+/// Reads, applies `overrides`, validates. Throws ScenarioError.
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
+
+/// Parses YAML text; syntax errors are reported as "<origin>:<line>:<col>: malformed YAML: ...".
+Scenario parse_scenario_text(const std::string& text,
+                             const std::vector<std::string>& overrides = {},
+                             const std::string& origin = "<string>");
+
+/// Validates an already-loaded YAML tree (the tree itself is not modified).
+/// `origin` names the source in messages and, when it is a file name, gives the
+/// default scenario name (its stem).
+Scenario parse_scenario(const YAML::Node& root, const std::vector<std::string>& overrides = {},
+                        const std::string& origin = "<string>");
+
+/// Applies overrides "key.path=value" (e.g. "controller.k_c=2",
+/// "robots[2].model.mass=1.5") to a copy of `root`. The value is parsed as YAML;
+/// missing map keys are created; a list index may be at most the list's size
+/// (equal appends). Throws ScenarioError naming the override ("--set ...").
+YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string>& overrides);
+
+/// The resolved scenario as YAML text (deterministic; doubles round-trip exactly).
+std::string emit_resolved(const Scenario& scenario);
+
+/// One line for humans, e.g. "6 robots (unicycle), graph(6), 8 edges, delta 0.6 m, ...".
+std::string summarize_scenario(const Scenario& scenario);
+
+}  // namespace rendezvous

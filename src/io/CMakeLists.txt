@@ -1,0 +1,21 @@
+# Library part "io": scenario files (YAML) in, run outputs (CSV/JSON) out.
+# Kept apart from the core so the core depends on Eigen only.
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+
+file(GLOB RENDEZVOUS_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_library(rendezvous_io STATIC ${RENDEZVOUS_IO_SOURCES})
+add_library(rendezvous::io ALIAS rendezvous_io)
+target_compile_features(rendezvous_io PUBLIC cxx_std_20)
+target_include_directories(rendezvous_io PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# Public: Scenario holds a YAML::Node and summary_to_json returns nlohmann::ordered_json.
+target_link_libraries(rendezvous_io PUBLIC rendezvous::rendezvous yaml-cpp
+                                           nlohmann_json::nlohmann_json)
+target_compile_options(rendezvous_io PRIVATE -Wall -Wextra -Wpedantic)
+set_target_properties(rendezvous_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
+
+# Not installed: the package config (cmake/rendezvousConfig.cmake.in) would first
+# need find_dependency(yaml-cpp) and find_dependency(nlohmann_json 3). The
+# `rendezvous` executable links this library statically and is installed.

@@ -1,0 +1,307 @@
+#include "rendezvous/io/run_output.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <system_error>
+
+#include "number_format.hpp"
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+using io_detail::append_double;
+using io_detail::append_int;
+
+const char* const kFiles[] = {"timeseries.csv", "robots.csv", "scenario.yaml"};
+
+/// Sizes of the padded column groups of robots.csv (docs/file-formats.md).
+struct Widths {
+  int D = 0, U = 0, P = 0, S = 0;
+};
+
+Widths widths(const SimulationSetup& setup) {
+  Widths w;
+  for (const RobotSetup& r : setup.robots) {
+    w.D = std::max(w.D, r.model->num_dofs());
+    w.U = std::max(w.U, r.model->num_inputs());
+    w.P = std::max(w.P, r.model->num_params());
+    w.S = std::max(w.S, r.model->num_states());
+  }
+  return w;
+}
+
+void append_group(std::vector<std::string>& columns, const char* prefix, int n) {
+  for (int k = 0; k < n; ++k) columns.push_back(prefix + std::to_string(k));
+}
+
+/// ",v0,v1,..." padded with empty cells to `width`.
+void append_cells(std::string& out, const Eigen::VectorXd& v, int width) {
+  for (int k = 0; k < width; ++k) {
+    out += ',';
+    if (k < v.size()) append_double(out, v[k]);
+  }
+}
+
+void append_optional(std::string& out, const std::optional<double>& v) {
+  out += ',';
+  if (v) append_double(out, *v);
+}
+
+void append_header(std::string& out, const std::vector<std::string>& columns) {
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (k > 0) out += ',';
+    out += columns[k];
+  }
+  out += '\n';
+}
+
+std::string os_reason(int err) { return std::strerror(err); }
+
+/// A file written through a buffer; every failure is an OutputError naming the path.
+class OutputFile {
+ public:
+  explicit OutputFile(fs::path path) : path_(std::move(path)) {
+    file_ = std::fopen(path_.c_str(), "wb");
+    if (file_ == nullptr) fail(errno);
+  }
+  OutputFile(const OutputFile&) = delete;
+  OutputFile& operator=(const OutputFile&) = delete;
+  ~OutputFile() {
+    if (file_ != nullptr) std::fclose(file_);
+  }
+
+  std::string& buffer() { return buffer_; }
+  void flush_if_large() {
+    if (buffer_.size() >= (1u << 20)) flush();
+  }
+  void close() {
+    flush();
+    std::FILE* f = file_;
+    file_ = nullptr;
+    if (std::fclose(f) != 0) fail(errno);
+  }
+
+ private:
+  void flush() {
+    if (!buffer_.empty() && std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size()) {
+      fail(errno);
+    }
+    buffer_.clear();
+  }
+  [[noreturn]] void fail(int err) const {
+    throw OutputError("cannot write '" + path_.string() + "': " + os_reason(err));
+  }
+
+  fs::path path_;
+  std::FILE* file_ = nullptr;
+  std::string buffer_;
+};
+
+void write_text(const fs::path& path, const std::string& text) {
+  OutputFile f(path);
+  f.buffer() = text;
+  f.close();
+}
+
+void write_timeseries(const fs::path& path, const RunResult& result) {
+  OutputFile f(path);
+  std::string& out = f.buffer();
+  append_header(out, timeseries_columns());
+  for (const TeamSample& s : result.samples) {
+    append_double(out, s.t);
+    out += ',';
+    append_double(out, s.total_distance);
+    out += s.rendezvous ? ",1," : ",0,";
+    append_int(out, s.active_edges);
+    for (double v : {s.spread, s.V.total, s.V.distance, s.V.kinetic, s.V.estimation, s.V_dot}) {
+      out += ',';
+      append_double(out, v);
+    }
+    out += '\n';
+    f.flush_if_large();
+  }
+  f.close();
+}
+
+void write_robots(const fs::path& path, const SimulationSetup& setup, const RunResult& result) {
+  const Widths w = widths(setup);
+  OutputFile f(path);
+  std::string& out = f.buffer();
+  append_header(out, robots_columns(setup));
+  for (const TeamSample& s : result.samples) {
+    for (std::size_t i = 0; i < s.robots.size() && i < setup.robots.size(); ++i) {
+      const RobotSample& r = s.robots[i];
+      const RobotSetup& rs = setup.robots[i];
+      append_double(out, s.t);
+      out += ',';
+      append_int(out, static_cast<long long>(i));
+      out += ',';
+      out += rs.name;
+      out += ',';
+      out += rs.model->name();
+      append_cells(out, r.q, w.D);
+      append_cells(out, r.qd, w.D);
+      out += ',';
+      append_double(out, r.speed);
+      append_optional(out, r.heading);
+      append_optional(out, r.v);
+      append_optional(out, r.omega);
+      append_cells(out, r.tau, w.D);
+      append_cells(out, r.u, w.U);
+      append_cells(out, r.theta_hat, w.P);
+      append_cells(out, rs.model->theta(), w.P);
+      append_cells(out, r.x, w.S);
+      out += '\n';
+    }
+    f.flush_if_large();
+  }
+  f.close();
+}
+
+void write_json(const fs::path& path, const nlohmann::ordered_json& j) {
+  write_text(path, j.dump(2) + "\n");
+}
+
+nlohmann::ordered_json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
+}
+
+void move_file(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  fs::rename(from, to, ec);
+  if (ec) throw OutputError("cannot move '" + from.string() + "' to '" + to.string() + "': " +
+                            ec.message());
+}
+
+}  // namespace
+
+std::vector<std::string> timeseries_columns() {
+  return {"t",  "total_distance_m", "rendezvous_flag", "active_edges", "spread_m",
+          "V",  "V_distance",       "V_kinetic",       "V_estimation", "V_dot"};
+}
+
+std::vector<std::string> robots_columns(const SimulationSetup& setup) {
+  const Widths w = widths(setup);
+  std::vector<std::string> c = {"t", "robot", "name", "model"};
+  append_group(c, "q_", w.D);
+  append_group(c, "qd_", w.D);
+  c.insert(c.end(), {"speed_mps", "heading_rad", "v_mps", "omega_radps"});
+  append_group(c, "tau_", w.D);
+  append_group(c, "u_", w.U);
+  append_group(c, "theta_hat_", w.P);
+  append_group(c, "theta_", w.P);
+  append_group(c, "x_", w.S);
+  return c;
+}
+
+nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummary& summary,
+                                       bool timing) {
+  using json = nlohmann::ordered_json;
+  const SimulationSetup& setup = scenario.setup;
+  json j;
+  j["format_version"] = 1;
+  j["scenario"] = scenario.name;
+  j["status"] = to_string(summary.status);
+  j["complete"] = true;
+  j["message"] = summary.message;
+  j["failed_robot"] = summary.failed_robot ? json(*summary.failed_robot) : json(nullptr);
+  j["failed_time_s"] = optional_json(summary.failed_time);
+  j["end_time_s"] = summary.end_time;
+  j["rendezvous_reached"] = summary.rendezvous_reached;
+  j["rendezvous_time_s"] = optional_json(summary.rendezvous_time);
+  j["rendezvous_at_end"] = summary.rendezvous_at_end;
+  json events = json::array();
+  for (const EventOutcome& e : summary.events) {
+    json ev;
+    ev["type"] = "relocate";
+    ev["time_s"] = e.time;
+    ev["robot"] = e.robot;
+    ev["lost"] = e.lost;
+    ev["regained_time_s"] = optional_json(e.regained_time);
+    events.push_back(std::move(ev));
+  }
+  j["events"] = std::move(events);
+  j["final_total_distance_m"] = summary.final_total_distance;
+  j["final_spread_m"] = summary.final_spread;
+  j["peak_speed_mps"] = summary.peak_speed;
+  j["max_theta_hat_norm"] = summary.max_theta_hat_norm;
+  j["lyapunov_nonincreasing_without_switch"] = summary.lyapunov_nonincreasing;
+  j["lyapunov_max_increase"] = summary.lyapunov_max_increase;
+  j["edge_switches"] = summary.edge_switches;
+  j["steps"] = summary.steps;
+  j["rejected_steps"] = summary.rejected_steps;
+  j["wall_time_s"] = timing ? json(summary.wall_time_s) : json(nullptr);
+  j["delta_m"] = setup.sensing.delta;
+  json robots = json::array();
+  for (const RobotSetup& r : setup.robots) {
+    json rj;
+    rj["name"] = r.name;
+    rj["model"] = r.model->name();
+    rj["param_names"] = r.model->param_names();
+    const Eigen::VectorXd& theta = r.model->theta();
+    rj["theta"] = std::vector<double>(theta.data(), theta.data() + theta.size());
+    rj["state_names"] = r.model->state_names();
+    robots.push_back(std::move(rj));
+  }
+  j["robots"] = std::move(robots);
+  json edges = json::array();
+  for (const Edge& e : setup.graph->edges()) edges.push_back(json::array({e.i, e.j, e.weight}));
+  j["graph"] = {{"num_nodes", setup.graph->num_nodes()}, {"edges", std::move(edges)}};
+  return j;
+}
+
+void check_output_dir(const std::string& dir) {
+  const fs::path root(dir);
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (ec) throw OutputError("cannot create output directory '" + dir + "': " + ec.message());
+  if (!fs::is_directory(root, ec)) throw OutputError("cannot write to '" + dir + "': not a directory");
+  const fs::path probe = root / ".partial";
+  fs::create_directories(probe, ec);
+  if (ec) throw OutputError("cannot create '" + probe.string() + "': " + ec.message());
+  write_text(probe / ".probe", "");
+  fs::remove_all(probe, ec);
+}
+
+void write_run_output(const std::string& dir, const Scenario& scenario, const RunResult& result,
+                      const WriteOptions& options) {
+  const fs::path root(dir);
+  std::error_code ec;
+  fs::create_directories(root, ec);
+  if (ec) {
+    throw OutputError("cannot create output directory '" + dir + "': " + ec.message());
+  }
+  if (!fs::is_directory(root, ec)) {
+    throw OutputError("cannot write to '" + dir + "': not a directory");
+  }
+  const fs::path staging = root / ".partial";
+  fs::remove_all(staging, ec);
+  if (ec) throw OutputError("cannot clear '" + staging.string() + "': " + ec.message());
+  fs::create_directory(staging, ec);
+  if (ec) throw OutputError("cannot create '" + staging.string() + "': " + ec.message());
+
+  // summary.json first as "incomplete", then the data, then the final summary.
+  nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
+  summary["complete"] = false;
+  write_json(staging / "summary.json", summary);
+  write_timeseries(staging / "timeseries.csv", result);
+  write_robots(staging / "robots.csv", scenario.setup, result);
+  write_text(staging / "scenario.yaml", emit_resolved(scenario));
+  summary["complete"] = true;
+  write_json(staging / "summary.json", summary);
+
+  // Publish: an earlier complete summary goes first, so a mix of old and new
+  // files is never presented as complete; summary.json arrives last.
+  fs::remove(root / "summary.json", ec);
+  if (ec) throw OutputError("cannot replace '" + (root / "summary.json").string() + "': " +
+                            ec.message());
+  for (const char* name : kFiles) move_file(staging / name, root / name);
+  move_file(staging / "summary.json", root / "summary.json");
+  fs::remove_all(staging, ec);
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,1212 @@
+#include "rendezvous/io/scenario.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <memory>
+#include <optional>
+#include <random>
+#include <set>
+#include <sstream>
+#include <system_error>
+
+#include "number_format.hpp"
+#include "rendezvous/graph/generators.hpp"
+#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
+#include "rendezvous/model/unicycle.hpp"
+
+namespace rendezvous {
+namespace {
+
+using io_detail::format_double;
+
+// ---------------------------------------------------------------------------
+// Messages and paths
+// ---------------------------------------------------------------------------
+
+[[noreturn]] void fail(const std::string& path, const std::string& reason) {
+  throw ScenarioError(path.empty() ? reason : path + ": " + reason);
+}
+
+std::string child(const std::string& path, const std::string& key) {
+  return path.empty() ? key : path + "." + key;
+}
+
+std::string item(const std::string& path, std::size_t i) {
+  return path + "[" + std::to_string(i) + "]";
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (std::size_t k = 0; k < words.size(); ++k) {
+    if (k > 0) out += ", ";
+    out += words[k];
+  }
+  return out;
+}
+
+/// What a node is, for "expected X, got Y".
+std::string kind(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Null: return "null";
+    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Sequence: return "a list";
+    case YAML::NodeType::Map: return "a map";
+    case YAML::NodeType::Undefined: break;
+  }
+  return "nothing";
+}
+
+bool present(const YAML::Node& n) { return n.IsDefined() && !n.IsNull(); }
+
+// ---------------------------------------------------------------------------
+// Scalars
+// ---------------------------------------------------------------------------
+
+std::optional<double> parse_double(std::string s) {
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  if (s.empty() || s[0] == '+') return std::nullopt;
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+template <typename Int>
+std::optional<Int> parse_integer(std::string s) {
+  if (!s.empty() && s[0] == '+') s.erase(0, 1);
+  if (s.empty() || s[0] == '+') return std::nullopt;
+  Int v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
+  return v;
+}
+
+double read_double(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected a number, got " + kind(n));
+  const std::optional<double> v = parse_double(n.Scalar());
+  if (!v) fail(path, "expected a number, got '" + n.Scalar() + "'");
+  if (!std::isfinite(*v)) fail(path, "must be finite, got " + n.Scalar());
+  return *v;
+}
+
+long long read_int(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected an integer, got " + kind(n));
+  const std::optional<long long> v = parse_integer<long long>(n.Scalar());
+  if (!v) fail(path, "expected an integer, got '" + n.Scalar() + "'");
+  return *v;
+}
+
+std::uint64_t read_uint64(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected a non-negative integer, got " + kind(n));
+  const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.Scalar());
+  if (!v) fail(path, "expected a non-negative integer below 2^64, got '" + n.Scalar() + "'");
+  return *v;
+}
+
+bool read_bool(const YAML::Node& n, const std::string& path) {
+  if (n.IsScalar()) {
+    const std::string& s = n.Scalar();
+    if (s == "true" || s == "True" || s == "TRUE") return true;
+    if (s == "false" || s == "False" || s == "FALSE") return false;
+  }
+  fail(path, "expected true or false, got " + kind(n));
+}
+
+std::string read_string(const YAML::Node& n, const std::string& path) {
+  if (!n.IsScalar()) fail(path, "expected a string, got " + kind(n));
+  return n.Scalar();
+}
+
+/// Index of the scalar in `options`; `noun` words the error ("unknown <noun> 'x'").
+std::size_t read_enum(const YAML::Node& n, const std::string& path,
+                      const std::vector<std::string>& options, const std::string& noun = "value") {
+  if (!n.IsScalar()) fail(path, "expected one of: " + join(options) + "; got " + kind(n));
+  const auto it = std::find(options.begin(), options.end(), n.Scalar());
+  if (it == options.end()) {
+    fail(path, "unknown " + noun + " '" + n.Scalar() + "' (expected one of: " + join(options) + ")");
+  }
+  return static_cast<std::size_t>(it - options.begin());
+}
+
+std::vector<double> read_numbers(const YAML::Node& n, const std::string& path,
+                                 std::optional<std::size_t> expected,
+                                 const std::string& meaning = "") {
+  const std::string what = expected ? "a list of " + std::to_string(*expected) + " numbers" +
+                                          (meaning.empty() ? "" : " " + meaning)
+                                    : "a list of numbers";
+  if (!n.IsSequence()) fail(path, "expected " + what + ", got " + kind(n));
+  if (expected && n.size() != *expected) {
+    fail(path, "expected " + what + ", got " + std::to_string(n.size()) +
+                   (n.size() == 1 ? " entry" : " entries"));
+  }
+  std::vector<double> out;
+  for (std::size_t k = 0; k < n.size(); ++k) out.push_back(read_double(n[k], item(path, k)));
+  return out;
+}
+
+Eigen::VectorXd to_vector(const std::vector<double>& v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  for (std::size_t k = 0; k < v.size(); ++k) out[static_cast<Eigen::Index>(k)] = v[k];
+  return out;
+}
+
+void require_map(const YAML::Node& n, const std::string& path) {
+  if (!n.IsMap()) fail(path.empty() ? "scenario" : path, "expected a map, got " + kind(n));
+}
+
+/// A YAML map whose keys are checked against an allowed list up front, so an
+/// unknown or misspelt key is reported with its full path.
+class MapReader {
+ public:
+  MapReader(const YAML::Node& node, std::string path, std::vector<std::string> allowed,
+            const std::string& context = "")
+      : node_(node), path_(std::move(path)) {
+    require_map(node, path_);
+    std::set<std::string> seen;
+    for (auto it = node_.begin(); it != node_.end(); ++it) {
+      if (!it->first.IsScalar()) fail(path_, "map keys must be words, got " + kind(it->first));
+      const std::string key = it->first.Scalar();
+      if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+        fail(child(path_, key), "unknown key" + (context.empty() ? "" : " " + context) +
+                                    " (expected one of: " + join(allowed) + ")");
+      }
+      if (!seen.insert(key).second) fail(child(path_, key), "duplicate key");
+    }
+  }
+
+  bool has(const std::string& key) const { return present(node_[key]); }
+  YAML::Node get(const std::string& key) const { return node_[key]; }
+  std::string at(const std::string& key) const { return child(path_, key); }
+  const std::string& path() const { return path_; }
+
+  YAML::Node required(const std::string& key, const std::string& hint = "") const {
+    if (!has(key)) fail(at(key), "missing" + (hint.empty() ? "" : " (" + hint + ")"));
+    return get(key);
+  }
+
+  double number(const std::string& key, double fallback) const {
+    return has(key) ? read_double(get(key), at(key)) : fallback;
+  }
+  double positive(const std::string& key, double fallback) const {
+    const double v = number(key, fallback);
+    if (!(v > 0.0)) fail(at(key), "must be > 0, got " + format_double(v));
+    return v;
+  }
+  double nonnegative(const std::string& key, double fallback) const {
+    const double v = number(key, fallback);
+    if (!(v >= 0.0)) fail(at(key), "must be >= 0, got " + format_double(v));
+    return v;
+  }
+  bool flag(const std::string& key, bool fallback) const {
+    return has(key) ? read_bool(get(key), at(key)) : fallback;
+  }
+  std::string text(const std::string& key, const std::string& fallback) const {
+    return has(key) ? read_string(get(key), at(key)) : fallback;
+  }
+  std::size_t choice(const std::string& key, const std::vector<std::string>& options,
+                     std::size_t fallback, const std::string& noun = "value") const {
+    return has(key) ? read_enum(get(key), at(key), options, noun) : fallback;
+  }
+
+ private:
+  const YAML::Node node_;
+  std::string path_;
+};
+
+// ---------------------------------------------------------------------------
+// Building the resolved tree: scalars are text written by us, so doubles are
+// the shortest round-trip form and strings are tagged to be quoted on emission.
+// ---------------------------------------------------------------------------
+
+const char* const kStringTag = "tag:yaml.org,2002:str";
+
+YAML::Node num(double v) { return YAML::Node(format_double(v)); }
+YAML::Node integer(long long v) { return YAML::Node(std::to_string(v)); }
+YAML::Node unsigned_integer(std::uint64_t v) { return YAML::Node(std::to_string(v)); }
+YAML::Node boolean(bool v) { return YAML::Node(std::string(v ? "true" : "false")); }
+YAML::Node word(const std::string& s) { return YAML::Node(s); }
+YAML::Node str(const std::string& s) {
+  YAML::Node n(s);
+  n.SetTag(kStringTag);
+  return n;
+}
+YAML::Node numbers(const Eigen::VectorXd& v) {
+  YAML::Node n(YAML::NodeType::Sequence);
+  for (Eigen::Index k = 0; k < v.size(); ++k) n.push_back(num(v[k]));
+  return n;
+}
+
+// ---------------------------------------------------------------------------
+// Names
+// ---------------------------------------------------------------------------
+
+void check_name(const std::string& name, const std::string& path) {
+  if (name.empty()) fail(path, "must not be empty");
+  for (char c : name) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '_' || c == '-' || c == '.';
+    if (!ok) {
+      fail(path, "may contain only letters, digits, '_', '-' and '.', got '" + name + "'");
+    }
+  }
+  if (name[0] == '.') fail(path, "must not start with '.', got '" + name + "'");
+}
+
+std::string stem_of(const std::string& origin) {
+  std::string base = origin;
+  const auto slash = base.find_last_of('/');
+  if (slash != std::string::npos) base = base.substr(slash + 1);
+  for (const char* ext : {".yaml", ".yml"}) {
+    const std::size_t n = std::strlen(ext);
+    if (base.size() > n && base.compare(base.size() - n, n, ext) == 0) {
+      return base.substr(0, base.size() - n);
+    }
+  }
+  return "scenario";
+}
+
+// ---------------------------------------------------------------------------
+// Models
+// ---------------------------------------------------------------------------
+
+const std::vector<std::string> kModelTypes = {"unicycle", "point_mass", "two_link_arm"};
+
+struct ModelBuild {
+  std::shared_ptr<const RobotModel> model;
+  YAML::Node resolved;  // full parameter map
+  bool is_unicycle = false;
+};
+
+template <typename Make>
+std::shared_ptr<const RobotModel> construct(const std::string& path, Make make) {
+  try {
+    return make();
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const InvalidArgument& e) {
+    fail(path, e.what());
+  }
+}
+
+ModelBuild parse_unicycle(const YAML::Node& node, const std::string& path) {
+  const MapReader r(node, path,
+                    {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation",
+                     "wheel_radius", "max_linear_speed", "max_angular_speed"},
+                    "for model type unicycle");
+  r.choice("preset", {"turtlebot3_burger"}, 0, "preset");
+  UnicycleParameters p = UnicycleParameters::turtlebot3_burger();
+  p.mass = r.positive("mass", p.mass);
+  p.inertia = r.positive("inertia", p.inertia);
+  p.head_offset = r.number("head_offset", p.head_offset);
+  if (p.head_offset == 0.0) fail(r.at("head_offset"), "must be non-zero, got 0");
+  p.wheel_separation = r.positive("wheel_separation", p.wheel_separation);
+  p.wheel_radius = r.positive("wheel_radius", p.wheel_radius);
+  p.max_linear_speed = r.positive("max_linear_speed", p.max_linear_speed);
+  p.max_angular_speed = r.positive("max_angular_speed", p.max_angular_speed);
+
+  ModelBuild b;
+  b.model = construct(path, [&] { return std::make_shared<const UnicycleModel>(p); });
+  b.is_unicycle = true;
+  YAML::Node& o = b.resolved;
+  o["type"] = word("unicycle");
+  o["mass"] = num(p.mass);
+  o["inertia"] = num(p.inertia);
+  o["head_offset"] = num(p.head_offset);
+  o["wheel_separation"] = num(p.wheel_separation);
+  o["wheel_radius"] = num(p.wheel_radius);
+  o["max_linear_speed"] = num(p.max_linear_speed);
+  o["max_angular_speed"] = num(p.max_angular_speed);
+  return b;
+}
+
+ModelBuild parse_point_mass(const YAML::Node& node, const std::string& path) {
+  const MapReader r(node, path, {"type", "dim", "mass", "gravity", "drag", "drag_unknown"},
+                    "for model type point_mass");
+  PointMassParameters p;
+  if (r.has("dim")) {
+    const long long dim = read_int(r.get("dim"), r.at("dim"));
+    if (dim != 2 && dim != 3) fail(r.at("dim"), "must be 2 or 3, got " + std::to_string(dim));
+    p.dim = static_cast<int>(dim);
+  }
+  p.mass = r.positive("mass", p.mass);
+  p.gravity = r.number("gravity", p.gravity);
+  p.drag = r.nonnegative("drag", p.drag);
+  p.drag_unknown = r.flag("drag_unknown", p.drag_unknown);
+
+  ModelBuild b;
+  b.model = construct(path, [&] { return std::make_shared<const PointMassModel>(p); });
+  YAML::Node& o = b.resolved;
+  o["type"] = word("point_mass");
+  o["dim"] = integer(p.dim);
+  o["mass"] = num(p.mass);
+  o["gravity"] = num(p.gravity);
+  o["drag"] = num(p.drag);
+  o["drag_unknown"] = boolean(p.drag_unknown);
+  return b;
+}
+
+ModelBuild parse_two_link_arm(const YAML::Node& node, const std::string& path) {
+  const MapReader r(node, path,
+                    {"type", "m1", "m2", "l1", "l2", "lc1", "lc2", "I1", "I2", "gravity"},
+                    "for model type two_link_arm");
+  TwoLinkArmParameters p;
+  p.m1 = r.positive("m1", p.m1);
+  p.m2 = r.positive("m2", p.m2);
+  p.l1 = r.positive("l1", p.l1);
+  p.l2 = r.positive("l2", p.l2);
+  p.lc1 = r.number("lc1", p.lc1);
+  p.lc2 = r.number("lc2", p.lc2);
+  if (!(p.lc1 > 0.0 && p.lc1 <= p.l1)) {
+    fail(r.at("lc1"), "must be in (0, l1 = " + format_double(p.l1) + "], got " +
+                          format_double(p.lc1));
+  }
+  if (!(p.lc2 > 0.0 && p.lc2 <= p.l2)) {
+    fail(r.at("lc2"), "must be in (0, l2 = " + format_double(p.l2) + "], got " +
+                          format_double(p.lc2));
+  }
+  p.I1 = r.nonnegative("I1", p.I1);
+  p.I2 = r.nonnegative("I2", p.I2);
+  p.gravity = r.number("gravity", p.gravity);
+
+  ModelBuild b;
+  b.model = construct(path, [&] { return std::make_shared<const TwoLinkArmModel>(p); });
+  YAML::Node& o = b.resolved;
+  o["type"] = word("two_link_arm");
+  o["m1"] = num(p.m1);
+  o["m2"] = num(p.m2);
+  o["l1"] = num(p.l1);
+  o["l2"] = num(p.l2);
+  o["lc1"] = num(p.lc1);
+  o["lc2"] = num(p.lc2);
+  o["I1"] = num(p.I1);
+  o["I2"] = num(p.I2);
+  o["gravity"] = num(p.gravity);
+  return b;
+}
+
+ModelBuild parse_model(const YAML::Node& node, const std::string& path) {
+  require_map(node, path);
+  if (!present(node["type"])) {
+    fail(child(path, "type"), "missing (expected one of: " + join(kModelTypes) + ")");
+  }
+  switch (read_enum(node["type"], child(path, "type"), kModelTypes, "model type")) {
+    case 0: return parse_unicycle(node, path);
+    case 1: return parse_point_mass(node, path);
+    default: return parse_two_link_arm(node, path);
+  }
+}
+
+std::string pose_meaning(const RobotModel& m) {
+  if (m.name() == "unicycle") return "[x_o, y_o, phi]";
+  if (m.name() == "two_link_arm") return "[q1, q2]";
+  return "(the position q)";
+}
+
+std::string list_meaning(const std::vector<std::string>& names) {
+  return "[" + join(names) + "]";
+}
+
+// ---------------------------------------------------------------------------
+// Robots
+// ---------------------------------------------------------------------------
+
+struct RobotBuild {
+  RobotSetup setup;
+  YAML::Node resolved_model;
+};
+
+Eigen::VectorXd read_theta_hat(const MapReader& r, const RobotModel& m) {
+  const int p = m.num_params();
+  if (!r.has("theta_hat")) return Eigen::VectorXd::Zero(p);
+  const YAML::Node n = r.get("theta_hat");
+  if (n.IsScalar() && n.Scalar() == "zeros") return Eigen::VectorXd::Zero(p);
+  if (!n.IsSequence()) {
+    fail(r.at("theta_hat"), "expected 'zeros' or a list of " + std::to_string(p) + " numbers " +
+                                list_meaning(m.param_names()) + ", got " + kind(n));
+  }
+  return to_vector(read_numbers(n, r.at("theta_hat"), static_cast<std::size_t>(p),
+                                list_meaning(m.param_names())));
+}
+
+ControllerGains read_gains(const MapReader& r, const ControllerGains& defaults) {
+  if (!r.has("gains")) return defaults;
+  const MapReader g(r.get("gains"), r.at("gains"), {"k_c", "gamma"});
+  ControllerGains out;
+  out.k_c = g.positive("k_c", defaults.k_c);
+  out.gamma = g.positive("gamma", defaults.gamma);
+  return out;
+}
+
+Eigen::VectorXd state_from_pose(const RobotModel& m, const std::vector<double>& pose,
+                                const std::string& path) {
+  try {
+    return m.rest_state(to_vector(pose));
+  } catch (const InvalidArgument& e) {
+    fail(path, e.what());
+  }
+}
+
+RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, std::size_t index,
+                              const ControllerGains& defaults) {
+  const MapReader r(node, path,
+                    {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains"});
+  RobotBuild b;
+  b.setup.name = r.text("name", "robot_" + std::to_string(index));
+  check_name(b.setup.name, r.at("name"));
+  ModelBuild mb = parse_model(r.required("model", "a map with a type: " + join(kModelTypes)),
+                              r.at("model"));
+  const RobotModel& m = *mb.model;
+  if (r.has("initial_pose") && r.has("initial_state")) {
+    fail(r.at("initial_state"), "give either initial_pose or initial_state, not both");
+  }
+  if (r.has("initial_state")) {
+    b.setup.initial_state =
+        to_vector(read_numbers(r.get("initial_state"), r.at("initial_state"),
+                               static_cast<std::size_t>(m.num_states()),
+                               list_meaning(m.state_names())));
+  } else if (r.has("initial_pose")) {
+    const std::vector<double> pose =
+        read_numbers(r.get("initial_pose"), r.at("initial_pose"),
+                     static_cast<std::size_t>(m.num_pose()), pose_meaning(m));
+    b.setup.initial_state = state_from_pose(m, pose, r.at("initial_pose"));
+  } else {
+    fail(path, "missing initial_pose " + pose_meaning(m) + " or initial_state " +
+                   list_meaning(m.state_names()));
+  }
+  b.setup.initial_theta_hat = read_theta_hat(r, m);
+  b.setup.gains = read_gains(r, defaults);
+  b.setup.model = mb.model;
+  b.resolved_model = mb.resolved;
+  return b;
+}
+
+std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const std::string& path,
+                                                   const ModelBuild& mb, std::size_t count,
+                                                   std::uint64_t seed) {
+  const RobotModel& m = *mb.model;
+  const std::size_t box_dims =
+      static_cast<std::size_t>(mb.is_unicycle ? 2 : m.num_pose());
+  std::vector<std::string> keys = {"min", "max", "min_separation", "max_attempts"};
+  if (mb.is_unicycle) keys.insert(keys.begin() + 2, "heading");
+  const MapReader r(node, path, keys, "for model type " + m.name());
+  const std::string box_meaning = mb.is_unicycle ? "[x_o, y_o]" : pose_meaning(m);
+  const std::vector<double> lo = read_numbers(r.required("min"), r.at("min"), box_dims, box_meaning);
+  const std::vector<double> hi = read_numbers(r.required("max"), r.at("max"), box_dims, box_meaning);
+  for (std::size_t k = 0; k < box_dims; ++k) {
+    if (!(hi[k] >= lo[k])) {
+      fail(item(r.at("max"), k), "must be >= min[" + std::to_string(k) + "] = " +
+                                     format_double(lo[k]) + ", got " + format_double(hi[k]));
+    }
+  }
+  std::vector<double> heading = {-std::numbers::pi, std::numbers::pi};
+  if (mb.is_unicycle && r.has("heading")) {
+    heading = read_numbers(r.get("heading"), r.at("heading"), 2, "[min, max]");
+    if (!(heading[1] >= heading[0])) {
+      fail(r.at("heading"), "max must be >= min, got [" + format_double(heading[0]) + ", " +
+                                format_double(heading[1]) + "]");
+    }
+  }
+  const double min_sep = r.nonnegative("min_separation", 0.0);
+  long long max_attempts = 10000;
+  if (r.has("max_attempts")) {
+    max_attempts = read_int(r.get("max_attempts"), r.at("max_attempts"));
+    if (max_attempts < 1) {
+      fail(r.at("max_attempts"), "must be >= 1, got " + std::to_string(max_attempts));
+    }
+  }
+
+  // docs/scenario-format.md: std::mt19937_64 seeded with `seed`; a uniform double
+  // in [0, 1) is (rng() >> 11) * 2^-53 (identical on every standard library).
+  std::mt19937_64 rng(seed);
+  const auto uniform = [&rng](double a, double b) {
+    const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+    return a + (b - a) * u;
+  };
+  std::vector<std::vector<double>> poses;
+  std::vector<Eigen::VectorXd> accepted_q;
+  for (std::size_t i = 0; i < count; ++i) {
+    bool placed = false;
+    for (long long attempt = 0; attempt < max_attempts && !placed; ++attempt) {
+      std::vector<double> pose;
+      for (std::size_t k = 0; k < box_dims; ++k) pose.push_back(uniform(lo[k], hi[k]));
+      if (mb.is_unicycle) pose.push_back(uniform(heading[0], heading[1]));
+      const Eigen::VectorXd q = m.q(m.rest_state(to_vector(pose)));
+      placed = std::all_of(accepted_q.begin(), accepted_q.end(),
+                           [&](const Eigen::VectorXd& other) { return (q - other).norm() >= min_sep; });
+      if (placed) {
+        poses.push_back(pose);
+        accepted_q.push_back(q);
+      }
+    }
+    if (!placed) {
+      fail(r.at("min_separation"),
+           "could not place robot " + std::to_string(i) + " within " +
+               std::to_string(max_attempts) + " draws at separation " + format_double(min_sep) +
+               "; enlarge the box or lower min_separation");
+    }
+  }
+  return poses;
+}
+
+std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& path,
+                                   const ControllerGains& defaults, std::uint64_t seed) {
+  const MapReader r(node, path, {"count", "name_prefix", "model", "initial", "theta_hat", "gains"});
+  const long long count = read_int(r.required("count", "number of robots"), r.at("count"));
+  if (count < 1) fail(r.at("count"), "must be >= 1, got " + std::to_string(count));
+  if (count > 100000) fail(r.at("count"), "must be <= 100000, got " + std::to_string(count));
+  const std::string prefix = r.text("name_prefix", "robot_");
+  const ModelBuild mb =
+      parse_model(r.required("model", "a map with a type: " + join(kModelTypes)), r.at("model"));
+  const RobotModel& m = *mb.model;
+  const Eigen::VectorXd theta_hat = read_theta_hat(r, m);
+  const ControllerGains gains = read_gains(r, defaults);
+
+  const MapReader init(r.required("initial", "random: {min, max, ...} or poses: [...]"),
+                       r.at("initial"), {"random", "poses"});
+  std::vector<std::vector<double>> poses;
+  const auto n = static_cast<std::size_t>(count);
+  if (init.has("random") == init.has("poses")) {
+    fail(init.path(), "give exactly one of random or poses");
+  }
+  if (init.has("random")) {
+    poses = draw_random_poses(init.get("random"), init.at("random"), mb, n, seed);
+  } else {
+    const YAML::Node list = init.get("poses");
+    if (!list.IsSequence() || list.size() != n) {
+      fail(init.at("poses"), "expected a list of " + std::to_string(n) + " poses " +
+                                 pose_meaning(m) + " (team.count), got " +
+                                 (list.IsSequence() ? std::to_string(list.size()) + " entries"
+                                                    : kind(list)));
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+      poses.push_back(read_numbers(list[i], item(init.at("poses"), i),
+                                   static_cast<std::size_t>(m.num_pose()), pose_meaning(m)));
+    }
+  }
+
+  std::vector<RobotBuild> robots;
+  for (std::size_t i = 0; i < n; ++i) {
+    RobotBuild b;
+    b.setup.name = prefix + std::to_string(i);
+    check_name(b.setup.name, r.at("name_prefix"));
+    b.setup.model = mb.model;
+    b.setup.gains = gains;
+    b.setup.initial_state = state_from_pose(m, poses[i], r.at("initial"));
+    b.setup.initial_theta_hat = theta_hat;
+    b.resolved_model = YAML::Clone(mb.resolved);
+    robots.push_back(std::move(b));
+  }
+  return robots;
+}
+
+/// Robot index from an index or a name.
+int read_robot_ref(const YAML::Node& n, const std::string& path,
+                   const std::vector<RobotBuild>& robots) {
+  if (!n.IsScalar()) fail(path, "expected a robot index or name, got " + kind(n));
+  const int count = static_cast<int>(robots.size());
+  if (const auto idx = parse_integer<long long>(n.Scalar())) {
+    if (*idx < 0 || *idx >= count) {
+      fail(path, "robot index " + n.Scalar() + " out of range [0, " + std::to_string(count) + ")");
+    }
+    return static_cast<int>(*idx);
+  }
+  for (int i = 0; i < count; ++i) {
+    if (robots[static_cast<std::size_t>(i)].setup.name == n.Scalar()) return i;
+  }
+  fail(path, "no robot named '" + n.Scalar() + "'");
+}
+
+// ---------------------------------------------------------------------------
+// Graph
+// ---------------------------------------------------------------------------
+
+const std::vector<std::string> kGraphTypes = {"ring", "path", "star", "complete",
+                                              "random", "knn", "edges"};
+
+std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+template <typename Make>
+SensingGraph build_graph(const std::string& path, Make make) {
+  try {
+    return make();
+  } catch (const ScenarioError&) {
+    throw;
+  } catch (const InvalidArgument& e) {
+    fail(path, e.what());
+  }
+}
+
+
+std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const std::string& where,
+                                                const std::vector<RobotBuild>& robots,
+                                                std::uint64_t seed) {
+  require_map(node, where);
+  if (!present(node["type"])) {
+    fail(child(where, "type"), "missing (expected one of: " + join(kGraphTypes) + ")");
+  }
+  const std::size_t type =
+      read_enum(node["type"], child(where, "type"), kGraphTypes, "graph type");
+  std::vector<std::string> keys = {"type", "weight", "allow_disconnected"};
+  switch (type) {
+    case 2: keys.push_back("center"); break;
+    case 4: keys.insert(keys.end(), {"extra_edge_probability", "seed"}); break;
+    case 5: keys.push_back("k"); break;
+    case 6: keys.push_back("edges"); break;
+    default: break;
+  }
+  const MapReader r(node, where, keys, "for graph type " + kGraphTypes[type]);
+  const double w = r.positive("weight", 1.0);
+  const bool allow_disconnected = r.flag("allow_disconnected", false);
+  const int n = static_cast<int>(robots.size());
+  const SensingGraph::Options lenient{true};
+
+  const SensingGraph g = build_graph(where, [&]() -> SensingGraph {
+    switch (type) {
+      case 0: return ring(n, w);
+      case 1: return path(n, w);
+      case 2: {
+        int center = 0;
+        if (r.has("center")) center = read_robot_ref(r.get("center"), r.at("center"), robots);
+        return star(n, center, w);
+      }
+      case 3: return complete(n, w);
+      case 4: {
+        const double p = r.number("extra_edge_probability", 0.0);
+        if (!(p >= 0.0 && p <= 1.0)) {
+          fail(r.at("extra_edge_probability"), "must be in [0, 1], got " + format_double(p));
+        }
+        const std::uint64_t graph_seed =
+            r.has("seed") ? read_uint64(r.get("seed"), r.at("seed")) : splitmix64(seed);
+        return random_connected(n, p, graph_seed, w);
+      }
+      case 5: {
+        const long long k = read_int(r.required("k", "neighbours per robot"), r.at("k"));
+        if (k < 1 || k > n - 1) {
+          fail(r.at("k"), "must be in [1, " + std::to_string(n - 1) + "] (robots - 1), got " +
+                              std::to_string(k));
+        }
+        const int d = robots.front().setup.model->num_dofs();
+        Eigen::MatrixXd positions(d, n);
+        for (int i = 0; i < n; ++i) {
+          const RobotSetup& rs = robots[static_cast<std::size_t>(i)].setup;
+          positions.col(i) = rs.model->q(rs.initial_state);
+        }
+        return k_nearest(positions, static_cast<int>(k), w, lenient);
+      }
+      default: {
+        const YAML::Node list = r.required("edges", "a list of [i, j] or [i, j, weight]");
+        if (!list.IsSequence()) {
+          fail(r.at("edges"), "expected a list of [i, j] or [i, j, weight], got " + kind(list));
+        }
+        std::vector<Edge> edges;
+        for (std::size_t e = 0; e < list.size(); ++e) {
+          const std::string at = item(r.at("edges"), e);
+          const YAML::Node entry = list[e];
+          if (!entry.IsSequence() || (entry.size() != 2 && entry.size() != 3)) {
+            fail(at, "expected [i, j] or [i, j, weight], got " + kind(entry));
+          }
+          Edge edge{read_robot_ref(entry[0], item(at, 0), robots),
+                    read_robot_ref(entry[1], item(at, 1), robots), w};
+          if (entry.size() == 3) {
+            edge.weight = read_double(entry[2], item(at, 2));
+            if (!(edge.weight > 0.0)) {
+              fail(item(at, 2), "weight must be > 0, got " + format_double(edge.weight));
+            }
+          }
+          edges.push_back(edge);
+        }
+        return SensingGraph(n, std::move(edges), lenient);
+      }
+    }
+  });
+  if (!allow_disconnected && g.num_components() > 1) {
+    fail(where, "disconnected graph (" + std::to_string(g.num_components()) +
+                    " components); Assumption 1 requires a connected graph; set " +
+                    child(where, "allow_disconnected") + ": true to opt in");
+  }
+  return std::make_shared<const SensingGraph>(
+      build_graph(where, [&] { return SensingGraph(n, g.edges(), {allow_disconnected}); }));
+}
+
+// ---------------------------------------------------------------------------
+// Settings sections
+// ---------------------------------------------------------------------------
+
+const std::vector<std::string> kTimings = {"continuous", "sampled"};
+const std::vector<std::string> kIsolated = {"damp_to_rest", "zero_force"};
+const std::vector<std::string> kCoincidence = {"refuse", "stop", "merge"};
+const std::vector<std::string> kIntegrators = {"rk4", "dopri5"};
+
+/// A section that may be absent (all defaults).
+YAML::Node section(const MapReader& root, const std::string& key) {
+  return root.has(key) ? root.get(key) : YAML::Node(YAML::NodeType::Map);
+}
+
+void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGains& gains) {
+  const MapReader r(node, "controller", {"k_c", "gamma", "timing", "rate_hz", "isolated"});
+  gains.k_c = r.positive("k_c", gains.k_c);
+  gains.gamma = r.positive("gamma", gains.gamma);
+  s.controller.mode = r.choice("timing", kTimings, 0) == 0 ? ControllerTiming::kContinuous
+                                                           : ControllerTiming::kSampled;
+  s.controller.rate_hz = r.positive("rate_hz", s.controller.rate_hz);
+  s.isolated = r.choice("isolated", kIsolated, 0) == 0 ? IsolatedPolicy::kDampToRest
+                                                       : IsolatedPolicy::kZeroForce;
+}
+
+void parse_sensing(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "sensing", {"delta", "coincidence", "coincidence_radius"});
+  s.sensing.delta = r.nonnegative("delta", s.sensing.delta);
+  s.sensing.coincidence = static_cast<CoincidencePolicy>(r.choice("coincidence", kCoincidence, 0));
+  s.sensing.coincidence_radius = r.positive("coincidence_radius", s.sensing.coincidence_radius);
+  if (s.sensing.delta == 0.0 && s.sensing.coincidence == CoincidencePolicy::kRefuse) {
+    fail(r.at("delta"),
+         "0 selects the ideal bearing (2), which is singular where two robots meet; use "
+         "delta > 0 or set sensing.coincidence: stop or merge to run it anyway");
+  }
+}
+
+void parse_integrator(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "integrator", {"type", "step", "rtol", "atol", "min_step", "max_step"});
+  IntegratorSettings& i = s.integrator;
+  i.kind = r.choice("type", kIntegrators, 0, "integrator type") == 0
+               ? IntegratorKind::kRk4
+               : IntegratorKind::kDormandPrince54;
+  i.step = r.positive("step", i.step);
+  i.rtol = r.positive("rtol", i.rtol);
+  i.atol = r.positive("atol", i.atol);
+  i.min_step = r.positive("min_step", i.min_step);
+  i.max_step = r.positive("max_step", i.max_step);
+  if (i.min_step > i.max_step) {
+    fail(r.at("min_step"), "must be <= max_step = " + format_double(i.max_step) + ", got " +
+                               format_double(i.min_step));
+  }
+}
+
+void parse_simulation(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "simulation",
+                    {"duration", "output_rate_hz", "stop_after_rendezvous_s", "divergence_bound"});
+  s.stop.duration = r.positive("duration", s.stop.duration);
+  s.output.rate_hz = r.positive("output_rate_hz", s.output.rate_hz);
+  if (r.has("stop_after_rendezvous_s")) {
+    s.stop.rendezvous_hold_s = r.nonnegative("stop_after_rendezvous_s", 0.0);
+  }
+  s.stop.divergence_bound = r.positive("divergence_bound", s.stop.divergence_bound);
+}
+
+void parse_events(const YAML::Node& node, SimulationSetup& s,
+                  const std::vector<RobotBuild>& robots) {
+  if (!node.IsSequence()) fail("events", "expected a list of events, got " + kind(node));
+  double last = 0.0;
+  for (std::size_t k = 0; k < node.size(); ++k) {
+    const std::string at = item("events", k);
+    const MapReader r(node[k], at, {"time", "relocate"});
+    RelocateEvent e;
+    e.time = read_double(r.required("time", "seconds"), r.at("time"));
+    if (!(e.time >= 0.0 && e.time <= s.stop.duration)) {
+      fail(r.at("time"), "must be within [0, " + format_double(s.stop.duration) +
+                             "] (simulation.duration), got " + format_double(e.time));
+    }
+    if (e.time < last) {
+      fail(r.at("time"), "events must be sorted by time, got " + format_double(e.time) +
+                             " after " + format_double(last));
+    }
+    last = e.time;
+    const MapReader rel(r.required("relocate", "the only event type: {robot, pose}"),
+                        r.at("relocate"), {"robot", "pose"});
+    e.robot = read_robot_ref(rel.required("robot", "index or name"), rel.at("robot"), robots);
+    const RobotModel& m = *robots[static_cast<std::size_t>(e.robot)].setup.model;
+    e.pose = to_vector(read_numbers(rel.required("pose", pose_meaning(m)), rel.at("pose"),
+                                    static_cast<std::size_t>(m.num_pose()), pose_meaning(m)));
+    s.events.push_back(std::move(e));
+  }
+}
+
+// ---------------------------------------------------------------------------
+// The resolved tree
+// ---------------------------------------------------------------------------
+
+const char* timing_name(ControllerTiming t) {
+  return t == ControllerTiming::kContinuous ? "continuous" : "sampled";
+}
+
+YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
+                   const ControllerGains& gains) {
+  const SimulationSetup& s = sc.setup;
+  YAML::Node root(YAML::NodeType::Map);
+  root["name"] = str(sc.name);
+  root["description"] = str(sc.description);
+  root["seed"] = unsigned_integer(sc.seed);
+
+  YAML::Node list(YAML::NodeType::Sequence);
+  for (const RobotBuild& b : robots) {
+    YAML::Node r(YAML::NodeType::Map);
+    r["name"] = str(b.setup.name);
+    r["model"] = b.resolved_model;
+    r["initial_state"] = numbers(b.setup.initial_state);
+    r["theta_hat"] = numbers(b.setup.initial_theta_hat);
+    YAML::Node g(YAML::NodeType::Map);
+    g["k_c"] = num(b.setup.gains.k_c);
+    g["gamma"] = num(b.setup.gains.gamma);
+    r["gains"] = g;
+    list.push_back(r);
+  }
+  root["robots"] = list;
+
+  YAML::Node graph(YAML::NodeType::Map);
+  graph["type"] = word("edges");
+  YAML::Node edges(YAML::NodeType::Sequence);
+  for (const Edge& e : s.graph->edges()) {
+    YAML::Node entry(YAML::NodeType::Sequence);
+    entry.push_back(integer(e.i));
+    entry.push_back(integer(e.j));
+    entry.push_back(num(e.weight));
+    edges.push_back(entry);
+  }
+  graph["edges"] = edges;
+  graph["allow_disconnected"] = boolean(s.graph->options().allow_disconnected);
+  root["graph"] = graph;
+
+  YAML::Node c(YAML::NodeType::Map);
+  c["k_c"] = num(gains.k_c);
+  c["gamma"] = num(gains.gamma);
+  c["timing"] = word(timing_name(s.controller.mode));
+  c["rate_hz"] = num(s.controller.rate_hz);
+  c["isolated"] = word(kIsolated[s.isolated == IsolatedPolicy::kDampToRest ? 0 : 1]);
+  root["controller"] = c;
+
+  YAML::Node sen(YAML::NodeType::Map);
+  sen["delta"] = num(s.sensing.delta);
+  sen["coincidence"] = word(kCoincidence[static_cast<std::size_t>(s.sensing.coincidence)]);
+  sen["coincidence_radius"] = num(s.sensing.coincidence_radius);
+  root["sensing"] = sen;
+
+  YAML::Node in(YAML::NodeType::Map);
+  in["type"] = word(s.integrator.kind == IntegratorKind::kRk4 ? "rk4" : "dopri5");
+  in["step"] = num(s.integrator.step);
+  in["rtol"] = num(s.integrator.rtol);
+  in["atol"] = num(s.integrator.atol);
+  in["min_step"] = num(s.integrator.min_step);
+  in["max_step"] = num(s.integrator.max_step);
+  root["integrator"] = in;
+
+  YAML::Node sim(YAML::NodeType::Map);
+  sim["duration"] = num(s.stop.duration);
+  sim["output_rate_hz"] = num(s.output.rate_hz);
+  sim["stop_after_rendezvous_s"] =
+      s.stop.rendezvous_hold_s ? num(*s.stop.rendezvous_hold_s) : YAML::Node(YAML::NodeType::Null);
+  sim["divergence_bound"] = num(s.stop.divergence_bound);
+  root["simulation"] = sim;
+
+  YAML::Node events(YAML::NodeType::Sequence);
+  for (const RelocateEvent& e : s.events) {
+    YAML::Node ev(YAML::NodeType::Map);
+    ev["time"] = num(e.time);
+    YAML::Node rel(YAML::NodeType::Map);
+    rel["robot"] = integer(e.robot);
+    rel["pose"] = numbers(e.pose);
+    ev["relocate"] = rel;
+    events.push_back(ev);
+  }
+  root["events"] = events;
+  return root;
+}
+
+/// Emits a tree built by resolve(): maps in block style, lists of scalars in
+/// flow style, strings double-quoted, everything else plain.
+void emit_node(YAML::Emitter& out, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      out << YAML::BeginMap;
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        out << YAML::Key << it->first.Scalar() << YAML::Value;
+        emit_node(out, it->second);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Sequence: {
+      const bool flat =
+          std::all_of(n.begin(), n.end(), [](const YAML::Node& e) { return e.IsScalar(); });
+      out << (flat ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
+      for (const YAML::Node& e : n) emit_node(out, e);
+      out << YAML::EndSeq;
+      break;
+    }
+    case YAML::NodeType::Scalar:
+      if (n.Tag() == kStringTag) {
+        out << YAML::DoubleQuoted << n.Scalar();
+      } else {
+        out << n.Scalar();
+      }
+      break;
+    default: out << YAML::Null; break;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Overrides
+// ---------------------------------------------------------------------------
+
+struct PathStep {
+  std::string key;                  // empty for a pure index step
+  std::optional<std::size_t> index;
+};
+
+std::vector<PathStep> parse_override_path(const std::string& path, const std::string& where) {
+  std::vector<PathStep> steps;
+  std::size_t pos = 0;
+  const auto word_char = [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  };
+  while (true) {
+    std::size_t start = pos;
+    while (pos < path.size() && word_char(path[pos])) ++pos;
+    if (pos == start) fail(where, "expected a key at position " + std::to_string(pos + 1));
+    steps.push_back({path.substr(start, pos - start), std::nullopt});
+    while (pos < path.size() && path[pos] == '[') {
+      const std::size_t close = path.find(']', pos);
+      if (close == std::string::npos) fail(where, "unclosed '['");
+      const std::string digits = path.substr(pos + 1, close - pos - 1);
+      const auto idx = parse_integer<std::size_t>(digits);
+      if (!idx || digits.empty() || digits[0] == '+') {
+        fail(where, "list index must be a non-negative integer, got '" + digits + "'");
+      }
+      steps.push_back({"", *idx});
+      pos = close + 1;
+    }
+    if (pos == path.size()) break;
+    if (path[pos] != '.') {
+      fail(where, std::string("unexpected '") + path[pos] + "' at position " +
+                      std::to_string(pos + 1));
+    }
+    ++pos;
+  }
+  return steps;
+}
+
+void apply_override(YAML::Node& root, const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos) {
+    fail("--set " + text, "expected key.path=value (e.g. controller.k_c=2)");
+  }
+  const std::string path = text.substr(0, eq);
+  const std::string where = "--set " + path;
+  if (path.empty()) fail("--set " + text, "empty key path before '='");
+  YAML::Node value;
+  try {
+    value = YAML::Load(text.substr(eq + 1));
+  } catch (const YAML::Exception& e) {
+    fail(where, "malformed value '" + text.substr(eq + 1) + "': " + e.msg);
+  }
+  const std::vector<PathStep> steps = parse_override_path(path, where);
+
+  YAML::Node cur;
+  cur.reset(root);
+  std::string walked;
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const PathStep& step = steps[k];
+    const bool last = k + 1 == steps.size();
+    if (!step.index) {
+      if (!present(cur)) cur = YAML::Node(YAML::NodeType::Map);
+      if (!cur.IsMap()) {
+        fail(where, (walked.empty() ? std::string("the scenario") : walked) +
+                        " is " + kind(cur) + ", not a map");
+      }
+      walked = child(walked, step.key);
+      if (last) {
+        cur[step.key] = value;
+        return;
+      }
+      YAML::Node next = cur[step.key];
+      cur.reset(next);
+    } else {
+      const std::size_t i = *step.index;
+      if (!present(cur)) {
+        fail(where, walked + " does not exist, so it has no entry [" + std::to_string(i) + "]");
+      }
+      if (!cur.IsSequence()) {
+        fail(where, walked + " is " + kind(cur) + ", not a list; cannot take [" +
+                        std::to_string(i) + "]");
+      }
+      if (i > cur.size()) {
+        fail(where, "index " + std::to_string(i) + " out of range (" + walked + " has " +
+                        std::to_string(cur.size()) + " entries)");
+      }
+      if (i == cur.size()) cur.push_back(YAML::Node(YAML::NodeType::Null));
+      walked = item(walked, i);
+      if (last) {
+        cur[i] = value;
+        return;
+      }
+      YAML::Node next = cur[i];
+      cur.reset(next);
+    }
+  }
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path, std::string("cannot read scenario: ") + std::strerror(errno));
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) fail(path, std::string("cannot read scenario: ") + std::strerror(errno));
+  return ss.str();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public API
+// ---------------------------------------------------------------------------
+
+YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string>& overrides) {
+  YAML::Node tree = YAML::Clone(root);
+  for (const std::string& o : overrides) apply_override(tree, o);
+  return tree;
+}
+
+Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>& overrides,
+                        const std::string& origin) {
+  const YAML::Node tree = apply_overrides(input, overrides);
+  if (!present(tree)) fail(origin, "empty scenario (expected a map with team or robots)");
+  if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
+  const MapReader root(tree, "",
+                       {"name", "description", "seed", "team", "robots", "graph", "controller",
+                        "sensing", "integrator", "simulation", "events"});
+  Scenario sc;
+  sc.name = root.text("name", stem_of(origin));
+  check_name(sc.name, "name");
+  sc.description = root.text("description", "");
+  sc.seed = root.has("seed") ? read_uint64(root.get("seed"), "seed") : 0;
+
+  SimulationSetup& s = sc.setup;
+  ControllerGains gains;
+  parse_controller(section(root, "controller"), s, gains);
+
+  std::vector<RobotBuild> robots;
+  if (root.has("team") && root.has("robots")) {
+    fail("robots", "give either team (a generated team) or robots (an explicit list), not both");
+  }
+  if (root.has("team")) {
+    robots = parse_team(root.get("team"), "team", gains, sc.seed);
+  } else if (root.has("robots")) {
+    const YAML::Node list = root.get("robots");
+    if (!list.IsSequence() || list.size() == 0) {
+      fail("robots", "expected a non-empty list of robots, got " + kind(list));
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      robots.push_back(parse_listed_robot(list[i], item("robots", i), i, gains));
+    }
+  } else {
+    fail(origin, "missing team or robots (the robots of the scenario)");
+  }
+  std::map<std::string, std::size_t> names;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const auto [it, fresh] = names.emplace(robots[i].setup.name, i);
+    if (!fresh) {
+      fail(item("robots", i) + ".name",
+           "duplicate name '" + it->first + "' (also robots[" + std::to_string(it->second) + "])");
+    }
+    const int d0 = robots.front().setup.model->num_dofs();
+    const int d = robots[i].setup.model->num_dofs();
+    if (d != d0) {
+      fail(item("robots", i) + ".model",
+           "has " + std::to_string(d) + " generalized coordinates but robots[0] has " +
+               std::to_string(d0) + "; bearings of one team live in one R^d");
+    }
+  }
+
+  s.graph = parse_graph(root.required("graph", "a map with type: " + join(kGraphTypes)), "graph",
+                        robots, sc.seed);
+  parse_sensing(section(root, "sensing"), s);
+  parse_integrator(section(root, "integrator"), s);
+  parse_simulation(section(root, "simulation"), s);
+  for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
+  if (root.has("events")) parse_events(root.get("events"), s, robots);
+
+  try {
+    s.validate();
+  } catch (const InvalidArgument& e) {
+    throw ScenarioError(e.what());
+  }
+  sc.resolved = resolve(sc, robots, gains);
+  return sc;
+}
+
+Scenario parse_scenario_text(const std::string& text, const std::vector<std::string>& overrides,
+                             const std::string& origin) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                        std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(origin + ": malformed YAML: " + e.msg);
+  }
+  return parse_scenario(root, overrides, origin);
+}
+
+Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_scenario_text(read_file(path), overrides, path);
+}
+
+std::string emit_resolved(const Scenario& scenario) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  emit_node(out, scenario.resolved);
+  return "# Resolved scenario (docs/scenario-format.md): every default and every random draw\n"
+         "# is explicit. Running it again reproduces the run bit for bit.\n" +
+         std::string(out.c_str()) + "\n";
+}
+
+std::string summarize_scenario(const Scenario& scenario) {
+  const SimulationSetup& s = scenario.setup;
+  std::map<std::string, int> counts;
+  std::vector<std::string> order;
+  for (const RobotSetup& r : s.robots) {
+    if (counts[r.model->name()]++ == 0) order.push_back(r.model->name());
+  }
+  std::string models;
+  if (order.size() == 1) {
+    models = order.front();
+  } else {
+    for (const std::string& m : order) {
+      if (!models.empty()) models += ", ";
+      models += std::to_string(counts[m]) + " " + m;
+    }
+  }
+  std::ostringstream os;
+  os << s.robots.size() << (s.robots.size() == 1 ? " robot (" : " robots (") << models << "), d = "
+     << s.robots.front().model->num_dofs() << ", " << describe(*s.graph) << ", delta "
+     << format_double(s.sensing.delta) << ", ";
+  bool uniform = true;
+  for (const RobotSetup& r : s.robots) {
+    uniform = uniform && r.gains.k_c == s.robots.front().gains.k_c &&
+              r.gains.gamma == s.robots.front().gains.gamma;
+  }
+  if (uniform) {
+    os << "k_c " << format_double(s.robots.front().gains.k_c) << ", gamma "
+       << format_double(s.robots.front().gains.gamma) << ", ";
+  } else {
+    os << "per-robot gains, ";
+  }
+  os << (s.integrator.kind == IntegratorKind::kRk4 ? "rk4 step " : "dopri5 initial step ")
+     << format_double(s.integrator.step) << " s, " << format_double(s.stop.duration) << " s, "
+     << s.events.size() << (s.events.size() == 1 ? " event" : " events");
+  return os.str();
+}
+
+}  // namespace rendezvous
