@@ -32,7 +32,7 @@ Eigen::VectorXd RobotModel::generalized_acceleration(
   check_size("state", x, num_states());
   check_size("generalized force", tau, num_dofs());
   // (1): M qdd + C qd + G = tau
-  const Eigen::VectorXd rhs = tau - do_C(x) * do_qd(x) - do_G(x);
+  const Eigen::VectorXd rhs = tau - do_C(x) * qd(x) - do_G(x);
   return do_M(x).ldlt().solve(rhs);
 }
 

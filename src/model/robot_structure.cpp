@@ -11,6 +11,12 @@ void RobotStructure::check_size(const char* what, const Eigen::Ref<const Eigen::
   require(v.allFinite(), name(), ": ", what, " must be finite");
 }
 
+std::vector<std::string> RobotStructure::do_state_names() const {
+  std::vector<std::string> names;
+  for (int k = 0; k < num_states(); ++k) names.push_back("x" + std::to_string(k));
+  return names;
+}
+
 Eigen::VectorXd RobotStructure::q(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   check_size("state", x, num_states());
   return do_q(x);

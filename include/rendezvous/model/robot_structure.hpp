@@ -40,6 +40,10 @@ class RobotStructure {
   std::string name() const { return do_name(); }
   /// One name per entry of theta, e.g. {"m", "I/l^2"}.
   std::vector<std::string> param_names() const { return do_param_names(); }
+  /// One name per entry of the physical state x, e.g. {"x_o", "y_o", "phi", "v", "omega"}.
+  /// Outputs use them: a state named "phi" is reported as the heading, "v" and
+  /// "omega" as the linear and angular velocity.
+  std::vector<std::string> state_names() const { return do_state_names(); }
 
   /// Generalized position q(x).
   Eigen::VectorXd q(const Eigen::Ref<const Eigen::VectorXd>& x) const;
@@ -80,6 +84,8 @@ class RobotStructure {
   virtual int do_num_pose() const = 0;
   virtual std::string do_name() const = 0;
   virtual std::vector<std::string> do_param_names() const = 0;
+  /// Default: "x0", "x1", ...; models override with meaningful names.
+  virtual std::vector<std::string> do_state_names() const;
   virtual Eigen::VectorXd do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::VectorXd do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::MatrixXd do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
