@@ -1,0 +1,21 @@
+// A downstream project: one evaluation of law (4) for a planar point mass.
+#include <iostream>
+#include <memory>
+#include <vector>
+
+#include <rendezvous/control/adaptive_rendezvous_controller.hpp>
+#include <rendezvous/model/point_mass.hpp>
+#include <rendezvous/sensing/bearing.hpp>
+
+int main() {
+  auto model = std::make_shared<rendezvous::PointMassModel>(rendezvous::PointMassParameters{});
+  rendezvous::AdaptiveRendezvousController controller(model, {5.0, 0.5});
+  Eigen::Vector2d q_i(0.0, 0.0), q_j(1.0, 0.0), zero(0.0, 0.0);
+  const auto reading = rendezvous::sense_bearing(q_i, q_j, zero, zero, 0.1);
+  std::vector<rendezvous::NeighbourMeasurement> meas{{1.0, reading.g, reading.gd}};
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(4);
+  Eigen::VectorXd theta_hat = Eigen::VectorXd::Zero(model->num_params());
+  const auto out = controller.compute(x, meas, theta_hat);
+  std::cout << "tau = " << out.tau.transpose() << "\n";
+  return out.tau.allFinite() ? 0 : 1;
+}
