@@ -46,7 +46,7 @@ th{background:#f4f4f4} .num{font-variant-numeric:tabular-nums;text-align:right}
 .banner{padding:.6em 1em;border-radius:4px;margin:.6em 0;font-weight:600}
 .ok{background:#e6f4ea;color:#1e6b34}.bad{background:#fde8e8;color:#8a1c1c}
 .warn{background:#fff4d6;color:#7a5200}
-figure{margin:1em 0;display:inline-block;max-width:100%} figure img{max-width:100%;
+figure{margin:1em 0;display:block;max-width:100%} figure img{max-width:min(100%,760px);
 border:1px solid #eee} figcaption{font-size:.85em;color:#555;max-width:900px}
 pre{background:#f7f7f7;border:1px solid #e3e3e3;padding:.6em;overflow:auto;font-size:.8em;
 max-height:30em} video{max-width:100%;border:1px solid #ddd}
@@ -79,37 +79,41 @@ def _span(id_, v, unit=""):
     return '<span id="%s" data-value="%s">%s</span>' % (_esc(id_), _dv(v), _fmt(v, unit))
 
 
-def _gains_from_yaml(text):
-    """Leaf entries of scenario.yaml whose key path mentions a gain (needs PyYAML)."""
+def _scenario_doc(text):
+    """scenario.yaml parsed with PyYAML, or None (no PyYAML, bad YAML, not a mapping)."""
+    if text is None:
+        return None
     try:
         import yaml
     except ImportError:
         return None
     try:
         doc = yaml.safe_load(text)
-    except Exception:  # noqa: BLE001  (any YAML error: show the text only)
+    except Exception:  # noqa: BLE001  (any YAML error: the text is shown verbatim anyway)
         return None
-    out = []
-
-    def walk(node, path):
-        if isinstance(node, dict):
-            for k, v in node.items():
-                walk(v, path + [str(k)])
-        elif isinstance(node, list):
-            for k, v in enumerate(node):
-                walk(v, path + [str(k)])
-        else:
-            low = [p.lower() for p in path]
-            if any(p in ("k_c", "kc", "gamma", "gains", "gain", "a_ij", "weight", "delta")
-                   or "gain" in p for p in low):
-                out.append((".".join(path), node))
-
-    walk(doc, [])
-    return out[:80]
+    return doc if isinstance(doc, dict) else None
 
 
-def _robot_rows(run):
+def _flatten(node, path=()):
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _flatten(v, path + (str(k),))
+    elif isinstance(node, list) and not all(isinstance(x, (int, float, str)) for x in node):
+        for k, v in enumerate(node):
+            yield from _flatten(v, path + (str(k),))
+    else:
+        yield ".".join(path), node
+
+
+def _value_text(v):
+    if isinstance(v, list):
+        return "[" + ", ".join(_fmt(x) for x in v) + "]"
+    return _fmt(v)
+
+
+def _robot_rows(run, doc):
     s = run.summary
+    yrob = doc.get("robots") if doc and isinstance(doc.get("robots"), list) else []
     peak = s.get("peak_speed_mps") or []
     thn = s.get("max_theta_hat_norm") or []
     srob = s.get("robots") or []
@@ -122,10 +126,18 @@ def _robot_rows(run):
         pn = info.get("param_names") or []
         th = info.get("theta") or []
         params = ", ".join("%s = %s" % (_esc(a), _fmt(b)) for a, b in zip(pn, th)) or "&mdash;"
+        y = yrob[i] if i < len(yrob) and isinstance(yrob[i], dict) else {}
+        ym = y.get("model") if isinstance(y.get("model"), dict) else {}
+        phys = ", ".join("%s = %s" % (_esc(k), _value_text(v)) for k, v in ym.items()
+                         if k != "type") or "&mdash;"
+        yg = y.get("gains") if isinstance(y.get("gains"), dict) else {}
+        gains = ", ".join("%s = %s" % (_esc(k), _value_text(v)) for k, v in yg.items()) \
+            or "&mdash;"
         rows.append(
             '<tr id="robot_%d" data-name="%s" data-model="%s"><td class="num">%d</td><td>%s</td>'
-            '<td>%s</td><td>%s</td><td class="num">%s</td><td class="num">%s</td></tr>'
-            % (i, _esc(name), _esc(model), i, _esc(name), _esc(model), params,
+            '<td>%s</td><td>%s</td><td>%s</td><td>%s</td><td class="num">%s</td>'
+            '<td class="num">%s</td></tr>'
+            % (i, _esc(name), _esc(model), i, _esc(name), _esc(model), params, phys, gains,
                _span("peak_speed_mps_%d" % i, peak[i] if i < len(peak) else None),
                _span("max_theta_hat_norm_%d" % i, thn[i] if i < len(thn) else None)))
     return rows
@@ -192,10 +204,12 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
 
     # --- robots (before the figures: the legend names are explained here)
     parts.append('<h2 id="robots">Robots</h2>')
+    doc = _scenario_doc(run.scenario_text)
     parts.append('<table id="robots_table"><tr><th>#</th><th>name</th><th>model</th>'
-                 '<th>true parameters theta</th><th>peak speed [m/s or rad/s]</th>'
+                 '<th>true parameters theta</th><th>physical model (scenario.yaml)</th>'
+                 '<th>gains</th><th>peak speed [m/s or rad/s]</th>'
                  '<th>max |theta_hat|</th></tr>')
-    parts.extend(_robot_rows(run))
+    parts.extend(_robot_rows(run, doc))
     parts.append('</table>')
     main_parts, parts = parts, []
 
@@ -219,13 +233,16 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
                          % (_dv(i), _dv(j), _dv(w), _esc(ni), _esc(nj), _fmt(w)))
         parts.append('</table>')
     if run.scenario_text is not None:
-        gains = _gains_from_yaml(run.scenario_text)
-        if gains:
-            parts.append('<h3>Gains and thresholds (from scenario.yaml)</h3>'
-                         '<table id="gains_table">')
-            for k, v in gains:
-                parts.append('<tr><th><code>%s</code></th><td>%s</td></tr>' % (_esc(k), _fmt(v)))
-            parts.append('</table>')
+        if doc:
+            rows = [(k, v) for top, node in doc.items()
+                    if top not in ("robots", "graph", "events", "description")
+                    for k, v in _flatten(node, (str(top),))]
+            if rows:
+                parts.append('<h3>Settings (from scenario.yaml)</h3><table id="settings_table">')
+                for k, v in rows:
+                    parts.append('<tr data-key="%s"><th><code>%s</code></th><td>%s</td></tr>'
+                                 % (_esc(k), _esc(k), _value_text(v)))
+                parts.append('</table>')
         parts.append('<h3>scenario.yaml (fully resolved, verbatim)</h3><pre id="scenario_yaml">'
                      '%s</pre>' % _esc(run.scenario_text))
     else:

@@ -75,6 +75,21 @@ class Degradation(unittest.TestCase):
         p = sup.plot_cli([sup.temp_dir()], pythonpath_prefix=block)
         self.assertEqual(p.returncode, 2)
 
+    def test_report_without_pyyaml(self):
+        block = sup.temp_dir()
+        os.makedirs(os.path.join(block, "yaml"))
+        with open(os.path.join(block, "yaml", "__init__.py"), "w") as f:
+            f.write("raise ImportError('yaml blocked by the test')\n")
+        d = sup.temp_dir()
+        import synthetic_run
+        synthetic_run.generate(d, duration=2.0, event=False)
+        p = sup.plot_cli([d, "--no-animation", "--formats", "png"], pythonpath_prefix=block)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(d, "report.html")) as f:
+            text = f.read()
+        self.assertIn('<pre id="scenario_yaml">', text)
+        self.assertNotIn('id="settings_table"', text)
+
     def test_incomplete_run_warns_and_plots(self):
         d = sup.temp_dir()
         import synthetic_run
