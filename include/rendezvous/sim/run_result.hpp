@@ -1,0 +1,81 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "rendezvous/control/lyapunov.hpp"
+
+namespace rendezvous {
+
+/// Expected outcomes of a run (not exceptions).
+enum class RunStatus {
+  kOk,           ///< ran to the end (or to the rendezvous stop condition)
+  kDiverged,     ///< a state became non-finite or exceeded the divergence bound
+  kCoincidence,  ///< delta = 0 with the kStop policy and two neighbours met
+};
+
+const char* to_string(RunStatus status);
+
+/// One robot at one output sample.
+struct RobotSample {
+  Eigen::VectorXd q;          ///< generalized position (the head point for a unicycle)
+  Eigen::VectorXd qd;         ///< generalized velocity
+  Eigen::VectorXd x;          ///< physical state
+  Eigen::VectorXd tau;        ///< generalized force applied
+  Eigen::VectorXd u;          ///< native input applied
+  Eigen::VectorXd theta_hat;  ///< parameter estimate
+  double speed = 0.0;         ///< |qd|
+  std::optional<double> heading, v, omega;  ///< when the model has states named phi, v, omega
+};
+
+/// The team at one output sample.
+struct TeamSample {
+  double t = 0.0;
+  double total_distance = 0.0;  ///< sum over edges |q_i - q_j| (Figs. 5 and 10)
+  bool rendezvous = false;      ///< Delta of (23)
+  LyapunovValue V;              ///< (7)
+  double V_dot = 0.0;           ///< (8) as corrected, -sum(k_c|s|^2 + |qd_r|^2)
+  int active_edges = 0;         ///< edges with |q_i - q_j| > delta
+  double spread = 0.0;          ///< largest pairwise distance
+  std::vector<RobotSample> robots;
+};
+
+struct EventOutcome {
+  double time = 0.0;
+  int robot = 0;
+  bool lost = false;                    ///< Delta was 1 just before and 0 just after
+  std::optional<double> regained_time;  ///< first time Delta = 1 at or after the event
+};
+
+struct RunSummary {
+  RunStatus status = RunStatus::kOk;
+  std::string message;           ///< why the run stopped early, empty if it did not
+  std::optional<int> failed_robot;
+  std::optional<double> failed_time;
+  double end_time = 0.0;
+  bool rendezvous_reached = false;       ///< Delta = 1 at some time
+  std::optional<double> rendezvous_time;  ///< first time Delta = 1
+  bool rendezvous_at_end = false;
+  std::vector<EventOutcome> events;
+  double final_total_distance = 0.0;
+  double final_spread = 0.0;
+  std::vector<double> peak_speed;  ///< per robot, max |qd| over all steps
+  std::vector<double> max_theta_hat_norm;  ///< per robot
+  bool lyapunov_nonincreasing = true;  ///< V non-increasing over every step with no edge switch
+  double lyapunov_max_increase = 0.0;  ///< largest V(t+h) - V(t) over steps with no edge switch
+  long edge_switches = 0;
+  std::optional<double> first_switch_off_time;  ///< first time an edge came within delta
+  long steps = 0;
+  long rejected_steps = 0;
+  double wall_time_s = 0.0;
+};
+
+struct RunResult {
+  RunSummary summary;
+  std::vector<TeamSample> samples;  ///< empty when OutputSettings::record is false
+};
+
+}  // namespace rendezvous

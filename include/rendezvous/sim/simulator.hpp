@@ -1,0 +1,29 @@
+#pragma once
+
+#include <functional>
+
+#include "rendezvous/sim/run_result.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous {
+
+/// Integrates the closed loop of every robot's true dynamics and every robot's
+/// theta_hat under law (4)-(5) (see docs/simulator.md). Immutable; run() is const
+/// and deterministic: the same setup gives bit-identical results.
+class Simulator {
+ public:
+  /// Validates the setup (throws InvalidArgument naming the bad field).
+  explicit Simulator(SimulationSetup setup);
+
+  const SimulationSetup& setup() const { return setup_; }
+
+  /// Called now and then with the current simulated time (for progress bars).
+  using Progress = std::function<void(double t, double duration)>;
+
+  RunResult run(const Progress& progress = {}) const;
+
+ private:
+  SimulationSetup setup_;
+};
+
+}  // namespace rendezvous

@@ -1,0 +1,573 @@
+#include "rendezvous/sim/simulator.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/sim/integrators.hpp"
+
+namespace rendezvous {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Edge bearing modes are frozen during a step (see docs/simulator.md): 1 = the
+/// practical bearing of the edge is non-zero.
+using EdgeModes = std::vector<char>;
+
+/// The closed loop (1) + (4)-(5) of the whole team over a flat state vector
+/// y = [x_0; theta_hat_0; x_1; theta_hat_1; ...].
+class ClosedLoop {
+ public:
+  explicit ClosedLoop(const SimulationSetup& s) : s_(s) {
+    int offset = 0;
+    for (const RobotSetup& r : s.robots) {
+      x_off_.push_back(offset);
+      offset += r.model->num_states();
+      th_off_.push_back(offset);
+      offset += r.model->num_params();
+      controllers_.emplace_back(r.model, r.gains, s.isolated);
+    }
+    size_ = offset;
+    const int n = num_robots();
+    q_.resize(n);
+    qd_.resize(n);
+    meas_.resize(n);
+    for (int i = 0; i < n; ++i) meas_[i].resize(s.graph->degree(i));
+    held_u_.resize(n);
+    held_theta_dot_.resize(n);
+  }
+
+  int num_robots() const { return static_cast<int>(s_.robots.size()); }
+  int size() const { return size_; }
+  int num_edges() const { return s_.graph->num_edges(); }
+
+  auto x(const Eigen::VectorXd& y, int i) const {
+    return y.segment(x_off_[i], s_.robots[i].model->num_states());
+  }
+  auto theta_hat(const Eigen::VectorXd& y, int i) const {
+    return y.segment(th_off_[i], s_.robots[i].model->num_params());
+  }
+  auto x_mut(Eigen::VectorXd& y, int i) const {
+    return y.segment(x_off_[i], s_.robots[i].model->num_states());
+  }
+
+  Eigen::VectorXd initial_state() const {
+    Eigen::VectorXd y(size_);
+    for (int i = 0; i < num_robots(); ++i) {
+      y.segment(x_off_[i], s_.robots[i].model->num_states()) = s_.robots[i].initial_state;
+      y.segment(th_off_[i], s_.robots[i].model->num_params()) = s_.robots[i].initial_theta_hat;
+    }
+    return y;
+  }
+
+  /// q_i and qd_i of every robot into q_, qd_.
+  void kinematics(const Eigen::VectorXd& y) const {
+    for (int i = 0; i < num_robots(); ++i) {
+      const auto xi = x(y, i);
+      q_[i] = s_.robots[i].model->q(xi);
+      qd_[i] = s_.robots[i].model->qd(xi);
+    }
+  }
+
+  /// |q_i - q_j| for every edge.
+  void edge_distances(const Eigen::VectorXd& y, std::vector<double>& dist) const {
+    kinematics(y);
+    dist.resize(num_edges());
+    const auto& edges = s_.graph->edges();
+    for (int e = 0; e < num_edges(); ++e) dist[e] = (q_[edges[e].j] - q_[edges[e].i]).norm();
+  }
+
+  /// Builds every robot's measurement set from the true kinematics: each edge's
+  /// bearing is computed once and used by both ends (g_ji = -g_ij, gd_ji = -gd_ij).
+  /// Only the frozen mode decides whether an edge reports its bearing.
+  void sense(const EdgeModes& modes) const {
+    const int n = num_robots();
+    std::vector<int> fill(n, 0);
+    const int d = static_cast<int>(q_[0].size());
+    for (int i = 0; i < n; ++i)
+      for (NeighbourMeasurement& m : meas_[i]) {
+        m.g_ij.setZero(d);
+        m.gd_ij.setZero(d);
+      }
+    for (int i = 0; i < n; ++i) {
+      for (const Neighbour& nb : s_.graph->neighbours(i)) {
+        NeighbourMeasurement& m = meas_[i][fill[i]++];
+        m.a_ij = nb.a_ij;
+        if (nb.j < i || !modes[nb.edge]) continue;  // computed once, from the lower index
+        const Eigen::VectorXd diff = q_[nb.j] - q_[i];
+        const double dist = diff.norm();
+        if (dist == 0.0) continue;  // (2): g = 0 at coincidence
+        const Eigen::VectorXd g = diff / dist;
+        const Eigen::VectorXd rel = qd_[nb.j] - qd_[i];
+        const Eigen::VectorXd gd = (rel - g * g.dot(rel)) / dist;
+        m.g_ij = g;
+        m.gd_ij = gd;
+        // the matching entry at robot j
+        const auto nbs_j = s_.graph->neighbours(nb.j);
+        for (std::size_t k = 0; k < nbs_j.size(); ++k) {
+          if (nbs_j[k].edge == nb.edge) {
+            meas_[nb.j][k].g_ij = -g;
+            meas_[nb.j][k].gd_ij = -gd;
+            break;
+          }
+        }
+      }
+    }
+  }
+
+  /// Evaluates every robot's law (4) at y with the given modes.
+  void control(const Eigen::VectorXd& y, const EdgeModes& modes,
+               std::vector<ControllerOutput>& out, std::vector<Eigen::VectorXd>& u) const {
+    kinematics(y);
+    sense(modes);
+    out.resize(num_robots());
+    u.resize(num_robots());
+    for (int i = 0; i < num_robots(); ++i) {
+      const auto xi = x(y, i);
+      out[i] = controllers_[i].compute(xi, meas_[i], theta_hat(y, i));
+      u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
+    }
+  }
+
+  /// Zero-order hold for the sampled controller: u and theta_hat_dot stay fixed.
+  void hold(const std::vector<ControllerOutput>& out, const std::vector<Eigen::VectorXd>& u) {
+    for (int i = 0; i < num_robots(); ++i) {
+      held_u_[i] = u[i];
+      held_theta_dot_[i] = out[i].theta_hat_dot;
+    }
+  }
+
+  /// y' for the continuous controller (sampled = false) or with the held inputs.
+  void rhs(const Eigen::VectorXd& y, const EdgeModes& modes, bool sampled,
+           Eigen::VectorXd& dy) const {
+    if (!sampled) control(y, modes, scratch_out_, scratch_u_);
+    for (int i = 0; i < num_robots(); ++i) {
+      const RobotModel& m = *s_.robots[i].model;
+      const Eigen::VectorXd& u = sampled ? held_u_[i] : scratch_u_[i];
+      const Eigen::VectorXd& thd = sampled ? held_theta_dot_[i] : scratch_out_[i].theta_hat_dot;
+      dy.segment(x_off_[i], m.num_states()) = m.state_derivative(x(y, i), u);
+      dy.segment(th_off_[i], m.num_params()) = thd;
+    }
+  }
+
+  const std::vector<Eigen::VectorXd>& held_u() const { return held_u_; }
+  const std::vector<Eigen::VectorXd>& q() const { return q_; }
+  const std::vector<Eigen::VectorXd>& qd() const { return qd_; }
+
+ private:
+  const SimulationSetup& s_;
+  std::vector<int> x_off_, th_off_;
+  int size_ = 0;
+  std::vector<AdaptiveRendezvousController> controllers_;
+  mutable std::vector<Eigen::VectorXd> q_, qd_;
+  mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
+  mutable std::vector<ControllerOutput> scratch_out_;
+  mutable std::vector<Eigen::VectorXd> scratch_u_;
+  std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;
+};
+
+/// Runs one simulation; all mutable run data lives here, not in the Simulator.
+class Run {
+ public:
+  Run(const SimulationSetup& s, const Simulator::Progress& progress)
+      : s_(s), loop_(s), progress_(progress) {}
+
+  RunResult execute();
+
+ private:
+  bool sampled() const { return s_.controller.mode == ControllerTiming::kSampled; }
+  double delta() const { return s_.sensing.delta; }
+  bool ideal() const { return s_.sensing.delta == 0.0; }
+
+  /// Edge modes for state y: active iff |q_i - q_j| > delta and (for the merge
+  /// policy) the edge has not been merged.
+  void modes_for(const Eigen::VectorXd& y, EdgeModes& modes) {
+    loop_.edge_distances(y, dist_);
+    modes.resize(dist_.size());
+    for (std::size_t e = 0; e < dist_.size(); ++e) {
+      const bool close = ideal() ? dist_[e] < s_.sensing.coincidence_radius : dist_[e] <= delta();
+      if (ideal() && close && s_.sensing.coincidence == CoincidencePolicy::kMerge) merged_[e] = 1;
+      modes[e] = !close && !merged_[e];
+    }
+  }
+
+  bool rendezvous_flag(const EdgeModes& modes) const {
+    // (23): Delta = 1 when every practical bearing is zero.
+    return std::none_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
+  }
+
+  LyapunovValue lyapunov(const Eigen::VectorXd& y, const std::vector<ControllerOutput>& out,
+                         double* v_dot) {
+    std::vector<LyapunovRobotTerms> terms(loop_.num_robots());
+    for (int i = 0; i < loop_.num_robots(); ++i) {
+      const RobotSetup& r = s_.robots[i];
+      const auto xi = loop_.x(y, i);
+      terms[i].q = r.model->q(xi);
+      terms[i].s = out[i].s;
+      terms[i].M = r.model->M(xi);
+      terms[i].theta_tilde = loop_.theta_hat(y, i) - r.model->theta();
+      terms[i].qd_r = out[i].qd_r;
+      terms[i].k_c = r.gains.k_c;
+      terms[i].gamma = r.gains.gamma;
+    }
+    if (v_dot) *v_dot = lyapunov_derivative(terms);
+    return lyapunov_function(*s_.graph, terms);
+  }
+
+  /// Returns the index of the first robot whose state is non-finite or beyond the
+  /// divergence bound, or -1.
+  int check_divergence(const Eigen::VectorXd& y, std::string& why) const {
+    const double bound = s_.stop.divergence_bound;
+    for (int i = 0; i < loop_.num_robots(); ++i) {
+      const auto xi = loop_.x(y, i);
+      const auto th = loop_.theta_hat(y, i);
+      if (!xi.allFinite() || !th.allFinite()) {
+        why = "state became non-finite";
+        return i;
+      }
+      if (xi.lpNorm<Eigen::Infinity>() > bound) {
+        why = "state exceeded the divergence bound";
+        return i;
+      }
+      if (th.lpNorm<Eigen::Infinity>() > bound) {
+        why = "theta_hat exceeded the divergence bound";
+        return i;
+      }
+    }
+    return -1;
+  }
+
+  void record(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
+  void track(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
+
+  const SimulationSetup& s_;
+  ClosedLoop loop_;
+  const Simulator::Progress& progress_;
+  RunResult result_;
+  std::vector<double> dist_;
+  std::vector<char> merged_;
+  std::vector<ControllerOutput> out_;
+  std::vector<Eigen::VectorXd> u_;
+  double last_V_ = kInf;
+  bool last_all_active_ = false;
+};
+
+void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
+  if (!s_.output.record) return;
+  std::vector<ControllerOutput> out;
+  std::vector<Eigen::VectorXd> u;
+  loop_.control(y, modes, out, u);
+  if (sampled()) u = loop_.held_u();
+  TeamSample sample;
+  sample.t = t;
+  sample.V = lyapunov(y, out, &sample.V_dot);
+  loop_.edge_distances(y, dist_);
+  const auto& edges = s_.graph->edges();
+  for (std::size_t e = 0; e < edges.size(); ++e) {
+    sample.total_distance += dist_[e];
+    sample.active_edges += modes[e] ? 1 : 0;
+  }
+  sample.rendezvous = rendezvous_flag(modes);
+  const auto& q = loop_.q();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (std::size_t j = i + 1; j < q.size(); ++j)
+      sample.spread = std::max(sample.spread, (q[i] - q[j]).norm());
+  for (int i = 0; i < loop_.num_robots(); ++i) {
+    const RobotSetup& r = s_.robots[i];
+    RobotSample rs;
+    rs.x = loop_.x(y, i);
+    rs.q = r.model->q(rs.x);
+    rs.qd = r.model->qd(rs.x);
+    rs.u = u[i];
+    rs.tau = r.model->force_from_input(rs.x, rs.u);
+    rs.theta_hat = loop_.theta_hat(y, i);
+    rs.speed = rs.qd.norm();
+    const auto names = r.model->state_names();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == "phi") rs.heading = rs.x[k];
+      if (names[k] == "v") rs.v = rs.x[k];
+      if (names[k] == "omega") rs.omega = rs.x[k];
+    }
+    sample.robots.push_back(std::move(rs));
+  }
+  result_.samples.push_back(std::move(sample));
+}
+
+/// Per-step bookkeeping: peak speeds, theta_hat norms, the rendezvous flag and the
+/// Lyapunov monotonicity check.
+void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
+  RunSummary& sum = result_.summary;
+  loop_.kinematics(y);
+  for (int i = 0; i < loop_.num_robots(); ++i) {
+    sum.peak_speed[i] = std::max(sum.peak_speed[i], loop_.qd()[i].norm());
+    sum.max_theta_hat_norm[i] = std::max(sum.max_theta_hat_norm[i], loop_.theta_hat(y, i).norm());
+  }
+  const bool flag = rendezvous_flag(modes);
+  if (flag && !sum.rendezvous_reached) {
+    sum.rendezvous_reached = true;
+    sum.rendezvous_time = t;
+  }
+  for (EventOutcome& ev : sum.events)
+    if (flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
+  // V of (7) is non-increasing while every edge is active (the bearings are then
+  // the ideal ones (2)) and the law is continuous; checked step by step.
+  const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
+  if (!sampled() && all_active) {
+    std::vector<ControllerOutput> out;
+    std::vector<Eigen::VectorXd> u;
+    loop_.control(y, modes, out, u);
+    const double V = lyapunov(y, out, nullptr).total;
+    if (last_all_active_ && std::isfinite(last_V_)) {
+      const double increase = V - last_V_;
+      sum.lyapunov_max_increase = std::max(sum.lyapunov_max_increase, increase);
+      if (increase > 1e-9 * std::max(1.0, std::abs(last_V_))) sum.lyapunov_nonincreasing = false;
+    }
+    last_V_ = V;
+    last_all_active_ = true;
+  } else {
+    last_all_active_ = false;
+  }
+}
+
+RunResult Run::execute() {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RunSummary& sum = result_.summary;
+  const int n = loop_.num_robots();
+  sum.peak_speed.assign(n, 0.0);
+  sum.max_theta_hat_norm.assign(n, 0.0);
+  merged_.assign(loop_.num_edges(), 0);
+
+  Eigen::VectorXd y = loop_.initial_state();
+  Eigen::VectorXd y_new(y.size());
+  EdgeModes modes, new_modes;
+  modes_for(y, modes);
+
+  const double T = s_.stop.duration;
+  const double out_period = 1.0 / s_.output.rate_hz;
+  const double tick_period = sampled() ? 1.0 / s_.controller.rate_hz : kInf;
+  long next_out = 1, next_tick = 1;
+  std::size_t next_event = 0;
+  double t = 0.0;
+  double flag_since = -1.0;  // time Delta last became 1
+  double last_event_time = -1.0;
+
+  const OdeRhs f = [&](double, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
+    loop_.rhs(yy, modes, sampled(), dy);
+  };
+
+  auto finish_early = [&](RunStatus status, int robot, double when, const std::string& msg) {
+    sum.status = status;
+    sum.failed_robot = robot >= 0 ? std::optional<int>(robot) : std::nullopt;
+    sum.failed_time = when;
+    sum.message = msg;
+  };
+
+  auto coincidence_check = [&]() -> bool {
+    if (!ideal() || s_.sensing.coincidence != CoincidencePolicy::kStop) return false;
+    const auto& edges = s_.graph->edges();
+    for (std::size_t e = 0; e < dist_.size(); ++e) {
+      if (dist_[e] < s_.sensing.coincidence_radius) {
+        std::ostringstream os;
+        os << "robots " << s_.robots[edges[e].i].name << " and " << s_.robots[edges[e].j].name
+           << " met at t = " << t << " s (|q_i - q_j| < " << s_.sensing.coincidence_radius
+           << " m), where the ideal bearing (2) is singular; stopped (sensing.coincidence: stop)";
+        finish_early(RunStatus::kCoincidence, edges[e].i, t, os.str());
+        return true;
+      }
+    }
+    return false;
+  };
+
+  // Apply events scheduled at t = 0 before anything else.
+  auto apply_events = [&]() {
+    while (next_event < s_.events.size() && s_.events[next_event].time <= t) {
+      const RelocateEvent& ev = s_.events[next_event];
+      const bool before = rendezvous_flag(modes);
+      loop_.x_mut(y, ev.robot) = s_.robots[ev.robot].model->rest_state(ev.pose);
+      modes_for(y, modes);
+      EventOutcome outcome;
+      outcome.time = ev.time;
+      outcome.robot = ev.robot;
+      outcome.lost = before && !rendezvous_flag(modes);
+      sum.events.push_back(outcome);
+      last_event_time = ev.time;
+      flag_since = rendezvous_flag(modes) ? t : -1.0;
+      ++next_event;
+    }
+  };
+
+  DormandPrince54Stepper dp;
+  Rk4Stepper rk4;
+  std::vector<ControllerOutput> out;
+  std::vector<Eigen::VectorXd> u;
+  auto do_tick = [&]() {
+    loop_.control(y, modes, out, u);
+    loop_.hold(out, u);
+  };
+
+  apply_events();
+  if (sampled()) do_tick();
+  record(0.0, y, modes);
+  track(0.0, y, modes);
+  if (rendezvous_flag(modes)) flag_since = 0.0;
+  if (coincidence_check()) {
+    sum.end_time = t;
+  }
+
+  double h = s_.integrator.step;
+  const bool adaptive = s_.integrator.kind == IntegratorKind::kDormandPrince54;
+  double progress_next = 0.0;
+
+  while (sum.status == RunStatus::kOk && t < T) {
+    // Next boundary: output sample, controller tick, event or the end.
+    double boundary = std::min(T, static_cast<double>(next_out) * out_period);
+    if (sampled()) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
+    if (next_event < s_.events.size()) boundary = std::min(boundary, s_.events[next_event].time);
+
+    double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
+    bool to_boundary = false;
+    if (t + step >= boundary - 1e-12 * std::max(1.0, std::abs(boundary))) {
+      step = boundary - t;
+      to_boundary = true;
+    }
+    if (step <= 0.0) {  // already at the boundary
+      to_boundary = true;
+      step = 0.0;
+    }
+
+    if (step > 0.0) {
+      if (adaptive) {
+        const double err = dp.step(f, t, y, step, y_new, s_.integrator.rtol, s_.integrator.atol);
+        if (err > 1.0 && step > s_.integrator.min_step) {
+          ++sum.rejected_steps;
+          h = std::max(s_.integrator.min_step, step * DormandPrince54Stepper::step_factor(err));
+          dp.invalidate();  // k1 is still valid, but keep the logic simple and safe
+          continue;
+        }
+        h = std::clamp(step * DormandPrince54Stepper::step_factor(err), s_.integrator.min_step,
+                       s_.integrator.max_step);
+        if (to_boundary) h = std::max(h, s_.integrator.step);
+      } else {
+        rk4.step(f, t, y, step, y_new);
+      }
+
+      std::string why;
+      const int bad = check_divergence(y_new, why);
+      if (bad >= 0) {
+        std::ostringstream os;
+        os << "robot " << s_.robots[bad].name << " diverged at t = " << (t + step) << " s: " << why;
+        finish_early(RunStatus::kDiverged, bad, t + step, os.str());
+        break;
+      }
+
+      // Discontinuities of (22): the modes were frozen during the step. If an edge
+      // crossed delta inside an adaptive step, shorten the step to end just past the
+      // crossing (secant location) so the switch is not stepped over blindly.
+      const std::vector<char> merged_before = merged_;
+      modes_for(y_new, new_modes);
+      if (adaptive && new_modes != modes && step > s_.integrator.min_step * 2) {
+        std::vector<double> d_end = dist_;
+        loop_.edge_distances(y, dist_);
+        double frac = 1.0;
+        const double thr = ideal() ? s_.sensing.coincidence_radius : delta();
+        for (std::size_t e = 0; e < modes.size(); ++e) {
+          if (new_modes[e] == modes[e]) continue;
+          const double d0 = dist_[e] - thr, d1 = d_end[e] - thr;
+          if (d0 != d1) frac = std::min(frac, std::clamp(d0 / (d0 - d1), 0.0, 1.0));
+        }
+        const double located = step * frac * (1.0 + 1e-3) + s_.integrator.min_step;
+        if (located < step * 0.999 && step - located > 1e-9) {
+          merged_ = merged_before;  // the probe must not latch merges
+          h = located;
+          dp.invalidate();
+          ++sum.rejected_steps;
+          continue;
+        }
+      }
+      if (adaptive) {
+        if (new_modes != modes) dp.invalidate(); else dp.accept();
+      }
+      const double t_new = to_boundary ? boundary : t + step;
+      if (new_modes != modes) {
+        for (std::size_t e = 0; e < modes.size(); ++e) {
+          sum.edge_switches += new_modes[e] != modes[e];
+          if (modes[e] && !new_modes[e] && !sum.first_switch_off_time) sum.first_switch_off_time = t_new;
+        }
+        last_all_active_ = false;
+      }
+      y.swap(y_new);
+      modes.swap(new_modes);
+      t = t_new;
+      ++sum.steps;
+      track(t, y, modes);
+      if (coincidence_check()) break;
+    } else {
+      t = boundary;
+    }
+
+    if (to_boundary) {
+      // Event first (its effect is recorded at its time), then ticks and outputs.
+      if (next_event < s_.events.size() && s_.events[next_event].time <= t) {
+        apply_events();
+        dp.invalidate();
+        track(t, y, modes);
+        last_all_active_ = false;
+      }
+      if (sampled() && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
+        do_tick();
+        dp.invalidate();
+        while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
+      }
+      if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
+        record(t, y, modes);
+        while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
+      }
+    }
+
+    const bool flag = rendezvous_flag(modes);
+    if (flag && flag_since < 0.0) flag_since = t;
+    if (!flag) flag_since = -1.0;
+    if (s_.stop.rendezvous_hold_s && flag && next_event >= s_.events.size() &&
+        t - flag_since >= *s_.stop.rendezvous_hold_s && t >= last_event_time) {
+      break;
+    }
+    if (progress_ && t >= progress_next) {
+      progress_(t, T);
+      progress_next = t + T / 100.0;
+    }
+  }
+
+  sum.end_time = t;
+  // The final sample (if the run did not end on the output grid).
+  if (s_.output.record && (result_.samples.empty() || result_.samples.back().t < t)) {
+    record(t, y, modes);
+  }
+  loop_.edge_distances(y, dist_);
+  sum.final_total_distance = 0.0;
+  for (double d : dist_) sum.final_total_distance += d;
+  sum.final_spread = 0.0;
+  const auto& q = loop_.q();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    for (std::size_t j = i + 1; j < q.size(); ++j)
+      sum.final_spread = std::max(sum.final_spread, (q[i] - q[j]).norm());
+  sum.rendezvous_at_end = rendezvous_flag(modes);
+  if (progress_) progress_(t, T);
+  sum.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return std::move(result_);
+}
+
+}  // namespace
+
+Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) { setup_.validate(); }
+
+RunResult Simulator::run(const Progress& progress) const {
+  Run run(setup_, progress);
+  return run.execute();
+}
+
+}  // namespace rendezvous

@@ -1,0 +1,77 @@
+#pragma once
+
+// Small team builders shared by the simulator tests.
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "rendezvous/graph/sensing_graph.hpp"
+#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous::testing {
+
+/// The project's 6-node stand-in for Fig. 2: a ring plus the chords 0-3 and 1-4.
+inline std::shared_ptr<const SensingGraph> six_node_graph() {
+  std::vector<Edge> edges{{0, 1}, {1, 2}, {2, 3}, {3, 4}, {4, 5}, {5, 0}, {0, 3}, {1, 4}};
+  return std::make_shared<SensingGraph>(6, edges);
+}
+
+inline double uniform(std::mt19937_64& rng, double lo, double hi) {
+  return lo + (hi - lo) * static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+/// Experiment 1 of Section V: six Burgers, k_c = 5, gamma = 0.5, a_ij = 1,
+/// delta = 0.6 m, qd(0) = 0, theta_hat(0) = 0, random poses in a 5 m box.
+inline SimulationSetup experiment1(std::uint64_t seed, double duration = 30.0) {
+  SimulationSetup s;
+  std::mt19937_64 rng(seed);
+  auto model = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  for (int i = 0; i < 6; ++i) {
+    RobotSetup r;
+    r.name = "tb3_" + std::to_string(i);
+    r.model = model;
+    r.gains = {5.0, 0.5};
+    Eigen::Vector3d pose(uniform(rng, -2.5, 2.5), uniform(rng, -2.5, 2.5),
+                         uniform(rng, -3.14159, 3.14159));
+    r.initial_state = model->rest_state(pose);
+    r.initial_theta_hat = Eigen::VectorXd::Zero(2);
+    s.robots.push_back(r);
+  }
+  s.graph = six_node_graph();
+  s.sensing.delta = 0.6;
+  s.stop.duration = duration;
+  s.output.rate_hz = 20.0;
+  return s;
+}
+
+/// N planar point masses with heterogeneous masses on a ring.
+inline SimulationSetup point_masses(int n, std::uint64_t seed, double delta, double duration) {
+  SimulationSetup s;
+  std::mt19937_64 rng(seed);
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i) edges.push_back({i, (i + 1) % n});
+  s.graph = std::make_shared<SensingGraph>(n, edges);
+  for (int i = 0; i < n; ++i) {
+    PointMassParameters p;
+    p.mass = uniform(rng, 0.5, 2.0);
+    auto model = std::make_shared<PointMassModel>(p);
+    RobotSetup r;
+    r.name = "pm_" + std::to_string(i);
+    r.model = model;
+    r.gains = {2.0, 0.5};
+    Eigen::Vector2d q(uniform(rng, -3, 3), uniform(rng, -3, 3));
+    r.initial_state = model->rest_state(q);
+    r.initial_theta_hat = Eigen::VectorXd::Zero(model->num_params());
+    s.robots.push_back(r);
+  }
+  s.sensing.delta = delta;
+  s.stop.duration = duration;
+  s.output.rate_hz = 20.0;
+  return s;
+}
+
+}  // namespace rendezvous::testing

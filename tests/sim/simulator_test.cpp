@@ -1,0 +1,264 @@
+#include "rendezvous/sim/simulator.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
+#include "sim/sim_fixtures.hpp"
+#include "test_util.hpp"
+
+namespace rendezvous {
+namespace {
+
+using rendezvous::testing::throws_with;
+
+bool all_finite(const RunResult& r) {
+  for (const TeamSample& s : r.samples) {
+    if (!std::isfinite(s.total_distance) || !std::isfinite(s.V.total)) return false;
+    for (const RobotSample& rs : s.robots)
+      if (!rs.x.allFinite() || !rs.tau.allFinite() || !rs.theta_hat.allFinite()) return false;
+  }
+  return true;
+}
+
+TEST(Simulator, Experiment1ReachesRendezvous) {
+  const RunResult r = Simulator(testing::experiment1(1, 15.0)).run();
+  EXPECT_EQ(r.summary.status, RunStatus::kOk);
+  EXPECT_TRUE(r.summary.rendezvous_reached);
+  ASSERT_TRUE(r.summary.rendezvous_time.has_value());
+  EXPECT_GT(*r.summary.rendezvous_time, 0.0);
+  EXPECT_TRUE(r.summary.rendezvous_at_end);
+  // NOTES: the total distance settles below |E| delta once every edge is off.
+  EXPECT_LE(r.summary.final_total_distance, 8 * 0.6);
+  EXPECT_TRUE(all_finite(r));
+}
+
+// The closed loop's V of (7) obeys (8): dV/dt = -sum(k_c |s|^2 + |qd_r|^2) while every
+// bearing is the ideal one (all edges active). Checked against a fourth-order central
+// difference of the recorded V (error O(h^4); a plain central difference is O(h^2) and
+// too coarse for the Burger's fast turning), for each model family.
+void expect_lyapunov_rate_matches(SimulationSetup s) {
+  s.integrator.kind = IntegratorKind::kDormandPrince54;
+  s.integrator.rtol = 1e-12;
+  s.integrator.atol = 1e-13;
+  s.integrator.max_step = 2.5e-4;
+  s.output.rate_hz = 4000.0;
+  const RunResult r = Simulator(s).run();
+  const int edges = s.graph->num_edges();
+  int checked = 0;
+  for (std::size_t k = 2; k + 2 < r.samples.size(); ++k) {
+    bool all_active = true;
+    for (std::size_t m = k - 2; m <= k + 2; ++m) all_active &= r.samples[m].active_edges == edges;
+    if (!all_active) break;
+    const double h = r.samples[k + 1].t - r.samples[k].t;
+    const double fd = (-r.samples[k + 2].V.total + 8.0 * r.samples[k + 1].V.total -
+                       8.0 * r.samples[k - 1].V.total + r.samples[k - 2].V.total) / (12.0 * h);
+    const double v_dot = r.samples[k].V_dot;
+    EXPECT_NEAR(fd, v_dot, 1e-5 * (1.0 + std::abs(v_dot))) << "t = " << r.samples[k].t;
+    EXPECT_LE(v_dot, 0.0);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+  EXPECT_TRUE(r.summary.lyapunov_nonincreasing) << r.summary.lyapunov_max_increase;
+}
+
+TEST(Simulator, LyapunovRateMatchesEquation8ForPointMasses) {
+  expect_lyapunov_rate_matches(testing::point_masses(5, 3, 1e-3, 0.5));
+}
+
+TEST(Simulator, LyapunovRateMatchesEquation8ForUnicycles) {
+  SimulationSetup s = testing::experiment1(4, 0.1);
+  s.sensing.delta = 0.05;
+  for (RobotSetup& r : s.robots) r.initial_theta_hat = Eigen::Vector2d(0.5, 2.0);
+  expect_lyapunov_rate_matches(s);
+}
+
+TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
+  SimulationSetup s;
+  const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
+  const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
+  for (int i = 0; i < 4; ++i) {
+    s.robots.push_back({"arm" + std::to_string(i), arm, {3.0, 0.2}, arm->rest_state(poses[i]),
+                        Eigen::VectorXd::Zero(arm->num_params())});
+  }
+  s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
+  s.sensing.delta = 1e-3;
+  s.stop.duration = 0.2;
+  expect_lyapunov_rate_matches(s);
+}
+
+TEST(Simulator, PointMassesWithTinyDeltaKeepVNonIncreasingUntilTheFirstSwitch) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    SimulationSetup s = testing::point_masses(6, seed, 1e-3, 6.0);
+    s.integrator.kind = IntegratorKind::kDormandPrince54;
+    s.integrator.rtol = 1e-9;
+    s.integrator.atol = 1e-12;
+    s.output.rate_hz = 200.0;
+    const RunResult r = Simulator(s).run();
+    ASSERT_EQ(r.summary.status, RunStatus::kOk) << r.summary.message;
+    // Step by step, over every step with all edges active and none switching.
+    EXPECT_TRUE(r.summary.lyapunov_nonincreasing)
+        << "seed " << seed << " max increase " << r.summary.lyapunov_max_increase;
+    // And on the recorded series up to the first switch-off.
+    ASSERT_TRUE(r.summary.first_switch_off_time.has_value());
+    double previous = std::numeric_limits<double>::infinity();
+    int checked = 0;
+    for (const TeamSample& sample : r.samples) {
+      if (sample.t >= *r.summary.first_switch_off_time) break;
+      EXPECT_LE(sample.V.total, previous + 1e-9 * std::abs(previous)) << "seed " << seed << " t " << sample.t;
+      previous = sample.V.total;
+      ++checked;
+    }
+    EXPECT_GT(checked, 20);
+    for (double norm : r.summary.max_theta_hat_norm) EXPECT_LT(norm, 10.0);  // bounded (Theorem 1)
+    EXPECT_TRUE(all_finite(r));
+  }
+}
+
+TEST(Simulator, Rk4AndDormandPrinceAgree) {
+  SimulationSetup s = testing::point_masses(6, 2, 0.3, 3.0);
+  s.integrator.step = 1e-4;
+  const RunResult fine = Simulator(s).run();
+  s.integrator.kind = IntegratorKind::kDormandPrince54;
+  s.integrator.rtol = 1e-9;
+  s.integrator.atol = 1e-11;
+  const RunResult adaptive = Simulator(s).run();
+  ASSERT_EQ(fine.samples.size(), adaptive.samples.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < fine.samples.size(); ++k)
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+      worst = std::max(worst, (fine.samples[k].robots[i].q - adaptive.samples[k].robots[i].q).norm());
+  // The tolerance comes from the convergence study in docs/simulator.md.
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(Simulator, SameSetupGivesBitIdenticalResults) {
+  const SimulationSetup s = testing::experiment1(9, 5.0);
+  const RunResult a = Simulator(s).run(), b = Simulator(s).run();
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    EXPECT_EQ(a.samples[k].V.total, b.samples[k].V.total);
+    for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(a.samples[k].robots[i].x, b.samples[k].robots[i].x);
+  }
+  EXPECT_EQ(a.summary.steps, b.summary.steps);
+}
+
+TEST(Simulator, RelocationEventLosesAndRegainsRendezvous) {
+  SimulationSetup s = testing::experiment1(2, 40.0);
+  s.events.push_back({20.0, 5, Eigen::Vector3d(4.0, 4.0, 0.0)});
+  const RunResult r = Simulator(s).run();
+  ASSERT_EQ(r.summary.events.size(), 1u);
+  EXPECT_LT(*r.summary.rendezvous_time, 20.0);
+  EXPECT_TRUE(r.summary.events[0].lost);
+  ASSERT_TRUE(r.summary.events[0].regained_time.has_value());
+  EXPECT_GT(*r.summary.events[0].regained_time, 20.0);
+  // The relocated robot is at rest at the new pose right after the event.
+  for (const TeamSample& sample : r.samples) {
+    if (sample.t == 20.0) {
+      const RobotSample& moved = sample.robots[5];
+      EXPECT_EQ(moved.x.head(3), Eigen::Vector3d(4.0, 4.0, 0.0));
+      EXPECT_EQ(moved.x.tail(2), Eigen::Vector2d::Zero());
+    }
+  }
+}
+
+TEST(Simulator, StopsOnceRendezvousHeld) {
+  SimulationSetup s = testing::experiment1(3, 60.0);
+  s.stop.rendezvous_hold_s = 2.0;
+  const RunResult r = Simulator(s).run();
+  EXPECT_TRUE(r.summary.rendezvous_at_end);
+  EXPECT_LT(r.summary.end_time, 60.0);
+}
+
+TEST(Simulator, SampledControllerReachesRendezvous) {
+  SimulationSetup s = testing::experiment1(5, 20.0);
+  s.controller.mode = ControllerTiming::kSampled;
+  s.controller.rate_hz = 100.0;
+  const RunResult r = Simulator(s).run();
+  EXPECT_EQ(r.summary.status, RunStatus::kOk);
+  EXPECT_TRUE(r.summary.rendezvous_reached);
+  EXPECT_TRUE(all_finite(r));
+}
+
+TEST(Simulator, SampledControllerHoldsTheInputBetweenTicks) {
+  SimulationSetup s = testing::point_masses(3, 1, 0.1, 0.2);
+  s.controller.mode = ControllerTiming::kSampled;
+  s.controller.rate_hz = 10.0;  // ticks at 0, 0.1, 0.2 s
+  s.output.rate_hz = 100.0;
+  const RunResult r = Simulator(s).run();
+  for (const TeamSample& sample : r.samples) {
+    if (sample.t > 0.0 && sample.t < 0.1 - 1e-9) {
+      EXPECT_EQ(sample.robots[0].u, r.samples[0].robots[0].u) << "t = " << sample.t;
+    }
+  }
+}
+
+TEST(Simulator, IdealLawIsRefusedByDefault) {
+  SimulationSetup s = testing::experiment1(1, 5.0);
+  s.sensing.delta = 0.0;
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; },
+                                           "singular where robots meet"));
+}
+
+TEST(Simulator, IdealLawWithStopPolicyStopsAtCoincidenceWithoutNaN) {
+  SimulationSetup s = testing::point_masses(4, 1, 0.0, 20.0);
+  s.sensing.coincidence = CoincidencePolicy::kStop;
+  const RunResult r = Simulator(s).run();
+  EXPECT_EQ(r.summary.status, RunStatus::kCoincidence);
+  EXPECT_NE(r.summary.message.find("where the ideal bearing (2) is singular"), std::string::npos);
+  ASSERT_TRUE(r.summary.failed_time.has_value());
+  EXPECT_LT(*r.summary.failed_time, 20.0);
+  EXPECT_TRUE(all_finite(r));
+}
+
+TEST(Simulator, IdealLawWithMergePolicyNeverProducesNaN) {
+  SimulationSetup s = testing::point_masses(4, 1, 0.0, 20.0);
+  s.sensing.coincidence = CoincidencePolicy::kMerge;
+  const RunResult r = Simulator(s).run();
+  EXPECT_NE(r.summary.status, RunStatus::kCoincidence);
+  EXPECT_TRUE(all_finite(r));
+  if (r.summary.status == RunStatus::kOk) EXPECT_TRUE(r.summary.rendezvous_reached);
+}
+
+TEST(Simulator, CoincidentStartIsHandled) {
+  SimulationSetup s = testing::point_masses(3, 1, 0.2, 5.0);
+  s.robots[1].initial_state = s.robots[0].initial_state;
+  const RunResult practical = Simulator(s).run();
+  EXPECT_EQ(practical.summary.status, RunStatus::kOk);
+  EXPECT_TRUE(all_finite(practical));
+  s.sensing.delta = 0.0;
+  s.sensing.coincidence = CoincidencePolicy::kStop;
+  const RunResult stopped = Simulator(s).run();
+  EXPECT_EQ(stopped.summary.status, RunStatus::kCoincidence);
+  EXPECT_EQ(*stopped.summary.failed_time, 0.0);
+  EXPECT_TRUE(all_finite(stopped));
+}
+
+TEST(Simulator, DivergenceIsDetectedAndReported) {
+  SimulationSetup s = testing::experiment1(1, 5.0);
+  s.stop.divergence_bound = 2.6;  // the team starts inside |x| <= 2.5 and must move out
+  s.robots[2].initial_theta_hat = Eigen::Vector2d(-40.0, -40.0);  // drives robot tb3_2 away
+  const RunResult r = Simulator(s).run();
+  EXPECT_EQ(r.summary.status, RunStatus::kDiverged);
+  ASSERT_TRUE(r.summary.failed_robot.has_value());
+  EXPECT_NE(r.summary.message.find("diverged at t = "), std::string::npos);
+  EXPECT_TRUE(all_finite(r));
+}
+
+TEST(Simulator, RejectsBadSetupsNamingTheField) {
+  SimulationSetup s = testing::experiment1(1, 5.0);
+  s.robots[3].gains.k_c = -1.0;
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "robots[3].gains.k_c: must be > 0, got -1"));
+  s = testing::experiment1(1, 5.0);
+  s.events.push_back({1.0, 9, Eigen::Vector3d::Zero()});
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "events[0].robot: out of range"));
+  s = testing::experiment1(1, 5.0);
+  s.robots[0].initial_theta_hat = Eigen::VectorXd::Zero(3);
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "robots[0].theta_hat: expected 2 entries, got 3"));
+}
+
+}  // namespace
+}  // namespace rendezvous
