@@ -75,6 +75,26 @@ class Degradation(unittest.TestCase):
         p = sup.plot_cli([sup.temp_dir()], pythonpath_prefix=block)
         self.assertEqual(p.returncode, 2)
 
+    def test_gif_fallback_without_ffmpeg(self):
+        cfg = sup.temp_dir()
+        with open(os.path.join(cfg, "matplotlibrc"), "w") as f:
+            f.write("animation.ffmpeg_path: /nonexistent/ffmpeg\n")
+        d = sup.temp_dir()
+        import synthetic_run
+        synthetic_run.generate(d, duration=2.0)
+        p = sup.plot_cli([d, "--formats", "png"], env_extra={"MPLCONFIGDIR": cfg})
+        self.assertEqual(p.returncode, 0, p.stderr)
+        warnings = [ln for ln in p.stderr.splitlines() if "warning" in ln]
+        self.assertEqual(len(warnings), 1, p.stderr)
+        self.assertIn("animation.gif", warnings[0])
+        gif = os.path.join(d, "figures", "animation.gif")
+        with open(gif, "rb") as f:
+            self.assertEqual(f.read(6), b"GIF89a")
+        self.assertFalse(os.path.exists(os.path.join(d, "figures", "animation.mp4")))
+        with open(os.path.join(d, "report.html")) as f:
+            self.assertIn('<img id="animation" alt="animation" src="data:image/gif;base64,',
+                          f.read())
+
     def test_report_without_pyyaml(self):
         block = sup.temp_dir()
         os.makedirs(os.path.join(block, "yaml"))
