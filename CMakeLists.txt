@@ -24,6 +24,7 @@ file(GLOB RENDEZVOUS_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/graph/*.cpp
      ${PROJECT_SOURCE_DIR}/src/sensing/*.cpp
      ${PROJECT_SOURCE_DIR}/src/control/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/vehicle/*.cpp
      ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
 add_library(rendezvous ${RENDEZVOUS_CORE_SOURCES})
 add_library(rendezvous::rendezvous ALIAS rendezvous)
