@@ -128,20 +128,21 @@ Subcommand add_run_command(CLI::App& parent) {
               std::cout << describe_run(sc, s) << "\n";
               std::cout << "results in " << dir << "\n";
             }
-            std::string where = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
-            if (s.failed_robot) {
-              where += " (robot " +
+            std::string why = s.message;
+            if (why.empty()) {
+              why = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
+              if (s.failed_robot) {
+                why += " (robot " +
                        sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
+              }
             }
             switch (s.status) {
               case RunStatus::kOk: return static_cast<int>(kExitOk);
               case RunStatus::kDiverged:
-                print_error("run diverged " + where + ": " + s.message + "; partial results in " +
-                            dir);
+                print_error("run diverged: " + why + "; results in " + dir);
                 return static_cast<int>(kExitDiverged);
               case RunStatus::kCoincidence:
-                print_error("run stopped " + where + ": " + s.message + "; partial results in " +
-                            dir);
+                print_error("run stopped: " + why + "; results in " + dir);
                 return static_cast<int>(kExitCoincidence);
             }
             return static_cast<int>(kExitInternal);

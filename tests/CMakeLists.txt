@@ -7,6 +7,7 @@ file(GLOB RENDEZVOUS_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/graph/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sensing/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp)
 foreach(src ${RENDEZVOUS_TEST_SOURCES})
@@ -16,6 +17,9 @@ foreach(src ${RENDEZVOUS_TEST_SOURCES})
   set(target ${area}_${name})
   add_executable(${target} ${src})
   target_link_libraries(${target} PRIVATE rendezvous::rendezvous GTest::gtest_main)
+  if(TARGET rendezvous_io)
+    target_link_libraries(${target} PRIVATE rendezvous::io)
+  endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE
     RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -24,4 +28,7 @@ foreach(src ${RENDEZVOUS_TEST_SOURCES})
 endforeach()
 
 add_subdirectory(packaging)
+if(TARGET rendezvous_cli)
+  add_subdirectory(apps)
+endif()
 add_subdirectory(plots)

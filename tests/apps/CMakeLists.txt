@@ -1,0 +1,13 @@
+# End-to-end tests of the `rendezvous` executable (apps/): exit codes, one-line
+# errors, shipped scenarios, byte-identical reruns of a resolved scenario.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(apps_cli_test cli_test.cpp)
+target_link_libraries(apps_cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_features(apps_cli_test PRIVATE cxx_std_20)
+target_compile_definitions(apps_cli_test PRIVATE
+  RENDEZVOUS_CLI="$<TARGET_FILE:rendezvous_cli>"
+  RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RENDEZVOUS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(apps_cli_test rendezvous_cli)
+gtest_discover_tests(apps_cli_test TEST_PREFIX "apps." DISCOVERY_TIMEOUT 60
+                     PROPERTIES LABELS apps)

@@ -1,0 +1,243 @@
+// End-to-end tests of the `rendezvous` executable: exit codes, one-line errors,
+// every shipped scenario, and byte-identical reruns of a resolved scenario.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kCli = RENDEZVOUS_CLI;
+const std::string kScenarios = std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) {
+    if (c == '\'') {
+      out += "'\\''";
+    } else {
+      out += c;
+    }
+  }
+  return out + "'";
+}
+
+struct Outcome {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() /
+           ("rendezvous_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+
+  Outcome run(const std::vector<std::string>& args) const {
+    std::string cmd = quote(kCli);
+    for (const std::string& a : args) cmd += " " + quote(a);
+    const fs::path out = tmp_ / "stdout.txt";
+    const fs::path err = tmp_ / "stderr.txt";
+    cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
+    const int status = std::system(cmd.c_str());
+    Outcome o;
+    o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    o.out = read(out);
+    o.err = read(err);
+    return o;
+  }
+
+  fs::path write(const std::string& name, const std::string& text) const {
+    const fs::path p = tmp_ / name;
+    std::ofstream(p) << text;
+    return p;
+  }
+
+  /// Exit code `code`, nothing on stdout, exactly one line "rendezvous: error: ..." on stderr.
+  void expect_error(const Outcome& o, int code, const std::string& needle) const {
+    EXPECT_EQ(o.code, code) << o.err;
+    EXPECT_EQ(o.out, "");
+    EXPECT_EQ(o.err.rfind("rendezvous: error: ", 0), 0u) << o.err;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+    EXPECT_NE(o.err.find(needle), std::string::npos) << o.err;
+  }
+
+  fs::path tmp_;
+};
+
+std::vector<std::string> shipped() {
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(kScenarios)) {
+    if (e.path().extension() == ".yaml") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST_F(CliTest, HelpForTheProgramAndEverySubcommand) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"--help"}, {"run", "--help"}, {"validate", "--help"}}) {
+    const Outcome o = run(args);
+    EXPECT_EQ(o.code, 0) << args.front();
+    EXPECT_NE(o.out.find("Usage:"), std::string::npos) << o.out;
+    EXPECT_EQ(o.err, "");
+  }
+  EXPECT_NE(run({"run", "--help"}).out.find("--no-timing"), std::string::npos);
+  EXPECT_NE(run({"--help"}).out.find("validate"), std::string::npos);
+  const Outcome v = run({"--version"});
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out.rfind("rendezvous ", 0), 0u) << v.out;
+}
+
+TEST_F(CliTest, ValidateEachShippedScenario) {
+  for (const std::string& file : shipped()) {
+    const Outcome o = run({"validate", file});
+    EXPECT_EQ(o.code, 0) << file << ": " << o.err;
+    EXPECT_EQ(o.out.rfind("scenario OK: ", 0), 0u) << o.out;
+    EXPECT_EQ(o.err, "");
+  }
+  const Outcome o = run({"validate", kScenarios + "/experiment1.yaml"});
+  EXPECT_NE(o.out.find("6 robots (unicycle)"), std::string::npos) << o.out;
+}
+
+TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
+  const std::vector<std::string> files = shipped();
+  ASSERT_GE(files.size(), 5u);
+  for (const std::string& file : files) {
+    SCOPED_TRACE(file);
+    const fs::path out = tmp_ / fs::path(file).stem();
+    const Outcome o = run({"run", file, "--out", out.string()});
+    ASSERT_EQ(o.code, 0) << o.err;
+    EXPECT_EQ(o.err, "");  // no progress line: stderr is not a terminal
+    EXPECT_EQ(o.out.rfind("rendezvous reached at t = ", 0), 0u) << o.out;
+    const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(summary["status"], "ok");
+    EXPECT_EQ(summary["complete"], true);
+    EXPECT_EQ(summary["rendezvous_reached"], true);
+    EXPECT_EQ(summary["rendezvous_at_end"], true);
+    for (const char* f : {"timeseries.csv", "robots.csv", "scenario.yaml"}) {
+      EXPECT_TRUE(fs::exists(out / f)) << f;
+    }
+  }
+}
+
+TEST_F(CliTest, Experiment2LosesAndRegainsRendezvous) {
+  const fs::path out = tmp_ / "e2";
+  const Outcome o = run({"run", kScenarios + "/experiment2.yaml", "--out", out.string()});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_NE(o.out.find("lost at 28.00 s (event: relocate tb3_5); regained at "), std::string::npos)
+      << o.out;
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  ASSERT_EQ(summary["events"].size(), 1u);
+  EXPECT_EQ(summary["events"][0]["lost"], true);
+  EXPECT_GT(summary["events"][0]["regained_time_s"].get<double>(), 28.0);
+}
+
+TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
+  const fs::path a = tmp_ / "a";
+  const fs::path b = tmp_ / "b";
+  ASSERT_EQ(run({"run", kScenarios + "/experiment2.yaml", "--out", a.string(), "--no-timing",
+                 "--quiet"})
+                .code,
+            0);
+  const Outcome o = run({"run", (a / "scenario.yaml").string(), "--out", b.string(),
+                         "--no-timing", "--quiet"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(o.out, "");  // --quiet
+  for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
+    EXPECT_EQ(read(a / f), read(b / f)) << f;
+  }
+}
+
+TEST_F(CliTest, OverridesAndDefaultOutputDirectory) {
+  const fs::path cwd = fs::current_path();
+  fs::current_path(tmp_);
+  const Outcome o = run({"run", "--set", "simulation.duration=3", kScenarios + "/arms.yaml",
+                         "--set", "controller.k_c=4", "--quiet"});
+  fs::current_path(cwd);
+  ASSERT_EQ(o.code, 0) << o.err;
+  const std::string resolved = read(tmp_ / "out" / "arms" / "scenario.yaml");
+  EXPECT_NE(resolved.find("duration: 3\n"), std::string::npos);
+  EXPECT_NE(resolved.find("k_c: 4\n"), std::string::npos);
+}
+
+TEST_F(CliTest, InvalidInputIsOneLineAndExitCode2) {
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  expect_error(run({"validate", write("bad.yaml", "name: x\nteam: {count: [1\n").string()}), 2,
+               "bad.yaml:");
+  expect_error(run({"validate", write("bad.yaml", "name: x\nteam: {count: [1\n").string()}), 2,
+               "malformed YAML");
+  expect_error(run({"validate", e1, "--set", "team.model.type=quadrotor"}), 2,
+               "team.model.type: unknown model type 'quadrotor'");
+  expect_error(run({"run", e1, "--set", "controller.k_c=-1", "--out", (tmp_ / "x").string()}), 2,
+               "controller.k_c: must be > 0, got -1");
+  expect_error(run({"validate", e1, "--set", "graph.edges=[[0, 1], [2, 3]]"}), 2,
+               "graph: disconnected graph (4 components)");
+  expect_error(run({"validate", e1, "--set", "controller.k_c"}), 2,
+               "--set controller.k_c: expected key.path=value");
+  expect_error(run({"validate", e1, "--set", "robots[2].model.mass=1.5"}), 2,
+               "--set robots[2].model.mass: robots does not exist");
+  expect_error(run({"validate", (tmp_ / "missing.yaml").string()}), 2,
+               "cannot read scenario: No such file or directory");
+  expect_error(run({"run", e1, "--bogus"}), 2, "--bogus");
+  expect_error(run({"frobnicate"}), 2, "unknown subcommand 'frobnicate'");
+  expect_error(run({}), 2, "subcommand");
+  expect_error(run({"run"}), 2, "scenario is required");
+  EXPECT_FALSE(fs::exists(tmp_ / "x"));
+}
+
+TEST_F(CliTest, UnwritableOutputIsExitCode5) {
+  std::ofstream(tmp_ / "file") << "x";
+  const std::string bad = (tmp_ / "file" / "out").string();
+  expect_error(run({"run", kScenarios + "/experiment1.yaml", "--out", bad}), 5,
+               "cannot create output directory '" + bad + "': Not a directory");
+}
+
+TEST_F(CliTest, DivergenceIsExitCode3AndStillWritesTheRun) {
+  const fs::path out = tmp_ / "div";
+  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+                         "simulation.divergence_bound=1"});
+  EXPECT_EQ(o.code, 3) << o.err;
+  EXPECT_EQ(o.err.rfind("rendezvous: error: run diverged: ", 0), 0u) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1);
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(summary["status"], "diverged");
+  EXPECT_EQ(summary["complete"], true);
+}
+
+TEST_F(CliTest, CoincidenceStopIsExitCode4) {
+  const fs::path out = tmp_ / "coin";
+  const Outcome o =
+      run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+           "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
+  EXPECT_EQ(o.code, 4) << o.err;
+  EXPECT_EQ(o.err.rfind("rendezvous: error: run stopped: ", 0), 0u) << o.err;
+  EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["status"], "coincidence");
+}
+
+}  // namespace

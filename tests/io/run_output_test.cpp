@@ -1,0 +1,207 @@
+#include "rendezvous/io/run_output.hpp"
+
+#include <sys/resource.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/sim/simulator.hpp"
+#include "test_util.hpp"
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two unicycles and a planar point mass: padded columns and empty cells show up.
+const std::string kScenario = R"(
+name: small
+robots:
+  - {name: u0, model: {type: unicycle}, initial_pose: [0, 0, 0]}
+  - {name: u1, model: {type: unicycle}, initial_pose: [2, 0, 1.5]}
+  - {name: p2, model: {type: point_mass}, initial_pose: [1, 2]}
+graph: {type: ring}
+simulation: {duration: 1, output_rate_hz: 10}
+)";
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> lines(const std::string& text) {
+  std::vector<std::string> out;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) out.push_back(line);
+  return out;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cell;
+  std::istringstream in(line);
+  while (std::getline(in, cell, ',')) out.push_back(cell);
+  if (!line.empty() && line.back() == ',') out.push_back("");
+  return out;
+}
+
+class RunOutputTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("rendezvous_io_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    scenario_ = parse_scenario_text(kScenario);
+    result_ = Simulator(scenario_.setup).run();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path dir_;
+  Scenario scenario_;
+  RunResult result_;
+};
+
+TEST_F(RunOutputTest, TimeseriesHasTheDocumentedColumnsAndOneRowPerSample) {
+  write_run_output(dir_.string(), scenario_, result_);
+  const std::vector<std::string> rows = lines(read(dir_ / "timeseries.csv"));
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows[0],
+            "t,total_distance_m,rendezvous_flag,active_edges,spread_m,V,V_distance,V_kinetic,"
+            "V_estimation,V_dot");
+  ASSERT_FALSE(result_.samples.empty());
+  EXPECT_EQ(rows.size(), result_.samples.size() + 1);
+  EXPECT_EQ(rows[1].substr(0, 2), "0,");
+  for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_EQ(split(rows[k]).size(), 10u) << rows[k];
+}
+
+TEST_F(RunOutputTest, RobotsHasPaddedColumnsAndOneRowPerRobotPerSample) {
+  write_run_output(dir_.string(), scenario_, result_);
+  const std::vector<std::string> rows = lines(read(dir_ / "robots.csv"));
+  // D = 2, U = 2, P = 2 (unicycle [m, I/l^2]), S = 5 (unicycle state).
+  EXPECT_EQ(rows[0],
+            "t,robot,name,model,q_0,q_1,qd_0,qd_1,speed_mps,heading_rad,v_mps,omega_radps,"
+            "tau_0,tau_1,u_0,u_1,theta_hat_0,theta_hat_1,theta_0,theta_1,x_0,x_1,x_2,x_3,x_4");
+  EXPECT_EQ(rows.size(), 3 * result_.samples.size() + 1);
+  const std::vector<std::string> header = split(rows[0]);
+  const std::vector<std::string> u0 = split(rows[1]);
+  const std::vector<std::string> p2 = split(rows[3]);
+  ASSERT_EQ(u0.size(), header.size());
+  ASSERT_EQ(p2.size(), header.size());
+  EXPECT_EQ(u0[1], "0");
+  EXPECT_EQ(u0[2], "u0");
+  EXPECT_EQ(u0[3], "unicycle");
+  EXPECT_EQ(p2[2], "p2");
+  EXPECT_EQ(p2[3], "point_mass");
+  const auto col = [&header](const std::string& name) {
+    return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  EXPECT_FALSE(u0[col("heading_rad")].empty());
+  EXPECT_TRUE(p2[col("heading_rad")].empty());  // not applicable to a point mass
+  EXPECT_TRUE(p2[col("v_mps")].empty());
+  EXPECT_TRUE(p2[col("theta_1")].empty());      // a point mass has one parameter
+  EXPECT_TRUE(p2[col("x_4")].empty());          // and four states
+  EXPECT_EQ(p2[col("theta_0")], "1");
+  EXPECT_EQ(p2[col("x_0")], "1");
+  EXPECT_EQ(u0[col("theta_1")], "0.245");  // I / l^2 of the Burger
+}
+
+TEST_F(RunOutputTest, SummaryHasTheDocumentedKeysInOrder) {
+  write_run_output(dir_.string(), scenario_, result_);
+  const auto j = nlohmann::ordered_json::parse(read(dir_ / "summary.json"));
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : j.items()) keys.push_back(key);
+  const std::vector<std::string> expected = {
+      "format_version", "scenario", "status", "complete", "message", "failed_robot",
+      "failed_time_s", "end_time_s", "rendezvous_reached", "rendezvous_time_s",
+      "rendezvous_at_end", "events", "final_total_distance_m", "final_spread_m",
+      "peak_speed_mps", "max_theta_hat_norm", "lyapunov_nonincreasing_without_switch",
+      "lyapunov_max_increase", "edge_switches", "steps", "rejected_steps", "wall_time_s",
+      "delta_m", "robots", "graph"};
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(j["format_version"], 1);
+  EXPECT_EQ(j["scenario"], "small");
+  EXPECT_EQ(j["status"], "ok");
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_TRUE(j["wall_time_s"].is_number());
+  EXPECT_EQ(j["peak_speed_mps"].size(), 3u);
+  EXPECT_EQ(j["robots"][2]["model"], "point_mass");
+  EXPECT_EQ(j["robots"][0]["param_names"], nlohmann::ordered_json::array({"m", "I/l^2"}));
+  EXPECT_EQ(j["graph"]["num_nodes"], 3);
+  EXPECT_EQ(j["graph"]["edges"].size(), 3u);
+  EXPECT_EQ(j["graph"]["edges"][0].size(), 3u);
+  EXPECT_FALSE(fs::exists(dir_ / ".partial"));
+  EXPECT_EQ(read(dir_ / "scenario.yaml"), emit_resolved(scenario_));
+}
+
+TEST_F(RunOutputTest, IdenticalRunsGiveByteIdenticalFilesWithTimingOff) {
+  const fs::path other = dir_.string() + "_again";
+  write_run_output(dir_.string(), scenario_, result_, {.timing = false});
+  const RunResult again = Simulator(parse_scenario_text(kScenario).setup).run();
+  write_run_output(other.string(), scenario_, again, {.timing = false});
+  for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
+    EXPECT_EQ(read(dir_ / f), read(other / f)) << f;
+  }
+  EXPECT_TRUE(nlohmann::json::parse(read(dir_ / "summary.json"))["wall_time_s"].is_null());
+  fs::remove_all(other);
+}
+
+TEST_F(RunOutputTest, UnwritableDirectoryThrowsOneLineNamingPathAndReason) {
+  fs::create_directories(dir_);
+  std::ofstream(dir_ / "plain_file") << "x";
+  const std::string bad = (dir_ / "plain_file" / "out").string();
+  EXPECT_TRUE(testing::throws_with<OutputError>(
+      [&] { write_run_output(bad, scenario_, result_); },
+      "cannot create output directory '" + bad + "': Not a directory"));
+  EXPECT_TRUE(testing::throws_with<OutputError>([&] { check_output_dir(bad); }, bad));
+}
+
+TEST_F(RunOutputTest, AFailedWriteLeavesThePreviousRunIntact) {
+  write_run_output(dir_.string(), scenario_, result_, {.timing = false});
+  std::map<std::string, std::string> before;
+  for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
+    before[f] = read(dir_ / f);
+  }
+  // A longer run whose robots.csv exceeds a file-size limit: writing fails part-way
+  // (EFBIG works even for root, unlike permissions).
+  const Scenario longer = parse_scenario_text(kScenario, {"simulation.duration=5"});
+  const RunResult big = Simulator(longer.setup).run();
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+  rlimit limited = old;
+  limited.rlim_cur = 16 * 1024;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &limited), 0);
+  bool threw = false;
+  std::string message;
+  try {
+    write_run_output(dir_.string(), longer, big, {.timing = false});
+  } catch (const OutputError& e) {
+    threw = true;
+    message = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  std::signal(SIGXFSZ, old_handler);
+  ASSERT_TRUE(threw);
+  EXPECT_NE(message.find(".partial/"), std::string::npos) << message;
+  EXPECT_NE(message.find("File too large"), std::string::npos) << message;
+  for (const auto& [f, text] : before) EXPECT_EQ(read(dir_ / f), text) << f;
+  // The staged, unfinished run is marked incomplete.
+  const auto staged = nlohmann::json::parse(read(dir_ / ".partial" / "summary.json"));
+  EXPECT_EQ(staged["complete"], false);
+  // The next successful write replaces everything and clears the staging area.
+  write_run_output(dir_.string(), longer, big, {.timing = false});
+  EXPECT_EQ(nlohmann::json::parse(read(dir_ / "summary.json"))["end_time_s"], 5.0);
+  EXPECT_FALSE(fs::exists(dir_ / ".partial"));
+}
+
+}  // namespace
+}  // namespace rendezvous
