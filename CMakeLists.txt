@@ -53,6 +53,8 @@ install(FILES ${PROJECT_BINARY_DIR}/rendezvousConfig.cmake
 
 add_subdirectory(src/io)
 
+add_subdirectory(python)
+
 if(RENDEZVOUS_BUILD_APPS)
   add_subdirectory(apps)
 endif()

@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs every dependency from Debian's archive, then configures and builds
+# rendezvous into ./build. Run as root (or through sudo) on Debian 12.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git
+  # C++ libraries
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  # DDS middleware (distributed deployment)
+  libfastrtps-dev libfastcdr-dev fastddsgen
+  # figures, animation, report test, benchmark peers
+  python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
+  # network namespaces and netem for the fleet fault tests
+  iproute2 kmod
+)
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update
+$SUDO apt-get install -y --no-install-recommends "${packages[@]}"
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)"

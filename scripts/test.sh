@@ -1,0 +1,6 @@
+#!/usr/bin/env bash
+# Runs the whole test suite of the build made by scripts/setup.sh.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake --build build -j"$(nproc)"
+ctest --test-dir build -j"$(nproc)" --output-on-failure --timeout 900
