@@ -419,6 +419,8 @@ RunResult Run::execute() {
   }
 
   double h = s_.integrator.step;
+  double segment_start = 0.0;  // last boundary reached
+  long segment_steps = 0;      // fixed steps taken since it
   const bool adaptive = s_.integrator.kind == IntegratorKind::kDormandPrince54;
   double progress_next = 0.0;
 
@@ -491,7 +493,12 @@ RunResult Run::execute() {
       if (adaptive) {
         if (new_modes != modes) dp.invalidate(); else dp.accept();
       }
-      const double t_new = to_boundary ? boundary : t + step;
+      // Fixed steps count from the last boundary so that times are k * h exactly
+      // (no drift from repeated addition).
+      const double t_new = to_boundary ? boundary
+                           : adaptive  ? t + step
+                                       : segment_start + static_cast<double>(segment_steps + 1) *
+                                                             s_.integrator.step;
       if (new_modes != modes) {
         for (std::size_t e = 0; e < modes.size(); ++e) {
           sum.edge_switches += new_modes[e] != modes[e];
@@ -502,11 +509,19 @@ RunResult Run::execute() {
       y.swap(y_new);
       modes.swap(new_modes);
       t = t_new;
+      if (to_boundary) {
+        segment_start = t;
+        segment_steps = 0;
+      } else {
+        ++segment_steps;
+      }
       ++sum.steps;
       track(t, y, modes);
       if (coincidence_check()) break;
     } else {
       t = boundary;
+      segment_start = t;
+      segment_steps = 0;
     }
 
     if (to_boundary) {
