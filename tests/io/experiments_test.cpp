@@ -70,3 +70,30 @@ TEST(ShippedScenarios, ThetaHatStaysBoundedAndRunsStayFinite) {
 
 }  // namespace
 }  // namespace rendezvous
+
+namespace rendezvous {
+namespace {
+
+// RK4 at a fine step and Dormand-Prince agree on experiment1.yaml. The tolerance,
+// 1e-3 m on every head point over the first 5 s, comes from the convergence study
+// in docs/simulator.md (measured: 2.6e-4 m for h = 1e-4 against rtol 1e-12; RK4's
+// error is first order because edges switch at step ends).
+TEST(ShippedScenarios, Rk4AndDormandPrinceAgreeOnExperiment1) {
+  const std::vector<std::string> common{"simulation.duration=5", "simulation.output_rate_hz=100"};
+  auto with = [&](std::vector<std::string> extra) {
+    extra.insert(extra.end(), common.begin(), common.end());
+    return Simulator(load_scenario(scenario_path("experiment1.yaml"), extra).setup).run();
+  };
+  const RunResult rk4 = with({"integrator.type=rk4", "integrator.step=1e-4"});
+  const RunResult dp = with({"integrator.type=dopri5", "integrator.rtol=1e-9", "integrator.atol=1e-12"});
+  ASSERT_EQ(rk4.samples.size(), dp.samples.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < rk4.samples.size(); ++k)
+    for (std::size_t i = 0; i < rk4.samples[k].robots.size(); ++i)
+      worst = std::max(worst, (rk4.samples[k].robots[i].q - dp.samples[k].robots[i].q).norm());
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_NEAR(*rk4.summary.rendezvous_time, *dp.summary.rendezvous_time, 1e-3);
+}
+
+}  // namespace
+}  // namespace rendezvous
