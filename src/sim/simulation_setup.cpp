@@ -3,11 +3,97 @@
 #include <cmath>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/sensing/measurement_buffer.hpp"
 
 namespace rendezvous {
 namespace {
 
 bool positive(double v) { return std::isfinite(v) && v > 0.0; }
+/// > 0, infinity allowed (a limit that is off).
+bool positive_limit(double v) { return !std::isnan(v) && v > 0.0; }
+
+bool has_state(const RobotModel& m, const char* name) {
+  for (const std::string& s : m.state_names())
+    if (s == name) return true;
+  return false;
+}
+
+void validate_realism(const SimulationSetup& setup) {
+  const RealismSettings& r = setup.realism;
+  const SensingRealism& sn = r.sensing;
+  const ActuationRealism& a = r.actuation;
+  const PlantMismatch& p = r.plant;
+  require(std::isfinite(sn.noise_std_deg) && sn.noise_std_deg >= 0.0,
+          "realism.sensing.noise_std_deg: must be >= 0, got ", sn.noise_std_deg);
+  require(std::isfinite(sn.bias_std_deg) && sn.bias_std_deg >= 0.0,
+          "realism.sensing.bias_std_deg: must be >= 0, got ", sn.bias_std_deg);
+  require(std::isfinite(sn.rate_cutoff_hz) && sn.rate_cutoff_hz >= 0.0,
+          "realism.sensing.rate_cutoff_hz: must be >= 0, got ", sn.rate_cutoff_hz);
+  require(std::isfinite(sn.sample_rate_hz) && sn.sample_rate_hz >= 0.0,
+          "realism.sensing.sample_rate_hz: must be >= 0 (0 = every integrator step), got ",
+          sn.sample_rate_hz);
+  require(std::isfinite(sn.latency_s) && sn.latency_s >= 0.0,
+          "realism.sensing.latency_s: must be >= 0, got ", sn.latency_s);
+  require(sn.dropout_probability >= 0.0 && sn.dropout_probability <= 1.0,
+          "realism.sensing.dropout_probability: must be in [0, 1], got ", sn.dropout_probability);
+  require(positive_limit(sn.range), "realism.sensing.range: must be > 0, got ", sn.range);
+  require(sn.fov_deg > 0.0 && sn.fov_deg <= 360.0,
+          "realism.sensing.fov_deg: must be in (0, 360], got ", sn.fov_deg);
+  const bool rk4 = setup.integrator.kind == IntegratorKind::kRk4;
+  if (sn.active()) {
+    require(sn.sample_rate_hz > 0.0 || rk4,
+            "realism.sensing.sample_rate_hz: 0 (one sample per step) needs integrator rk4; "
+            "give a rate for dormand_prince54");
+    const double period = sn.sample_rate_hz > 0.0 ? 1.0 / sn.sample_rate_hz : setup.integrator.step;
+    latency_in_samples(sn.latency_s, period);  // throws with the rounding advice
+  }
+  require(positive_limit(a.max_force), "realism.actuation.max_force: must be > 0, got ",
+          a.max_force);
+  require(positive_limit(a.max_torque), "realism.actuation.max_torque: must be > 0, got ",
+          a.max_torque);
+  require(positive_limit(a.max_speed), "realism.actuation.max_speed: must be > 0, got ",
+          a.max_speed);
+  require(positive_limit(a.max_turn_rate), "realism.actuation.max_turn_rate: must be > 0, got ",
+          a.max_turn_rate);
+  require(std::isfinite(a.time_constant) && a.time_constant >= 0.0,
+          "realism.actuation.time_constant: must be >= 0, got ", a.time_constant);
+  require(std::isfinite(a.virtual_mass) && a.virtual_mass >= 0.0,
+          "realism.actuation.virtual_mass: must be >= 0 (0 = nominal), got ", a.virtual_mass);
+  require(std::isfinite(a.virtual_inertia) && a.virtual_inertia >= 0.0,
+          "realism.actuation.virtual_inertia: must be >= 0 (0 = nominal), got ",
+          a.virtual_inertia);
+  require(std::isfinite(p.linear_friction) && p.linear_friction >= 0.0,
+          "realism.plant.linear_friction: must be >= 0, got ", p.linear_friction);
+  require(std::isfinite(p.angular_friction) && p.angular_friction >= 0.0,
+          "realism.plant.angular_friction: must be >= 0, got ", p.angular_friction);
+  require(std::isfinite(p.linear_offset) && std::isfinite(p.angular_offset),
+          "realism.plant: offsets must be finite");
+  require(positive(p.mass_scale), "realism.plant.mass_scale: must be > 0, got ", p.mass_scale);
+  const bool needs_unicycle = a.active() || p.active();
+  for (std::size_t i = 0; i < setup.robots.size(); ++i) {
+    const RobotModel& m = *setup.robots[i].model;
+    if (needs_unicycle) {
+      require(m.name() == "unicycle", "realism.actuation / realism.plant: supported for unicycle "
+              "robots only, robots[", i, "] is ", m.name());
+    }
+    if (sn.fov_deg < 360.0) {
+      require(has_state(m, "phi"), "realism.sensing.fov_deg: needs a heading, robots[", i, "] (",
+              m.name(), ") has no state phi");
+    }
+    if (r.projection.enabled) {
+      try {
+        r.projection.bounds.validate(m.num_params());
+      } catch (const InvalidArgument& e) {
+        require(false, "realism.", e.what(), " (robots[", i, "])");
+      }
+    }
+  }
+  if (a.command == CommandPath::kVelocity) {
+    require(rk4 || setup.controller.mode == ControllerTiming::kSampled,
+            "realism.actuation.command: velocity with a continuous controller needs integrator "
+            "rk4 (the virtual dynamics (10) advance once per step)");
+  }
+}
 
 }  // namespace
 
@@ -64,6 +150,7 @@ void SimulationSetup::validate() const {
           stop.divergence_bound);
   require(positive(output.rate_hz), "simulation.output_rate_hz: must be > 0, got ",
           output.rate_hz);
+  validate_realism(*this);
   double last = 0.0;
   for (std::size_t k = 0; k < events.size(); ++k) {
     const RelocateEvent& e = events[k];

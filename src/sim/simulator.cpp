@@ -4,10 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/integrators.hpp"
+#include "rendezvous/sim/sensor_pipeline.hpp"
+#include "rendezvous/vehicle/velocity_tracking_unicycle.hpp"
+#include "rendezvous/vehicle/virtual_unicycle.hpp"
 
 namespace rendezvous {
 namespace {
@@ -39,7 +44,53 @@ class ClosedLoop {
     for (int i = 0; i < n; ++i) meas_[i].resize(s.graph->degree(i));
     held_u_.resize(n);
     held_theta_dot_.resize(n);
+    // Realism (docs/realism.md); every branch below is skipped when it is off.
+    const RealismSettings& re = s.realism;
+    velocity_ = re.actuation.command == CommandPath::kVelocity;
+    saturate_u_ = std::isfinite(re.actuation.max_force) || std::isfinite(re.actuation.max_torque);
+    speed_limit_ = !velocity_ && (std::isfinite(re.actuation.max_speed) ||
+                                  std::isfinite(re.actuation.max_turn_rate));
+    friction_ = re.plant.linear_friction != 0.0 || re.plant.angular_friction != 0.0;
+    offsets_ = !velocity_ && (re.plant.linear_offset != 0.0 || re.plant.angular_offset != 0.0);
+    project_ = re.projection.enabled;
+    heading_.assign(n, std::numeric_limits<double>::quiet_NaN());
+    phi_idx_.assign(n, -1);
+    for (int i = 0; i < n; ++i) {
+      const auto names = s.robots[i].model->state_names();
+      for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == "phi") phi_idx_[i] = static_cast<int>(k);
+    }
+    if (velocity_) {
+      const VelocityLimits limits{re.actuation.max_speed, re.actuation.max_turn_rate};
+      eta_.resize(n);
+      for (int i = 0; i < n; ++i) {
+        const auto* uni = dynamic_cast<const UnicycleModel*>(s.robots[i].model.get());
+        const UnicycleParameters& up = uni->parameters();
+        // The virtual inertia is the controller's design (VirtualUnicycle); the
+        // default is the nominal robot, i.e. the mass before mass_scale.
+        VirtualUnicycle::Parameters vp;
+        vp.mass = re.actuation.virtual_mass > 0.0 ? re.actuation.virtual_mass
+                                                  : up.mass / re.plant.mass_scale;
+        vp.inertia = re.actuation.virtual_inertia > 0.0 ? re.actuation.virtual_inertia : up.inertia;
+        vp.limits = limits;
+        virtual_.emplace_back(vp);
+        VelocityTrackingUnicycle::Parameters pp;
+        pp.time_constant = re.actuation.time_constant;
+        pp.head_offset = up.head_offset;
+        pp.limits = limits;
+        pp.linear_offset = re.plant.linear_offset;
+        pp.angular_offset = re.plant.angular_offset;
+        plant_.emplace_back(pp);
+        eta_[i] = s.robots[i].initial_state.tail<2>();
+      }
+    }
   }
+
+  bool velocity_path() const { return velocity_; }
+  /// Measurements are written by a SensorPipeline instead of sense().
+  void use_external_measurements() { external_meas_ = true; }
+  std::vector<std::vector<NeighbourMeasurement>>& measurements() { return meas_; }
+  const std::vector<double>& heading() const { return heading_; }
 
   int num_robots() const { return static_cast<int>(s_.robots.size()); }
   int size() const { return size_; }
@@ -69,7 +120,15 @@ class ClosedLoop {
     for (int i = 0; i < num_robots(); ++i) {
       const auto xi = x(y, i);
       q_[i] = s_.robots[i].model->q(xi);
-      qd_[i] = s_.robots[i].model->qd(xi);
+      if (offsets_) {  // the true motion includes the wheel-speed offsets
+        Eigen::VectorXd xt = xi;
+        xt[3] += s_.realism.plant.linear_offset;
+        xt[4] += s_.realism.plant.angular_offset;
+        qd_[i] = s_.robots[i].model->qd(xt);
+      } else {
+        qd_[i] = s_.robots[i].model->qd(xi);
+      }
+      if (phi_idx_[i] >= 0) heading_[i] = xi[phi_idx_[i]];
     }
   }
 
@@ -123,13 +182,60 @@ class ClosedLoop {
   void control(const Eigen::VectorXd& y, const EdgeModes& modes,
                std::vector<ControllerOutput>& out, std::vector<Eigen::VectorXd>& u) const {
     kinematics(y);
-    sense(modes);
+    if (!external_meas_) sense(modes);
     out.resize(num_robots());
     u.resize(num_robots());
     for (int i = 0; i < num_robots(); ++i) {
-      const auto xi = x(y, i);
-      out[i] = controllers_[i].compute(xi, meas_[i], theta_hat(y, i));
-      u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
+      if (velocity_) {
+        // Section V: the law runs on the robot's pose and the virtual velocity eta.
+        Eigen::VectorXd xc = x(y, i);
+        xc.tail<2>() = eta_[i];
+        out[i] = controllers_[i].compute(xc, meas_[i], theta_hat(y, i));
+        u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
+      } else {
+        const auto xi = x(y, i);
+        out[i] = controllers_[i].compute(xi, meas_[i], theta_hat(y, i));
+        u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
+      }
+      if (saturate_u_) saturate(u[i]);
+      if (project_) {
+        out[i].theta_hat_dot =
+            project_theta_rate(s_.realism.projection.bounds, theta_hat(y, i), out[i].theta_hat_dot);
+      }
+    }
+  }
+
+  /// Velocity path: one step of the virtual dynamics (10) with saturation, at the
+  /// start of every control interval of length dt; the new eta is the command.
+  void velocity_update(const Eigen::VectorXd& y, const EdgeModes& modes, double dt) {
+    control(y, modes, scratch_out_, scratch_u_);
+    for (int i = 0; i < num_robots(); ++i) {
+      eta_[i] = virtual_[i].step(eta_[i], scratch_u_[i].head<2>(), dt);
+      held_u_[i] = scratch_u_[i];
+      held_theta_dot_[i] = scratch_out_[i].theta_hat_dot;
+    }
+  }
+
+  /// A zero time constant: the robot moves with the command at once.
+  void apply_exact_velocity(Eigen::VectorXd& y) const {
+    if (!velocity_ || s_.realism.actuation.time_constant > 0.0) return;
+    for (int i = 0; i < num_robots(); ++i)
+      x_mut(y, i).tail<2>() = plant_[i].exact_velocity(eta_[i]);
+  }
+
+  /// After an accepted step: speed limits of the force path and theta_hat bounds.
+  void enforce_bounds(Eigen::VectorXd& y) const {
+    const ActuationRealism& a = s_.realism.actuation;
+    for (int i = 0; i < num_robots(); ++i) {
+      if (speed_limit_) {
+        auto xi = x_mut(y, i);
+        xi[3] = std::clamp(xi[3], -a.max_speed, a.max_speed);
+        xi[4] = std::clamp(xi[4], -a.max_turn_rate, a.max_turn_rate);
+      }
+      if (project_) {
+        auto th = y.segment(th_off_[i], s_.robots[i].model->num_params());
+        clamp_theta(s_.realism.projection.bounds, th);
+      }
     }
   }
 
@@ -149,9 +255,43 @@ class ClosedLoop {
       const RobotModel& m = *s_.robots[i].model;
       const Eigen::VectorXd& u = sampled ? held_u_[i] : scratch_u_[i];
       const Eigen::VectorXd& thd = sampled ? held_theta_dot_[i] : scratch_out_[i].theta_hat_dot;
-      dy.segment(x_off_[i], m.num_states()) = m.state_derivative(x(y, i), u);
+      if (velocity_) {
+        dy.segment<5>(x_off_[i]) = plant_[i].derivative(x(y, i), eta_[i]);
+      } else if (friction_ || speed_limit_ || offsets_) {
+        dy.segment(x_off_[i], m.num_states()) = plant_derivative(i, x(y, i), u);
+      } else {
+        dy.segment(x_off_[i], m.num_states()) = m.state_derivative(x(y, i), u);
+      }
       dy.segment(th_off_[i], m.num_params()) = thd;
     }
+  }
+
+  /// Force path with plant mismatch and speed limits (unicycle state
+  /// [x_o, y_o, phi, v, omega], u = [force, torque]).
+  Eigen::VectorXd plant_derivative(int i, const Eigen::Ref<const Eigen::VectorXd>& xi,
+                                   const Eigen::VectorXd& u) const {
+    const PlantMismatch& p = s_.realism.plant;
+    const ActuationRealism& a = s_.realism.actuation;
+    Eigen::VectorXd ua = u;
+    ua[0] -= p.linear_friction * xi[3];   // unmodelled viscous friction
+    ua[1] -= p.angular_friction * xi[4];
+    Eigen::VectorXd dx = s_.robots[i].model->state_derivative(xi, ua);
+    if (offsets_) {  // wheel-speed offsets: the robot moves with v + b_v, omega + b_w
+      dx[0] += p.linear_offset * std::cos(xi[2]);
+      dx[1] += p.linear_offset * std::sin(xi[2]);
+      dx[2] += p.angular_offset;
+    }
+    if (speed_limit_) {  // the motors cannot go faster: no acceleration beyond the limit
+      if (std::abs(xi[3]) >= a.max_speed && dx[3] * xi[3] > 0.0) dx[3] = 0.0;
+      if (std::abs(xi[4]) >= a.max_turn_rate && dx[4] * xi[4] > 0.0) dx[4] = 0.0;
+    }
+    return dx;
+  }
+
+  void saturate(Eigen::VectorXd& u) const {
+    const ActuationRealism& a = s_.realism.actuation;
+    u[0] = std::clamp(u[0], -a.max_force, a.max_force);
+    if (u.size() > 1) u[1] = std::clamp(u[1], -a.max_torque, a.max_torque);
   }
 
   const std::vector<Eigen::VectorXd>& held_u() const { return held_u_; }
@@ -168,18 +308,56 @@ class ClosedLoop {
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;
   std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;
+  bool external_meas_ = false;
+  bool velocity_ = false, saturate_u_ = false, speed_limit_ = false, friction_ = false;
+  bool offsets_ = false, project_ = false;
+  mutable std::vector<double> heading_;
+  std::vector<int> phi_idx_;
+  std::vector<VirtualUnicycle> virtual_;
+  std::vector<VelocityTrackingUnicycle> plant_;
+  std::vector<Eigen::Vector2d> eta_;
 };
 
 /// Runs one simulation; all mutable run data lives here, not in the Simulator.
 class Run {
  public:
   Run(const SimulationSetup& s, const Simulator::Progress& progress)
-      : s_(s), loop_(s), progress_(progress) {}
+      : s_(s), loop_(s), progress_(progress) {
+    const SensingRealism& sr = s.realism.sensing;
+    if (sr.active()) {
+      sense_period_ = sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step;
+      pipeline_.emplace(*s.graph, sr, sense_period_, s.realism.seed,
+                        s.robots.front().model->num_dofs());
+      loop_.use_external_measurements();
+    }
+    bounded_ = s.realism.projection.enabled ||
+               (s.realism.actuation.command == CommandPath::kForce &&
+                (std::isfinite(s.realism.actuation.max_speed) ||
+                 std::isfinite(s.realism.actuation.max_turn_rate)));
+  }
 
   RunResult execute();
 
  private:
   bool sampled() const { return s_.controller.mode == ControllerTiming::kSampled; }
+  /// Inputs are held over an interval: the sampled controller, or the velocity
+  /// path (its virtual dynamics advance once per interval).
+  bool held() const { return sampled() || loop_.velocity_path(); }
+
+  /// One sample of the sensor pipeline at time t from the state y.
+  void sense_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
+    loop_.kinematics(y);
+    const SensorWorld world{loop_.q(), loop_.qd(), loop_.heading(), modes};
+    const SensorSampleReport rep = pipeline_->sample(t, world, loop_.measurements());
+    RunSummary& sum = result_.summary;
+    ++sum.sensor_samples;
+    sum.max_sensing_components = std::max(sum.max_sensing_components, rep.components);
+    if (rep.components > 1) {
+      if (!sum.sensing_disconnected) sum.first_disconnected_time = t;
+      sum.sensing_disconnected = true;
+      sum.disconnected_duration += sense_period_;
+    }
+  }
   double delta() const { return s_.sensing.delta; }
   bool ideal() const { return s_.sensing.delta == 0.0; }
 
@@ -254,6 +432,10 @@ class Run {
   std::vector<Eigen::VectorXd> u_;
   double last_V_ = kInf;
   bool last_all_active_ = false;
+  std::optional<SensorPipeline> pipeline_;
+  std::vector<int> v_idx_, w_idx_;
+  double sense_period_ = kInf;
+  bool bounded_ = false;
 };
 
 void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
@@ -261,7 +443,7 @@ void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   std::vector<ControllerOutput> out;
   std::vector<Eigen::VectorXd> u;
   loop_.control(y, modes, out, u);
-  if (sampled()) u = loop_.held_u();
+  if (held()) u = loop_.held_u();
   TeamSample sample;
   sample.t = t;
   sample.V = lyapunov(y, out, &sample.V_dot);
@@ -305,6 +487,26 @@ void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   for (int i = 0; i < loop_.num_robots(); ++i) {
     sum.peak_speed[i] = std::max(sum.peak_speed[i], loop_.qd()[i].norm());
     sum.max_theta_hat_norm[i] = std::max(sum.max_theta_hat_norm[i], loop_.theta_hat(y, i).norm());
+    if (v_idx_[i] >= 0) {
+      const auto xi = loop_.x(y, i);
+      sum.peak_linear_speed[i] = std::max(sum.peak_linear_speed[i], std::abs(xi[v_idx_[i]]));
+      if (w_idx_[i] >= 0)
+        sum.peak_angular_speed[i] = std::max(sum.peak_angular_speed[i], std::abs(xi[w_idx_[i]]));
+    }
+  }
+  // The input applied at this time: the held one, or (continuous law with
+  // saturation) the law evaluated at the step end.
+  if (held() || s_.realism.actuation.active()) {
+    std::vector<ControllerOutput> out;
+    std::vector<Eigen::VectorXd> u;
+    if (!held()) loop_.control(y, modes, out, u);
+    const std::vector<Eigen::VectorXd>& applied = held() ? loop_.held_u() : u;
+    for (int i = 0; i < loop_.num_robots(); ++i) {
+      if (applied[i].size() == 0) continue;
+      if (sum.peak_input[i].size() != applied[i].size())
+        sum.peak_input[i] = Eigen::VectorXd::Zero(applied[i].size());
+      sum.peak_input[i] = sum.peak_input[i].cwiseMax(applied[i].cwiseAbs());
+    }
   }
   const bool flag = rendezvous_flag(modes);
   if (flag && !sum.rendezvous_reached) {
@@ -316,7 +518,7 @@ void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   // V of (7) is non-increasing while every edge is active (the bearings are then
   // the ideal ones (2)) and the law is continuous; checked step by step.
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
-  if (!sampled() && all_active) {
+  if (!held() && !pipeline_ && all_active) {
     std::vector<ControllerOutput> out;
     std::vector<Eigen::VectorXd> u;
     loop_.control(y, modes, out, u);
@@ -339,6 +541,18 @@ RunResult Run::execute() {
   const int n = loop_.num_robots();
   sum.peak_speed.assign(n, 0.0);
   sum.max_theta_hat_norm.assign(n, 0.0);
+  sum.peak_linear_speed.assign(n, 0.0);
+  sum.peak_angular_speed.assign(n, 0.0);
+  sum.peak_input.assign(n, Eigen::VectorXd());
+  v_idx_.assign(n, -1);
+  w_idx_.assign(n, -1);
+  for (int i = 0; i < n; ++i) {
+    const auto names = s_.robots[i].model->state_names();
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (names[k] == "v") v_idx_[i] = static_cast<int>(k);
+      if (names[k] == "omega") w_idx_[i] = static_cast<int>(k);
+    }
+  }
   merged_.assign(loop_.num_edges(), 0);
 
   Eigen::VectorXd y = loop_.initial_state();
@@ -356,7 +570,7 @@ RunResult Run::execute() {
   double last_event_time = -1.0;
 
   const OdeRhs f = [&](double, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
-    loop_.rhs(yy, modes, sampled(), dy);
+    loop_.rhs(yy, modes, held(), dy);
   };
 
   auto finish_early = [&](RunStatus status, int robot, double when, const std::string& msg) {
@@ -405,12 +619,27 @@ RunResult Run::execute() {
   std::vector<ControllerOutput> out;
   std::vector<Eigen::VectorXd> u;
   auto do_tick = [&]() {
+    if (loop_.velocity_path()) {
+      loop_.velocity_update(y, modes, tick_period);
+      loop_.apply_exact_velocity(y);
+      return;
+    }
     loop_.control(y, modes, out, u);
     loop_.hold(out, u);
   };
+  long next_sense = 1;
 
   apply_events();
+  if (pipeline_) sense_sample(0.0, y, modes);
   if (sampled()) do_tick();
+  // Velocity path with a continuous law: the first interval's command.
+  const bool velocity_per_step = loop_.velocity_path() && !sampled();
+  bool velocity_fresh = false;  // the command for the coming step is already computed
+  if (velocity_per_step) {
+    loop_.velocity_update(y, modes, s_.integrator.step);
+    loop_.apply_exact_velocity(y);
+    velocity_fresh = true;
+  }
   record(0.0, y, modes);
   track(0.0, y, modes);
   if (rendezvous_flag(modes)) flag_since = 0.0;
@@ -429,6 +658,7 @@ RunResult Run::execute() {
     double boundary = std::min(T, static_cast<double>(next_out) * out_period);
     if (sampled()) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
     if (next_event < s_.events.size()) boundary = std::min(boundary, s_.events[next_event].time);
+    if (pipeline_) boundary = std::min(boundary, static_cast<double>(next_sense) * sense_period_);
 
     double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
     bool to_boundary = false;
@@ -442,6 +672,13 @@ RunResult Run::execute() {
     }
 
     if (step > 0.0) {
+      if (velocity_per_step) {
+        if (!velocity_fresh) {
+          loop_.velocity_update(y, modes, step);
+          loop_.apply_exact_velocity(y);
+        }
+        velocity_fresh = false;
+      }
       if (adaptive) {
         const double err = dp.step(f, t, y, step, y_new, s_.integrator.rtol, s_.integrator.atol);
         if (err > 1.0 && step > s_.integrator.min_step) {
@@ -457,6 +694,7 @@ RunResult Run::execute() {
         rk4.step(f, t, y, step, y_new);
       }
 
+      if (bounded_) loop_.enforce_bounds(y_new);
       std::string why;
       const int bad = check_divergence(y_new, why);
       if (bad >= 0) {
@@ -532,6 +770,11 @@ RunResult Run::execute() {
         track(t, y, modes);
         last_all_active_ = false;
       }
+      if (pipeline_ && t >= static_cast<double>(next_sense) * sense_period_ - 1e-12) {
+        sense_sample(t, y, modes);
+        dp.invalidate();
+        while (static_cast<double>(next_sense) * sense_period_ <= t + 1e-12) ++next_sense;
+      }
       if (sampled() && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
         do_tick();
         dp.invalidate();
@@ -578,10 +821,22 @@ RunResult Run::execute() {
 
 }  // namespace
 
-Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) { setup_.validate(); }
+Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
+  setup_.validate();
+  plant_setup_ = setup_;
+  // Plant mismatch: the true mass differs from the scenario's nominal one.
+  const double scale = setup_.realism.plant.mass_scale;
+  if (scale != 1.0) {
+    for (RobotSetup& r : plant_setup_.robots) {
+      Eigen::VectorXd theta = r.model->theta();
+      theta[0] *= scale;  // unicycle theta = [m, I/l^2]: only m changes
+      r.model = std::shared_ptr<const RobotModel>(r.model->with_theta(theta));
+    }
+  }
+}
 
 RunResult Simulator::run(const Progress& progress) const {
-  Run run(setup_, progress);
+  Run run(plant_setup_, progress);
   return run.execute();
 }
 

@@ -64,6 +64,16 @@ struct RunSummary {
   double final_spread = 0.0;
   std::vector<double> peak_speed;  ///< per robot, max |qd| over all steps
   std::vector<double> max_theta_hat_norm;  ///< per robot
+  std::vector<double> peak_linear_speed;   ///< per robot, max |v| (models with a state "v"), else 0
+  std::vector<double> peak_angular_speed;  ///< per robot, max |omega| (state "omega"), else 0
+  std::vector<Eigen::VectorXd> peak_input; ///< per robot, component-wise max |u| applied at step ends
+  /// Sensing limits (range, field of view): the sensed graph split into several
+  /// components at some sample (docs/realism.md).
+  bool sensing_disconnected = false;
+  std::optional<double> first_disconnected_time;
+  double disconnected_duration = 0.0;  ///< total time over samples with > 1 component [s]
+  int max_sensing_components = 1;
+  long sensor_samples = 0;             ///< samples taken by the sensor pipeline (0 = ideal sensing)
   bool lyapunov_nonincreasing = true;  ///< V non-increasing over every step with no edge switch
   double lyapunov_max_increase = 0.0;  ///< largest V(t+h) - V(t) over steps with no edge switch
   long edge_switches = 0;

@@ -10,6 +10,7 @@
 #include "rendezvous/control/adaptive_rendezvous_controller.hpp"
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/model/robot_model.hpp"
+#include "rendezvous/sim/realism.hpp"
 
 namespace rendezvous {
 
@@ -93,6 +94,7 @@ struct SimulationSetup {
   std::vector<RelocateEvent> events;  ///< sorted by time by validate()'s caller or not: validate rejects unsorted
   StopSettings stop;
   OutputSettings output;
+  RealismSettings realism;  ///< real-world sensing, actuation and plant; all off by default
 
   void validate() const;
 };

@@ -24,6 +24,7 @@ class Simulator {
 
  private:
   SimulationSetup setup_;
+  SimulationSetup plant_setup_;  ///< setup_ with the true (mismatched) plant models
 };
 
 }  // namespace rendezvous
