@@ -25,7 +25,8 @@ file(GLOB RENDEZVOUS_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/sensing/*.cpp
      ${PROJECT_SOURCE_DIR}/src/control/*.cpp
      ${PROJECT_SOURCE_DIR}/src/vehicle/*.cpp
-     ${PROJECT_SOURCE_DIR}/src/sim/*.cpp)
+     ${PROJECT_SOURCE_DIR}/src/sim/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/fast/*.cpp)
 add_library(rendezvous ${RENDEZVOUS_CORE_SOURCES})
 add_library(rendezvous::rendezvous ALIAS rendezvous)
 target_compile_features(rendezvous PUBLIC cxx_std_20)
@@ -57,6 +58,11 @@ add_subdirectory(python)
 
 if(RENDEZVOUS_BUILD_APPS)
   add_subdirectory(apps)
+endif()
+
+option(RENDEZVOUS_BUILD_DEPLOY "Build the DDS deployment" ON)
+if(RENDEZVOUS_BUILD_DEPLOY)
+  add_subdirectory(deploy)
 endif()
 
 if(RENDEZVOUS_BUILD_TESTS)

@@ -1,0 +1,62 @@
+# The DDS deployment (issue 7): one controller process per robot, a bearing
+# service (the motion-capture role of Section V), a fleet simulator and a
+# launcher, talking ROS 2-compatible DDS through eProsima Fast DDS.
+#
+# Types are generated at build time from deploy/idl/*.idl with fastddsgen
+# (-typeros2 for ROS 2 type names, -cs for the pose/Pose clash); the generated
+# code lives in the build tree only.
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
+
+set(RENDEZVOUS_DEPLOY_IDL
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/ros2_std.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/idl/rendezvous_msgs.idl)
+set(RENDEZVOUS_DEPLOY_GEN_DIR ${CMAKE_CURRENT_BINARY_DIR}/generated)
+set(RENDEZVOUS_DEPLOY_GEN_SOURCES)
+foreach(idl ${RENDEZVOUS_DEPLOY_IDL})
+  get_filename_component(stem ${idl} NAME_WE)
+  list(APPEND RENDEZVOUS_DEPLOY_GEN_SOURCES
+    ${RENDEZVOUS_DEPLOY_GEN_DIR}/${stem}.cxx
+    ${RENDEZVOUS_DEPLOY_GEN_DIR}/${stem}PubSubTypes.cxx)
+endforeach()
+set(RENDEZVOUS_DEPLOY_GEN_HEADERS ${RENDEZVOUS_DEPLOY_GEN_SOURCES})
+list(TRANSFORM RENDEZVOUS_DEPLOY_GEN_HEADERS REPLACE "\\.cxx$" ".h")
+add_custom_command(
+  OUTPUT ${RENDEZVOUS_DEPLOY_GEN_SOURCES} ${RENDEZVOUS_DEPLOY_GEN_HEADERS}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${RENDEZVOUS_DEPLOY_GEN_DIR}
+  COMMAND ${FASTDDSGEN_EXECUTABLE} -typeros2 -cs -replace -d ${RENDEZVOUS_DEPLOY_GEN_DIR}
+          ${RENDEZVOUS_DEPLOY_IDL}
+  DEPENDS ${RENDEZVOUS_DEPLOY_IDL}
+  COMMENT "fastddsgen: ROS 2 and rendezvous_msgs types"
+  VERBATIM)
+
+# Generated types: compiled without the project's warning flags.
+add_library(rendezvous_deploy_types STATIC ${RENDEZVOUS_DEPLOY_GEN_SOURCES})
+target_include_directories(rendezvous_deploy_types PUBLIC ${RENDEZVOUS_DEPLOY_GEN_DIR})
+target_link_libraries(rendezvous_deploy_types PUBLIC fastcdr fastrtps)
+target_compile_features(rendezvous_deploy_types PUBLIC cxx_std_20)
+set_target_properties(rendezvous_deploy_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+file(GLOB RENDEZVOUS_DEPLOY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(rendezvous_deploy STATIC ${RENDEZVOUS_DEPLOY_SOURCES})
+add_library(rendezvous::deploy ALIAS rendezvous_deploy)
+target_include_directories(rendezvous_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(rendezvous_deploy PUBLIC rendezvous::rendezvous rendezvous_deploy_types
+                                               yaml-cpp Threads::Threads)
+target_compile_features(rendezvous_deploy PUBLIC cxx_std_20)
+target_compile_options(rendezvous_deploy PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(rendezvous_fleet apps/rendezvous_fleet_main.cpp)
+set_target_properties(rendezvous_fleet PROPERTIES OUTPUT_NAME rendezvous-fleet)
+target_link_libraries(rendezvous_fleet PRIVATE rendezvous::deploy CLI11::CLI11)
+target_compile_options(rendezvous_fleet PRIVATE -Wall -Wextra -Wpedantic)
+install(TARGETS rendezvous_fleet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(RENDEZVOUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/deploy ${CMAKE_CURRENT_BINARY_DIR}/tests)
+endif()

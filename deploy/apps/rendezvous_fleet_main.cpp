@@ -1,0 +1,93 @@
+// rendezvous-fleet: the DDS deployment of the bearing-only adaptive rendezvous
+// law (issue 7). Thin: parse, load the configuration, run, map to an exit code.
+//   0 success, 1 runtime failure, 2 bad configuration or arguments.
+#include <unistd.h>
+
+#include <climits>
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "rendezvous_deploy/config.hpp"
+#include "rendezvous_deploy/processes.hpp"
+
+namespace rd = rendezvous::deploy;
+
+namespace {
+std::string self_exe() {
+  char buf[PATH_MAX];
+  const ssize_t n = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return "rendezvous-fleet";
+  buf[n] = '\0';
+  return buf;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rendezvous-fleet: one controller process per robot over ROS 2-compatible DDS"};
+  app.require_subcommand(1);
+  std::string config_path;
+  double duration = 0.0;
+  int domain = -1;
+  auto common = [&](CLI::App* sub, bool positional) {
+    if (positional) sub->add_option("config", config_path, "fleet configuration (YAML)")->required();
+    else sub->add_option("--config,config", config_path, "fleet configuration (YAML)")->required();
+    sub->add_option("--duration", duration, "stop after this many seconds (0: until SIGINT/SIGTERM)");
+    sub->add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID, else 0)");
+  };
+  auto* up = app.add_subcommand("up", "start the simulator (if enabled), the bearing service and one agent per robot");
+  common(up, true);
+  auto* bs = app.add_subcommand("bearing-service", "motion-capture role: poses in, bearings + rendezvous status out");
+  common(bs, false);
+  std::string robot;
+  auto* agent = app.add_subcommand("agent", "one robot's controller: bearings in, cmd_vel out");
+  common(agent, false);
+  agent->add_option("--robot", robot, "robot name from the configuration")->required();
+  auto* sim = app.add_subcommand("sim", "fleet simulator: N TurtleBot3 Burgers, motion capture, odometry");
+  common(sim, false);
+  std::vector<double> pose;
+  auto* relocate = app.add_subcommand("relocate", "move one simulated robot (Experiment 2's disturbance)");
+  common(relocate, false);
+  relocate->add_option("--robot", robot, "robot name")->required();
+  relocate->add_option("--pose", pose, "centroid pose x y yaw")->expected(3)->required();
+  auto* validate = app.add_subcommand("validate", "check a configuration and print a summary");
+  validate->add_option("config", config_path, "fleet configuration (YAML)")->required();
+  double rate = 100.0;
+  auto* bench = app.add_subcommand("bench-latency", "benchmark: mocap pose in -> cmd_vel out (not a test)");
+  common(bench, true);
+  bench->add_option("--rate", rate, "pose rate per robot [Hz]");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  }
+  rd::ProcessOptions opts;
+  opts.duration = duration;
+  if (domain >= 0) opts.domain = domain;
+  try {
+    const rd::FleetConfig config = rd::load_fleet_config(config_path);
+    if (*validate) {
+      std::cout << config_path << ": ok: fleet '" << config.name << "', " << config.num_robots() << " robots, "
+                << config.edges.size() << " edges, a_ij " << config.weight << ", delta " << config.sensing.delta
+                << ", cmd_vel " << (config.topics.cmd_vel_type == rd::CmdVelType::kTwist ? "Twist" : "TwistStamped")
+                << ", simulator " << (config.simulator.enabled ? "on" : "off") << "\n";
+      return 0;
+    }
+    (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists
+    if (*up) return rd::run_fleet_up(config_path, config, opts, self_exe());
+    if (*bs) return rd::run_bearing_service(config, opts);
+    if (*agent) return rd::run_agent(config, robot, opts);
+    if (*sim) return rd::run_simulator(config, opts);
+    if (*relocate) return rd::send_relocate(config, robot, {pose[0], pose[1], pose[2]}, opts);
+    if (*bench) return rd::run_latency_bench(config_path, config, opts, self_exe(), rate);
+  } catch (const rd::ConfigError& e) {
+    std::cerr << "rendezvous-fleet: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "rendezvous-fleet: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,106 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "rendezvous/control/adaptive_rendezvous_controller.hpp"
+#include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/vehicle/virtual_unicycle.hpp"
+#include "rendezvous_deploy/config.hpp"
+
+namespace rendezvous::deploy {
+
+/// One neighbour entry as the agent receives it (decoded from the wire).
+struct ReceivedBearing {
+  std::string neighbour;
+  bool valid = false;
+  bool active = false;
+  Eigen::Vector2d g = Eigen::Vector2d::Zero();
+  Eigen::Vector2d g_dot = Eigen::Vector2d::Zero();
+};
+
+/// A decoded bearing message for one robot.
+struct ReceivedMeasurements {
+  std::string robot;
+  double stamp = 0.0;
+  bool pose_valid = false;
+  double heading = 0.0;
+  double turn_rate = 0.0;
+  std::vector<ReceivedBearing> neighbours;
+};
+
+enum class InputVerdict {
+  kAccepted,
+  kWrongRobot,         ///< addressed to another robot
+  kWrongSize,          ///< neighbour count differs from the configured N_i
+  kUnknownNeighbour,   ///< a neighbour name not in N_i
+  kNonFinite,
+  kDuplicate,          ///< stamp equal to the last accepted one
+  kReordered,          ///< stamp older than the last accepted one
+  kPoseInvalid,        ///< the motion-capture role marked our own pose stale
+};
+const char* to_string(InputVerdict v);
+
+/// The state an agent owns (drake-style Context): virtual velocity eta = (v, omega)
+/// of VirtualUnicycle, theta_hat of (21), and the newest accepted stamp.
+struct AgentState {
+  Eigen::Vector2d eta = Eigen::Vector2d::Zero();
+  Eigen::Vector2d theta_hat = Eigen::Vector2d::Zero();
+  bool has_stamp = false;
+  double last_stamp = 0.0;
+};
+
+struct AgentStep {
+  InputVerdict verdict = InputVerdict::kAccepted;
+  Eigen::Vector2d command = Eigen::Vector2d::Zero();  ///< saturated (v, omega)
+  double dt = 0.0;
+  int active_bearings = 0;
+};
+
+/// Robot i's controller without the middleware: checks one bearing message
+/// against the configuration, evaluates law (21) on
+/// x = [0, 0, phi, v, omega], maps tau to u = J^{-T} tau (NOTES item 5), steps the
+/// virtual dynamics (10) with saturation and integrates theta_hat_dot. Immutable;
+/// the state is passed in.
+class AgentCore {
+ public:
+  AgentCore(const FleetConfig& config, const std::string& robot);
+
+  const std::string& robot() const { return robot_; }
+  const std::vector<std::string>& neighbour_names() const { return neighbour_names_; }
+  AgentState initial_state() const;
+
+  /// Validates `in` and, when accepted, advances `state` by dt = stamp - last
+  /// stamp (clamped to [0, max_step]; the first accepted sample only sets the
+  /// stamp). `measured_heading`/`measured_turn_rate` override the message's when
+  /// the heading comes from odometry. Rejections leave `state` unchanged; an
+  /// accepted message with pose_valid false is a kPoseInvalid rejection.
+  AgentStep step(AgentState& state, const ReceivedMeasurements& in,
+                 std::optional<Eigen::Vector2d> measured_heading_rate = std::nullopt) const;
+
+  /// Resets the virtual velocity after a fault (the robot is stopped).
+  static void stop(AgentState& state) { state.eta.setZero(); state.has_stamp = false; }
+
+ private:
+  std::string robot_;
+  std::vector<std::string> neighbour_names_;
+  std::vector<double> a_ij_;
+  AgentConfig cfg_;
+  std::shared_ptr<const UnicycleModel> structure_;
+  AdaptiveRendezvousController controller_;
+  VirtualUnicycle virtual_;
+};
+
+/// theta_hat state file: "robot <name>\ntheta_hat <m> <I/l^2>\n". Written to a
+/// temporary file and renamed, so a crash never leaves a torn file.
+void save_theta_hat(const std::string& path, const std::string& robot, const Eigen::Vector2d& theta_hat);
+/// The persisted theta_hat, or nullopt with `why` set (missing file, other robot,
+/// malformed or non-finite content).
+std::optional<Eigen::Vector2d> load_theta_hat(const std::string& path, const std::string& robot,
+                                              std::string& why);
+
+}  // namespace rendezvous::deploy

@@ -1,0 +1,151 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "rendezvous/control/adaptive_rendezvous_controller.hpp"
+#include "rendezvous/error.hpp"
+#include "rendezvous/graph/sensing_graph.hpp"
+#include "rendezvous/vehicle/velocity_limits.hpp"
+
+namespace rendezvous::deploy {
+
+/// A configuration file that cannot be used. The message names the file, the key
+/// and what was expected, e.g. "fleet.yaml: graph.edges[3]: unknown robot 'tb3_9'".
+class ConfigError : public InvalidArgument {
+ public:
+  using InvalidArgument::InvalidArgument;
+};
+
+/// Which ROS 2 message the agents publish on cmd_vel. TurtleBot3's bringup
+/// subscribes to geometry_msgs/Twist unless its `enable_stamped_cmd_vel`
+/// parameter is true, in which case it expects geometry_msgs/TwistStamped.
+enum class CmdVelType { kTwist, kTwistStamped };
+
+/// Where an agent takes its own heading and turn rate from.
+enum class HeadingSource {
+  kBearings,  ///< the motion-capture role sends them with the bearings (Section V)
+  kOdometry,  ///< the robot's own nav_msgs/Odometry
+};
+
+/// Which velocity goes into the law's own state x = [., ., phi, v, omega].
+enum class VelocitySource {
+  kVirtual,   ///< the virtual dynamics' (v, omega): the system law (21) controls (default)
+  kMeasured,  ///< v from the virtual dynamics, omega as measured (heading source)
+};
+
+enum class TransportKind {
+  kSharedMemory,  ///< Fast DDS shared memory only: one host, nothing on any NIC
+  kUdpLoopback,   ///< UDPv4 restricted to 127.0.0.1
+  kUdp,           ///< UDPv4 on the listed interfaces, unicast to initial peers
+};
+
+struct TransportConfig {
+  TransportKind kind = TransportKind::kSharedMemory;
+  std::vector<std::string> interfaces;     ///< kUdp: allowed interface addresses
+  std::vector<std::string> initial_peers;  ///< kUdp: unicast discovery peers
+};
+
+/// Topic name templates; "{robot}" is replaced by the robot name. ROS names
+/// (leading '/'); the DDS topic is "rt" + name.
+struct TopicConfig {
+  std::string cmd_vel = "/{robot}/cmd_vel";
+  CmdVelType cmd_vel_type = CmdVelType::kTwist;
+  std::string mocap_pose = "/vrpn_mocap/{robot}/pose";
+  std::string odom = "/{robot}/odom";
+  std::string bearings = "/{robot}/bearings";
+  std::string agent_status = "/{robot}/agent_status";
+  std::string rendezvous_status = "/rendezvous/status";
+  std::string relocate = "/fleet_sim/relocate";
+};
+
+struct SensingConfig {
+  double delta = 0.6;              ///< practical-bearing threshold of (22) [m]
+  double stale_timeout = 0.3;      ///< a pose older than this is stale [s]
+  double velocity_filter = 1.0;    ///< weight of the newest finite difference, (0, 1]
+  double status_rate_hz = 20.0;    ///< rendezvous status and log rows
+};
+
+struct AgentConfig {
+  ControllerGains gains{5.0, 0.5};
+  IsolatedPolicy isolated = IsolatedPolicy::kDampToRest;
+  double head_offset = 0.1;          ///< l [m] of the law's unicycle structure (11)
+  double virtual_mass = 1.0;         ///< m_v of VirtualUnicycle
+  double virtual_inertia = 2.45e-3;  ///< I_v of VirtualUnicycle
+  VelocityLimits limits{0.22, 2.84};
+  double input_timeout = 0.3;        ///< inputs older than this -> zero command + fault [s]
+  double watchdog_rate_hz = 50.0;    ///< fixed rate of the watchdog / zero commands
+  double max_step = 0.05;            ///< largest dt used for one step of the virtual dynamics [s]
+  HeadingSource heading_source = HeadingSource::kBearings;
+  VelocitySource velocity_source = VelocitySource::kVirtual;
+  Eigen::Vector2d theta_hat0 = Eigen::Vector2d::Zero();
+  bool persist_theta_hat = true;
+  std::string state_dir = "fleet_state";
+};
+
+/// Loss and delay applied by a receiver to its own robot link, in user space
+/// (for hosts without sch_netem; see docs/deployment.md).
+struct ImpairmentConfig {
+  double loss = 0.0;   ///< drop probability in [0, 1)
+  double delay = 0.0;  ///< added delay [s], >= 0
+  bool enabled() const { return loss > 0.0 || delay > 0.0; }
+};
+
+struct SimulatorConfig {
+  bool enabled = true;
+  double rate_hz = 200.0;          ///< integration rate (RK4)
+  double mocap_rate_hz = 100.0;    ///< PoseStamped rate
+  double odom_rate_hz = 50.0;
+  double time_constant = 0.1;      ///< velocity-tracking lag [s]
+  double command_timeout = 0.5;    ///< robot stops when cmd_vel is older [s]
+  double head_offset = 0.1;
+  VelocityLimits limits{0.22, 2.84};
+  std::map<std::string, Eigen::Vector3d> initial;  ///< centroid pose per robot
+};
+
+struct RelocateEvent {
+  double time = 0.0;
+  std::string robot;
+  Eigen::Vector3d pose = Eigen::Vector3d::Zero();
+};
+
+struct FleetConfig {
+  std::string source;  ///< file name, for messages
+  std::string name = "fleet";
+  std::vector<std::string> robots;
+  std::vector<std::pair<int, int>> edges;  ///< robot indices
+  double weight = 0.06;                    ///< a_ij on every edge
+  TopicConfig topics;
+  SensingConfig sensing;
+  AgentConfig agent;
+  SimulatorConfig simulator;
+  TransportConfig transport;
+  ImpairmentConfig impairment;
+  std::string log_dir = "fleet_logs";
+  std::vector<RelocateEvent> events;
+
+  int num_robots() const { return static_cast<int>(robots.size()); }
+  /// Index of a robot name, or -1.
+  int index_of(const std::string& robot) const;
+  /// The sensing graph with a_ij = weight. Validated by load_fleet_config.
+  SensingGraph graph() const;
+  /// A topic template with {robot} substituted.
+  static std::string topic_for(const std::string& pattern, const std::string& robot);
+};
+
+/// Parses and validates a fleet configuration. Throws ConfigError with a message
+/// naming the file and key on a malformed file, unknown keys or robot names,
+/// graphs naming robots that are not in `robots`, disconnected graphs and
+/// out-of-range values.
+FleetConfig load_fleet_config(const std::string& path);
+FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& source);
+
+/// ROS_DOMAIN_ID from the environment (0 when unset). Throws ConfigError when it
+/// is set but not an integer in [0, 232].
+int ros_domain_id();
+
+}  // namespace rendezvous::deploy

@@ -1,0 +1,48 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Dense>
+
+#include "rendezvous_deploy/config.hpp"
+
+namespace rendezvous::deploy {
+
+/// Common options of every fleet process.
+struct ProcessOptions {
+  double duration = 0.0;        ///< stop after this many seconds; 0 = until SIGINT/SIGTERM
+  std::optional<int> domain;    ///< overrides ROS_DOMAIN_ID
+  int domain_id() const;
+};
+
+/// The motion-capture role: subscribes to every robot's PoseStamped, publishes
+/// each robot's BearingMeasurements on each of its poses, the RendezvousStatus
+/// at sensing.status_rate_hz, and writes <log_dir>/bearing_service.csv (one row
+/// per status) and <log_dir>/bearing_service.events.log. Returns the exit code.
+int run_bearing_service(const FleetConfig& config, const ProcessOptions& options);
+
+/// One robot agent (Section V's on-board virtual controller).
+int run_agent(const FleetConfig& config, const std::string& robot, const ProcessOptions& options);
+
+/// The fleet simulator (N Burgers + motion capture + odometry).
+int run_simulator(const FleetConfig& config, const ProcessOptions& options);
+
+/// Publishes one RelocateRobot command (reliable) and waits for the simulator to
+/// acknowledge it (up to `wait` seconds). Returns 0 when delivered.
+int send_relocate(const FleetConfig& config, const std::string& robot, const Eigen::Vector3d& pose,
+                  const ProcessOptions& options, double wait = 5.0);
+
+/// `rendezvous-fleet up CONFIG`: starts the simulator (when enabled), the bearing
+/// service and one agent per robot as child processes of `self_exe`, runs the
+/// configured relocation events, and stops everything on SIGINT/SIGTERM or after
+/// the duration. Child output goes to <log_dir>/<process>.out.
+int run_fleet_up(const std::string& config_path, const FleetConfig& config,
+                 const ProcessOptions& options, const std::string& self_exe);
+
+/// Latency benchmark: mocap pose in -> cmd_vel out through a real bearing service
+/// and one agent process per robot (TwistStamped carries the pose stamp).
+int run_latency_bench(const std::string& config_path, const FleetConfig& config,
+                      const ProcessOptions& options, const std::string& self_exe, double rate_hz);
+
+}  // namespace rendezvous::deploy

@@ -1,0 +1,239 @@
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+
+#include "rendezvous_deploy/agent_core.hpp"
+#include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/processes.hpp"
+#include "rendezvous_deploy/run_log.hpp"
+#include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_msgsPubSubTypes.h"
+#include "ros2_stdPubSubTypes.h"
+
+namespace rendezvous::deploy {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+/// AgentStatus.state values (documented in AgentStatus.msg).
+enum AgentMode : std::uint8_t { kWaiting = 0, kRunning = 1, kFaultInputTimeout = 2, kShutdown = 3 };
+
+ReceivedMeasurements decode(const rendezvous_msgs::msg::BearingMeasurements& m) {
+  ReceivedMeasurements r;
+  r.robot = m.robot();
+  r.stamp = stamp_seconds(m.header().stamp());
+  r.pose_valid = m.pose_valid();
+  r.heading = m.heading();
+  r.turn_rate = m.turn_rate();
+  for (const auto& nb : m.neighbours()) {
+    ReceivedBearing b;
+    b.neighbour = nb.neighbour();
+    b.valid = nb.valid();
+    b.active = nb.active();
+    b.g = {nb.g()[0], nb.g()[1]};
+    b.g_dot = {nb.g_dot()[0], nb.g_dot()[1]};
+    r.neighbours.push_back(b);
+  }
+  return r;
+}
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+std::string fmt_wall(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+}  // namespace
+
+int run_agent(const FleetConfig& config, const std::string& robot, const ProcessOptions& options) {
+  install_stop_handlers();
+  const AgentCore core(config, robot);  // throws ConfigError for an unknown robot
+  const AgentConfig& ac = config.agent;
+  RunLog log(config.log_dir + "/agent_" + robot + ".log");
+  const double t0 = steady_seconds();
+  auto event = [&](const std::string& what) {
+    log.line(fmt_wall(wall_seconds()) + " t=" + fmt(steady_seconds() - t0) + " " + what);
+  };
+
+  AgentState state = core.initial_state();
+  const std::string state_path = ac.state_dir + "/" + robot + ".theta_hat";
+  if (ac.persist_theta_hat) {
+    std::filesystem::create_directories(ac.state_dir);
+    std::string why;
+    if (auto th = load_theta_hat(state_path, robot, why)) {
+      state.theta_hat = *th;
+      event("theta_hat_restored " + fmt((*th)[0]) + " " + fmt((*th)[1]) + " from " + state_path);
+    } else {
+      event("theta_hat_initial " + fmt(state.theta_hat[0]) + " " + fmt(state.theta_hat[1]) + " (" + why + ")");
+    }
+  }
+
+  auto participant = std::make_unique<Participant>("rendezvous_agent_" + robot, config.transport,
+                                                   options.domain_id());
+  const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
+  dds::TypeSupport cmd_ts(stamped ? static_cast<dds::TopicDataType*>(new geometry_msgs::msg::TwistStampedPubSubType())
+                                  : new geometry_msgs::msg::TwistPubSubType());
+  auto bearing_type = new CountingType<rendezvous_msgs::msg::BearingMeasurementsPubSubType>();
+  auto undecodable = bearing_type->rejected_;
+  dds::TypeSupport bearing_ts(bearing_type);
+  dds::TypeSupport status_ts(new rendezvous_msgs::msg::AgentStatusPubSubType());
+  auto* cmd_writer = participant->writer(FleetConfig::topic_for(config.topics.cmd_vel, robot), cmd_ts,
+                                         QosProfile::kDefault);
+  auto* status_writer = participant->writer(FleetConfig::topic_for(config.topics.agent_status, robot),
+                                            status_ts, QosProfile::kDefault);
+
+  std::mutex mutex;
+  double last_input = -1e300;  // steady time of the last accepted input
+  bool odom_seen = false;
+  double odom_time = -1e300;
+  Eigen::Vector2d odom_heading_rate = Eigen::Vector2d::Zero();
+  AgentMode mode = kWaiting;
+  std::uint64_t rejected = 0;
+  std::uint64_t accepted = 0;
+
+  geometry_msgs::msg::Twist twist;
+  geometry_msgs::msg::TwistStamped twist_stamped;
+  auto publish = [&](const Eigen::Vector2d& cmd, const builtin_interfaces::msg::Time& stamp) {
+    geometry_msgs::msg::Vector3 lin, ang;
+    lin.x(cmd[0]);
+    ang.z(cmd[1]);
+    if (stamped) {
+      twist_stamped.header().stamp(stamp);
+      twist_stamped.header().frame_id(robot + "/base_link");
+      twist_stamped.twist().linear(lin);
+      twist_stamped.twist().angular(ang);
+      cmd_writer->write(&twist_stamped);
+    } else {
+      twist.linear(lin);
+      twist.angular(ang);
+      cmd_writer->write(&twist);
+    }
+  };
+
+  auto on_bearings = [&](const ReceivedMeasurements& in, builtin_interfaces::msg::Time stamp) {
+    std::lock_guard lock(mutex);
+    if (stop_requested() || mode == kShutdown) return;
+    std::optional<Eigen::Vector2d> measured;
+    const double now = steady_seconds();
+    if (ac.heading_source == HeadingSource::kOdometry) {
+      if (!odom_seen || now - odom_time > ac.input_timeout) return;  // the watchdog stops the robot
+      measured = odom_heading_rate;
+    }
+    AgentStep step;
+    try {
+      step = core.step(state, in, measured);
+    } catch (const std::exception& e) {  // never expected: inputs are checked first
+      ++rejected;
+      event(std::string("rejected_input reason=exception what=") + e.what());
+      return;
+    }
+    if (step.verdict != InputVerdict::kAccepted) {
+      ++rejected;
+      if (rejected <= 20 || rejected % 100 == 0) {
+        event(std::string("rejected_input reason=") + to_string(step.verdict) + " count=" + std::to_string(rejected));
+      }
+      return;
+    }
+    ++accepted;
+    last_input = now;
+    if (mode != kRunning) {
+      event(std::string(mode == kWaiting ? "inputs_ok" : "fault_cleared") + " running");
+      mode = kRunning;
+    }
+    publish(step.command, stamp);
+  };
+
+  ImpairedLink link(config.impairment, std::hash<std::string>{}(robot) ^ 0x5eedULL);
+  CallbackListener<rendezvous_msgs::msg::BearingMeasurements> bearing_listener(
+      [&](const rendezvous_msgs::msg::BearingMeasurements& m) {
+        auto in = decode(m);
+        auto stamp = m.header().stamp();
+        link.deliver([&, in = std::move(in), stamp] { on_bearings(in, stamp); });
+      });
+  participant->reader(FleetConfig::topic_for(config.topics.bearings, robot), bearing_ts,
+                      QosProfile::kSensorData, &bearing_listener);
+  std::unique_ptr<CallbackListener<nav_msgs::msg::Odometry>> odom_listener;
+  if (ac.heading_source == HeadingSource::kOdometry) {
+    dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
+    odom_listener = std::make_unique<CallbackListener<nav_msgs::msg::Odometry>>([&](const nav_msgs::msg::Odometry& o) {
+      std::lock_guard lock(mutex);
+      odom_seen = true;
+      odom_time = steady_seconds();
+      odom_heading_rate = {yaw_of(o.pose().pose().orientation()), o.twist().twist().angular().z()};
+    });
+    participant->reader(FleetConfig::topic_for(config.topics.odom, robot), odom_ts, QosProfile::kDefault,
+                        odom_listener.get());
+  }
+  event("start domain=" + std::to_string(participant->domain_id()) + " neighbours=" +
+        std::to_string(core.neighbour_names().size()) + " a_ij=" + fmt(config.weight) + " k_c=" +
+        fmt(ac.gains.k_c) + " gamma=" + fmt(ac.gains.gamma));
+
+  rendezvous_msgs::msg::AgentStatus status;
+  status.robot(robot);
+  auto publish_status = [&](const std::string& detail, double age) {
+    status.header().stamp(now_stamp());
+    status.state(mode);
+    status.detail(detail);
+    status.theta_hat({state.theta_hat[0], state.theta_hat[1]});
+    status.rejected_messages(rejected + undecodable->load());
+    status.input_age(age);
+    status_writer->write(&status);
+  };
+
+  const double period = 1.0 / ac.watchdog_rate_hz;
+  double next = steady_seconds();
+  double next_status = next, next_persist = next;
+  std::uint64_t undecodable_reported = 0;
+  while (!stop_requested() && (options.duration <= 0.0 || steady_seconds() - t0 < options.duration)) {
+    next += period;
+    sleep_unless_stopped(next - steady_seconds());
+    if (stop_requested()) break;
+    std::lock_guard lock(mutex);
+    const double now = steady_seconds();
+    const double age = now - last_input;
+    if (age > ac.input_timeout) {
+      if (mode == kRunning) {
+        event("fault input_timeout age=" + fmt(age) + " -> zero velocity");
+        mode = kFaultInputTimeout;
+        publish_status("input_timeout", age);
+      }
+      AgentCore::stop(state);
+      publish(Eigen::Vector2d::Zero(), now_stamp());  // safety: zero at the fixed watchdog rate
+    }
+    if (const auto u = undecodable->load(); u != undecodable_reported) {
+      event("rejected_input reason=undecodable_payload count=" + std::to_string(u));
+      undecodable_reported = u;
+    }
+    if (now >= next_status) {
+      publish_status(mode == kRunning ? "ok" : (mode == kWaiting ? "waiting_for_inputs" : "input_timeout"),
+                     std::min(age, 1e9));
+      next_status = now + 0.2;
+    }
+    if (ac.persist_theta_hat && now >= next_persist) {
+      save_theta_hat(state_path, robot, state.theta_hat);
+      next_persist = now + 0.5;
+    }
+  }
+  {
+    std::lock_guard lock(mutex);
+    mode = kShutdown;
+    AgentCore::stop(state);
+    for (int k = 0; k < 3; ++k) publish(Eigen::Vector2d::Zero(), now_stamp());
+    publish_status(stop_requested() ? "shutdown_signal" : "shutdown_duration", 0.0);
+    if (ac.persist_theta_hat) save_theta_hat(state_path, robot, state.theta_hat);
+  }
+  cmd_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
+  event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
+        " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected + undecodable->load()) +
+        " theta_hat=" + fmt(state.theta_hat[0]) + "," + fmt(state.theta_hat[1]));
+  participant.reset();
+  log.close();
+  return 0;
+}
+
+}  // namespace rendezvous::deploy

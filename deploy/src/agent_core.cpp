@@ -1,0 +1,160 @@
+#include "rendezvous_deploy/agent_core.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace rendezvous::deploy {
+
+const char* to_string(InputVerdict v) {
+  switch (v) {
+    case InputVerdict::kAccepted: return "accepted";
+    case InputVerdict::kWrongRobot: return "wrong_robot";
+    case InputVerdict::kWrongSize: return "wrong_size";
+    case InputVerdict::kUnknownNeighbour: return "unknown_neighbour";
+    case InputVerdict::kNonFinite: return "non_finite";
+    case InputVerdict::kDuplicate: return "duplicate";
+    case InputVerdict::kReordered: return "reordered";
+    case InputVerdict::kPoseInvalid: return "pose_invalid";
+  }
+  return "?";
+}
+
+namespace {
+std::shared_ptr<const UnicycleModel> make_structure(const AgentConfig& a) {
+  auto p = UnicycleParameters::turtlebot3_burger();
+  p.head_offset = a.head_offset;
+  p.mass = a.virtual_mass;
+  p.inertia = a.virtual_inertia;
+  return std::make_shared<const UnicycleModel>(p);
+}
+int robot_index(const FleetConfig& c, const std::string& robot) {
+  const int i = c.index_of(robot);
+  if (i < 0) {
+    std::string list;
+    for (const auto& r : c.robots) list += (list.empty() ? "" : ", ") + r;
+    throw ConfigError(c.source + ": unknown robot '" + robot + "' (configured: " + list + ")");
+  }
+  return i;
+}
+}  // namespace
+
+AgentCore::AgentCore(const FleetConfig& config, const std::string& robot)
+    : robot_(robot),
+      cfg_(config.agent),
+      structure_(make_structure(config.agent)),
+      controller_(structure_, config.agent.gains, config.agent.isolated),
+      virtual_({config.agent.virtual_mass, config.agent.virtual_inertia, config.agent.limits}) {
+  const int i = robot_index(config, robot);
+  const auto graph = config.graph();
+  for (const auto& nb : graph.neighbours(i)) {
+    neighbour_names_.push_back(config.robots[nb.j]);
+    a_ij_.push_back(nb.a_ij);
+  }
+}
+
+AgentState AgentCore::initial_state() const {
+  AgentState s;
+  s.theta_hat = cfg_.theta_hat0;
+  return s;
+}
+
+AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
+                          std::optional<Eigen::Vector2d> measured) const {
+  AgentStep out;
+  out.command = state.eta;
+  auto reject = [&](InputVerdict v) {
+    out.verdict = v;
+    return out;
+  };
+  if (in.robot != robot_) return reject(InputVerdict::kWrongRobot);
+  if (in.neighbours.size() != neighbour_names_.size()) return reject(InputVerdict::kWrongSize);
+  std::vector<NeighbourMeasurement> nbs(neighbour_names_.size());
+  std::vector<bool> filled(neighbour_names_.size(), false);
+  for (const auto& r : in.neighbours) {
+    const auto it = std::find(neighbour_names_.begin(), neighbour_names_.end(), r.neighbour);
+    if (it == neighbour_names_.end()) return reject(InputVerdict::kUnknownNeighbour);
+    const auto k = static_cast<std::size_t>(it - neighbour_names_.begin());
+    if (filled[k]) return reject(InputVerdict::kUnknownNeighbour);
+    if (!r.g.allFinite() || !r.g_dot.allFinite()) return reject(InputVerdict::kNonFinite);
+    filled[k] = true;
+    nbs[k].a_ij = a_ij_[k];
+    // A neighbour whose pose is stale, or within delta, contributes no bearing (22).
+    const bool use = r.valid && r.active;
+    nbs[k].g_ij = use ? Eigen::VectorXd(r.g) : Eigen::VectorXd::Zero(2);
+    nbs[k].gd_ij = use ? Eigen::VectorXd(r.g_dot) : Eigen::VectorXd::Zero(2);
+  }
+  double heading = in.heading, turn_rate = in.turn_rate;
+  if (measured) {
+    heading = (*measured)[0];
+    turn_rate = (*measured)[1];
+  }
+  if (!std::isfinite(in.stamp) || !std::isfinite(heading) || !std::isfinite(turn_rate)) {
+    return reject(InputVerdict::kNonFinite);
+  }
+  if (state.has_stamp && in.stamp == state.last_stamp) return reject(InputVerdict::kDuplicate);
+  if (state.has_stamp && in.stamp < state.last_stamp) return reject(InputVerdict::kReordered);
+  if (!in.pose_valid) return reject(InputVerdict::kPoseInvalid);
+
+  const double dt = state.has_stamp ? std::clamp(in.stamp - state.last_stamp, 0.0, cfg_.max_step) : 0.0;
+  state.has_stamp = true;
+  state.last_stamp = in.stamp;
+  out.dt = dt;
+  if (dt <= 0.0) {
+    out.command = state.eta;
+    return out;
+  }
+  Eigen::VectorXd x(5);
+  const double omega = cfg_.velocity_source == VelocitySource::kMeasured ? turn_rate : state.eta[1];
+  x << 0.0, 0.0, heading, state.eta[0], omega;
+  // (21) on the virtual unicycle; u = J^{-T} tau (NOTES item 5); (10) with saturation.
+  const ControllerOutput law = controller_.compute(x, nbs, state.theta_hat);
+  const Eigen::Vector2d u = structure_->input_from_force(x, law.tau);
+  state.eta = virtual_.step(state.eta, u, dt);
+  state.theta_hat += dt * Eigen::Vector2d(law.theta_hat_dot);
+  out.command = state.eta;
+  out.dt = dt;
+  out.active_bearings = law.active_bearings;
+  return out;
+}
+
+void save_theta_hat(const std::string& path, const std::string& robot, const Eigen::Vector2d& theta_hat) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out.precision(17);
+    out << "robot " << robot << "\ntheta_hat " << theta_hat[0] << " " << theta_hat[1] << "\n";
+    out.flush();
+    if (!out) return;
+  }
+  std::rename(tmp.c_str(), path.c_str());
+}
+
+std::optional<Eigen::Vector2d> load_theta_hat(const std::string& path, const std::string& robot,
+                                              std::string& why) {
+  std::ifstream in(path);
+  if (!in) {
+    why = "no state file " + path;
+    return std::nullopt;
+  }
+  std::string k1, name, k2;
+  double a = NAN, b = NAN;
+  in >> k1 >> name >> k2 >> a >> b;
+  if (!in || k1 != "robot" || k2 != "theta_hat") {
+    why = "malformed state file " + path;
+    return std::nullopt;
+  }
+  if (name != robot) {
+    why = "state file " + path + " belongs to robot '" + name + "'";
+    return std::nullopt;
+  }
+  if (!std::isfinite(a) || !std::isfinite(b)) {
+    why = "non-finite theta_hat in " + path;
+    return std::nullopt;
+  }
+  return Eigen::Vector2d(a, b);
+}
+
+}  // namespace rendezvous::deploy

@@ -1,0 +1,145 @@
+#include "rendezvous_deploy/dds.hpp"
+
+#include <cmath>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+namespace rendezvous::deploy {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+
+std::string dds_topic_name(const std::string& ros_name) {
+  require(!ros_name.empty() && ros_name[0] == '/', "dds_topic_name: expected a ROS name starting with '/', got '",
+          ros_name, "'");
+  return "rt" + ros_name;
+}
+
+builtin_interfaces::msg::Time to_stamp(std::chrono::system_clock::time_point t) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+  builtin_interfaces::msg::Time s;
+  s.sec(static_cast<int32_t>(ns / 1000000000));
+  s.nanosec(static_cast<uint32_t>(ns % 1000000000));
+  return s;
+}
+builtin_interfaces::msg::Time now_stamp() { return to_stamp(std::chrono::system_clock::now()); }
+double stamp_seconds(const builtin_interfaces::msg::Time& t) { return t.sec() + 1e-9 * t.nanosec(); }
+double wall_seconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+double yaw_of(const geometry_msgs::msg::Quaternion& q) {
+  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
+}
+geometry_msgs::msg::Quaternion quaternion_of_yaw(double yaw) {
+  geometry_msgs::msg::Quaternion q;
+  q.x(0.0);
+  q.y(0.0);
+  q.z(std::sin(0.5 * yaw));
+  q.w(std::cos(0.5 * yaw));
+  return q;
+}
+
+Participant::Participant(const std::string& name, const TransportConfig& transport, int domain_id)
+    : domain_id_(domain_id) {
+  dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
+  pqos.name(name);
+  pqos.transport().use_builtin_transports = false;
+  switch (transport.kind) {
+    case TransportKind::kSharedMemory: {
+      auto shm = std::make_shared<rtps::SharedMemTransportDescriptor>();
+      pqos.transport().user_transports.push_back(shm);
+      break;
+    }
+    case TransportKind::kUdpLoopback: {
+      auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+      udp->interfaceWhiteList.push_back("127.0.0.1");
+      pqos.transport().user_transports.push_back(udp);
+      eprosima::fastrtps::rtps::Locator_t peer;
+      eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
+      pqos.wire_protocol().builtin.initialPeersList.push_back(peer);
+      break;
+    }
+    case TransportKind::kUdp: {
+      auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
+      for (const auto& i : transport.interfaces) udp->interfaceWhiteList.push_back(i);
+      pqos.transport().user_transports.push_back(udp);
+      for (const auto& a : transport.initial_peers) {
+        eprosima::fastrtps::rtps::Locator_t peer;
+        eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, a);
+        pqos.wire_protocol().builtin.initialPeersList.push_back(peer);
+      }
+      break;
+    }
+  }
+  participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain_id, pqos);
+  require(participant_ != nullptr, "Participant: cannot create a DDS participant on domain ", domain_id);
+  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  require(publisher_ != nullptr && subscriber_ != nullptr, "Participant: cannot create publisher/subscriber");
+}
+
+Participant::~Participant() {
+  if (participant_ != nullptr) {
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+  }
+}
+
+dds::Topic* Participant::topic(const std::string& ros_name, dds::TypeSupport type) {
+  const auto name = dds_topic_name(ros_name);
+  if (auto* existing = participant_->find_topic(name, eprosima::fastrtps::Duration_t(0, 0))) {
+    return existing;
+  }
+  if (participant_->find_type(type.get_type_name()).empty()) type.register_type(participant_);
+  auto* t = participant_->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  require(t != nullptr, "Participant: cannot create topic ", name);
+  return t;
+}
+
+namespace {
+template <typename Qos>
+void apply(Qos& q, QosProfile p) {
+  q.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  if (p == QosProfile::kDefault) {
+    q.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+    q.history().depth = 10;
+  } else {
+    q.reliability().kind = dds::BEST_EFFORT_RELIABILITY_QOS;
+    q.history().depth = 5;
+  }
+}
+}  // namespace
+
+dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSupport type, QosProfile qos) {
+  auto* t = topic(ros_name, type);
+  dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
+  apply(wq, qos);
+  // Synchronous publication: lowest latency, and the sample is on the wire on return.
+  wq.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  auto* w = publisher_->create_datawriter(t, wq);
+  require(w != nullptr, "Participant: cannot create a writer on ", ros_name);
+  return w;
+}
+
+dds::DataReader* Participant::reader(const std::string& ros_name, dds::TypeSupport type, QosProfile qos,
+                                     dds::DataReaderListener* listener) {
+  auto* t = topic(ros_name, type);
+  dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
+  apply(rq, qos);
+  auto* r = subscriber_->create_datareader(t, rq, listener, dds::StatusMask::data_available());
+  require(r != nullptr, "Participant: cannot create a reader on ", ros_name);
+  return r;
+}
+
+}  // namespace rendezvous::deploy

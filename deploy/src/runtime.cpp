@@ -1,0 +1,92 @@
+#include "rendezvous_deploy/runtime.hpp"
+
+#include <csignal>
+#include <chrono>
+
+#include "rendezvous_deploy/dds.hpp"
+
+namespace rendezvous::deploy {
+
+namespace {
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_stop_signal(int sig) { g_signal = sig; }
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+bool stop_requested() { return g_signal != 0; }
+int stop_signal() { return g_signal; }
+
+void sleep_unless_stopped(double seconds) {
+  const double end = steady_seconds() + seconds;
+  while (!stop_requested()) {
+    const double left = end - steady_seconds();
+    if (left <= 0) return;
+    std::this_thread::sleep_for(std::chrono::duration<double>(std::min(left, 0.05)));
+  }
+}
+
+ImpairedLink::ImpairedLink(const ImpairmentConfig& config, std::uint64_t seed)
+    : config_(config), rng_(seed) {
+  if (config_.delay > 0.0) worker_ = std::thread([this] { run(); });
+}
+
+ImpairedLink::~ImpairedLink() {
+  {
+    std::lock_guard lock(mutex_);
+    quit_ = true;
+  }
+  cv_.notify_all();
+  if (worker_.joinable()) worker_.join();
+}
+
+void ImpairedLink::deliver(std::function<void()> sample) {
+  if (config_.loss > 0.0) {
+    bool drop = false;
+    {
+      std::lock_guard lock(mutex_);
+      drop = std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < config_.loss;
+    }
+    if (drop) {
+      dropped_.fetch_add(1);
+      return;
+    }
+  }
+  if (config_.delay <= 0.0) {
+    sample();
+    return;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    queue_.emplace_back(steady_seconds() + config_.delay, std::move(sample));
+  }
+  cv_.notify_one();
+}
+
+void ImpairedLink::run() {
+  std::unique_lock lock(mutex_);
+  while (!quit_) {
+    if (queue_.empty()) {
+      cv_.wait(lock);
+      continue;
+    }
+    const double due = queue_.front().first;
+    const double now = steady_seconds();
+    if (now < due) {
+      cv_.wait_for(lock, std::chrono::duration<double>(due - now));
+      continue;
+    }
+    auto fn = std::move(queue_.front().second);
+    queue_.pop_front();
+    lock.unlock();
+    fn();
+    lock.lock();
+  }
+}
+
+}  // namespace rendezvous::deploy

@@ -1,0 +1,197 @@
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <mutex>
+
+#include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/fleet_plant.hpp"
+#include "rendezvous_deploy/processes.hpp"
+#include "rendezvous_deploy/run_log.hpp"
+#include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_msgsPubSubTypes.h"
+#include "ros2_stdPubSubTypes.h"
+
+namespace rendezvous::deploy {
+
+namespace dds = eprosima::fastdds::dds;
+
+namespace {
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+std::string fmt_wall(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", v);
+  return buf;
+}
+}  // namespace
+
+int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
+  install_stop_handlers();
+  require(config.simulator.enabled, config.source, ": simulator.enabled is false (or no simulator section)");
+  const int n = config.num_robots();
+  const auto& sc = config.simulator;
+  FleetPlant plant(config);
+  std::mutex mutex;
+  RunLog csv(config.log_dir + "/simulator.csv");
+  RunLog events(config.log_dir + "/simulator.events.log");
+  const double t0 = steady_seconds();
+  auto event = [&](const std::string& what) {
+    events.line(fmt_wall(wall_seconds()) + " t=" + fmt(steady_seconds() - t0) + " " + what);
+  };
+  std::string header = "wall_time,t";
+  for (const auto& r : config.robots) {
+    for (const char* f : {"x", "y", "phi", "v", "omega", "stopped"}) header += "," + r + "_" + f;
+  }
+  csv.line(header);
+
+  auto participant = std::make_unique<Participant>("rendezvous_fleet_sim", config.transport, options.domain_id());
+  const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
+  dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
+  dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
+  auto twist_type = new CountingType<geometry_msgs::msg::TwistPubSubType>();
+  auto twist_stamped_type = new CountingType<geometry_msgs::msg::TwistStampedPubSubType>();
+  auto undecodable_a = twist_type->rejected_;
+  auto undecodable_b = twist_stamped_type->rejected_;
+  dds::TypeSupport twist_ts(twist_type), twist_stamped_ts(twist_stamped_type);
+  dds::TypeSupport relocate_ts(new rendezvous_msgs::msg::RelocateRobotPubSubType());
+
+  std::vector<dds::DataWriter*> pose_writers, odom_writers;
+  for (const auto& r : config.robots) {
+    pose_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.mocap_pose, r), pose_ts,
+                                               QosProfile::kSensorData));
+    odom_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.odom, r), odom_ts,
+                                               QosProfile::kDefault));
+  }
+
+  std::vector<double> last_cmd_stamp(n, -1e300);
+  std::vector<std::uint64_t> rejected_cmds(n, 0);
+  std::vector<bool> was_stopped(n, true);
+  std::vector<std::unique_ptr<ImpairedLink>> links;
+  for (int i = 0; i < n; ++i) links.push_back(std::make_unique<ImpairedLink>(config.impairment, 1000 + i));
+  bool quitting = false;
+  auto on_cmd = [&](int i, const Eigen::Vector2d& cmd, std::optional<double> stamp) {
+    std::lock_guard lock(mutex);
+    if (quitting) return;
+    if (!cmd.allFinite() || (stamp && *stamp <= last_cmd_stamp[i])) {
+      ++rejected_cmds[i];
+      if (rejected_cmds[i] <= 20 || rejected_cmds[i] % 100 == 0) {
+        event("rejected_cmd robot=" + config.robots[i] + " reason=" + (cmd.allFinite() ? "stale_stamp" : "non_finite") +
+              " count=" + std::to_string(rejected_cmds[i]));
+      }
+      return;
+    }
+    if (stamp) last_cmd_stamp[i] = *stamp;
+    plant.set_command(i, cmd, steady_seconds());
+  };
+  std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
+  for (int i = 0; i < n; ++i) {
+    const auto topic = FleetConfig::topic_for(config.topics.cmd_vel, config.robots[i]);
+    if (stamped) {
+      auto l = std::make_unique<CallbackListener<geometry_msgs::msg::TwistStamped>>(
+          [&, i](const geometry_msgs::msg::TwistStamped& m) {
+            const Eigen::Vector2d c(m.twist().linear().x(), m.twist().angular().z());
+            const double s = stamp_seconds(m.header().stamp());
+            links[i]->deliver([&, i, c, s] { on_cmd(i, c, s); });
+          });
+      participant->reader(topic, twist_stamped_ts, QosProfile::kDefault, l.get());
+      listeners.push_back(std::move(l));
+    } else {
+      auto l = std::make_unique<CallbackListener<geometry_msgs::msg::Twist>>([&, i](const geometry_msgs::msg::Twist& m) {
+        const Eigen::Vector2d c(m.linear().x(), m.angular().z());
+        links[i]->deliver([&, i, c] { on_cmd(i, c, std::nullopt); });
+      });
+      participant->reader(topic, twist_ts, QosProfile::kDefault, l.get());
+      listeners.push_back(std::move(l));
+    }
+  }
+  CallbackListener<rendezvous_msgs::msg::RelocateRobot> relocate_listener(
+      [&](const rendezvous_msgs::msg::RelocateRobot& m) {
+        std::lock_guard lock(mutex);
+        const int i = config.index_of(m.robot());
+        const Eigen::Vector3d pose(m.x(), m.y(), m.yaw());
+        if (i < 0 || !pose.allFinite()) {
+          event("rejected_relocate robot=" + m.robot() + (i < 0 ? " reason=unknown_robot" : " reason=non_finite"));
+          return;
+        }
+        plant.relocate(i, pose);
+        event("relocate robot=" + m.robot() + " pose=" + fmt(pose[0]) + "," + fmt(pose[1]) + "," + fmt(pose[2]));
+      });
+  participant->reader(config.topics.relocate, relocate_ts, QosProfile::kDefault, &relocate_listener);
+  event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()) +
+        " rate_hz=" + fmt(sc.rate_hz) + " lag=" + fmt(sc.time_constant) + " command_timeout=" + fmt(sc.command_timeout));
+
+  const double dt = 1.0 / sc.rate_hz;
+  const int mocap_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.mocap_rate_hz)));
+  const int odom_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.odom_rate_hz)));
+  const int log_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / 20.0)));
+  geometry_msgs::msg::PoseStamped pose_msg;
+  nav_msgs::msg::Odometry odom_msg;
+  double next = steady_seconds();
+  std::uint64_t k = 0;
+  while (!stop_requested() && (options.duration <= 0.0 || steady_seconds() - t0 < options.duration)) {
+    next += dt;
+    const double wait = next - steady_seconds();
+    if (wait > 0) std::this_thread::sleep_for(std::chrono::duration<double>(wait));
+    ++k;
+    std::lock_guard lock(mutex);
+    const double now = steady_seconds();
+    plant.step(dt, now);
+    const auto stamp = now_stamp();
+    for (int i = 0; i < n; ++i) {
+      const bool s = plant.stopped(i, now);
+      if (s != was_stopped[i]) {
+        event(std::string(s ? "robot_stopped" : "robot_commanded") + " robot=" + config.robots[i] +
+              " command_age=" + fmt(std::min(plant.command_age(i, now), 1e9)));
+        was_stopped[i] = s;
+      }
+      const auto& x = plant.state(i);
+      geometry_msgs::msg::Point pt;
+      pt.x(x[0]);
+      pt.y(x[1]);
+      if (k % mocap_every == 0) {
+        pose_msg.header().stamp(stamp);
+        pose_msg.header().frame_id("world");
+        pose_msg.pose().position(pt);
+        pose_msg.pose().orientation(quaternion_of_yaw(x[2]));
+        pose_writers[i]->write(&pose_msg);
+      }
+      if (k % odom_every == 0) {
+        odom_msg.header().stamp(stamp);
+        odom_msg.header().frame_id("odom");
+        odom_msg.child_frame_id(config.robots[i] + "/base_footprint");
+        odom_msg.pose().pose().position(pt);
+        odom_msg.pose().pose().orientation(quaternion_of_yaw(x[2]));
+        odom_msg.twist().twist().linear().x(x[3]);
+        odom_msg.twist().twist().angular().z(x[4]);
+        odom_writers[i]->write(&odom_msg);
+      }
+    }
+    if (k % log_every == 0) {
+      std::string row = fmt_wall(wall_seconds()) + "," + fmt(now - t0);
+      for (int i = 0; i < n; ++i) {
+        const auto& x = plant.state(i);
+        for (int c = 0; c < 5; ++c) row += "," + fmt(x[c]);
+        row += plant.stopped(i, now) ? ",1" : ",0";
+      }
+      csv.line(row);
+    }
+  }
+  {
+    std::lock_guard lock(mutex);
+    quitting = true;
+  }
+  participant.reset();
+  links.clear();
+  std::uint64_t rej = undecodable_a->load() + undecodable_b->load();
+  for (auto r : rejected_cmds) rej += r;
+  event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
+        " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej));
+  csv.close();
+  events.close();
+  return 0;
+}
+
+}  // namespace rendezvous::deploy
