@@ -806,6 +806,127 @@ void parse_simulation(const YAML::Node& node, SimulationSetup& s) {
   s.stop.divergence_bound = r.positive("divergence_bound", s.stop.divergence_bound);
 }
 
+const std::vector<std::string> kRateSources = {"exact", "estimated"};
+const std::vector<std::string> kDropouts = {"hold", "absent"};
+const std::vector<std::string> kCommands = {"force", "velocity"};
+
+/// realism: sensing, actuation, plant, theta_projection (docs/realism.md). Value
+/// checks are SimulationSetup::validate()'s, so messages are the same for a
+/// scenario and for a setup built in code. An absent limit is off (infinite).
+void parse_realism(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "realism", {"sensing", "actuation", "plant", "theta_projection"});
+  RealismSettings& re = s.realism;
+  if (r.has("sensing")) {
+    const MapReader n(r.get("sensing"), "realism.sensing",
+                      {"noise_std_deg", "bias_std_deg", "rate", "rate_cutoff_hz",
+                       "sample_rate_hz", "latency_s", "dropout_probability", "dropout", "range",
+                       "fov_deg"});
+    SensingRealism& x = re.sensing;
+    x.noise_std_deg = n.number("noise_std_deg", x.noise_std_deg);
+    x.bias_std_deg = n.number("bias_std_deg", x.bias_std_deg);
+    x.rate = n.choice("rate", kRateSources, 0) == 0 ? BearingRateSource::kExact
+                                                   : BearingRateSource::kEstimated;
+    x.rate_cutoff_hz = n.number("rate_cutoff_hz", x.rate_cutoff_hz);
+    x.sample_rate_hz = n.number("sample_rate_hz", x.sample_rate_hz);
+    x.latency_s = n.number("latency_s", x.latency_s);
+    x.dropout_probability = n.number("dropout_probability", x.dropout_probability);
+    x.dropout = n.choice("dropout", kDropouts, 0) == 0 ? DropoutPolicy::kHold
+                                                      : DropoutPolicy::kAbsent;
+    x.range = n.number("range", x.range);
+    x.fov_deg = n.number("fov_deg", x.fov_deg);
+  }
+  if (r.has("actuation")) {
+    const MapReader n(r.get("actuation"), "realism.actuation",
+                      {"command", "max_force", "max_torque", "max_speed", "max_turn_rate",
+                       "time_constant", "virtual_mass", "virtual_inertia"});
+    ActuationRealism& x = re.actuation;
+    x.command = n.choice("command", kCommands, 0) == 0 ? CommandPath::kForce
+                                                      : CommandPath::kVelocity;
+    x.max_force = n.number("max_force", x.max_force);
+    x.max_torque = n.number("max_torque", x.max_torque);
+    x.max_speed = n.number("max_speed", x.max_speed);
+    x.max_turn_rate = n.number("max_turn_rate", x.max_turn_rate);
+    x.time_constant = n.number("time_constant", x.time_constant);
+    x.virtual_mass = n.number("virtual_mass", x.virtual_mass);
+    x.virtual_inertia = n.number("virtual_inertia", x.virtual_inertia);
+  }
+  if (r.has("plant")) {
+    const MapReader n(r.get("plant"), "realism.plant",
+                      {"linear_friction", "angular_friction", "linear_offset", "angular_offset",
+                       "mass_scale"});
+    PlantMismatch& x = re.plant;
+    x.linear_friction = n.number("linear_friction", x.linear_friction);
+    x.angular_friction = n.number("angular_friction", x.angular_friction);
+    x.linear_offset = n.number("linear_offset", x.linear_offset);
+    x.angular_offset = n.number("angular_offset", x.angular_offset);
+    x.mass_scale = n.number("mass_scale", x.mass_scale);
+  }
+  if (r.has("theta_projection")) {
+    const MapReader n(r.get("theta_projection"), "realism.theta_projection",
+                      {"enabled", "lower", "upper"});
+    re.projection.enabled = n.flag("enabled", true);
+    re.projection.bounds.lower =
+        to_vector(read_numbers(n.required("lower", "one bound per parameter"), n.at("lower"), std::nullopt));
+    re.projection.bounds.upper =
+        to_vector(read_numbers(n.required("upper", "one bound per parameter"), n.at("upper"), std::nullopt));
+  }
+}
+
+/// The realism block of the resolved scenario; absent when everything is off,
+/// so that existing resolved scenarios are unchanged.
+YAML::Node resolve_realism(const RealismSettings& re) {
+  YAML::Node out(YAML::NodeType::Map);
+  auto put_finite = [](YAML::Node& m, const char* key, double v) {
+    if (std::isfinite(v)) m[key] = num(v);
+  };
+  if (re.sensing.active()) {
+    const SensingRealism& x = re.sensing;
+    YAML::Node n(YAML::NodeType::Map);
+    n["noise_std_deg"] = num(x.noise_std_deg);
+    n["bias_std_deg"] = num(x.bias_std_deg);
+    n["rate"] = word(kRateSources[x.rate == BearingRateSource::kExact ? 0 : 1]);
+    n["rate_cutoff_hz"] = num(x.rate_cutoff_hz);
+    n["sample_rate_hz"] = num(x.sample_rate_hz);
+    n["latency_s"] = num(x.latency_s);
+    n["dropout_probability"] = num(x.dropout_probability);
+    n["dropout"] = word(kDropouts[x.dropout == DropoutPolicy::kHold ? 0 : 1]);
+    put_finite(n, "range", x.range);
+    n["fov_deg"] = num(x.fov_deg);
+    out["sensing"] = n;
+  }
+  if (re.actuation.active()) {
+    const ActuationRealism& x = re.actuation;
+    YAML::Node n(YAML::NodeType::Map);
+    n["command"] = word(kCommands[x.command == CommandPath::kForce ? 0 : 1]);
+    put_finite(n, "max_force", x.max_force);
+    put_finite(n, "max_torque", x.max_torque);
+    put_finite(n, "max_speed", x.max_speed);
+    put_finite(n, "max_turn_rate", x.max_turn_rate);
+    n["time_constant"] = num(x.time_constant);
+    n["virtual_mass"] = num(x.virtual_mass);
+    n["virtual_inertia"] = num(x.virtual_inertia);
+    out["actuation"] = n;
+  }
+  if (re.plant.active()) {
+    const PlantMismatch& x = re.plant;
+    YAML::Node n(YAML::NodeType::Map);
+    n["linear_friction"] = num(x.linear_friction);
+    n["angular_friction"] = num(x.angular_friction);
+    n["linear_offset"] = num(x.linear_offset);
+    n["angular_offset"] = num(x.angular_offset);
+    n["mass_scale"] = num(x.mass_scale);
+    out["plant"] = n;
+  }
+  if (re.projection.enabled) {
+    YAML::Node n(YAML::NodeType::Map);
+    n["enabled"] = boolean(true);
+    n["lower"] = numbers(re.projection.bounds.lower);
+    n["upper"] = numbers(re.projection.bounds.upper);
+    out["theta_projection"] = n;
+  }
+  return out;
+}
+
 void parse_events(const YAML::Node& node, SimulationSetup& s,
                   const std::vector<RobotBuild>& robots) {
   if (!node.IsSequence()) fail("events", "expected a list of events, got " + kind(node));
@@ -921,6 +1042,7 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
     events.push_back(ev);
   }
   root["events"] = events;
+  if (s.realism.active()) root["realism"] = resolve_realism(s.realism);
   return root;
 }
 
@@ -1084,7 +1206,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
   const MapReader root(tree, "",
                        {"name", "description", "seed", "team", "robots", "graph", "controller",
-                        "sensing", "integrator", "simulation", "events"});
+                        "sensing", "integrator", "simulation", "events", "realism"});
   Scenario sc;
   sc.name = root.text("name", stem_of(origin));
   check_name(sc.name, "name");
@@ -1135,6 +1257,8 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   parse_simulation(section(root, "simulation"), s);
   for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
   if (root.has("events")) parse_events(root.get("events"), s, robots);
+  if (root.has("realism")) parse_realism(root.get("realism"), s);
+  s.realism.seed = sc.seed;  // noise, bias and dropout streams
 
   try {
     s.validate();
