@@ -53,6 +53,7 @@ install(FILES ${PROJECT_BINARY_DIR}/rendezvousConfig.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/rendezvous)
 
 add_subdirectory(src/io)
+add_subdirectory(src/sweep)
 
 add_subdirectory(python)
 

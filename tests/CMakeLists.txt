@@ -9,7 +9,8 @@ file(GLOB RENDEZVOUS_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
 foreach(src ${RENDEZVOUS_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)
@@ -19,6 +20,9 @@ foreach(src ${RENDEZVOUS_TEST_SOURCES})
   target_link_libraries(${target} PRIVATE rendezvous::rendezvous GTest::gtest_main)
   if(TARGET rendezvous_io)
     target_link_libraries(${target} PRIVATE rendezvous::io)
+  endif()
+  if(area STREQUAL "sweep")
+    target_link_libraries(${target} PRIVATE rendezvous::sweep)
   endif()
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${target} PRIVATE

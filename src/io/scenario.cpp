@@ -1206,7 +1206,8 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
   const MapReader root(tree, "",
                        {"name", "description", "seed", "team", "robots", "graph", "controller",
-                        "sensing", "integrator", "simulation", "events", "realism"});
+                        "sensing", "integrator", "simulation", "events", "realism",
+                        "sweep"});  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
   Scenario sc;
   sc.name = root.text("name", stem_of(origin));
   check_name(sc.name, "name");

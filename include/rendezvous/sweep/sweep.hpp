@@ -1,0 +1,181 @@
+#pragma once
+
+// Monte Carlo sweeps over a base scenario (docs/sweep.md): seeds of the initial
+// conditions (and, optionally, random connected graphs) times a grid of any
+// numeric scenario keys. Runs go in parallel, each with its own deterministic
+// seed; finished runs are appended to a CSV and a journal as they finish, so an
+// interrupted sweep loses no finished run and resumes where it stopped.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rendezvous/error.hpp"
+
+namespace rendezvous {
+
+/// A sweep file or option is invalid; the message names the key or option.
+class SweepError : public InvalidArgument {
+ public:
+  explicit SweepError(const std::string& what) : InvalidArgument(what) {}
+};
+
+/// One swept key and its values (YAML scalars as written, e.g. "0.05").
+struct SweepAxis {
+  std::string key;  ///< an override path, e.g. realism.sensing.latency_s
+  std::vector<std::string> values;
+};
+
+struct SweepSpec {
+  std::string origin;     ///< the scenario file (for messages and the rerun hint)
+  std::string base_text;  ///< the scenario YAML, sweep block included (parse_scenario ignores it)
+  std::uint64_t base_seed = 0;  ///< the scenario's seed
+  std::vector<std::string> overrides;  ///< --set applied to every run, before the grid values
+  std::vector<SweepAxis> grid;         ///< empty: one grid point
+  int seeds = 1;                       ///< replicates (seeds) per grid point, >= 1
+  /// sweep.random_graph: every replicate draws its own random connected graph
+  /// with this extra-edge probability (graph seed = run seed).
+  std::optional<double> random_graph_extra_edge_probability;
+
+  int num_points() const;
+  long num_runs() const { return static_cast<long>(num_points()) * seeds; }
+  /// Values of every axis at grid point `point` (row-major, the last axis fastest).
+  std::vector<std::string> point_values(int point) const;
+  /// A hash of everything that defines the runs (not the shard).
+  std::uint64_t fingerprint() const;
+};
+
+/// Reads a scenario file with a `sweep:` block (docs/sweep.md); `overrides` apply
+/// to the base scenario (and may set sweep.* keys too). Checks that the base
+/// scenario and every grid value parse. Throws SweepError / ScenarioError.
+SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides = {});
+SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::string>& overrides,
+                           const std::string& origin);
+
+/// --shard K/N: this process runs the runs with run_id % N == K - 1.
+struct Shard {
+  int index = 1;  ///< K, 1-based
+  int count = 1;  ///< N
+  bool contains(long run_id) const { return run_id % count == index - 1; }
+};
+/// Parses "K/N" with 1 <= K <= N. Throws SweepError ("--shard: ...").
+Shard parse_shard(const std::string& text);
+
+/// One run of the sweep.
+struct RunSpec {
+  long run_id = 0;
+  int point = 0;
+  int replicate = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> values;  ///< one per grid axis
+  /// Everything to give `rendezvous run <scenario> --set ...` to redo this run alone.
+  std::vector<std::string> run_overrides() const;
+  std::vector<std::string> grid_keys;
+  std::vector<std::string> fixed;  ///< the spec's overrides
+  std::optional<double> random_graph;
+};
+
+/// The seed of replicate r: derived from the base seed and r only, so every grid
+/// point sees the same initial conditions (common random numbers).
+std::uint64_t replicate_seed(std::uint64_t base_seed, int replicate);
+
+std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard = {});
+
+/// One CSV row: what a run measured.
+struct RunRow {
+  long run_id = 0;
+  int point = 0;
+  int replicate = 0;
+  std::uint64_t seed = 0;
+  std::vector<std::string> values;
+  std::string status;  ///< ok, diverged, coincidence, error
+  bool success = false;  ///< status ok and Delta = 1 at the end
+  bool rendezvous_reached = false;
+  std::optional<double> rendezvous_time;
+  double final_spread = 0.0;
+  double final_total_distance = 0.0;
+  double peak_head_speed = 0.0;     ///< max over robots of max |qd|
+  double peak_linear_speed = 0.0;   ///< max |v|
+  double peak_angular_speed = 0.0;  ///< max |omega|
+  double max_theta_hat_norm = 0.0;
+  bool sensing_disconnected = false;
+  double end_time = 0.0;
+  double wall_time = 0.0;
+  std::string overrides;  ///< run_overrides() joined with ';'
+};
+
+/// Runs one sweep run with the reference Simulator (no time series kept).
+RunRow run_one(const SweepSpec& spec, const RunSpec& run);
+
+std::string csv_header(const std::vector<std::string>& grid_keys);
+std::string csv_row(const RunRow& row);
+/// Parses a data line of runs.csv. Throws SweepError on a malformed line.
+RunRow parse_csv_row(const std::string& line, std::size_t num_keys);
+
+/// Per grid point.
+struct PointSummary {
+  int point = 0;
+  std::vector<std::string> values;
+  int runs = 0;
+  int successes = 0;
+  int diverged = 0;
+  int disconnected = 0;
+  double success_rate = 0.0;
+  std::optional<double> median_time, p90_time;  ///< over successful runs
+  double median_final_spread = 0.0;
+  double max_peak_linear_speed = 0.0;
+  double max_peak_angular_speed = 0.0;
+};
+
+/// Percentile p in [0, 100] by linear interpolation between order statistics
+/// (NumPy's default). Empty input: nullopt.
+std::optional<double> percentile(std::vector<double> v, double p);
+
+std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
+                                    const std::vector<RunRow>& rows);
+std::string summary_csv(const std::vector<std::string>& grid_keys,
+                        const std::vector<PointSummary>& points);
+/// A fixed-width table for the terminal / docs (Markdown).
+std::string summary_table(const std::vector<std::string>& grid_keys,
+                          const std::vector<PointSummary>& points);
+
+struct SweepOptions {
+  std::string out_dir;
+  Shard shard;
+  int threads = 0;      ///< 0: all cores
+  bool resume = false;  ///< continue an interrupted sweep in out_dir
+  long max_runs = -1;   ///< stop after this many new runs (tests; -1 = all)
+  const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): take no new runs
+  /// Called after each finished run (under the writer lock) with done / total.
+  std::function<void(long done, long total)> progress;
+};
+
+struct SweepOutcome {
+  long total = 0;       ///< runs of this shard
+  long done = 0;        ///< finished, including those from before a resume
+  long resumed = 0;     ///< finished runs found in out_dir on --resume
+  long ran = 0;         ///< runs executed by this call
+  bool complete = false;
+  bool interrupted = false;
+  double wall_time_s = 0.0;
+  std::vector<PointSummary> summary;
+};
+
+/// Runs (or resumes) the sweep into options.out_dir: runs.csv, journal.txt and,
+/// when complete, summary.csv. Throws SweepError on a bad out_dir or a journal
+/// from another sweep.
+SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options);
+
+/// Combines the out_dirs of the shards of one sweep into out_dir (runs.csv and
+/// summary.csv). Throws SweepError when the inputs belong to different sweeps,
+/// overlap, or (unless allow_incomplete) miss runs.
+SweepOutcome merge_sweeps(const std::vector<std::string>& inputs, const std::string& out_dir,
+                          bool allow_incomplete = false);
+
+/// Reads the journaled rows of one sweep directory.
+std::vector<RunRow> read_sweep_rows(const std::string& dir, std::vector<std::string>* grid_keys);
+
+}  // namespace rendezvous

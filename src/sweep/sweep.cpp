@@ -1,0 +1,723 @@
+#include "rendezvous/sweep/sweep.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <yaml-cpp/yaml.h>
+
+#include "rendezvous/io/scenario.hpp"
+#include "rendezvous/sensing/bearing_noise.hpp"
+#include "rendezvous/sim/simulator.hpp"
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+
+[[noreturn]] void fail(const std::string& what) { throw SweepError(what); }
+
+std::string fmt(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
+  for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
+  return (h ^ 0xff) * 0x100000001b3ULL;  // separator
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(path + ": cannot read the sweep scenario");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"') out += '"';
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t k = 0; k < line.size(); ++k) {
+    const char c = line[k];
+    if (quoted) {
+      if (c == '"' && k + 1 < line.size() && line[k + 1] == '"') {
+        cur += '"';
+        ++k;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (quoted) fail("runs.csv: unterminated quoted field");
+  out.push_back(cur);
+  return out;
+}
+
+double to_double(const std::string& s, const char* what) {
+  if (s == "nan") return std::nan("");
+  double v = 0.0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+    fail(std::string("runs.csv: bad ") + what + " '" + s + "'");
+  return v;
+}
+
+template <typename Int>
+Int to_int(const std::string& s, const char* what) {
+  Int v = 0;
+  const auto r = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (r.ec != std::errc() || r.ptr != s.data() + s.size())
+    fail(std::string("runs.csv: bad ") + what + " '" + s + "'");
+  return v;
+}
+
+const char* const kJournalMagic = "rendezvous-sweep-journal v1";
+
+std::string journal_header(const SweepSpec& spec, const Shard& shard) {
+  std::ostringstream os;
+  os << kJournalMagic << " fingerprint " << std::hex << spec.fingerprint() << std::dec
+     << " shard " << shard.index << "/" << shard.count << " runs " << spec.num_runs();
+  return os.str();
+}
+
+struct Journal {
+  std::string fingerprint;
+  Shard shard;
+  long runs = 0;
+  std::set<long> done;
+};
+
+Journal read_journal(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) fail(path.string() + ": cannot read the journal");
+  std::string line;
+  std::getline(in, line);
+  std::istringstream head(line);
+  std::string magic1, magic2, w1, w2, w3, shard;
+  Journal j;
+  head >> magic1 >> magic2 >> w1 >> j.fingerprint >> w2 >> shard >> w3 >> j.runs;
+  if (magic1 + " " + magic2 != kJournalMagic || w1 != "fingerprint" || w2 != "shard" ||
+      w3 != "runs") {
+    fail(path.string() + ": not a rendezvous sweep journal");
+  }
+  j.shard = parse_shard(shard);
+  while (std::getline(in, line)) {
+    // a line is complete only with its newline; getline cannot tell, so a torn
+    // last line parses to a partial number at worst, which the CSV check rejects.
+    if (line.rfind("done ", 0) == 0) {
+      try {
+        j.done.insert(to_int<long>(line.substr(5), "journal run id"));
+      } catch (const SweepError&) {
+      }
+    }
+  }
+  return j;
+}
+
+/// Rows of runs.csv whose run_id is journaled (first occurrence); torn or
+/// unjournaled lines are dropped.
+std::vector<RunRow> journaled_rows(const fs::path& csv, const std::set<long>& done,
+                                   std::size_t num_keys, std::string* header) {
+  std::vector<RunRow> rows;
+  std::ifstream in(csv);
+  if (!in) return rows;
+  std::string line;
+  if (!std::getline(in, line)) return rows;
+  if (header) *header = line;
+  std::set<long> seen;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    RunRow r;
+    try {
+      r = parse_csv_row(line, num_keys);
+    } catch (const SweepError&) {
+      continue;  // torn by a kill mid-write; the run is redone
+    }
+    if (!done.count(r.run_id) || !seen.insert(r.run_id).second) continue;
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+void write_file_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail(tmp.string() + ": cannot write");
+    out << text;
+    if (!out) fail(tmp.string() + ": write failed");
+  }
+  fs::rename(tmp, path);
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Spec
+// ---------------------------------------------------------------------------
+
+int SweepSpec::num_points() const {
+  int n = 1;
+  for (const SweepAxis& a : grid) n *= static_cast<int>(a.values.size());
+  return n;
+}
+
+std::vector<std::string> SweepSpec::point_values(int point) const {
+  std::vector<std::string> v(grid.size());
+  for (int a = static_cast<int>(grid.size()) - 1; a >= 0; --a) {
+    const int m = static_cast<int>(grid[a].values.size());
+    v[a] = grid[a].values[point % m];
+    point /= m;
+  }
+  return v;
+}
+
+std::uint64_t SweepSpec::fingerprint() const {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  h = fnv1a(h, base_text);
+  for (const std::string& o : overrides) h = fnv1a(h, o);
+  for (const SweepAxis& a : grid) {
+    h = fnv1a(h, a.key);
+    for (const std::string& v : a.values) h = fnv1a(h, v);
+  }
+  h = fnv1a(h, std::to_string(seeds));
+  h = fnv1a(h, random_graph_extra_edge_probability ? fmt(*random_graph_extra_edge_probability)
+                                                   : "-");
+  return h;
+}
+
+SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::string>& overrides,
+                           const std::string& origin) {
+  SweepSpec spec;
+  spec.origin = origin;
+  spec.base_text = text;
+  spec.overrides = overrides;
+  YAML::Node root;
+  try {
+    root = apply_overrides(YAML::Load(text), overrides);
+  } catch (const YAML::Exception& e) {
+    fail(origin + ": malformed YAML: " + e.msg);
+  }
+  const YAML::Node sweep = root["sweep"];
+  if (!sweep.IsDefined() || sweep.IsNull())
+    fail(origin + ": no sweep block (expected sweep: {seeds: N, grid: {key: [values]}})");
+  if (!sweep.IsMap()) fail("sweep: expected a map");
+  for (auto it = sweep.begin(); it != sweep.end(); ++it) {
+    const std::string k = it->first.as<std::string>();
+    if (k != "seeds" && k != "grid" && k != "random_graph")
+      fail("sweep." + k + ": unknown key (expected one of: seeds, grid, random_graph)");
+  }
+  if (sweep["seeds"]) {
+    const std::string s = sweep["seeds"].as<std::string>();
+    long n = 0;
+    const auto r = std::from_chars(s.data(), s.data() + s.size(), n);
+    if (r.ec != std::errc() || r.ptr != s.data() + s.size() || n < 1 || n > 100000000)
+      fail("sweep.seeds: expected a whole number >= 1, got '" + s + "'");
+    spec.seeds = static_cast<int>(n);
+  }
+  if (sweep["grid"]) {
+    const YAML::Node g = sweep["grid"];
+    if (!g.IsMap() || g.size() == 0)
+      fail("sweep.grid: empty (give at least one key with a list of values, e.g. "
+           "realism.sensing.noise_std_deg: [0, 5, 10], or leave grid out to sweep seeds only)");
+    for (auto it = g.begin(); it != g.end(); ++it) {
+      SweepAxis axis;
+      axis.key = it->first.as<std::string>();
+      const YAML::Node vals = it->second;
+      if (!vals.IsSequence() || vals.size() == 0)
+        fail("sweep.grid." + axis.key + ": expected a non-empty list of values");
+      for (const YAML::Node& v : vals) {
+        if (!v.IsScalar()) fail("sweep.grid." + axis.key + ": values must be numbers or words");
+        axis.values.push_back(v.Scalar());
+      }
+      spec.grid.push_back(std::move(axis));
+    }
+  }
+  if (sweep["random_graph"]) {
+    const YAML::Node r = sweep["random_graph"];
+    if (!r.IsMap() || !r["extra_edge_probability"] || r.size() != 1)
+      fail("sweep.random_graph: expected {extra_edge_probability: p}");
+    const double p = to_double(r["extra_edge_probability"].Scalar(), "probability");
+    if (!(p >= 0.0 && p <= 1.0))
+      fail("sweep.random_graph.extra_edge_probability: must be in [0, 1], got " + fmt(p));
+    spec.random_graph_extra_edge_probability = p;
+  }
+  // The base scenario and every grid point must parse (errors name the point).
+  const Scenario base = parse_scenario(root, {}, origin);
+  spec.base_seed = base.seed;
+  for (int p = 0; p < spec.num_points(); ++p) {
+    RunSpec probe = expand_runs(spec).at(static_cast<std::size_t>(p) * spec.seeds);
+    try {
+      parse_scenario(YAML::Load(text), probe.run_overrides(), origin);
+    } catch (const InvalidArgument& e) {
+      std::string where;
+      for (std::size_t a = 0; a < spec.grid.size(); ++a)
+        where += (a ? ", " : "") + spec.grid[a].key + "=" + probe.values[a];
+      fail("sweep grid point " + std::to_string(p) + " (" + where + "): " + e.what());
+    }
+  }
+  return spec;
+}
+
+SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& overrides) {
+  return parse_sweep_text(read_text(path), overrides, path);
+}
+
+Shard parse_shard(const std::string& text) {
+  const auto slash = text.find('/');
+  Shard s;
+  bool ok = slash != std::string::npos;
+  if (ok) {
+    const std::string a = text.substr(0, slash), b = text.substr(slash + 1);
+    const auto ra = std::from_chars(a.data(), a.data() + a.size(), s.index);
+    const auto rb = std::from_chars(b.data(), b.data() + b.size(), s.count);
+    ok = !a.empty() && !b.empty() && ra.ec == std::errc() && ra.ptr == a.data() + a.size() &&
+         rb.ec == std::errc() && rb.ptr == b.data() + b.size();
+  }
+  if (!ok) fail("--shard: expected K/N (e.g. 2/8), got '" + text + "'");
+  if (s.count < 1 || s.index < 1 || s.index > s.count)
+    fail("--shard: expected 1 <= K <= N, got " + text);
+  return s;
+}
+
+std::uint64_t replicate_seed(std::uint64_t base_seed, int replicate) {
+  return derive_seed(base_seed, 0x5eedULL, static_cast<std::uint64_t>(replicate));
+}
+
+std::vector<std::string> RunSpec::run_overrides() const {
+  std::vector<std::string> o = fixed;
+  o.push_back("seed=" + std::to_string(seed));
+  if (random_graph)
+    o.push_back("graph={type: random_connected, extra_edge_probability: " + fmt(*random_graph) +
+                "}");
+  for (std::size_t a = 0; a < grid_keys.size(); ++a) o.push_back(grid_keys[a] + "=" + values[a]);
+  return o;
+}
+
+std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard) {
+  std::vector<RunSpec> runs;
+  std::vector<std::string> keys;
+  for (const SweepAxis& a : spec.grid) keys.push_back(a.key);
+  for (int p = 0; p < spec.num_points(); ++p) {
+    const std::vector<std::string> values = spec.point_values(p);
+    for (int r = 0; r < spec.seeds; ++r) {
+      const long id = static_cast<long>(p) * spec.seeds + r;
+      if (!shard.contains(id)) continue;
+      RunSpec run;
+      run.run_id = id;
+      run.point = p;
+      run.replicate = r;
+      run.seed = replicate_seed(spec.base_seed, r);
+      run.values = values;
+      run.grid_keys = keys;
+      run.fixed = spec.overrides;
+      run.random_graph = spec.random_graph_extra_edge_probability;
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
+}
+
+// ---------------------------------------------------------------------------
+// One run
+// ---------------------------------------------------------------------------
+
+RunRow run_one(const SweepSpec& spec, const RunSpec& run) {
+  RunRow row;
+  row.run_id = run.run_id;
+  row.point = run.point;
+  row.replicate = run.replicate;
+  row.seed = run.seed;
+  row.values = run.values;
+  const std::vector<std::string> o = run.run_overrides();
+  for (std::size_t k = 0; k < o.size(); ++k) row.overrides += (k ? ";" : "") + o[k];
+  const auto t0 = std::chrono::steady_clock::now();
+  // Each run parses its own tree: yaml-cpp nodes are not shared between threads.
+  Scenario sc = parse_scenario(YAML::Load(spec.base_text), o, spec.origin);
+  sc.setup.output.record = false;
+  const RunResult r = Simulator(sc.setup).run();
+  const RunSummary& s = r.summary;
+  row.status = to_string(s.status);
+  row.rendezvous_reached = s.rendezvous_reached;
+  row.success = s.status == RunStatus::kOk && s.rendezvous_at_end;
+  row.rendezvous_time = s.rendezvous_time;
+  row.final_spread = s.final_spread;
+  row.final_total_distance = s.final_total_distance;
+  for (double v : s.peak_speed) row.peak_head_speed = std::max(row.peak_head_speed, v);
+  for (double v : s.peak_linear_speed) row.peak_linear_speed = std::max(row.peak_linear_speed, v);
+  for (double v : s.peak_angular_speed)
+    row.peak_angular_speed = std::max(row.peak_angular_speed, v);
+  for (double v : s.max_theta_hat_norm)
+    row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
+  row.sensing_disconnected = s.sensing_disconnected;
+  row.end_time = s.end_time;
+  row.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return row;
+}
+
+// ---------------------------------------------------------------------------
+// CSV
+// ---------------------------------------------------------------------------
+
+namespace {
+const char* const kColumnsAfterKeys =
+    "status,success,rendezvous_reached,rendezvous_time_s,final_spread_m,final_total_distance_m,"
+    "peak_head_speed_mps,peak_linear_speed_mps,peak_angular_speed_radps,max_theta_hat_norm,"
+    "sensing_disconnected,end_time_s,wall_time_s,overrides";
+constexpr std::size_t kNumFixedColumns = 4 + 14;
+}  // namespace
+
+std::string csv_header(const std::vector<std::string>& grid_keys) {
+  std::string h = "run_id,point,replicate,seed";
+  for (const std::string& k : grid_keys) h += "," + csv_field(k);
+  return h + "," + kColumnsAfterKeys;
+}
+
+std::string csv_row(const RunRow& r) {
+  std::ostringstream os;
+  os << r.run_id << ',' << r.point << ',' << r.replicate << ',' << r.seed;
+  for (const std::string& v : r.values) os << ',' << csv_field(v);
+  os << ',' << r.status << ',' << (r.success ? 1 : 0) << ',' << (r.rendezvous_reached ? 1 : 0)
+     << ',' << (r.rendezvous_time ? fmt(*r.rendezvous_time) : "") << ',' << fmt(r.final_spread)
+     << ',' << fmt(r.final_total_distance) << ',' << fmt(r.peak_head_speed) << ','
+     << fmt(r.peak_linear_speed) << ',' << fmt(r.peak_angular_speed) << ','
+     << fmt(r.max_theta_hat_norm) << ',' << (r.sensing_disconnected ? 1 : 0) << ','
+     << fmt(r.end_time) << ',' << fmt(r.wall_time) << ',' << csv_field(r.overrides);
+  return os.str();
+}
+
+RunRow parse_csv_row(const std::string& line, std::size_t num_keys) {
+  const std::vector<std::string> f = split_csv(line);
+  if (f.size() != kNumFixedColumns + num_keys)
+    fail("runs.csv: expected " + std::to_string(kNumFixedColumns + num_keys) + " fields, got " +
+         std::to_string(f.size()));
+  RunRow r;
+  std::size_t k = 0;
+  r.run_id = to_int<long>(f[k++], "run_id");
+  r.point = to_int<int>(f[k++], "point");
+  r.replicate = to_int<int>(f[k++], "replicate");
+  r.seed = to_int<std::uint64_t>(f[k++], "seed");
+  for (std::size_t a = 0; a < num_keys; ++a) r.values.push_back(f[k++]);
+  r.status = f[k++];
+  if (r.status.empty()) fail("runs.csv: empty status");
+  r.success = f[k++] == "1";
+  r.rendezvous_reached = f[k++] == "1";
+  if (!f[k].empty()) r.rendezvous_time = to_double(f[k], "rendezvous_time_s");
+  ++k;
+  r.final_spread = to_double(f[k++], "final_spread_m");
+  r.final_total_distance = to_double(f[k++], "final_total_distance_m");
+  r.peak_head_speed = to_double(f[k++], "peak_head_speed_mps");
+  r.peak_linear_speed = to_double(f[k++], "peak_linear_speed_mps");
+  r.peak_angular_speed = to_double(f[k++], "peak_angular_speed_radps");
+  r.max_theta_hat_norm = to_double(f[k++], "max_theta_hat_norm");
+  r.sensing_disconnected = f[k++] == "1";
+  r.end_time = to_double(f[k++], "end_time_s");
+  r.wall_time = to_double(f[k++], "wall_time_s");
+  r.overrides = f[k++];
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+// Summary
+// ---------------------------------------------------------------------------
+
+std::optional<double> percentile(std::vector<double> v, double p) {
+  if (v.empty()) return std::nullopt;
+  std::sort(v.begin(), v.end());
+  const double pos = p / 100.0 * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const std::size_t hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
+                                    const std::vector<RunRow>& rows) {
+  (void)grid_keys;
+  std::map<int, std::vector<const RunRow*>> by_point;
+  for (const RunRow& r : rows) by_point[r.point].push_back(&r);
+  std::vector<PointSummary> out;
+  for (const auto& [point, list] : by_point) {
+    PointSummary s;
+    s.point = point;
+    s.values = list.front()->values;
+    std::vector<double> times, spreads;
+    for (const RunRow* r : list) {
+      ++s.runs;
+      s.successes += r->success;
+      s.diverged += r->status == "diverged";
+      s.disconnected += r->sensing_disconnected;
+      if (r->success && r->rendezvous_time) times.push_back(*r->rendezvous_time);
+      spreads.push_back(r->final_spread);
+      s.max_peak_linear_speed = std::max(s.max_peak_linear_speed, r->peak_linear_speed);
+      s.max_peak_angular_speed = std::max(s.max_peak_angular_speed, r->peak_angular_speed);
+    }
+    s.success_rate = static_cast<double>(s.successes) / s.runs;
+    s.median_time = percentile(times, 50);
+    s.p90_time = percentile(times, 90);
+    s.median_final_spread = *percentile(spreads, 50);
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+std::string summary_csv(const std::vector<std::string>& grid_keys,
+                        const std::vector<PointSummary>& points) {
+  std::ostringstream os;
+  os << "point";
+  for (const std::string& k : grid_keys) os << ',' << csv_field(k);
+  os << ",runs,successes,success_rate,median_rendezvous_time_s,p90_rendezvous_time_s,"
+        "median_final_spread_m,diverged,sensing_disconnected,max_peak_linear_speed_mps,"
+        "max_peak_angular_speed_radps\n";
+  for (const PointSummary& p : points) {
+    os << p.point;
+    for (const std::string& v : p.values) os << ',' << csv_field(v);
+    os << ',' << p.runs << ',' << p.successes << ',' << fmt(p.success_rate) << ','
+       << (p.median_time ? fmt(*p.median_time) : "") << ','
+       << (p.p90_time ? fmt(*p.p90_time) : "") << ',' << fmt(p.median_final_spread) << ','
+       << p.diverged << ',' << p.disconnected << ',' << fmt(p.max_peak_linear_speed) << ','
+       << fmt(p.max_peak_angular_speed) << '\n';
+  }
+  return os.str();
+}
+
+std::string summary_table(const std::vector<std::string>& grid_keys,
+                          const std::vector<PointSummary>& points) {
+  std::ostringstream os;
+  os << "|";
+  for (const std::string& k : grid_keys) os << ' ' << k << " |";
+  os << " runs | success | median t [s] | p90 t [s] | peak v [m/s] | peak w [rad/s] |\n|";
+  for (std::size_t k = 0; k < grid_keys.size() + 6; ++k) os << "---|";
+  os << '\n';
+  char buf[256];
+  for (const PointSummary& p : points) {
+    os << "|";
+    for (const std::string& v : p.values) os << ' ' << v << " |";
+    std::snprintf(buf, sizeof buf, " %d | %.0f%% | %s | %s | %.3f | %.2f |\n", p.runs,
+                  100.0 * p.success_rate,
+                  p.median_time ? (std::to_string(*p.median_time).substr(0, 5)).c_str() : "-",
+                  p.p90_time ? (std::to_string(*p.p90_time).substr(0, 5)).c_str() : "-",
+                  p.max_peak_linear_speed, p.max_peak_angular_speed);
+    os << buf;
+  }
+  return os.str();
+}
+
+// ---------------------------------------------------------------------------
+// Running, resuming, merging
+// ---------------------------------------------------------------------------
+
+SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (options.out_dir.empty()) fail("--out: no output directory given");
+  const fs::path dir(options.out_dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) fail(dir.string() + ": cannot create the output directory");
+  const fs::path csv = dir / "runs.csv", journal = dir / "journal.txt";
+  std::vector<std::string> keys;
+  for (const SweepAxis& a : spec.grid) keys.push_back(a.key);
+  const std::string header = journal_header(spec, options.shard);
+
+  std::vector<RunRow> rows;
+  std::set<long> done;
+  if (fs::exists(journal)) {
+    if (!options.resume)
+      fail(dir.string() + " already holds a sweep (journal.txt); pass --resume to continue it "
+           "or choose another --out");
+    const Journal j = read_journal(journal);
+    std::ostringstream fp;
+    fp << std::hex << spec.fingerprint();
+    if (j.fingerprint != fp.str() || j.shard.index != options.shard.index ||
+        j.shard.count != options.shard.count)
+      fail(dir.string() + ": the journal belongs to another sweep or shard (" +
+           "scenario, --set, grid, seeds and --shard must be the same to resume)");
+    rows = journaled_rows(csv, j.done, keys.size(), nullptr);
+    for (const RunRow& r : rows) done.insert(r.run_id);
+  } else if (options.resume && fs::exists(csv)) {
+    fail(dir.string() + ": runs.csv without journal.txt; cannot resume safely");
+  }
+  // Rewrite both files from the rows kept: torn and unjournaled lines go.
+  {
+    std::string text = csv_header(keys) + "\n";
+    for (const RunRow& r : rows) text += csv_row(r) + "\n";
+    write_file_atomically(csv, text);
+    std::string jt = header + "\n";
+    for (long id : done) jt += "done " + std::to_string(id) + "\n";
+    write_file_atomically(journal, jt);
+  }
+  std::FILE* csv_out = std::fopen(csv.c_str(), "a");
+  std::FILE* journal_out = std::fopen(journal.c_str(), "a");
+  if (!csv_out || !journal_out) fail(dir.string() + ": cannot append to runs.csv / journal.txt");
+
+  std::vector<RunSpec> todo;
+  const std::vector<RunSpec> all = expand_runs(spec, options.shard);
+  for (const RunSpec& r : all)
+    if (!done.count(r.run_id)) todo.push_back(r);
+  if (options.max_runs >= 0 && static_cast<long>(todo.size()) > options.max_runs)
+    todo.resize(static_cast<std::size_t>(options.max_runs));
+
+  SweepOutcome outcome;
+  outcome.total = static_cast<long>(all.size());
+  outcome.resumed = static_cast<long>(rows.size());
+  std::mutex lock;
+  std::atomic<std::size_t> next{0};
+  long finished = outcome.resumed;
+  std::string error;
+  auto worker = [&]() {
+    for (;;) {
+      if (options.stop && options.stop->load()) return;
+      {
+        std::lock_guard<std::mutex> g(lock);
+        if (!error.empty()) return;
+      }
+      const std::size_t k = next.fetch_add(1);
+      if (k >= todo.size()) return;
+      RunRow row;
+      try {
+        row = run_one(spec, todo[k]);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> g(lock);
+        if (error.empty()) error = "run " + std::to_string(todo[k].run_id) + ": " + e.what();
+        return;
+      }
+      std::lock_guard<std::mutex> g(lock);
+      // The row first, then the journal entry: a kill in between redoes the run.
+      const std::string line = csv_row(row) + "\n";
+      std::fputs(line.c_str(), csv_out);
+      std::fflush(csv_out);
+      std::fprintf(journal_out, "done %ld\n", row.run_id);
+      std::fflush(journal_out);
+      rows.push_back(std::move(row));
+      ++finished;
+      ++outcome.ran;
+      if (options.progress) options.progress(finished, outcome.total);
+    }
+  };
+  int threads = options.threads > 0 ? options.threads
+                                    : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  std::fclose(csv_out);
+  std::fclose(journal_out);
+  if (!error.empty()) fail(error);
+
+  outcome.done = finished;
+  outcome.complete = finished == outcome.total;
+  outcome.interrupted = !outcome.complete;
+  std::sort(rows.begin(), rows.end(),
+            [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
+  outcome.summary = summarize(keys, rows);
+  if (outcome.complete) {
+    // Finished: runs.csv in run order (it was in order of completion).
+    std::string text = csv_header(keys) + "\n";
+    for (const RunRow& r : rows) text += csv_row(r) + "\n";
+    write_file_atomically(csv, text);
+    write_file_atomically(dir / "summary.csv", summary_csv(keys, outcome.summary));
+  }
+  outcome.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return outcome;
+}
+
+std::vector<RunRow> read_sweep_rows(const std::string& d, std::vector<std::string>* grid_keys) {
+  const fs::path dir(d);
+  const Journal j = read_journal(dir / "journal.txt");
+  std::ifstream in(dir / "runs.csv");
+  std::string header;
+  if (!in || !std::getline(in, header)) fail(d + ": no runs.csv");
+  std::vector<std::string> cols = split_csv(header);
+  if (cols.size() < kNumFixedColumns) fail(d + "/runs.csv: not a sweep CSV");
+  std::vector<std::string> keys(cols.begin() + 4, cols.end() - (kNumFixedColumns - 4));
+  if (grid_keys) *grid_keys = keys;
+  std::vector<RunRow> rows = journaled_rows(dir / "runs.csv", j.done, keys.size(), nullptr);
+  std::sort(rows.begin(), rows.end(),
+            [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
+  return rows;
+}
+
+SweepOutcome merge_sweeps(const std::vector<std::string>& inputs, const std::string& out_dir,
+                          bool allow_incomplete) {
+  if (inputs.empty()) fail("sweep merge: no input directories");
+  std::string fingerprint;
+  long runs = -1;
+  std::vector<std::string> keys;
+  std::vector<RunRow> rows;
+  std::set<long> ids;
+  for (const std::string& in : inputs) {
+    const Journal j = read_journal(fs::path(in) / "journal.txt");
+    if (fingerprint.empty()) {
+      fingerprint = j.fingerprint;
+      runs = j.runs;
+    } else if (j.fingerprint != fingerprint || j.runs != runs) {
+      fail("sweep merge: " + in + " belongs to another sweep (fingerprint " + j.fingerprint +
+           ", expected " + fingerprint + ")");
+    }
+    std::vector<std::string> k;
+    for (RunRow& r : read_sweep_rows(in, &k)) {
+      if (!ids.insert(r.run_id).second)
+        fail("sweep merge: run " + std::to_string(r.run_id) + " appears in more than one input");
+      rows.push_back(std::move(r));
+    }
+    keys = k;
+  }
+  SweepOutcome outcome;
+  outcome.total = runs;
+  outcome.done = static_cast<long>(rows.size());
+  outcome.complete = outcome.done == runs;
+  if (!outcome.complete && !allow_incomplete)
+    fail("sweep merge: " + std::to_string(outcome.done) + " of " + std::to_string(runs) +
+         " runs present; some shards are missing or unfinished (resume them, or pass "
+         "--allow-incomplete)");
+  std::sort(rows.begin(), rows.end(),
+            [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
+  fs::create_directories(out_dir);
+  std::string text = csv_header(keys) + "\n";
+  std::string jt = std::string(kJournalMagic) + " fingerprint " + fingerprint + " shard 1/1 runs " +
+                   std::to_string(runs) + "\n";
+  for (const RunRow& r : rows) {
+    text += csv_row(r) + "\n";
+    jt += "done " + std::to_string(r.run_id) + "\n";
+  }
+  write_file_atomically(fs::path(out_dir) / "runs.csv", text);
+  write_file_atomically(fs::path(out_dir) / "journal.txt", jt);
+  outcome.summary = summarize(keys, rows);
+  write_file_atomically(fs::path(out_dir) / "summary.csv", summary_csv(keys, outcome.summary));
+  return outcome;
+}
+
+}  // namespace rendezvous

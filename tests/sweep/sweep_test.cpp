@@ -1,0 +1,256 @@
+#include "rendezvous/sweep/sweep.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/io/scenario.hpp"
+
+namespace rendezvous {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small, fast base: 4 velocity-commanded Burgers on a ring, 6 s at most.
+const char* const kBase = R"(
+name: tiny_sweep
+seed: 11
+team:
+  count: 4
+  model: {type: unicycle, preset: turtlebot3_burger}
+  initial:
+    random: {min: [-1, -1], max: [1, 1], heading: [-3.14, 3.14], min_separation: 0.4}
+graph: {type: ring}
+sensing: {delta: 0.3}
+integrator: {type: rk4, step: 0.002}
+simulation: {duration: 6, stop_after_rendezvous_s: 0.5}
+realism:
+  actuation: {command: velocity, max_speed: 0.22, max_turn_rate: 2.84}
+  sensing: {sample_rate_hz: 50}
+sweep:
+  seeds: 3
+  grid:
+    realism.sensing.noise_std_deg: [0, 5]
+    realism.sensing.latency_s: [0, 0.1]
+)";
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::path(RENDEZVOUS_BINARY_DIR) / "test-scratch" / "sweep" / name;
+  fs::remove_all(p);
+  fs::create_directories(p.parent_path());
+  return p;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+/// The CSV without the wall-time column (the only field that differs between runs).
+std::vector<std::string> rows_without_wall_time(const fs::path& csv, std::size_t keys) {
+  std::vector<std::string> out;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    RunRow r = parse_csv_row(line, keys);
+    r.wall_time = 0.0;
+    out.push_back(csv_row(r));
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(Sweep, ExpandsTheGridTimesTheSeedsWithDeterministicSeeds) {
+  const SweepSpec spec = parse_sweep_text(kBase, {}, "tiny.yaml");
+  EXPECT_EQ(spec.num_points(), 4);
+  EXPECT_EQ(spec.num_runs(), 12);
+  const std::vector<RunSpec> runs = expand_runs(spec);
+  ASSERT_EQ(runs.size(), 12u);
+  EXPECT_EQ(runs[5].point, 1);
+  EXPECT_EQ(runs[5].replicate, 2);
+  EXPECT_EQ(runs[5].values, (std::vector<std::string>{"0", "0.1"}));
+  // common random numbers: replicate r has the same seed at every grid point
+  EXPECT_EQ(runs[2].seed, runs[5].seed);
+  EXPECT_NE(runs[0].seed, runs[1].seed);
+  EXPECT_EQ(runs[0].seed, replicate_seed(11, 0));
+  // shards partition the runs
+  std::set<long> ids;
+  for (int k = 1; k <= 3; ++k)
+    for (const RunSpec& r : expand_runs(spec, parse_shard(std::to_string(k) + "/3")))
+      EXPECT_TRUE(ids.insert(r.run_id).second);
+  EXPECT_EQ(ids.size(), 12u);
+}
+
+TEST(Sweep, BadInputGivesOneClearError) {
+  EXPECT_EQ(error_of([] { parse_shard("3/2"); }), "--shard: expected 1 <= K <= N, got 3/2");
+  EXPECT_EQ(error_of([] { parse_shard("0/2"); }), "--shard: expected 1 <= K <= N, got 0/2");
+  EXPECT_EQ(error_of([] { parse_shard("two"); }), "--shard: expected K/N (e.g. 2/8), got 'two'");
+  EXPECT_EQ(error_of([] { parse_sweep_text(kBase, {"sweep.grid={}"}, "t.yaml"); }),
+            "sweep.grid: empty (give at least one key with a list of values, e.g. "
+            "realism.sensing.noise_std_deg: [0, 5, 10], or leave grid out to sweep seeds only)");
+  EXPECT_EQ(error_of([] {
+              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.latency_s: []}"}, "t.yaml");
+            }),
+            "sweep.grid.realism.sensing.latency_s: expected a non-empty list of values");
+  EXPECT_EQ(error_of([] {
+              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.noise_std_deg: [1, -2]}"},
+                               "t.yaml");
+            }),
+            "sweep grid point 1 (realism.sensing.noise_std_deg=-2): "
+            "realism.sensing.noise_std_deg: must be >= 0, got -2");
+  EXPECT_EQ(error_of([] {
+              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.latency_s: [0.03]}"},
+                               "t.yaml");
+            }),
+            "sweep grid point 0 (realism.sensing.latency_s=0.03): realism.sensing.latency_s: "
+            "0.03 s is not a whole number of sensor periods (0.02 s, i.e. 1 / sample_rate_hz "
+            "or the integrator step); use a multiple such as 0.04 s");
+  EXPECT_EQ(error_of([] { parse_sweep_text(kBase, {"sweep.seeds=0"}, "t.yaml"); }),
+            "sweep.seeds: expected a whole number >= 1, got '0'");
+}
+
+TEST(Sweep, InterruptedSweepResumesToTheSameRows) {
+  const SweepSpec spec = parse_sweep_text(kBase, {}, "tiny.yaml");
+  const fs::path full = scratch("full"), part = scratch("part");
+  SweepOptions o;
+  o.out_dir = full.string();
+  o.threads = 2;
+  const SweepOutcome a = run_sweep(spec, o);
+  EXPECT_TRUE(a.complete);
+  EXPECT_EQ(a.ran, 12);
+  EXPECT_TRUE(fs::exists(full / "summary.csv"));
+
+  // Interrupt after 5 runs, then tear the CSV as a kill mid-write would, and add
+  // a finished-but-unjournaled row.
+  o.out_dir = part.string();
+  o.max_runs = 5;
+  const SweepOutcome b = run_sweep(spec, o);
+  EXPECT_FALSE(b.complete);
+  EXPECT_EQ(b.done, 5);
+  EXPECT_FALSE(fs::exists(part / "summary.csv"));
+  {
+    std::ofstream csv(part / "runs.csv", std::ios::app);
+    csv << "11,3,2,123,5,0.1,ok,1,1,2.5";  // torn: no newline, too few fields
+  }
+  // Without --resume the directory is refused.
+  o.max_runs = -1;
+  EXPECT_NE(error_of([&] { run_sweep(spec, o); }).find("pass --resume"), std::string::npos);
+  o.resume = true;
+  const SweepOutcome c = run_sweep(spec, o);
+  EXPECT_TRUE(c.complete);
+  EXPECT_EQ(c.resumed, 5);
+  EXPECT_EQ(c.ran, 7);
+  EXPECT_EQ(rows_without_wall_time(full / "runs.csv", 2),
+            rows_without_wall_time(part / "runs.csv", 2));
+  EXPECT_EQ(slurp(full / "summary.csv"), slurp(part / "summary.csv"));
+  // A journal of another sweep is refused.
+  const SweepSpec other = parse_sweep_text(kBase, {"sweep.seeds=2"}, "tiny.yaml");
+  EXPECT_NE(error_of([&] { run_sweep(other, o); }).find("belongs to another sweep"),
+            std::string::npos);
+}
+
+TEST(Sweep, ShardsMergeToTheUnshardedSweep) {
+  const SweepSpec spec = parse_sweep_text(kBase, {"sweep.seeds=2"}, "tiny.yaml");
+  const fs::path whole = scratch("whole"), s1 = scratch("s1"), s2 = scratch("s2"),
+                 merged = scratch("merged");
+  SweepOptions o;
+  o.threads = 2;
+  o.out_dir = whole.string();
+  run_sweep(spec, o);
+  o.out_dir = s1.string();
+  o.shard = parse_shard("1/2");
+  EXPECT_EQ(run_sweep(spec, o).total, 4);
+  EXPECT_NE(error_of([&] { merge_sweeps({s1.string()}, merged.string()); }).find("4 of 8 runs"),
+            std::string::npos);
+  o.out_dir = s2.string();
+  o.shard = parse_shard("2/2");
+  run_sweep(spec, o);
+  const SweepOutcome m = merge_sweeps({s1.string(), s2.string()}, merged.string());
+  EXPECT_TRUE(m.complete);
+  EXPECT_EQ(rows_without_wall_time(whole / "runs.csv", 2),
+            rows_without_wall_time(merged / "runs.csv", 2));
+  EXPECT_EQ(slurp(whole / "summary.csv"), slurp(merged / "summary.csv"));
+  EXPECT_NE(error_of([&] { merge_sweeps({s1.string(), s1.string()}, merged.string()); })
+                .find("appears in more than one input"),
+            std::string::npos);
+}
+
+TEST(Sweep, ARunRedoneAloneFromItsRowReproducesTheRow) {
+  const SweepSpec spec = parse_sweep_text(kBase, {}, "tiny.yaml");
+  const fs::path dir = scratch("rerun");
+  SweepOptions o;
+  o.out_dir = dir.string();
+  run_sweep(spec, o);
+  std::vector<std::string> keys;
+  const std::vector<RunRow> rows = read_sweep_rows(dir.string(), &keys);
+  ASSERT_EQ(rows.size(), 12u);
+  const RunRow& row = rows[10];  // point 3 (noise 5, latency 0.1), replicate 1
+  ASSERT_EQ(row.run_id, 10);
+  // What `rendezvous run tiny.yaml --set <overrides>` does: the scenario alone.
+  std::vector<std::string> overrides;
+  std::stringstream ss(row.overrides);
+  for (std::string o; std::getline(ss, o, ';');) overrides.push_back(o);
+  const Scenario sc = parse_scenario_text(kBase, overrides, "tiny.yaml");
+  RunSpec alone;
+  alone.run_id = row.run_id;
+  alone.point = row.point;
+  alone.replicate = row.replicate;
+  alone.seed = sc.seed;
+  alone.values = row.values;
+  alone.grid_keys = keys;
+  RunRow again = run_one(spec, alone);
+  again.wall_time = row.wall_time;
+  EXPECT_EQ(csv_row(again), csv_row(row));
+  EXPECT_EQ(sc.setup.realism.sensing.noise_std_deg, 5.0);
+  EXPECT_EQ(sc.setup.realism.sensing.latency_s, 0.1);
+}
+
+TEST(Sweep, SummaryCountsSuccessAndPercentiles) {
+  EXPECT_EQ(*percentile({1, 2, 3, 4}, 50), 2.5);
+  EXPECT_NEAR(*percentile({1, 2, 3, 4, 5, 6, 7, 8, 9, 10}, 90), 9.1, 1e-12);
+  EXPECT_FALSE(percentile({}, 50));
+  std::vector<RunRow> rows(4);
+  for (int k = 0; k < 4; ++k) {
+    rows[k].point = 0;
+    rows[k].values = {"1"};
+    rows[k].status = k == 3 ? "diverged" : "ok";
+    rows[k].success = k < 2;
+    rows[k].rendezvous_time = 10.0 + k;
+    rows[k].sensing_disconnected = k == 2;
+  }
+  const auto s = summarize({"x"}, rows);
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_EQ(s[0].successes, 2);
+  EXPECT_EQ(s[0].success_rate, 0.5);
+  EXPECT_EQ(*s[0].median_time, 10.5);
+  EXPECT_EQ(s[0].diverged, 1);
+  EXPECT_EQ(s[0].disconnected, 1);
+}
+
+TEST(Sweep, ShippedRobustnessStudyParses) {
+  const SweepSpec spec =
+      load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/robustness.yaml");
+  EXPECT_GE(spec.seeds, 100);
+  ASSERT_EQ(spec.grid.size(), 2u);
+  EXPECT_EQ(spec.grid[0].values.front(), "0");
+  EXPECT_EQ(spec.grid[0].values.back(), "10");
+  EXPECT_EQ(spec.grid[1].values.back(), "0.2");
+}
+
+}  // namespace
+}  // namespace rendezvous
