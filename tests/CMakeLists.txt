@@ -10,7 +10,8 @@ file(GLOB RENDEZVOUS_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/fast/*_test.cpp)
 foreach(src ${RENDEZVOUS_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   get_filename_component(dir ${src} DIRECTORY)

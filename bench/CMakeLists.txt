@@ -1,0 +1,14 @@
+# Benchmarks and peer baselines: never run by the test suite (STYLE.md).
+# Build: cmake -S . -B build-perf -G Ninja -DRENDEZVOUS_BUILD_BENCHMARKS=ON
+# Run:   bench/run.sh build-perf
+find_package(benchmark REQUIRED)
+
+add_executable(rendezvous_bench ${CMAKE_CURRENT_SOURCE_DIR}/fast_bench.cpp)
+target_link_libraries(rendezvous_bench PRIVATE rendezvous::rendezvous benchmark::benchmark)
+target_compile_options(rendezvous_bench PRIVATE -Wall -Wextra)
+
+# Whole-program driver for bench/compare.py: runs one scenario on the fast engine
+# (and the reference) and prints JSON.
+add_executable(rendezvous_fast_run ${CMAKE_CURRENT_SOURCE_DIR}/fast_run.cpp)
+target_link_libraries(rendezvous_fast_run PRIVATE rendezvous::rendezvous)
+target_compile_options(rendezvous_fast_run PRIVATE -Wall -Wextra)

@@ -1,0 +1,117 @@
+// Google Benchmark suite of the optimised engine (bench/README.md explains each row).
+// Run with bench/run.sh; never part of the test suite.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "experiment1.hpp"
+#include "rendezvous/fast/fast_simulator.hpp"
+#include "rendezvous/fast/spatial.hpp"
+#include "rendezvous/sim/simulator.hpp"
+
+using namespace rendezvous;
+
+namespace {
+
+long peak_rss_kib() {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::stol(line.substr(6));
+  return -1;
+}
+
+// Experiment 1, 60 s, RK4 at 1 kHz: one run on the fast engine.
+void BM_Experiment1_Fast(benchmark::State& state) {
+  const SimulationSetup s = bench::experiment1(1, 60.0);
+  const fast::FastSimulator sim(s);
+  long steps = 0;
+  for (auto _ : state) {
+    const RunSummary r = sim.run();
+    steps = r.steps;
+    benchmark::DoNotOptimize(r.final_spread);
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(6.0 * steps * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Experiment1_Fast)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+// The same run on the reference Simulator (summary only).
+void BM_Experiment1_Reference(benchmark::State& state) {
+  const SimulationSetup s = bench::experiment1(1, 60.0);
+  const Simulator sim(s);
+  for (auto _ : state) benchmark::DoNotOptimize(sim.run().summary.final_spread);
+}
+BENCHMARK(BM_Experiment1_Reference)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The reference's Dormand-Prince 5(4) at rtol 1e-6 (the adaptive path).
+void BM_Experiment1_ReferenceDP54(benchmark::State& state) {
+  SimulationSetup s = bench::experiment1(1, 60.0);
+  s.integrator.kind = IntegratorKind::kDormandPrince54;
+  s.integrator.rtol = 1e-6;
+  s.integrator.atol = 1e-9;
+  const Simulator sim(s);
+  long steps = 0;
+  for (auto _ : state) {
+    const RunSummary r = sim.run().summary;
+    steps = r.steps;
+  }
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_Experiment1_ReferenceDP54)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// A sweep: range(0) runs of Experiment 1 (60 s each, seeds 1..) in one batch, on
+// range(1) threads.
+void BM_Sweep_Experiment1(benchmark::State& state) {
+  const int runs = static_cast<int>(state.range(0));
+  std::vector<SimulationSetup> setups;
+  for (int k = 0; k < runs; ++k) setups.push_back(bench::experiment1(1 + k, 60.0));
+  fast::FastOptions o;
+  o.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) benchmark::DoNotOptimize(fast::run_batch(setups, o).size());
+  state.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(runs) * state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Sweep_Experiment1)
+    ->Args({256, 1})->Args({256, 2})->Args({10000, 2})
+    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// Swarm on a random geometric graph (mean degree 6): time per RK4 step against N.
+// range(0) = N, range(1) = threads, range(2) = 0 unicycle / 1 point mass.
+void BM_Swarm(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int threads = static_cast<int>(state.range(1));
+  const auto kind = state.range(2) == 0 ? fast::ModelKind::kUnicycle : fast::ModelKind::kPointMass2;
+  const fast::Swarm sw = fast::random_geometric_swarm(n, 6.0, 7);
+  fast::FastProblem p = fast::swarm_problem(sw, kind, 0.05, 1e9, 11);
+  p.output_rate_hz = 1e-6;  // no output grid inside the timed window
+  fast::FastOptions o;
+  o.threads = threads;
+  o.spatial_renumber = 0;  // the swarm is generated in Morton order already
+  o.final_spread = false;
+  fast::FastEngine engine(p, o);
+  const long steps_per_iter = std::max(1L, 2000000L / n);
+  double t = 0.0;
+  engine.advance(t += p.step * 0.5);  // warm-up: one step
+  for (auto _ : state) engine.advance(t += p.step * static_cast<double>(steps_per_iter));
+  const double robot_steps = static_cast<double>(n) * steps_per_iter * state.iterations();
+  state.counters["robot_steps_per_s"] = benchmark::Counter(robot_steps, benchmark::Counter::kIsRate);
+  state.counters["ns_per_step"] = benchmark::Counter(
+      static_cast<double>(steps_per_iter) * state.iterations(),
+      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["edges"] = static_cast<double>(sw.edges.size());
+  state.counters["peak_rss_MiB"] = static_cast<double>(peak_rss_kib()) / 1024.0;
+}
+BENCHMARK(BM_Swarm)
+    ->ArgsProduct({{10, 100, 1000, 10000, 100000, 1000000}, {1}, {0}})
+    ->Args({1000000, 2, 0})->Args({1000000, 2, 1})->Args({1000000, 1, 1})
+    ->Args({100000, 2, 0})
+    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,49 @@
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "rendezvous/fast/fast_problem.hpp"
+#include "rendezvous/sim/run_result.hpp"
+
+namespace rendezvous::fast {
+
+/// The optimised closed loop: structure-of-arrays state, CSR adjacency, each edge's
+/// bearing computed once per stage and used by both ends, optional Morton renumbering,
+/// a deterministic static partition over `threads` workers (bit-identical results for
+/// any thread count), and no allocation inside the step loop.
+///
+/// It reproduces rendezvous::Simulator's loop (src/sim/simulator.cpp) for the subset of
+/// FastProblem: RK4 steps clipped to the output grid, events and the end; an edge is
+/// active iff |q_i - q_j| > delta, frozen within a step and re-evaluated after it.
+/// The Lyapunov fields of RunSummary are not computed (left at their defaults).
+class FastEngine {
+ public:
+  /// Validates the problem (throws InvalidArgument) and allocates everything.
+  explicit FastEngine(const FastProblem& problem, const FastOptions& options = {});
+  ~FastEngine();
+  FastEngine(const FastEngine&) = delete;
+  FastEngine& operator=(const FastEngine&) = delete;
+
+  /// Runs the step loop until simulated time t_stop (or the end, or every team has
+  /// stopped). Allocation-free unless a team diverges (its message is formatted).
+  /// Returns true while some team is still running.
+  bool advance(double t_stop);
+  /// advance() to the end.
+  void run();
+
+  double time() const;
+  long steps() const;
+  int num_robots() const;  ///< robots_per_team * num_teams
+
+  /// One summary per team (finalises the teams still running at the current time).
+  std::vector<RunSummary> summaries() const;
+  /// Physical state then theta_hat of global robot r (original numbering), now.
+  std::vector<double> state(int robot) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rendezvous::fast

@@ -1,0 +1,93 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rendezvous/control/adaptive_rendezvous_controller.hpp"
+
+namespace rendezvous::fast {
+
+/// The robot models the optimised engine has kernels for. A team handled by the
+/// engine is homogeneous in kind (all unicycles, or all planar point masses...);
+/// parameters (m, I, l, gains) may still differ robot by robot.
+enum class ModelKind {
+  kUnicycle,    ///< Section IV: x = [x_o, y_o, phi, v, omega], theta = [m, I/l^2]
+  kPointMass2,  ///< planar point mass: x = [q; qd] in R^2, theta = [m] or [m, b]
+  kPointMass3,  ///< spatial point mass: x = [q; qd] in R^3, theta = [m] or [m, b]
+};
+
+int num_states(ModelKind kind);
+int num_dofs(ModelKind kind);
+
+/// Experiment 2's disturbance for the engine: at `time`, robot `robot` of every
+/// team (or of team `team` when >= 0) is put at rest at `pose`.
+struct FastEvent {
+  double time = 0.0;
+  int robot = 0;
+  int team = -1;
+  std::vector<double> pose;  ///< num_pose entries (3 for the unicycle, d for a point mass)
+};
+
+/// Plain-data description of one run, or of a batch of independent runs of the same
+/// team shape ("teams"): robot r of team t is global robot t * robots_per_team + r.
+/// All arrays indexed by robot are structure-of-arrays over the global robots.
+///
+/// This is the documented subset the engine supports: a homogeneous team, law
+/// (4)-(5) evaluated continuously, classical RK4 with steps clipped to output and
+/// event boundaries exactly as rendezvous::Simulator does, the practical bearing (22)
+/// with delta > 0 (edge modes frozen within a step), relocation events.
+struct FastProblem {
+  ModelKind model = ModelKind::kUnicycle;
+  int robots_per_team = 0;
+  int num_teams = 1;
+
+  /// Edges of ONE team (i < j or j < i, 0-based within the team), shared by all teams.
+  struct TeamEdge {
+    int i;
+    int j;
+    double a_ij;
+  };
+  std::vector<TeamEdge> edges;
+
+  // Per-robot parameters (size robots_per_team * num_teams each).
+  std::vector<double> mass;          ///< m
+  std::vector<double> inertia;       ///< I (unicycle)
+  std::vector<double> head_offset;   ///< l (unicycle)
+  std::vector<double> drag;          ///< b (point mass)
+  std::vector<double> k_c, gamma;    ///< gains of (4)
+  double gravity = 0.0;              ///< point mass: g along the last axis (known, team-wide)
+  int num_params = 2;                ///< unicycle: 2; point mass: 1 (m) or 2 (m, b)
+
+  /// initial_state[c][r]: component c of the physical state of robot r;
+  /// initial_theta_hat[p][r] likewise.
+  std::vector<std::vector<double>> initial_state;
+  std::vector<std::vector<double>> initial_theta_hat;
+
+  double delta = 0.6;                 ///< threshold of (22), > 0
+  IsolatedPolicy isolated = IsolatedPolicy::kDampToRest;
+  double step = 1e-3;                 ///< RK4 step [s]
+  double duration = 60.0;             ///< [s]
+  double output_rate_hz = 50.0;       ///< steps are clipped to this grid, as in Simulator
+  double rendezvous_hold_s = -1.0;    ///< < 0: run to the end
+  double divergence_bound = 1e6;
+  std::vector<FastEvent> events;      ///< sorted by time
+  std::vector<std::string> names;     ///< robot names of one team (messages); may be empty
+
+  /// Throws InvalidArgument naming the bad field.
+  void validate() const;
+};
+
+/// How the engine runs. Results never depend on `threads` (bit for bit).
+struct FastOptions {
+  int threads = 1;  ///< worker threads inside one run (the calling thread counts as one)
+  /// Renumber robots along a Morton (Z-order) curve of their initial positions so that
+  /// neighbours are near in memory. Automatic (teams of >= 4096 robots) when < 0.
+  /// Renumbering changes the order of the bearing sum (5) and so the last bits.
+  int spatial_renumber = -1;
+  /// Compute the exact final spread (largest pairwise distance). For teams larger
+  /// than 4096 robots it is computed on the convex hull in 2-D, and is NaN in 3-D.
+  bool final_spread = true;
+};
+
+}  // namespace rendezvous::fast

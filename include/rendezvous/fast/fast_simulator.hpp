@@ -1,0 +1,66 @@
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "rendezvous/fast/fast_engine.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous::fast {
+
+/// Whether a SimulationSetup is in the subset the optimised engine handles, and if
+/// not, why (one line naming the first unsupported feature).
+struct Support {
+  bool supported = false;
+  std::string reason;
+};
+
+/// The optimised counterpart of rendezvous::Simulator for one SimulationSetup.
+///
+/// Supported subset: every robot a UnicycleModel, or every robot a PointMassModel of
+/// one dimension, gravity and parameter layout (per-robot parameters and gains may
+/// differ); continuous controller timing; RK4; delta > 0; relocation events. Anything
+/// else (sampled control, Dormand-Prince, delta = 0 policies, mixed or other models)
+/// is refused by the constructor; simulate() falls back to the reference Simulator.
+///
+/// The summary carries the reference's fields except the Lyapunov ones
+/// (lyapunov_nonincreasing, lyapunov_max_increase stay at their defaults); nothing
+/// is recorded (OutputSettings::record is ignored; the output rate still clips steps).
+class FastSimulator {
+ public:
+  static Support supports(const SimulationSetup& setup);
+  /// Validates and converts; throws InvalidArgument when unsupported.
+  explicit FastSimulator(const SimulationSetup& setup, FastOptions options = {});
+
+  RunSummary run() const;
+  /// The final physical state and theta_hat of every robot: [x_i; theta_hat_i] per robot.
+  struct Result {
+    RunSummary summary;
+    std::vector<std::vector<double>> final_state;
+  };
+  Result run_with_state() const;
+
+  const FastProblem& problem() const { return problem_; }
+
+ private:
+  FastProblem problem_;
+  FastOptions options_;
+};
+
+/// Converts a supported setup (throws InvalidArgument otherwise).
+FastProblem to_fast_problem(const SimulationSetup& setup);
+
+/// The fast engine when the setup is supported, else rendezvous::Simulator with
+/// record = false. `used_fast` (optional) reports which.
+RunSummary simulate(const SimulationSetup& setup, FastOptions options = {},
+                    bool* used_fast = nullptr);
+
+/// Many runs of one team shape at once (a sweep): every setup must be supported and
+/// share the model kind, graph, delta, step, duration, output rate, stop settings and
+/// event times/robots (poses, parameters, gains and initial states may differ). The
+/// runs are packed into one engine as disjoint teams and split over `threads`; the
+/// summaries are identical, bit for bit, to running each setup alone.
+std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options = {});
+
+}  // namespace rendezvous::fast

@@ -1,0 +1,745 @@
+#include "rendezvous/fast/fast_engine.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <barrier>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "fast_kernels.hpp"
+#include "rendezvous/error.hpp"
+#include "rendezvous/fast/spatial.hpp"
+
+namespace rendezvous::fast {
+
+int num_states(ModelKind kind) {
+  return kind == ModelKind::kUnicycle ? 5 : kind == ModelKind::kPointMass2 ? 4 : 6;
+}
+int num_dofs(ModelKind kind) { return kind == ModelKind::kPointMass3 ? 3 : 2; }
+
+void FastProblem::validate() const {
+  require(robots_per_team >= 1, "fast: robots_per_team must be >= 1, got ", robots_per_team);
+  require(num_teams >= 1, "fast: num_teams must be >= 1, got ", num_teams);
+  const std::size_t R = static_cast<std::size_t>(robots_per_team) * num_teams;
+  auto sized = [&](const std::vector<double>& v, const char* what) {
+    require(v.size() == R, "fast: ", what, " must have ", R, " entries, got ", v.size());
+  };
+  sized(mass, "mass");
+  sized(k_c, "k_c");
+  sized(gamma, "gamma");
+  if (model == ModelKind::kUnicycle) {
+    sized(inertia, "inertia");
+    sized(head_offset, "head_offset");
+    require(num_params == 2, "fast: the unicycle has 2 parameters, got ", num_params);
+  } else {
+    sized(drag, "drag");
+    require(num_params == 1 || num_params == 2, "fast: a point mass has 1 or 2 parameters, got ",
+            num_params);
+  }
+  for (std::size_t r = 0; r < R; ++r) {
+    require(mass[r] > 0 && std::isfinite(mass[r]), "fast: mass[", r, "] must be > 0");
+    require(k_c[r] > 0 && gamma[r] > 0, "fast: gains of robot ", r, " must be > 0");
+    if (model == ModelKind::kUnicycle)
+      require(inertia[r] > 0 && head_offset[r] != 0, "fast: robot ", r,
+              " needs I > 0 and l != 0");
+  }
+  require(static_cast<int>(initial_state.size()) == num_states(model), "fast: initial_state needs ",
+          num_states(model), " components, got ", initial_state.size());
+  for (const auto& c : initial_state) sized(c, "initial_state[c]");
+  require(static_cast<int>(initial_theta_hat.size()) == num_params,
+          "fast: initial_theta_hat needs ", num_params, " components, got ",
+          initial_theta_hat.size());
+  for (const auto& c : initial_theta_hat) sized(c, "initial_theta_hat[p]");
+  for (const TeamEdge& e : edges) {
+    require(e.i >= 0 && e.j >= 0 && e.i < robots_per_team && e.j < robots_per_team && e.i != e.j,
+            "fast: bad edge (", e.i, ", ", e.j, ")");
+    require(e.a_ij > 0 && std::isfinite(e.a_ij), "fast: edge weight must be > 0");
+  }
+  require(std::isfinite(delta) && delta > 0.0, "fast: delta must be > 0, got ", delta);
+  require(step > 0 && std::isfinite(step), "fast: step must be > 0, got ", step);
+  require(duration > 0 && std::isfinite(duration), "fast: duration must be > 0");
+  require(output_rate_hz > 0, "fast: output_rate_hz must be > 0");
+  require(divergence_bound > 0, "fast: divergence_bound must be > 0");
+  double last = 0.0;
+  for (const FastEvent& e : events) {
+    require(e.time >= last && e.time <= duration, "fast: events must be sorted, in [0, duration]");
+    last = e.time;
+    require(e.robot >= 0 && e.robot < robots_per_team, "fast: event robot out of range");
+    require(e.team < num_teams, "fast: event team out of range");
+    require(static_cast<int>(e.pose.size()) ==
+                (model == ModelKind::kUnicycle ? 3 : num_dofs(model)),
+            "fast: event pose has the wrong size");
+  }
+  require(names.empty() || static_cast<int>(names.size()) == robots_per_team,
+          "fast: names must be empty or one per robot of a team");
+}
+
+namespace {
+
+constexpr int kChunk = 64;
+constexpr int kNone = std::numeric_limits<int>::max();
+
+/// A fixed set of worker threads running one function at a time; the calling
+/// thread is worker 0. Barriers only: no allocation after construction.
+class Pool {
+ public:
+  explicit Pool(int n) : n_(n), start_(n), done_(n), mid_(n) {
+    for (int t = 1; t < n; ++t) workers_.emplace_back([this, t] { loop(t); });
+  }
+  ~Pool() {
+    stop_ = true;
+    if (n_ > 1) start_.arrive_and_wait();
+    for (auto& w : workers_) w.join();
+  }
+  int size() const { return n_; }
+  template <class F>
+  void run(F& f) {
+    if (n_ == 1) {
+      f(0);
+      return;
+    }
+    fn_ = [](void* ctx, int t) { (*static_cast<F*>(ctx))(t); };
+    ctx_ = &f;
+    start_.arrive_and_wait();
+    f(0);
+    done_.arrive_and_wait();
+  }
+  void sync() {
+    if (n_ > 1) mid_.arrive_and_wait();
+  }
+
+ private:
+  void loop(int t) {
+    for (;;) {
+      start_.arrive_and_wait();
+      if (stop_) return;
+      fn_(ctx_, t);
+      done_.arrive_and_wait();
+    }
+  }
+  int n_;
+  std::barrier<> start_, done_, mid_;
+  std::vector<std::thread> workers_;
+  void (*fn_)(void*, int) = nullptr;
+  void* ctx_ = nullptr;
+  std::atomic<bool> stop_{false};
+};
+
+void atomic_min(std::atomic<int>& a, int v) {
+  int cur = a.load(std::memory_order_relaxed);
+  while (v < cur && !a.compare_exchange_weak(cur, v, std::memory_order_relaxed)) {
+  }
+}
+
+struct TeamState {
+  bool done = false;
+  bool flag = false;  // Delta of (23) at the current time
+  double flag_since = -1.0;
+  double last_event_time = -1.0;
+  long steps = 0;
+  long switches = 0;
+  double first_off = -1.0;
+  double rendezvous_time = -1.0;
+  RunStatus status = RunStatus::kOk;
+  std::string message;
+  int failed_robot = -1;
+  double failed_time = 0.0;
+  double end_time = 0.0;
+  std::vector<EventOutcome> events;
+  RunSummary final;  // filled when the team stops
+  bool finalised = false;
+};
+
+}  // namespace
+
+struct FastEngine::Impl {
+  FastProblem P;
+  FastOptions O;
+  int n = 0, T = 0, R = 0, S = 0, NS = 0, NP = 0, D = 0;
+  std::vector<int> perm;      // internal position within a team -> original index
+  std::vector<int> inv_perm;  // original -> internal
+  Soa st;                     // arrays (kernels)
+  std::vector<int> blk;       // node blocks per thread
+  std::vector<int> eown_off;  // size R + 1
+  std::vector<int> cross_off; // size threads + 1
+  std::vector<int> team_edge_begin;  // first edge id of a team's owned edges (batch)
+  int E = 0, E_team = 0;
+  std::unique_ptr<Pool> pool;
+  // per-thread partial reductions (single team)
+  struct alignas(64) Partial {
+    long active = 0, switches = 0;
+    bool off = false;
+  };
+  std::vector<Partial> partial;
+  std::vector<long> team_active, team_switch;
+  std::vector<char> team_off;
+  std::vector<TeamState> teams;
+  std::unique_ptr<std::atomic<int>[]> bad_node;  // per team, min internal global node
+  std::atomic<bool> any_bad{false};
+  double t = 0.0;
+  long next_out = 1;
+  std::size_t next_event = 0;
+  long iteration = 0;
+  long total_steps = 0;
+  int running = 0;
+  std::chrono::steady_clock::time_point wall_start;
+  std::vector<char> before_flags;
+
+  int team_of(int node) const { return node / n; }
+  int original(int node) const { return (node / n) * n + perm[node % n]; }
+  int internal(int robot) const { return (robot / n) * n + inv_perm[robot % n]; }
+
+  void build();
+  void measure(bool count_switches);
+  void stage(int s, double h);
+  void reduce_modes(int tid);
+  void bookkeeping_after_stage1();
+  void flag_check();
+  void check_divergence(double t_new);
+  void apply_events();
+  void finalise_team(int team);
+  bool loop(double t_stop);
+};
+
+void FastEngine::Impl::build() {
+  n = P.robots_per_team;
+  T = P.num_teams;
+  R = n * T;
+  NS = num_states(P.model);
+  NP = P.model == ModelKind::kUnicycle ? 2 : 2;  // point mass: b column masked when unused
+  S = NS + NP;
+  D = num_dofs(P.model);
+  const int threads = std::max(1, std::min(O.threads, std::max(1, R / kChunk)));
+
+  // Spatial renumbering of one team, from team 0's initial positions.
+  perm.resize(n);
+  for (int p = 0; p < n; ++p) perm[p] = p;
+  const bool renumber = O.spatial_renumber < 0 ? n >= 4096 : O.spatial_renumber > 0;
+  if (renumber) {
+    std::vector<double> xs(n), ys(n);
+    for (int p = 0; p < n; ++p) {
+      xs[p] = P.initial_state[0][p];
+      ys[p] = P.initial_state[1][p];
+    }
+    perm = morton_order(xs, ys);
+  }
+  inv_perm.resize(n);
+  for (int p = 0; p < n; ++p) inv_perm[perm[p]] = p;
+
+  // Blocks: aligned to teams for batches, even node split for one team.
+  blk.assign(threads + 1, 0);
+  for (int k = 0; k <= threads; ++k) {
+    if (T > 1) blk[k] = static_cast<int>(static_cast<long>(T) * k / threads) * n;
+    else blk[k] = static_cast<int>(static_cast<long>(R) * k / threads);
+  }
+  auto block_of = [&](int node) {
+    return static_cast<int>(std::upper_bound(blk.begin(), blk.end(), node) - blk.begin()) - 1;
+  };
+
+  // Team adjacency in internal numbering, sorted by neighbour.
+  struct Adj {
+    int j;
+    double a;
+  };
+  std::vector<int> toff(n + 1, 0);
+  for (const auto& e : P.edges) {
+    ++toff[inv_perm[e.i] + 1];
+    ++toff[inv_perm[e.j] + 1];
+  }
+  for (int p = 0; p < n; ++p) toff[p + 1] += toff[p];
+  std::vector<Adj> tadj(toff[n]);
+  {
+    std::vector<int> fill(toff.begin(), toff.end() - 1);
+    for (const auto& e : P.edges) {
+      const int a = inv_perm[e.i], b = inv_perm[e.j];
+      tadj[fill[a]++] = {b, e.a_ij};
+      tadj[fill[b]++] = {a, e.a_ij};
+    }
+    for (int p = 0; p < n; ++p)
+      std::sort(tadj.begin() + toff[p], tadj.begin() + toff[p + 1],
+                [](const Adj& x, const Adj& y) { return x.j < y.j; });
+  }
+  E_team = static_cast<int>(P.edges.size());
+  E = E_team * T;
+
+  st.allocate(R, E, S, D);
+  st.R = R;
+  st.delta = P.delta;
+  st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
+  st.bound = P.divergence_bound;
+  st.gravity = P.gravity;
+  st.estimate_b = P.num_params == 2 ? 1.0 : 0.0;
+
+  // Edge ids: owned (both ends in one block), ordered by lower end; then cross edges
+  // grouped by the block of the lower end.
+  eown_off.assign(R + 1, 0);
+  int id = 0;
+  for (int i = 0; i < R; ++i) {
+    eown_off[i] = id;
+    const int base = (i / n) * n, p = i % n, bi = block_of(i);
+    for (int k = toff[p]; k < toff[p + 1]; ++k) {
+      const int j = base + tadj[k].j;
+      if (j > i && block_of(j) == bi) {
+        st.ei[id] = i;
+        st.ej[id] = j;
+        st.w[id] = tadj[k].a;
+        ++id;
+      }
+    }
+  }
+  eown_off[R] = id;
+  cross_off.assign(threads + 1, id);
+  for (int b = 0; b < threads; ++b) {
+    cross_off[b] = id;
+    for (int i = blk[b]; i < blk[b + 1]; ++i) {
+      const int base = (i / n) * n, p = i % n;
+      for (int k = toff[p]; k < toff[p + 1]; ++k) {
+        const int j = base + tadj[k].j;
+        if (j > i && block_of(j) != b) {
+          st.ei[id] = i;
+          st.ej[id] = j;
+          st.w[id] = tadj[k].a;
+          ++id;
+        }
+      }
+    }
+  }
+  cross_off[threads] = id;
+  // CSR rows: entry = 2 * edge + (node is the upper end), sorted by neighbour.
+  // Edge lookup through a per-node map of (neighbour -> id) built from ei/ej.
+  st.row[0] = 0;
+  {
+    std::vector<int> lookup_off(R + 1, 0);
+    for (int e = 0; e < E; ++e) ++lookup_off[st.ei[e] + 1];
+    for (int i = 0; i < R; ++i) lookup_off[i + 1] += lookup_off[i];
+    std::vector<int> by_lower(E);
+    std::vector<int> fill(lookup_off.begin(), lookup_off.end() - 1);
+    for (int e = 0; e < E; ++e) by_lower[fill[st.ei[e]]++] = e;
+    auto find_edge = [&](int lo, int hi) {
+      for (int k = lookup_off[lo]; k < lookup_off[lo + 1]; ++k)
+        if (st.ej[by_lower[k]] == hi) return by_lower[k];
+      return -1;
+    };
+    int pos = 0;
+    for (int i = 0; i < R; ++i) {
+      const int base = (i / n) * n, p = i % n;
+      for (int k = toff[p]; k < toff[p + 1]; ++k) {
+        const int j = base + tadj[k].j;
+        const int e = j > i ? find_edge(i, j) : find_edge(j, i);
+        st.ent[pos++] = 2 * e + (i > j ? 1 : 0);
+      }
+      st.row[i + 1] = pos;
+    }
+  }
+
+  // Per-robot parameters and state, internal numbering.
+  for (int i = 0; i < R; ++i) {
+    const int r = original(i);
+    st.m[i] = P.mass[r];
+    st.kc[i] = P.k_c[r];
+    st.gam[i] = P.gamma[r];
+    if (P.model == ModelKind::kUnicycle) {
+      st.I[i] = P.inertia[r];
+      st.l[i] = P.head_offset[r];
+    } else {
+      st.I[i] = P.drag[r];  // the point-mass kernel reads b from here
+      st.l[i] = 0.0;
+    }
+    for (int c = 0; c < NS; ++c) st.y[c * R + i] = P.initial_state[c][r];
+    for (int c = 0; c < NP; ++c)
+      st.y[(NS + c) * R + i] = c < P.num_params ? P.initial_theta_hat[c][r] : 0.0;
+  }
+
+  pool = std::make_unique<Pool>(threads);
+  partial.assign(threads, Partial{});
+  team_active.assign(T, 0);
+  team_switch.assign(T, 0);
+  team_off.assign(T, 0);
+  teams.resize(T);
+  for (auto& ts : teams) ts.events.reserve(P.events.size());
+  bad_node = std::make_unique<std::atomic<int>[]>(T);
+  for (int k = 0; k < T; ++k) bad_node[k].store(kNone);
+  team_edge_begin.assign(T + 1, 0);
+  for (int k = 0; k <= T; ++k) team_edge_begin[k] = k < T ? eown_off[k * n] : eown_off[R];
+  running = T;
+  before_flags.assign(T, 0);
+}
+
+/// Cold path: kinematics of y for every robot, then every edge's mode, the per-robot
+/// tracking and the per-team flags (the reference's modes_for + track).
+void FastEngine::Impl::measure(bool count_switches) {
+  kinematics_all(P.model, st);
+  for (int k = 0; k < T; ++k) {
+    team_active[k] = 0;
+    team_switch[k] = 0;
+    team_off[k] = 0;
+  }
+  for (int e = 0; e < E; ++e) {
+    const int i = st.ei[e], j = st.ej[e];
+    double d2 = 0.0;
+    for (int c = 0; c < D; ++c) {
+      const double dd = st.kin[static_cast<std::size_t>(j) * 2 * D + c] -
+                        st.kin[static_cast<std::size_t>(i) * 2 * D + c];
+      d2 += dd * dd;
+    }
+    const bool active = std::sqrt(d2) > P.delta;
+    const bool old = st.mode[e] & 1;
+    const int k = team_of(i);
+    if (count_switches && active != old) {
+      ++team_switch[k];
+      if (old) team_off[k] = 1;
+    }
+    team_active[k] += active;
+    st.mode[e] = static_cast<std::uint8_t>(active);
+  }
+  track_all(P.model, st);
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    ts.switches += team_switch[k];
+    if (team_off[k] && ts.first_off < 0) ts.first_off = t;
+    ts.flag = team_active[k] == 0;
+    if (ts.flag && ts.rendezvous_time < 0) ts.rendezvous_time = t;
+    for (EventOutcome& ev : ts.events)
+      if (ts.flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
+  }
+}
+
+void FastEngine::Impl::reduce_modes(int tid) {
+  // Called by thread tid after its stage-1 pass over the edges it owns. Bit 0 of a mode
+  // is the new mode, bit 1 the mode of the previous step.
+  auto reduce = [&](int e0, int e1, long& act, long& sw, bool& off) {
+    for (int e = e0; e < e1; ++e) {
+      const std::uint8_t m = st.mode[e];
+      act += m & 1;
+      sw += ((m ^ (m >> 1)) & 1);
+      off |= (m == 2);
+      st.mode[e] = m & 1;
+    }
+  };
+  if (T == 1) {
+    Partial p{};
+    reduce(eown_off[blk[tid]], eown_off[blk[tid + 1]], p.active, p.switches, p.off);
+    reduce(cross_off[tid], cross_off[tid + 1], p.active, p.switches, p.off);
+    partial[tid] = p;
+  } else {
+    for (int k = blk[tid] / n; k < blk[tid + 1] / n; ++k) {
+      long act = 0, sw = 0;
+      bool off = false;
+      reduce(team_edge_begin[k], team_edge_begin[k + 1], act, sw, off);
+      team_active[k] = act;
+      team_switch[k] = sw;
+      team_off[k] = off;
+    }
+  }
+}
+
+void FastEngine::Impl::stage(int s, double h) {
+  const StageCoef coef = stage_coef(s, h);
+  auto body = [&](int tid) {
+    compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0);
+    pool->sync();
+    bool bad = false;
+    for (int a = blk[tid]; a < blk[tid + 1]; a += kChunk) {
+      const int b = std::min(a + kChunk, blk[tid + 1]);
+      compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0);
+      bad |= node_pass(P.model, st, a, b, s, coef);
+      if (bad && s == 3) {
+        for (int i = a; i < b; ++i)
+          if (!state_ok(st, S, i)) {
+            atomic_min(bad_node[team_of(i)], i);
+            any_bad.store(true, std::memory_order_relaxed);
+          }
+        bad = false;
+      }
+    }
+    if (s == 0) reduce_modes(tid);
+  };
+  pool->run(body);
+}
+
+void FastEngine::Impl::bookkeeping_after_stage1() {
+  if (T == 1) {
+    long act = 0, sw = 0;
+    bool off = false;
+    for (const Partial& p : partial) {
+      act += p.active;
+      sw += p.switches;
+      off |= p.off;
+    }
+    team_active[0] = act;
+    team_switch[0] = sw;
+    team_off[0] = off;
+  }
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    ts.switches += team_switch[k];
+    if (team_off[k] && ts.first_off < 0) ts.first_off = t;
+    ts.flag = team_active[k] == 0;
+    if (ts.flag && ts.rendezvous_time < 0) ts.rendezvous_time = t;
+    for (EventOutcome& ev : ts.events)
+      if (ts.flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
+  }
+  flag_check();
+}
+
+/// The reference's end-of-iteration stop test, with the flags at the current time.
+void FastEngine::Impl::flag_check() {
+  const bool last_events = next_event >= P.events.size();
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    if (ts.flag && ts.flag_since < 0.0) ts.flag_since = t;
+    if (!ts.flag) ts.flag_since = -1.0;
+    if (iteration > 0 && P.rendezvous_hold_s >= 0.0 && ts.flag && last_events &&
+        t - ts.flag_since >= P.rendezvous_hold_s && t >= ts.last_event_time) {
+      ts.end_time = t;
+      finalise_team(k);
+    }
+  }
+}
+
+void FastEngine::Impl::check_divergence(double t_new) {
+  if (!any_bad.load(std::memory_order_relaxed)) return;
+  any_bad.store(false);
+  for (int k = 0; k < T; ++k) {
+    if (bad_node[k].load() == kNone) continue;
+    bad_node[k].store(kNone);
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    // The first robot (original numbering) whose new state is bad, as the reference.
+    for (int r = 0; r < n; ++r) {
+      const int i = internal(k * n + r);
+      const char* why = nullptr;
+      bool finite = true;
+      double xmax = 0.0, thmax = 0.0;
+      for (int c = 0; c < S; ++c) {
+        const double v = st.yn[c * R + i];
+        finite &= std::isfinite(v);
+        (c < NS ? xmax : thmax) = std::max(c < NS ? xmax : thmax, std::abs(v));
+      }
+      if (!finite) why = "state became non-finite";
+      else if (xmax > P.divergence_bound) why = "state exceeded the divergence bound";
+      else if (thmax > P.divergence_bound) why = "theta_hat exceeded the divergence bound";
+      if (!why) continue;
+      std::ostringstream os;
+      os << "robot " << (P.names.empty() ? "#" + std::to_string(r) : P.names[r])
+         << " diverged at t = " << t_new << " s: " << why;
+      ts.status = RunStatus::kDiverged;
+      ts.message = os.str();
+      ts.failed_robot = r;
+      ts.failed_time = t_new;
+      break;
+    }
+    ts.end_time = t;
+    finalise_team(k);
+    // Park the team at rest so its NaNs do not keep firing the check.
+    for (int rr = 0; rr < n; ++rr) {
+      const int i = k * n + rr;
+      for (int c = 0; c < S; ++c) st.yn[c * R + i] = st.y[c * R + i];
+    }
+  }
+}
+
+void FastEngine::Impl::apply_events() {
+  while (next_event < P.events.size() && P.events[next_event].time <= t) {
+    const FastEvent& ev = P.events[next_event];
+    std::vector<char>& before = before_flags;
+    for (int k = 0; k < T; ++k) before[k] = teams[k].flag;
+    for (int k = 0; k < T; ++k) {
+      if (ev.team >= 0 && ev.team != k) continue;
+      const int i = internal(k * n + ev.robot);
+      for (int c = 0; c < S; ++c)
+        if (c < NS) st.y[c * R + i] = 0.0;
+      for (std::size_t c = 0; c < ev.pose.size(); ++c) st.y[c * R + i] = ev.pose[c];
+    }
+    measure(false);
+    for (int k = 0; k < T; ++k) {
+      if (ev.team >= 0 && ev.team != k) continue;
+      TeamState& ts = teams[k];
+      if (ts.done) continue;
+      EventOutcome out;
+      out.time = ev.time;
+      out.robot = ev.robot;
+      out.lost = before[k] && !ts.flag;
+      ts.events.push_back(out);
+      ts.last_event_time = ev.time;
+      ts.flag_since = ts.flag ? t : -1.0;
+    }
+    ++next_event;
+  }
+}
+
+void FastEngine::Impl::finalise_team(int k) {
+  TeamState& ts = teams[k];
+  ts.done = true;
+  --running;
+  RunSummary& sum = ts.final;
+  sum.status = ts.status;
+  sum.message = ts.message;
+  if (ts.failed_robot >= 0) {
+    sum.failed_robot = ts.failed_robot;
+    sum.failed_time = ts.failed_time;
+  }
+  sum.end_time = ts.end_time;
+  sum.rendezvous_reached = ts.rendezvous_time >= 0;
+  if (sum.rendezvous_reached) sum.rendezvous_time = ts.rendezvous_time;
+  sum.events = ts.events;
+  sum.edge_switches = ts.switches;
+  if (ts.first_off >= 0) sum.first_switch_off_time = ts.first_off;
+  sum.steps = ts.steps;
+  // Final quantities at y (kinematics from y; the reference's edge_distances).
+  std::vector<double> qx(static_cast<std::size_t>(n) * D);
+  for (int r = 0; r < n; ++r) {
+    const int i = internal(k * n + r);
+    double q[3];
+    kinematics_one(P.model, st, i, q);
+    for (int c = 0; c < D; ++c) qx[c * n + r] = q[c];
+  }
+  bool all_in = true;
+  sum.final_total_distance = 0.0;
+  for (const auto& e : P.edges) {
+    double d2 = 0.0;
+    for (int c = 0; c < D; ++c) {
+      const double dd = qx[c * n + e.j] - qx[c * n + e.i];
+      d2 += dd * dd;
+    }
+    const double d = std::sqrt(d2);
+    sum.final_total_distance += d;
+    all_in &= !(d > P.delta);
+  }
+  sum.rendezvous_at_end = all_in;
+  sum.final_spread = O.final_spread ? team_spread(qx, n, D)
+                                    : std::numeric_limits<double>::quiet_NaN();
+  sum.peak_speed.resize(n);
+  sum.max_theta_hat_norm.resize(n);
+  for (int r = 0; r < n; ++r) {
+    const int i = internal(k * n + r);
+    sum.peak_speed[r] = std::sqrt(st.peak[i]);
+    sum.max_theta_hat_norm[r] = std::sqrt(st.thmax[i]);
+  }
+  sum.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  ts.finalised = true;
+}
+
+bool FastEngine::Impl::loop(double t_stop) {
+  const double Tend = P.duration;
+  const double out_period = 1.0 / P.output_rate_hz;
+  const double h0 = P.step;
+  while (running > 0 && t < Tend && t < t_stop) {
+    double boundary = std::min(Tend, static_cast<double>(next_out) * out_period);
+    if (next_event < P.events.size()) boundary = std::min(boundary, P.events[next_event].time);
+    double step = h0;
+    bool to_boundary = false;
+    if (t + step >= boundary - 1e-12 * std::max(1.0, std::abs(boundary))) {
+      step = boundary - t;
+      to_boundary = true;
+    }
+    if (step <= 0.0) {
+      to_boundary = true;
+      step = 0.0;
+    }
+    if (step > 0.0) {
+      stage(0, step);
+      bookkeeping_after_stage1();
+      if (running == 0) break;
+      stage(1, step);
+      stage(2, step);
+      stage(3, step);
+      const double t_new = to_boundary ? boundary : t + step;
+      check_divergence(t + step);
+      std::swap(st.y, st.yn);
+      t = t_new;
+      ++total_steps;
+      for (auto& ts : teams)
+        if (!ts.done) ++ts.steps;
+    } else {
+      t = boundary;  // (practically unreachable: the reference does the same)
+      measure(true);
+      ++iteration;
+      flag_check();
+      if (running == 0) break;
+      --iteration;
+    }
+    ++iteration;
+    if (to_boundary) {
+      if (next_event < P.events.size() && P.events[next_event].time <= t) {
+        measure(true);  // the reference's modes_for + track after the step
+        apply_events();
+      }
+      if (t >= static_cast<double>(next_out) * out_period - 1e-12)
+        while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
+    }
+  }
+  if (t >= Tend && running > 0) {
+    measure(true);
+    for (int k = 0; k < T; ++k)
+      if (!teams[k].done) {
+        teams[k].end_time = t;
+        finalise_team(k);
+      }
+  }
+  return running > 0;
+}
+
+}  // namespace rendezvous::fast
+
+namespace rendezvous::fast {
+
+FastEngine::FastEngine(const FastProblem& problem, const FastOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  problem.validate();
+  require(options.threads >= 1, "fast: threads must be >= 1, got ", options.threads);
+  impl_->P = problem;
+  impl_->O = options;
+  impl_->build();
+  impl_->wall_start = std::chrono::steady_clock::now();
+  // The reference: events at t = 0 first, then modes and tracking at t = 0.
+  impl_->measure(false);
+  impl_->apply_events();
+  for (TeamState& ts : impl_->teams) ts.flag_since = ts.flag ? 0.0 : -1.0;
+}
+
+FastEngine::~FastEngine() = default;
+
+bool FastEngine::advance(double t_stop) { return impl_->loop(t_stop); }
+void FastEngine::run() { impl_->loop(std::numeric_limits<double>::infinity()); }
+double FastEngine::time() const { return impl_->t; }
+long FastEngine::steps() const { return impl_->total_steps; }
+int FastEngine::num_robots() const { return impl_->R; }
+
+std::vector<RunSummary> FastEngine::summaries() const {
+  Impl& m = *impl_;
+  std::vector<RunSummary> out;
+  for (int k = 0; k < m.T; ++k) {
+    if (!m.teams[k].finalised) {
+      m.teams[k].end_time = m.t;
+      m.finalise_team(k);
+      ++m.running;  // still running: finalising only took a snapshot
+      m.teams[k].done = false;
+      m.teams[k].finalised = false;
+      out.push_back(m.teams[k].final);
+      continue;
+    }
+    out.push_back(m.teams[k].final);
+  }
+  return out;
+}
+
+std::vector<double> FastEngine::state(int robot) const {
+  const Impl& m = *impl_;
+  require(robot >= 0 && robot < m.R, "fast: robot out of range");
+  const int i = m.internal(robot);
+  std::vector<double> x;
+  const int np = m.P.num_params;
+  for (int c = 0; c < m.NS + np; ++c) x.push_back(m.st.y[c * m.R + i]);
+  return x;
+}
+
+}  // namespace rendezvous::fast

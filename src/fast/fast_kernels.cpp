@@ -1,0 +1,527 @@
+#include "fast_kernels.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace rendezvous::fast {
+namespace {
+
+constexpr int kChunk = 64;
+
+// The V4 helpers are always inlined: no vector crosses a call boundary.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+// Explicit SIMD with GCC vector extensions: 4 doubles per lane group. Lowered to two
+// SSE2 operations on baseline x86-64, to one AVX2 operation in the "avx2" clones of
+// the entry points below. No FMA is enabled anywhere, so every lane does exactly the
+// IEEE operations of the scalar code (W = 1) and results do not depend on which
+// robots share a vector (hence on the thread partition).
+using V4 = double __attribute__((vector_size(32)));
+using M4 = long long __attribute__((vector_size(32)));
+constexpr int kW = 4;
+
+#define RDV_INLINE [[gnu::always_inline]] inline
+
+template <class V> RDV_INLINE V load(const double* p);
+template <> RDV_INLINE double load<double>(const double* p) { return *p; }
+template <> RDV_INLINE V4 load<V4>(const double* p) {
+  V4 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+RDV_INLINE void store(double* p, double v) { *p = v; }
+RDV_INLINE void store(double* p, V4 v) { __builtin_memcpy(p, &v, sizeof v); }
+RDV_INLINE double vsqrt(double x) { return std::sqrt(x); }
+RDV_INLINE V4 vsqrt(V4 x) {
+  return V4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+}
+RDV_INLINE double vabs(double x) { return std::abs(x); }
+RDV_INLINE V4 vabs(V4 x) {
+  const M4 sign = {~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)};
+  return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & sign);
+}
+template <class V> RDV_INLINE V splat(double x) {
+  if constexpr (sizeof(V) == sizeof(double)) return x;
+  else return V{x, x, x, x};
+}
+RDV_INLINE double vmax(double a, double b) { return std::max(a, b); }
+RDV_INLINE V4 vmax(V4 a, V4 b) { return a < b ? b : a; }
+/// 1 where |x| <= bound (false for NaN), else 0.
+RDV_INLINE double within(double x, double bound) { return vabs(x) <= bound ? 0.0 : 1.0; }
+RDV_INLINE V4 within(V4 x, double bound) {
+  return vabs(x) <= splat<V4>(bound) ? splat<V4>(0.0) : splat<V4>(1.0);
+}
+/// base[idx[0]], ..., base[idx[W-1]]
+template <class V> RDV_INLINE V pick(const double* base, const int* idx) {
+  if constexpr (sizeof(V) == sizeof(double)) return base[idx[0]];
+  else return V{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
+}
+/// Transposed store of K values for W robots into kin (robot stride K).
+template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
+  if constexpr (sizeof(V) == sizeof(double)) {
+    for (int c = 0; c < K; ++c) dst[c] = v[c];
+  } else {
+    for (int w = 0; w < 4; ++w)
+      for (int c = 0; c < K; ++c) dst[w * K + c] = v[c][w];
+  }
+}
+RDV_INLINE double hsum(double x) { return x; }
+RDV_INLINE double hsum(V4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+
+/// sin and cos without branches (so loops over robots vectorise): Cody-Waite
+/// reduction by pi/2 in three parts, then the fdlibm kernels on [-pi/4, pi/4].
+/// Within 1 ulp of libm for |x| < 1e6 (headings stay far below that).
+template <class V>
+RDV_INLINE void sincos_poly(V x, V& s_out, V& c_out) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest integer
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;
+  const V k = (x * kTwoOverPi + kMagic) - kMagic;
+  const V r = ((x - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
+  const V kq = k - 4.0 * ((k * 0.25 + kMagic) - kMagic);  // k mod 4 in {-2..2}
+  const V z = r * r;
+  // fdlibm __kernel_sin
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const V rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  const V sp = r + (z * r) * (S1 + z * rs);
+  // fdlibm __kernel_cos
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const V rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  const V hz = 0.5 * z;
+  const V wv = 1.0 - hz;
+  const V cp = wv + (((1.0 - wv) - hz) + z * rc);
+  const V one = splat<V>(1.0), mone = splat<V>(-1.0);
+  const auto odd = (kq == one) | (kq == mone);
+  const V ss = odd ? cp : sp;
+  const V cc = odd ? sp : cp;
+  const auto neg_s = (kq < splat<V>(0.0)) | (kq > splat<V>(1.5));
+  const auto neg_c = (kq > splat<V>(0.5)) | (kq < splat<V>(-1.5));
+  s_out = neg_s ? -ss : ss;
+  c_out = neg_c ? -cc : cc;
+}
+
+/// Bearing and rate of the W edges starting at e (W = 1 or 4 lanes).
+template <class V, int D, bool Decide>
+RDV_INLINE void edge_lanes(Soa& s, int e) {
+  constexpr int W = sizeof(V) / sizeof(double);
+  constexpr int KS = 2 * D;
+  const double* __restrict kin = s.kin.data();
+  int I[W], J[W];
+  for (int w = 0; w < W; ++w) {
+    I[w] = s.ei[e + w] * KS;
+    J[w] = s.ej[e + w] * KS;
+  }
+  V dx[D], rel[D];
+  V d2 = splat<V>(0.0);
+  for (int c = 0; c < D; ++c) {
+    dx[c] = pick<V>(kin + c, J) - pick<V>(kin + c, I);
+    rel[c] = pick<V>(kin + D + c, J) - pick<V>(kin + D + c, I);
+    d2 += dx[c] * dx[c];
+  }
+  const V dist = vsqrt(d2);
+  V on;
+  if constexpr (Decide) {
+    on = dist > splat<V>(s.delta) ? splat<V>(1.0) : splat<V>(0.0);  // (22): |q_j - q_i| > delta
+    for (int w = 0; w < W; ++w) {
+      const std::uint8_t m = s.mode[e + w];
+      double onw;
+      if constexpr (W == 1) onw = on;
+      else onw = on[w];
+      s.mode[e + w] = static_cast<std::uint8_t>((onw != 0.0 ? 1 : 0) | ((m & 1) << 1));
+    }
+  } else {
+    if constexpr (W == 1) on = (s.mode[e] & 1) ? 1.0 : 0.0;
+    else
+      for (int w = 0; w < W; ++w) on[w] = (s.mode[e + w] & 1) ? 1.0 : 0.0;
+  }
+  // An inactive edge divides by 1 and is multiplied by 0: g = gd = (+-)0, no NaN at
+  // coincidence.
+  const V dn = on != splat<V>(0.0) ? dist : splat<V>(1.0);
+  V gg[D];
+  V dot = splat<V>(0.0);
+  for (int c = 0; c < D; ++c) {
+    gg[c] = dx[c] / dn;  // (22)
+    dot += gg[c] * rel[c];
+  }
+  // a_ij g_ij and a_ij gd_ij: the products of (5) (the upper end negates them).
+  const V a = load<V>(&s.w[e]) * on;
+  double* __restrict eg = s.eg.data() + static_cast<std::size_t>(e) * KS;
+  for (int c = 0; c < D; ++c) {
+    const V rate = (rel[c] - gg[c] * dot) / dn;  // (I - g g^T)(qd_j - qd_i) / |q_j - q_i|
+    const V ag = a * gg[c], agd = a * rate;
+    if constexpr (W == 1) {
+      eg[c] = ag;
+      eg[D + c] = agd;
+    } else {
+      for (int w = 0; w < W; ++w) {
+        eg[w * KS + c] = ag[w];
+        eg[w * KS + D + c] = agd[w];
+      }
+    }
+  }
+}
+
+template <int D, bool Decide>
+RDV_INLINE void edges_d(Soa& s, int e0, int e1) {
+  int e = e0;
+  for (; e + kW <= e1; e += kW) edge_lanes<V4, D, Decide>(s, e);
+  for (; e < e1; ++e) edge_lanes<double, D, Decide>(s, e);
+}
+
+/// (5): qd_r = sum_j a_ij g_ij and qdd_r = sum_j a_ij gd_ij over N_i in CSR order
+/// (sorted by neighbour), g_ji = -g_ij read from the one stored copy.
+template <int D>
+RDV_INLINE void gather(const Soa& s, int a, int b, double (*qr)[kChunk], double (*qdr)[kChunk],
+            double* keep) {
+  constexpr int KS = 2 * D;
+  const double* __restrict eg = s.eg.data();
+  for (int i = a; i < b; ++i) {
+    const int k = i - a;
+    double r[D] = {}, rd[D] = {};
+    int na = 1;
+    for (int p = s.row[i]; p < s.row[i + 1]; ++p) {
+      const int en = s.ent[p];
+      const double* __restrict x = eg + static_cast<std::size_t>(en >> 1) * KS;
+      const double sgn = static_cast<double>(1 - 2 * (en & 1));  // g_ji = -g_ij, no branch
+      for (int c = 0; c < D; ++c) {
+        r[c] += sgn * x[c];
+        rd[c] += sgn * x[D + c];
+      }
+    }
+    if (s.zero_force) {
+      na = 0;
+      for (int p = s.row[i]; p < s.row[i + 1]; ++p) na += s.mode[s.ent[p] >> 1] & 1;
+    }
+    for (int c = 0; c < D; ++c) {
+      qr[c][k] = r[c];
+      qdr[c][k] = rd[c];
+    }
+    // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
+    keep[k] = s.zero_force && na == 0 ? 0.0 : 1.0;
+  }
+}
+
+struct Bufs {
+  const double* src;
+  double* dst;
+};
+inline Bufs bufs(Soa& s, int stage) {
+  switch (stage) {
+    case 0: return {s.y.data(), s.ys0.data()};
+    case 1: return {s.ys0.data(), s.ys1.data()};
+    case 2: return {s.ys1.data(), s.ys0.data()};
+    default: return {s.ys0.data(), s.yn.data()};
+  }
+}
+
+/// One RK4 stage update of component value k_c: the running sum and the next stage
+/// state, in the reference's operation order (src/sim/integrators.cpp).
+template <int Stage>
+inline double rk(double y0, double& acc, double k, double c) {
+  if constexpr (Stage == 0) {
+    acc = k;
+    return y0 + c * k;
+  } else if constexpr (Stage < 3) {
+    acc = acc + 2.0 * k;
+    return y0 + c * k;
+  } else {
+    return y0 + c * (acc + k);
+  }
+}
+
+/// Law (4)-(5), (9)-(10) and one RK4 stage for the W robots starting at i.
+template <class V, int Stage>
+RDV_INLINE V unicycle_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
+                            const double (*qdr)[kChunk], const double* keep, double c) {
+  const int R = s.R;
+  const Bufs bf = bufs(s, Stage);
+  const double* src = bf.src;
+  double* dst = bf.dst;
+  const V phi = load<V>(&src[2 * R + i]), v = load<V>(&src[3 * R + i]),
+          w = load<V>(&src[4 * R + i]);
+  const V t0 = load<V>(&src[5 * R + i]), t1 = load<V>(&src[6 * R + i]);
+  V sn, cs;
+  sincos_poly(phi, sn, cs);
+  const V li = load<V>(&s.l[i]);
+  // (12), as when the kinematics were stored: qd = [c v - l s omega, s v + l c omega]
+  const V qd0 = cs * v - li * sn * w, qd1 = sn * v + li * cs * w;
+  if constexpr (Stage == 0) {
+    // squared: sqrt is monotone and correctly rounded, so sqrt(max) = max(sqrt)
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), qd0 * qd0 + qd1 * qd1));
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
+  }
+  const V r0 = load<V>(&qr[0][k]), r1 = load<V>(&qr[1][k]);
+  const V a0 = load<V>(&qdr[0][k]), a1 = load<V>(&qdr[1][k]);
+  const V s0 = qd0 - r0, s1 = qd1 - r1;  // (5)
+  // (20) with a = qdd_r, b = qd_r, a3 = phi, b3 = omega (NOTES items 2 and 4)
+  const V e1 = a0 + r1 * w, e2 = a1 - r0 * w;
+  const V Y00 = e1 * cs * cs + e2 * sn * cs, Y01 = e1 * sn * sn - e2 * sn * cs;
+  const V Y10 = e1 * sn * cs + e2 * sn * sn, Y11 = -e1 * sn * cs + e2 * cs * cs;
+  // (4): tau = -k_c s + qd_r + Y theta_hat, theta_hat_dot = -gamma Y^T s
+  const V nk = -load<V>(&s.kc[i]), ng = -load<V>(&s.gam[i]);
+  const V kp = load<V>(&keep[k]);  // 1, or 0 for kZeroForce with no active bearing
+  const V tau0 = kp * ((nk * s0 + r0) + (Y00 * t0 + Y01 * t1));
+  const V tau1 = kp * ((nk * s1 + r1) + (Y10 * t0 + Y11 * t1));
+  const V th0d = kp * (ng * (Y00 * s0 + Y10 * s1));
+  const V th1d = kp * (ng * (Y01 * s0 + Y11 * s1));
+  // u = J^{-T} tau (NOTES item 5), then (9)-(10)
+  const V u0 = cs * tau0 + sn * tau1, u1 = li * (-sn * tau0 + cs * tau1);
+  const V kx[7] = {v * cs, v * sn, w, u0 / load<V>(&s.m[i]), u1 / load<V>(&s.I[i]), th0d, th1d};
+  V out[7];
+  for (int cc = 0; cc < 7; ++cc) {
+    const V y0 = load<V>(&s.y[cc * R + i]);
+    if constexpr (Stage == 0) {
+      store(&s.acc[cc * R + i], kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else if constexpr (Stage < 3) {
+      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else {
+      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
+    }
+    store(&dst[cc * R + i], out[cc]);
+  }
+  // kinematics (11)-(12) of the new state
+  V sn2, cs2;
+  sincos_poly(out[2], sn2, cs2);
+  const V kn[4] = {out[0] + li * cs2, out[1] + li * sn2, cs2 * out[3] - li * sn2 * out[4],
+                   sn2 * out[3] + li * cs2 * out[4]};
+  store_kin<V, 4>(s.kin.data() + static_cast<std::size_t>(i) * 4, kn);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < 7; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
+template <class V, int D, int Stage>
+RDV_INLINE V point_mass_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
+                              const double (*qdr)[kChunk], const double* keep, double c) {
+  constexpr int S = 2 * D + 2;
+  const int R = s.R;
+  const Bufs bf = bufs(s, Stage);
+  const double* src = bf.src;
+  double* dst = bf.dst;
+  V v[D];
+  for (int cc = 0; cc < D; ++cc) v[cc] = load<V>(&src[(D + cc) * R + i]);
+  const V t0 = load<V>(&src[2 * D * R + i]), t1 = load<V>(&src[(2 * D + 1) * R + i]);
+  if constexpr (Stage == 0) {
+    V sp = splat<V>(0.0);
+    for (int cc = 0; cc < D; ++cc) sp += v[cc] * v[cc];
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), sp));
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
+  }
+  const V kp = load<V>(&keep[k]);
+  const V nk = -load<V>(&s.kc[i]), ng = -load<V>(&s.gam[i]);
+  const V mi = load<V>(&s.m[i]), bi = load<V>(&s.I[i]);
+  const double grav = s.gravity, eb = s.estimate_b;
+  V kx[S];
+  V dot0 = splat<V>(0.0), dot1 = splat<V>(0.0);
+  for (int cc = 0; cc < D; ++cc) {
+    const V rr = load<V>(&qr[cc][k]);
+    const V sc = v[cc] - rr;                                             // (5)
+    const V y0 = load<V>(&qdr[cc][k]) + (cc == D - 1 ? grav : 0.0);     // Y column of m
+    const V y1 = eb * v[cc];                                             // Y column of b
+    const V tau = kp * ((nk * sc + rr) + (y0 * t0 + y1 * t1));          // (4)
+    dot0 += y0 * sc;
+    dot1 += y1 * sc;
+    const V G = bi * v[cc] + (cc == D - 1 ? mi * grav : splat<V>(0.0));
+    kx[cc] = v[cc];
+    kx[D + cc] = (tau - G) / mi;  // (1) with M = m I, C = 0
+  }
+  kx[2 * D] = kp * (ng * dot0);
+  kx[2 * D + 1] = kp * (ng * dot1);
+  V out[S];
+  for (int cc = 0; cc < S; ++cc) {
+    const V y0 = load<V>(&s.y[cc * R + i]);
+    if constexpr (Stage == 0) {
+      store(&s.acc[cc * R + i], kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else if constexpr (Stage < 3) {
+      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else {
+      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
+    }
+    store(&dst[cc * R + i], out[cc]);
+  }
+  store_kin<V, 2 * D>(s.kin.data() + static_cast<std::size_t>(i) * 2 * D, out);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
+template <int Stage>
+RDV_INLINE bool unicycle_local(Soa& s, int a, int b, const double (*qr)[kChunk],
+                               const double (*qdr)[kChunk], const double* keep, double c) {
+  double bad = 0.0;
+  int i = a;
+  for (; i + kW <= b; i += kW) bad += hsum(unicycle_lanes<V4, Stage>(s, i, i - a, qr, qdr, keep, c));
+  for (; i < b; ++i) bad += unicycle_lanes<double, Stage>(s, i, i - a, qr, qdr, keep, c);
+  return bad > 0.0;
+}
+
+template <int D, int Stage>
+RDV_INLINE bool point_mass_local(Soa& s, int a, int b, const double (*qr)[kChunk],
+                                 const double (*qdr)[kChunk], const double* keep, double c) {
+  double bad = 0.0;
+  int i = a;
+  for (; i + kW <= b; i += kW)
+    bad += hsum(point_mass_lanes<V4, D, Stage>(s, i, i - a, qr, qdr, keep, c));
+  for (; i < b; ++i) bad += point_mass_lanes<double, D, Stage>(s, i, i - a, qr, qdr, keep, c);
+  return bad > 0.0;
+}
+
+template <int Stage>
+RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
+           const double (*qdr)[kChunk], const double* keep, double c) {
+  switch (kind) {
+    case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
+    default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
+  }
+}
+
+}  // namespace
+
+std::size_t Soa::bytes() const {
+  std::size_t b = 0;
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &m, &I, &l, &kc, &gam, &peak, &thmax,
+                        &w, &eg})
+    b += v->capacity() * sizeof(double);
+  b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
+  b += mode.capacity();
+  return b;
+}
+
+#define RDV_CLONES __attribute__((target_clones("avx2", "default")))
+
+RDV_CLONES void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
+  if (e1 <= e0) return;
+  if (kind == ModelKind::kPointMass3) {
+    if (decide) edges_d<3, true>(s, e0, e1);
+    else edges_d<3, false>(s, e0, e1);
+  } else {
+    if (decide) edges_d<2, true>(s, e0, e1);
+    else edges_d<2, false>(s, e0, e1);
+  }
+}
+
+RDV_CLONES bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
+  double qr[3][kChunk], qdr[3][kChunk];
+  double keep[kChunk];
+  if (kind == ModelKind::kPointMass3) gather<3>(s, a, b, qr, qdr, keep);
+  else gather<2>(s, a, b, qr, qdr, keep);
+  switch (stage) {
+    case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);
+    case 1: return local<1>(kind, s, a, b, qr, qdr, keep, c.c_next);
+    case 2: return local<2>(kind, s, a, b, qr, qdr, keep, c.c_next);
+    default: return local<3>(kind, s, a, b, qr, qdr, keep, c.c_next);
+  }
+}
+
+bool state_ok(const Soa& s, int S, int i) {
+  for (int c = 0; c < S; ++c)
+    if (!(std::abs(s.yn[c * s.R + i]) <= s.bound)) return false;
+  return true;
+}
+
+void kinematics_one(ModelKind kind, const Soa& s, int i, double* q) {
+  const int R = s.R;
+  if (kind == ModelKind::kUnicycle) {
+    double sn, cs;
+    sincos_poly(s.y[2 * R + i], sn, cs);
+    q[0] = s.y[i] + s.l[i] * cs;
+    q[1] = s.y[R + i] + s.l[i] * sn;
+  } else {
+    for (int c = 0; c < s.D; ++c) q[c] = s.y[c * R + i];
+  }
+}
+
+void kinematics_all(ModelKind kind, Soa& s) {
+  const int R = s.R;
+  for (int i = 0; i < R; ++i) {
+    if (kind == ModelKind::kUnicycle) {
+      const double phi = s.y[2 * R + i], v = s.y[3 * R + i], w = s.y[4 * R + i], li = s.l[i];
+      double sn, cs;
+      sincos_poly(phi, sn, cs);
+      double* k4 = &s.kin[static_cast<std::size_t>(i) * 4];
+      k4[0] = s.y[i] + li * cs;
+      k4[1] = s.y[R + i] + li * sn;
+      k4[2] = cs * v - li * sn * w;
+      k4[3] = sn * v + li * cs * w;
+    } else {
+      for (int c = 0; c < s.D; ++c) {
+        s.kin[static_cast<std::size_t>(i) * 2 * s.D + c] = s.y[c * R + i];
+        s.kin[static_cast<std::size_t>(i) * 2 * s.D + s.D + c] = s.y[(s.D + c) * R + i];
+      }
+    }
+  }
+}
+
+void track_all(ModelKind kind, Soa& s) {
+  (void)kind;
+  const int R = s.R;
+  const int th = s.S - 2;
+  for (int i = 0; i < R; ++i) {
+    double sp = 0.0;
+    for (int c = 0; c < s.D; ++c) {
+      const double v = s.kin[static_cast<std::size_t>(i) * 2 * s.D + s.D + c];
+      sp += v * v;
+    }
+    s.peak[i] = std::max(s.peak[i], sp);
+    const double t0 = s.y[th * R + i], t1 = s.y[(th + 1) * R + i];
+    s.thmax[i] = std::max(s.thmax[i], t0 * t0 + t1 * t1);
+  }
+}
+
+double team_spread(const std::vector<double>& q, int n, int d) {
+  auto dist = [&](int i, int j) {
+    double d2 = 0.0;
+    for (int c = 0; c < d; ++c) {
+      const double dd = q[c * n + i] - q[c * n + j];
+      d2 += dd * dd;
+    }
+    return std::sqrt(d2);
+  };
+  std::vector<int> pts;
+  if (n <= 4096) {
+    pts.resize(n);
+    for (int i = 0; i < n; ++i) pts[i] = i;
+  } else if (d == 2) {
+    // The diameter is attained between convex-hull vertices (Andrew's monotone chain).
+    std::vector<int> idx(n);
+    for (int i = 0; i < n; ++i) idx[i] = i;
+    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
+      return q[a] != q[b] ? q[a] < q[b] : q[n + a] < q[n + b];
+    });
+    auto cross = [&](int o, int a, int b) {
+      return (q[a] - q[o]) * (q[n + b] - q[n + o]) - (q[n + a] - q[n + o]) * (q[b] - q[o]);
+    };
+    std::vector<int> h(2 * n);
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      while (k >= 2 && cross(h[k - 2], h[k - 1], idx[i]) <= 0) --k;
+      h[k++] = idx[i];
+    }
+    for (int i = n - 2, lo = k + 1; i >= 0; --i) {
+      while (k >= lo && cross(h[k - 2], h[k - 1], idx[i]) <= 0) --k;
+      h[k++] = idx[i];
+    }
+    pts.assign(h.begin(), h.begin() + std::max(1, k - 1));
+  } else {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  double best = 0.0;
+  for (std::size_t a = 0; a < pts.size(); ++a)
+    for (std::size_t b = a + 1; b < pts.size(); ++b) best = std::max(best, dist(pts[a], pts[b]));
+  return best;
+}
+
+}  // namespace rendezvous::fast

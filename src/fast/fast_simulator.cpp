@@ -1,0 +1,179 @@
+#include "rendezvous/fast/fast_simulator.hpp"
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/sim/simulator.hpp"
+
+namespace rendezvous::fast {
+namespace {
+
+Support no(const std::string& why) { return {false, why}; }
+
+}  // namespace
+
+Support FastSimulator::supports(const SimulationSetup& s) {
+  if (s.robots.empty() || !s.graph) return no("the setup has no robots or no graph");
+  if (s.controller.mode != ControllerTiming::kContinuous)
+    return no("sampled controller timing (the fast engine evaluates the law continuously)");
+  if (s.integrator.kind != IntegratorKind::kRk4)
+    return no("integrator other than RK4 (Dormand-Prince runs on the reference Simulator)");
+  if (!(s.sensing.delta > 0.0)) return no("delta = 0 (coincidence policies need the reference)");
+  const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
+  const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
+  if (!u0 && !p0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotModel* m = s.robots[i].model.get();
+    if (u0) {
+      if (!dynamic_cast<const UnicycleModel*>(m))
+        return no("mixed team: robots[" + std::to_string(i) + "] is not a unicycle");
+    } else {
+      const auto* p = dynamic_cast<const PointMassModel*>(m);
+      if (!p) return no("mixed team: robots[" + std::to_string(i) + "] is not a point mass");
+      if (p->parameters().dim != p0->parameters().dim ||
+          p->parameters().gravity != p0->parameters().gravity ||
+          p->num_params() != p0->num_params())
+        return no("point masses differ in dimension, gravity or parameter layout");
+    }
+  }
+  return {true, ""};
+}
+
+FastProblem to_fast_problem(const SimulationSetup& s) {
+  s.validate();
+  const Support sup = FastSimulator::supports(s);
+  require(sup.supported, "FastSimulator: unsupported setup: ", sup.reason);
+  FastProblem p;
+  const int n = static_cast<int>(s.robots.size());
+  const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
+  p.model = !p0 ? ModelKind::kUnicycle
+                : p0->parameters().dim == 2 ? ModelKind::kPointMass2 : ModelKind::kPointMass3;
+  p.robots_per_team = n;
+  for (const Edge& e : s.graph->edges()) p.edges.push_back({e.i, e.j, e.weight});
+  const int ns = num_states(p.model);
+  p.num_params = s.robots[0].model->num_params();
+  p.initial_state.assign(ns, std::vector<double>(n));
+  p.initial_theta_hat.assign(p.num_params, std::vector<double>(n));
+  if (p0) p.gravity = p0->parameters().gravity;
+  for (int i = 0; i < n; ++i) {
+    const RobotSetup& r = s.robots[i];
+    if (const auto* u = dynamic_cast<const UnicycleModel*>(r.model.get())) {
+      p.mass.push_back(u->parameters().mass);
+      p.inertia.push_back(u->parameters().inertia);
+      p.head_offset.push_back(u->parameters().head_offset);
+    } else {
+      const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
+      p.mass.push_back(pm->parameters().mass);
+      p.drag.push_back(pm->parameters().drag);
+    }
+    p.k_c.push_back(r.gains.k_c);
+    p.gamma.push_back(r.gains.gamma);
+    for (int c = 0; c < ns; ++c) p.initial_state[c][i] = r.initial_state[c];
+    for (int c = 0; c < p.num_params; ++c) p.initial_theta_hat[c][i] = r.initial_theta_hat[c];
+    p.names.push_back(r.name);
+  }
+  p.delta = s.sensing.delta;
+  p.isolated = s.isolated;
+  p.step = s.integrator.step;
+  p.duration = s.stop.duration;
+  p.output_rate_hz = s.output.rate_hz;
+  p.rendezvous_hold_s = s.stop.rendezvous_hold_s ? *s.stop.rendezvous_hold_s : -1.0;
+  p.divergence_bound = s.stop.divergence_bound;
+  for (const RelocateEvent& e : s.events) {
+    FastEvent fe;
+    fe.time = e.time;
+    fe.robot = e.robot;
+    fe.pose.assign(e.pose.data(), e.pose.data() + e.pose.size());
+    p.events.push_back(fe);
+  }
+  return p;
+}
+
+FastSimulator::FastSimulator(const SimulationSetup& setup, FastOptions options)
+    : problem_(to_fast_problem(setup)), options_(options) {}
+
+RunSummary FastSimulator::run() const { return run_with_state().summary; }
+
+FastSimulator::Result FastSimulator::run_with_state() const {
+  FastEngine engine(problem_, options_);
+  engine.run();
+  Result r;
+  r.summary = engine.summaries().front();
+  for (int i = 0; i < engine.num_robots(); ++i) r.final_state.push_back(engine.state(i));
+  return r;
+}
+
+RunSummary simulate(const SimulationSetup& setup, FastOptions options, bool* used_fast) {
+  if (FastSimulator::supports(setup).supported) {
+    if (used_fast) *used_fast = true;
+    return FastSimulator(setup, options).run();
+  }
+  if (used_fast) *used_fast = false;
+  SimulationSetup s = setup;
+  s.output.record = false;
+  return Simulator(std::move(s)).run().summary;
+}
+
+std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options) {
+  require(!setups.empty(), "run_batch: no setups");
+  FastProblem batch = to_fast_problem(setups[0]);
+  const int n = batch.robots_per_team;
+  const int teams = static_cast<int>(setups.size());
+  std::vector<FastEvent> events;
+  for (int k = 0; k < teams; ++k) {
+    FastProblem p = k == 0 ? batch : to_fast_problem(setups[k]);
+    require(p.model == batch.model && p.robots_per_team == n && p.num_params == batch.num_params,
+            "run_batch: setups[", k, "] has another team shape than setups[0]");
+    require(p.edges.size() == batch.edges.size(), "run_batch: setups[", k,
+            "] has another graph than setups[0]");
+    for (std::size_t e = 0; e < p.edges.size(); ++e)
+      require(p.edges[e].i == batch.edges[e].i && p.edges[e].j == batch.edges[e].j &&
+                  p.edges[e].a_ij == batch.edges[e].a_ij,
+              "run_batch: setups[", k, "] has another graph than setups[0]");
+    require(p.delta == batch.delta && p.step == batch.step && p.duration == batch.duration &&
+                p.output_rate_hz == batch.output_rate_hz &&
+                p.rendezvous_hold_s == batch.rendezvous_hold_s &&
+                p.divergence_bound == batch.divergence_bound && p.isolated == batch.isolated &&
+                p.gravity == batch.gravity,
+            "run_batch: setups[", k, "] differs from setups[0] in delta, step, duration, output "
+            "rate, stop settings, isolated policy or gravity");
+    require(p.events.size() == batch.events.size(), "run_batch: setups[", k,
+            "] has other events than setups[0]");
+    for (std::size_t e = 0; e < p.events.size(); ++e) {
+      require(p.events[e].time == batch.events[e].time, "run_batch: setups[", k,
+              "] has other event times than setups[0]");
+      FastEvent fe = p.events[e];
+      fe.team = k;
+      events.push_back(fe);
+    }
+    if (k == 0) {
+      for (auto* v : {&batch.mass, &batch.inertia, &batch.head_offset, &batch.drag, &batch.k_c,
+                      &batch.gamma})
+        v->reserve(static_cast<std::size_t>(n) * teams);
+      continue;
+    }
+    auto append = [](std::vector<double>& a, const std::vector<double>& b) {
+      a.insert(a.end(), b.begin(), b.end());
+    };
+    append(batch.mass, p.mass);
+    append(batch.inertia, p.inertia);
+    append(batch.head_offset, p.head_offset);
+    append(batch.drag, p.drag);
+    append(batch.k_c, p.k_c);
+    append(batch.gamma, p.gamma);
+    for (std::size_t c = 0; c < p.initial_state.size(); ++c)
+      append(batch.initial_state[c], p.initial_state[c]);
+    for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
+      append(batch.initial_theta_hat[c], p.initial_theta_hat[c]);
+  }
+  std::stable_sort(events.begin(), events.end(),
+                   [](const FastEvent& a, const FastEvent& b) { return a.time < b.time; });
+  batch.events = events;
+  batch.num_teams = teams;
+  options.spatial_renumber = 0;  // as each run alone (teams are small)
+  FastEngine engine(batch, options);
+  engine.run();
+  return engine.summaries();
+}
+
+}  // namespace rendezvous::fast
