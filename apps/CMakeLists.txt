@@ -5,9 +5,12 @@ find_package(CLI11 REQUIRED)
 add_executable(rendezvous_cli
   rendezvous_main.cpp
   run_command.cpp
-  validate_command.cpp)
+  validate_command.cpp
+  plot_command.cpp
+  plotting.cpp)
 set_target_properties(rendezvous_cli PROPERTIES OUTPUT_NAME rendezvous)
 target_link_libraries(rendezvous_cli PRIVATE rendezvous::io CLI11::CLI11)
-target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}")
+target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}"
+  RENDEZVOUS_SOURCE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(rendezvous_cli PRIVATE -Wall -Wextra -Wpedantic)
 install(TARGETS rendezvous_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,6 +20,7 @@ enum ExitCode : int {
   kExitDiverged = 3,      ///< the run diverged (non-finite or above the divergence bound)
   kExitCoincidence = 4,   ///< delta = 0 with coincidence: stop, and two robots met
   kExitOutput = 5,        ///< the output directory is not writable
+  kExitPlotDependency = 6,  ///< `plot`: numpy/matplotlib (or Python) missing
 };
 
 struct Subcommand {
@@ -32,5 +33,6 @@ void print_error(const std::string& message);
 
 Subcommand add_run_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
+Subcommand add_plot_command(CLI::App& parent);
 
 }  // namespace rendezvous::cli

@@ -34,7 +34,8 @@ namespace {
 int run_main(int argc, char** argv) {
   CLI::App app{"Bearing-only adaptive rendezvous of networked Euler-Lagrange robots.\n"
                "Exit codes: 0 ok, 1 internal error, 2 invalid input, 3 diverged,\n"
-               "4 coincidence stop, 5 output not writable (docs/cli.md).",
+               "4 coincidence stop, 5 output not writable, 6 plotting dependency missing\n"
+               "(docs/cli.md).",
                "rendezvous"};
   app.set_version_flag("--version", std::string("rendezvous ") + RENDEZVOUS_VERSION);
   app.require_subcommand(1);
@@ -44,6 +45,7 @@ int run_main(int argc, char** argv) {
   const std::vector<Subcommand> commands = {
       add_run_command(app),
       add_validate_command(app),
+      add_plot_command(app),
   };
 
   try {

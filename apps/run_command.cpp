@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "plotting.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -90,6 +91,7 @@ Subcommand add_run_command(CLI::App& parent) {
     std::string out;
     std::vector<std::string> sets;
     bool no_timing = false;
+    bool no_plots = false;
     bool quiet = false;
   };
   auto options = std::make_shared<Options>();
@@ -107,6 +109,8 @@ Subcommand add_run_command(CLI::App& parent) {
       ->type_name("KEY=VALUE");
   app->add_flag("--no-timing", options->no_timing,
                 "Write wall_time_s as null so identical runs give byte-identical files");
+  app->add_flag("--no-plots", options->no_plots,
+                "Do not make figures, animation and report.html (rendezvous plot DIR makes them later)");
   app->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
 
   return {app, [options]() {
@@ -122,6 +126,15 @@ Subcommand add_run_command(CLI::App& parent) {
             WriteOptions write;
             write.timing = !options->no_timing;
             write_run_output(dir, sc, result, write);
+            if (!options->no_plots) {
+              // The data files are complete at this point; plotting problems only warn
+              // (the plotter prints its own one-line warning or error).
+              const int plot = run_plotter(dir, {"-q"});
+              if (plot != kPlotOk && plot != kPlotMissingDependency) {
+                std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot
+                          << "); the run's data files are complete\n";
+              }
+            }
 
             const RunSummary& s = result.summary;
             if (!options->quiet || s.status != RunStatus::kOk) {

@@ -58,9 +58,13 @@ class CliTest : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(tmp_); }
 
-  Outcome run(const std::vector<std::string>& args) const {
-    std::string cmd = quote(kCli);
+  /// Runs the CLI. `run` gets --no-plots unless `plots` is set: the plotting
+  /// package has its own tests (tests/plots) and takes seconds per run.
+  Outcome run(const std::vector<std::string>& args, bool plots = false,
+              const std::string& env = "") const {
+    std::string cmd = env.empty() ? quote(kCli) : env + " " + quote(kCli);
     for (const std::string& a : args) cmd += " " + quote(a);
+    if (!plots && !args.empty() && args[0] == "run") cmd += " --no-plots";
     const fs::path out = tmp_ / "stdout.txt";
     const fs::path err = tmp_ / "stderr.txt";
     cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
@@ -101,7 +105,8 @@ std::vector<std::string> shipped() {
 
 TEST_F(CliTest, HelpForTheProgramAndEverySubcommand) {
   for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--help"}, {"run", "--help"}, {"validate", "--help"}}) {
+       {std::vector<std::string>{"--help"}, {"run", "--help"}, {"validate", "--help"},
+        {"plot", "--help"}}) {
     const Outcome o = run(args);
     EXPECT_EQ(o.code, 0) << args.front();
     EXPECT_NE(o.out.find("Usage:"), std::string::npos) << o.out;
@@ -238,6 +243,59 @@ TEST_F(CliTest, CoincidenceStopIsExitCode4) {
   EXPECT_EQ(o.code, 4) << o.err;
   EXPECT_EQ(o.err.rfind("rendezvous: error: run stopped: ", 0), 0u) << o.err;
   EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["status"], "coincidence");
+}
+
+// ---------------------------------------------------------------------------
+// Figures: `run` plots by default, `plot DIR` again; plotting problems never lose
+// the run's data.
+// ---------------------------------------------------------------------------
+
+TEST_F(CliTest, RunWritesFiguresAndReportByDefault) {
+  const fs::path out = tmp_ / "e1";
+  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+                         "simulation.duration=5"},
+                        /*plots=*/true);
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "trajectories.png"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "total_distance.svg"));
+}
+
+TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
+  // A PYTHONPATH entry whose `matplotlib` cannot be imported stands in for a
+  // machine without python3-matplotlib.
+  const fs::path block = tmp_ / "block" / "matplotlib";
+  fs::create_directories(block);
+  std::ofstream(block / "__init__.py") << "raise ImportError('matplotlib blocked by the test')\n";
+  const fs::path out = tmp_ / "e1";
+  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+                         "simulation.duration=2"},
+                        /*plots=*/true, "PYTHONPATH=" + quote((tmp_ / "block").string()));
+  EXPECT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  EXPECT_NE(o.err.find("warning"), std::string::npos) << o.err;
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "robots.csv"));
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  // `plot` itself reports the missing dependency with its own exit code.
+  const Outcome p = run({"plot", out.string()}, false, "PYTHONPATH=" + quote((tmp_ / "block").string()));
+  EXPECT_EQ(p.code, 6) << p.err;
+}
+
+TEST_F(CliTest, PlotRemakesFiguresAndRejectsADirectoryThatIsNotARun) {
+  const fs::path out = tmp_ / "e1";
+  ASSERT_EQ(run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+                 "simulation.duration=3"}).code,
+            0);
+  EXPECT_FALSE(fs::exists(out / "report.html"));
+  const Outcome p = run({"plot", out.string(), "--no-animation"});
+  EXPECT_EQ(p.code, 0) << p.err;
+  EXPECT_TRUE(fs::exists(out / "report.html"));
+  EXPECT_TRUE(fs::exists(out / "figures" / "rendezvous_flag.png"));
+  const Outcome bad = run({"plot", tmp_.string()});
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("is not a rendezvous run output"), std::string::npos) << bad.err;
+  EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
 }
 
 }  // namespace
