@@ -19,6 +19,8 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   if (s.integrator.kind != IntegratorKind::kRk4)
     return no("integrator other than RK4 (Dormand-Prince runs on the reference Simulator)");
   if (!(s.sensing.delta > 0.0)) return no("delta = 0 (coincidence policies need the reference)");
+  if (s.realism.active())
+    return no("realism (noise, latency, saturation, plant mismatch, projection) is on");
   const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
   if (!u0 && !p0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");

@@ -21,7 +21,7 @@ struct Support {
 /// Supported subset: every robot a UnicycleModel, or every robot a PointMassModel of
 /// one dimension, gravity and parameter layout (per-robot parameters and gains may
 /// differ); continuous controller timing; RK4; delta > 0; relocation events. Anything
-/// else (sampled control, Dormand-Prince, delta = 0 policies, mixed or other models)
+/// else (sampled control, Dormand-Prince, delta = 0 policies, realism, mixed or other models)
 /// is refused by the constructor; simulate() falls back to the reference Simulator.
 ///
 /// The summary carries the reference's fields except the Lyapunov ones

@@ -1,0 +1,148 @@
+#include "rendezvous/fast/fast_engine.hpp"
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/fast/spatial.hpp"
+
+// A counting global operator new for the allocation guard below.
+namespace {
+std::atomic<long> g_allocations{0};
+}
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace rendezvous::fast {
+namespace {
+
+FastProblem swarm(int n, ModelKind kind, double duration) {
+  const Swarm sw = random_geometric_swarm(n, 6.0, 5);
+  FastProblem p = swarm_problem(sw, kind, 0.6, duration, 9);
+  p.output_rate_hz = 20.0;
+  return p;
+}
+
+std::vector<std::vector<double>> states(const FastEngine& e) {
+  std::vector<std::vector<double>> s;
+  for (int i = 0; i < e.num_robots(); ++i) s.push_back(e.state(i));
+  return s;
+}
+
+void expect_bit_identical(const std::vector<std::vector<double>>& a,
+                          const std::vector<std::vector<double>>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a[i].size(), b[i].size());
+    ASSERT_EQ(std::memcmp(a[i].data(), b[i].data(), a[i].size() * sizeof(double)), 0)
+        << "robot " << i;
+  }
+}
+
+class FastEngineThreads : public ::testing::TestWithParam<ModelKind> {};
+
+TEST_P(FastEngineThreads, MultiThreadedRunIsBitIdenticalToSingleThreaded) {
+  const FastProblem p = swarm(3000, GetParam(), 0.4);
+  FastOptions o1;
+  o1.threads = 1;
+  o1.spatial_renumber = 1;
+  FastEngine one(p, o1);
+  one.run();
+  const RunSummary s1 = one.summaries()[0];
+  ASSERT_EQ(s1.status, RunStatus::kOk) << s1.message;
+  for (int threads : {2, 3}) {
+    FastOptions o = o1;
+    o.threads = threads;
+    FastEngine many(p, o);
+    many.run();
+    expect_bit_identical(states(one), states(many));
+    const RunSummary s = many.summaries()[0];
+    EXPECT_EQ(s.peak_speed, s1.peak_speed);
+    EXPECT_EQ(s.max_theta_hat_norm, s1.max_theta_hat_norm);
+    EXPECT_EQ(s.edge_switches, s1.edge_switches);
+    EXPECT_EQ(s.final_spread, s1.final_spread);
+    EXPECT_EQ(s.steps, s1.steps);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, FastEngineThreads,
+                         ::testing::Values(ModelKind::kUnicycle, ModelKind::kPointMass2));
+
+TEST(FastEngine, StepLoopDoesNotAllocate) {
+  for (int threads : {1, 2}) {
+    const FastProblem p = swarm(2000, ModelKind::kUnicycle, 10.0);
+    FastOptions o;
+    o.threads = threads;
+    FastEngine e(p, o);
+    e.advance(0.01);  // warm-up
+    const long before = g_allocations.load();
+    ASSERT_GT(before, 0) << "the counting operator new is not in use";
+    e.advance(0.5);   // 490 steps, crossing 10 output-grid boundaries
+    const long after = g_allocations.load();
+    EXPECT_EQ(after - before, 0) << "threads " << threads;
+    EXPECT_GT(e.steps(), 400);
+  }
+}
+
+TEST(FastEngine, RenumberingOnlyChangesTheLastBits) {
+  const FastProblem p = swarm(2000, ModelKind::kPointMass2, 0.3);
+  FastOptions plain, morton;
+  plain.spatial_renumber = 0;
+  morton.spatial_renumber = 1;
+  FastEngine a(p, plain), b(p, morton);
+  a.run();
+  b.run();
+  const auto sa = states(a), sb = states(b);
+  for (std::size_t i = 0; i < sa.size(); ++i)
+    for (std::size_t c = 0; c < sa[i].size(); ++c) EXPECT_NEAR(sa[i][c], sb[i][c], 1e-9);
+}
+
+TEST(Spatial, MortonOrderIsAPermutationThatKeepsNeighboursClose) {
+  const Swarm sw = random_geometric_swarm(20000, 6.0, 1);
+  ASSERT_EQ(sw.x.size(), 20000u);
+  // The generator returns points already in Morton order: re-ordering is the identity.
+  const std::vector<int> order = morton_order(sw.x, sw.y);
+  for (int k = 0; k < 20000; ++k) ASSERT_EQ(order[k], k);
+  // Mean degree close to 6 (a little less: the border).
+  const double mean_degree = 2.0 * static_cast<double>(sw.edges.size()) / 20000.0;
+  EXPECT_GT(mean_degree, 5.5);
+  EXPECT_LT(mean_degree, 6.2);
+  std::set<std::pair<int, int>> seen;
+  long near = 0;
+  for (const auto& e : sw.edges) {
+    ASSERT_LT(e.i, e.j);
+    ASSERT_TRUE(seen.insert({e.i, e.j}).second);
+    const double dx = sw.x[e.i] - sw.x[e.j], dy = sw.y[e.i] - sw.y[e.j];
+    ASSERT_LT(dx * dx + dy * dy, sw.radius * sw.radius);
+    near += (e.j - e.i) < 512;
+  }
+  // Most neighbours sit within a few cache lines of each other.
+  EXPECT_GT(static_cast<double>(near) / static_cast<double>(sw.edges.size()), 0.8);
+}
+
+TEST(FastProblem, ValidateNamesTheBadField) {
+  FastProblem p = swarm(10, ModelKind::kUnicycle, 1.0);
+  p.delta = 0.0;
+  try {
+    p.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "fast: delta must be > 0, got 0");
+  }
+}
+
+}  // namespace
+}  // namespace rendezvous::fast
