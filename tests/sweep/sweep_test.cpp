@@ -1,6 +1,9 @@
 #include "rendezvous/sweep/sweep.hpp"
 
+#include <sys/wait.h>
+
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -240,6 +243,31 @@ TEST(Sweep, SummaryCountsSuccessAndPercentiles) {
   EXPECT_EQ(*s[0].median_time, 10.5);
   EXPECT_EQ(s[0].diverged, 1);
   EXPECT_EQ(s[0].disconnected, 1);
+}
+
+TEST(Sweep, PlotsSuccessRateAndTimeAgainstEverySweptKey) {
+  if (!fs::exists("/usr/bin/python3")) GTEST_SKIP() << "no /usr/bin/python3";
+  const SweepSpec spec = parse_sweep_text(kBase, {"sweep.seeds=1"}, "tiny.yaml");
+  const fs::path dir = scratch("plot");
+  SweepOptions o;
+  o.out_dir = dir.string();
+  run_sweep(spec, o);
+  const std::string cmd = "PYTHONPATH=" + std::string(RENDEZVOUS_SOURCE_DIR) +
+                          "/python /usr/bin/python3 -m rendezvous_plot.sweep " + dir.string() +
+                          " -q";
+  const int rc = std::system(cmd.c_str());
+  if (WEXITSTATUS(rc) == 3) GTEST_SKIP() << "matplotlib missing for /usr/bin/python3";
+  ASSERT_EQ(rc, 0);
+  for (const char* f : {"sweep_realism.sensing.noise_std_deg.png",
+                        "sweep_realism.sensing.latency_s.png"}) {
+    EXPECT_GT(fs::file_size(dir / "figures" / f), 10000u) << f;
+  }
+  // not a finished sweep: exit 2
+  EXPECT_EQ(WEXITSTATUS(std::system(("PYTHONPATH=" + std::string(RENDEZVOUS_SOURCE_DIR) +
+                                     "/python /usr/bin/python3 -m rendezvous_plot.sweep " +
+                                     scratch("none").string() + " 2>/dev/null")
+                                        .c_str())),
+            2);
 }
 
 TEST(Sweep, ShippedRobustnessStudyParses) {
