@@ -16,6 +16,6 @@ target_link_libraries(rendezvous_io PUBLIC rendezvous::rendezvous yaml-cpp
 target_compile_options(rendezvous_io PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(rendezvous_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
 
-# Not installed: the package config (cmake/rendezvousConfig.cmake.in) would first
-# need find_dependency(yaml-cpp) and find_dependency(nlohmann_json 3). The
-# `rendezvous` executable links this library statically and is installed.
+install(TARGETS rendezvous_io EXPORT rendezvousTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
