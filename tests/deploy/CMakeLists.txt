@@ -1,1 +1,24 @@
-# deploy tests
+# Tests of the DDS deployment (deploy/). Label: deploy.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+
+foreach(name cdr_encoding config cores dds_faults)
+  add_executable(deploy_${name}_test ${name}_test.cpp)
+  target_link_libraries(deploy_${name}_test PRIVATE rendezvous::deploy GTest::gtest_main)
+  target_compile_definitions(deploy_${name}_test PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(deploy_${name}_test TEST_PREFIX "deploy." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS deploy TIMEOUT 120)
+endforeach()
+
+# Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
+# transport (netem case: UDP inside test-made network namespaces).
+set(domain 120)
+foreach(case experiment2 sigkill_restart impairment bad_input netem)
+  math(EXPR domain "${domain} + 1")
+  add_test(NAME deploy.fleet.${case}
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
+                   --exe $<TARGET_FILE:rendezvous_fleet> --source ${PROJECT_SOURCE_DIR}
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
+  set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)
+endforeach()

@@ -1,0 +1,83 @@
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <string>
+
+#include "rendezvous_deploy/config.hpp"
+
+namespace rd = rendezvous::deploy;
+
+namespace {
+const char* kBase = R"(
+robots: [a, b, c]
+graph: {weight: 0.05, edges: [[a, b], [b, c]]}
+)";
+
+std::string error_of(const std::string& yaml) {
+  try {
+    rd::parse_fleet_config(yaml, "test.yaml");
+  } catch (const rd::ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+}  // namespace
+
+TEST(FleetConfig, ShippedConfigsLoad) {
+  for (const char* f : {"experiment2.yaml", "bench_latency.yaml", "real_robots.yaml"}) {
+    const auto c = rd::load_fleet_config(std::string(RENDEZVOUS_SOURCE_DIR) + "/deploy/config/" + f);
+    EXPECT_EQ(c.num_robots(), 6) << f;
+    EXPECT_TRUE(c.graph().is_connected()) << f;
+  }
+}
+
+TEST(FleetConfig, MinimalConfigGetsDefaults) {
+  const auto c = rd::parse_fleet_config(kBase, "test.yaml");
+  EXPECT_EQ(c.index_of("c"), 2);
+  EXPECT_EQ(c.index_of("z"), -1);
+  EXPECT_FALSE(c.simulator.enabled);
+  EXPECT_EQ(rd::FleetConfig::topic_for(c.topics.cmd_vel, "b"), "/b/cmd_vel");
+  EXPECT_EQ(rd::FleetConfig::topic_for(c.topics.mocap_pose, "b"), "/vrpn_mocap/b/pose");
+}
+
+TEST(FleetConfig, MalformedYamlIsAClearError) {
+  EXPECT_NE(error_of("robots: [a, b\n graph: {").find("test.yaml: malformed YAML"), std::string::npos);
+}
+
+TEST(FleetConfig, GraphNamingMissingRobotIsRejected) {
+  EXPECT_EQ(error_of("robots: [a, b]\ngraph: {edges: [[a, b], [b, z]]}"),
+            "test.yaml: graph.edges[1]: unknown robot 'z' (not listed in robots)");
+}
+
+TEST(FleetConfig, DisconnectedGraphIsRejected) {
+  EXPECT_NE(error_of("robots: [a, b, c]\ngraph: {edges: [[a, b]]}").find("test.yaml: graph:"), std::string::npos);
+}
+
+TEST(FleetConfig, UnknownKeyAndBadValuesAreRejected) {
+  EXPECT_NE(error_of(std::string(kBase) + "sensing: {delt: 0.6}").find("sensing.delt: unknown key"), std::string::npos);
+  EXPECT_EQ(error_of(std::string(kBase) + "sensing: {delta: -1}"),
+            "test.yaml: sensing.delta: expected a value in (0, 100], got -1");
+  EXPECT_EQ(error_of(std::string(kBase) + "topics: {cmd_vel_type: stamped}"),
+            "test.yaml: topics.cmd_vel_type: expected 'twist' or 'twist_stamped', got 'stamped'");
+  EXPECT_EQ(error_of(std::string(kBase) + "topics: {cmd_vel: /cmd_vel}"),
+            "test.yaml: topics.cmd_vel: expected a template containing {robot}, got '/cmd_vel'");
+  EXPECT_EQ(error_of("robots: [a, a]\ngraph: {edges: [[a, a]]}"), "test.yaml: robots[1]: duplicate robot name 'a'");
+}
+
+TEST(FleetConfig, SimulatorNeedsEveryInitialPoseAndKnownRobots) {
+  EXPECT_EQ(error_of(std::string(kBase) + "simulator: {initial: {a: [0, 0, 0], b: [1, 0, 0]}}"),
+            "test.yaml: simulator.initial: no initial pose for robot 'c'");
+  EXPECT_EQ(error_of(std::string(kBase) + "simulator: {initial: {q: [0, 0, 0]}}"),
+            "test.yaml: simulator.initial.q: unknown robot 'q' (not listed in robots)");
+  EXPECT_EQ(error_of(std::string(kBase) + "events: [{time: 1, relocate: {robot: x, pose: [0, 0, 0]}}]"),
+            "test.yaml: events[0].relocate.robot: unknown robot 'x'");
+}
+
+TEST(FleetConfig, RosDomainIdFromEnvironment) {
+  ::setenv("ROS_DOMAIN_ID", "17", 1);
+  EXPECT_EQ(rd::ros_domain_id(), 17);
+  ::setenv("ROS_DOMAIN_ID", "seventeen", 1);
+  EXPECT_THROW(rd::ros_domain_id(), rd::ConfigError);
+  ::unsetenv("ROS_DOMAIN_ID");
+  EXPECT_EQ(rd::ros_domain_id(), 0);
+}

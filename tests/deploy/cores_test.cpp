@@ -1,0 +1,184 @@
+// The middleware-free cores: bearing service, agent and plant, separately and
+// closed in one loop (no DDS) to check the deployed gains against the plant.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "rendezvous_deploy/agent_core.hpp"
+#include "rendezvous_deploy/bearing_service_core.hpp"
+#include "rendezvous_deploy/fleet_plant.hpp"
+
+namespace rd = rendezvous::deploy;
+
+namespace {
+rd::FleetConfig experiment2() {
+  return rd::load_fleet_config(std::string(RENDEZVOUS_SOURCE_DIR) + "/deploy/config/experiment2.yaml");
+}
+rd::ReceivedMeasurements to_received(const rd::FleetConfig& c, int i, const rd::MeasurementSet& m) {
+  rd::ReceivedMeasurements r;
+  r.robot = c.robots[i];
+  r.stamp = m.stamp;
+  r.pose_valid = m.pose_valid;
+  r.heading = m.heading;
+  r.turn_rate = m.turn_rate;
+  for (const auto& nb : m.neighbours) r.neighbours.push_back({c.robots[nb.j], nb.valid, nb.active, nb.g, nb.g_dot});
+  return r;
+}
+}  // namespace
+
+TEST(BearingServiceCore, DuplicateAndReorderedPosesAreRejectedByStamp) {
+  const auto c = experiment2();
+  rd::BearingServiceCore core(c);
+  EXPECT_EQ(core.on_pose(0, 10.00, {0, 0, 0}, 100.0), rd::PoseVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, 10.01, {0.001, 0, 0}, 100.01), rd::PoseVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, 10.01, {5, 5, 0}, 100.02), rd::PoseVerdict::kDuplicate);
+  EXPECT_EQ(core.on_pose(0, 10.00, {5, 5, 0}, 100.02), rd::PoseVerdict::kReordered);
+  EXPECT_EQ(core.on_pose(0, 10.02, {NAN, 0, 0}, 100.02), rd::PoseVerdict::kNonFinite);
+  // The rejected samples did not move the track: head point = centroid + l = 0.101.
+  EXPECT_NEAR(core.head_point(0)[0], 0.101, 1e-12);
+  // Velocity from the stamps: 0.001 m in 0.01 s.
+  core.on_pose(1, 10.01, {1, 0, 0}, 100.01);
+  const auto m = core.measurement(0, 100.02);
+  ASSERT_FALSE(m.neighbours.empty());
+}
+
+TEST(BearingServiceCore, BearingsFlagAndStaleness) {
+  const auto c = experiment2();
+  rd::BearingServiceCore core(c);
+  for (int i = 0; i < c.num_robots(); ++i) core.on_pose(i, 1.0, {0.1 * i, 0, 0}, 5.0);
+  auto s = core.status(5.1);
+  EXPECT_EQ(s.stale_robots, 0);
+  EXPECT_TRUE(s.rendezvous);  // all within delta = 0.6
+  core.on_pose(5, 1.01, {3.0, 0, 0}, 5.01);
+  s = core.status(5.1);
+  EXPECT_FALSE(s.rendezvous);
+  EXPECT_EQ(s.active_edges, 2);  // tb3_5 - tb3_4 and tb3_5 - tb3_0
+  const auto m = core.measurement(5, 5.1);
+  for (const auto& nb : m.neighbours) {
+    EXPECT_TRUE(nb.valid && nb.active);
+    EXPECT_NEAR(nb.g[0], -1.0, 1e-12);  // (22): points from tb3_5 back to the group
+  }
+  // 1 s later with no poses everything is stale: no bearings, no flag.
+  s = core.status(6.5);
+  EXPECT_EQ(s.stale_robots, 6);
+  EXPECT_FALSE(s.rendezvous);
+  EXPECT_FALSE(core.measurement(5, 6.5).pose_valid);
+}
+
+TEST(AgentCore, RejectsMessagesThatDoNotFitTheConfiguration) {
+  const auto c = experiment2();
+  const rd::AgentCore agent(c, "tb3_0");
+  EXPECT_EQ(agent.neighbour_names(), (std::vector<std::string>{"tb3_1", "tb3_3", "tb3_5"}));
+  auto state = agent.initial_state();
+  rd::ReceivedMeasurements m;
+  m.robot = "tb3_0";
+  m.stamp = 1.0;
+  m.pose_valid = true;
+  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  EXPECT_EQ(agent.step(state, m).verdict, rd::InputVerdict::kAccepted);
+  m.stamp = 1.01;
+  auto bad = m;
+  bad.robot = "tb3_1";
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kWrongRobot);
+  bad = m;
+  bad.neighbours.pop_back();
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kWrongSize);
+  bad = m;
+  bad.neighbours[2].neighbour = "tb3_4";
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kUnknownNeighbour);
+  bad = m;
+  bad.neighbours[0].g_dot[1] = INFINITY;
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kNonFinite);
+  bad = m;
+  bad.stamp = 1.0;
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kDuplicate);
+  bad.stamp = 0.5;
+  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kReordered);
+  EXPECT_EQ(state.last_stamp, 1.0);
+  const auto ok = agent.step(state, m);
+  EXPECT_EQ(ok.verdict, rd::InputVerdict::kAccepted);
+  EXPECT_NEAR(ok.dt, 0.01, 1e-12);
+}
+
+TEST(AgentCore, CommandsStayWithinTheBurgerLimits) {
+  const auto c = experiment2();
+  const rd::AgentCore agent(c, "tb3_0");
+  auto state = agent.initial_state();
+  rd::ReceivedMeasurements m;
+  m.robot = "tb3_0";
+  m.pose_valid = true;
+  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  double vmax = 0, wmax = 0;
+  for (int k = 0; k < 2000; ++k) {
+    m.stamp = 0.01 * k;
+    m.heading = 0.3 * std::sin(0.01 * k);
+    const auto s = agent.step(state, m);
+    vmax = std::max(vmax, std::abs(s.command[0]));
+    wmax = std::max(wmax, std::abs(s.command[1]));
+  }
+  EXPECT_LE(vmax, 0.22 + 1e-12);
+  EXPECT_LE(wmax, 2.84 + 1e-12);
+  EXPECT_GT(vmax, 0.1);  // it does drive towards the bearings
+}
+
+TEST(AgentCore, ThetaHatStateFileRoundTripAndForeignFile) {
+  const auto dir = std::filesystem::temp_directory_path() / "rendezvous_theta_test";
+  std::filesystem::create_directories(dir);
+  const auto path = (dir / "tb3_0.theta_hat").string();
+  rd::save_theta_hat(path, "tb3_0", {0.25, -1.5});
+  std::string why;
+  const auto th = rd::load_theta_hat(path, "tb3_0", why);
+  ASSERT_TRUE(th.has_value());
+  EXPECT_EQ((*th)[0], 0.25);
+  EXPECT_EQ((*th)[1], -1.5);
+  EXPECT_FALSE(rd::load_theta_hat(path, "tb3_1", why).has_value());
+  EXPECT_EQ(why, "state file " + path + " belongs to robot 'tb3_0'");
+  EXPECT_FALSE(rd::load_theta_hat((dir / "none").string(), "tb3_0", why).has_value());
+}
+
+TEST(FleetPlant, StopsARobotWhoseCommandsStop) {
+  const auto c = experiment2();
+  rd::FleetPlant plant(c);
+  plant.set_command(0, {0.2, 0.0}, 0.0);
+  double t = 0.0;
+  for (; t < 0.45; t += 0.005) plant.step(0.005, t);
+  EXPECT_GT(plant.state(0)[3], 0.19);  // lag 0.1 s: ~99% of 0.2 after 0.45 s
+  for (; t < 1.5; t += 0.005) plant.step(0.005, t);
+  EXPECT_TRUE(plant.stopped(0, t));
+  EXPECT_LT(std::abs(plant.state(0)[3]), 1e-3);
+  plant.relocate(0, {4, 4, 0});
+  EXPECT_EQ(plant.state(0)[0], 4.0);
+}
+
+// The deployed chain without middleware: plant -> bearing service -> six agents
+// -> plant at 100 Hz with the shipped gains; rendezvous (23) must hold within 30 s.
+TEST(DeployedGains, SixBurgersReachRendezvousUnderSaturation) {
+  const auto c = experiment2();
+  rd::FleetPlant plant(c);
+  rd::BearingServiceCore service(c);
+  std::vector<rd::AgentCore> agents;
+  std::vector<rd::AgentState> states;
+  for (const auto& r : c.robots) {
+    agents.emplace_back(c, r);
+    states.push_back(agents.back().initial_state());
+  }
+  double t = 0.0, reached = -1.0;
+  for (int k = 0; k < 3000 && reached < 0; ++k) {
+    for (int s = 0; s < 2; ++s) plant.step(0.005, t + 0.005 * s);
+    t += 0.01;
+    for (int i = 0; i < 6; ++i) {
+      const auto& x = plant.state(i);
+      service.on_pose(i, t, {x[0], x[1], x[2]}, t);
+    }
+    for (int i = 0; i < 6; ++i) {
+      const auto step = agents[i].step(states[i], to_received(c, i, service.measurement(i, t)));
+      ASSERT_EQ(step.verdict, rd::InputVerdict::kAccepted);
+      plant.set_command(i, step.command, t);
+    }
+    if (service.status(t).rendezvous) reached = t;
+  }
+  EXPECT_GT(reached, 0.0);
+  EXPECT_LT(reached, 30.0);
+  std::cout << "in-process rendezvous at t = " << reached << " s\n";
+}

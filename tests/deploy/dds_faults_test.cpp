@@ -1,0 +1,185 @@
+// Fault handling through real DDS: the bearing service and an agent run on
+// threads of this process (each with its own participant, shared memory) and
+// are fed duplicated, reordered, wrong-size and undecodable samples.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/processes.hpp"
+#include "rendezvous_msgsPubSubTypes.h"
+#include "ros2_stdPubSubTypes.h"
+
+namespace rd = rendezvous::deploy;
+namespace fdds = eprosima::fastdds::dds;
+
+namespace {
+rd::FleetConfig config(const std::string& log_dir) {
+  auto c = rd::load_fleet_config(std::string(RENDEZVOUS_SOURCE_DIR) + "/deploy/config/experiment2.yaml");
+  c.log_dir = log_dir;
+  c.agent.state_dir = log_dir + "/state";
+  return c;
+}
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+void wait_matched(fdds::DataWriter* w, int n) {
+  fdds::PublicationMatchedStatus st;
+  for (int k = 0; k < 200; ++k) {
+    w->get_publication_matched_status(st);
+    if (st.current_count >= n) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  FAIL() << "writer never matched";
+}
+
+/// Writes a payload that claims to be a BearingMeasurements but holds 4 bytes.
+class ShortBearingType : public fdds::TopicDataType {
+ public:
+  ShortBearingType() {
+    setName("rendezvous_msgs::msg::dds_::BearingMeasurements_");
+    m_typeSize = 64;
+    m_isGetKeyDefined = false;
+  }
+  bool serialize(void*, eprosima::fastrtps::rtps::SerializedPayload_t* p) override {
+    const unsigned char bytes[8] = {0x00, 0x01, 0x00, 0x00, 0x01, 0x02, 0x03, 0x04};
+    std::memcpy(p->data, bytes, 8);
+    p->length = 8;
+    p->encapsulation = CDR_LE;
+    return true;
+  }
+  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
+  std::function<uint32_t()> getSerializedSizeProvider(void*) override { return [] { return 8u; }; }
+  void* createData() override { return new int(0); }
+  void deleteData(void* d) override { delete static_cast<int*>(d); }
+  bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+}  // namespace
+
+TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
+  const auto dir = (std::filesystem::temp_directory_path() / "rdv_dds_faults_bs").string();
+  std::filesystem::remove_all(dir);
+  const auto c = config(dir);
+  rd::ProcessOptions o;
+  o.domain = 131;
+  o.duration = 4.0;
+  std::thread service([&] { rd::run_bearing_service(c, o); });
+
+  rd::Participant p("test_injector", c.transport, 131);
+  fdds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
+  fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
+  auto* w = p.writer("/vrpn_mocap/tb3_0/pose", pose_ts, rd::QosProfile::kSensorData);
+  std::mutex m;
+  std::vector<double> stamps;
+  rd::CallbackListener<rendezvous_msgs::msg::BearingMeasurements> l([&](const auto& b) {
+    std::lock_guard lock(m);
+    stamps.push_back(rd::stamp_seconds(b.header().stamp()));
+  });
+  p.reader("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData, &l);
+  wait_matched(w, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  geometry_msgs::msg::PoseStamped pose;
+  pose.pose().orientation().w(1.0);
+  const double base = rd::wall_seconds();
+  // In order: 0, 1, 1 (duplicate), 3, 2 (reordered), 0 (stale replay), 4.
+  for (int k : {0, 1, 1, 3, 2, 0, 4}) {
+    pose.header().stamp(rd::to_stamp(std::chrono::system_clock::time_point(
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(base + 0.01 * k)))));
+    w->write(&pose);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  service.join();
+  std::lock_guard lock(m);
+  ASSERT_EQ(stamps.size(), 4u);  // 0, 1, 3, 4 only
+  for (std::size_t k = 1; k < stamps.size(); ++k) EXPECT_GT(stamps[k], stamps[k - 1]);
+  const auto events = slurp(dir + "/bearing_service.events.log");
+  EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos) << events;
+  EXPECT_NE(events.find("reason=reordered count=3"), std::string::npos) << events;
+  EXPECT_NE(events.find("end reason=duration"), std::string::npos);
+  const auto csv = slurp(dir + "/bearing_service.csv");
+  EXPECT_NE(csv.find("rejected_poses=3"), std::string::npos);
+}
+
+TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeout) {
+  const auto dir = (std::filesystem::temp_directory_path() / "rdv_dds_faults_agent").string();
+  std::filesystem::remove_all(dir);
+  const auto c = config(dir);
+  rd::ProcessOptions o;
+  o.domain = 132;
+  o.duration = 4.0;
+  std::thread agent([&] { rd::run_agent(c, "tb3_0", o); });
+
+  rd::Participant p("test_injector", c.transport, 132);
+  fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
+  fdds::TypeSupport cmd_ts(new geometry_msgs::msg::TwistPubSubType());
+  auto* w = p.writer("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData);
+  rd::Participant p2("test_injector_short", c.transport, 132);
+  fdds::TypeSupport short_ts(new ShortBearingType());
+  auto* ws = p2.writer("/tb3_0/bearings", short_ts, rd::QosProfile::kSensorData);
+  std::mutex m;
+  std::vector<double> v;
+  rd::CallbackListener<geometry_msgs::msg::Twist> l([&](const auto& t) {
+    std::lock_guard lock(m);
+    v.push_back(t.linear().x());
+  });
+  p.reader("/tb3_0/cmd_vel", cmd_ts, rd::QosProfile::kDefault, &l);
+  wait_matched(w, 1);
+  wait_matched(ws, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+
+  rendezvous_msgs::msg::BearingMeasurements b;
+  b.robot("tb3_0");
+  b.pose_valid(true);
+  b.neighbours().resize(3);
+  const char* names[] = {"tb3_1", "tb3_3", "tb3_5"};
+  for (int k = 0; k < 3; ++k) {
+    b.neighbours()[k].neighbour(names[k]);
+    b.neighbours()[k].valid(true);
+    b.neighbours()[k].active(true);
+    b.neighbours()[k].g({1.0, 0.0});
+  }
+  // 50 good samples at 100 Hz drive the robot forward.
+  for (int k = 0; k < 50; ++k) {
+    b.header().stamp(rd::now_stamp());
+    w->write(&b);
+    if (k == 10) {
+      auto wrong = b;
+      wrong.neighbours().pop_back();  // wrong size
+      wrong.header().stamp(rd::now_stamp());
+      w->write(&wrong);
+      auto foreign = b;
+      foreign.robot("tb3_9");  // unknown robot
+      foreign.header().stamp(rd::now_stamp());
+      w->write(&foreign);
+      int dummy = 0;
+      ws->write(&dummy);  // undecodable
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // > input_timeout 0.3 s
+  double last_moving = 0;
+  {
+    std::lock_guard lock(m);
+    ASSERT_GT(v.size(), 40u);
+    for (double x : v) last_moving = std::max(last_moving, x);
+    EXPECT_EQ(v.back(), 0.0);  // zero velocity after the input timeout
+  }
+  EXPECT_GT(last_moving, 0.0);
+  agent.join();
+  const auto log = slurp(dir + "/agent_tb3_0.log");
+  EXPECT_NE(log.find("rejected_input reason=wrong_size"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_input reason=wrong_robot"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_input reason=undecodable_payload count=1"), std::string::npos) << log;
+  EXPECT_NE(log.find("fault input_timeout"), std::string::npos) << log;
+  EXPECT_NE(log.find("end reason=duration"), std::string::npos) << log;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/state/tb3_0.theta_hat"));
+}
