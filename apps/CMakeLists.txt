@@ -7,9 +7,10 @@ add_executable(rendezvous_cli
   run_command.cpp
   validate_command.cpp
   plot_command.cpp
-  plotting.cpp)
+  plotting.cpp
+  sweep_command.cpp)
 set_target_properties(rendezvous_cli PROPERTIES OUTPUT_NAME rendezvous)
-target_link_libraries(rendezvous_cli PRIVATE rendezvous::io CLI11::CLI11)
+target_link_libraries(rendezvous_cli PRIVATE rendezvous::io rendezvous::sweep CLI11::CLI11)
 target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}"
   RENDEZVOUS_SOURCE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(rendezvous_cli PRIVATE -Wall -Wextra -Wpedantic)

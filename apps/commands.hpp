@@ -21,6 +21,7 @@ enum ExitCode : int {
   kExitCoincidence = 4,   ///< delta = 0 with coincidence: stop, and two robots met
   kExitOutput = 5,        ///< the output directory is not writable
   kExitPlotDependency = 6,  ///< `plot`: numpy/matplotlib (or Python) missing
+  kExitInterrupted = 130,   ///< `sweep`: stopped by Ctrl-C / SIGTERM; finished runs saved (docs/sweep.md)
 };
 
 struct Subcommand {
@@ -34,5 +35,7 @@ void print_error(const std::string& message);
 Subcommand add_run_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);
+Subcommand add_sweep_command(CLI::App& parent);
+Subcommand add_sweep_merge_command(CLI::App& parent);
 
 }  // namespace rendezvous::cli

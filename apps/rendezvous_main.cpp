@@ -46,6 +46,8 @@ int run_main(int argc, char** argv) {
       add_run_command(app),
       add_validate_command(app),
       add_plot_command(app),
+      add_sweep_command(app),
+      add_sweep_merge_command(app),
   };
 
   try {
