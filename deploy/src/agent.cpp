@@ -38,16 +38,6 @@ ReceivedMeasurements decode(const rendezvous_msgs::msg::BearingMeasurements& m) 
   }
   return r;
 }
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-std::string fmt_wall(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
 }  // namespace
 
 int run_agent(const FleetConfig& config, const std::string& robot, const ProcessOptions& options) {
@@ -57,7 +47,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   RunLog log(config.log_dir + "/agent_" + robot + ".log");
   const double t0 = steady_seconds();
   auto event = [&](const std::string& what) {
-    log.line(fmt_wall(wall_seconds()) + " t=" + fmt(steady_seconds() - t0) + " " + what);
+    log.line(log_wall_time(wall_seconds()) + " t=" + log_number(steady_seconds() - t0) + " " + what);
   };
 
   AgentState state = core.initial_state();
@@ -67,9 +57,9 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     std::string why;
     if (auto th = load_theta_hat(state_path, robot, why)) {
       state.theta_hat = *th;
-      event("theta_hat_restored " + fmt((*th)[0]) + " " + fmt((*th)[1]) + " from " + state_path);
+      event("theta_hat_restored " + log_number((*th)[0]) + " " + log_number((*th)[1]) + " from " + state_path);
     } else {
-      event("theta_hat_initial " + fmt(state.theta_hat[0]) + " " + fmt(state.theta_hat[1]) + " (" + why + ")");
+      event("theta_hat_initial " + log_number(state.theta_hat[0]) + " " + log_number(state.theta_hat[1]) + " (" + why + ")");
     }
   }
 
@@ -170,8 +160,8 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
                         odom_listener.get());
   }
   event("start domain=" + std::to_string(participant->domain_id()) + " neighbours=" +
-        std::to_string(core.neighbour_names().size()) + " a_ij=" + fmt(config.weight) + " k_c=" +
-        fmt(ac.gains.k_c) + " gamma=" + fmt(ac.gains.gamma));
+        std::to_string(core.neighbour_names().size()) + " a_ij=" + log_number(config.weight) + " k_c=" +
+        log_number(ac.gains.k_c) + " gamma=" + log_number(ac.gains.gamma));
 
   rendezvous_msgs::msg::AgentStatus status;
   status.robot(robot);
@@ -198,7 +188,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     const double age = now - last_input;
     if (age > ac.input_timeout) {
       if (mode == kRunning) {
-        event("fault input_timeout age=" + fmt(age) + " -> zero velocity");
+        event("fault input_timeout age=" + log_number(age) + " -> zero velocity");
         mode = kFaultInputTimeout;
         publish_status("input_timeout", age);
       }
@@ -230,7 +220,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   cmd_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
   event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
         " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected + undecodable->load()) +
-        " theta_hat=" + fmt(state.theta_hat[0]) + "," + fmt(state.theta_hat[1]));
+        " theta_hat=" + log_number(state.theta_hat[0]) + "," + log_number(state.theta_hat[1]));
   participant.reset();
   log.close();
   return 0;

@@ -19,18 +19,6 @@ namespace dds = eprosima::fastdds::dds;
 
 int ProcessOptions::domain_id() const { return domain ? *domain : ros_domain_id(); }
 
-namespace {
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-std::string fmt_wall(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-}  // namespace
 
 int run_bearing_service(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
@@ -43,7 +31,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   std::string header = "wall_time,t,rendezvous,total_distance,active_edges,stale_robots,rejected_poses";
   for (const auto& r : config.robots) header += "," + r + "_x," + r + "_y";
   csv.line("# rendezvous bearing service log, fleet '" + config.name + "', delta " +
-           fmt(config.sensing.delta) + ", " + std::to_string(config.graph().num_edges()) + " edges");
+           log_number(config.sensing.delta) + ", " + std::to_string(config.graph().num_edges()) + " edges");
   csv.line(header);
 
   auto participant = std::make_unique<Participant>("rendezvous_bearing_service", config.transport, options.domain_id());
@@ -65,7 +53,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   std::vector<std::uint64_t> sequence(n, 0);
   const double t0 = steady_seconds();
   auto event = [&](const std::string& what) {
-    events.line(fmt_wall(wall_seconds()) + " t=" + fmt(steady_seconds() - t0) + " " + what);
+    events.line(log_wall_time(wall_seconds()) + " t=" + log_number(steady_seconds() - t0) + " " + what);
   };
   event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()));
 
@@ -142,17 +130,17 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
         event("rejected_pose reason=undecodable_payload count=" + std::to_string(decode));
         decode_reported = decode;
       }
-      row = fmt_wall(wall_seconds()) + "," + fmt(now - t0) + "," + (s.rendezvous ? "1" : "0") + "," +
-            fmt(s.total_distance) + "," + std::to_string(s.active_edges) + "," +
+      row = log_wall_time(wall_seconds()) + "," + log_number(now - t0) + "," + (s.rendezvous ? "1" : "0") + "," +
+            log_number(s.total_distance) + "," + std::to_string(s.active_edges) + "," +
             std::to_string(s.stale_robots) + "," + std::to_string(rejected_total + decode);
       for (int i = 0; i < n; ++i) {
         const auto p = core.head_point(i);
-        row += "," + fmt(p[0]) + "," + fmt(p[1]);
+        row += "," + log_number(p[0]) + "," + log_number(p[1]);
       }
     }
     if (s.rendezvous != was_rendezvous) {
       event(std::string(s.rendezvous ? "rendezvous_reached" : "rendezvous_lost") +
-            " total_distance=" + fmt(s.total_distance));
+            " total_distance=" + log_number(s.total_distance));
       was_rendezvous = s.rendezvous;
     }
     csv.line(row);

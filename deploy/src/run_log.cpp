@@ -1,3 +1,4 @@
+#include <cstdio>
 #include "rendezvous_deploy/run_log.hpp"
 
 #include <fcntl.h>
@@ -49,6 +50,18 @@ void RunLog::close() {
     ::close(fd_);
     fd_ = -1;
   }
+}
+
+std::string log_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string log_wall_time(double seconds) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6f", seconds);
+  return buf;
 }
 
 }  // namespace rendezvous::deploy

@@ -15,18 +15,6 @@ namespace rendezvous::deploy {
 
 namespace dds = eprosima::fastdds::dds;
 
-namespace {
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-std::string fmt_wall(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6f", v);
-  return buf;
-}
-}  // namespace
 
 int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
@@ -39,7 +27,7 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   RunLog events(config.log_dir + "/simulator.events.log");
   const double t0 = steady_seconds();
   auto event = [&](const std::string& what) {
-    events.line(fmt_wall(wall_seconds()) + " t=" + fmt(steady_seconds() - t0) + " " + what);
+    events.line(log_wall_time(wall_seconds()) + " t=" + log_number(steady_seconds() - t0) + " " + what);
   };
   std::string header = "wall_time,t";
   for (const auto& r : config.robots) {
@@ -117,11 +105,11 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
           return;
         }
         plant.relocate(i, pose);
-        event("relocate robot=" + m.robot() + " pose=" + fmt(pose[0]) + "," + fmt(pose[1]) + "," + fmt(pose[2]));
+        event("relocate robot=" + m.robot() + " pose=" + log_number(pose[0]) + "," + log_number(pose[1]) + "," + log_number(pose[2]));
       });
   participant->reader(config.topics.relocate, relocate_ts, QosProfile::kDefault, &relocate_listener);
   event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()) +
-        " rate_hz=" + fmt(sc.rate_hz) + " lag=" + fmt(sc.time_constant) + " command_timeout=" + fmt(sc.command_timeout));
+        " rate_hz=" + log_number(sc.rate_hz) + " lag=" + log_number(sc.time_constant) + " command_timeout=" + log_number(sc.command_timeout));
 
   const double dt = 1.0 / sc.rate_hz;
   const int mocap_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.mocap_rate_hz)));
@@ -144,7 +132,7 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       const bool s = plant.stopped(i, now);
       if (s != was_stopped[i]) {
         event(std::string(s ? "robot_stopped" : "robot_commanded") + " robot=" + config.robots[i] +
-              " command_age=" + fmt(std::min(plant.command_age(i, now), 1e9)));
+              " command_age=" + log_number(std::min(plant.command_age(i, now), 1e9)));
         was_stopped[i] = s;
       }
       const auto& x = plant.state(i);
@@ -170,10 +158,10 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       }
     }
     if (k % log_every == 0) {
-      std::string row = fmt_wall(wall_seconds()) + "," + fmt(now - t0);
+      std::string row = log_wall_time(wall_seconds()) + "," + log_number(now - t0);
       for (int i = 0; i < n; ++i) {
         const auto& x = plant.state(i);
-        for (int c = 0; c < 5; ++c) row += "," + fmt(x[c]);
+        for (int c = 0; c < 5; ++c) row += "," + log_number(x[c]);
         row += plant.stopped(i, now) ? ",1" : ",0";
       }
       csv.line(row);

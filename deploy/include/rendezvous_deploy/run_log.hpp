@@ -32,4 +32,9 @@ class RunLog {
   mutable std::mutex mutex_;
 };
 
+/// A number for a log line: %.6g.
+std::string log_number(double v);
+/// A wall-clock time stamp for a log line: seconds with microseconds, %.6f.
+std::string log_wall_time(double seconds);
+
 }  // namespace rendezvous::deploy
