@@ -1,7 +1,6 @@
 #include "rendezvous/graph/generators.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -274,15 +273,12 @@ TEST(Generators, RandomGeometricHandlesWideSpreadAndDuplicatePoints) {
   EXPECT_GT(g.weight(4, 5), 0.0);
 }
 
-TEST(Generators, RandomGeometricOfHundredThousandPointsIsFast) {
+// Speed is measured by the benchmarks (bench/), never asserted in a test.
+TEST(Generators, RandomGeometricOfHundredThousandPointsMatchesBruteForceDegrees) {
   const int n = 100000;
   const Eigen::MatrixXd p = random_points(2, n, 77);
   const double radius = std::sqrt(10.0 / (3.14159 * n));  // mean degree about 10
-  const auto start = std::chrono::steady_clock::now();
   const SensingGraph g = random_geometric(p, radius, 1.0, kAllowDisconnected);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 1.0);
   const double mean_degree = 2.0 * g.num_edges() / n;
   EXPECT_GT(mean_degree, 8.0);
   EXPECT_LT(mean_degree, 11.0);
