@@ -25,8 +25,12 @@ struct Out {
   std::vector<std::vector<double>> state;
 };
 
-Out run_once(const std::string& engine, const SimulationSetup& s) {
+Out run_once(const std::string& engine, const SimulationSetup& s, bool want_state = true) {
   Out o;
+  if (!want_state && engine != "fast") {
+    o.summary = Simulator(s).run().summary;
+    return o;
+  }
   if (engine == "fast") {
     auto r = fast::FastSimulator(s).run_with_state();
     o.summary = r.summary;
@@ -36,8 +40,7 @@ Out run_once(const std::string& engine, const SimulationSetup& s) {
   // The reference: recover the final state from its last recorded sample.
   SimulationSetup rs = s;
   rs.output.record = true;
-  rs.output.rate_hz = 1.0 / s.stop.duration;  // only t = 0 and the end...
-  rs.output.rate_hz = s.output.rate_hz;       // ...but keep the same step clipping
+  // the same output rate: the output grid clips the steps
   RunResult r = Simulator(rs).run();
   o.summary = r.summary;
   for (const RobotSample& rb : r.samples.back().robots) {
@@ -113,18 +116,20 @@ int main(int argc, char** argv) {
   }
   std::printf("]");
   double best = 1e300;
-  Out full;
+  Out full = run_once(eng, s);
   for (int r = 0; r < repeat; ++r) {
     const auto t0 = std::chrono::steady_clock::now();
-    full = run_once(eng, s);
+    const Out timed = run_once(eng, s, false);
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, dt);
+    if (timed.summary.steps != full.summary.steps) return 3;
   }
   const RunSummary& m = full.summary;
   std::printf(",\"wall_s\":%.9g,\"steps\":%ld,\"rejected\":%ld,\"rendezvous_time\":%.17g,"
-              "\"final_spread\":%.17g,\"status\":\"%s\",\"final\":",
+              "\"final_spread\":%.17g,\"first_switch_off\":%.17g,\"status\":\"%s\",\"final\":",
               best, m.steps, m.rejected_steps, m.rendezvous_time ? *m.rendezvous_time : -1.0,
-              m.final_spread, to_string(m.status));
+              m.final_spread, m.first_switch_off_time ? *m.first_switch_off_time : -1.0,
+              to_string(m.status));
   print_state(full.state);
   std::printf("}\n");
   return 0;

@@ -159,7 +159,9 @@ struct TeamState {
 struct FastEngine::Impl {
   FastProblem P;
   FastOptions O;
-  int n = 0, T = 0, R = 0, S = 0, NS = 0, NP = 0, D = 0;
+  int n = 0, T = 0, S = 0, NS = 0, NP = 0, D = 0;
+  int nreal = 0;  // robots of all teams
+  int R = 0;      // array stride: nreal padded to whole SIMD groups with robots at rest
   std::vector<int> perm;      // internal position within a team -> original index
   std::vector<int> inv_perm;  // original -> internal
   Soa st;                     // arrays (kernels)
@@ -208,12 +210,13 @@ struct FastEngine::Impl {
 void FastEngine::Impl::build() {
   n = P.robots_per_team;
   T = P.num_teams;
-  R = n * T;
+  nreal = n * T;
+  R = (nreal + 3) / 4 * 4;
   NS = num_states(P.model);
   NP = P.model == ModelKind::kUnicycle ? 2 : 2;  // point mass: b column masked when unused
   S = NS + NP;
   D = num_dofs(P.model);
-  const int threads = std::max(1, std::min(O.threads, std::max(1, R / kChunk)));
+  const int threads = std::max(1, std::min(O.threads, std::max(1, nreal / kChunk)));
 
   // Spatial renumbering of one team, from team 0's initial positions.
   perm.resize(n);
@@ -234,8 +237,9 @@ void FastEngine::Impl::build() {
   blk.assign(threads + 1, 0);
   for (int k = 0; k <= threads; ++k) {
     if (T > 1) blk[k] = static_cast<int>(static_cast<long>(T) * k / threads) * n;
-    else blk[k] = static_cast<int>(static_cast<long>(R) * k / threads);
+    else blk[k] = static_cast<int>(static_cast<long>(nreal) * k / threads);
   }
+  blk[threads] = R;  // the padding robots go with the last block
   auto block_of = [&](int node) {
     return static_cast<int>(std::upper_bound(blk.begin(), blk.end(), node) - blk.begin()) - 1;
   };
@@ -280,6 +284,7 @@ void FastEngine::Impl::build() {
   int id = 0;
   for (int i = 0; i < R; ++i) {
     eown_off[i] = id;
+    if (i >= nreal) continue;
     const int base = (i / n) * n, p = i % n, bi = block_of(i);
     for (int k = toff[p]; k < toff[p + 1]; ++k) {
       const int j = base + tadj[k].j;
@@ -295,7 +300,7 @@ void FastEngine::Impl::build() {
   cross_off.assign(threads + 1, id);
   for (int b = 0; b < threads; ++b) {
     cross_off[b] = id;
-    for (int i = blk[b]; i < blk[b + 1]; ++i) {
+    for (int i = blk[b]; i < std::min(blk[b + 1], nreal); ++i) {
       const int base = (i / n) * n, p = i % n;
       for (int k = toff[p]; k < toff[p + 1]; ++k) {
         const int j = base + tadj[k].j;
@@ -326,6 +331,8 @@ void FastEngine::Impl::build() {
     };
     int pos = 0;
     for (int i = 0; i < R; ++i) {
+      st.row[i + 1] = pos;
+      if (i >= nreal) continue;
       const int base = (i / n) * n, p = i % n;
       for (int k = toff[p]; k < toff[p + 1]; ++k) {
         const int j = base + tadj[k].j;
@@ -337,7 +344,11 @@ void FastEngine::Impl::build() {
   }
 
   // Per-robot parameters and state, internal numbering.
-  for (int i = 0; i < R; ++i) {
+  for (int i = nreal; i < R; ++i) {  // padding: at rest, no neighbours, stays at rest
+    st.m[i] = st.I[i] = st.kc[i] = st.gam[i] = 1.0;
+    st.l[i] = P.model == ModelKind::kUnicycle ? 0.1 : 0.0;
+  }
+  for (int i = 0; i < nreal; ++i) {
     const int r = original(i);
     st.m[i] = P.mass[r];
     st.kc[i] = P.k_c[r];
@@ -450,7 +461,7 @@ void FastEngine::Impl::stage(int s, double h) {
       bad |= node_pass(P.model, st, a, b, s, coef);
       if (bad && s == 3) {
         for (int i = a; i < b; ++i)
-          if (!state_ok(st, S, i)) {
+          if (i < nreal && !state_ok(st, S, i)) {
             atomic_min(bad_node[team_of(i)], i);
             any_bad.store(true, std::memory_order_relaxed);
           }
@@ -712,7 +723,7 @@ bool FastEngine::advance(double t_stop) { return impl_->loop(t_stop); }
 void FastEngine::run() { impl_->loop(std::numeric_limits<double>::infinity()); }
 double FastEngine::time() const { return impl_->t; }
 long FastEngine::steps() const { return impl_->total_steps; }
-int FastEngine::num_robots() const { return impl_->R; }
+int FastEngine::num_robots() const { return impl_->nreal; }
 
 std::vector<RunSummary> FastEngine::summaries() const {
   Impl& m = *impl_;
@@ -734,7 +745,7 @@ std::vector<RunSummary> FastEngine::summaries() const {
 
 std::vector<double> FastEngine::state(int robot) const {
   const Impl& m = *impl_;
-  require(robot >= 0 && robot < m.R, "fast: robot out of range");
+  require(robot >= 0 && robot < m.nreal, "fast: robot out of range");
   const int i = m.internal(robot);
   std::vector<double> x;
   const int np = m.P.num_params;
