@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -86,24 +87,34 @@ void BM_Swarm(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   const auto kind = state.range(2) == 0 ? fast::ModelKind::kUnicycle : fast::ModelKind::kPointMass2;
-  const fast::Swarm sw = fast::random_geometric_swarm(n, 6.0, 7);
-  fast::FastProblem p = fast::swarm_problem(sw, kind, 0.05, 1e9, 11);
-  p.output_rate_hz = 1e-6;  // no output grid inside the timed window
-  fast::FastOptions o;
-  o.threads = threads;
-  o.spatial_renumber = 0;  // the swarm is generated in Morton order already
-  o.final_spread = false;
-  fast::FastEngine engine(p, o);
+  double edges = 0.0, h = 0.0;
+  std::unique_ptr<fast::FastEngine> engine;
+  {
+    fast::Swarm sw = fast::random_geometric_swarm(n, 6.0, 7);
+    edges = static_cast<double>(sw.edges.size());
+    // delta = 0.6 m as in the paper; robots start at rest on a density-1 disc graph
+    fast::FastProblem p = fast::swarm_problem(sw, kind, 0.6, 1e9, 11);
+    sw = fast::Swarm{};
+    p.output_rate_hz = 1e-6;  // no output grid inside the timed window
+    h = p.step;
+    fast::FastOptions o;
+    o.threads = threads;
+    o.spatial_renumber = 0;  // the swarm is generated in Morton order already
+    o.final_spread = false;
+    engine = std::make_unique<fast::FastEngine>(std::move(p), o);
+  }
   const long steps_per_iter = std::max(1L, 2000000L / n);
   double t = 0.0;
-  engine.advance(t += p.step * 0.5);  // warm-up: one step
-  for (auto _ : state) engine.advance(t += p.step * static_cast<double>(steps_per_iter));
-  const double robot_steps = static_cast<double>(n) * steps_per_iter * state.iterations();
-  state.counters["robot_steps_per_s"] = benchmark::Counter(robot_steps, benchmark::Counter::kIsRate);
-  state.counters["ns_per_step"] = benchmark::Counter(
-      static_cast<double>(steps_per_iter) * state.iterations(),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["edges"] = static_cast<double>(sw.edges.size());
+  engine->advance(t += h * 0.5);  // warm-up: one step
+  const long steps0 = engine->steps();
+  for (auto _ : state) engine->advance(t += h * static_cast<double>(steps_per_iter));
+  const double steps = static_cast<double>(engine->steps() - steps0);
+  if (engine->summaries()[0].status != RunStatus::kOk) state.SkipWithError("the swarm diverged");
+  state.counters["robot_steps_per_s"] =
+      benchmark::Counter(static_cast<double>(n) * steps, benchmark::Counter::kIsRate);
+  state.counters["s_per_step"] =
+      benchmark::Counter(steps, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["edges"] = edges;
   state.counters["peak_rss_MiB"] = static_cast<double>(peak_rss_kib()) / 1024.0;
 }
 BENCHMARK(BM_Swarm)

@@ -703,13 +703,19 @@ bool FastEngine::Impl::loop(double t_stop) {
 
 namespace rendezvous::fast {
 
-FastEngine::FastEngine(const FastProblem& problem, const FastOptions& options)
+FastEngine::FastEngine(FastProblem problem, const FastOptions& options)
     : impl_(std::make_unique<Impl>()) {
   problem.validate();
   require(options.threads >= 1, "fast: threads must be >= 1, got ", options.threads);
-  impl_->P = problem;
+  impl_->P = std::move(problem);
   impl_->O = options;
   impl_->build();
+  // The per-robot inputs now live in the engine's arrays.
+  for (auto* v : {&impl_->P.mass, &impl_->P.inertia, &impl_->P.head_offset, &impl_->P.drag,
+                  &impl_->P.k_c, &impl_->P.gamma})
+    std::vector<double>().swap(*v);
+  std::vector<std::vector<double>>().swap(impl_->P.initial_state);
+  std::vector<std::vector<double>>().swap(impl_->P.initial_theta_hat);
   impl_->wall_start = std::chrono::steady_clock::now();
   // The reference: events at t = 0 first, then modes and tracking at t = 0.
   impl_->measure(false);

@@ -19,8 +19,9 @@ namespace rendezvous::fast {
 /// The Lyapunov fields of RunSummary are not computed (left at their defaults).
 class FastEngine {
  public:
-  /// Validates the problem (throws InvalidArgument) and allocates everything.
-  explicit FastEngine(const FastProblem& problem, const FastOptions& options = {});
+  /// Validates the problem (throws InvalidArgument) and allocates everything. Pass an
+  /// rvalue for large swarms: the per-robot arrays are moved in and released after setup.
+  explicit FastEngine(FastProblem problem, const FastOptions& options = {});
   ~FastEngine();
   FastEngine(const FastEngine&) = delete;
   FastEngine& operator=(const FastEngine&) = delete;
