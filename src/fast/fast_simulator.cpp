@@ -1,5 +1,10 @@
 #include "rendezvous/fast/fast_simulator.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <thread>
+
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/unicycle.hpp"
@@ -116,8 +121,10 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options, bool* use
   return Simulator(std::move(s)).run().summary;
 }
 
-std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options) {
-  require(!setups.empty(), "run_batch: no setups");
+namespace {
+
+/// One engine over setups[begin, end) packed as disjoint teams, single-threaded.
+std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastOptions options) {
   FastProblem batch = to_fast_problem(setups[0]);
   const int n = batch.robots_per_team;
   const int teams = static_cast<int>(setups.size());
@@ -125,35 +132,28 @@ std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastO
   for (int k = 0; k < teams; ++k) {
     FastProblem p = k == 0 ? batch : to_fast_problem(setups[k]);
     require(p.model == batch.model && p.robots_per_team == n && p.num_params == batch.num_params,
-            "run_batch: setups[", k, "] has another team shape than setups[0]");
-    require(p.edges.size() == batch.edges.size(), "run_batch: setups[", k,
-            "] has another graph than setups[0]");
+            "run_batch: a setup has another team shape than the first");
+    require(p.edges.size() == batch.edges.size(), "run_batch: a setup has another graph");
     for (std::size_t e = 0; e < p.edges.size(); ++e)
       require(p.edges[e].i == batch.edges[e].i && p.edges[e].j == batch.edges[e].j &&
                   p.edges[e].a_ij == batch.edges[e].a_ij,
-              "run_batch: setups[", k, "] has another graph than setups[0]");
+              "run_batch: a setup has another graph than the first");
     require(p.delta == batch.delta && p.step == batch.step && p.duration == batch.duration &&
                 p.output_rate_hz == batch.output_rate_hz &&
                 p.rendezvous_hold_s == batch.rendezvous_hold_s &&
                 p.divergence_bound == batch.divergence_bound && p.isolated == batch.isolated &&
                 p.gravity == batch.gravity,
-            "run_batch: setups[", k, "] differs from setups[0] in delta, step, duration, output "
+            "run_batch: a setup differs from the first in delta, step, duration, output "
             "rate, stop settings, isolated policy or gravity");
-    require(p.events.size() == batch.events.size(), "run_batch: setups[", k,
-            "] has other events than setups[0]");
+    require(p.events.size() == batch.events.size(), "run_batch: a setup has other events");
     for (std::size_t e = 0; e < p.events.size(); ++e) {
-      require(p.events[e].time == batch.events[e].time, "run_batch: setups[", k,
-              "] has other event times than setups[0]");
+      require(p.events[e].time == batch.events[e].time,
+              "run_batch: a setup has other event times than the first");
       FastEvent fe = p.events[e];
       fe.team = k;
       events.push_back(fe);
     }
-    if (k == 0) {
-      for (auto* v : {&batch.mass, &batch.inertia, &batch.head_offset, &batch.drag, &batch.k_c,
-                      &batch.gamma})
-        v->reserve(static_cast<std::size_t>(n) * teams);
-      continue;
-    }
+    if (k == 0) continue;
     auto append = [](std::vector<double>& a, const std::vector<double>& b) {
       a.insert(a.end(), b.begin(), b.end());
     };
@@ -173,9 +173,47 @@ std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastO
   batch.events = events;
   batch.num_teams = teams;
   options.spatial_renumber = 0;  // as each run alone (teams are small)
-  FastEngine engine(batch, options);
+  options.threads = 1;
+  FastEngine engine(std::move(batch), options);
   engine.run();
   return engine.summaries();
+}
+
+}  // namespace
+
+std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options) {
+  require(!setups.empty(), "run_batch: no setups");
+  require(options.threads >= 1, "run_batch: threads must be >= 1, got ", options.threads);
+  // Parallel across runs: contiguous groups of runs, one single-threaded engine per
+  // worker, no synchronisation while they run. Each group packs at most 256 runs, so
+  // the working set stays in cache.
+  constexpr std::size_t kGroup = 256;
+  const std::size_t groups = (setups.size() + kGroup - 1) / kGroup;
+  std::vector<std::vector<RunSummary>> out(groups);
+  std::vector<std::exception_ptr> errors(groups);
+  std::atomic<std::size_t> next{0};
+  auto worker = [&] {
+    for (std::size_t g; (g = next.fetch_add(1)) < groups;) {
+      try {
+        const std::size_t b = g * kGroup, e = std::min(setups.size(), b + kGroup);
+        out[g] = run_group(setups.subspan(b, e - b), options);
+      } catch (...) {
+        errors[g] = std::current_exception();
+      }
+    }
+  };
+  const int threads = static_cast<int>(std::min<std::size_t>(options.threads, groups));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::vector<RunSummary> all;
+  all.reserve(setups.size());
+  for (auto& g : out)
+    for (auto& r : g) all.push_back(std::move(r));
+  return all;
 }
 
 }  // namespace rendezvous::fast

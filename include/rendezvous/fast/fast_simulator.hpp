@@ -58,9 +58,10 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options = {},
 
 /// Many runs of one team shape at once (a sweep): every setup must be supported and
 /// share the model kind, graph, delta, step, duration, output rate, stop settings and
-/// event times/robots (poses, parameters, gains and initial states may differ). The
-/// runs are packed into one engine as disjoint teams and split over `threads`; the
-/// summaries are identical, bit for bit, to running each setup alone.
+/// event times/robots (poses, parameters, gains and initial states may differ). Groups
+/// of up to 256 runs are packed into one engine as disjoint teams (SIMD lanes then span
+/// runs); the groups run in parallel on `threads` workers. The summaries are identical,
+/// bit for bit, to running each setup alone.
 std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options = {});
 
 }  // namespace rendezvous::fast
