@@ -107,11 +107,20 @@ RDV_INLINE void sincos_poly(V x, V& s_out, V& c_out) {
 }
 
 /// Bearing and rate of the W edges starting at e (W = 1 or 4 lanes).
+struct EPtrs {
+  const double* kin;
+  const int *ei, *ej;
+  const double* w;
+  double* eg;
+  std::uint8_t* mode;
+  double delta;
+};
+
 template <class V, int D, bool Decide>
-RDV_INLINE void edge_lanes(Soa& s, int e) {
+RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   constexpr int W = sizeof(V) / sizeof(double);
   constexpr int KS = 2 * D;
-  const double* __restrict kin = s.kin.data();
+  const double* __restrict kin = s.kin;
   int I[W], J[W];
   for (int w = 0; w < W; ++w) {
     I[w] = s.ei[e + w] * KS;
@@ -150,8 +159,8 @@ RDV_INLINE void edge_lanes(Soa& s, int e) {
     dot += gg[c] * rel[c];
   }
   // a_ij g_ij and a_ij gd_ij: the products of (5) (the upper end negates them).
-  const V a = load<V>(&s.w[e]) * on;
-  double* __restrict eg = s.eg.data() + static_cast<std::size_t>(e) * KS;
+  const V a = load<V>(s.w + e) * on;
+  double* __restrict eg = s.eg + static_cast<std::size_t>(e) * KS;
   for (int c = 0; c < D; ++c) {
     const V rate = (rel[c] - gg[c] * dot) / dn;  // (I - g g^T)(qd_j - qd_i) / |q_j - q_i|
     const V ag = a * gg[c], agd = a * rate;
@@ -168,7 +177,9 @@ RDV_INLINE void edge_lanes(Soa& s, int e) {
 }
 
 template <int D, bool Decide>
-RDV_INLINE void edges_d(Soa& s, int e0, int e1) {
+RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
+  const EPtrs s{soa.kin.data(), soa.ei.data(), soa.ej.data(), soa.w.data(),
+                soa.eg.data(),  soa.mode.data(), soa.delta};
   int e = e0;
   for (; e + kW <= e1; e += kW) edge_lanes<V4, D, Decide>(s, e);
   for (; e < e1; ++e) edge_lanes<double, D, Decide>(s, e);
@@ -220,6 +231,27 @@ inline Bufs bufs(Soa& s, int stage) {
   }
 }
 
+/// Raw pointers of one node pass, held by value so that stores through them cannot
+/// make GCC reload the std::vector internals.
+struct Ptrs {
+  const double* src;
+  double* dst;
+  const double* y;
+  double* acc;
+  double* kin;
+  const double *m, *I, *l, *kc, *gam;
+  double *peak, *thmax;
+  int R;
+  double bound, gravity, eb;
+};
+inline Ptrs ptrs(Soa& s, int stage) {
+  const Bufs b = bufs(s, stage);
+  return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
+          s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
+          s.peak.data(), s.thmax.data(), s.R,          s.bound,      s.gravity,
+          s.estimate_b};
+}
+
 /// One RK4 stage update of component value k_c: the running sum and the next stage
 /// state, in the reference's operation order (src/sim/integrators.cpp).
 template <int Stage>
@@ -237,12 +269,11 @@ inline double rk(double y0, double& acc, double k, double c) {
 
 /// Law (4)-(5), (9)-(10) and one RK4 stage for the W robots starting at i.
 template <class V, int Stage>
-RDV_INLINE V unicycle_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
+RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChunk],
                             const double (*qdr)[kChunk], const double* keep, double c) {
   const int R = s.R;
-  const Bufs bf = bufs(s, Stage);
-  const double* src = bf.src;
-  double* dst = bf.dst;
+  const double* __restrict src = s.src;
+  double* __restrict dst = s.dst;
   const V phi = load<V>(&src[2 * R + i]), v = load<V>(&src[3 * R + i]),
           w = load<V>(&src[4 * R + i]);
   const V t0 = load<V>(&src[5 * R + i]), t1 = load<V>(&src[6 * R + i]);
@@ -292,7 +323,7 @@ RDV_INLINE V unicycle_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
   sincos_poly(out[2], sn2, cs2);
   const V kn[4] = {out[0] + li * cs2, out[1] + li * sn2, cs2 * out[3] - li * sn2 * out[4],
                    sn2 * out[3] + li * cs2 * out[4]};
-  store_kin<V, 4>(s.kin.data() + static_cast<std::size_t>(i) * 4, kn);
+  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 4, kn);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
     for (int cc = 0; cc < 7; ++cc) viol += within(out[cc], s.bound);
@@ -300,13 +331,12 @@ RDV_INLINE V unicycle_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
 }
 
 template <class V, int D, int Stage>
-RDV_INLINE V point_mass_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
+RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChunk],
                               const double (*qdr)[kChunk], const double* keep, double c) {
   constexpr int S = 2 * D + 2;
   const int R = s.R;
-  const Bufs bf = bufs(s, Stage);
-  const double* src = bf.src;
-  double* dst = bf.dst;
+  const double* __restrict src = s.src;
+  double* __restrict dst = s.dst;
   V v[D];
   for (int cc = 0; cc < D; ++cc) v[cc] = load<V>(&src[(D + cc) * R + i]);
   const V t0 = load<V>(&src[2 * D * R + i]), t1 = load<V>(&src[(2 * D + 1) * R + i]);
@@ -319,7 +349,7 @@ RDV_INLINE V point_mass_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
   const V kp = load<V>(&keep[k]);
   const V nk = -load<V>(&s.kc[i]), ng = -load<V>(&s.gam[i]);
   const V mi = load<V>(&s.m[i]), bi = load<V>(&s.I[i]);
-  const double grav = s.gravity, eb = s.estimate_b;
+  const double grav = s.gravity, eb = s.eb;
   V kx[S];
   V dot0 = splat<V>(0.0), dot1 = splat<V>(0.0);
   for (int cc = 0; cc < D; ++cc) {
@@ -350,7 +380,7 @@ RDV_INLINE V point_mass_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
     }
     store(&dst[cc * R + i], out[cc]);
   }
-  store_kin<V, 2 * D>(s.kin.data() + static_cast<std::size_t>(i) * 2 * D, out);
+  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
     for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
@@ -358,8 +388,9 @@ RDV_INLINE V point_mass_lanes(Soa& s, int i, int k, const double (*qr)[kChunk],
 }
 
 template <int Stage>
-RDV_INLINE bool unicycle_local(Soa& s, int a, int b, const double (*qr)[kChunk],
+RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                const double (*qdr)[kChunk], const double* keep, double c) {
+  const Ptrs s = ptrs(soa, Stage);
   double bad = 0.0;
   int i = a;
   for (; i + kW <= b; i += kW) bad += hsum(unicycle_lanes<V4, Stage>(s, i, i - a, qr, qdr, keep, c));
@@ -368,8 +399,9 @@ RDV_INLINE bool unicycle_local(Soa& s, int a, int b, const double (*qr)[kChunk],
 }
 
 template <int D, int Stage>
-RDV_INLINE bool point_mass_local(Soa& s, int a, int b, const double (*qr)[kChunk],
+RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                  const double (*qdr)[kChunk], const double* keep, double c) {
+  const Ptrs s = ptrs(soa, Stage);
   double bad = 0.0;
   int i = a;
   for (; i + kW <= b; i += kW)
