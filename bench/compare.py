@@ -105,6 +105,10 @@ def main():
         if r["first_switch_off"] > best_t:
             best_seed, best_t = sd, r["first_switch_off"]
     tw = np.floor(best_t * 50.0) / 50.0
+    # no switch of either kind (an edge that starts within delta may switch on earlier)
+    while tw > 0.02 and project(a.build, "--engine", "fast", "--seed", best_seed, "--duration",
+                                tw, "--repeat", 0)["switches"] > 0:
+        tw = round(tw - 0.02, 10)
     wseed = project(a.build, "--engine", "fast", "--seed", best_seed, "--duration", 1.0,
                     "--repeat", 0)
     wteam = peers.Team(wseed["initial"], EDGES, 0.6)

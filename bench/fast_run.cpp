@@ -126,10 +126,11 @@ int main(int argc, char** argv) {
   }
   const RunSummary& m = full.summary;
   std::printf(",\"wall_s\":%.9g,\"steps\":%ld,\"rejected\":%ld,\"rendezvous_time\":%.17g,"
-              "\"final_spread\":%.17g,\"first_switch_off\":%.17g,\"status\":\"%s\",\"final\":",
+              "\"final_spread\":%.17g,\"first_switch_off\":%.17g,\"switches\":%ld,"
+              "\"status\":\"%s\",\"final\":",
               best, m.steps, m.rejected_steps, m.rendezvous_time ? *m.rendezvous_time : -1.0,
               m.final_spread, m.first_switch_off_time ? *m.first_switch_off_time : -1.0,
-              to_string(m.status));
+              m.edge_switches, to_string(m.status));
   print_state(full.state);
   std::printf("}\n");
   return 0;
