@@ -239,6 +239,7 @@ struct Ptrs {
   const double* y;
   double* acc;
   double* kin;
+  double* trig;
   const double *m, *I, *l, *kc, *gam;
   double *peak, *thmax;
   int R;
@@ -247,7 +248,7 @@ struct Ptrs {
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
   return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
-          s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
+          s.trig.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
           s.peak.data(), s.thmax.data(), s.R,          s.bound,      s.gravity,
           s.estimate_b};
 }
@@ -277,8 +278,10 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const V phi = load<V>(&src[2 * R + i]), v = load<V>(&src[3 * R + i]),
           w = load<V>(&src[4 * R + i]);
   const V t0 = load<V>(&src[5 * R + i]), t1 = load<V>(&src[6 * R + i]);
-  V sn, cs;
-  sincos_poly(phi, sn, cs);
+  // sin, cos of phi, computed when this stage state was written (the same function of
+  // the same value: bit-identical to computing them here)
+  (void)phi;
+  const V sn = load<V>(&s.trig[i]), cs = load<V>(&s.trig[R + i]);
   const V li = load<V>(&s.l[i]);
   // (12), as when the kinematics were stored: qd = [c v - l s omega, s v + l c omega]
   const V qd0 = cs * v - li * sn * w, qd1 = sn * v + li * cs * w;
@@ -321,6 +324,8 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   // kinematics (11)-(12) of the new state
   V sn2, cs2;
   sincos_poly(out[2], sn2, cs2);
+  store(&s.trig[i], sn2);
+  store(&s.trig[R + i], cs2);
   const V kn[4] = {out[0] + li * cs2, out[1] + li * sn2, cs2 * out[3] - li * sn2 * out[4],
                    sn2 * out[3] + li * cs2 * out[4]};
   store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 4, kn);
@@ -424,7 +429,7 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &m, &I, &l, &kc, &gam, &peak, &thmax,
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &peak, &thmax,
                         &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
@@ -483,6 +488,8 @@ void kinematics_all(ModelKind kind, Soa& s) {
       const double phi = s.y[2 * R + i], v = s.y[3 * R + i], w = s.y[4 * R + i], li = s.l[i];
       double sn, cs;
       sincos_poly(phi, sn, cs);
+      s.trig[i] = sn;
+      s.trig[R + i] = cs;
       double* k4 = &s.kin[static_cast<std::size_t>(i) * 4];
       k4[0] = s.y[i] + li * cs;
       k4[1] = s.y[R + i] + li * sn;
