@@ -32,8 +32,12 @@ template <> RDV_INLINE V4 load<V4>(const double* p) {
 RDV_INLINE void store(double* p, double v) { *p = v; }
 RDV_INLINE void store(double* p, V4 v) { __builtin_memcpy(p, &v, sizeof v); }
 RDV_INLINE double vsqrt(double x) { return std::sqrt(x); }
+using V2 = double __attribute__((vector_size(16)));
 RDV_INLINE V4 vsqrt(V4 x) {
-  return V4{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
+  // two SSE2 sqrtpd (no errno, so no branch); IEEE sqrt, the same bits as std::sqrt
+  const V2 lo = __builtin_ia32_sqrtpd(__builtin_shufflevector(x, x, 0, 1));
+  const V2 hi = __builtin_ia32_sqrtpd(__builtin_shufflevector(x, x, 2, 3));
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3);
 }
 RDV_INLINE double vabs(double x) { return std::abs(x); }
 RDV_INLINE V4 vabs(V4 x) {
