@@ -625,8 +625,7 @@ void FastEngine::Impl::finalise_team(int k) {
     all_in &= !(d > P.delta);
   }
   sum.rendezvous_at_end = all_in;
-  sum.final_spread = O.final_spread ? team_spread(qx, n, D)
-                                    : std::numeric_limits<double>::quiet_NaN();
+  sum.final_spread = O.final_spread ? team_spread(qx, n, D) : 0.0;
   sum.peak_speed.resize(n);
   sum.max_theta_hat_norm.resize(n);
   for (int r = 0; r < n; ++r) {

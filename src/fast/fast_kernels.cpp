@@ -559,7 +559,27 @@ double team_spread(const std::vector<double>& q, int n, int d) {
     }
     pts.assign(h.begin(), h.begin() + std::max(1, k - 1));
   } else {
-    return std::numeric_limits<double>::quiet_NaN();
+    // 3-D: exact diameter by pruned pair search. With c the centroid and
+    // r_i = |q_i - c|, |q_i - q_j| <= r_i + r_j, so once r_a + r_b cannot beat the
+    // best distance found, no later pair can. Points are visited by decreasing r.
+    std::vector<double> centre(d, 0.0), r(n);
+    for (int c = 0; c < d; ++c) {
+      for (int i = 0; i < n; ++i) centre[c] += q[c * n + i];
+      centre[c] /= n;
+    }
+    for (int i = 0; i < n; ++i) {
+      double r2 = 0.0;
+      for (int c = 0; c < d; ++c) r2 += (q[c * n + i] - centre[c]) * (q[c * n + i] - centre[c]);
+      r[i] = std::sqrt(r2);
+    }
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return r[a] != r[b] ? r[a] > r[b] : a < b; });
+    double best = 0.0;
+    for (int a = 0; a < n && r[order[a]] + r[order[0]] > best; ++a)
+      for (int b = a + 1; b < n && r[order[a]] + r[order[b]] > best; ++b)
+        best = std::max(best, dist(order[a], order[b]));
+    return best;
   }
   double best = 0.0;
   for (std::size_t a = 0; a < pts.size(); ++a)

@@ -86,7 +86,8 @@ struct FastOptions {
   /// Renumbering changes the order of the bearing sum (5) and so the last bits.
   int spatial_renumber = -1;
   /// Compute the exact final spread (largest pairwise distance). For teams larger
-  /// than 4096 robots it is computed on the convex hull in 2-D, and is NaN in 3-D.
+  /// than 4096 robots it is computed on the convex hull in 2-D and by a pruned pair
+  /// search in 3-D. When false the spread is reported as 0 (not computed).
   bool final_spread = true;
 };
 
