@@ -8,9 +8,10 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <CLI/CLI.hpp>
 
 #include "experiment1.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
@@ -69,22 +70,22 @@ int main(int argc, char** argv) {
   double duration = 60.0, rtol = 1e-6, step = 1e-3;
   int repeat = 5;
   std::vector<double> times;
-  for (int a = 1; a + 1 < argc; a += 2) {
-    const std::string k = argv[a], v = argv[a + 1];
-    if (k == "--engine") engine = v;
-    else if (k == "--seed") seed = std::strtoull(v.c_str(), nullptr, 10);
-    else if (k == "--duration") duration = std::atof(v.c_str());
-    else if (k == "--repeat") repeat = std::atoi(v.c_str());
-    else if (k == "--rtol") rtol = std::atof(v.c_str());
-    else if (k == "--step") step = std::atof(v.c_str());
-    else if (k == "--times") {
-      std::stringstream ss(v);
-      std::string item;
-      while (std::getline(ss, item, ',')) times.push_back(std::atof(item.c_str()));
-    } else {
-      std::fprintf(stderr, "unknown option %s\n", k.c_str());
-      return 2;
-    }
+  CLI::App app{"Runs Experiment 1 (bench/experiment1.hpp) on one engine and prints JSON for "
+               "bench/compare.py: initial and final states, samples at --times, wall time.",
+               "rendezvous_fast_run"};
+  app.add_option("--engine", engine, "fast | reference | reference-dp54")
+      ->check(CLI::IsMember({"fast", "reference", "reference-dp54"}))
+      ->capture_default_str();
+  app.add_option("--seed", seed, "initial-pose seed")->capture_default_str();
+  app.add_option("--duration", duration, "simulated time [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--repeat", repeat, "timed repetitions, best reported; 0 = run once untimed")->check(CLI::NonNegativeNumber)->capture_default_str();
+  app.add_option("--rtol", rtol, "Dormand-Prince relative tolerance")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--step", step, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--times", times, "sample times [s], comma separated")->delimiter(',');
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;  // --help: 0; bad usage: 2
   }
   SimulationSetup s = bench::experiment1(seed, duration);
   s.integrator.step = step;
