@@ -582,12 +582,12 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   std::FILE* journal_out = std::fopen(journal.c_str(), "a");
   if (!csv_out || !journal_out) fail(dir.string() + ": cannot append to runs.csv / journal.txt");
 
-  std::vector<RunSpec> todo;
+  std::vector<RunSpec> pending;
   const std::vector<RunSpec> all = expand_runs(spec, options.shard);
   for (const RunSpec& r : all)
-    if (!done.count(r.run_id)) todo.push_back(r);
-  if (options.max_runs >= 0 && static_cast<long>(todo.size()) > options.max_runs)
-    todo.resize(static_cast<std::size_t>(options.max_runs));
+    if (!done.count(r.run_id)) pending.push_back(r);
+  if (options.max_runs >= 0 && static_cast<long>(pending.size()) > options.max_runs)
+    pending.resize(static_cast<std::size_t>(options.max_runs));
 
   SweepOutcome outcome;
   outcome.total = static_cast<long>(all.size());
@@ -604,13 +604,13 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
         if (!error.empty()) return;
       }
       const std::size_t k = next.fetch_add(1);
-      if (k >= todo.size()) return;
+      if (k >= pending.size()) return;
       RunRow row;
       try {
-        row = run_one(spec, todo[k]);
+        row = run_one(spec, pending[k]);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> g(lock);
-        if (error.empty()) error = "run " + std::to_string(todo[k].run_id) + ": " + e.what();
+        if (error.empty()) error = "run " + std::to_string(pending[k].run_id) + ": " + e.what();
         return;
       }
       std::lock_guard<std::mutex> g(lock);
@@ -628,7 +628,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   };
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, todo.size()))));
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
   std::vector<std::thread> pool;
   for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
