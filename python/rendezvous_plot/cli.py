@@ -1,6 +1,7 @@
 """Command line: rendezvous plot DIR (also /usr/bin/python3 -m rendezvous_plot DIR)."""
 import argparse
 import io
+import json
 import os
 import sys
 import time
@@ -106,6 +107,51 @@ def main(argv=None):
         return EXIT_FAILURE
 
 
+def _start_animation(run, figdir):
+    """Forks a child that writes figures/animation.{mp4,gif}; returns (pid, read fd)."""
+    from .animation import write_animation
+    for stale in ("animation.mp4", "animation.gif"):
+        p = os.path.join(figdir, stale)
+        if os.path.exists(p):
+            os.remove(p)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # child
+        os.close(r)
+        code = EXIT_OK
+        try:
+            t0 = time.perf_counter()
+            anim, nframes = write_animation(run, os.path.join(figdir, "animation"), warn=_warn)
+            os.write(w, json.dumps([anim, nframes, time.perf_counter() - t0]).encode())
+        except BaseException as e:  # reported by the parent as a plotting failure
+            os.write(w, json.dumps({"error": "%s: %s" % (type(e).__name__, e)}).encode())
+            code = EXIT_FAILURE
+        finally:
+            sys.stderr.flush()
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def _join_animation(job):
+    pid, r = job
+    chunks = []
+    while True:
+        chunk = os.read(r, 65536)
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(r)
+    _, status = os.waitpid(pid, 0)
+    result = json.loads(b"".join(chunks).decode() or "null")
+    if isinstance(result, dict) or not os.WIFEXITED(status) or os.WEXITSTATUS(status) != 0:
+        why = result.get("error") if isinstance(result, dict) else "exit status %d" % status
+        raise RuntimeError("animation failed: %s" % why)
+    return result[0], result[1], result[2]
+
+
 def _run(args):
     from .rundata import load_run
     from .figures import ALL_FIGURES, build_figures, save_figures
@@ -125,6 +171,10 @@ def _run(args):
     figdir = os.path.join(args.dir, "figures")
     os.makedirs(figdir, exist_ok=True)
 
+    # The animation is rendered in a forked child while this process draws the
+    # figures: the two are independent and take about as long as each other.
+    animation_job = None if args.no_animation else _start_animation(run, figdir)
+
     t0 = time.perf_counter()
     figs = build_figures(run, ALL_FIGURES, lyapunov_scale=args.lyapunov_scale)
     files = [f for f in args.formats if f != "png"]
@@ -141,15 +191,8 @@ def _run(args):
     written = len(figs) * len(args.formats)
 
     anim = None
-    if not args.no_animation:
-        from .animation import write_animation
-        t0 = time.perf_counter()
-        for stale in ("animation.mp4", "animation.gif"):
-            p = os.path.join(figdir, stale)
-            if os.path.exists(p):
-                os.remove(p)
-        anim, nframes = write_animation(run, os.path.join(figdir, "animation"), warn=_warn)
-        timing["animation"] = time.perf_counter() - t0
+    if animation_job is not None:
+        anim, nframes, timing["animation"] = _join_animation(animation_job)
 
     report = None
     if not args.no_report:
