@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rendezvous/error.hpp"
+
 namespace rendezvous::testing {
 
 /// Asserts that fn throws an exception of type E whose message contains `needle`.
@@ -22,6 +24,17 @@ template <typename E = std::exception>
     return ::testing::AssertionFailure() << "threw an exception of another type";
   }
   return ::testing::AssertionFailure() << "did not throw";
+}
+
+/// Runs `make` and returns the InvalidArgument message (empty if nothing was thrown).
+template <typename F>
+std::string error_of(F make) {
+  try {
+    make();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
 }
 
 }  // namespace rendezvous::testing

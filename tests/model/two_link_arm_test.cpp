@@ -9,21 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/error.hpp"
+#include "test_util.hpp"
 
 namespace rendezvous {
 namespace {
 
 using ::testing::HasSubstr;
 
-template <typename F>
-std::string error_of(F make) {
-  try {
-    make();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
+using rendezvous::testing::error_of;
 
 std::string error_of_params(const TwoLinkArmParameters& p) {
   return error_of([&] { TwoLinkArmModel m(p); });

@@ -9,22 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/error.hpp"
+#include "test_util.hpp"
 
 namespace rendezvous {
 namespace {
 
 using ::testing::HasSubstr;
 
-// Runs `make` and returns the InvalidArgument message (empty if nothing was thrown).
-template <typename F>
-std::string error_of(F make) {
-  try {
-    make();
-  } catch (const InvalidArgument& e) {
-    return e.what();
-  }
-  return "";
-}
+using rendezvous::testing::error_of;
 
 UnicycleParameters hetero() {
   UnicycleParameters p = UnicycleParameters::turtlebot3_burger();
