@@ -200,6 +200,9 @@ struct FastEngine::Impl {
   void stage(int s, double h);
   void reduce_modes(int tid);
   void bookkeeping_after_stage1();
+  /// Per-team switches, first switch-off, Delta of (23) and regained times from
+  /// team_active/team_switch/team_off at time t.
+  void update_team_flags();
   void flag_check();
   void check_divergence(double t_new);
   void apply_events();
@@ -408,16 +411,7 @@ void FastEngine::Impl::measure(bool count_switches) {
     st.mode[e] = static_cast<std::uint8_t>(active);
   }
   track_all(P.model, st);
-  for (int k = 0; k < T; ++k) {
-    TeamState& ts = teams[k];
-    if (ts.done) continue;
-    ts.switches += team_switch[k];
-    if (team_off[k] && ts.first_off < 0) ts.first_off = t;
-    ts.flag = team_active[k] == 0;
-    if (ts.flag && ts.rendezvous_time < 0) ts.rendezvous_time = t;
-    for (EventOutcome& ev : ts.events)
-      if (ts.flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
-  }
+  update_team_flags();
 }
 
 void FastEngine::Impl::reduce_modes(int tid) {
@@ -473,6 +467,19 @@ void FastEngine::Impl::stage(int s, double h) {
   pool->run(body);
 }
 
+void FastEngine::Impl::update_team_flags() {
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    ts.switches += team_switch[k];
+    if (team_off[k] && ts.first_off < 0) ts.first_off = t;
+    ts.flag = team_active[k] == 0;
+    if (ts.flag && ts.rendezvous_time < 0) ts.rendezvous_time = t;
+    for (EventOutcome& ev : ts.events)
+      if (ts.flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
+  }
+}
+
 void FastEngine::Impl::bookkeeping_after_stage1() {
   if (T == 1) {
     long act = 0, sw = 0;
@@ -486,16 +493,7 @@ void FastEngine::Impl::bookkeeping_after_stage1() {
     team_switch[0] = sw;
     team_off[0] = off;
   }
-  for (int k = 0; k < T; ++k) {
-    TeamState& ts = teams[k];
-    if (ts.done) continue;
-    ts.switches += team_switch[k];
-    if (team_off[k] && ts.first_off < 0) ts.first_off = t;
-    ts.flag = team_active[k] == 0;
-    if (ts.flag && ts.rendezvous_time < 0) ts.rendezvous_time = t;
-    for (EventOutcome& ev : ts.events)
-      if (ts.flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
-  }
+  update_team_flags();
   flag_check();
 }
 

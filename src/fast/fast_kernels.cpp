@@ -272,6 +272,27 @@ inline double rk(double y0, double& acc, double k, double c) {
   }
 }
 
+/// The same RK4 stage update for the W lanes at robot i and each of the N state
+/// components: the running sum in acc and the next stage state into dst and out.
+template <class V, int Stage, int N>
+RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst,
+                         V* out) {
+  const int R = s.R;
+  for (int cc = 0; cc < N; ++cc) {
+    const V y0 = load<V>(&s.y[cc * R + i]);
+    if constexpr (Stage == 0) {
+      store(&s.acc[cc * R + i], kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else if constexpr (Stage < 3) {
+      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
+      out[cc] = y0 + c * kx[cc];
+    } else {
+      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
+    }
+    store(&dst[cc * R + i], out[cc]);
+  }
+}
+
 /// Law (4)-(5), (9)-(10) and one RK4 stage for the W robots starting at i.
 template <class V, int Stage>
 RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChunk],
@@ -312,19 +333,7 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const V u0 = cs * tau0 + sn * tau1, u1 = li * (-sn * tau0 + cs * tau1);
   const V kx[7] = {v * cs, v * sn, w, u0 / load<V>(&s.m[i]), u1 / load<V>(&s.I[i]), th0d, th1d};
   V out[7];
-  for (int cc = 0; cc < 7; ++cc) {
-    const V y0 = load<V>(&s.y[cc * R + i]);
-    if constexpr (Stage == 0) {
-      store(&s.acc[cc * R + i], kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else if constexpr (Stage < 3) {
-      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else {
-      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
-    }
-    store(&dst[cc * R + i], out[cc]);
-  }
+  rk_lanes<V, Stage, 7>(s, i, kx, c, dst, out);
   // kinematics (11)-(12) of the new state
   V sn2, cs2;
   sincos_poly(out[2], sn2, cs2);
@@ -376,19 +385,7 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
   kx[2 * D] = kp * (ng * dot0);
   kx[2 * D + 1] = kp * (ng * dot1);
   V out[S];
-  for (int cc = 0; cc < S; ++cc) {
-    const V y0 = load<V>(&s.y[cc * R + i]);
-    if constexpr (Stage == 0) {
-      store(&s.acc[cc * R + i], kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else if constexpr (Stage < 3) {
-      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else {
-      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
-    }
-    store(&dst[cc * R + i], out[cc]);
-  }
+  rk_lanes<V, Stage, S>(s, i, kx, c, dst, out);
   store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
