@@ -36,6 +36,16 @@ target_include_directories(rendezvous PUBLIC
 target_link_libraries(rendezvous PUBLIC Eigen3::Eigen)
 target_compile_options(rendezvous PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(rendezvous PROPERTIES POSITION_INDEPENDENT_CODE ON)
+# The lane kernel is built twice and picked at run time (src/fast/lane_kernel.hpp):
+# no FMA contraction in either build, so both give the same bits; sqrt without errno
+# so that it vectorises. (-mfma only because Eigen's headers demand it beside -mavx512f;
+# with contraction off no FMA is generated.)
+set_source_files_properties(
+  ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp
+  ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
+  APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 
 install(TARGETS rendezvous EXPORT rendezvousTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -6,11 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <thread>
 
 #include "fast_kernels.hpp"
+#include "lane_kernel.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/fast/spatial.hpp"
 
@@ -190,6 +192,14 @@ struct FastEngine::Impl {
   int running = 0;
   std::chrono::steady_clock::time_point wall_start;
   std::vector<char> before_flags;
+  // The lane kernel (lanes == true): the teams' state lives in lt between the sync
+  // points below; st holds it only after lanes_out().
+  bool lanes = false;
+  LaneGraph lg;
+  LaneParams lp;
+  std::vector<LaneTeam> lt;
+  int cur = 0;  // lt[k].x[cur] is y, x[1 - cur] is yn
+  std::vector<int> lane_edge;  // [team * E_team + edge lane] -> edge id in st
 
   int team_of(int node) const { return node / n; }
   int original(int node) const { return (node / n) * n + perm[node % n]; }
@@ -208,6 +218,14 @@ struct FastEngine::Impl {
   void apply_events();
   void finalise_team(int team);
   bool loop(double t_stop);
+  void build_lanes();
+  void lane_pass(double h);
+  void lanes_commit();
+  /// st <- lt (state at both ends of the step, tracking, modes) for team k / all teams.
+  void lanes_out(int k);
+  void lanes_out();
+  /// lt <- st (y, its kinematics, tracking, modes) for every team, after measure().
+  void lanes_in();
 };
 
 void FastEngine::Impl::build() {
@@ -368,6 +386,11 @@ void FastEngine::Impl::build() {
       st.y[(NS + c) * R + i] = c < P.num_params ? P.initial_theta_hat[c][r] : 0.0;
   }
 
+  for (int i = 0; i < R; ++i) {
+    st.inv_m[i] = 1.0 / st.m[i];
+    st.inv_I[i] = P.model == ModelKind::kUnicycle ? 1.0 / st.I[i] : 0.0;  // I holds b otherwise
+  }
+
   pool = std::make_unique<Pool>(threads);
   partial.assign(threads, Partial{});
   team_active.assign(T, 0);
@@ -381,7 +404,146 @@ void FastEngine::Impl::build() {
   for (int k = 0; k <= T; ++k) team_edge_begin[k] = k < T ? eown_off[k * n] : eown_off[R];
   running = T;
   before_flags.assign(T, 0);
+
+  const bool fits = lane_kernel_fits(P.model, n, E_team);
+  require(O.lane_kernel != 1 || fits, "fast: lane_kernel = 1 needs a team of at most ", kLanes,
+          " robots and ", kLaneMaxEdges, " edges, got ", n, " and ", E_team);
+  lanes = fits && O.lane_kernel != 0;
+  if (lanes) build_lanes();
 }
+
+void FastEngine::Impl::build_lanes() {
+  lg = LaneGraph{};
+  lg.n = n;
+  lg.E = E_team;
+  lg.EG = (E_team + kLanes - 1) / kLanes;
+  // Team edges in internal numbering, lower end first; lane E_team stays the zero edge.
+  int lane_of[kLanes][kLanes];
+  for (int e = 0; e < E_team; ++e) {
+    const int a = inv_perm[P.edges[e].i], b = inv_perm[P.edges[e].j];
+    const int lo = std::min(a, b), hi = std::max(a, b);
+    lg.ei[e / kLanes][e % kLanes] = lo;
+    lg.ej[e / kLanes][e % kLanes] = hi;
+    lg.w[e / kLanes][e % kLanes] = P.edges[e].a_ij;
+    lane_of[lo][hi] = lane_of[hi][lo] = e;
+  }
+  // Slots: each robot's neighbours in increasing order, as the CSR rows of st.
+  for (int p = 0; p < kLanes; ++p) {
+    lg.valid[p] = p < n ? 1.0 : 0.0;
+    for (int k = 0; k < kLanes - 1; ++k) {
+      // No k-th neighbour: a zero edge lane if there is one, else sign 0 (adds +-0
+      // while the state is finite).
+      const bool spare = E_team < lg.EG * kLanes;
+      lg.slot[k][p] = spare ? E_team : 0;
+      lg.sgn[k][p] = spare ? 1.0 : 0.0;
+    }
+  }
+  for (int p = 0; p < n; ++p) {
+    const int deg = st.row[p + 1] - st.row[p];
+    lg.K = std::max(lg.K, deg);
+    for (int k = 0; k < deg; ++k) {
+      const int en = st.ent[st.row[p] + k];
+      const int q = st.ei[en >> 1] == p ? st.ej[en >> 1] : st.ei[en >> 1];
+      lg.slot[k][p] = lane_of[p][q];
+      lg.sgn[k][p] = (en & 1) ? -1.0 : 1.0;
+    }
+  }
+  lp.kind = P.model;
+  lp.delta = st.delta;
+  lp.bound = st.bound;
+  lp.gravity = st.gravity;
+  lp.estimate_b = st.estimate_b;
+  lp.zero_force = st.zero_force;
+  // The engine's edge id of every team edge.
+  lane_edge.assign(static_cast<std::size_t>(T) * E_team, 0);
+  for (int e = 0; e < E; ++e) {
+    const int k = team_of(st.ei[e]);
+    lane_edge[static_cast<std::size_t>(k) * E_team + lane_of[st.ei[e] % n][st.ej[e] % n]] = e;
+  }
+  // Teams: lanes >= n are robots at rest with no neighbour (as st's padding).
+  lt.assign(T, LaneTeam{});
+  for (int k = 0; k < T; ++k) {
+    LaneTeam& tm = lt[k];
+    for (int p = 0; p < kLanes; ++p) {
+      const bool real = p < n;
+      const int i = k * n + p;
+      tm.m[p] = real ? st.m[i] : 1.0;
+      tm.I[p] = real ? st.I[i] : 1.0;
+      tm.kc[p] = real ? st.kc[i] : 1.0;
+      tm.gam[p] = real ? st.gam[i] : 1.0;
+      tm.l[p] = real ? st.l[i] : (P.model == ModelKind::kUnicycle ? 0.1 : 0.0);
+      tm.inv_m[p] = real ? st.inv_m[i] : 1.0;
+      tm.inv_I[p] = real ? st.inv_I[i] : 1.0;
+      for (int c = 0; c < kLaneStates; ++c) tm.x[cur][c][p] = real && c < S ? st.y[c * R + i] : 0.0;
+    }
+  }
+}
+
+void FastEngine::Impl::lanes_out(int k) {
+  LaneTeam& tm = lt[k];
+  for (int p = 0; p < n; ++p) {
+    const int i = k * n + p;
+    for (int c = 0; c < S; ++c) {
+      st.y[c * R + i] = tm.x[cur][c][p];
+      st.yn[c * R + i] = tm.x[1 - cur][c][p];
+    }
+    st.peak[i] = tm.peak[p];
+    st.thmax[i] = tm.thmax[p];
+  }
+  for (int e = 0; e < E_team; ++e)
+    st.mode[lane_edge[static_cast<std::size_t>(k) * E_team + e]] =
+        static_cast<std::uint8_t>((tm.mode >> e) & 1u);
+}
+
+void FastEngine::Impl::lanes_out() {
+  for (int k = 0; k < T; ++k) lanes_out(k);
+}
+
+void FastEngine::Impl::lanes_in() {
+  for (int k = 0; k < T; ++k) {
+    LaneTeam& tm = lt[k];
+    for (int p = 0; p < n; ++p) {
+      const int i = k * n + p;
+      for (int c = 0; c < S; ++c) tm.x[cur][c][p] = st.y[c * R + i];
+      for (int c = 0; c < 2 * D; ++c) tm.kin[c][p] = st.kin[static_cast<std::size_t>(i) * 2 * D + c];
+      tm.trig[0][p] = st.trig[i];
+      tm.trig[1][p] = st.trig[R + i];
+      tm.peak[p] = st.peak[i];
+      tm.thmax[p] = st.thmax[i];
+    }
+    tm.mode = 0;
+    for (int e = 0; e < E_team; ++e) {
+      const bool on = st.mode[lane_edge[static_cast<std::size_t>(k) * E_team + e]] & 1;
+      tm.mode |= (on ? 1u : 0u) << e;
+      tm.on[e / kLanes][e % kLanes] = on ? 1.0 : 0.0;
+    }
+  }
+}
+
+void FastEngine::Impl::lane_pass(double h) {
+  auto body = [&](int tid) {
+    const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
+    lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, O.baseline_isa);
+    auto bits = [](std::uint32_t x) {
+      long c = 0;
+      for (; x; x &= x - 1) ++c;
+      return c;
+    };
+    for (int k = k0; k < k1; ++k) {
+      const LaneTeam& tm = lt[k];
+      team_active[k] = bits(tm.mode);
+      team_switch[k] = bits(tm.mode ^ tm.last_mode);
+      team_off[k] = (tm.last_mode & ~tm.mode) != 0;
+      if (tm.bad) {
+        atomic_min(bad_node[k], k * n);
+        any_bad.store(true, std::memory_order_relaxed);
+      }
+    }
+  };
+  pool->run(body);
+}
+
+void FastEngine::Impl::lanes_commit() { cur = 1 - cur; }
 
 /// Cold path: kinematics of y for every robot, then every edge's mode, the per-robot
 /// tracking and the per-team flags (the reference's modes_for + track).
@@ -481,7 +643,7 @@ void FastEngine::Impl::update_team_flags() {
 }
 
 void FastEngine::Impl::bookkeeping_after_stage1() {
-  if (T == 1) {
+  if (T == 1 && !lanes) {
     long act = 0, sw = 0;
     bool off = false;
     for (const Partial& p : partial) {
@@ -521,6 +683,7 @@ void FastEngine::Impl::check_divergence(double t_new) {
     bad_node[k].store(kNone);
     TeamState& ts = teams[k];
     if (ts.done) continue;
+    if (lanes) lanes_out(k);
     // The first robot (original numbering) whose new state is bad, as the reference.
     for (int r = 0; r < n; ++r) {
       const int i = internal(k * n + r);
@@ -552,6 +715,7 @@ void FastEngine::Impl::check_divergence(double t_new) {
       const int i = k * n + rr;
       for (int c = 0; c < S; ++c) st.yn[c * R + i] = st.y[c * R + i];
     }
+    if (lanes) std::memcpy(lt[k].x[1 - cur], lt[k].x[cur], sizeof lt[k].x[cur]);
   }
 }
 
@@ -585,6 +749,7 @@ void FastEngine::Impl::apply_events() {
 }
 
 void FastEngine::Impl::finalise_team(int k) {
+  if (lanes) lanes_out(k);
   TeamState& ts = teams[k];
   ts.done = true;
   --running;
@@ -654,22 +819,31 @@ bool FastEngine::Impl::loop(double t_stop) {
       step = 0.0;
     }
     if (step > 0.0) {
-      stage(0, step);
-      bookkeeping_after_stage1();
-      if (running == 0) break;
-      stage(1, step);
-      stage(2, step);
-      stage(3, step);
+      if (lanes) {
+        lane_pass(step);
+        bookkeeping_after_stage1();
+        if (running == 0) break;
+      } else {
+        stage(0, step);
+        bookkeeping_after_stage1();
+        if (running == 0) break;
+        stage(1, step);
+        stage(2, step);
+        stage(3, step);
+      }
       const double t_new = to_boundary ? boundary : t + step;
       check_divergence(t + step);
-      std::swap(st.y, st.yn);
+      if (lanes) lanes_commit();
+      else std::swap(st.y, st.yn);
       t = t_new;
       ++total_steps;
       for (auto& ts : teams)
         if (!ts.done) ++ts.steps;
     } else {
       t = boundary;  // (practically unreachable: the reference does the same)
+      if (lanes) lanes_out();
       measure(true);
+      if (lanes) lanes_in();
       ++iteration;
       flag_check();
       if (running == 0) break;
@@ -678,14 +852,17 @@ bool FastEngine::Impl::loop(double t_stop) {
     ++iteration;
     if (to_boundary) {
       if (next_event < P.events.size() && P.events[next_event].time <= t) {
+        if (lanes) lanes_out();
         measure(true);  // the reference's modes_for + track after the step
         apply_events();
+        if (lanes) lanes_in();
       }
       if (t >= static_cast<double>(next_out) * out_period - 1e-12)
         while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
     }
   }
   if (t >= Tend && running > 0) {
+    if (lanes) lanes_out();
     measure(true);
     for (int k = 0; k < T; ++k)
       if (!teams[k].done) {
@@ -717,6 +894,7 @@ FastEngine::FastEngine(FastProblem problem, const FastOptions& options)
   // The reference: events at t = 0 first, then modes and tracking at t = 0.
   impl_->measure(false);
   impl_->apply_events();
+  if (impl_->lanes) impl_->lanes_in();
   for (TeamState& ts : impl_->teams) ts.flag_since = ts.flag ? 0.0 : -1.0;
 }
 
@@ -752,7 +930,8 @@ std::vector<double> FastEngine::state(int robot) const {
   const int i = m.internal(robot);
   std::vector<double> x;
   const int np = m.P.num_params;
-  for (int c = 0; c < m.NS + np; ++c) x.push_back(m.st.y[c * m.R + i]);
+  for (int c = 0; c < m.NS + np; ++c)
+    x.push_back(m.lanes ? m.lt[i / m.n].x[m.cur][c][i % m.n] : m.st.y[c * m.R + i]);
   return x;
 }
 

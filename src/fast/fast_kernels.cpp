@@ -1,5 +1,8 @@
 #include "fast_kernels.hpp"
 
+#include "law_terms.hpp"
+#include "sincos_poly.hpp"
+
 #include <algorithm>
 #include <limits>
 
@@ -72,44 +75,6 @@ template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
 RDV_INLINE double hsum(double x) { return x; }
 RDV_INLINE double hsum(V4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
 
-/// sin and cos without branches (so loops over robots vectorise): Cody-Waite
-/// reduction by pi/2 in three parts, then the fdlibm kernels on [-pi/4, pi/4].
-/// Within 1 ulp of libm for |x| < 1e6 (headings stay far below that).
-template <class V>
-RDV_INLINE void sincos_poly(V x, V& s_out, V& c_out) {
-  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
-  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest integer
-  constexpr double kPio2_1 = 1.57079632673412561417e+00;
-  constexpr double kPio2_2 = 6.07710050630396597660e-11;
-  constexpr double kPio2_3 = 2.02226624871116645580e-21;
-  const V k = (x * kTwoOverPi + kMagic) - kMagic;
-  const V r = ((x - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
-  const V kq = k - 4.0 * ((k * 0.25 + kMagic) - kMagic);  // k mod 4 in {-2..2}
-  const V z = r * r;
-  // fdlibm __kernel_sin
-  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
-                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
-                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
-  const V rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
-  const V sp = r + (z * r) * (S1 + z * rs);
-  // fdlibm __kernel_cos
-  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
-                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
-                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
-  const V rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
-  const V hz = 0.5 * z;
-  const V wv = 1.0 - hz;
-  const V cp = wv + (((1.0 - wv) - hz) + z * rc);
-  const V one = splat<V>(1.0), mone = splat<V>(-1.0);
-  const auto odd = (kq == one) | (kq == mone);
-  const V ss = odd ? cp : sp;
-  const V cc = odd ? sp : cp;
-  const auto neg_s = (kq < splat<V>(0.0)) | (kq > splat<V>(1.5));
-  const auto neg_c = (kq > splat<V>(0.5)) | (kq < splat<V>(-1.5));
-  s_out = neg_s ? -ss : ss;
-  c_out = neg_c ? -cc : cc;
-}
-
 /// Bearing and rate of the W edges starting at e (W = 1 or 4 lanes).
 struct EPtrs {
   const double* kin;
@@ -153,28 +118,17 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
     else
       for (int w = 0; w < W; ++w) on[w] = (s.mode[e + w] & 1) ? 1.0 : 0.0;
   }
-  // An inactive edge divides by 1 and is multiplied by 0: g = gd = (+-)0, no NaN at
-  // coincidence.
-  const V dn = on != splat<V>(0.0) ? dist : splat<V>(1.0);
-  V gg[D];
-  V dot = splat<V>(0.0);
-  for (int c = 0; c < D; ++c) {
-    gg[c] = dx[c] / dn;  // (22)
-    dot += gg[c] * rel[c];
-  }
-  // a_ij g_ij and a_ij gd_ij: the products of (5) (the upper end negates them).
-  const V a = load<V>(s.w + e) * on;
+  V ag[D], agd[D];
+  law::edge_terms<V, D>(dx, rel, dist, on, load<V>(s.w + e), ag, agd);
   double* __restrict eg = s.eg + static_cast<std::size_t>(e) * KS;
   for (int c = 0; c < D; ++c) {
-    const V rate = (rel[c] - gg[c] * dot) / dn;  // (I - g g^T)(qd_j - qd_i) / |q_j - q_i|
-    const V ag = a * gg[c], agd = a * rate;
     if constexpr (W == 1) {
-      eg[c] = ag;
-      eg[D + c] = agd;
+      eg[c] = ag[c];
+      eg[D + c] = agd[c];
     } else {
       for (int w = 0; w < W; ++w) {
-        eg[w * KS + c] = ag[w];
-        eg[w * KS + D + c] = agd[w];
+        eg[w * KS + c] = ag[c][w];
+        eg[w * KS + D + c] = agd[c][w];
       }
     }
   }
@@ -244,7 +198,7 @@ struct Ptrs {
   double* acc;
   double* kin;
   double* trig;
-  const double *m, *I, *l, *kc, *gam;
+  const double *m, *I, *l, *kc, *gam, *inv_m, *inv_I;
   double *peak, *thmax;
   int R;
   double bound, gravity, eb;
@@ -253,42 +207,20 @@ inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
   return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
           s.trig.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
-          s.peak.data(), s.thmax.data(), s.R,          s.bound,      s.gravity,
+          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.R,          s.bound,      s.gravity,
           s.estimate_b};
 }
 
-/// One RK4 stage update of component value k_c: the running sum and the next stage
-/// state, in the reference's operation order (src/sim/integrators.cpp).
-template <int Stage>
-inline double rk(double y0, double& acc, double k, double c) {
-  if constexpr (Stage == 0) {
-    acc = k;
-    return y0 + c * k;
-  } else if constexpr (Stage < 3) {
-    acc = acc + 2.0 * k;
-    return y0 + c * k;
-  } else {
-    return y0 + c * (acc + k);
-  }
-}
-
-/// The same RK4 stage update for the W lanes at robot i and each of the N state
-/// components: the running sum in acc and the next stage state into dst and out.
+/// The RK4 stage update (law::rk4_stage) for the W lanes at robot i and each of the N
+/// state components: the running sum in acc and the next stage state into dst and out.
 template <class V, int Stage, int N>
 RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst,
                          V* out) {
   const int R = s.R;
   for (int cc = 0; cc < N; ++cc) {
-    const V y0 = load<V>(&s.y[cc * R + i]);
-    if constexpr (Stage == 0) {
-      store(&s.acc[cc * R + i], kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else if constexpr (Stage < 3) {
-      store(&s.acc[cc * R + i], load<V>(&s.acc[cc * R + i]) + 2.0 * kx[cc]);
-      out[cc] = y0 + c * kx[cc];
-    } else {
-      out[cc] = y0 + c * (load<V>(&s.acc[cc * R + i]) + kx[cc]);
-    }
+    V acc = Stage == 0 ? V{} : load<V>(&s.acc[cc * R + i]);
+    out[cc] = law::rk4_stage<Stage>(load<V>(&s.y[cc * R + i]), acc, kx[cc], c);
+    if constexpr (Stage < 3) store(&s.acc[cc * R + i], acc);
     store(&dst[cc * R + i], out[cc]);
   }
 }
@@ -300,47 +232,33 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const int R = s.R;
   const double* __restrict src = s.src;
   double* __restrict dst = s.dst;
-  const V phi = load<V>(&src[2 * R + i]), v = load<V>(&src[3 * R + i]),
-          w = load<V>(&src[4 * R + i]);
+  const V v = load<V>(&src[3 * R + i]), w = load<V>(&src[4 * R + i]);
   const V t0 = load<V>(&src[5 * R + i]), t1 = load<V>(&src[6 * R + i]);
   // sin, cos of phi, computed when this stage state was written (the same function of
   // the same value: bit-identical to computing them here)
-  (void)phi;
   const V sn = load<V>(&s.trig[i]), cs = load<V>(&s.trig[R + i]);
   const V li = load<V>(&s.l[i]);
-  // (12), as when the kinematics were stored: qd = [c v - l s omega, s v + l c omega]
-  const V qd0 = cs * v - li * sn * w, qd1 = sn * v + li * cs * w;
+  V qd0, qd1;  // (12), as when the kinematics were stored
+  law::unicycle_qd(sn, cs, v, w, li, qd0, qd1);
   if constexpr (Stage == 0) {
     // squared: sqrt is monotone and correctly rounded, so sqrt(max) = max(sqrt)
     store(&s.peak[i], vmax(load<V>(&s.peak[i]), qd0 * qd0 + qd1 * qd1));
     store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
   }
-  const V r0 = load<V>(&qr[0][k]), r1 = load<V>(&qr[1][k]);
-  const V a0 = load<V>(&qdr[0][k]), a1 = load<V>(&qdr[1][k]);
-  const V s0 = qd0 - r0, s1 = qd1 - r1;  // (5)
-  // (20) with a = qdd_r, b = qd_r, a3 = phi, b3 = omega (NOTES items 2 and 4)
-  const V e1 = a0 + r1 * w, e2 = a1 - r0 * w;
-  const V Y00 = e1 * cs * cs + e2 * sn * cs, Y01 = e1 * sn * sn - e2 * sn * cs;
-  const V Y10 = e1 * sn * cs + e2 * sn * sn, Y11 = -e1 * sn * cs + e2 * cs * cs;
-  // (4): tau = -k_c s + qd_r + Y theta_hat, theta_hat_dot = -gamma Y^T s
-  const V nk = -load<V>(&s.kc[i]), ng = -load<V>(&s.gam[i]);
-  const V kp = load<V>(&keep[k]);  // 1, or 0 for kZeroForce with no active bearing
-  const V tau0 = kp * ((nk * s0 + r0) + (Y00 * t0 + Y01 * t1));
-  const V tau1 = kp * ((nk * s1 + r1) + (Y10 * t0 + Y11 * t1));
-  const V th0d = kp * (ng * (Y00 * s0 + Y10 * s1));
-  const V th1d = kp * (ng * (Y01 * s0 + Y11 * s1));
-  // u = J^{-T} tau (NOTES item 5), then (9)-(10)
-  const V u0 = cs * tau0 + sn * tau1, u1 = li * (-sn * tau0 + cs * tau1);
-  const V kx[7] = {v * cs, v * sn, w, u0 / load<V>(&s.m[i]), u1 / load<V>(&s.I[i]), th0d, th1d};
+  const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
+  const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
+  V kx[7];
+  law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
+                    load<V>(&s.kc[i]), load<V>(&s.gam[i]), load<V>(&s.inv_m[i]),
+                    load<V>(&s.inv_I[i]), kx);
   V out[7];
   rk_lanes<V, Stage, 7>(s, i, kx, c, dst, out);
   // kinematics (11)-(12) of the new state
-  V sn2, cs2;
+  V sn2, cs2, kn[4];
   sincos_poly(out[2], sn2, cs2);
   store(&s.trig[i], sn2);
   store(&s.trig[R + i], cs2);
-  const V kn[4] = {out[0] + li * cs2, out[1] + li * sn2, cs2 * out[3] - li * sn2 * out[4],
-                   sn2 * out[3] + li * cs2 * out[4]};
+  law::unicycle_kinematics(out, sn2, cs2, li, kn);
   store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 4, kn);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
@@ -364,26 +282,15 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
     store(&s.peak[i], vmax(load<V>(&s.peak[i]), sp));
     store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
   }
-  const V kp = load<V>(&keep[k]);
-  const V nk = -load<V>(&s.kc[i]), ng = -load<V>(&s.gam[i]);
-  const V mi = load<V>(&s.m[i]), bi = load<V>(&s.I[i]);
-  const double grav = s.gravity, eb = s.eb;
-  V kx[S];
-  V dot0 = splat<V>(0.0), dot1 = splat<V>(0.0);
+  V r[D], a[D];
   for (int cc = 0; cc < D; ++cc) {
-    const V rr = load<V>(&qr[cc][k]);
-    const V sc = v[cc] - rr;                                             // (5)
-    const V y0 = load<V>(&qdr[cc][k]) + (cc == D - 1 ? grav : 0.0);     // Y column of m
-    const V y1 = eb * v[cc];                                             // Y column of b
-    const V tau = kp * ((nk * sc + rr) + (y0 * t0 + y1 * t1));          // (4)
-    dot0 += y0 * sc;
-    dot1 += y1 * sc;
-    const V G = bi * v[cc] + (cc == D - 1 ? mi * grav : splat<V>(0.0));
-    kx[cc] = v[cc];
-    kx[D + cc] = (tau - G) / mi;  // (1) with M = m I, C = 0
+    r[cc] = load<V>(&qr[cc][k]);
+    a[cc] = load<V>(&qdr[cc][k]);
   }
-  kx[2 * D] = kp * (ng * dot0);
-  kx[2 * D + 1] = kp * (ng * dot1);
+  V kx[S];
+  law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                            load<V>(&s.gam[i]), load<V>(&s.m[i]), load<V>(&s.I[i]), s.gravity,
+                            s.eb, kx);
   V out[S];
   rk_lanes<V, Stage, S>(s, i, kx, c, dst, out);
   store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
@@ -430,7 +337,7 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &peak, &thmax,
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax,
                         &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
@@ -486,16 +393,12 @@ void kinematics_all(ModelKind kind, Soa& s) {
   const int R = s.R;
   for (int i = 0; i < R; ++i) {
     if (kind == ModelKind::kUnicycle) {
-      const double phi = s.y[2 * R + i], v = s.y[3 * R + i], w = s.y[4 * R + i], li = s.l[i];
+      const double x[5] = {s.y[i], s.y[R + i], s.y[2 * R + i], s.y[3 * R + i], s.y[4 * R + i]};
       double sn, cs;
-      sincos_poly(phi, sn, cs);
+      sincos_poly(x[2], sn, cs);
       s.trig[i] = sn;
       s.trig[R + i] = cs;
-      double* k4 = &s.kin[static_cast<std::size_t>(i) * 4];
-      k4[0] = s.y[i] + li * cs;
-      k4[1] = s.y[R + i] + li * sn;
-      k4[2] = cs * v - li * sn * w;
-      k4[3] = sn * v + li * cs * w;
+      law::unicycle_kinematics(x, sn, cs, s.l[i], &s.kin[static_cast<std::size_t>(i) * 4]);
     } else {
       for (int c = 0; c < s.D; ++c) {
         s.kin[static_cast<std::size_t>(i) * 2 * s.D + c] = s.y[c * R + i];

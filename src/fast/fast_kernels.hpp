@@ -24,6 +24,7 @@ struct Soa {
   std::vector<double> kin;
   std::vector<double> trig;                  // 2 * R: sin, cos of the unicycle's stage heading
   std::vector<double> m, I, l, kc, gam;      // R (I holds b for a point mass)
+  std::vector<double> inv_m, inv_I;          // R: 1 / m, 1 / I
   std::vector<double> peak, thmax;           // R: max |qd|^2, max |theta_hat|^2
   std::vector<int> ei, ej;                   // E: edge ends, ei < ej
   std::vector<double> w;                     // E: a_ij
@@ -36,7 +37,7 @@ struct Soa {
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     kin.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
-    for (auto* v : {&m, &I, &l, &kc, &gam, &peak, &thmax}) v->assign(R, 0.0);
+    for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax}) v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
     eg.assign(static_cast<std::size_t>(2 * D) * E, 0.0);
     mode.assign(E, 0);

@@ -97,6 +97,35 @@ TEST(FastEngine, StepLoopDoesNotAllocate) {
   }
 }
 
+TEST(FastEngine, LaneKernelStepLoopDoesNotAllocate) {
+  // A batch of 40 teams of 6 unicycles on the lane kernel, on one and two threads.
+  Swarm sw = random_geometric_swarm(6, 2.0, 7, 0.5);
+  sw.edges = {{0, 1, 1.0}, {1, 2, 1.0}, {2, 3, 1.0}, {3, 4, 1.0}, {4, 5, 1.0}, {0, 5, 1.0}, {0, 3, 1.0}};
+  FastProblem one = swarm_problem(sw, ModelKind::kUnicycle, 0.4, 10.0, 7);
+  FastProblem p = one;
+  p.num_teams = 40;
+  auto repeat = [&](std::vector<double>& v) {
+    if (v.empty()) return;  // a field the model does not use
+    std::vector<double> out;
+    for (int t = 0; t < p.num_teams; ++t) out.insert(out.end(), v.begin(), v.end());
+    v = out;
+  };
+  for (auto* v : {&p.mass, &p.inertia, &p.head_offset, &p.drag, &p.k_c, &p.gamma}) repeat(*v);
+  for (auto& c : p.initial_state) repeat(c);
+  for (auto& c : p.initial_theta_hat) repeat(c);
+  for (int threads : {1, 2}) {
+    FastOptions o;
+    o.threads = threads;
+    o.lane_kernel = 1;
+    FastEngine e(p, o);
+    e.advance(0.01);
+    const long before = g_allocations.load();
+    e.advance(0.5);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "threads " << threads;
+    EXPECT_GT(e.steps(), 400);
+  }
+}
+
 TEST(FastEngine, RenumberingOnlyChangesTheLastBits) {
   const FastProblem p = swarm(2000, ModelKind::kPointMass2, 0.3);
   FastOptions plain, morton;

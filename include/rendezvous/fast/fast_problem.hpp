@@ -89,6 +89,14 @@ struct FastOptions {
   /// than 4096 robots it is computed on the convex hull in 2-D and by a pruned pair
   /// search in 3-D. When false the spread is reported as 0 (not computed).
   bool final_spread = true;
+  /// The lane kernel (src/fast/lane_kernel.hpp) runs a team of at most 8 robots and 15
+  /// edges in vector registers, robot r in lane r. -1: used when the team fits; 0: never
+  /// (the general kernels); 1: required (the constructor throws when the team does not
+  /// fit). Both kernels give the same bits.
+  int lane_kernel = -1;
+  /// Run the baseline x86-64 build of the lane kernel even on an AVX-512 processor
+  /// (tests check that both builds give the same bits).
+  bool baseline_isa = false;
 };
 
 }  // namespace rendezvous::fast

@@ -1,0 +1,89 @@
+#pragma once
+
+// The engine's kernel for small teams (private header): one team of at most
+// kLanes robots lives in one vector per state component, robot r in lane r, so a
+// whole RK4 step runs on a handful of registers with no gather through memory.
+// The bearings of the team's edges fill at most two vectors (each edge once, used by
+// both ends); the sums (5) over N_i are permutes of those vectors.
+//
+// It performs, lane by lane, exactly the IEEE operations of the general kernels in
+// fast_kernels.cpp (same formulas, same order, neighbours summed in increasing order
+// from 0), so its results are bit-identical to theirs. It is compiled twice (baseline
+// x86-64 and AVX-512F, both without FMA contraction) and picked at run time; both
+// builds give the same bits.
+
+#include <cstdint>
+
+#include "rendezvous/fast/fast_problem.hpp"
+
+namespace rendezvous::fast {
+
+constexpr int kLanes = 8;          ///< robots per team at most
+constexpr int kLaneEdgeGroups = 2; ///< vectors of edges at most
+constexpr int kLaneMaxEdges = kLanes * kLaneEdgeGroups;
+constexpr int kLaneStates = 8;     ///< S = physical states + 2 parameter estimates, at most
+
+/// The team graph in lane form, shared by every team of a run.
+struct alignas(64) LaneGraph {
+  int n = 0;   ///< robots
+  int E = 0;   ///< edges (<= kLaneMaxEdges)
+  int EG = 1;  ///< edge vectors in use (1 or 2)
+  int K = 0;   ///< neighbour slots: the largest degree
+  /// Edge lanes: lower end ei < upper end ej (lanes of robots); padding lanes are the
+  /// edge (0, 0) of weight 0, whose bearing terms are exactly zero.
+  alignas(64) std::int64_t ei[kLaneEdgeGroups][kLanes] = {};
+  alignas(64) std::int64_t ej[kLaneEdgeGroups][kLanes] = {};
+  alignas(64) double w[kLaneEdgeGroups][kLanes] = {};  ///< a_ij, 0 on padding
+  /// Slot k of robot r: its k-th neighbour in increasing order, as the edge lane
+  /// slot[k][r] and the sign of (5) (+1 lower end, -1 upper end). A robot with fewer
+  /// than k + 1 neighbours points at the zero edge with sign +1 (adds +-0 exactly).
+  alignas(64) std::int64_t slot[kLanes - 1][kLanes] = {};
+  alignas(64) double sgn[kLanes - 1][kLanes] = {};
+  alignas(64) double valid[kLanes] = {};  ///< 1 on lanes < n
+};
+
+/// What one run shares with every team besides the graph.
+struct LaneParams {
+  ModelKind kind = ModelKind::kUnicycle;
+  double delta = 0.6, bound = 1e6, gravity = 0.0, estimate_b = 0.0;
+  bool zero_force = false;
+};
+
+/// One team's state, structure-of-arrays over its robots (lanes).
+struct alignas(64) LaneTeam {
+  /// x[cur]: state at the start of the step, x[1 - cur]: at its end (the engine flips
+  /// cur instead of copying).
+  double x[2][kLaneStates][kLanes];
+  double ys[kLaneStates][kLanes];  ///< RK4 stage state
+  double acc[kLaneStates][kLanes]; ///< RK4 sum of the stage derivatives
+  double kin[6][kLanes];           ///< q (D components) then qd of the current stage state
+  double trig[2][kLanes];          ///< sin, cos of the unicycle's stage heading
+  double eg[6][kLaneEdgeGroups][kLanes];  ///< a_ij g_ij (D) then a_ij gd_ij (D) per edge
+  double on[kLaneEdgeGroups][kLanes];     ///< 1 for an active edge (22), else 0
+  double m[kLanes], I[kLanes], l[kLanes], kc[kLanes], gam[kLanes];  ///< I holds b for a point mass
+  double inv_m[kLanes], inv_I[kLanes];  ///< 1 / m, 1 / I (unicycle)
+  double peak[kLanes], thmax[kLanes];     ///< max |qd|^2, max |theta_hat|^2 seen at step starts
+  std::uint32_t mode = 0;       ///< bit e: edge e active in this step
+  std::uint32_t last_mode = 0;  ///< the same, previous step
+  bool bad = false;             ///< the step's end state is non-finite or out of bound
+};
+
+/// Whether a team of this shape fits the lane kernel.
+bool lane_kernel_fits(ModelKind kind, int robots, int edges);
+
+/// One RK4 step of length h for `count` teams: x[1 - cur] from x[cur], the edge modes decided at
+/// y (mode, last_mode), tracking at y, kin and trig of yn, and `bad`.
+/// `baseline` forces the baseline x86-64 build (tests compare the two builds).
+void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+               double h, bool baseline = false);
+
+namespace lane_isa_base {
+void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+               double h);
+}
+namespace lane_isa_avx512 {
+void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+               double h);
+}
+
+}  // namespace rendezvous::fast

@@ -1,0 +1,47 @@
+#pragma once
+
+// Branch-free sin and cos shared by the engine's kernels (private header). V is
+// double or a GCC vector of doubles; every lane does the same IEEE operations, so
+// the result does not depend on the vector width or the instruction set.
+
+namespace rendezvous::fast {
+
+/// sin and cos without branches (so loops over robots vectorise): Cody-Waite
+/// reduction by pi/2 in three parts, then the fdlibm kernels on [-pi/4, pi/4].
+/// Within 1 ulp of libm for |x| < 1e6 (headings stay far below that).
+template <class V>
+[[gnu::always_inline]] inline void sincos_poly(V x, V& s_out, V& c_out) {
+  constexpr double kTwoOverPi = 6.36619772367581382433e-01;
+  constexpr double kMagic = 6755399441055744.0;  // 1.5 * 2^52: round to nearest integer
+  constexpr double kPio2_1 = 1.57079632673412561417e+00;
+  constexpr double kPio2_2 = 6.07710050630396597660e-11;
+  constexpr double kPio2_3 = 2.02226624871116645580e-21;
+  const V k = (x * kTwoOverPi + kMagic) - kMagic;
+  const V r = ((x - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
+  const V kq = k - 4.0 * ((k * 0.25 + kMagic) - kMagic);  // k mod 4 in {-2..2}
+  const V z = r * r;
+  // fdlibm __kernel_sin
+  constexpr double S1 = -1.66666666666666324348e-01, S2 = 8.33333333332248946124e-03,
+                   S3 = -1.98412698298579493134e-04, S4 = 2.75573137070700676789e-06,
+                   S5 = -2.50507602534068634195e-08, S6 = 1.58969099521155010221e-10;
+  const V rs = S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)));
+  const V sp = r + (z * r) * (S1 + z * rs);
+  // fdlibm __kernel_cos
+  constexpr double C1 = 4.16666666666666019037e-02, C2 = -1.38888888888741095749e-03,
+                   C3 = 2.48015872894767294178e-05, C4 = -2.75573143513906633035e-07,
+                   C5 = 2.08757232129817482790e-09, C6 = -1.13596475577881948265e-11;
+  const V rc = z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+  const V hz = 0.5 * z;
+  const V wv = 1.0 - hz;
+  const V cp = wv + (((1.0 - wv) - hz) + z * rc);
+  const V one = V{} + 1.0, mone = V{} - 1.0, zero = V{};
+  const auto odd = (kq == one) | (kq == mone);
+  const V ss = odd ? cp : sp;
+  const V cc = odd ? sp : cp;
+  const auto neg_s = (kq < zero) | (kq > zero + 1.5);
+  const auto neg_c = (kq > zero + 0.5) | (kq < zero - 1.5);
+  s_out = neg_s ? -ss : ss;
+  c_out = neg_c ? -cc : cc;
+}
+
+}  // namespace rendezvous::fast

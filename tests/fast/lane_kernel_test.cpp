@@ -1,0 +1,178 @@
+// The lane kernel (src/fast/lane_kernel.hpp) against the general kernels of the
+// same engine: bit for bit on shipped scenarios and on constructed teams that
+// exercise its cases (one or two edge vectors, missing neighbour slots, the
+// zero-force policy, point masses in 2-D and 3-D, batches, relocation events,
+// divergence), and its baseline build against its AVX-512 build.
+
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/fast/fast_engine.hpp"
+#include "rendezvous/fast/fast_simulator.hpp"
+#include "rendezvous/fast/spatial.hpp"
+#include "rendezvous/io/scenario.hpp"
+
+namespace rendezvous::fast {
+namespace {
+
+FastProblem shipped(const std::string& name, double duration) {
+  Scenario sc = load_scenario(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/" + name + ".yaml",
+                              {"simulation.duration=" + std::to_string(duration)});
+  return to_fast_problem(sc.setup);
+}
+
+struct Outcome {
+  std::vector<std::vector<double>> state;
+  std::vector<RunSummary> summary;
+};
+
+Outcome run(const FastProblem& p, int lanes, bool baseline = false) {
+  FastOptions o;
+  o.lane_kernel = lanes;
+  o.baseline_isa = baseline;
+  FastEngine e(p, o);
+  e.run();
+  Outcome out;
+  for (int i = 0; i < e.num_robots(); ++i) out.state.push_back(e.state(i));
+  out.summary = e.summaries();
+  return out;
+}
+
+void expect_same_bits(const Outcome& a, const Outcome& b) {
+  ASSERT_EQ(a.state.size(), b.state.size());
+  for (std::size_t i = 0; i < a.state.size(); ++i) {
+    ASSERT_EQ(a.state[i].size(), b.state[i].size());
+    EXPECT_EQ(std::memcmp(a.state[i].data(), b.state[i].data(), a.state[i].size() * sizeof(double)), 0)
+        << "robot " << i << ": x[0] " << a.state[i][0] << " vs " << b.state[i][0];
+  }
+  ASSERT_EQ(a.summary.size(), b.summary.size());
+  for (std::size_t k = 0; k < a.summary.size(); ++k) {
+    const RunSummary &x = a.summary[k], &y = b.summary[k];
+    EXPECT_EQ(x.status, y.status) << x.message << " | " << y.message;
+    EXPECT_EQ(x.message, y.message);
+    EXPECT_EQ(x.failed_robot, y.failed_robot);
+    EXPECT_EQ(x.steps, y.steps);
+    EXPECT_EQ(x.end_time, y.end_time);
+    EXPECT_EQ(x.rendezvous_time, y.rendezvous_time);
+    EXPECT_EQ(x.rendezvous_at_end, y.rendezvous_at_end);
+    EXPECT_EQ(x.edge_switches, y.edge_switches);
+    EXPECT_EQ(x.first_switch_off_time, y.first_switch_off_time);
+    EXPECT_EQ(x.final_spread, y.final_spread);
+    EXPECT_EQ(x.final_total_distance, y.final_total_distance);
+    EXPECT_EQ(x.peak_speed, y.peak_speed);
+    EXPECT_EQ(x.max_theta_hat_norm, y.max_theta_hat_norm);
+    ASSERT_EQ(x.events.size(), y.events.size());
+    for (std::size_t j = 0; j < x.events.size(); ++j) {
+      EXPECT_EQ(x.events[j].lost, y.events[j].lost);
+      EXPECT_EQ(x.events[j].regained_time, y.events[j].regained_time);
+    }
+  }
+}
+
+/// n robots of `kind` at random on the complete graph or a ring (plus chords).
+FastProblem team(int n, ModelKind kind, bool complete, double duration, std::uint64_t seed) {
+  Swarm sw = random_geometric_swarm(n, 2.0, seed, 0.5);
+  sw.edges.clear();
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (complete || j == i + 1 || (i == 0 && j == n - 1) || (j == i + 3 && i % 2 == 0))
+        sw.edges.push_back({i, j, 1.0 + 0.25 * ((i + j) % 3)});
+  return swarm_problem(sw, kind, 0.4, duration, seed);
+}
+
+TEST(LaneKernel, BitIdenticalToTheGeneralKernelOnShippedExperiment1) {
+  const FastProblem p = shipped("experiment1", 10.0);  // 6 robots, 8 edges: one edge vector
+  const Outcome lanes = run(p, 1), general = run(p, 0);
+  ASSERT_EQ(lanes.summary[0].status, RunStatus::kOk);
+  EXPECT_TRUE(lanes.summary[0].rendezvous_reached);
+  expect_same_bits(lanes, general);
+}
+
+TEST(LaneKernel, BitIdenticalOnShippedExperiment2WithItsRelocation) {
+  const FastProblem p = shipped("experiment2", 32.0);
+  ASSERT_FALSE(p.events.empty());
+  const Outcome lanes = run(p, 1), general = run(p, 0);
+  ASSERT_EQ(lanes.summary[0].events.size(), 1u);
+  EXPECT_TRUE(lanes.summary[0].events[0].lost);
+  expect_same_bits(lanes, general);
+}
+
+TEST(LaneKernel, BitIdenticalOnShippedPointMassesIn3D) {
+  const FastProblem p = shipped("multirotor3d", 6.0);
+  EXPECT_EQ(p.model, ModelKind::kPointMass3);
+  expect_same_bits(run(p, 1), run(p, 0));
+}
+
+TEST(LaneKernel, BitIdenticalWithTwoEdgeVectorsAndMissingSlots) {
+  // K6 has 15 edges: two edge vectors with one zero lane; a ring with chords on 8
+  // robots has robots of degree 2 and 3 (missing slots); K5 10 edges.
+  for (const auto& [n, complete] : std::vector<std::pair<int, bool>>{{6, true}, {8, false}, {5, true}})
+    for (ModelKind kind : {ModelKind::kUnicycle, ModelKind::kPointMass2}) {
+      SCOPED_TRACE(std::to_string(n) + (complete ? " complete" : " ring"));
+      const FastProblem p = team(n, kind, complete, 4.0, 3 + n);
+      expect_same_bits(run(p, 1), run(p, 0));
+    }
+}
+
+TEST(LaneKernel, BitIdenticalUnderTheZeroForcePolicyAndARendezvousStop) {
+  FastProblem p = team(7, ModelKind::kUnicycle, false, 20.0, 11);
+  p.isolated = IsolatedPolicy::kZeroForce;
+  p.rendezvous_hold_s = 0.5;
+  const Outcome lanes = run(p, 1);
+  EXPECT_LT(lanes.summary[0].end_time, 20.0);  // the stop fired
+  expect_same_bits(lanes, run(p, 0));
+}
+
+TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
+  FastProblem p = team(6, ModelKind::kUnicycle, false, 3.0, 21);
+  // Three teams with different gains and poses; the third diverges.
+  const int n = p.robots_per_team;
+  FastProblem b = p;
+  b.num_teams = 3;
+  auto grow = [&](std::vector<double>& v) {
+    if (v.empty()) return;  // a field the model does not use
+    std::vector<double> out;
+    for (int t = 0; t < 3; ++t)
+      for (int r = 0; r < n; ++r) out.push_back(v[r] * (1.0 + 0.1 * t));
+    v = out;
+  };
+  for (auto* v : {&b.mass, &b.inertia, &b.head_offset, &b.drag, &b.k_c, &b.gamma}) grow(*v);
+  for (auto& c : b.initial_state) grow(c);
+  for (auto& c : b.initial_theta_hat) grow(c);
+  for (int r = 0; r < n; ++r) b.k_c[2 * n + r] = 1e9;
+  b.divergence_bound = 1e3;
+  const Outcome lanes = run(b, 1), general = run(b, 0);
+  ASSERT_EQ(lanes.summary.size(), 3u);
+  EXPECT_EQ(lanes.summary[0].status, RunStatus::kOk);
+  EXPECT_EQ(lanes.summary[2].status, RunStatus::kDiverged) << lanes.summary[2].message;
+  expect_same_bits(lanes, general);
+}
+
+TEST(LaneKernel, BaselineBuildGivesTheSameBitsAsTheAvx512Build) {
+  if (!__builtin_cpu_supports("avx512f")) GTEST_SKIP() << "this processor has no AVX-512F";
+  const FastProblem p = shipped("experiment2", 30.0);
+  expect_same_bits(run(p, 1, true), run(p, 1, false));
+  const FastProblem q = team(8, ModelKind::kPointMass2, false, 3.0, 5);
+  expect_same_bits(run(q, 1, true), run(q, 1, false));
+}
+
+TEST(LaneKernel, RequiredButTheTeamDoesNotFitIsAnError) {
+  const FastProblem p = team(9, ModelKind::kUnicycle, false, 1.0, 1);
+  FastOptions o;
+  o.lane_kernel = 1;
+  try {
+    FastEngine e(p, o);
+    FAIL() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 8 robots"), std::string::npos) << e.what();
+  }
+  const FastProblem q = team(7, ModelKind::kUnicycle, true, 1.0, 1);  // 21 edges
+  EXPECT_THROW(FastEngine(q, o), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace rendezvous::fast
