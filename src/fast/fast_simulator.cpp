@@ -185,9 +185,13 @@ std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastO
   require(!setups.empty(), "run_batch: no setups");
   require(options.threads >= 1, "run_batch: threads must be >= 1, got ", options.threads);
   // Parallel across runs: contiguous groups of runs, one single-threaded engine per
-  // worker, no synchronisation while they run. Each group packs at most 256 runs, so
-  // the working set stays in cache.
-  constexpr std::size_t kGroup = 256;
+  // worker, no synchronisation while they run. Each group packs at most 64 runs, so
+  // the working set stays in the L2 cache, and there are at least as many groups as
+  // threads. Results do not depend on the grouping (teams never interact).
+  const std::size_t threads_wanted = static_cast<std::size_t>(options.threads);
+  const std::size_t kGroup =
+      std::max<std::size_t>(1, std::min<std::size_t>(64, (setups.size() + threads_wanted - 1) /
+                                                             threads_wanted));
   const std::size_t groups = (setups.size() + kGroup - 1) / kGroup;
   std::vector<std::vector<RunSummary>> out(groups);
   std::vector<std::exception_ptr> errors(groups);

@@ -6,9 +6,11 @@ namespace rendezvous {
 
 void RobotStructure::check_size(const char* what, const Eigen::Ref<const Eigen::VectorXd>& v,
                                 int expected) const {
+  // Tested first: name() builds a string, and this runs on every evaluation.
+  if (v.size() == expected && v.allFinite()) return;
   require(v.size() == expected, name(), ": ", what, " must have ", expected, " entries, got ",
           v.size());
-  require(v.allFinite(), name(), ": ", what, " must be finite");
+  require(false, name(), ": ", what, " must be finite");
 }
 
 std::vector<std::string> RobotStructure::do_state_names() const {

@@ -59,7 +59,7 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options = {},
 /// Many runs of one team shape at once (a sweep): every setup must be supported and
 /// share the model kind, graph, delta, step, duration, output rate, stop settings and
 /// event times/robots (poses, parameters, gains and initial states may differ). Groups
-/// of up to 256 runs are packed into one engine as disjoint teams (SIMD lanes then span
+/// of up to 64 runs are packed into one engine as disjoint teams (SIMD lanes then span
 /// runs); the groups run in parallel on `threads` workers. The summaries are identical,
 /// bit for bit, to running each setup alone.
 std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastOptions options = {});
