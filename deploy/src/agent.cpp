@@ -42,6 +42,7 @@ ReceivedMeasurements decode(const rendezvous_msgs::msg::BearingMeasurements& m) 
 
 int run_agent(const FleetConfig& config, const std::string& robot, const ProcessOptions& options) {
   install_stop_handlers();
+  apply_realtime(config.realtime, "agent " + robot);
   const AgentCore core(config, robot);  // throws ConfigError for an unknown robot
   const AgentConfig& ac = config.agent;
   RunLog log(config.log_dir + "/agent_" + robot + ".log");

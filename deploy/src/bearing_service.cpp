@@ -22,6 +22,7 @@ int ProcessOptions::domain_id() const { return domain ? *domain : ros_domain_id(
 
 int run_bearing_service(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
+  apply_realtime(config.realtime, "bearing-service");
   const int n = config.num_robots();
   RunLog csv(config.log_dir + "/bearing_service.csv");
   RunLog events(config.log_dir + "/bearing_service.events.log");

@@ -137,7 +137,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
   if (!root || !root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   p.check_keys(root, "", {"name", "robots", "graph", "topics", "sensing", "agent", "simulator",
-                          "transport", "impairment", "log_dir", "events"});
+                          "transport", "impairment", "realtime", "log_dir", "events"});
   FleetConfig c;
   c.source = source;
   c.name = p.text(root["name"], "name", c.name);
@@ -296,6 +296,14 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     p.check_keys(im, "impairment", {"loss", "delay"});
     c.impairment.loss = p.number(im["loss"], "impairment.loss", 0.0, 0.0, 0.99);
     c.impairment.delay = p.number(im["delay"], "impairment.delay", 0.0, 0.0, 5.0);
+  }
+
+  if (const auto rt = root["realtime"]) {
+    p.check_keys(rt, "realtime", {"priority", "lock_memory"});
+    const double prio = p.number(rt["priority"], "realtime.priority", 0.0, 0.0, 99.0);
+    if (prio != std::floor(prio)) p.fail("realtime.priority", "expected an integer in [0, 99]");
+    c.realtime.priority = static_cast<int>(prio);
+    c.realtime.lock_memory = p.boolean(rt["lock_memory"], "realtime.lock_memory", false);
   }
 
   c.log_dir = p.text(root["log_dir"], "log_dir", c.log_dir);

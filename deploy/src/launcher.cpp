@@ -188,6 +188,7 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
           ": bench-latency needs topics.cmd_vel_type: twist_stamped (the stamp carries the pose time)");
   require(!config.simulator.enabled, config.source, ": bench-latency publishes the poses itself; disable the simulator");
   std::filesystem::create_directories(config.log_dir);
+  apply_realtime(config.realtime, "bench-latency");
   const int n = config.num_robots();
   std::vector<Child> children;
   const auto args = common_args(config_path, options);

@@ -1,7 +1,13 @@
 #include "rendezvous_deploy/runtime.hpp"
 
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <csignal>
 #include <chrono>
+#include <cstring>
+#include <iostream>
 
 #include "rendezvous_deploy/dds.hpp"
 
@@ -29,6 +35,28 @@ void sleep_unless_stopped(double seconds) {
     if (left <= 0) return;
     std::this_thread::sleep_for(std::chrono::duration<double>(std::min(left, 0.05)));
   }
+}
+
+bool apply_realtime(const RealtimeConfig& config, const std::string& who) {
+  bool ok = true;
+  if (config.priority > 0) {
+    sched_param sp{};
+    sp.sched_priority = config.priority;
+    if (::sched_setscheduler(0, SCHED_FIFO, &sp) != 0) {
+      std::cerr << who << ": realtime.priority " << config.priority
+                << " not applied (sched_setscheduler: " << std::strerror(errno)
+                << "); running with normal scheduling\n";
+      ok = false;
+    } else {
+      std::cerr << who << ": SCHED_FIFO priority " << config.priority << "\n";
+    }
+  }
+  if (config.lock_memory && ::mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
+    std::cerr << who << ": realtime.lock_memory not applied (mlockall: " << std::strerror(errno)
+              << ")\n";
+    ok = false;
+  }
+  return ok;
 }
 
 ImpairedLink::ImpairedLink(const ImpairmentConfig& config, std::uint64_t seed)

@@ -18,6 +18,7 @@ namespace dds = eprosima::fastdds::dds;
 
 int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
+  apply_realtime(config.realtime, "sim");
   require(config.simulator.enabled, config.source, ": simulator.enabled is false (or no simulator section)");
   const int n = config.num_robots();
   const auto& sc = config.simulator;

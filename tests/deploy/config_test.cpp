@@ -81,3 +81,17 @@ TEST(FleetConfig, RosDomainIdFromEnvironment) {
   ::unsetenv("ROS_DOMAIN_ID");
   EXPECT_EQ(rd::ros_domain_id(), 0);
 }
+
+TEST(FleetConfig, RealtimeSchedulingIsParsedAndChecked) {
+  EXPECT_EQ(rd::parse_fleet_config(kBase, "test.yaml").realtime.priority, 0);  // off by default
+  const auto c = rd::parse_fleet_config(std::string(kBase) + "realtime: {priority: 20, lock_memory: true}",
+                                        "test.yaml");
+  EXPECT_EQ(c.realtime.priority, 20);
+  EXPECT_TRUE(c.realtime.lock_memory);
+  EXPECT_EQ(error_of(std::string(kBase) + "realtime: {priority: 120}"),
+            "test.yaml: realtime.priority: expected a value in [0, 99], got 120");
+  EXPECT_EQ(error_of(std::string(kBase) + "realtime: {priority: 2.5}"),
+            "test.yaml: realtime.priority: expected an integer in [0, 99]");
+  EXPECT_NE(error_of(std::string(kBase) + "realtime: {prio: 1}").find("realtime.prio: unknown key"),
+            std::string::npos);
+}

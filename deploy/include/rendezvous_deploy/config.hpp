@@ -95,6 +95,16 @@ struct ImpairmentConfig {
   bool enabled() const { return loss > 0.0 || delay > 0.0; }
 };
 
+/// Scheduling of every fleet process (docs/deployment.md, "Latency"): SCHED_FIFO at
+/// `priority` (1-99) when > 0, so DDS callbacks preempt ordinary jobs on a shared
+/// core; with lock_memory, mlockall() keeps the pages resident. Needs CAP_SYS_NICE
+/// (root, or a limits.conf rtprio entry); without it the process says so in one
+/// line and runs with normal scheduling.
+struct RealtimeConfig {
+  int priority = 0;
+  bool lock_memory = false;
+};
+
 struct SimulatorConfig {
   bool enabled = true;
   double rate_hz = 200.0;          ///< integration rate (RK4)
@@ -125,6 +135,7 @@ struct FleetConfig {
   SimulatorConfig simulator;
   TransportConfig transport;
   ImpairmentConfig impairment;
+  RealtimeConfig realtime;
   std::string log_dir = "fleet_logs";
   std::vector<RelocateEvent> events;
 

@@ -20,6 +20,12 @@ int stop_signal();  ///< the signal received, 0 if none
 /// Sleeps up to `seconds`, returning early when a stop was requested.
 void sleep_unless_stopped(double seconds);
 
+/// Applies config.realtime to the calling process (before it creates its DDS
+/// participant, whose threads then inherit the policy). Reports what it did, or
+/// why it could not, in one line on stderr prefixed with `who`; returns whether
+/// the requested scheduling is in effect (true when none was requested).
+bool apply_realtime(const RealtimeConfig& config, const std::string& who);
+
 /// User-space link impairment for one receiver: each sample is dropped with
 /// probability `loss`, otherwise delivered `delay` seconds later on a worker
 /// thread, in order. With no impairment, samples are delivered inline.
