@@ -8,7 +8,8 @@ namespace rendezvous::fast {
 
 /// sin and cos without branches (so loops over robots vectorise): Cody-Waite
 /// reduction by pi/2 in three parts, then the fdlibm kernels on [-pi/4, pi/4].
-/// Within 1 ulp of libm for |x| < 1e6 (headings stay far below that).
+/// Within 2 ulp of libm for |x| < 1e4 (measured on 200 000 points in
+/// tests/fast/sincos_poly_test.cpp); headings stay far below that.
 template <class V>
 [[gnu::always_inline]] inline void sincos_poly(V x, V& s_out, V& c_out) {
   constexpr double kTwoOverPi = 6.36619772367581382433e-01;
