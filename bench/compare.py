@@ -17,7 +17,9 @@ Rows:
                      is well defined: project Dormand-Prince 5(4) (reference Simulator)
                      vs solve_ivp RK45, both rtol 1e-6 / atol 1e-9, errors against an
                      RK4 solution at h = 1e-5
-  adaptive (60 s)    the same integrators over the whole run (switching included)
+  adaptive (60 s)    the same integrators over the whole run (switching included), the
+                     project once with the scenario's 50 Hz output grid (which clips its
+                     steps) and once with a 1 Hz grid (solve_ivp's t_eval here is 5 times)
 """
 import argparse
 import json
@@ -141,6 +143,17 @@ def main():
     rows.append((f"scipy RK45 rtol 1e-6, {T:g} s", t_i60, f"{sol60.nfev} rhs", None))
     d = max(pos_diff(f["state"], s_i60[f["t"]]) for f in dp60["samples"])
     checks.append(("adaptive 60 s: scipy vs project DP5(4), max head-point distance [m]", d, 5e-2))
+    # The same with the output grid at 1 Hz: the Simulator clips its steps to the
+    # output grid, and 50 Hz (3000 samples) is more output than solve_ivp produces here
+    # (t_eval = the 5 sample times, all on the 1 Hz grid). Same ODE, same tolerances.
+    dp60s = project(a.build, "--engine", "reference-dp54", "--seed", a.seed, "--duration", T,
+                    "--rtol", 1e-6, "--repeat", 3, "--output-rate", 1.0,
+                    "--times", ",".join(map(str, times)))
+    rows.append((f"project DP5(4) rtol 1e-6, {T:g} s, 1 Hz output grid", dp60s["wall_s"],
+                 dp60s["steps"], dp60s["rendezvous_time"]))
+    d1 = max(pos_diff(f["state"], s_i60[f["t"]]) for f in dp60s["samples"])
+    checks.append(("adaptive 60 s, 1 Hz grid: scipy vs project DP5(4), max head-point distance [m]",
+                   d1, 5e-2))
 
     print(f"load average after: {os.getloadavg()}")
     print("\nAgreement checks (must pass before any ratio is printed):")
@@ -166,7 +179,8 @@ def main():
     print(f"  reference RK4 / fast RK4:           {w['reference RK4 (project)'] / f:8.1f}x")
     print(f"  scipy RK45 / project DP5(4), window: {t_iw / dp['wall_s']:8.1f}x "
           f"(errors {err_iw:.2g} vs {err_dp:.2g})")
-    print(f"  scipy RK45 / project DP5(4), {T:g} s:   {t_i60 / dp60['wall_s']:8.1f}x")
+    print(f"  scipy RK45 / project DP5(4), {T:g} s:   {t_i60 / dp60['wall_s']:8.1f}x (50 Hz output grid)")
+    print(f"  scipy RK45 / project DP5(4), {T:g} s:   {t_i60 / dp60s['wall_s']:8.1f}x (1 Hz output grid)")
     return 0
 
 

@@ -67,7 +67,7 @@ void print_state(const std::vector<std::vector<double>>& st) {
 int main(int argc, char** argv) {
   std::string engine = "fast";
   std::uint64_t seed = 1;
-  double duration = 60.0, rtol = 1e-6, step = 1e-3;
+  double duration = 60.0, rtol = 1e-6, step = 1e-3, output_rate = 0.0;
   int repeat = 5;
   std::vector<double> times;
   CLI::App app{"Runs Experiment 1 (bench/experiment1.hpp) on one engine and prints JSON for "
@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   app.add_option("--rtol", rtol, "Dormand-Prince relative tolerance")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--step", step, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--times", times, "sample times [s], comma separated")->delimiter(',');
+  app.add_option("--output-rate", output_rate,
+                 "output grid [Hz] that clips the steps (default: the scenario's 50 Hz)")
+      ->check(CLI::PositiveNumber);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -89,6 +92,7 @@ int main(int argc, char** argv) {
   }
   SimulationSetup s = bench::experiment1(seed, duration);
   s.integrator.step = step;
+  if (output_rate > 0.0) s.output.rate_hz = output_rate;
   std::string eng = engine;
   if (engine == "reference-dp54") {
     s.integrator.kind = IntegratorKind::kDormandPrince54;
