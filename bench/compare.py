@@ -134,7 +134,7 @@ def main():
 
     # Adaptive over the whole run (switching included).
     dp60 = project(a.build, "--engine", "reference-dp54", "--seed", a.seed, "--duration", T,
-                   "--rtol", 1e-6, "--repeat", 3, "--times", ",".join(map(str, times)))
+                   "--rtol", 1e-6, "--repeat", 10, "--times", ",".join(map(str, times)))
     t0 = time.perf_counter()
     y_i60, s_i60, sol60 = peers.scipy_ivp(team, T, times, rtol=1e-6, atol=1e-9)
     t_i60 = time.perf_counter() - t0
@@ -147,7 +147,7 @@ def main():
     # output grid, and 50 Hz (3000 samples) is more output than solve_ivp produces here
     # (t_eval = the 5 sample times, all on the 1 Hz grid). Same ODE, same tolerances.
     dp60s = project(a.build, "--engine", "reference-dp54", "--seed", a.seed, "--duration", T,
-                    "--rtol", 1e-6, "--repeat", 3, "--output-rate", 1.0,
+                    "--rtol", 1e-6, "--repeat", 10, "--output-rate", 1.0,
                     "--times", ",".join(map(str, times)))
     rows.append((f"project DP5(4) rtol 1e-6, {T:g} s, 1 Hz output grid", dp60s["wall_s"],
                  dp60s["steps"], dp60s["rendezvous_time"]))

@@ -11,7 +11,9 @@ namespace rendezvous::fast {
 /// The optimised closed loop: structure-of-arrays state, CSR adjacency, each edge's
 /// bearing computed once per stage and used by both ends, optional Morton renumbering,
 /// a deterministic static partition over `threads` workers (bit-identical results for
-/// any thread count), and no allocation inside the step loop.
+/// any thread count), and no allocation inside the step loop. Teams of at most 8 robots
+/// and 16 edges run on the lane kernel (one team per vector, FastOptions::lane_kernel),
+/// which gives the same bits as the general kernels.
 ///
 /// It reproduces rendezvous::Simulator's loop (src/sim/simulator.cpp) for the subset of
 /// FastProblem: RK4 steps clipped to the output grid, events and the end; an edge is
