@@ -36,7 +36,9 @@ struct alignas(64) LaneGraph {
   alignas(64) double w[kLaneEdgeGroups][kLanes] = {};  ///< a_ij, 0 on padding
   /// Slot k of robot r: its k-th neighbour in increasing order, as the edge lane
   /// slot[k][r] and the sign of (5) (+1 lower end, -1 upper end). A robot with fewer
-  /// than k + 1 neighbours points at the zero edge with sign +1 (adds +-0 exactly).
+  /// than k + 1 neighbours points at a padding edge lane (exactly zero terms) with sign
+  /// +1, or, when every lane holds an edge, at edge 0 with sign 0 (adds +-0 while the
+  /// state is finite).
   alignas(64) std::int64_t slot[kLanes - 1][kLanes] = {};
   alignas(64) double sgn[kLanes - 1][kLanes] = {};
   alignas(64) double valid[kLanes] = {};  ///< 1 on lanes < n

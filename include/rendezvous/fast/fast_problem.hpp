@@ -89,7 +89,7 @@ struct FastOptions {
   /// than 4096 robots it is computed on the convex hull in 2-D and by a pruned pair
   /// search in 3-D. When false the spread is reported as 0 (not computed).
   bool final_spread = true;
-  /// The lane kernel (src/fast/lane_kernel.hpp) runs a team of at most 8 robots and 15
+  /// The lane kernel (src/fast/lane_kernel.hpp) runs a team of at most 8 robots and 16
   /// edges in vector registers, robot r in lane r. -1: used when the team fits; 0: never
   /// (the general kernels); 1: required (the constructor throws when the team does not
   /// fit). Both kernels give the same bits.
