@@ -118,6 +118,26 @@ TEST(LaneKernel, BitIdenticalWithTwoEdgeVectorsAndMissingSlots) {
     }
 }
 
+TEST(LaneKernel, BitIdenticalWithSixteenEdgesAndNoPaddingLane) {
+  // 8 robots, i ~ i+1 and i ~ i+2 (mod 8): 16 edges fill both edge vectors, so
+  // missing slots use sign 0 (every robot has degree 4 here: no missing slot) ...
+  FastProblem p = team(8, ModelKind::kUnicycle, false, 3.0, 9);
+  p.edges.clear();
+  for (int i = 0; i < 8; ++i) {
+    p.edges.push_back({i, (i + 1) % 8, 1.0});
+    p.edges.push_back({i, (i + 2) % 8, 0.5});
+  }
+  expect_same_bits(run(p, 1), run(p, 0));
+  // ... and with 0-2 and 2-4 swapped for 1-5 and 3-7, robots 0, 2 and 4 have fewer
+  // neighbours than robots 1 and 3 (missing slots).
+  p.edges.erase(p.edges.begin() + 1);
+  p.edges.push_back({1, 5, 1.0});
+  p.edges.push_back({3, 7, 1.0});
+  p.edges.erase(p.edges.begin() + 4);
+  ASSERT_EQ(p.edges.size(), 16u);
+  expect_same_bits(run(p, 1), run(p, 0));
+}
+
 TEST(LaneKernel, BitIdenticalUnderTheZeroForcePolicyAndARendezvousStop) {
   FastProblem p = team(7, ModelKind::kUnicycle, false, 20.0, 11);
   p.isolated = IsolatedPolicy::kZeroForce;
