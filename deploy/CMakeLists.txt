@@ -56,6 +56,17 @@ target_link_libraries(rendezvous_fleet PRIVATE rendezvous::deploy CLI11::CLI11)
 target_compile_options(rendezvous_fleet PRIVATE -Wall -Wextra -Wpedantic)
 install(TARGETS rendezvous_fleet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
+# The delay half of a netem stand-in for kernels without sch_netem (netfilter queue;
+# loss comes from iptables' statistic match). Used by the fleet's netem test case.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETFILTER_QUEUE REQUIRED IMPORTED_TARGET libnetfilter_queue)
+add_executable(rendezvous_netdelay apps/rendezvous_netdelay_main.cpp)
+set_target_properties(rendezvous_netdelay PROPERTIES OUTPUT_NAME rendezvous-netdelay)
+target_link_libraries(rendezvous_netdelay PRIVATE PkgConfig::NETFILTER_QUEUE CLI11::CLI11)
+target_compile_features(rendezvous_netdelay PRIVATE cxx_std_20)
+target_compile_options(rendezvous_netdelay PRIVATE -Wall -Wextra -Wpedantic)
+install(TARGETS rendezvous_netdelay RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
 if(RENDEZVOUS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(${PROJECT_SOURCE_DIR}/tests/deploy ${CMAKE_CURRENT_BINARY_DIR}/tests)

@@ -81,6 +81,11 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
       break;
     }
   }
+  // Fast DDS keeps at most 4 unicast locators per remote participant by default, so a
+  // participant on more interfaces (the fleet's host, one veth per robot) would be
+  // unreachable on the others. Room for 32, here and in the remote proxies.
+  pqos.allocation().locators.max_unicast_locators = 32;
+  pqos.allocation().locators.max_multicast_locators = 4;
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain_id, pqos);
   require(participant_ != nullptr, "Participant: cannot create a DDS participant on domain ", domain_id);
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -127,6 +132,11 @@ dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSuppo
   apply(wq, qos);
   // Synchronous publication: lowest latency, and the sample is on the wire on return.
   wq.publish_mode().kind = dds::SYNCHRONOUS_PUBLISH_MODE;
+  // A reliable reader delivers in order, so one lost sample holds back the ones after
+  // it until the writer's next heartbeat triggers the repair. Fast DDS's default period
+  // is 3 s, longer than the robots' command timeout; 100 ms bounds the stall on a lossy
+  // link (docs/deployment.md). Heartbeat timing is not part of QoS matching.
+  wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   auto* w = publisher_->create_datawriter(t, wq);
   require(w != nullptr, "Participant: cannot create a writer on ", ros_name);
   return w;
