@@ -209,17 +209,22 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
   }
   std::mutex mutex;
   std::vector<double> latencies;
+  std::vector<std::vector<double>> per_robot(n);
   bool measuring = false;
   std::vector<std::unique_ptr<CallbackListener<geometry_msgs::msg::TwistStamped>>> listeners;
-  for (const auto& r : config.robots) {
+  for (int i = 0; i < n; ++i) {
     listeners.push_back(std::make_unique<CallbackListener<geometry_msgs::msg::TwistStamped>>(
-        [&](const geometry_msgs::msg::TwistStamped& m) {
+        [&, i](const geometry_msgs::msg::TwistStamped& m) {
           const double lat = wall_seconds() - stamp_seconds(m.header().stamp());
           std::lock_guard lock(mutex);
           // Watchdog zeros carry their own send time (lat ~ 0): only pose-driven commands count.
-          if (measuring && m.twist().linear().x() != 0.0) latencies.push_back(lat);
+          if (measuring && m.twist().linear().x() != 0.0) {
+            latencies.push_back(lat);
+            per_robot[i].push_back(lat);
+          }
         }));
-    participant.reader(FleetConfig::topic_for(config.topics.cmd_vel, r), cmd_ts, QosProfile::kDefault, listeners.back().get());
+    participant.reader(FleetConfig::topic_for(config.topics.cmd_vel, config.robots[i]), cmd_ts,
+                       QosProfile::kDefault, listeners.back().get());
   }
   const double warmup = 3.0;
   const double duration = options.duration > 0.0 ? options.duration : 10.0;
@@ -265,11 +270,22 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
     return 1;
   }
   std::sort(lat.begin(), lat.end());
-  auto pct = [&](double q) { return lat[std::min(lat.size() - 1, static_cast<std::size_t>(q * (lat.size() - 1) + 0.5))]; };
+  auto pct_of = [](const std::vector<double>& v, double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
+  };
+  auto pct = [&](double q) { return pct_of(lat, q); };
   std::printf("bench-latency: robots=%d rate=%.0f Hz duration=%.1f s transport=%s\n", n, rate_hz, duration,
               config.transport.kind == TransportKind::kSharedMemory ? "shm"
               : config.transport.kind == TransportKind::kUdpLoopback ? "udp_loopback" : "udp");
   std::printf("poses sent=%llu commands measured=%zu\n", static_cast<unsigned long long>(sent), lat.size());
+  for (int i = 0; i < n; ++i) {
+    std::lock_guard lock(mutex);
+    auto& v = per_robot[i];
+    if (v.empty()) continue;
+    std::sort(v.begin(), v.end());
+    std::printf("  %s (pose published %d of %d): n=%zu p50=%.3f p99=%.3f ms\n", config.robots[i].c_str(), i + 1, n,
+                v.size(), 1e3 * pct_of(v, 0.5), 1e3 * pct_of(v, 0.99));
+  }
   std::printf("mocap pose -> cmd_vel latency [ms]: p50=%.3f p99=%.3f max=%.3f\n", 1e3 * pct(0.5), 1e3 * pct(0.99),
               1e3 * lat.back());
   return 0;
