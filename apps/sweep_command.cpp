@@ -128,7 +128,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::string scenario, out, shard = "1/1";
     std::vector<std::string> overrides;
     int threads = 0;
-    bool resume = false, no_plot = false, quiet = false;
+    bool resume = false, no_plot = false, quiet = false, reference = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -139,6 +139,9 @@ Subcommand add_sweep_command(CLI::App& parent) {
   app->add_option("--shard", o->shard, "run part K of N (K/N, 1-based), for job arrays");
   app->add_option("--threads", o->threads, "worker threads (default: all cores)");
   app->add_flag("--resume", o->resume, "continue an interrupted sweep in --out");
+  app->add_flag("--reference", o->reference,
+                "run every run on the reference Simulator (default: the optimised engine for "
+                "scenarios in its subset)");
   app->add_flag("--no-plot", o->no_plot, "do not call rendezvous_plot.sweep at the end");
   app->add_flag("-q,--quiet", o->quiet, "no progress bar, no table");
   return {app, [o]() {
@@ -147,6 +150,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
             opt.shard = parse_shard(o->shard);
             opt.threads = o->threads;
             opt.resume = o->resume;
+            opt.reference_only = o->reference;
             opt.out_dir = o->out;
             if (opt.out_dir.empty()) {
               const std::string stem = std::filesystem::path(o->scenario).stem().string();

@@ -489,6 +489,8 @@ void FastEngine::Impl::lanes_out(int k) {
     }
     st.peak[i] = tm.peak[p];
     st.thmax[i] = tm.thmax[p];
+    st.peak_v[i] = tm.peak_v[p];
+    st.peak_w[i] = tm.peak_w[p];
   }
   for (int e = 0; e < E_team; ++e)
     st.mode[lane_edge[static_cast<std::size_t>(k) * E_team + e]] =
@@ -510,6 +512,8 @@ void FastEngine::Impl::lanes_in() {
       tm.trig[1][p] = st.trig[R + i];
       tm.peak[p] = st.peak[i];
       tm.thmax[p] = st.thmax[i];
+      tm.peak_v[p] = st.peak_v[i];
+      tm.peak_w[p] = st.peak_w[i];
     }
     tm.mode = 0;
     for (int e = 0; e < E_team; ++e) {
@@ -790,10 +794,16 @@ void FastEngine::Impl::finalise_team(int k) {
   sum.rendezvous_at_end = all_in;
   sum.final_spread = O.final_spread ? team_spread(qx, n, D) : 0.0;
   sum.peak_speed.resize(n);
+  sum.peak_linear_speed.assign(n, 0.0);  // models without v, omega: 0, as the reference
+  sum.peak_angular_speed.assign(n, 0.0);
   sum.max_theta_hat_norm.resize(n);
   for (int r = 0; r < n; ++r) {
     const int i = internal(k * n + r);
     sum.peak_speed[r] = std::sqrt(st.peak[i]);
+    if (P.model == ModelKind::kUnicycle) {
+      sum.peak_linear_speed[r] = st.peak_v[i];
+      sum.peak_angular_speed[r] = st.peak_w[i];
+    }
     sum.max_theta_hat_norm[r] = std::sqrt(st.thmax[i]);
   }
   sum.wall_time_s =

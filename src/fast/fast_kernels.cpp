@@ -199,7 +199,7 @@ struct Ptrs {
   double* kin;
   double* trig;
   const double *m, *I, *l, *kc, *gam, *inv_m, *inv_I;
-  double *peak, *thmax;
+  double *peak, *thmax, *peak_v, *peak_w;
   int R;
   double bound, gravity, eb;
 };
@@ -207,7 +207,7 @@ inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
   return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
           s.trig.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
-          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.R,          s.bound,      s.gravity,
+          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.bound,      s.gravity,
           s.estimate_b};
 }
 
@@ -244,6 +244,8 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
     // squared: sqrt is monotone and correctly rounded, so sqrt(max) = max(sqrt)
     store(&s.peak[i], vmax(load<V>(&s.peak[i]), qd0 * qd0 + qd1 * qd1));
     store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
+    store(&s.peak_v[i], vmax(load<V>(&s.peak_v[i]), vabs(v)));
+    store(&s.peak_w[i], vmax(load<V>(&s.peak_w[i]), vabs(w)));
   }
   const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
   const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
@@ -337,7 +339,7 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax,
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
                         &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
@@ -409,7 +411,6 @@ void kinematics_all(ModelKind kind, Soa& s) {
 }
 
 void track_all(ModelKind kind, Soa& s) {
-  (void)kind;
   const int R = s.R;
   const int th = s.S - 2;
   for (int i = 0; i < R; ++i) {
@@ -421,6 +422,10 @@ void track_all(ModelKind kind, Soa& s) {
     s.peak[i] = std::max(s.peak[i], sp);
     const double t0 = s.y[th * R + i], t1 = s.y[(th + 1) * R + i];
     s.thmax[i] = std::max(s.thmax[i], t0 * t0 + t1 * t1);
+    if (kind == ModelKind::kUnicycle) {
+      s.peak_v[i] = std::max(s.peak_v[i], std::abs(s.y[3 * R + i]));
+      s.peak_w[i] = std::max(s.peak_w[i], std::abs(s.y[4 * R + i]));
+    }
   }
 }
 

@@ -26,6 +26,7 @@ struct Soa {
   std::vector<double> m, I, l, kc, gam;      // R (I holds b for a point mass)
   std::vector<double> inv_m, inv_I;          // R: 1 / m, 1 / I
   std::vector<double> peak, thmax;           // R: max |qd|^2, max |theta_hat|^2
+  std::vector<double> peak_v, peak_w;        // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;                   // E: edge ends, ei < ej
   std::vector<double> w;                     // E: a_ij
   std::vector<double> eg;
@@ -37,7 +38,8 @@ struct Soa {
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     kin.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
-    for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax}) v->assign(R, 0.0);
+    for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
+      v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
     eg.assign(static_cast<std::size_t>(2 * D) * E, 0.0);
     mode.assign(E, 0);
@@ -62,7 +64,8 @@ void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
 /// Returns true when stage 3 produced a non-finite or out-of-bound state.
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
 bool state_ok(const Soa& s, int S, int i);
-/// q, qd of y for every robot; peak speed and |theta_hat| tracking at y.
+/// q, qd of y for every robot; peak speeds (|qd|, and |v|, |omega| of a unicycle) and
+/// |theta_hat| tracking at y.
 void kinematics_all(ModelKind kind, Soa& s);
 void track_all(ModelKind kind, Soa& s);
 void kinematics_one(ModelKind kind, const Soa& s, int i, double* q);

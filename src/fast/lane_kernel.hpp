@@ -65,6 +65,7 @@ struct alignas(64) LaneTeam {
   double m[kLanes], I[kLanes], l[kLanes], kc[kLanes], gam[kLanes];  ///< I holds b for a point mass
   double inv_m[kLanes], inv_I[kLanes];  ///< 1 / m, 1 / I (unicycle)
   double peak[kLanes], thmax[kLanes];     ///< max |qd|^2, max |theta_hat|^2 seen at step starts
+  double peak_v[kLanes], peak_w[kLanes];  ///< max |v|, max |omega| (unicycle), likewise
   std::uint32_t mode = 0;       ///< bit e: edge e active in this step
   std::uint32_t last_mode = 0;  ///< the same, previous step
   bool bad = false;             ///< the step's end state is non-finite or out of bound

@@ -131,6 +131,8 @@ RDV_INLINE void unicycle(const LaneGraph& g, const LaneParams& p, LaneTeam& t, i
   if constexpr (Stage == 0) {
     st(t.peak, vmax(ld(t.peak), qd0 * qd0 + qd1 * qd1));
     st(t.thmax, vmax(ld(t.thmax), t0 * t0 + t1 * t1));
+    st(t.peak_v, vmax(ld(t.peak_v), vabs(v)));
+    st(t.peak_w, vmax(ld(t.peak_w), vabs(w)));
   }
   V r[2], a[2], kp;
   sums<2, EG>(g, t, p.zero_force, r, a, kp);

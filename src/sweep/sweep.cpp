@@ -15,6 +15,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sensing/bearing_noise.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -354,7 +355,7 @@ std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard) {
 // One run
 // ---------------------------------------------------------------------------
 
-RunRow run_one(const SweepSpec& spec, const RunSpec& run) {
+RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
   RunRow row;
   row.run_id = run.run_id;
   row.point = run.point;
@@ -367,8 +368,7 @@ RunRow run_one(const SweepSpec& spec, const RunSpec& run) {
   // Each run parses its own tree: yaml-cpp nodes are not shared between threads.
   Scenario sc = parse_scenario(YAML::Load(spec.base_text), o, spec.origin);
   sc.setup.output.record = false;
-  const RunResult r = Simulator(sc.setup).run();
-  const RunSummary& s = r.summary;
+  const RunSummary s = reference_only ? Simulator(sc.setup).run().summary : fast::simulate(sc.setup);
   row.status = to_string(s.status);
   row.rendezvous_reached = s.rendezvous_reached;
   row.success = s.status == RunStatus::kOk && s.rendezvous_at_end;
@@ -607,7 +607,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       if (k >= pending.size()) return;
       RunRow row;
       try {
-        row = run_one(spec, pending[k]);
+        row = run_one(spec, pending[k], options.reference_only);
       } catch (const std::exception& e) {
         std::lock_guard<std::mutex> g(lock);
         if (error.empty()) error = "run " + std::to_string(pending[k].run_id) + ": " + e.what();

@@ -41,6 +41,12 @@ void expect_agree(const RunSummary& fast, const RunSummary& ref) {
     EXPECT_NEAR(fast.peak_speed[i], ref.peak_speed[i], kTol) << "robot " << i;
     EXPECT_NEAR(fast.max_theta_hat_norm[i], ref.max_theta_hat_norm[i], kTol) << "robot " << i;
   }
+  ASSERT_EQ(fast.peak_linear_speed.size(), ref.peak_linear_speed.size());
+  ASSERT_EQ(fast.peak_angular_speed.size(), ref.peak_angular_speed.size());
+  for (std::size_t i = 0; i < ref.peak_linear_speed.size(); ++i) {
+    EXPECT_NEAR(fast.peak_linear_speed[i], ref.peak_linear_speed[i], kTol) << "robot " << i;
+    EXPECT_NEAR(fast.peak_angular_speed[i], ref.peak_angular_speed[i], kTol) << "robot " << i;
+  }
   ASSERT_EQ(fast.events.size(), ref.events.size());
   for (std::size_t k = 0; k < ref.events.size(); ++k) {
     EXPECT_EQ(fast.events[k].lost, ref.events[k].lost);

@@ -64,6 +64,8 @@ void expect_same_bits(const Outcome& a, const Outcome& b) {
     EXPECT_EQ(x.final_spread, y.final_spread);
     EXPECT_EQ(x.final_total_distance, y.final_total_distance);
     EXPECT_EQ(x.peak_speed, y.peak_speed);
+    EXPECT_EQ(x.peak_linear_speed, y.peak_linear_speed);
+    EXPECT_EQ(x.peak_angular_speed, y.peak_angular_speed);
     EXPECT_EQ(x.max_theta_hat_norm, y.max_theta_hat_norm);
     ASSERT_EQ(x.events.size(), y.events.size());
     for (std::size_t j = 0; j < x.events.size(); ++j) {

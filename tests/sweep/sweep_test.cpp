@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "rendezvous/fast/fast_simulator.hpp"
+
 #include "rendezvous/io/scenario.hpp"
 
 namespace rendezvous {
@@ -221,6 +223,50 @@ TEST(Sweep, ARunRedoneAloneFromItsRowReproducesTheRow) {
   EXPECT_EQ(csv_row(again), csv_row(row));
   EXPECT_EQ(sc.setup.realism.sensing.noise_std_deg, 5.0);
   EXPECT_EQ(sc.setup.realism.sensing.latency_s, 0.1);
+}
+
+TEST(Sweep, ScenariosInTheFastSubsetRunOnTheOptimisedEngineAndAgreeWithTheReference) {
+  // Experiment 1's law without realism: the fast engine's subset.
+  const char* const ideal = R"(
+name: ideal_sweep
+seed: 5
+team:
+  count: 5
+  model: {type: unicycle, preset: turtlebot3_burger}
+  initial:
+    random: {min: [-2, -2], max: [2, 2], heading: [-3.14, 3.14], min_separation: 0.8}
+graph: {type: ring}
+controller: {k_c: 5, gamma: 0.5}
+sensing: {delta: 0.6}
+integrator: {type: rk4, step: 0.001}
+simulation: {duration: 4}
+sweep:
+  seeds: 2
+  grid:
+    controller.k_c: [2, 5]
+)";
+  const SweepSpec spec = parse_sweep_text(ideal, {}, "ideal.yaml");
+  const Scenario sc = parse_scenario_text(ideal, {}, "ideal.yaml");
+  ASSERT_TRUE(fast::FastSimulator::supports(sc.setup).supported)
+      << fast::FastSimulator::supports(sc.setup).reason;
+  const std::vector<RunSpec> runs = expand_runs(spec);
+  ASSERT_EQ(runs.size(), 4u);
+  for (const RunSpec& run : runs) {
+    const RunRow f = run_one(spec, run), r = run_one(spec, run, true);
+    EXPECT_EQ(f.status, r.status);
+    EXPECT_EQ(f.success, r.success);
+    EXPECT_EQ(f.rendezvous_reached, r.rendezvous_reached);
+    ASSERT_EQ(f.rendezvous_time.has_value(), r.rendezvous_time.has_value());
+    if (r.rendezvous_time) EXPECT_NEAR(*f.rendezvous_time, *r.rendezvous_time, 1e-12);
+    EXPECT_NEAR(f.final_spread, r.final_spread, 1e-9);
+    EXPECT_NEAR(f.final_total_distance, r.final_total_distance, 1e-9);
+    EXPECT_NEAR(f.peak_head_speed, r.peak_head_speed, 1e-9);
+    EXPECT_NEAR(f.peak_linear_speed, r.peak_linear_speed, 1e-9);
+    EXPECT_GT(r.peak_linear_speed, 0.0);
+    EXPECT_NEAR(f.peak_angular_speed, r.peak_angular_speed, 1e-9);
+    EXPECT_NEAR(f.max_theta_hat_norm, r.max_theta_hat_norm, 1e-9);
+    EXPECT_EQ(f.end_time, r.end_time);
+  }
 }
 
 TEST(Sweep, SummaryCountsSuccessAndPercentiles) {

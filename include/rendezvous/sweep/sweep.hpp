@@ -107,8 +107,11 @@ struct RunRow {
   std::string overrides;  ///< run_overrides() joined with ';'
 };
 
-/// Runs one sweep run with the reference Simulator (no time series kept).
-RunRow run_one(const SweepSpec& spec, const RunSpec& run);
+/// Runs one sweep run (no time series kept): on the optimised engine when the run's
+/// scenario is in its subset (rendezvous::fast::FastSimulator::supports), else, or
+/// with reference_only, on the reference Simulator. The two agree within the tests'
+/// 1e-9 (tests/fast, tests/sweep); the row does not say which ran.
+RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only = false);
 
 std::string csv_header(const std::vector<std::string>& grid_keys);
 std::string csv_row(const RunRow& row);
@@ -148,6 +151,7 @@ struct SweepOptions {
   int threads = 0;      ///< 0: all cores
   bool resume = false;  ///< continue an interrupted sweep in out_dir
   long max_runs = -1;   ///< stop after this many new runs (tests; -1 = all)
+  bool reference_only = false;  ///< every run on the reference Simulator (see run_one)
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): take no new runs
   /// Called after each finished run (under the writer lock) with done / total.
   std::function<void(long done, long total)> progress;
