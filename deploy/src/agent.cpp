@@ -164,15 +164,21 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
         std::to_string(core.neighbour_names().size()) + " a_ij=" + log_number(config.weight) + " k_c=" +
         log_number(ac.gains.k_c) + " gamma=" + log_number(ac.gains.gamma));
 
+  // The watchdog thread's status message. Filled under `mutex`, written to DDS and to
+  // the theta_hat file after it is released, so that a bearing callback never waits
+  // behind that I/O (it is on the pose -> cmd_vel path).
   rendezvous_msgs::msg::AgentStatus status;
   status.robot(robot);
-  auto publish_status = [&](const std::string& detail, double age) {
+  auto fill_status = [&](const std::string& detail, double age) {
     status.header().stamp(now_stamp());
     status.state(mode);
     status.detail(detail);
     status.theta_hat({state.theta_hat[0], state.theta_hat[1]});
     status.rejected_messages(rejected + undecodable->load());
     status.input_age(age);
+  };
+  auto publish_status = [&](const std::string& detail, double age) {
+    fill_status(detail, age);
     status_writer->write(&status);
   };
 
@@ -184,31 +190,39 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     next += period;
     sleep_unless_stopped(next - steady_seconds());
     if (stop_requested()) break;
-    std::lock_guard lock(mutex);
-    const double now = steady_seconds();
-    const double age = now - last_input;
-    if (age > ac.input_timeout) {
-      if (mode == kRunning) {
-        event("fault input_timeout age=" + log_number(age) + " -> zero velocity");
-        mode = kFaultInputTimeout;
-        publish_status("input_timeout", age);
+    bool send_status = false, persist = false;
+    Eigen::Vector2d theta_to_save = Eigen::Vector2d::Zero();
+    {
+      std::lock_guard lock(mutex);
+      const double now = steady_seconds();
+      const double age = now - last_input;
+      if (age > ac.input_timeout) {
+        if (mode == kRunning) {
+          event("fault input_timeout age=" + log_number(age) + " -> zero velocity");
+          mode = kFaultInputTimeout;
+          publish_status("input_timeout", age);
+        }
+        AgentCore::stop(state);
+        publish(Eigen::Vector2d::Zero(), now_stamp());  // safety: zero at the fixed watchdog rate
       }
-      AgentCore::stop(state);
-      publish(Eigen::Vector2d::Zero(), now_stamp());  // safety: zero at the fixed watchdog rate
+      if (const auto u = undecodable->load(); u != undecodable_reported) {
+        event("rejected_input reason=undecodable_payload count=" + std::to_string(u));
+        undecodable_reported = u;
+      }
+      if (now >= next_status) {
+        fill_status(mode == kRunning ? "ok" : (mode == kWaiting ? "waiting_for_inputs" : "input_timeout"),
+                    std::min(age, 1e9));
+        send_status = true;
+        next_status = now + 0.2;
+      }
+      if (ac.persist_theta_hat && now >= next_persist) {
+        theta_to_save = state.theta_hat;
+        persist = true;
+        next_persist = now + 0.5;
+      }
     }
-    if (const auto u = undecodable->load(); u != undecodable_reported) {
-      event("rejected_input reason=undecodable_payload count=" + std::to_string(u));
-      undecodable_reported = u;
-    }
-    if (now >= next_status) {
-      publish_status(mode == kRunning ? "ok" : (mode == kWaiting ? "waiting_for_inputs" : "input_timeout"),
-                     std::min(age, 1e9));
-      next_status = now + 0.2;
-    }
-    if (ac.persist_theta_hat && now >= next_persist) {
-      save_theta_hat(state_path, robot, state.theta_hat);
-      next_persist = now + 0.5;
-    }
+    if (send_status) status_writer->write(&status);
+    if (persist) save_theta_hat(state_path, robot, theta_to_save);
   }
   {
     std::lock_guard lock(mutex);
