@@ -10,7 +10,10 @@
 // fast_kernels.cpp (same formulas, same order, neighbours summed in increasing order
 // from 0), so its results are bit-identical to theirs. It is compiled twice (baseline
 // x86-64 and AVX-512F, both without FMA contraction) and picked at run time; both
-// builds give the same bits.
+// builds give the same bits. The AVX-512 object must not share any inline function
+// with other objects (the linker keeps one copy of each, which could then run on a
+// processor without AVX-512): what it uses is in unnamed namespaces, and
+// `nm lane_kernel_avx512.cpp.o` lists only lane_isa_avx512::lane_step as defined.
 
 #include <cstdint>
 

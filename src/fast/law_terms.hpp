@@ -6,7 +6,12 @@
 // operations in the same order and give the same bits. V is double or a GCC vector
 // of doubles; constants broadcast as V{} + c.
 
+// Every function here is always inlined, so no vector crosses a call boundary.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace rendezvous::fast::law {
+// Internal linkage, for the reason given in sincos_poly.hpp.
+namespace {
 
 #define RDV_LAW_INLINE [[gnu::always_inline]] inline
 
@@ -114,5 +119,7 @@ RDV_LAW_INLINE V rk4_stage(V y0, V& acc, V k, double c) {
 }
 
 #undef RDV_LAW_INLINE
+
+}  // namespace
 
 }  // namespace rendezvous::fast::law

@@ -5,6 +5,10 @@
 // the result does not depend on the vector width or the instruction set.
 
 namespace rendezvous::fast {
+// Internal linkage: the lane kernel's AVX-512 translation unit instantiates these too,
+// and a shared (COMDAT) copy could then carry AVX-512 code into callers built for the
+// baseline (see lane_kernel.hpp).
+namespace {
 
 /// sin and cos without branches (so loops over robots vectorise): Cody-Waite
 /// reduction by pi/2 in three parts, then the fdlibm kernels on [-pi/4, pi/4].
@@ -45,4 +49,5 @@ template <class V>
   c_out = neg_c ? -cc : cc;
 }
 
+}  // namespace
 }  // namespace rendezvous::fast
