@@ -37,3 +37,14 @@ if(TARGET rendezvous_cli)
   add_subdirectory(apps)
 endif()
 add_subdirectory(plots)
+
+# The lane kernel's AVX-512 object may define nothing shared but its entry point: a
+# shared inline function compiled there could be the copy the linker keeps for
+# baseline callers (src/fast/lane_kernel.hpp).
+find_program(RENDEZVOUS_NM nm)
+if(RENDEZVOUS_NM)
+  add_test(NAME fast.lane_kernel_avx512_object_defines_only_its_entry_point
+           COMMAND ${CMAKE_COMMAND} -DNM=${RENDEZVOUS_NM} "-DOBJECTS=$<TARGET_OBJECTS:rendezvous>"
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fast/check_avx512_symbols.cmake)
+  set_tests_properties(fast.lane_kernel_avx512_object_defines_only_its_entry_point PROPERTIES LABELS fast)
+endif()
