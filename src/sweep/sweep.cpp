@@ -10,6 +10,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <span>
 #include <sstream>
 #include <thread>
 
@@ -321,7 +322,7 @@ std::vector<std::string> RunSpec::run_overrides() const {
   std::vector<std::string> o = fixed;
   o.push_back("seed=" + std::to_string(seed));
   if (random_graph)
-    o.push_back("graph={type: random_connected, extra_edge_probability: " + fmt(*random_graph) +
+    o.push_back("graph={type: random, extra_edge_probability: " + fmt(*random_graph) +
                 "}");
   for (std::size_t a = 0; a < grid_keys.size(); ++a) o.push_back(grid_keys[a] + "=" + values[a]);
   return o;
@@ -355,7 +356,16 @@ std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard) {
 // One run
 // ---------------------------------------------------------------------------
 
-RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
+namespace {
+
+Scenario scenario_of(const SweepSpec& spec, const RunSpec& run) {
+  // Each run parses its own tree: yaml-cpp nodes are not shared between threads.
+  Scenario sc = parse_scenario(YAML::Load(spec.base_text), run.run_overrides(), spec.origin);
+  sc.setup.output.record = false;
+  return sc;
+}
+
+RunRow row_of(const RunSpec& run, const RunSummary& s, double wall_time) {
   RunRow row;
   row.run_id = run.run_id;
   row.point = run.point;
@@ -364,11 +374,6 @@ RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
   row.values = run.values;
   const std::vector<std::string> o = run.run_overrides();
   for (std::size_t k = 0; k < o.size(); ++k) row.overrides += (k ? ";" : "") + o[k];
-  const auto t0 = std::chrono::steady_clock::now();
-  // Each run parses its own tree: yaml-cpp nodes are not shared between threads.
-  Scenario sc = parse_scenario(YAML::Load(spec.base_text), o, spec.origin);
-  sc.setup.output.record = false;
-  const RunSummary s = reference_only ? Simulator(sc.setup).run().summary : fast::simulate(sc.setup);
   row.status = to_string(s.status);
   row.rendezvous_reached = s.rendezvous_reached;
   row.success = s.status == RunStatus::kOk && s.rendezvous_at_end;
@@ -383,9 +388,47 @@ RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
     row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
   row.sensing_disconnected = s.sensing_disconnected;
   row.end_time = s.end_time;
-  row.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.wall_time = wall_time;
   return row;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scenario sc = scenario_of(spec, run);
+  const RunSummary s = reference_only ? Simulator(sc.setup).run().summary : fast::simulate(sc.setup);
+  return row_of(run, s, seconds_since(t0));
+}
+
+std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
+                              bool reference_only) {
+  std::vector<RunRow> rows;
+  auto one_by_one = [&] {
+    rows.clear();
+    for (const RunSpec& r : runs) rows.push_back(run_one(spec, r, reference_only));
+    return rows;
+  };
+  if (reference_only || runs.size() < 2) return one_by_one();
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<SimulationSetup> setups;
+  for (const RunSpec& r : runs) {
+    setups.push_back(scenario_of(spec, r).setup);
+    if (!fast::FastSimulator::supports(setups.back()).supported) return one_by_one();
+  }
+  std::vector<RunSummary> sums;
+  try {
+    sums = fast::run_batch(setups);  // one thread: the sweep's workers are the parallelism
+  } catch (const InvalidArgument&) {
+    return one_by_one();  // not one team shape (e.g. a random graph per seed)
+  }
+  const double wall = seconds_since(t0) / static_cast<double>(runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) rows.push_back(row_of(runs[k], sums[k], wall));
+  return rows;
 }
 
 // ---------------------------------------------------------------------------
@@ -596,6 +639,12 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   std::atomic<std::size_t> next{0};
   long finished = outcome.resumed;
   std::string error;
+  int threads = options.threads > 0 ? options.threads
+                                    : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
+  // Chunks of up to kSweepChunk runs, small enough that every thread gets work.
+  const std::size_t chunk = std::max<std::size_t>(
+      1, std::min(kSweepChunk, (pending.size() + threads - 1) / static_cast<std::size_t>(threads)));
   auto worker = [&]() {
     for (;;) {
       if (options.stop && options.stop->load()) return;
@@ -603,32 +652,37 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
         std::lock_guard<std::mutex> g(lock);
         if (!error.empty()) return;
       }
-      const std::size_t k = next.fetch_add(1);
+      const std::size_t k = next.fetch_add(chunk);
       if (k >= pending.size()) return;
-      RunRow row;
+      const std::size_t e = std::min(pending.size(), k + chunk);
+      std::vector<RunRow> done_rows;
       try {
-        row = run_one(spec, pending[k], options.reference_only);
-      } catch (const std::exception& e) {
+        done_rows = run_chunk(spec, std::span<const RunSpec>(pending).subspan(k, e - k),
+                              options.reference_only);
+      } catch (const std::exception& ex) {
         std::lock_guard<std::mutex> g(lock);
-        if (error.empty()) error = "run " + std::to_string(pending[k].run_id) + ": " + e.what();
+        if (error.empty())
+          error = (e - k == 1 ? "run " + std::to_string(pending[k].run_id)
+                              : "runs " + std::to_string(pending[k].run_id) + ".." +
+                                    std::to_string(pending[e - 1].run_id)) +
+                  ": " + ex.what();
         return;
       }
       std::lock_guard<std::mutex> g(lock);
-      // The row first, then the journal entry: a kill in between redoes the run.
-      const std::string line = csv_row(row) + "\n";
-      std::fputs(line.c_str(), csv_out);
-      std::fflush(csv_out);
-      std::fprintf(journal_out, "done %ld\n", row.run_id);
-      std::fflush(journal_out);
-      rows.push_back(std::move(row));
-      ++finished;
-      ++outcome.ran;
-      if (options.progress) options.progress(finished, outcome.total);
+      for (RunRow& row : done_rows) {
+        // The row first, then the journal entry: a kill in between redoes the run.
+        const std::string line = csv_row(row) + "\n";
+        std::fputs(line.c_str(), csv_out);
+        std::fflush(csv_out);
+        std::fprintf(journal_out, "done %ld\n", row.run_id);
+        std::fflush(journal_out);
+        rows.push_back(std::move(row));
+        ++finished;
+        ++outcome.ran;
+        if (options.progress) options.progress(finished, outcome.total);
+      }
     }
   };
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
   std::vector<std::thread> pool;
   for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();

@@ -267,6 +267,27 @@ sweep:
     EXPECT_NEAR(f.max_theta_hat_norm, r.max_theta_hat_norm, 1e-9);
     EXPECT_EQ(f.end_time, r.end_time);
   }
+  // The same runs as one batch (run_chunk -> fast::run_batch): bit for bit the rows of
+  // the runs one by one, except the wall time.
+  const std::vector<RunRow> batch = run_chunk(spec, runs);
+  ASSERT_EQ(batch.size(), runs.size());
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    RunRow one = run_one(spec, runs[k]), b = batch[k];
+    one.wall_time = b.wall_time = 0.0;
+    EXPECT_EQ(csv_row(b), csv_row(one)) << "run " << k;
+  }
+  // Runs the batch cannot take together (here: different gains are fine, different
+  // graphs are not) fall back to one by one, with the same rows.
+  const SweepSpec mixed =
+      parse_sweep_text(ideal, {"sweep.random_graph={extra_edge_probability: 0.3}"}, "ideal.yaml");
+  const std::vector<RunSpec> mruns = expand_runs(mixed);
+  const std::vector<RunRow> mb = run_chunk(mixed, mruns);
+  ASSERT_EQ(mb.size(), mruns.size());
+  for (std::size_t k = 0; k < mruns.size(); ++k) {
+    RunRow one = run_one(mixed, mruns[k]), b = mb[k];
+    one.wall_time = b.wall_time = 0.0;
+    EXPECT_EQ(csv_row(b), csv_row(one)) << "run " << k;
+  }
 }
 
 TEST(Sweep, SummaryCountsSuccessAndPercentiles) {

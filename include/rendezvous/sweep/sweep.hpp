@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -112,6 +113,16 @@ struct RunRow {
 /// with reference_only, on the reference Simulator. The two agree within the tests'
 /// 1e-9 (tests/fast, tests/sweep); the row does not say which ran.
 RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only = false);
+
+/// Runs handed to one sweep worker at a time.
+inline constexpr std::size_t kSweepChunk = 32;
+
+/// run_one for consecutive runs. When all of them are in the optimised engine's
+/// subset and share one team shape (fast::run_batch's conditions), they run as one
+/// batch, whose results are bit-identical to running each alone; their wall_time is
+/// the batch's time divided by the number of runs. Otherwise run by run.
+std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
+                              bool reference_only = false);
 
 std::string csv_header(const std::vector<std::string>& grid_keys);
 std::string csv_row(const RunRow& row);
