@@ -11,6 +11,7 @@
 #include "experiment1.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/fast/spatial.hpp"
+#include "rendezvous/graph/generators.hpp"
 #include "rendezvous/sim/simulator.hpp"
 
 using namespace rendezvous;
@@ -122,6 +123,27 @@ BENCHMARK(BM_Swarm)
     ->Args({1000000, 2, 0})->Args({1000000, 2, 1})->Args({1000000, 1, 1})
     ->Args({100000, 2, 0})
     ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
+// Swarm graph generators: the symmetric k-nearest-neighbour graph (k = 6) and the
+// disc graph (mean degree 6) of N uniform planar points, core library.
+void BM_Generator(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const bool knn = state.range(1) == 0;
+  const fast::Swarm sw = fast::random_geometric_swarm(n, 6.0, 3);
+  Eigen::MatrixXd p(2, n);
+  for (int i = 0; i < n; ++i) p.col(i) << sw.x[i], sw.y[i];
+  const SensingGraph::Options loose{.allow_disconnected = true};
+  long edges = 0;
+  for (auto _ : state) {
+    const SensingGraph g = knn ? k_nearest(p, 6, 1.0, loose) : random_geometric(p, sw.radius, 1.0, loose);
+    edges = g.num_edges();
+  }
+  state.counters["edges"] = static_cast<double>(edges);
+  state.SetLabel(knn ? "k_nearest k=6" : "random_geometric degree 6");
+}
+BENCHMARK(BM_Generator)
+    ->ArgsProduct({{1000, 100000, 1000000}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

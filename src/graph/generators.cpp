@@ -174,17 +174,98 @@ SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k
           " points, got ", k);
   check_weight("k_nearest", weight);
 
+  // Cell grid on the first min(d, 3) coordinates with about max(2, k/2) points per
+  // cell. Each point searches shells of cells (Chebyshev rings R = 0, 1, ...) around
+  // its own until the k-th nearest candidate is closer than R cell sides: every point
+  // not yet seen is at least that far (its cell is R cells away in some coordinate,
+  // and the projection does not lengthen distances), so the result is exact,
+  // including the tie order. O(n k) for points of bounded density.
+  const int gd = static_cast<int>(std::min<Eigen::Index>(positions.rows(), 3));
+  std::array<double, 3> lo{0, 0, 0}, extent{0, 0, 0};
+  for (int d = 0; d < gd; ++d) {
+    lo[d] = positions.row(d).minCoeff();
+    extent[d] = positions.row(d).maxCoeff() - lo[d];
+    require(std::isfinite(extent[d]), "k_nearest: positions span too large a range");
+  }
+  const double per_cell = std::max(2.0, k / 2.0);
+  double side = 0.0;
+  std::array<bool, 3> active{false, false, false};
+  for (int d = 0; d < gd; ++d) active[d] = extent[d] > 0.0;
+  for (int pass = 0; pass < 3; ++pass) {  // dimensions thinner than a cell do not count
+    double volume = 1.0;
+    int dims = 0;
+    for (int d = 0; d < gd; ++d)
+      if (active[d]) {
+        volume *= extent[d];
+        ++dims;
+      }
+    side = dims == 0 ? 1.0 : std::pow(volume * per_cell / n, 1.0 / dims);
+    for (int d = 0; d < gd; ++d) active[d] = active[d] && extent[d] >= side;
+  }
+  if (!(side > 0.0) || !std::isfinite(side)) side = 1.0;
+  std::array<std::int64_t, 3> cells{1, 1, 1};
+  auto count_cells = [&] {
+    std::int64_t total = 1;
+    for (int d = 0; d < gd; ++d) {
+      cells[d] = std::min<std::int64_t>(static_cast<std::int64_t>(extent[d] / side) + 1, 1 << 20);
+      total *= cells[d];
+    }
+    return total;
+  };
+  while (count_cells() > 4 * static_cast<std::int64_t>(n) + 64) side *= 2.0;
+  auto cell_coord = [&](int p, int d) {
+    return std::min<std::int64_t>(cells[d] - 1,
+                                  static_cast<std::int64_t>((positions(d, p) - lo[d]) / side));
+  };
+  auto flat = [&](std::int64_t c0, std::int64_t c1, std::int64_t c2) {
+    return static_cast<std::size_t>(c0 + cells[0] * (c1 + cells[1] * c2));
+  };
+  const std::size_t num_cells = static_cast<std::size_t>(cells[0] * cells[1] * cells[2]);
+  std::vector<int> start(num_cells + 1, 0), items(static_cast<std::size_t>(n));
+  std::vector<std::array<std::int64_t, 3>> coord(static_cast<std::size_t>(n), {0, 0, 0});
+  for (int p = 0; p < n; ++p) {
+    for (int d = 0; d < gd; ++d) coord[p][d] = cell_coord(p, d);
+    ++start[flat(coord[p][0], coord[p][1], coord[p][2]) + 1];
+  }
+  for (std::size_t c = 0; c < num_cells; ++c) start[c + 1] += start[c];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int p = 0; p < n; ++p) items[fill[flat(coord[p][0], coord[p][1], coord[p][2])]++] = p;
+  }
+  const std::int64_t max_ring = std::max({cells[0], cells[1], cells[2]});
+
   std::vector<std::pair<int, int>> pairs;
   pairs.reserve(static_cast<std::size_t>(n) * static_cast<std::size_t>(k));
-  std::vector<std::pair<double, int>> candidates(static_cast<std::size_t>(n - 1));
+  std::vector<std::pair<double, int>> candidates;
   for (int i = 0; i < n; ++i) {
-    std::size_t c = 0;
-    for (int j = 0; j < n; ++j) {
-      if (j == i) continue;
-      candidates[c++] = {(positions.col(i) - positions.col(j)).squaredNorm(), j};
+    candidates.clear();
+    const auto& ci = coord[i];
+    for (std::int64_t R = 0;; ++R) {
+      std::array<std::int64_t, 3> a{0, 0, 0}, b{0, 0, 0};
+      for (int d = 0; d < gd; ++d) {
+        a[d] = std::max<std::int64_t>(0, ci[d] - R);
+        b[d] = std::min<std::int64_t>(cells[d] - 1, ci[d] + R);
+      }
+      for (std::int64_t z = a[2]; z <= b[2]; ++z)
+        for (std::int64_t y = a[1]; y <= b[1]; ++y)
+          for (std::int64_t x = a[0]; x <= b[0]; ++x) {
+            const std::int64_t cheb =
+                std::max({std::abs(x - ci[0]), std::abs(y - ci[1]), std::abs(z - ci[2])});
+            if (cheb != R) continue;  // an inner shell, already visited
+            const std::size_t c = flat(x, y, z);
+            for (int t = start[c]; t < start[c + 1]; ++t) {
+              const int j = items[t];
+              if (j != i) candidates.emplace_back((positions.col(i) - positions.col(j)).squaredNorm(), j);
+            }
+          }
+      if (static_cast<int>(candidates.size()) >= k) {
+        // Lexicographic (distance, index) order breaks ties by the smaller index.
+        std::nth_element(candidates.begin(), candidates.begin() + (k - 1), candidates.end());
+        const double reach = static_cast<double>(R) * side;
+        if (candidates[k - 1].first < reach * reach) break;
+      }
+      if (R >= max_ring) break;  // every point has been seen
     }
-    // Lexicographic (distance, index) order breaks ties by the smaller index.
-    std::nth_element(candidates.begin(), candidates.begin() + (k - 1), candidates.end());
     for (int r = 0; r < k; ++r) {
       const int j = candidates[r].second;
       pairs.emplace_back(std::min(i, j), std::max(i, j));

@@ -210,6 +210,39 @@ TEST(Generators, KNearestMatchesBruteForce) {
   }
 }
 
+TEST(Generators, KNearestCellSearchMatchesBruteForceOnHardLayouts) {
+  // The shell search against the full sort: integer lattices (ties everywhere),
+  // clusters far apart (most cells empty), a thin strip, points in R^4 (grid on
+  // the first three coordinates) and coincident points.
+  std::vector<std::pair<std::string, Eigen::MatrixXd>> cases;
+  {
+    Eigen::MatrixXd p(2, 400);
+    for (int c = 0; c < 400; ++c) p.col(c) << c % 20, c / 20;
+    cases.emplace_back("2-D lattice", p);
+    Eigen::MatrixXd q(3, 343);
+    for (int c = 0; c < 343; ++c) q.col(c) << c % 7, (c / 7) % 7, c / 49;
+    cases.emplace_back("3-D lattice", q);
+  }
+  {
+    Eigen::MatrixXd p = random_points(2, 600, 3);
+    for (int c = 0; c < 300; ++c) p.col(c).array() += 1000.0;
+    cases.emplace_back("two clusters", p);
+    Eigen::MatrixXd q = random_points(2, 500, 4);
+    q.row(1) *= 1e-6;
+    cases.emplace_back("thin strip", q);
+    cases.emplace_back("R^4", random_points(4, 500, 5));
+    Eigen::MatrixXd r = random_points(2, 300, 6);
+    for (int c = 0; c < 300; c += 3) r.col(c) = r.col(0);
+    cases.emplace_back("coincident points", r);
+    cases.emplace_back("uniform 3000", random_points(2, 3000, 7, 50.0));
+  }
+  for (const auto& [name, p] : cases)
+    for (int k : {1, 3, 6, 17}) {
+      const SensingGraph g = k_nearest(p, k, 1.0, kAllowDisconnected);
+      EXPECT_EQ(sorted_pairs(g), brute_k_nearest(p, k)) << name << ", k = " << k;
+    }
+}
+
 TEST(Generators, KNearestBreaksTiesByIndex) {
   // Points 0..4 on a line at x = 0, 1, -1, 2, -2: from node 0, nodes 1 and 2
   // tie at distance 1, and with k = 1 the smaller index, 1, wins.

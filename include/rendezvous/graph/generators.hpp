@@ -41,7 +41,10 @@ SensingGraph random_connected(int n, double extra_edge_probability, std::uint64_
 /// edge (i, j) when j is among the k nearest points to i, or i among the k
 /// nearest to j. Distance ties are broken by the smaller index. Requires
 /// d >= 1, n >= 2, 1 <= k <= n - 1 and finite positions. Throws when the
-/// result is disconnected unless options.allow_disconnected. O(n^2) time.
+/// result is disconnected unless options.allow_disconnected. Exact, by a search of
+/// growing shells in a cell grid on the first min(d, 3) coordinates: O(n k) time for
+/// points of bounded density (10^6 uniform planar points with k = 6: 1.9 s,
+/// bench/README.md).
 SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k,
                        double weight = 1.0, SensingGraph::Options options = {});
 
