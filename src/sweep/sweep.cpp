@@ -398,36 +398,49 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
+namespace {
+RunSummary simulate_one(const SimulationSetup& setup, bool reference_only) {
+  return reference_only ? Simulator(setup).run().summary : fast::simulate(setup);
+}
+}  // namespace
+
 RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
   const auto t0 = std::chrono::steady_clock::now();
   const Scenario sc = scenario_of(spec, run);
-  const RunSummary s = reference_only ? Simulator(sc.setup).run().summary : fast::simulate(sc.setup);
-  return row_of(run, s, seconds_since(t0));
+  return row_of(run, simulate_one(sc.setup, reference_only), seconds_since(t0));
 }
 
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
                               bool reference_only) {
-  std::vector<RunRow> rows;
-  auto one_by_one = [&] {
-    rows.clear();
-    for (const RunSpec& r : runs) rows.push_back(run_one(spec, r, reference_only));
-    return rows;
-  };
-  if (reference_only || runs.size() < 2) return one_by_one();
-  const auto t0 = std::chrono::steady_clock::now();
+  // Every scenario is parsed once, whichever way the runs then go.
   std::vector<SimulationSetup> setups;
+  std::vector<double> parse_time;
+  bool batch = !reference_only && runs.size() >= 2;
   for (const RunSpec& r : runs) {
+    const auto t0 = std::chrono::steady_clock::now();
     setups.push_back(scenario_of(spec, r).setup);
-    if (!fast::FastSimulator::supports(setups.back()).supported) return one_by_one();
+    parse_time.push_back(seconds_since(t0));
+    batch = batch && fast::FastSimulator::supports(setups.back()).supported;
   }
-  std::vector<RunSummary> sums;
-  try {
-    sums = fast::run_batch(setups);  // one thread: the sweep's workers are the parallelism
-  } catch (const InvalidArgument&) {
-    return one_by_one();  // not one team shape (e.g. a random graph per seed)
+  std::vector<RunRow> rows;
+  if (batch) {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      // One thread: the sweep's workers are the parallelism.
+      const std::vector<RunSummary> sums = fast::run_batch(setups);
+      const double each = seconds_since(t0) / static_cast<double>(runs.size());
+      for (std::size_t k = 0; k < runs.size(); ++k)
+        rows.push_back(row_of(runs[k], sums[k], parse_time[k] + each));
+      return rows;
+    } catch (const InvalidArgument&) {
+      // not one team shape (e.g. a random graph per seed): one by one below
+    }
   }
-  const double wall = seconds_since(t0) / static_cast<double>(runs.size());
-  for (std::size_t k = 0; k < runs.size(); ++k) rows.push_back(row_of(runs[k], sums[k], wall));
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const RunSummary sum = simulate_one(setups[k], reference_only);
+    rows.push_back(row_of(runs[k], sum, parse_time[k] + seconds_since(t0)));
+  }
   return rows;
 }
 

@@ -120,7 +120,8 @@ inline constexpr std::size_t kSweepChunk = 32;
 /// run_one for consecutive runs. When all of them are in the optimised engine's
 /// subset and share one team shape (fast::run_batch's conditions), they run as one
 /// batch, whose results are bit-identical to running each alone; their wall_time is
-/// the batch's time divided by the number of runs. Otherwise run by run.
+/// the run's own parse time plus the batch's time divided by the number of runs.
+/// Otherwise run by run. Each scenario is parsed once either way.
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
                               bool reference_only = false);
 
