@@ -36,14 +36,16 @@ target_include_directories(rendezvous PUBLIC
 target_link_libraries(rendezvous PUBLIC Eigen3::Eigen)
 target_compile_options(rendezvous PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(rendezvous PROPERTIES POSITION_INDEPENDENT_CODE ON)
-# The lane kernel is built twice and picked at run time (src/fast/lane_kernel.hpp):
-# no FMA contraction in either build, so both give the same bits; sqrt without errno
-# so that it vectorises. (-mfma only because Eigen's headers demand it beside -mavx512f;
-# with contraction off no FMA is generated.)
-set_source_files_properties(
-  ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp
-  ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
+# The engine's kernels give the same bits on every instruction set: no FMA
+# contraction anywhere in src/fast (the kernels' FMAs are explicit, src/fast/mul_add.hpp),
+# and sqrt without errno so that it vectorises. The lane kernel is built three times
+# and picked at run time (src/fast/lane_kernel.hpp); fast_kernels.cpp has x86-64-v3
+# clones of its entry points.
+file(GLOB RENDEZVOUS_FAST_SOURCES ${PROJECT_SOURCE_DIR}/src/fast/*.cpp)
+set_source_files_properties(${RENDEZVOUS_FAST_SOURCES}
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_v3.cpp
+  APPEND PROPERTY COMPILE_OPTIONS "-mavx2;-mfma")
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
   APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 

@@ -38,13 +38,13 @@ if(TARGET rendezvous_cli)
 endif()
 add_subdirectory(plots)
 
-# The lane kernel's AVX-512 object may define nothing shared but its entry point: a
-# shared inline function compiled there could be the copy the linker keeps for
-# baseline callers (src/fast/lane_kernel.hpp).
+# The lane kernel's x86-64-v3 and AVX-512 objects may define nothing shared but their
+# entry points: a shared inline function compiled there could be the copy the linker
+# keeps for baseline callers (src/fast/lane_kernel.hpp).
 find_program(RENDEZVOUS_NM nm)
 if(RENDEZVOUS_NM)
-  add_test(NAME fast.lane_kernel_avx512_object_defines_only_its_entry_point
+  add_test(NAME fast.lane_kernel_isa_objects_define_only_their_entry_points
            COMMAND ${CMAKE_COMMAND} -DNM=${RENDEZVOUS_NM} "-DOBJECTS=$<TARGET_OBJECTS:rendezvous>"
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fast/check_avx512_symbols.cmake)
-  set_tests_properties(fast.lane_kernel_avx512_object_defines_only_its_entry_point PROPERTIES LABELS fast)
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/fast/check_isa_symbols.cmake)
+  set_tests_properties(fast.lane_kernel_isa_objects_define_only_their_entry_points PROPERTIES LABELS fast)
 endif()

@@ -195,6 +195,7 @@ struct FastEngine::Impl {
   // The lane kernel (lanes == true): the teams' state lives in lt between the sync
   // points below; st holds it only after lanes_out().
   bool lanes = false;
+  int isa = 0;  // the lane kernel's build (lane_isa_resolve)
   LaneGraph lg;
   LaneParams lp;
   std::vector<LaneTeam> lt;
@@ -409,6 +410,7 @@ void FastEngine::Impl::build() {
   require(O.lane_kernel != 1 || fits, "fast: lane_kernel = 1 needs a team of at most ", kLanes,
           " robots and ", kLaneMaxEdges, " edges, got ", n, " and ", E_team);
   lanes = fits && O.lane_kernel != 0;
+  if (lanes) isa = lane_isa_resolve(O.lane_isa);
   if (lanes) build_lanes();
 }
 
@@ -510,6 +512,8 @@ void FastEngine::Impl::lanes_in() {
       for (int c = 0; c < 2 * D; ++c) tm.kin[c][p] = st.kin[static_cast<std::size_t>(i) * 2 * D + c];
       tm.trig[0][p] = st.trig[i];
       tm.trig[1][p] = st.trig[R + i];
+      tm.base[0][p] = st.base[i];
+      tm.base[1][p] = st.base[R + i];
       tm.peak[p] = st.peak[i];
       tm.thmax[p] = st.thmax[i];
       tm.peak_v[p] = st.peak_v[i];
@@ -527,7 +531,7 @@ void FastEngine::Impl::lanes_in() {
 void FastEngine::Impl::lane_pass(double h) {
   auto body = [&](int tid) {
     const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
-    lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, O.baseline_isa);
+    lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, isa);
     auto bits = [](std::uint32_t x) {
       long c = 0;
       for (; x; x &= x - 1) ++c;

@@ -15,10 +15,11 @@ constexpr int kChunk = 64;
 #pragma GCC diagnostic ignored "-Wpsabi"
 
 // Explicit SIMD with GCC vector extensions: 4 doubles per lane group. Lowered to two
-// SSE2 operations on baseline x86-64, to one AVX2 operation in the "avx2" clones of
-// the entry points below. No FMA is enabled anywhere, so every lane does exactly the
-// IEEE operations of the scalar code (W = 1) and results do not depend on which
-// robots share a vector (hence on the thread partition).
+// SSE2 operations on baseline x86-64, to one AVX2 operation in the x86-64-v3 clones
+// of the entry points below. The only FMAs are the explicit mul_add calls (this file
+// is compiled with -ffp-contract=off), so every lane does exactly the IEEE operations
+// of the scalar code (W = 1) and results do not depend on which robots share a
+// vector (hence on the thread partition) or on the instruction set.
 using V4 = double __attribute__((vector_size(32)));
 using M4 = long long __attribute__((vector_size(32)));
 constexpr int kW = 4;
@@ -100,7 +101,7 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   for (int c = 0; c < D; ++c) {
     dx[c] = pick<V>(kin + c, J) - pick<V>(kin + c, I);
     rel[c] = pick<V>(kin + D + c, J) - pick<V>(kin + D + c, I);
-    d2 += dx[c] * dx[c];
+    d2 = mul_add(dx[c], dx[c], d2);
   }
   const V dist = vsqrt(d2);
   V on;
@@ -119,7 +120,7 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       for (int w = 0; w < W; ++w) on[w] = (s.mode[e + w] & 1) ? 1.0 : 0.0;
   }
   V ag[D], agd[D];
-  law::edge_terms<V, D>(dx, rel, dist, on, load<V>(s.w + e), ag, agd);
+  law::edge_terms<V, D>(dx, rel, d2, dist, on, load<V>(s.w + e), ag, agd);
   double* __restrict eg = s.eg + static_cast<std::size_t>(e) * KS;
   for (int c = 0; c < D; ++c) {
     if constexpr (W == 1) {
@@ -159,8 +160,8 @@ RDV_INLINE void gather(const Soa& s, int a, int b, double (*qr)[kChunk], double 
       const double* __restrict x = eg + static_cast<std::size_t>(en >> 1) * KS;
       const double sgn = static_cast<double>(1 - 2 * (en & 1));  // g_ji = -g_ij, no branch
       for (int c = 0; c < D; ++c) {
-        r[c] += sgn * x[c];
-        rd[c] += sgn * x[D + c];
+        r[c] = mul_add(sgn, x[c], r[c]);
+        rd[c] = mul_add(sgn, x[D + c], rd[c]);
       }
     }
     if (s.zero_force) {
@@ -198,6 +199,7 @@ struct Ptrs {
   double* acc;
   double* kin;
   double* trig;
+  double* base;
   const double *m, *I, *l, *kc, *gam, *inv_m, *inv_I;
   double *peak, *thmax, *peak_v, *peak_w;
   int R;
@@ -206,7 +208,7 @@ struct Ptrs {
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
   return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
-          s.trig.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
+          s.trig.data(), s.base.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
           s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.bound,      s.gravity,
           s.estimate_b};
 }
@@ -253,11 +255,18 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
                     load<V>(&s.kc[i]), load<V>(&s.gam[i]), load<V>(&s.inv_m[i]),
                     load<V>(&s.inv_I[i]), kx);
+  const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : load<V>(&s.acc[2 * R + i]), kx[2], c);
   V out[7];
   rk_lanes<V, Stage, 7>(s, i, kx, c, dst, out);
   // kinematics (11)-(12) of the new state
   V sn2, cs2, kn[4];
-  sincos_poly(out[2], sn2, cs2);
+  law::stage_trig(load<V>(&s.base[i]), load<V>(&s.base[R + i]), dphi, out[2], sn2, cs2);
+  if constexpr (Stage == 3) {
+    V bs, bc;
+    sincos_poly(out[2], bs, bc);
+    store(&s.base[i], bs);
+    store(&s.base[R + i], bc);
+  }
   store(&s.trig[i], sn2);
   store(&s.trig[R + i], cs2);
   law::unicycle_kinematics(out, sn2, cs2, li, kn);
@@ -339,7 +348,7 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &base, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
                         &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
@@ -347,7 +356,7 @@ std::size_t Soa::bytes() const {
   return b;
 }
 
-#define RDV_CLONES __attribute__((target_clones("avx2", "default")))
+#define RDV_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 
 RDV_CLONES void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
   if (e1 <= e0) return;
@@ -398,8 +407,8 @@ void kinematics_all(ModelKind kind, Soa& s) {
       const double x[5] = {s.y[i], s.y[R + i], s.y[2 * R + i], s.y[3 * R + i], s.y[4 * R + i]};
       double sn, cs;
       sincos_poly(x[2], sn, cs);
-      s.trig[i] = sn;
-      s.trig[R + i] = cs;
+      s.trig[i] = s.base[i] = sn;
+      s.trig[R + i] = s.base[R + i] = cs;
       law::unicycle_kinematics(x, sn, cs, s.l[i], &s.kin[static_cast<std::size_t>(i) * 4]);
     } else {
       for (int c = 0; c < s.D; ++c) {

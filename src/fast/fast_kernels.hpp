@@ -23,6 +23,7 @@ struct Soa {
   /// a_ij g_ij (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
   std::vector<double> kin;
   std::vector<double> trig;                  // 2 * R: sin, cos of the unicycle's stage heading
+  std::vector<double> base;                  // 2 * R: sin, cos of its heading in y
   std::vector<double> m, I, l, kc, gam;      // R (I holds b for a point mass)
   std::vector<double> inv_m, inv_I;          // R: 1 / m, 1 / I
   std::vector<double> peak, thmax;           // R: max |qd|^2, max |theta_hat|^2
@@ -38,6 +39,7 @@ struct Soa {
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     kin.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
+    base.assign(static_cast<std::size_t>(2) * R, 0.0);
     for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
       v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);

@@ -1,5 +1,7 @@
 #include "lane_kernel.hpp"
 
+#include "rendezvous/error.hpp"
+
 namespace rendezvous::fast {
 
 bool lane_kernel_fits(ModelKind kind, int robots, int edges) {
@@ -7,11 +9,23 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges) {
          2 * num_dofs(kind) + 2 <= kLaneStates;
 }
 
+int lane_isa_resolve(int isa) {
+  static const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool avx512 = v3 && __builtin_cpu_supports("avx512f");
+  if (isa < 0) return avx512 ? 2 : v3 ? 1 : 0;
+  require(isa <= 2, "fast: lane_isa must be -1, 0, 1 or 2, got ", isa);
+  require(isa != 1 || v3, "fast: lane_isa = 1 needs AVX2 and FMA, which this processor lacks");
+  require(isa != 2 || avx512, "fast: lane_isa = 2 needs AVX-512F, which this processor lacks");
+  return isa;
+}
+
 void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h, bool baseline) {
-  static const bool avx512 = __builtin_cpu_supports("avx512f");
-  if (avx512 && !baseline) lane_isa_avx512::lane_step(g, p, teams, count, cur, h);
-  else lane_isa_base::lane_step(g, p, teams, count, cur, h);
+               double h, int isa) {
+  switch (isa < 0 ? lane_isa_resolve(isa) : isa) {
+    case 2: lane_isa_avx512::lane_step(g, p, teams, count, cur, h); break;
+    case 1: lane_isa_v3::lane_step(g, p, teams, count, cur, h); break;
+    default: lane_isa_base::lane_step(g, p, teams, count, cur, h); break;
+  }
 }
 
 }  // namespace rendezvous::fast

@@ -8,12 +8,13 @@
 //
 // It performs, lane by lane, exactly the IEEE operations of the general kernels in
 // fast_kernels.cpp (same formulas, same order, neighbours summed in increasing order
-// from 0), so its results are bit-identical to theirs. It is compiled twice (baseline
-// x86-64 and AVX-512F, both without FMA contraction) and picked at run time; both
-// builds give the same bits. The AVX-512 object must not share any inline function
-// with other objects (the linker keeps one copy of each, which could then run on a
-// processor without AVX-512): what it uses is in unnamed namespaces, and
-// `nm lane_kernel_avx512.cpp.o` lists only lane_isa_avx512::lane_step as defined.
+// from 0), so its results are bit-identical to theirs. It is compiled three times
+// (baseline x86-64, x86-64-v3 and AVX-512F, all without FMA contraction: the only
+// FMAs are mul_add's, correctly rounded in hardware and in software alike) and picked
+// at run time; every build gives the same bits. The v3 and AVX-512 objects must not
+// share any inline function with other objects (the linker keeps one copy of each,
+// which could then run on a processor without those instructions): what they use is
+// in unnamed namespaces, and `nm` lists only their lane_step as defined.
 
 #include <cstdint>
 
@@ -63,6 +64,7 @@ struct alignas(64) LaneTeam {
   double acc[kLaneStates][kLanes]; ///< RK4 sum of the stage derivatives
   double kin[6][kLanes];           ///< q (D components) then qd of the current stage state
   double trig[2][kLanes];          ///< sin, cos of the unicycle's stage heading
+  double base[2][kLanes];          ///< sin, cos of the unicycle's heading in x[cur]
   double eg[6][kLaneEdgeGroups][kLanes];  ///< a_ij g_ij (D) then a_ij gd_ij (D) per edge
   double on[kLaneEdgeGroups][kLanes];     ///< 1 for an active edge (22), else 0
   double m[kLanes], I[kLanes], l[kLanes], kc[kLanes], gam[kLanes];  ///< I holds b for a point mass
@@ -79,11 +81,19 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 
 /// One RK4 step of length h for `count` teams: x[1 - cur] from x[cur], the edge modes decided at
 /// y (mode, last_mode), tracking at y, kin and trig of yn, and `bad`.
-/// `baseline` forces the baseline x86-64 build (tests compare the two builds).
+/// `isa` picks the build as FastOptions::lane_isa (-1: the best available).
 void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h, bool baseline = false);
+               double h, int isa = -1);
+
+/// The build lane_step runs for `isa` (FastOptions::lane_isa) on this processor: 0, 1
+/// or 2. Throws InvalidArgument when the processor lacks the instruction set.
+int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
+void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+               double h);
+}
+namespace lane_isa_v3 {
 void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
                double h);
 }

@@ -51,15 +51,15 @@ RDV_INLINE V pick(const double (*table)[kLanes], M idx) {
 template <int D, int EG, bool Decide>
 RDV_INLINE void edges(const LaneGraph& g, LaneTeam& t, double delta) {
   V q[2 * D];
-  for (int c = 0; c < 2 * D; ++c) q[c] = ld(t.kin[c]);
-  for (int e = 0; e < EG; ++e) {
+    for (int c = 0; c < 2 * D; ++c) q[c] = ld(t.kin[c]);
+    for (int e = 0; e < EG; ++e) {
     const M I = ldm(g.ei[e]), J = ldm(g.ej[e]);
     V dx[D], rel[D];
     V d2 = splat(0.0);
-    for (int c = 0; c < D; ++c) {
+        for (int c = 0; c < D; ++c) {
       dx[c] = perm(q[c], J) - perm(q[c], I);
       rel[c] = perm(q[D + c], J) - perm(q[D + c], I);
-      d2 += dx[c] * dx[c];
+      d2 = mul_add(dx[c], dx[c], d2);
     }
     const V dist = vsqrt(d2);
     V on;
@@ -70,8 +70,8 @@ RDV_INLINE void edges(const LaneGraph& g, LaneTeam& t, double delta) {
       on = ld(t.on[e]);
     }
     V ag[D], agd[D];
-    law::edge_terms<V, D>(dx, rel, dist, on, ld(g.w[e]), ag, agd);
-    for (int c = 0; c < D; ++c) {
+    law::edge_terms<V, D>(dx, rel, d2, dist, on, ld(g.w[e]), ag, agd);
+        for (int c = 0; c < D; ++c) {
       st(t.eg[c][e], ag[c]);
       st(t.eg[D + c][e], agd[c]);
     }
@@ -82,16 +82,16 @@ RDV_INLINE void edges(const LaneGraph& g, LaneTeam& t, double delta) {
 template <int D, int EG>
 RDV_INLINE void sums(const LaneGraph& g, const LaneTeam& t, bool zero_force, V* qr, V* qdr,
                      V& keep) {
-  for (int c = 0; c < D; ++c) qr[c] = qdr[c] = splat(0.0);
+    for (int c = 0; c < D; ++c) qr[c] = qdr[c] = splat(0.0);
   V na = splat(0.0);
   for (int k = 0; k < g.K; ++k) {
     const M idx = ldm(g.slot[k]);
     const V sg = ld(g.sgn[k]);
-    for (int c = 0; c < D; ++c) {
-      qr[c] += sg * pick<EG>(t.eg[c], idx);
-      qdr[c] += sg * pick<EG>(t.eg[D + c], idx);
+        for (int c = 0; c < D; ++c) {
+      qr[c] = mul_add(sg, pick<EG>(t.eg[c], idx), qr[c]);
+      qdr[c] = mul_add(sg, pick<EG>(t.eg[D + c], idx), qdr[c]);
     }
-    if (zero_force) na += pick<EG>(t.on, idx);
+    na += pick<EG>(t.on, idx);  // (off the dependency chain: no branch)
   }
   // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
   keep = zero_force ? (na == 0.0 ? splat(0.0) : splat(1.0)) : splat(1.0);
@@ -100,7 +100,7 @@ RDV_INLINE void sums(const LaneGraph& g, const LaneTeam& t, bool zero_force, V* 
 /// The RK4 stage update of rk_lanes(): running sum in acc, next stage state in out.
 template <int Stage, int N>
 RDV_INLINE void rk(LaneTeam& t, int cur, const V* kx, double c, V* out) {
-  for (int cc = 0; cc < N; ++cc) {
+    for (int cc = 0; cc < N; ++cc) {
     V acc = Stage == 0 ? V{} : ld(t.acc[cc]);
     out[cc] = law::rk4_stage<Stage>(ld(t.x[cur][cc]), acc, kx[cc], c);
     if constexpr (Stage < 3) st(t.acc[cc], acc);
@@ -111,10 +111,10 @@ RDV_INLINE void rk(LaneTeam& t, int cur, const V* kx, double c, V* out) {
 template <int N>
 RDV_INLINE void check(const LaneGraph& g, LaneTeam& t, const V* out, double bound) {
   V viol = splat(0.0);
-  for (int cc = 0; cc < N; ++cc) viol += vabs(out[cc]) <= bound ? splat(0.0) : splat(1.0);
+    for (int cc = 0; cc < N; ++cc) viol += vabs(out[cc]) <= bound ? splat(0.0) : splat(1.0);
   viol *= ld(g.valid);
   double any = 0.0;
-  for (int w = 0; w < kLanes; ++w) any += viol[w];
+    for (int w = 0; w < kLanes; ++w) any += viol[w];
   t.bad = any > 0.0;
 }
 
@@ -139,14 +139,21 @@ RDV_INLINE void unicycle(const LaneGraph& g, const LaneParams& p, LaneTeam& t, i
   V kx[7];
   law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, kp, ld(t.kc), ld(t.gam),
                     ld(t.inv_m), ld(t.inv_I), kx);
+  const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : ld(t.acc[2]), kx[2], c);
   V out[7];
   rk<Stage, 7>(t, cur, kx, c, out);
   V sn2, cs2, kin[4];
-  sincos_poly(out[2], sn2, cs2);
+  law::stage_trig(ld(t.base[0]), ld(t.base[1]), dphi, out[2], sn2, cs2);
+  if constexpr (Stage == 3) {
+    V bs, bc;
+    sincos_poly(out[2], bs, bc);
+    st(t.base[0], bs);
+    st(t.base[1], bc);
+  }
   law::unicycle_kinematics(out, sn2, cs2, li, kin);
   st(t.trig[0], sn2);
   st(t.trig[1], cs2);
-  for (int cc = 0; cc < 4; ++cc) st(t.kin[cc], kin[cc]);
+    for (int cc = 0; cc < 4; ++cc) st(t.kin[cc], kin[cc]);
   if constexpr (Stage == 3) check<7>(g, t, out, p.bound);
 }
 
@@ -156,11 +163,11 @@ RDV_INLINE void point_mass(const LaneGraph& g, const LaneParams& p, LaneTeam& t,
   constexpr int S = 2 * D + 2;
   const double(*src)[kLanes] = Stage == 0 ? t.x[cur] : t.ys;
   V v[D];
-  for (int cc = 0; cc < D; ++cc) v[cc] = ld(src[D + cc]);
+    for (int cc = 0; cc < D; ++cc) v[cc] = ld(src[D + cc]);
   const V t0 = ld(src[2 * D]), t1 = ld(src[2 * D + 1]);
   if constexpr (Stage == 0) {
     V sp = splat(0.0);
-    for (int cc = 0; cc < D; ++cc) sp += v[cc] * v[cc];
+        for (int cc = 0; cc < D; ++cc) sp += v[cc] * v[cc];
     st(t.peak, vmax(ld(t.peak), sp));
     st(t.thmax, vmax(ld(t.thmax), t0 * t0 + t1 * t1));
   }
@@ -171,58 +178,77 @@ RDV_INLINE void point_mass(const LaneGraph& g, const LaneParams& p, LaneTeam& t,
                             p.estimate_b, kx);
   V out[S];
   rk<Stage, S>(t, cur, kx, c, out);
-  for (int cc = 0; cc < 2 * D; ++cc) st(t.kin[cc], out[cc]);
+    for (int cc = 0; cc < 2 * D; ++cc) st(t.kin[cc], out[cc]);
   if constexpr (Stage == 3) check<S>(g, t, out, p.bound);
 }
 
-template <int EG, int Stage>
+template <int EG, int Stage, ModelKind Kind>
 RDV_INLINE void node(const LaneGraph& g, const LaneParams& p, LaneTeam& t, int cur, double c) {
-  switch (p.kind) {
-    case ModelKind::kUnicycle: unicycle<EG, Stage>(g, p, t, cur, c); break;
-    case ModelKind::kPointMass2: point_mass<2, EG, Stage>(g, p, t, cur, c); break;
-    default: point_mass<3, EG, Stage>(g, p, t, cur, c); break;
-  }
+  if constexpr (Kind == ModelKind::kUnicycle) unicycle<EG, Stage>(g, p, t, cur, c);
+  else if constexpr (Kind == ModelKind::kPointMass2) point_mass<2, EG, Stage>(g, p, t, cur, c);
+  else point_mass<3, EG, Stage>(g, p, t, cur, c);
 }
 
-template <int EG, int Stage>
+/// One RK4 stage of `count` teams. G > 0 fixes count at compile time and the model is a
+/// template argument, so the stage has no branch and the compiler keeps what one stage
+/// stores and the next one loads in registers (G = 1 is a lone run, whose step is one
+/// dependency chain from end to end).
+template <int EG, int Stage, int G, ModelKind Kind>
 RDV_INLINE void stage(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count,
                       int cur, double c) {
+  if constexpr (G > 0) count = G;
+  constexpr int D = Kind == ModelKind::kPointMass3 ? 3 : 2;
   // Edges of every team, then the robots of every team: the teams' dependency chains
   // are independent, so the processor overlaps them.
-  for (int k = 0; k < count; ++k) {
-    if (p.kind == ModelKind::kPointMass3) edges<3, EG, Stage == 0>(g, teams[k], p.delta);
-    else edges<2, EG, Stage == 0>(g, teams[k], p.delta);
-  }
-  for (int k = 0; k < count; ++k) node<EG, Stage>(g, p, teams[k], cur, c);
+  for (int k = 0; k < count; ++k) edges<D, EG, Stage == 0>(g, teams[k], p.delta);
+  for (int k = 0; k < count; ++k) node<EG, Stage, Kind>(g, p, teams[k], cur, c);
 }
 
-template <int EG>
-void step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h) {
-  constexpr int kGroup = 4;  // teams in flight together (their data stays in L1)
-  for (int k0 = 0; k0 < count; k0 += kGroup) {
-    LaneTeam* grp = teams + k0;
-    const int cnt = count - k0 < kGroup ? count - k0 : kGroup;
-    stage<EG, 0>(g, p, grp, cnt, cur, 0.5 * h);
-    stage<EG, 1>(g, p, grp, cnt, cur, 0.5 * h);
-    stage<EG, 2>(g, p, grp, cnt, cur, h);
-    stage<EG, 3>(g, p, grp, cnt, cur, h / 6.0);
-    for (int k = 0; k < cnt; ++k) {
-      LaneTeam& t = grp[k];
-      std::uint32_t bits = 0;
-      for (int e = 0; e < g.E; ++e)
-        bits |= (t.on[e / kLanes][e % kLanes] != 0.0 ? 1u : 0u) << e;
-      t.last_mode = t.mode;
-      t.mode = bits;
-    }
+/// One RK4 step of the teams of one group, in flight together (their data stays in L1).
+template <int EG, int G, ModelKind Kind>
+RDV_INLINE void group(const LaneGraph& g, const LaneParams& p, LaneTeam* grp, int cnt, int cur,
+                      double h) {
+  if constexpr (G > 0) cnt = G;
+  stage<EG, 0, G, Kind>(g, p, grp, cnt, cur, 0.5 * h);
+  stage<EG, 1, G, Kind>(g, p, grp, cnt, cur, 0.5 * h);
+  stage<EG, 2, G, Kind>(g, p, grp, cnt, cur, h);
+  stage<EG, 3, G, Kind>(g, p, grp, cnt, cur, h / 6.0);
+  for (int k = 0; k < cnt; ++k) {
+    LaneTeam& t = grp[k];
+    std::uint32_t bits = 0;
+    for (int e = 0; e < g.E; ++e) bits |= (t.on[e / kLanes][e % kLanes] != 0.0 ? 1u : 0u) << e;
+    t.last_mode = t.mode;
+    t.mode = bits;
   }
+}
+
+template <int EG, ModelKind Kind>
+void step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h) {
+  constexpr int kGroup = 4;  // teams in flight together
+  int k0 = 0;
+  for (; k0 + kGroup <= count; k0 += kGroup)
+    group<EG, kGroup, Kind>(g, p, teams + k0, kGroup, cur, h);
+  const int rest = count - k0;
+  if (rest == 1) group<EG, 1, Kind>(g, p, teams + k0, 1, cur, h);
+  else if (rest > 1) group<EG, 0, Kind>(g, p, teams + k0, rest, cur, h);
+}
+
+template <ModelKind Kind>
+void step_kind(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+               double h) {
+  if (g.EG == 1) step<1, Kind>(g, p, teams, count, cur, h);
+  else step<2, Kind>(g, p, teams, count, cur, h);
 }
 
 }  // namespace
 
 void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
                double h) {
-  if (g.EG == 1) step<1>(g, p, teams, count, cur, h);
-  else step<2>(g, p, teams, count, cur, h);
+  switch (p.kind) {
+    case ModelKind::kUnicycle: step_kind<ModelKind::kUnicycle>(g, p, teams, count, cur, h); break;
+    case ModelKind::kPointMass2: step_kind<ModelKind::kPointMass2>(g, p, teams, count, cur, h); break;
+    default: step_kind<ModelKind::kPointMass3>(g, p, teams, count, cur, h); break;
+  }
 }
 
 }  // namespace rendezvous::fast::RDV_LANE_NS

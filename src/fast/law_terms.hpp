@@ -9,74 +9,125 @@
 // Every function here is always inlined, so no vector crosses a call boundary.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
+#include "mul_add.hpp"
+#include "sincos_poly.hpp"
+
 namespace rendezvous::fast::law {
 // Internal linkage, for the reason given in sincos_poly.hpp.
 namespace {
 
+
 #define RDV_LAW_INLINE [[gnu::always_inline]] inline
 
 /// Practical bearing (22) and bearing rate of an edge from its lower end i to its
-/// upper end j: dx = q_j - q_i, rel = qd_j - qd_i, dist = |dx|, on = 1 when the edge
-/// is active (|dx| > delta) else 0, weight = a_ij. Writes the products of (5):
-/// ag = a_ij g_ij and agd = a_ij (I - g g^T) rel / |dx|. An inactive edge divides by 1
-/// and is multiplied by 0, so coincident robots give zeros, not NaN.
+/// upper end j: dx = q_j - q_i, rel = qd_j - qd_i, d2 = |dx|^2, dist = |dx|, on = 1 when
+/// the edge is active (|dx| > delta) else 0, weight = a_ij. Writes the products of (5):
+/// ag = a_ij g_ij = a_ij dx / |dx| and
+/// agd = a_ij (I - g g^T) rel / |dx| = a_ij (rel - dx (dx . rel) / |dx|^2) / |dx|.
+/// The second form leaves only one multiply after 1 / |dx| on the path from rel.
+/// An inactive edge divides by 1 and is multiplied by 0, so coincident robots give
+/// zeros, not NaN.
 template <class V, int D>
-RDV_LAW_INLINE void edge_terms(const V* dx, const V* rel, V dist, V on, V weight, V* ag, V* agd) {
-  const V inv = 1.0 / (on != 0.0 ? dist : V{} + 1.0);
-  V gg[D];
-  V dot = V{};
+RDV_LAW_INLINE void edge_terms(const V* dx, const V* rel, V d2, V dist, V on, V weight, V* ag,
+                               V* agd) {
+  const V one = V{} + 1.0;
+  const V inv = 1.0 / (on != 0.0 ? dist : one);
+  const V inv2 = 1.0 / (on != 0.0 ? d2 : one);
+  V dr = V{};
+  for (int c = 0; c < D; ++c) dr = mul_add(dx[c], rel[c], dr);  // dx . rel
+  const V t = dr * inv2;
+  const V ai = (weight * on) * inv;
   for (int c = 0; c < D; ++c) {
-    gg[c] = dx[c] * inv;  // (22)
-    dot += gg[c] * rel[c];
-  }
-  const V a = weight * on;
-  for (int c = 0; c < D; ++c) {
-    ag[c] = a * gg[c];
-    agd[c] = a * ((rel[c] - gg[c] * dot) * inv);
+    ag[c] = dx[c] * ai;                        // (22)
+    agd[c] = mul_add(-dx[c], t, rel[c]) * ai;  // d/dt of (22)
   }
 }
 
 /// (12): the head-point velocity qd = [c v - l s omega, s v + l c omega].
 template <class V>
 RDV_LAW_INLINE void unicycle_qd(V sn, V cs, V v, V w, V l, V& qd0, V& qd1) {
-  qd0 = cs * v - l * sn * w;
-  qd1 = sn * v + l * cs * w;
+  qd0 = mul_add(cs, v, (-l * sn) * w);
+  qd1 = mul_add(sn, v, (l * cs) * w);
 }
 
 /// Section IV under law (4)-(5): the derivative kx = [x_o', y_o', phi', v', omega',
 /// theta_hat'] of one unicycle from its state (v, w, theta_hat t0, t1, heading sin and
 /// cos), its head offset l, the sums (5) r = qd_r, a = qdd_r, keep (0 freezes it) and
 /// its gains and 1/m, 1/I.
+///
+/// The regressor (20) (a = qdd_r, b = qd_r, a3 = phi, b3 = omega; NOTES items 2 and 4)
+/// factors as Y = R(phi) diag(alpha, beta) with [alpha, beta] = R(phi)^T e and
+/// e = qdd_r + omega [qd_r,y, -qd_r,x]. With J^{-T} = diag(1, l) R(phi)^T (NOTES item 5)
+/// the law is computed in the robot's frame:
+///   u = diag(1, l) keep (R^T (-k_c s + qd_r) + diag(alpha, beta) theta_hat)      (4)
+///   theta_hat' = -gamma keep diag(alpha, beta) R^T s,  s = qd - qd_r              (4)-(5)
+/// which is (4) term by term, with fewer operations on the path from qd_r to u.
 template <class V>
 RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V qd1,
                                  const V* r, const V* a, V keep, V k_c, V gamma, V inv_m,
                                  V inv_I, V* kx) {
   const V s0 = qd0 - r[0], s1 = qd1 - r[1];  // (5)
-  // (20) with a = qdd_r, b = qd_r, a3 = phi, b3 = omega (NOTES items 2 and 4)
-  const V e1 = a[0] + r[1] * w, e2 = a[1] - r[0] * w;
-  const V Y00 = e1 * cs * cs + e2 * sn * cs, Y01 = e1 * sn * sn - e2 * sn * cs;
-  const V Y10 = e1 * sn * cs + e2 * sn * sn, Y11 = -e1 * sn * cs + e2 * cs * cs;
-  // (4): tau = -k_c s + qd_r + Y theta_hat, theta_hat_dot = -gamma Y^T s
-  const V nk = -k_c, ng = -gamma;
-  const V tau0 = keep * ((nk * s0 + r[0]) + (Y00 * t0 + Y01 * t1));
-  const V tau1 = keep * ((nk * s1 + r[1]) + (Y10 * t0 + Y11 * t1));
-  // u = J^{-T} tau (NOTES item 5), then (9)-(10)
-  const V u0 = cs * tau0 + sn * tau1, u1 = l * (-sn * tau0 + cs * tau1);
+  const V e1 = mul_add(r[1], w, a[0]), e2 = mul_add(-r[0], w, a[1]);
+  const V al = mul_add(e1, cs, e2 * sn), be = mul_add(e2, cs, -(e1 * sn));
+  const V nk = -k_c;
+  const V A0 = mul_add(nk, s0, r[0]), A1 = mul_add(nk, s1, r[1]);
+  const V B0 = mul_add(cs, A0, sn * A1), B1 = mul_add(cs, A1, -(sn * A0));
+  const V sr0 = mul_add(cs, s0, sn * s1), sr1 = mul_add(cs, s1, -(sn * s0));
+  const V kg = keep * -gamma;
   kx[0] = v * cs;
   kx[1] = v * sn;
   kx[2] = w;
-  kx[3] = u0 * inv_m;
-  kx[4] = u1 * inv_I;
-  kx[5] = keep * (ng * (Y00 * s0 + Y10 * s1));
-  kx[6] = keep * (ng * (Y01 * s0 + Y11 * s1));
+  kx[3] = mul_add(al, t0, B0) * (keep * inv_m);        // (9)
+  kx[4] = mul_add(be, t1, B1) * (keep * (l * inv_I));  // (10)
+  kx[5] = (al * sr0) * kg;
+  kx[6] = (be * sr1) * kg;
 }
 
 /// (11)-(12): head point q and its velocity qd of a unicycle state x (sn, cs of x[2]).
 template <class V>
 RDV_LAW_INLINE void unicycle_kinematics(const V* x, V sn, V cs, V l, V* kin) {
-  kin[0] = x[0] + l * cs;
-  kin[1] = x[1] + l * sn;
+  kin[0] = mul_add(l, cs, x[0]);
+  kin[1] = mul_add(l, sn, x[1]);
   unicycle_qd(sn, cs, x[3], x[4], l, kin[2], kin[3]);
+}
+
+/// The largest lane of x (no NaN lanes), by halving shuffles and one extraction.
+template <class V>
+RDV_LAW_INLINE double lane_max(V x) {
+  constexpr int W = static_cast<int>(sizeof(V) / sizeof(double));
+  auto vmax = [](V a, V b) { return a < b ? b : a; };
+  if constexpr (W == 1) {
+    return x;
+  } else if constexpr (W == 2) {
+    return vmax(x, __builtin_shufflevector(x, x, 1, 0))[0];
+  } else if constexpr (W == 4) {
+    x = vmax(x, __builtin_shufflevector(x, x, 2, 3, 0, 1));
+    return vmax(x, __builtin_shufflevector(x, x, 1, 0, 3, 2))[0];
+  } else {
+    static_assert(W == 8);
+    x = vmax(x, __builtin_shufflevector(x, x, 4, 5, 6, 7, 0, 1, 2, 3));
+    x = vmax(x, __builtin_shufflevector(x, x, 2, 3, 0, 1, 6, 7, 4, 5));
+    return vmax(x, __builtin_shufflevector(x, x, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+  }
+}
+
+/// sin and cos of a unicycle's stage heading phi = phi_n + delta from those of its
+/// heading phi_n at the step's start (bs, bc): by angle addition where |delta| <= 1/16,
+/// lane by lane, else by sincos_poly(phi). The angle addition is off the step's
+/// dependency chain: delta = c omega is known when the stage starts.
+template <class V>
+RDV_LAW_INLINE void stage_trig(V bs, V bc, V delta, V phi, V& sn, V& cs) {
+  sincos_add(bs, bc, delta, sn, cs);
+  constexpr double kSmall = 0.0625;
+  // Lane by lane, so a lane's result does not depend on the lanes beside it (a NaN
+  // lane keeps the angle addition's NaN).
+  const auto big = (delta < 0.0 ? -delta : delta) > kSmall;
+  if (lane_max(big ? V{} + 1.0 : V{}) > 0.0) [[unlikely]] {
+    V fs, fc;
+    sincos_poly(phi, fs, fc);
+    sn = big ? fs : sn;
+    cs = big ? fc : cs;
+  }
 }
 
 /// A point mass in R^D (M = m I, C = 0, G = m g e_D + b qd) under law (4)-(5):
@@ -87,13 +138,13 @@ RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* 
   const V nk = -k_c, ng = -gamma;
   V dot0 = V{}, dot1 = V{};
   for (int c = 0; c < D; ++c) {
-    const V sc = v[c] - r[c];                                        // (5)
-    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                // Y column of m
-    const V y1 = eb * v[c];                                          // Y column of b
-    const V tau = keep * ((nk * sc + r[c]) + (y0 * t0 + y1 * t1));  // (4)
-    dot0 += y0 * sc;
-    dot1 += y1 * sc;
-    const V G = b * v[c] + (c == D - 1 ? m * gravity : V{});
+    const V sc = v[c] - r[c];                                             // (5)
+    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                     // Y column of m
+    const V y1 = eb * v[c];                                               // Y column of b
+    const V tau = keep * (mul_add(nk, sc, r[c]) + mul_add(y0, t0, y1 * t1));  // (4)
+    dot0 = mul_add(y0, sc, dot0);
+    dot1 = mul_add(y1, sc, dot1);
+    const V G = c == D - 1 ? mul_add(b, v[c], m * gravity) : b * v[c];
     kx[c] = v[c];
     kx[D + c] = (tau - G) / m;  // (1)
   }
@@ -103,19 +154,27 @@ RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* 
 
 /// Classical RK4, stage `Stage` for one component: acc carries the weighted sum of
 /// the stage derivatives; returns the next stage state (or the step's end at stage 3).
-/// c is h/2, h/2, h, h/6 (stage_coef), in the reference's operation order
-/// (src/sim/integrators.cpp).
+/// c is h/2, h/2, h, h/6 (stage_coef).
 template <int Stage, class V>
 RDV_LAW_INLINE V rk4_stage(V y0, V& acc, V k, double c) {
+  const V cv = V{} + c;
   if constexpr (Stage == 0) {
     acc = k;
-    return y0 + c * k;
+    return mul_add(cv, k, y0);
   } else if constexpr (Stage < 3) {
-    acc = acc + 2.0 * k;
-    return y0 + c * k;
+    acc = mul_add(V{} + 2.0, k, acc);
+    return mul_add(cv, k, y0);
   } else {
-    return y0 + c * (acc + k);
+    return mul_add(cv, acc + k, y0);
   }
+}
+
+/// The increment over the step's start that rk4_stage adds (before its rounding):
+/// c k, or c (acc + k) at stage 3, with acc the sum before this stage.
+template <int Stage, class V>
+RDV_LAW_INLINE V rk4_delta(V acc, V k, double c) {
+  if constexpr (Stage < 3) return (V{} + c) * k;
+  else return (V{} + c) * (acc + k);
 }
 
 #undef RDV_LAW_INLINE

@@ -4,6 +4,8 @@
 // double or a GCC vector of doubles; every lane does the same IEEE operations, so
 // the result does not depend on the vector width or the instruction set.
 
+#include "mul_add.hpp"
+
 namespace rendezvous::fast {
 // Internal linkage: the lane kernel's AVX-512 translation unit instantiates these too,
 // and a shared (COMDAT) copy could then carry AVX-512 code into callers built for the
@@ -47,6 +49,24 @@ template <class V>
   const auto neg_c = (kq > zero + 0.5) | (kq < zero - 1.5);
   s_out = neg_s ? -ss : ss;
   c_out = neg_c ? -cc : cc;
+}
+
+/// sin and cos of x + d from s = sin x and c = cos x, for |d| <= 1/16: Taylor
+/// polynomials of d to degree 9 (sin) and 8 (cos), whose truncation is below 3e-19,
+/// then the angle-addition formulas arranged as s + (s (cos d - 1) + c sin d).
+template <class V>
+[[gnu::always_inline]] inline void sincos_add(V s, V c, V d, V& s_out, V& c_out) {
+  const V z = d * d;
+  const V sd = mul_add(d * z, mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 362880.0,
+                                                            V{} - 1.0 / 5040.0),
+                                                 V{} + 1.0 / 120.0),
+                                      V{} - 1.0 / 6.0),
+                       d);  // sin d
+  const V cm = z * mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 40320.0, V{} - 1.0 / 720.0),
+                                      V{} + 1.0 / 24.0),
+                           V{} - 0.5);  // cos d - 1
+  s_out = s + mul_add(s, cm, c * sd);
+  c_out = c + mul_add(c, cm, -(s * sd));
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // same engine: bit for bit on shipped scenarios and on constructed teams that
 // exercise its cases (one or two edge vectors, missing neighbour slots, the
 // zero-force policy, point masses in 2-D and 3-D, batches, relocation events,
-// divergence), and its baseline build against its AVX-512 build.
+// divergence), and every build (baseline, x86-64-v3, AVX-512) against the others.
 
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -30,10 +31,10 @@ struct Outcome {
   std::vector<RunSummary> summary;
 };
 
-Outcome run(const FastProblem& p, int lanes, bool baseline = false) {
+Outcome run(const FastProblem& p, int lanes, int isa = -1) {
   FastOptions o;
   o.lane_kernel = lanes;
-  o.baseline_isa = baseline;
+  o.lane_isa = isa;
   FastEngine e(p, o);
   e.run();
   Outcome out;
@@ -46,8 +47,14 @@ void expect_same_bits(const Outcome& a, const Outcome& b) {
   ASSERT_EQ(a.state.size(), b.state.size());
   for (std::size_t i = 0; i < a.state.size(); ++i) {
     ASSERT_EQ(a.state[i].size(), b.state[i].size());
-    EXPECT_EQ(std::memcmp(a.state[i].data(), b.state[i].data(), a.state[i].size() * sizeof(double)), 0)
-        << "robot " << i << ": x[0] " << a.state[i][0] << " vs " << b.state[i][0];
+    for (std::size_t c = 0; c < a.state[i].size(); ++c) {
+      const double u = a.state[i][c], v = b.state[i][c];
+      // Two NaNs match: which operand's payload an FMA passes on depends on the
+      // instruction form the compiler picks, and IEEE 754 leaves it open.
+      if (std::isnan(u) && std::isnan(v)) continue;
+      EXPECT_EQ(std::memcmp(&u, &v, sizeof u), 0)
+          << "robot " << i << ": x[" << c << "] " << u << " vs " << v;
+    }
   }
   ASSERT_EQ(a.summary.size(), b.summary.size());
   for (std::size_t k = 0; k < a.summary.size(); ++k) {
@@ -174,12 +181,34 @@ TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
   expect_same_bits(lanes, general);
 }
 
-TEST(LaneKernel, BaselineBuildGivesTheSameBitsAsTheAvx512Build) {
-  if (!__builtin_cpu_supports("avx512f")) GTEST_SKIP() << "this processor has no AVX-512F";
+TEST(LaneKernel, EveryBuildGivesTheSameBits) {
+  // Baseline (FMA in software) against the x86-64-v3 and AVX-512 builds, where present.
   const FastProblem p = shipped("experiment2", 30.0);
-  expect_same_bits(run(p, 1, true), run(p, 1, false));
   const FastProblem q = team(8, ModelKind::kPointMass2, false, 3.0, 5);
-  expect_same_bits(run(q, 1, true), run(q, 1, false));
+  const Outcome pb = run(p, 1, 0), qb = run(q, 1, 0);
+  int builds = 0;
+  for (int isa : {1, 2}) {
+    if (isa == 1 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) continue;
+    if (isa == 2 && !__builtin_cpu_supports("avx512f")) continue;
+    ++builds;
+    SCOPED_TRACE("lane_isa " + std::to_string(isa));
+    expect_same_bits(pb, run(p, 1, isa));
+    expect_same_bits(qb, run(q, 1, isa));
+  }
+  if (builds == 0) GTEST_SKIP() << "this processor has neither AVX2+FMA nor AVX-512F";
+}
+
+TEST(LaneKernel, UnknownInstructionSetIsAnError) {
+  const FastProblem p = team(6, ModelKind::kUnicycle, false, 1.0, 1);
+  FastOptions o;
+  o.lane_isa = 3;
+  try {
+    FastEngine e(p, o);
+    FAIL() << "no error";
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("lane_isa must be -1, 0, 1 or 2, got 3"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(LaneKernel, RequiredButTheTeamDoesNotFitIsAnError) {

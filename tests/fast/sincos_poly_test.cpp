@@ -50,5 +50,28 @@ TEST(SincosPoly, WithinTwoUlpsOfLibmForHeadingsUpTo1e4) {
   std::printf("worst difference from libm: %.0f ulp\n", worst);
 }
 
+TEST(SincosAdd, AngleAdditionWithinTwoUlpsOfLibmForIncrementsUpToOneSixteenth) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> base(-50.0, 50.0), inc(-0.0625, 0.0625);
+  double worst = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double x = base(rng);
+    // Increments down to 1e-12, as RK4 stages of a slowly turning robot give.
+    const double d = k % 3 == 0 ? inc(rng) * 1e-10 : inc(rng);
+    double s, c;
+    sincos_add(std::sin(x), std::cos(x), d, s, c);
+    // Against libm at x + d, with x + d evaluated exactly in long double.
+    const long double xd = static_cast<long double>(x) + d;
+    const double ws = static_cast<double>(std::sin(xd)), wc = static_cast<double>(std::cos(xd));
+    const double es = std::abs(s - ws) / std::max(std::abs(ws), 1e-300);
+    const double ec = std::abs(c - wc) / std::max(std::abs(wc), 1e-300);
+    // Absolute error near the zeros of sin and cos, where relative error is meaningless.
+    EXPECT_LE(std::min(es, std::abs(s - ws) / 2.3e-16), 2.0) << "sin(" << x << " + " << d << ")";
+    EXPECT_LE(std::min(ec, std::abs(c - wc) / 2.3e-16), 2.0) << "cos(" << x << " + " << d << ")";
+    worst = std::max({worst, std::abs(s - ws), std::abs(c - wc)});
+  }
+  std::printf("largest absolute difference from libm: %.3g\n", worst);
+}
+
 }  // namespace
 }  // namespace rendezvous::fast

@@ -94,9 +94,11 @@ struct FastOptions {
   /// (the general kernels); 1: required (the constructor throws when the team does not
   /// fit). Both kernels give the same bits.
   int lane_kernel = -1;
-  /// Run the baseline x86-64 build of the lane kernel even on an AVX-512 processor
-  /// (tests check that both builds give the same bits).
-  bool baseline_isa = false;
+  /// The build of the lane kernel to run: -1 the best the processor supports; 0
+  /// baseline x86-64 (FMA in software: slow); 1 x86-64-v3 (AVX2 and FMA); 2 AVX-512F.
+  /// Every build gives the same bits (tests compare them). Asking for an instruction set
+  /// the processor lacks throws.
+  int lane_isa = -1;
 };
 
 }  // namespace rendezvous::fast
