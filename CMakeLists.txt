@@ -39,12 +39,13 @@ set_target_properties(rendezvous PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The engine's kernels give the same bits on every instruction set: no FMA
 # contraction anywhere in src/fast (the kernels' FMAs are explicit, src/fast/mul_add.hpp),
 # and sqrt without errno so that it vectorises. The lane kernel is built three times
-# and picked at run time (src/fast/lane_kernel.hpp); fast_kernels.cpp has x86-64-v3
-# clones of its entry points.
+# and picked at run time (src/fast/lane_kernel.hpp), the general kernels twice
+# (fast_kernels_base.cpp, fast_kernels_v3.cpp).
 file(GLOB RENDEZVOUS_FAST_SOURCES ${PROJECT_SOURCE_DIR}/src/fast/*.cpp)
 set_source_files_properties(${RENDEZVOUS_FAST_SOURCES}
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_v3.cpp
+                    ${PROJECT_SOURCE_DIR}/src/fast/fast_kernels_v3.cpp
   APPEND PROPERTY COMPILE_OPTIONS "-mavx2;-mfma")
 set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
   APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")

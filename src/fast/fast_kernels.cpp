@@ -7,344 +7,33 @@
 #include <limits>
 
 namespace rendezvous::fast {
+
+namespace kernel_isa_base {
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
+}  // namespace kernel_isa_base
+namespace kernel_isa_v3 {
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
+}  // namespace kernel_isa_v3
+
 namespace {
-
-constexpr int kChunk = 64;
-
-// The V4 helpers are always inlined: no vector crosses a call boundary.
-#pragma GCC diagnostic ignored "-Wpsabi"
-
-// Explicit SIMD with GCC vector extensions: 4 doubles per lane group. Lowered to two
-// SSE2 operations on baseline x86-64, to one AVX2 operation in the x86-64-v3 clones
-// of the entry points below. The only FMAs are the explicit mul_add calls (this file
-// is compiled with -ffp-contract=off), so every lane does exactly the IEEE operations
-// of the scalar code (W = 1) and results do not depend on which robots share a
-// vector (hence on the thread partition) or on the instruction set.
-using V4 = double __attribute__((vector_size(32)));
-using M4 = long long __attribute__((vector_size(32)));
-constexpr int kW = 4;
-
-#define RDV_INLINE [[gnu::always_inline]] inline
-
-template <class V> RDV_INLINE V load(const double* p);
-template <> RDV_INLINE double load<double>(const double* p) { return *p; }
-template <> RDV_INLINE V4 load<V4>(const double* p) {
-  V4 v;
-  __builtin_memcpy(&v, p, sizeof v);
-  return v;
+/// x86-64-v3 (AVX2 and FMA) when the processor has it. Both builds give the same bits.
+bool use_v3() {
+  static const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  return v3;
 }
-RDV_INLINE void store(double* p, double v) { *p = v; }
-RDV_INLINE void store(double* p, V4 v) { __builtin_memcpy(p, &v, sizeof v); }
-RDV_INLINE double vsqrt(double x) { return std::sqrt(x); }
-using V2 = double __attribute__((vector_size(16)));
-RDV_INLINE V4 vsqrt(V4 x) {
-  // two SSE2 sqrtpd (no errno, so no branch); IEEE sqrt, the same bits as std::sqrt
-  const V2 lo = __builtin_ia32_sqrtpd(__builtin_shufflevector(x, x, 0, 1));
-  const V2 hi = __builtin_ia32_sqrtpd(__builtin_shufflevector(x, x, 2, 3));
-  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3);
-}
-RDV_INLINE double vabs(double x) { return std::abs(x); }
-RDV_INLINE V4 vabs(V4 x) {
-  const M4 sign = {~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)};
-  return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & sign);
-}
-template <class V> RDV_INLINE V splat(double x) {
-  if constexpr (sizeof(V) == sizeof(double)) return x;
-  else return V{x, x, x, x};
-}
-RDV_INLINE double vmax(double a, double b) { return std::max(a, b); }
-RDV_INLINE V4 vmax(V4 a, V4 b) { return a < b ? b : a; }
-/// 1 where |x| <= bound (false for NaN), else 0.
-RDV_INLINE double within(double x, double bound) { return vabs(x) <= bound ? 0.0 : 1.0; }
-RDV_INLINE V4 within(V4 x, double bound) {
-  return vabs(x) <= splat<V4>(bound) ? splat<V4>(0.0) : splat<V4>(1.0);
-}
-/// base[idx[0]], ..., base[idx[W-1]]
-template <class V> RDV_INLINE V pick(const double* base, const int* idx) {
-  if constexpr (sizeof(V) == sizeof(double)) return base[idx[0]];
-  else return V{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
-}
-/// Transposed store of K values for W robots into kin (robot stride K).
-template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
-  if constexpr (sizeof(V) == sizeof(double)) {
-    for (int c = 0; c < K; ++c) dst[c] = v[c];
-  } else {
-    for (int w = 0; w < 4; ++w)
-      for (int c = 0; c < K; ++c) dst[w * K + c] = v[c][w];
-  }
-}
-RDV_INLINE double hsum(double x) { return x; }
-RDV_INLINE double hsum(V4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
-
-/// Bearing and rate of the W edges starting at e (W = 1 or 4 lanes).
-struct EPtrs {
-  const double* kin;
-  const int *ei, *ej;
-  const double* w;
-  double* eg;
-  std::uint8_t* mode;
-  double delta;
-};
-
-template <class V, int D, bool Decide>
-RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
-  constexpr int W = sizeof(V) / sizeof(double);
-  constexpr int KS = 2 * D;
-  const double* __restrict kin = s.kin;
-  int I[W], J[W];
-  for (int w = 0; w < W; ++w) {
-    I[w] = s.ei[e + w] * KS;
-    J[w] = s.ej[e + w] * KS;
-  }
-  V dx[D], rel[D];
-  V d2 = splat<V>(0.0);
-  for (int c = 0; c < D; ++c) {
-    dx[c] = pick<V>(kin + c, J) - pick<V>(kin + c, I);
-    rel[c] = pick<V>(kin + D + c, J) - pick<V>(kin + D + c, I);
-    d2 = mul_add(dx[c], dx[c], d2);
-  }
-  const V dist = vsqrt(d2);
-  V on;
-  if constexpr (Decide) {
-    on = dist > splat<V>(s.delta) ? splat<V>(1.0) : splat<V>(0.0);  // (22): |q_j - q_i| > delta
-    for (int w = 0; w < W; ++w) {
-      const std::uint8_t m = s.mode[e + w];
-      double onw;
-      if constexpr (W == 1) onw = on;
-      else onw = on[w];
-      s.mode[e + w] = static_cast<std::uint8_t>((onw != 0.0 ? 1 : 0) | ((m & 1) << 1));
-    }
-  } else {
-    if constexpr (W == 1) on = (s.mode[e] & 1) ? 1.0 : 0.0;
-    else
-      for (int w = 0; w < W; ++w) on[w] = (s.mode[e + w] & 1) ? 1.0 : 0.0;
-  }
-  V ag[D], agd[D];
-  law::edge_terms<V, D>(dx, rel, d2, dist, on, load<V>(s.w + e), ag, agd);
-  double* __restrict eg = s.eg + static_cast<std::size_t>(e) * KS;
-  for (int c = 0; c < D; ++c) {
-    if constexpr (W == 1) {
-      eg[c] = ag[c];
-      eg[D + c] = agd[c];
-    } else {
-      for (int w = 0; w < W; ++w) {
-        eg[w * KS + c] = ag[c][w];
-        eg[w * KS + D + c] = agd[c][w];
-      }
-    }
-  }
-}
-
-template <int D, bool Decide>
-RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
-  const EPtrs s{soa.kin.data(), soa.ei.data(), soa.ej.data(), soa.w.data(),
-                soa.eg.data(),  soa.mode.data(), soa.delta};
-  int e = e0;
-  for (; e + kW <= e1; e += kW) edge_lanes<V4, D, Decide>(s, e);
-  for (; e < e1; ++e) edge_lanes<double, D, Decide>(s, e);
-}
-
-/// (5): qd_r = sum_j a_ij g_ij and qdd_r = sum_j a_ij gd_ij over N_i in CSR order
-/// (sorted by neighbour), g_ji = -g_ij read from the one stored copy.
-template <int D>
-RDV_INLINE void gather(const Soa& s, int a, int b, double (*qr)[kChunk], double (*qdr)[kChunk],
-            double* keep) {
-  constexpr int KS = 2 * D;
-  const double* __restrict eg = s.eg.data();
-  for (int i = a; i < b; ++i) {
-    const int k = i - a;
-    double r[D] = {}, rd[D] = {};
-    int na = 1;
-    for (int p = s.row[i]; p < s.row[i + 1]; ++p) {
-      const int en = s.ent[p];
-      const double* __restrict x = eg + static_cast<std::size_t>(en >> 1) * KS;
-      const double sgn = static_cast<double>(1 - 2 * (en & 1));  // g_ji = -g_ij, no branch
-      for (int c = 0; c < D; ++c) {
-        r[c] = mul_add(sgn, x[c], r[c]);
-        rd[c] = mul_add(sgn, x[D + c], rd[c]);
-      }
-    }
-    if (s.zero_force) {
-      na = 0;
-      for (int p = s.row[i]; p < s.row[i + 1]; ++p) na += s.mode[s.ent[p] >> 1] & 1;
-    }
-    for (int c = 0; c < D; ++c) {
-      qr[c][k] = r[c];
-      qdr[c][k] = rd[c];
-    }
-    // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
-    keep[k] = s.zero_force && na == 0 ? 0.0 : 1.0;
-  }
-}
-
-struct Bufs {
-  const double* src;
-  double* dst;
-};
-inline Bufs bufs(Soa& s, int stage) {
-  switch (stage) {
-    case 0: return {s.y.data(), s.ys0.data()};
-    case 1: return {s.ys0.data(), s.ys1.data()};
-    case 2: return {s.ys1.data(), s.ys0.data()};
-    default: return {s.ys0.data(), s.yn.data()};
-  }
-}
-
-/// Raw pointers of one node pass, held by value so that stores through them cannot
-/// make GCC reload the std::vector internals.
-struct Ptrs {
-  const double* src;
-  double* dst;
-  const double* y;
-  double* acc;
-  double* kin;
-  double* trig;
-  double* base;
-  const double *m, *I, *l, *kc, *gam, *inv_m, *inv_I;
-  double *peak, *thmax, *peak_v, *peak_w;
-  int R;
-  double bound, gravity, eb;
-};
-inline Ptrs ptrs(Soa& s, int stage) {
-  const Bufs b = bufs(s, stage);
-  return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
-          s.trig.data(), s.base.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
-          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.bound,      s.gravity,
-          s.estimate_b};
-}
-
-/// The RK4 stage update (law::rk4_stage) for the W lanes at robot i and each of the N
-/// state components: the running sum in acc and the next stage state into dst and out.
-template <class V, int Stage, int N>
-RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst,
-                         V* out) {
-  const int R = s.R;
-  for (int cc = 0; cc < N; ++cc) {
-    V acc = Stage == 0 ? V{} : load<V>(&s.acc[cc * R + i]);
-    out[cc] = law::rk4_stage<Stage>(load<V>(&s.y[cc * R + i]), acc, kx[cc], c);
-    if constexpr (Stage < 3) store(&s.acc[cc * R + i], acc);
-    store(&dst[cc * R + i], out[cc]);
-  }
-}
-
-/// Law (4)-(5), (9)-(10) and one RK4 stage for the W robots starting at i.
-template <class V, int Stage>
-RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChunk],
-                            const double (*qdr)[kChunk], const double* keep, double c) {
-  const int R = s.R;
-  const double* __restrict src = s.src;
-  double* __restrict dst = s.dst;
-  const V v = load<V>(&src[3 * R + i]), w = load<V>(&src[4 * R + i]);
-  const V t0 = load<V>(&src[5 * R + i]), t1 = load<V>(&src[6 * R + i]);
-  // sin, cos of phi, computed when this stage state was written (the same function of
-  // the same value: bit-identical to computing them here)
-  const V sn = load<V>(&s.trig[i]), cs = load<V>(&s.trig[R + i]);
-  const V li = load<V>(&s.l[i]);
-  V qd0, qd1;  // (12), as when the kinematics were stored
-  law::unicycle_qd(sn, cs, v, w, li, qd0, qd1);
-  if constexpr (Stage == 0) {
-    // squared: sqrt is monotone and correctly rounded, so sqrt(max) = max(sqrt)
-    store(&s.peak[i], vmax(load<V>(&s.peak[i]), qd0 * qd0 + qd1 * qd1));
-    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
-    store(&s.peak_v[i], vmax(load<V>(&s.peak_v[i]), vabs(v)));
-    store(&s.peak_w[i], vmax(load<V>(&s.peak_w[i]), vabs(w)));
-  }
-  const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
-  const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
-  V kx[7];
-  law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
-                    load<V>(&s.kc[i]), load<V>(&s.gam[i]), load<V>(&s.inv_m[i]),
-                    load<V>(&s.inv_I[i]), kx);
-  const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : load<V>(&s.acc[2 * R + i]), kx[2], c);
-  V out[7];
-  rk_lanes<V, Stage, 7>(s, i, kx, c, dst, out);
-  // kinematics (11)-(12) of the new state
-  V sn2, cs2, kn[4];
-  law::stage_trig(load<V>(&s.base[i]), load<V>(&s.base[R + i]), dphi, out[2], sn2, cs2);
-  if constexpr (Stage == 3) {
-    V bs, bc;
-    sincos_poly(out[2], bs, bc);
-    store(&s.base[i], bs);
-    store(&s.base[R + i], bc);
-  }
-  store(&s.trig[i], sn2);
-  store(&s.trig[R + i], cs2);
-  law::unicycle_kinematics(out, sn2, cs2, li, kn);
-  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 4, kn);
-  V viol = splat<V>(0.0);
-  if constexpr (Stage == 3)
-    for (int cc = 0; cc < 7; ++cc) viol += within(out[cc], s.bound);
-  return viol;
-}
-
-template <class V, int D, int Stage>
-RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChunk],
-                              const double (*qdr)[kChunk], const double* keep, double c) {
-  constexpr int S = 2 * D + 2;
-  const int R = s.R;
-  const double* __restrict src = s.src;
-  double* __restrict dst = s.dst;
-  V v[D];
-  for (int cc = 0; cc < D; ++cc) v[cc] = load<V>(&src[(D + cc) * R + i]);
-  const V t0 = load<V>(&src[2 * D * R + i]), t1 = load<V>(&src[(2 * D + 1) * R + i]);
-  if constexpr (Stage == 0) {
-    V sp = splat<V>(0.0);
-    for (int cc = 0; cc < D; ++cc) sp += v[cc] * v[cc];
-    store(&s.peak[i], vmax(load<V>(&s.peak[i]), sp));
-    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t0 * t0 + t1 * t1));
-  }
-  V r[D], a[D];
-  for (int cc = 0; cc < D; ++cc) {
-    r[cc] = load<V>(&qr[cc][k]);
-    a[cc] = load<V>(&qdr[cc][k]);
-  }
-  V kx[S];
-  law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i]),
-                            load<V>(&s.gam[i]), load<V>(&s.m[i]), load<V>(&s.I[i]), s.gravity,
-                            s.eb, kx);
-  V out[S];
-  rk_lanes<V, Stage, S>(s, i, kx, c, dst, out);
-  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
-  V viol = splat<V>(0.0);
-  if constexpr (Stage == 3)
-    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
-  return viol;
-}
-
-template <int Stage>
-RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
-                               const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW) bad += hsum(unicycle_lanes<V4, Stage>(s, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += unicycle_lanes<double, Stage>(s, i, i - a, qr, qdr, keep, c);
-  return bad > 0.0;
-}
-
-template <int D, int Stage>
-RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
-                                 const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW)
-    bad += hsum(point_mass_lanes<V4, D, Stage>(s, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += point_mass_lanes<double, D, Stage>(s, i, i - a, qr, qdr, keep, c);
-  return bad > 0.0;
-}
-
-template <int Stage>
-RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
-           const double (*qdr)[kChunk], const double* keep, double c) {
-  switch (kind) {
-    case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
-    case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
-    default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
-  }
-}
-
 }  // namespace
+
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
+  if (use_v3()) kernel_isa_v3::compute_edges(kind, s, e0, e1, decide);
+  else kernel_isa_base::compute_edges(kind, s, e0, e1, decide);
+}
+
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
+  return use_v3() ? kernel_isa_v3::node_pass(kind, s, a, b, stage, c)
+                  : kernel_isa_base::node_pass(kind, s, a, b, stage, c);
+}
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
@@ -356,31 +45,6 @@ std::size_t Soa::bytes() const {
   return b;
 }
 
-#define RDV_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-
-RDV_CLONES void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
-  if (e1 <= e0) return;
-  if (kind == ModelKind::kPointMass3) {
-    if (decide) edges_d<3, true>(s, e0, e1);
-    else edges_d<3, false>(s, e0, e1);
-  } else {
-    if (decide) edges_d<2, true>(s, e0, e1);
-    else edges_d<2, false>(s, e0, e1);
-  }
-}
-
-RDV_CLONES bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
-  double qr[3][kChunk], qdr[3][kChunk];
-  double keep[kChunk];
-  if (kind == ModelKind::kPointMass3) gather<3>(s, a, b, qr, qdr, keep);
-  else gather<2>(s, a, b, qr, qdr, keep);
-  switch (stage) {
-    case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    case 1: return local<1>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    case 2: return local<2>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    default: return local<3>(kind, s, a, b, qr, qdr, keep, c.c_next);
-  }
-}
 
 bool state_ok(const Soa& s, int S, int i) {
   for (int c = 0; c < S; ++c)
