@@ -198,29 +198,28 @@ TEST(LaneKernel, EveryBuildGivesTheSameBits) {
   if (builds == 0) GTEST_SKIP() << "this processor has neither AVX2+FMA nor AVX-512F";
 }
 
-TEST(LaneKernel, UnknownInstructionSetIsAnError) {
-  const FastProblem p = team(6, ModelKind::kUnicycle, false, 1.0, 1);
-  FastOptions o;
-  o.lane_isa = 3;
+/// The InvalidArgument message of constructing the engine, or "no error".
+std::string construction_error(const FastProblem& p, const FastOptions& o) {
   try {
     FastEngine e(p, o);
-    FAIL() << "no error";
   } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("lane_isa must be -1, 0, 1 or 2, got 3"), std::string::npos)
-        << e.what();
+    return e.what();
   }
+  return "no error";
+}
+
+TEST(LaneKernel, UnknownInstructionSetIsAnError) {
+  FastOptions o;
+  o.lane_isa = 3;
+  const std::string what = construction_error(team(6, ModelKind::kUnicycle, false, 1.0, 1), o);
+  EXPECT_NE(what.find("lane_isa must be -1, 0, 1 or 2, got 3"), std::string::npos) << what;
 }
 
 TEST(LaneKernel, RequiredButTheTeamDoesNotFitIsAnError) {
-  const FastProblem p = team(9, ModelKind::kUnicycle, false, 1.0, 1);
   FastOptions o;
   o.lane_kernel = 1;
-  try {
-    FastEngine e(p, o);
-    FAIL() << "no error";
-  } catch (const InvalidArgument& e) {
-    EXPECT_NE(std::string(e.what()).find("at most 8 robots"), std::string::npos) << e.what();
-  }
+  const std::string what = construction_error(team(9, ModelKind::kUnicycle, false, 1.0, 1), o);
+  EXPECT_NE(what.find("at most 8 robots"), std::string::npos) << what;
   const FastProblem q = team(7, ModelKind::kUnicycle, true, 1.0, 1);  // 21 edges
   EXPECT_THROW(FastEngine(q, o), InvalidArgument);
 }
