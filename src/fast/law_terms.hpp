@@ -95,19 +95,24 @@ RDV_LAW_INLINE void unicycle_kinematics(const V* x, V sn, V cs, V l, V* kin) {
 template <class V>
 RDV_LAW_INLINE double lane_max(V x) {
   constexpr int W = static_cast<int>(sizeof(V) / sizeof(double));
-  auto vmax = [](V a, V b) { return a < b ? b : a; };
   if constexpr (W == 1) {
     return x;
-  } else if constexpr (W == 2) {
-    return vmax(x, __builtin_shufflevector(x, x, 1, 0))[0];
-  } else if constexpr (W == 4) {
-    x = vmax(x, __builtin_shufflevector(x, x, 2, 3, 0, 1));
-    return vmax(x, __builtin_shufflevector(x, x, 1, 0, 3, 2))[0];
   } else {
-    static_assert(W == 8);
-    x = vmax(x, __builtin_shufflevector(x, x, 4, 5, 6, 7, 0, 1, 2, 3));
-    x = vmax(x, __builtin_shufflevector(x, x, 2, 3, 0, 1, 6, 7, 4, 5));
-    return vmax(x, __builtin_shufflevector(x, x, 1, 0, 3, 2, 5, 4, 7, 6))[0];
+    V y;
+    if constexpr (W == 8) {
+      y = __builtin_shufflevector(x, x, 4, 5, 6, 7, 0, 1, 2, 3);
+      x = x < y ? y : x;
+    }
+    if constexpr (W >= 4) {
+      if constexpr (W == 8) y = __builtin_shufflevector(x, x, 2, 3, 0, 1, 6, 7, 4, 5);
+      else y = __builtin_shufflevector(x, x, 2, 3, 0, 1);
+      x = x < y ? y : x;
+    }
+    if constexpr (W == 8) y = __builtin_shufflevector(x, x, 1, 0, 3, 2, 5, 4, 7, 6);
+    else if constexpr (W == 4) y = __builtin_shufflevector(x, x, 1, 0, 3, 2);
+    else y = __builtin_shufflevector(x, x, 1, 0);
+    x = x < y ? y : x;
+    return x[0];
   }
 }
 
