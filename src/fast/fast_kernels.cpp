@@ -1,4 +1,5 @@
 #include "fast_kernels.hpp"
+#include "lane_kernel.hpp"
 
 #include "law_terms.hpp"
 #include "sincos_poly.hpp"
@@ -18,9 +19,10 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 }  // namespace kernel_isa_v3
 
 namespace {
-/// x86-64-v3 (AVX2 and FMA) when the processor has it. Both builds give the same bits.
+/// x86-64-v3 (AVX2 and FMA) when the processor has it, by the lane kernel's own test.
+/// Both builds give the same bits.
 bool use_v3() {
-  static const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  static const bool v3 = lane_isa_resolve(-1) >= 1;
   return v3;
 }
 }  // namespace
