@@ -170,6 +170,10 @@ struct FastEngine::Impl {
   std::vector<int> blk;       // node blocks per thread
   std::vector<int> eown_off;  // size R + 1
   std::vector<int> cross_off; // size threads + 1
+  /// Per thread: the cross-edge terms of its robots that come before all others (lower
+  /// neighbour in an earlier block) and after all others, each sorted by robot, then
+  /// by neighbour.
+  std::vector<std::vector<CrossTerm>> cross_first, cross_last;
   std::vector<int> team_edge_begin;  // first edge id of a team's owned edges (batch)
   int E = 0, E_team = 0;
   std::unique_ptr<Pool> pool;
@@ -219,7 +223,7 @@ struct FastEngine::Impl {
   void apply_events();
   void finalise_team(int team);
   bool loop(double t_stop);
-  void build_lanes();
+  void build_lanes(const std::vector<int>& row, const std::vector<int>& ent);
   void lane_pass(double h);
   void lanes_commit();
   /// st <- lt (state at both ends of the step, tracking, modes) for team k / all teams.
@@ -292,7 +296,7 @@ void FastEngine::Impl::build() {
   E_team = static_cast<int>(P.edges.size());
   E = E_team * T;
 
-  st.allocate(R, E, S, D);
+  st.allocate(R, E, S, D, E);  // no cross edge yet: eg is sized below
   st.R = R;
   st.delta = P.delta;
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
@@ -336,9 +340,11 @@ void FastEngine::Impl::build() {
     }
   }
   cross_off[threads] = id;
+  st.cross0 = eown_off[R];
+  st.eg.assign(static_cast<std::size_t>(2 * D) * (E - st.cross0), 0.0);
   // CSR rows: entry = 2 * edge + (node is the upper end), sorted by neighbour.
   // Edge lookup through a per-node map of (neighbour -> id) built from ei/ej.
-  st.row[0] = 0;
+  std::vector<int> row(R + 1, 0), ent(2 * static_cast<std::size_t>(E), 0);
   {
     std::vector<int> lookup_off(R + 1, 0);
     for (int e = 0; e < E; ++e) ++lookup_off[st.ei[e] + 1];
@@ -351,17 +357,23 @@ void FastEngine::Impl::build() {
         if (st.ej[by_lower[k]] == hi) return by_lower[k];
       return -1;
     };
+    cross_first.assign(threads, {});
+    cross_last.assign(threads, {});
     int pos = 0;
     for (int i = 0; i < R; ++i) {
-      st.row[i + 1] = pos;
+      row[i + 1] = pos;
       if (i >= nreal) continue;
       const int base = (i / n) * n, p = i % n;
       for (int k = toff[p]; k < toff[p + 1]; ++k) {
         const int j = base + tadj[k].j;
         const int e = j > i ? find_edge(i, j) : find_edge(j, i);
-        st.ent[pos++] = 2 * e + (i > j ? 1 : 0);
+        ent[pos++] = 2 * e + (i > j ? 1 : 0);
+        if (e >= st.cross0) {
+          const CrossTerm ct{i, 2 * (e - st.cross0) + (i > j ? 1 : 0)};
+          (j < i ? cross_first : cross_last)[block_of(i)].push_back(ct);
+        }
       }
-      st.row[i + 1] = pos;
+      row[i + 1] = pos;
     }
   }
 
@@ -391,6 +403,13 @@ void FastEngine::Impl::build() {
     st.inv_m[i] = 1.0 / st.m[i];
     st.inv_I[i] = P.model == ModelKind::kUnicycle ? 1.0 / st.I[i] : 0.0;  // I holds b otherwise
   }
+  // One set of parameters for the whole run (padding robots at rest with no neighbour
+  // evolve to the same zeros under any finite parameters).
+  st.uniform_params = true;
+  for (int i = 1; i < nreal && st.uniform_params; ++i)
+    for (const auto* v : {&st.m, &st.I, &st.l, &st.kc, &st.gam, &st.inv_m, &st.inv_I})
+      if (std::memcmp(&(*v)[i], &(*v)[0], sizeof(double)) != 0) st.uniform_params = false;
+  st.uniform_params = st.uniform_params && R >= 4;
 
   pool = std::make_unique<Pool>(threads);
   partial.assign(threads, Partial{});
@@ -411,10 +430,10 @@ void FastEngine::Impl::build() {
           " robots and ", kLaneMaxEdges, " edges, got ", n, " and ", E_team);
   lanes = fits && O.lane_kernel != 0;
   if (lanes) isa = lane_isa_resolve(O.lane_isa);
-  if (lanes) build_lanes();
+  if (lanes) build_lanes(row, ent);
 }
 
-void FastEngine::Impl::build_lanes() {
+void FastEngine::Impl::build_lanes(const std::vector<int>& row, const std::vector<int>& ent) {
   lg = LaneGraph{};
   lg.n = n;
   lg.E = E_team;
@@ -441,10 +460,10 @@ void FastEngine::Impl::build_lanes() {
     }
   }
   for (int p = 0; p < n; ++p) {
-    const int deg = st.row[p + 1] - st.row[p];
+    const int deg = row[p + 1] - row[p];
     lg.K = std::max(lg.K, deg);
     for (int k = 0; k < deg; ++k) {
-      const int en = st.ent[st.row[p] + k];
+      const int en = ent[row[p] + k];
       const int q = st.ei[en >> 1] == p ? st.ej[en >> 1] : st.ei[en >> 1];
       lg.slot[k][p] = lane_of[p][q];
       lg.sgn[k][p] = (en & 1) ? -1.0 : 1.0;
@@ -616,12 +635,19 @@ void FastEngine::Impl::reduce_modes(int tid) {
 void FastEngine::Impl::stage(int s, double h) {
   const StageCoef coef = stage_coef(s, h);
   auto body = [&](int tid) {
-    compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0);
+    compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0, true);
     pool->sync();
+    const std::vector<CrossTerm>& first = cross_first[tid];
+    add_cross_terms(st, first.data(), first.data() + first.size());
+    const CrossTerm* last = cross_last[tid].data();
+    const CrossTerm* const last_end = last + cross_last[tid].size();
     bool bad = false;
     for (int a = blk[tid]; a < blk[tid + 1]; a += kChunk) {
       const int b = std::min(a + kChunk, blk[tid + 1]);
-      compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0);
+      compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0, false);
+      const CrossTerm* const from = last;
+      while (last != last_end && last->robot < b) ++last;
+      add_cross_terms(st, from, last);
       bad |= node_pass(P.model, st, a, b, s, coef);
       if (bad && s == 3) {
         for (int i = a; i < b; ++i)

@@ -10,11 +10,11 @@
 namespace rendezvous::fast {
 
 namespace kernel_isa_base {
-void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
 }  // namespace kernel_isa_base
 namespace kernel_isa_v3 {
-void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
 }  // namespace kernel_isa_v3
 
@@ -27,9 +27,23 @@ bool use_v3() {
 }
 }  // namespace
 
-void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
-  if (use_v3()) kernel_isa_v3::compute_edges(kind, s, e0, e1, decide);
-  else kernel_isa_base::compute_edges(kind, s, e0, e1, decide);
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross) {
+  if (use_v3()) kernel_isa_v3::compute_edges(kind, s, e0, e1, decide, cross);
+  else kernel_isa_base::compute_edges(kind, s, e0, e1, decide, cross);
+}
+
+void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
+  const int KS = 2 * s.D;
+  for (const CrossTerm* t = first; t != last; ++t) {
+    double* x = &s.sum[static_cast<std::size_t>(t->robot) * KS];
+    const double* g = &s.eg[static_cast<std::size_t>(t->slot >> 1) * KS];
+    // the gather's mul_add(+-1, g, x), as an exact-then-rounded sum or difference
+    if (t->slot & 1)
+      for (int c = 0; c < KS; ++c) x[c] = x[c] - g[c];
+    else
+      for (int c = 0; c < KS; ++c) x[c] = x[c] + g[c];
+    if (s.zero_force) s.nact[t->robot] += s.mode[s.cross0 + (t->slot >> 1)] & 1;
+  }
 }
 
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
@@ -40,9 +54,9 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
   for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &base, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
-                        &w, &eg})
+                        &w, &eg, &sum})
     b += v->capacity() * sizeof(double);
-  b += (ei.capacity() + ej.capacity() + row.capacity() + ent.capacity()) * sizeof(int);
+  b += (ei.capacity() + ej.capacity() + nact.capacity()) * sizeof(int);
   b += mode.capacity();
   return b;
 }

@@ -2,7 +2,16 @@
 
 // Hot loops of the optimised engine (private header). Every loop runs over a
 // contiguous index range of structure-of-arrays data, so GCC vectorises the
-// per-robot and per-edge parts; the CSR gather of the bearing sums is scalar.
+// per-robot and per-edge parts.
+//
+// The sums (5) are pushed, not gathered: an edge adds its terms to both ends' sums
+// when it is computed, in edge order. Edges inside a thread's block are ordered by
+// (lower end, upper end), so every robot receives its terms in increasing neighbour
+// order, starting from 0, exactly as the CSR gather of the reference order (and the
+// lane kernel) adds them. An edge between two threads' blocks (a cross edge) is
+// computed before the pass and stored; its terms reach the upper end before anything
+// else (its lower end is in an earlier block: a smaller neighbour) and the lower end
+// after everything else (a larger neighbour).
 
 #include <cmath>
 #include <cstdint>
@@ -17,6 +26,9 @@ struct Soa {
   int R = 0, E = 0, S = 0, D = 0;
   double delta = 0.0, bound = 1e6, gravity = 0.0, estimate_b = 0.0;
   bool zero_force = false;
+  /// Every robot has the same m, I, l, k_c, gamma: the kernels read entry 0..3 of those
+  /// arrays only (one stream instead of five).
+  bool uniform_params = false;
   std::vector<double> y, yn, ys0, ys1, acc;  // S * R: start of step, end, two stage buffers, RK sum
   /// Array-of-structures where access is random (neighbours): kin[i * 2D + c] holds
   /// q_i (c < D) then qd_i of the current stage state; eg[e * 2D + c] holds
@@ -30,12 +42,17 @@ struct Soa {
   std::vector<double> peak_v, peak_w;        // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;                   // E: edge ends, ei < ej
   std::vector<double> w;                     // E: a_ij
+  /// Cross edges only (ids >= cross0): eg[(e - cross0) * 2D + c].
   std::vector<double> eg;
+  int cross0 = 0;
+  /// sum[i * 2D + c]: robot i's sums (5) of the current stage, qd_r (c < D) then
+  /// qdd_r, pushed by the edges and reset to 0 when the node pass reads them.
+  std::vector<double> sum;
+  std::vector<int> nact;                     // R: active edges at i (kZeroForce only)
   std::vector<std::uint8_t> mode;            // E: bit 0 active now, bit 1 active last step
-  std::vector<int> row, ent;                 // CSR: row R + 1, ent 2E (2 * edge + upper)
 
-  void allocate(int r, int e, int s, int d) {
-    R = r; E = e; S = s; D = d;
+  void allocate(int r, int e, int s, int d, int cross_begin) {
+    R = r; E = e; S = s; D = d; cross0 = cross_begin;
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     kin.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
@@ -43,10 +60,10 @@ struct Soa {
     for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
       v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
-    eg.assign(static_cast<std::size_t>(2 * D) * E, 0.0);
+    eg.assign(static_cast<std::size_t>(2 * D) * (E - cross0), 0.0);
+    sum.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
+    nact.assign(R, 0);
     mode.assign(E, 0);
-    row.assign(R + 1, 0);
-    ent.assign(2 * static_cast<std::size_t>(E), 0);
   }
   std::size_t bytes() const;
 };
@@ -60,8 +77,18 @@ inline StageCoef stage_coef(int s, double h) {
 }
 
 /// Bearings of edges [e0, e1). With `decide`, the mode is re-evaluated
-/// (|q_j - q_i| > delta) and the previous one kept in bit 1.
-void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide);
+/// (|q_j - q_i| > delta) and the previous one kept in bit 1. Owned edges (both ends
+/// in one block) push their terms to both ends' sums; cross edges store them in eg.
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
+
+/// One cross edge's terms for one of its ends: slot = 2 (e - cross0) + (robot is the
+/// upper end, whose sign is -1 since g_ji = -g_ij).
+struct CrossTerm {
+  int robot;
+  int slot;
+};
+/// Adds the stored terms of [first, last) to their robots' sums, in that order.
+void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last);
 /// Law (4)-(5), the dynamics and RK4 stage `stage` for robots [a, b) (at most 64).
 /// Returns true when stage 3 produced a non-finite or out-of-bound state.
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);

@@ -69,10 +69,27 @@ template <class V> RDV_INLINE V pick(const double* base, const int* idx) {
   if constexpr (sizeof(V) == sizeof(double)) return base[idx[0]];
   else return V{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
 }
+/// In-register 4 x 4 transpose: afterwards a holds element 0 of a, b, c, d (in that
+/// order), b element 1, c element 2 and d element 3.
+RDV_INLINE void transpose4(V4& a, V4& b, V4& c, V4& d) {
+  const V4 t0 = __builtin_shufflevector(a, b, 0, 4, 2, 6);
+  const V4 t1 = __builtin_shufflevector(a, b, 1, 5, 3, 7);
+  const V4 t2 = __builtin_shufflevector(c, d, 0, 4, 2, 6);
+  const V4 t3 = __builtin_shufflevector(c, d, 1, 5, 3, 7);
+  a = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+  b = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+  c = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+  d = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
+}
+
 /// Transposed store of K values for W robots into kin (robot stride K).
 template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
   if constexpr (sizeof(V) == sizeof(double)) {
     for (int c = 0; c < K; ++c) dst[c] = v[c];
+  } else if constexpr (K == 4) {
+    V4 t[4] = {v[0], v[1], v[2], v[3]};
+    transpose4(t[0], t[1], t[2], t[3]);
+    for (int w = 0; w < 4; ++w) store(dst + w * 4, t[w]);
   } else {
     for (int w = 0; w < 4; ++w)
       for (int c = 0; c < K; ++c) dst[w * K + c] = v[c][w];
@@ -87,14 +104,33 @@ struct EPtrs {
   const int *ei, *ej;
   const double* w;
   double* eg;
+  double* sum;
+  int* nact;
   std::uint8_t* mode;
   double delta;
+  int cross0;
 };
 
-template <class V, int D, bool Decide>
+/// sum_i += t and sum_j -= t for edge (i, j), t = its D + D terms: the gather's
+/// mul_add(+-1, t, sum) (g_ji = -g_ij), with the same bits (one rounding of the exact
+/// sum or difference in both forms).
+template <int D>
+RDV_INLINE void push_terms(double* __restrict sum, int i, int j, const double* t) {
+  double* __restrict si = sum + static_cast<std::size_t>(i) * 2 * D;
+  double* __restrict sj = sum + static_cast<std::size_t>(j) * 2 * D;
+  for (int c = 0; c < 2 * D; ++c) {
+    si[c] = si[c] + t[c];
+    sj[c] = sj[c] - t[c];
+  }
+}
+
+template <class V, int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   constexpr int W = sizeof(V) / sizeof(double);
   constexpr int KS = 2 * D;
+  // Planar robots, 4 edges: a robot's kin entry and its sums are one V4 each, so the
+  // ends are read and the terms pushed a vector per edge, through 4 x 4 transposes.
+  constexpr bool kQuad = W == 4 && D == 2;
   const double* __restrict kin = s.kin;
   int I[W], J[W];
   for (int w = 0; w < W; ++w) {
@@ -103,10 +139,21 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   }
   V dx[D], rel[D];
   V d2 = splat<V>(0.0);
-  for (int c = 0; c < D; ++c) {
-    dx[c] = pick<V>(kin + c, J) - pick<V>(kin + c, I);
-    rel[c] = pick<V>(kin + D + c, J) - pick<V>(kin + D + c, I);
-    d2 = mul_add(dx[c], dx[c], d2);
+  if constexpr (kQuad) {
+    V q[4];  // edge w: q_j - q_i, qd_j - qd_i
+    for (int w = 0; w < 4; ++w) q[w] = load<V>(kin + J[w]) - load<V>(kin + I[w]);
+    transpose4(q[0], q[1], q[2], q[3]);
+    dx[0] = q[0];
+    dx[1] = q[1];
+    rel[0] = q[2];
+    rel[1] = q[3];
+    for (int c = 0; c < D; ++c) d2 = mul_add(dx[c], dx[c], d2);
+  } else {
+    for (int c = 0; c < D; ++c) {
+      dx[c] = pick<V>(kin + c, J) - pick<V>(kin + c, I);
+      rel[c] = pick<V>(kin + D + c, J) - pick<V>(kin + D + c, I);
+      d2 = mul_add(dx[c], dx[c], d2);
+    }
   }
   const V dist = vsqrt(d2);
   V on;
@@ -120,66 +167,121 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       s.mode[e + w] = static_cast<std::uint8_t>((onw != 0.0 ? 1 : 0) | ((m & 1) << 1));
     }
   } else {
-    if constexpr (W == 1) on = (s.mode[e] & 1) ? 1.0 : 0.0;
-    else
-      for (int w = 0; w < W; ++w) on[w] = (s.mode[e + w] & 1) ? 1.0 : 0.0;
+    if constexpr (W == 1) {
+      on = (s.mode[e] & 1) ? 1.0 : 0.0;
+    } else {
+      // all-ones lanes where bit 0 is set, masked to the bits of 1.0
+      const long long one = 0x3FF0000000000000LL;
+      const M4 m = {-static_cast<long long>(s.mode[e] & 1), -static_cast<long long>(s.mode[e + 1] & 1),
+                    -static_cast<long long>(s.mode[e + 2] & 1), -static_cast<long long>(s.mode[e + 3] & 1)};
+      on = reinterpret_cast<V>(m & M4{one, one, one, one});
+    }
   }
   V ag[D], agd[D];
   law::edge_terms<V, D>(dx, rel, d2, dist, on, load<V>(s.w + e), ag, agd);
-  double* __restrict eg = s.eg + static_cast<std::size_t>(e) * KS;
-  for (int c = 0; c < D; ++c) {
-    if constexpr (W == 1) {
-      eg[c] = ag[c];
-      eg[D + c] = agd[c];
-    } else {
-      for (int w = 0; w < W; ++w) {
-        eg[w * KS + c] = ag[c][w];
-        eg[w * KS + D + c] = agd[c][w];
+  if constexpr (kQuad) {
+    V t[4] = {ag[0], ag[1], agd[0], agd[1]};
+    transpose4(t[0], t[1], t[2], t[3]);  // t[w]: the terms of edge e + w
+    for (int w = 0; w < 4; ++w) {
+      if constexpr (Cross) {
+        store(s.eg + static_cast<std::size_t>(e + w - s.cross0) * KS, t[w]);
+      } else {
+        // sum_i += t, sum_j -= t: the gather's mul_add(+-1, t, sum) (g_ji = -g_ij) with
+        // the same bits (one rounding of the exact sum or difference in both forms)
+        double* si = s.sum + I[w];
+        double* sj = s.sum + J[w];
+        store(si, load<V>(si) + t[w]);
+        store(sj, load<V>(sj) - t[w]);
       }
     }
-  }
-}
-
-template <int D, bool Decide>
-RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
-  const EPtrs s{soa.kin.data(), soa.ei.data(), soa.ej.data(), soa.w.data(),
-                soa.eg.data(),  soa.mode.data(), soa.delta};
-  int e = e0;
-  for (; e + kW <= e1; e += kW) edge_lanes<V4, D, Decide>(s, e);
-  for (; e < e1; ++e) edge_lanes<double, D, Decide>(s, e);
-}
-
-/// (5): qd_r = sum_j a_ij g_ij and qdd_r = sum_j a_ij gd_ij over N_i in CSR order
-/// (sorted by neighbour), g_ji = -g_ij read from the one stored copy.
-template <int D>
-RDV_INLINE void gather(const Soa& s, int a, int b, double (*qr)[kChunk], double (*qdr)[kChunk],
-            double* keep) {
-  constexpr int KS = 2 * D;
-  const double* __restrict eg = s.eg.data();
-  for (int i = a; i < b; ++i) {
-    const int k = i - a;
-    double r[D] = {}, rd[D] = {};
-    int na = 1;
-    for (int p = s.row[i]; p < s.row[i + 1]; ++p) {
-      const int en = s.ent[p];
-      const double* __restrict x = eg + static_cast<std::size_t>(en >> 1) * KS;
-      const double sgn = static_cast<double>(1 - 2 * (en & 1));  // g_ji = -g_ij, no branch
+  } else {
+    for (int w = 0; w < W; ++w) {
+      double t[KS];
       for (int c = 0; c < D; ++c) {
-        r[c] = mul_add(sgn, x[c], r[c]);
-        rd[c] = mul_add(sgn, x[D + c], rd[c]);
+        if constexpr (W == 1) {
+          t[c] = ag[c];
+          t[D + c] = agd[c];
+        } else {
+          t[c] = ag[c][w];
+          t[D + c] = agd[c][w];
+        }
+      }
+      if constexpr (Cross) {
+        double* __restrict eg = s.eg + static_cast<std::size_t>(e + w - s.cross0) * KS;
+        for (int c = 0; c < KS; ++c) eg[c] = t[c];
+      } else {
+        push_terms<D>(s.sum, s.ei[e + w], s.ej[e + w], t);
       }
     }
-    if (s.zero_force) {
-      na = 0;
-      for (int p = s.row[i]; p < s.row[i + 1]; ++p) na += s.mode[s.ent[p] >> 1] & 1;
-    }
-    for (int c = 0; c < D; ++c) {
-      qr[c][k] = r[c];
-      qdr[c][k] = rd[c];
-    }
-    // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
-    keep[k] = s.zero_force && na == 0 ? 0.0 : 1.0;
   }
+  if constexpr (ZeroForce && !Cross)
+    for (int w = 0; w < W; ++w) {
+      const int a = s.mode[e + w] & 1;
+      s.nact[s.ei[e + w]] += a;
+      s.nact[s.ej[e + w]] += a;
+    }
+}
+
+template <int D, bool Decide, bool Cross, bool ZeroForce>
+RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
+  const EPtrs s{soa.kin.data(), soa.ei.data(),  soa.ej.data(),   soa.w.data(),  soa.eg.data(),
+                soa.sum.data(), soa.nact.data(), soa.mode.data(), soa.delta,    soa.cross0};
+  int e = e0;
+  // The upper ends' kinematics (and sums) are the irregular accesses of the edge pass:
+  // prefetch them kPrefetchEdges edges ahead (the lower ends advance in order).
+  constexpr int kPrefetchEdges = 48;
+  const int* __restrict ej = s.ej;
+  for (; e + kW <= e1; e += kW) {
+    if (e + kPrefetchEdges + kW <= e1)
+      for (int w = 0; w < kW; ++w) {
+        const std::size_t j = static_cast<std::size_t>(ej[e + kPrefetchEdges + w]) * 2 * D;
+        __builtin_prefetch(s.kin + j, 0, 3);
+        if constexpr (!Cross) __builtin_prefetch(s.sum + j, 1, 3);
+      }
+    edge_lanes<V4, D, Decide, Cross, ZeroForce>(s, e);
+  }
+  for (; e < e1; ++e) edge_lanes<double, D, Decide, Cross, ZeroForce>(s, e);
+}
+
+/// (5): the sums of robots [a, b) into the chunk's arrays, resetting them for the
+/// next stage; keep = 0 (IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen)
+/// when no bearing of the robot is active.
+template <int D>
+RDV_INLINE void take_sums(Soa& s, int a, int b, double (*qr)[kChunk], double (*qdr)[kChunk],
+                          double* keep) {
+  double* __restrict sum = s.sum.data();
+  int i = a;
+  if constexpr (D == 2)
+    for (; i + kW <= b; i += kW) {
+      const int k = i - a;
+      double* x = sum + static_cast<std::size_t>(i) * 4;
+      V4 t[4];
+      for (int w = 0; w < 4; ++w) {
+        t[w] = load<V4>(x + 4 * w);
+        store(x + 4 * w, splat<V4>(0.0));
+      }
+      transpose4(t[0], t[1], t[2], t[3]);
+      store(&qr[0][k], t[0]);
+      store(&qr[1][k], t[1]);
+      store(&qdr[0][k], t[2]);
+      store(&qdr[1][k], t[3]);
+      store(&keep[k], splat<V4>(1.0));
+    }
+  for (; i < b; ++i) {
+    const int k = i - a;
+    double* __restrict x = sum + static_cast<std::size_t>(i) * 2 * D;
+    for (int c = 0; c < D; ++c) {
+      qr[c][k] = x[c];
+      qdr[c][k] = x[D + c];
+    }
+    for (int c = 0; c < 2 * D; ++c) x[c] = 0.0;
+    keep[k] = 1.0;
+  }
+  if (s.zero_force)
+    for (int r = a; r < b; ++r) {
+      keep[r - a] = s.nact[r] == 0 ? 0.0 : 1.0;
+      s.nact[r] = 0;
+    }
 }
 
 struct Bufs {
@@ -208,19 +310,22 @@ struct Ptrs {
   const double *m, *I, *l, *kc, *gam, *inv_m, *inv_I;
   double *peak, *thmax, *peak_v, *peak_w;
   int R;
+  int pmask;  // parameter index mask: -1, or 0 when every robot has the same ones
   double bound, gravity, eb;
 };
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
   return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
           s.trig.data(), s.base.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
-          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.bound,      s.gravity,
+          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.uniform_params ? 0 : -1, s.bound,      s.gravity,
           s.estimate_b};
 }
 
 /// The RK4 stage update (law::rk4_stage) for the W lanes at robot i and each of the N
 /// state components: the running sum in acc and the next stage state into dst and out.
-template <class V, int Stage, int N>
+/// Components below Read of a stage state (the configuration) are not stored: the next
+/// stage reads them through kin and trig only; the step's end (Stage 3) is stored whole.
+template <class V, int Stage, int N, int Read>
 RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst,
                          V* out) {
   const int R = s.R;
@@ -228,7 +333,7 @@ RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __
     V acc = Stage == 0 ? V{} : load<V>(&s.acc[cc * R + i]);
     out[cc] = law::rk4_stage<Stage>(load<V>(&s.y[cc * R + i]), acc, kx[cc], c);
     if constexpr (Stage < 3) store(&s.acc[cc * R + i], acc);
-    store(&dst[cc * R + i], out[cc]);
+    if (Stage == 3 || cc >= Read) store(&dst[cc * R + i], out[cc]);
   }
 }
 
@@ -244,7 +349,7 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   // sin, cos of phi, computed when this stage state was written (the same function of
   // the same value: bit-identical to computing them here)
   const V sn = load<V>(&s.trig[i]), cs = load<V>(&s.trig[R + i]);
-  const V li = load<V>(&s.l[i]);
+  const V li = load<V>(&s.l[i & s.pmask]);
   V qd0, qd1;  // (12), as when the kinematics were stored
   law::unicycle_qd(sn, cs, v, w, li, qd0, qd1);
   if constexpr (Stage == 0) {
@@ -258,11 +363,11 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
   V kx[7];
   law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
-                    load<V>(&s.kc[i]), load<V>(&s.gam[i]), load<V>(&s.inv_m[i]),
-                    load<V>(&s.inv_I[i]), kx);
+                    load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]), load<V>(&s.inv_m[i & s.pmask]),
+                    load<V>(&s.inv_I[i & s.pmask]), kx);
   const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : load<V>(&s.acc[2 * R + i]), kx[2], c);
   V out[7];
-  rk_lanes<V, Stage, 7>(s, i, kx, c, dst, out);
+  rk_lanes<V, Stage, 7, 3>(s, i, kx, c, dst, out);
   // kinematics (11)-(12) of the new state
   V sn2, cs2, kn[4];
   law::stage_trig(load<V>(&s.base[i]), load<V>(&s.base[R + i]), dphi, out[2], sn2, cs2);
@@ -304,11 +409,11 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
     a[cc] = load<V>(&qdr[cc][k]);
   }
   V kx[S];
-  law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i]),
-                            load<V>(&s.gam[i]), load<V>(&s.m[i]), load<V>(&s.I[i]), s.gravity,
+  law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
+                            load<V>(&s.gam[i & s.pmask]), load<V>(&s.m[i & s.pmask]), load<V>(&s.I[i & s.pmask]), s.gravity,
                             s.eb, kx);
   V out[S];
-  rk_lanes<V, Stage, S>(s, i, kx, c, dst, out);
+  rk_lanes<V, Stage, S, D>(s, i, kx, c, dst, out);
   store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
@@ -351,22 +456,35 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
 
 }  // namespace
 
-void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide) {
-  if (e1 <= e0) return;
-  if (kind == ModelKind::kPointMass3) {
-    if (decide) edges_d<3, true>(s, e0, e1);
-    else edges_d<3, false>(s, e0, e1);
+namespace {
+template <int D, bool Cross>
+void edges_policy(Soa& s, int e0, int e1, bool decide) {
+  if (s.zero_force) {
+    if (decide) edges_d<D, true, Cross, true>(s, e0, e1);
+    else edges_d<D, false, Cross, true>(s, e0, e1);
   } else {
-    if (decide) edges_d<2, true>(s, e0, e1);
-    else edges_d<2, false>(s, e0, e1);
+    if (decide) edges_d<D, true, Cross, false>(s, e0, e1);
+    else edges_d<D, false, Cross, false>(s, e0, e1);
   }
+}
+template <int D>
+void edges_dim(Soa& s, int e0, int e1, bool decide, bool cross) {
+  if (cross) edges_policy<D, true>(s, e0, e1, decide);
+  else edges_policy<D, false>(s, e0, e1, decide);
+}
+}  // namespace
+
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross) {
+  if (e1 <= e0) return;
+  if (kind == ModelKind::kPointMass3) edges_dim<3>(s, e0, e1, decide, cross);
+  else edges_dim<2>(s, e0, e1, decide, cross);
 }
 
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
   double qr[3][kChunk], qdr[3][kChunk];
   double keep[kChunk];
-  if (kind == ModelKind::kPointMass3) gather<3>(s, a, b, qr, qdr, keep);
-  else gather<2>(s, a, b, qr, qdr, keep);
+  if (kind == ModelKind::kPointMass3) take_sums<3>(s, a, b, qr, qdr, keep);
+  else take_sums<2>(s, a, b, qr, qdr, keep);
   switch (stage) {
     case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);
     case 1: return local<1>(kind, s, a, b, qr, qdr, keep, c.c_next);

@@ -1,6 +1,7 @@
 #include "rendezvous/fast/fast_engine.hpp"
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <new>
@@ -75,6 +76,40 @@ TEST_P(FastEngineThreads, MultiThreadedRunIsBitIdenticalToSingleThreaded) {
     EXPECT_EQ(s.edge_switches, s1.edge_switches);
     EXPECT_EQ(s.final_spread, s1.final_spread);
     EXPECT_EQ(s.steps, s1.steps);
+  }
+}
+
+TEST(FastEngine, ZeroForcePolicyIsBitIdenticalAcrossThreads) {
+  // delta = 1 m on the density-1 disc graph (radius about 1.4 m): about half the edges
+  // start inactive and many robots have no active bearing, so the isolated-robot
+  // counts pushed across the threads' blocks decide tau = 0 for them.
+  FastProblem p = swarm(3000, ModelKind::kPointMass2, 0.3);
+  p.delta = 1.0;
+  p.isolated = IsolatedPolicy::kZeroForce;
+  FastProblem damp = p;
+  damp.isolated = IsolatedPolicy::kDampToRest;
+  p.gravity = damp.gravity = 0.0;
+  // start the swarm moving so that tau = 0 and tau = -k_c s differ
+  for (int i = 0; i < 3000; ++i) {
+    p.initial_state[2][i] = damp.initial_state[2][i] = 0.1 * std::sin(i);
+    p.initial_state[3][i] = damp.initial_state[3][i] = 0.1 * std::cos(i);
+  }
+  FastOptions o1;
+  o1.threads = 1;
+  o1.spatial_renumber = 1;
+  FastEngine one(p, o1), other(damp, o1);
+  one.run();
+  other.run();
+  ASSERT_EQ(one.summaries()[0].status, RunStatus::kOk) << one.summaries()[0].message;
+  int differ = 0;
+  for (int i = 0; i < 3000; ++i) differ += one.state(i) != other.state(i);
+  EXPECT_GT(differ, 100) << "the policy changed too few robots to test it";
+  for (int threads : {2, 3}) {
+    FastOptions o = o1;
+    o.threads = threads;
+    FastEngine many(p, o);
+    many.run();
+    expect_bit_identical(states(one), states(many));
   }
 }
 
