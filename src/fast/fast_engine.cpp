@@ -528,7 +528,7 @@ void FastEngine::Impl::lanes_in() {
     for (int p = 0; p < n; ++p) {
       const int i = k * n + p;
       for (int c = 0; c < S; ++c) tm.x[cur][c][p] = st.y[c * R + i];
-      for (int c = 0; c < 2 * D; ++c) tm.kin[c][p] = st.kin[static_cast<std::size_t>(i) * 2 * D + c];
+      for (int c = 0; c < 2 * D; ++c) tm.kin[c][p] = st.kin_at(i)[c];
       tm.trig[0][p] = st.trig[i];
       tm.trig[1][p] = st.trig[R + i];
       tm.base[0][p] = st.base[i];
@@ -585,8 +585,7 @@ void FastEngine::Impl::measure(bool count_switches) {
     const int i = st.ei[e], j = st.ej[e];
     double d2 = 0.0;
     for (int c = 0; c < D; ++c) {
-      const double dd = st.kin[static_cast<std::size_t>(j) * 2 * D + c] -
-                        st.kin[static_cast<std::size_t>(i) * 2 * D + c];
+      const double dd = st.kin_at(j)[c] - st.kin_at(i)[c];
       d2 += dd * dd;
     }
     const bool active = std::sqrt(d2) > P.delta;

@@ -35,7 +35,7 @@ void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cro
 void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
   const int KS = 2 * s.D;
   for (const CrossTerm* t = first; t != last; ++t) {
-    double* x = &s.sum[static_cast<std::size_t>(t->robot) * KS];
+    double* x = s.sum_at(t->robot);
     const double* g = &s.eg[static_cast<std::size_t>(t->slot >> 1) * KS];
     // the gather's mul_add(+-1, g, x), as an exact-then-rounded sum or difference
     if (t->slot & 1)
@@ -53,8 +53,9 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &kin, &trig, &base, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
-                        &w, &eg, &sum})
+  b += node.capacity() * sizeof(double);
+  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &trig, &base, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
+                        &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + nact.capacity()) * sizeof(int);
   b += mode.capacity();
@@ -89,11 +90,11 @@ void kinematics_all(ModelKind kind, Soa& s) {
       sincos_poly(x[2], sn, cs);
       s.trig[i] = s.base[i] = sn;
       s.trig[R + i] = s.base[R + i] = cs;
-      law::unicycle_kinematics(x, sn, cs, s.l[i], &s.kin[static_cast<std::size_t>(i) * 4]);
+      law::unicycle_kinematics(x, sn, cs, s.l[i], s.kin_at(i));
     } else {
       for (int c = 0; c < s.D; ++c) {
-        s.kin[static_cast<std::size_t>(i) * 2 * s.D + c] = s.y[c * R + i];
-        s.kin[static_cast<std::size_t>(i) * 2 * s.D + s.D + c] = s.y[(s.D + c) * R + i];
+        s.kin_at(i)[c] = s.y[c * R + i];
+        s.kin_at(i)[s.D + c] = s.y[(s.D + c) * R + i];
       }
     }
   }
@@ -105,7 +106,7 @@ void track_all(ModelKind kind, Soa& s) {
   for (int i = 0; i < R; ++i) {
     double sp = 0.0;
     for (int c = 0; c < s.D; ++c) {
-      const double v = s.kin[static_cast<std::size_t>(i) * 2 * s.D + s.D + c];
+      const double v = s.kin_at(i)[s.D + c];
       sp += v * v;
     }
     s.peak[i] = std::max(s.peak[i], sp);

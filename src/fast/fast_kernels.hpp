@@ -14,12 +14,28 @@
 // after everything else (a larger neighbour).
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "rendezvous/fast/fast_problem.hpp"
 
 namespace rendezvous::fast {
+
+/// Allocator of cache-line-aligned arrays (the per-robot records below).
+template <class T>
+struct LineAllocator {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  LineAllocator() = default;
+  template <class U>
+  LineAllocator(const LineAllocator<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
+  template <class U>
+  bool operator==(const LineAllocator<U>&) const { return true; }
+};
 
 /// All run data, structure-of-arrays: component c of robot i lives at [c * R + i].
 struct Soa {
@@ -30,10 +46,15 @@ struct Soa {
   /// arrays only (one stream instead of five).
   bool uniform_params = false;
   std::vector<double> y, yn, ys0, ys1, acc;  // S * R: start of step, end, two stage buffers, RK sum
-  /// Array-of-structures where access is random (neighbours): kin[i * 2D + c] holds
-  /// q_i (c < D) then qd_i of the current stage state; eg[e * 2D + c] holds
-  /// a_ij g_ij (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
-  std::vector<double> kin;
+  /// Array-of-structures where access is random (neighbours): robot i's record
+  /// node[i * 4D ...] holds its kinematics kin (q_i, c < D, then qd_i of the current
+  /// stage state) and then its sums (5) of the current stage (qd_r, then qdd_r), pushed
+  /// by the edges and reset to 0 when the node pass reads them. A planar robot's record
+  /// is one cache line: an edge touches one line per end.
+  std::vector<double, LineAllocator<double>> node;
+  double* kin_at(int i) { return node.data() + static_cast<std::size_t>(i) * 4 * D; }
+  const double* kin_at(int i) const { return node.data() + static_cast<std::size_t>(i) * 4 * D; }
+  double* sum_at(int i) { return kin_at(i) + 2 * D; }
   std::vector<double> trig;                  // 2 * R: sin, cos of the unicycle's stage heading
   std::vector<double> base;                  // 2 * R: sin, cos of its heading in y
   std::vector<double> m, I, l, kc, gam;      // R (I holds b for a point mass)
@@ -42,26 +63,23 @@ struct Soa {
   std::vector<double> peak_v, peak_w;        // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;                   // E: edge ends, ei < ej
   std::vector<double> w;                     // E: a_ij
-  /// Cross edges only (ids >= cross0): eg[(e - cross0) * 2D + c].
+  /// Cross edges only (ids >= cross0): eg[(e - cross0) * 2D + c] holds a_ij g_ij
+  /// (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
   std::vector<double> eg;
   int cross0 = 0;
-  /// sum[i * 2D + c]: robot i's sums (5) of the current stage, qd_r (c < D) then
-  /// qdd_r, pushed by the edges and reset to 0 when the node pass reads them.
-  std::vector<double> sum;
   std::vector<int> nact;                     // R: active edges at i (kZeroForce only)
   std::vector<std::uint8_t> mode;            // E: bit 0 active now, bit 1 active last step
 
   void allocate(int r, int e, int s, int d, int cross_begin) {
     R = r; E = e; S = s; D = d; cross0 = cross_begin;
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
-    kin.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
+    node.assign(static_cast<std::size_t>(4 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
     base.assign(static_cast<std::size_t>(2) * R, 0.0);
     for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
       v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
     eg.assign(static_cast<std::size_t>(2 * D) * (E - cross0), 0.0);
-    sum.assign(static_cast<std::size_t>(2 * D) * R, 0.0);
     nact.assign(R, 0);
     mode.assign(E, 0);
   }

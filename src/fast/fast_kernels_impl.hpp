@@ -82,17 +82,17 @@ RDV_INLINE void transpose4(V4& a, V4& b, V4& c, V4& d) {
   d = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
 }
 
-/// Transposed store of K values for W robots into kin (robot stride K).
+/// Transposed store of K values for W robots into their records (stride 2K).
 template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
   if constexpr (sizeof(V) == sizeof(double)) {
     for (int c = 0; c < K; ++c) dst[c] = v[c];
   } else if constexpr (K == 4) {
     V4 t[4] = {v[0], v[1], v[2], v[3]};
     transpose4(t[0], t[1], t[2], t[3]);
-    for (int w = 0; w < 4; ++w) store(dst + w * 4, t[w]);
+    for (int w = 0; w < 4; ++w) store(dst + w * 2 * K, t[w]);
   } else {
     for (int w = 0; w < 4; ++w)
-      for (int c = 0; c < K; ++c) dst[w * K + c] = v[c][w];
+      for (int c = 0; c < K; ++c) dst[w * 2 * K + c] = v[c][w];
   }
 }
 RDV_INLINE double hsum(double x) { return x; }
@@ -116,8 +116,8 @@ struct EPtrs {
 /// sum or difference in both forms).
 template <int D>
 RDV_INLINE void push_terms(double* __restrict sum, int i, int j, const double* t) {
-  double* __restrict si = sum + static_cast<std::size_t>(i) * 2 * D;
-  double* __restrict sj = sum + static_cast<std::size_t>(j) * 2 * D;
+  double* __restrict si = sum + static_cast<std::size_t>(i) * 4 * D;
+  double* __restrict sj = sum + static_cast<std::size_t>(j) * 4 * D;
   for (int c = 0; c < 2 * D; ++c) {
     si[c] = si[c] + t[c];
     sj[c] = sj[c] - t[c];
@@ -127,15 +127,16 @@ RDV_INLINE void push_terms(double* __restrict sum, int i, int j, const double* t
 template <class V, int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   constexpr int W = sizeof(V) / sizeof(double);
-  constexpr int KS = 2 * D;
+  constexpr int KS = 2 * D;   // terms per edge
+  constexpr int NR = 4 * D;   // record stride
   // Planar robots, 4 edges: a robot's kin entry and its sums are one V4 each, so the
   // ends are read and the terms pushed a vector per edge, through 4 x 4 transposes.
   constexpr bool kQuad = W == 4 && D == 2;
   const double* __restrict kin = s.kin;
   int I[W], J[W];
   for (int w = 0; w < W; ++w) {
-    I[w] = s.ei[e + w] * KS;
-    J[w] = s.ej[e + w] * KS;
+    I[w] = s.ei[e + w] * NR;
+    J[w] = s.ej[e + w] * NR;
   }
   V dx[D], rel[D];
   V d2 = splat<V>(0.0);
@@ -224,8 +225,8 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
 
 template <int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
-  const EPtrs s{soa.kin.data(), soa.ei.data(),  soa.ej.data(),   soa.w.data(),  soa.eg.data(),
-                soa.sum.data(), soa.nact.data(), soa.mode.data(), soa.delta,    soa.cross0};
+  const EPtrs s{soa.node.data(), soa.ei.data(),  soa.ej.data(),   soa.w.data(),  soa.eg.data(),
+                soa.node.data() + 2 * D, soa.nact.data(), soa.mode.data(), soa.delta, soa.cross0};
   int e = e0;
   // The upper ends' kinematics (and sums) are the irregular accesses of the edge pass:
   // prefetch them kPrefetchEdges edges ahead (the lower ends advance in order).
@@ -234,9 +235,9 @@ RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
   for (; e + kW <= e1; e += kW) {
     if (e + kPrefetchEdges + kW <= e1)
       for (int w = 0; w < kW; ++w) {
-        const std::size_t j = static_cast<std::size_t>(ej[e + kPrefetchEdges + w]) * 2 * D;
-        __builtin_prefetch(s.kin + j, 0, 3);
-        if constexpr (!Cross) __builtin_prefetch(s.sum + j, 1, 3);
+        // one line: kin and sums of a planar robot (its whole record)
+        const std::size_t j = static_cast<std::size_t>(ej[e + kPrefetchEdges + w]) * 4 * D;
+        __builtin_prefetch(s.kin + j, Cross ? 0 : 1, 3);
       }
     edge_lanes<V4, D, Decide, Cross, ZeroForce>(s, e);
   }
@@ -249,16 +250,15 @@ RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
 template <int D>
 RDV_INLINE void take_sums(Soa& s, int a, int b, double (*qr)[kChunk], double (*qdr)[kChunk],
                           double* keep) {
-  double* __restrict sum = s.sum.data();
   int i = a;
   if constexpr (D == 2)
     for (; i + kW <= b; i += kW) {
       const int k = i - a;
-      double* x = sum + static_cast<std::size_t>(i) * 4;
+      double* x = s.sum_at(i);
       V4 t[4];
       for (int w = 0; w < 4; ++w) {
-        t[w] = load<V4>(x + 4 * w);
-        store(x + 4 * w, splat<V4>(0.0));
+        t[w] = load<V4>(x + 8 * w);
+        store(x + 8 * w, splat<V4>(0.0));
       }
       transpose4(t[0], t[1], t[2], t[3]);
       store(&qr[0][k], t[0]);
@@ -269,7 +269,7 @@ RDV_INLINE void take_sums(Soa& s, int a, int b, double (*qr)[kChunk], double (*q
     }
   for (; i < b; ++i) {
     const int k = i - a;
-    double* __restrict x = sum + static_cast<std::size_t>(i) * 2 * D;
+    double* __restrict x = s.sum_at(i);
     for (int c = 0; c < D; ++c) {
       qr[c][k] = x[c];
       qdr[c][k] = x[D + c];
@@ -315,7 +315,7 @@ struct Ptrs {
 };
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
-  return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.kin.data(),
+  return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.node.data(),
           s.trig.data(), s.base.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
           s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.uniform_params ? 0 : -1, s.bound,      s.gravity,
           s.estimate_b};
@@ -380,7 +380,7 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   store(&s.trig[i], sn2);
   store(&s.trig[R + i], cs2);
   law::unicycle_kinematics(out, sn2, cs2, li, kn);
-  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 4, kn);
+  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 8, kn);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
     for (int cc = 0; cc < 7; ++cc) viol += within(out[cc], s.bound);
@@ -414,7 +414,7 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
                             s.eb, kx);
   V out[S];
   rk_lanes<V, Stage, S, D>(s, i, kx, c, dst, out);
-  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 2 * D, out);
+  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 4 * D, out);
   V viol = splat<V>(0.0);
   if constexpr (Stage == 3)
     for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
