@@ -224,7 +224,9 @@ struct FastEngine::Impl {
   void finalise_team(int team);
   bool loop(double t_stop);
   void build_lanes(const std::vector<int>& row, const std::vector<int>& ent);
-  void lane_pass(double h);
+  /// Up to `steps` lane-kernel steps (lane_step); returns how many ran.
+  int lane_pass(double h, int steps);
+  int burst_steps(double step, double boundary, double t_stop) const;
   void lanes_commit();
   /// st <- lt (state at both ends of the step, tracking, modes) for team k / all teams.
   void lanes_out(int k);
@@ -547,10 +549,12 @@ void FastEngine::Impl::lanes_in() {
   }
 }
 
-void FastEngine::Impl::lane_pass(double h) {
+int FastEngine::Impl::lane_pass(double h, int steps) {
+  int done = 1;
   auto body = [&](int tid) {
     const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
-    lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, isa);
+    const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, isa);
+    if (tid == 0) done = d;
     auto bits = [](std::uint32_t x) {
       long c = 0;
       for (; x; x &= x - 1) ++c;
@@ -568,6 +572,43 @@ void FastEngine::Impl::lane_pass(double h) {
     }
   };
   pool->run(body);
+  return done;
+}
+
+/// How many steps of length `step` the lane kernel may run back to back from t: the
+/// steps that, one by one, the loop would take as full steps before `boundary` (and
+/// before t_stop and the end), while the bookkeeping after each but the last one has
+/// nothing to do but count. lane_step itself stops after a mode change; here, a team
+/// with Delta of (23) set must have no event regain left to record and no rendezvous
+/// stop (hold) due at the start of an inner step. One thread only: threads must step
+/// in lockstep.
+int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop) const {
+  if (pool->size() != 1) return 1;
+  bool hold = false;
+  for (const TeamState& ts : teams) {
+    if (ts.done || !ts.flag) continue;
+    for (const EventOutcome& ev : ts.events)
+      if (!ev.regained_time) return 1;
+    hold = hold || P.rendezvous_hold_s >= 0.0;
+  }
+  // The bookkeeping at a step starting at tt would stop a team when
+  // tt - flag_since >= hold: such a step may end a burst, never be inside one.
+  auto quiet = [&](double tt) {
+    if (!hold) return true;
+    for (const TeamState& ts : teams)
+      if (!ts.done && ts.flag && tt - ts.flag_since >= P.rendezvous_hold_s) return false;
+    return true;
+  };
+  const double limit = boundary - 1e-12 * std::max(1.0, std::abs(boundary));
+  constexpr int kMaxBurst = 1 << 16;
+  int k = 1;
+  if (!quiet(t)) return 1;
+  for (double tt = t + step; k < kMaxBurst && tt < P.duration && tt < t_stop && tt + step < limit;
+       tt += step) {
+    ++k;
+    if (!quiet(tt)) break;
+  }
+  return k;
 }
 
 void FastEngine::Impl::lanes_commit() { cur = 1 - cur; }
@@ -859,7 +900,18 @@ bool FastEngine::Impl::loop(double t_stop) {
     }
     if (step > 0.0) {
       if (lanes) {
-        lane_pass(step);
+        const int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop);
+        const int done = lane_pass(step, want);
+        // Steps before the last one of a burst: committed by lane_step, with no mode
+        // change and no flag, so the loop's bookkeeping for them is the step count.
+        for (int k = 1; k < done; ++k) {
+          t = t + step;
+          ++total_steps;
+          for (auto& ts : teams)
+            if (!ts.done) ++ts.steps;
+          ++iteration;
+          cur = 1 - cur;
+        }
         bookkeeping_after_stage1();
         if (running == 0) break;
       } else {

@@ -19,12 +19,12 @@ int lane_isa_resolve(int isa) {
   return isa;
 }
 
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h, int isa) {
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps, int isa) {
   switch (isa < 0 ? lane_isa_resolve(isa) : isa) {
-    case 2: lane_isa_avx512::lane_step(g, p, teams, count, cur, h); break;
-    case 1: lane_isa_v3::lane_step(g, p, teams, count, cur, h); break;
-    default: lane_isa_base::lane_step(g, p, teams, count, cur, h); break;
+    case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps);
+    case 1: return lane_isa_v3::lane_step(g, p, teams, count, cur, h, steps);
+    default: return lane_isa_base::lane_step(g, p, teams, count, cur, h, steps);
   }
 }
 

@@ -79,27 +79,32 @@ struct alignas(64) LaneTeam {
 /// Whether a team of this shape fits the lane kernel.
 bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 
-/// One RK4 step of length h for `count` teams: x[1 - cur] from x[cur], the edge modes decided at
-/// y (mode, last_mode), tracking at y, kin and trig of yn, and `bad`.
+/// RK4 steps of length h for `count` teams. One step: x[1 - cur] from x[cur], the edge
+/// modes decided at y (mode, last_mode), tracking at y, kin and trig of yn, and `bad`.
+/// Up to `steps` steps run back to back: after each but the last one done, cur flips
+/// (the step is committed), and the run stops early after a step in which some team's
+/// modes changed or some team went bad, so that the caller sees that step as the last
+/// one. Returns the number of steps done (>= 1); the last one is left uncommitted
+/// (its end state in x[1 - cur] for the cur after the flips).
 /// `isa` picks the build as FastOptions::lane_isa (-1: the best available).
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h, int isa = -1);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps, int isa = -1);
 
 /// The build lane_step runs for `isa` (FastOptions::lane_isa) on this processor: 0, 1
 /// or 2. Throws InvalidArgument when the processor lacks the instruction set.
 int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps);
 }
 namespace lane_isa_v3 {
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps);
 }
 namespace lane_isa_avx512 {
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps);
 }
 
 }  // namespace rendezvous::fast

@@ -233,21 +233,34 @@ void step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, i
   else if (rest > 1) group<EG, 0, Kind>(g, p, teams + k0, rest, cur, h);
 }
 
+/// lane_step(): steps back to back until `steps`, a mode change or a bad team.
+template <int EG, ModelKind Kind>
+int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps) {
+  for (int done = 1;; ++done) {
+    step<EG, Kind>(g, p, teams, count, cur, h);
+    bool stop = done >= steps;
+    for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
+    if (stop) return done;
+    cur = 1 - cur;
+  }
+}
+
 template <ModelKind Kind>
-void step_kind(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h) {
-  if (g.EG == 1) step<1, Kind>(g, p, teams, count, cur, h);
-  else step<2, Kind>(g, p, teams, count, cur, h);
+int step_kind(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps) {
+  if (g.EG == 1) return steps_run<1, Kind>(g, p, teams, count, cur, h, steps);
+  return steps_run<2, Kind>(g, p, teams, count, cur, h, steps);
 }
 
 }  // namespace
 
-void lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-               double h) {
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
+              double h, int steps) {
   switch (p.kind) {
-    case ModelKind::kUnicycle: step_kind<ModelKind::kUnicycle>(g, p, teams, count, cur, h); break;
-    case ModelKind::kPointMass2: step_kind<ModelKind::kPointMass2>(g, p, teams, count, cur, h); break;
-    default: step_kind<ModelKind::kPointMass3>(g, p, teams, count, cur, h); break;
+    case ModelKind::kUnicycle: return step_kind<ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps);
+    case ModelKind::kPointMass2: return step_kind<ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps);
+    default: return step_kind<ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps);
   }
 }
 

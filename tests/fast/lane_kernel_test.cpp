@@ -156,6 +156,40 @@ TEST(LaneKernel, BitIdenticalUnderTheZeroForcePolicyAndARendezvousStop) {
   expect_same_bits(lanes, run(p, 0));
 }
 
+TEST(LaneKernel, StepsRunBackToBackMatchTheGeneralKernelWhenAdvancedInPieces) {
+  // One thread runs the lane kernel's steps back to back between output points while
+  // no mode changes; the general kernel steps one by one. Advanced to stop times off
+  // the step grid, with and without a rendezvous stop (hold), the two agree at every
+  // stop, bit for bit.
+  for (const double hold : {-1.0, 0.3}) {
+    SCOPED_TRACE("hold " + std::to_string(hold));
+    FastProblem p = shipped("experiment1", 6.0);
+    p.rendezvous_hold_s = hold;
+    FastOptions lo, go;
+    lo.lane_kernel = 1;
+    go.lane_kernel = 0;
+    FastEngine lanes(p, lo), general(p, go);
+    for (const double stop : {0.0137, 0.25, 0.2504, 0.61, 1.23, 3.0, 100.0}) {
+      lanes.advance(stop);
+      general.advance(stop);
+      ASSERT_EQ(lanes.steps(), general.steps()) << "stop " << stop;
+      ASSERT_EQ(lanes.time(), general.time()) << "stop " << stop;
+      for (int i = 0; i < lanes.num_robots(); ++i) {
+        const std::vector<double> a = lanes.state(i), b = general.state(i);
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(double)), 0)
+            << "robot " << i << " at stop " << stop;
+      }
+    }
+    Outcome a, b;
+    a.summary = lanes.summaries();
+    b.summary = general.summaries();
+    EXPECT_TRUE(a.summary[0].rendezvous_reached);
+    if (hold > 0) EXPECT_LT(a.summary[0].end_time, 6.0);  // the stop fired
+    else EXPECT_EQ(a.summary[0].end_time, 6.0);
+    expect_same_bits(a, b);
+  }
+}
+
 TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
   FastProblem p = team(6, ModelKind::kUnicycle, false, 3.0, 21);
   // Three teams with different gains and poses; the third diverges.
