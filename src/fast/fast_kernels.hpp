@@ -7,8 +7,8 @@
 // The sums (5) are pushed, not gathered: an edge adds its terms to both ends' sums
 // when it is computed, in edge order. Edges inside a thread's block are ordered by
 // (lower end, upper end), so every robot receives its terms in increasing neighbour
-// order, starting from 0, exactly as the CSR gather of the reference order (and the
-// lane kernel) adds them. An edge between two threads' blocks (a cross edge) is
+// order, starting from 0, exactly as a gather in neighbour order would (and as the
+// lane kernel does). An edge between two threads' blocks (a cross edge) is
 // computed before the pass and stored; its terms reach the upper end before anything
 // else (its lower end is in an earlier block: a smaller neighbour) and the lower end
 // after everything else (a larger neighbour).

@@ -111,7 +111,7 @@ struct EPtrs {
   int cross0;
 };
 
-/// sum_i += t and sum_j -= t for edge (i, j), t = its D + D terms: the gather's
+/// sum_i += t and sum_j -= t for edge (i, j), t = its D + D terms: the lane kernel's
 /// mul_add(+-1, t, sum) (g_ji = -g_ij), with the same bits (one rounding of the exact
 /// sum or difference in both forms).
 template <int D>
@@ -187,7 +187,7 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       if constexpr (Cross) {
         store(s.eg + static_cast<std::size_t>(e + w - s.cross0) * KS, t[w]);
       } else {
-        // sum_i += t, sum_j -= t: the gather's mul_add(+-1, t, sum) (g_ji = -g_ij) with
+        // sum_i += t, sum_j -= t: the lane kernel's mul_add(+-1, t, sum) (g_ji = -g_ij) with
         // the same bits (one rounding of the exact sum or difference in both forms)
         double* si = s.sum + I[w];
         double* sj = s.sum + J[w];

@@ -78,7 +78,8 @@ RDV_INLINE void edges(const LaneGraph& g, LaneTeam& t, double delta) {
   }
 }
 
-/// (5): qd_r and qdd_r of every robot, neighbours in increasing order from 0: gather().
+/// (5): qd_r and qdd_r of every robot, neighbours in increasing order from 0, as the
+/// general kernels' pushes add them (take_sums()).
 template <int D, int EG>
 RDV_INLINE void sums(const LaneGraph& g, const LaneTeam& t, bool zero_force, V* qr, V* qdr,
                      V& keep) {

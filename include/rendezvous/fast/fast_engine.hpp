@@ -8,8 +8,9 @@
 
 namespace rendezvous::fast {
 
-/// The optimised closed loop: structure-of-arrays state, CSR adjacency, each edge's
-/// bearing computed once per stage and used by both ends, optional Morton renumbering,
+/// The optimised closed loop: structure-of-arrays state, CSR adjacency (each edge once,
+/// in rows by its lower end), each edge's bearing computed once per stage and its terms
+/// pushed to both ends' sums (5) in neighbour order, optional Morton renumbering,
 /// a deterministic static partition over `threads` workers (bit-identical results for
 /// any thread count), and no allocation inside the step loop. Teams of at most 8 robots
 /// and 16 edges run on the lane kernel (one team per vector, FastOptions::lane_kernel),
