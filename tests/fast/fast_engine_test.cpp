@@ -53,6 +53,21 @@ void expect_bit_identical(const std::vector<std::vector<double>>& a,
   }
 }
 
+/// Runs p on 2 and 3 threads (o1 otherwise) and expects the states of `one` (o1,
+/// 1 thread), bit for bit; `more` checks anything else of each run.
+template <class More>
+void expect_threads_match(const FastProblem& p, const FastOptions& o1, const FastEngine& one,
+                          More more) {
+  for (int threads : {2, 3}) {
+    FastOptions o = o1;
+    o.threads = threads;
+    FastEngine many(p, o);
+    many.run();
+    expect_bit_identical(states(one), states(many));
+    more(many);
+  }
+}
+
 class FastEngineThreads : public ::testing::TestWithParam<ModelKind> {};
 
 TEST_P(FastEngineThreads, MultiThreadedRunIsBitIdenticalToSingleThreaded) {
@@ -64,19 +79,14 @@ TEST_P(FastEngineThreads, MultiThreadedRunIsBitIdenticalToSingleThreaded) {
   one.run();
   const RunSummary s1 = one.summaries()[0];
   ASSERT_EQ(s1.status, RunStatus::kOk) << s1.message;
-  for (int threads : {2, 3}) {
-    FastOptions o = o1;
-    o.threads = threads;
-    FastEngine many(p, o);
-    many.run();
-    expect_bit_identical(states(one), states(many));
+  expect_threads_match(p, o1, one, [&](const FastEngine& many) {
     const RunSummary s = many.summaries()[0];
     EXPECT_EQ(s.peak_speed, s1.peak_speed);
     EXPECT_EQ(s.max_theta_hat_norm, s1.max_theta_hat_norm);
     EXPECT_EQ(s.edge_switches, s1.edge_switches);
     EXPECT_EQ(s.final_spread, s1.final_spread);
     EXPECT_EQ(s.steps, s1.steps);
-  }
+  });
 }
 
 TEST(FastEngine, ZeroForcePolicyIsBitIdenticalAcrossThreads) {
@@ -104,13 +114,7 @@ TEST(FastEngine, ZeroForcePolicyIsBitIdenticalAcrossThreads) {
   int differ = 0;
   for (int i = 0; i < 3000; ++i) differ += one.state(i) != other.state(i);
   EXPECT_GT(differ, 100) << "the policy changed too few robots to test it";
-  for (int threads : {2, 3}) {
-    FastOptions o = o1;
-    o.threads = threads;
-    FastEngine many(p, o);
-    many.run();
-    expect_bit_identical(states(one), states(many));
-  }
+  expect_threads_match(p, o1, one, [](const FastEngine&) {});
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, FastEngineThreads,
