@@ -298,7 +298,7 @@ void FastEngine::Impl::build() {
   E_team = static_cast<int>(P.edges.size());
   E = E_team * T;
 
-  st.allocate(R, E, S, D, E);  // no cross edge yet: eg is sized below
+  st.allocate(R, E, S, D);
   st.R = R;
   st.delta = P.delta;
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;

@@ -37,7 +37,7 @@ void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
   for (const CrossTerm* t = first; t != last; ++t) {
     double* x = s.sum_at(t->robot);
     const double* g = &s.eg[static_cast<std::size_t>(t->slot >> 1) * KS];
-    // the gather's mul_add(+-1, g, x), as an exact-then-rounded sum or difference
+    // the lane kernel's mul_add(+-1, g, x), as an exact-then-rounded sum or difference
     if (t->slot & 1)
       for (int c = 0; c < KS; ++c) x[c] = x[c] - g[c];
     else

@@ -70,8 +70,9 @@ struct Soa {
   std::vector<int> nact;                     // R: active edges at i (kZeroForce only)
   std::vector<std::uint8_t> mode;            // E: bit 0 active now, bit 1 active last step
 
-  void allocate(int r, int e, int s, int d, int cross_begin) {
-    R = r; E = e; S = s; D = d; cross0 = cross_begin;
+  /// Every array but eg, which is sized once the cross edges are known.
+  void allocate(int r, int e, int s, int d) {
+    R = r; E = e; S = s; D = d;
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     node.assign(static_cast<std::size_t>(4 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
@@ -79,7 +80,6 @@ struct Soa {
     for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
       v->assign(R, 0.0);
     ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
-    eg.assign(static_cast<std::size_t>(2 * D) * (E - cross0), 0.0);
     nact.assign(R, 0);
     mode.assign(E, 0);
   }

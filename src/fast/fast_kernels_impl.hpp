@@ -111,16 +111,19 @@ struct EPtrs {
   int cross0;
 };
 
-/// sum_i += t and sum_j -= t for edge (i, j), t = its D + D terms: the lane kernel's
-/// mul_add(+-1, t, sum) (g_ji = -g_ij), with the same bits (one rounding of the exact
-/// sum or difference in both forms).
+/// sum_i += t and sum_j -= t for edge (i, j), with si and sj the offsets of the ends'
+/// sums and t the edge's D + D terms: the lane kernel's mul_add(+-1, t, sum)
+/// (g_ji = -g_ij) with the same bits (one rounding of the exact sum or difference in
+/// both forms). Planar robots take t as one V4.
+RDV_INLINE void push_terms(double* sum, int si, int sj, V4 t) {
+  store(sum + si, load<V4>(sum + si) + t);
+  store(sum + sj, load<V4>(sum + sj) - t);
+}
 template <int D>
-RDV_INLINE void push_terms(double* __restrict sum, int i, int j, const double* t) {
-  double* __restrict si = sum + static_cast<std::size_t>(i) * 4 * D;
-  double* __restrict sj = sum + static_cast<std::size_t>(j) * 4 * D;
+RDV_INLINE void push_terms(double* __restrict sum, int si, int sj, const double* t) {
   for (int c = 0; c < 2 * D; ++c) {
-    si[c] = si[c] + t[c];
-    sj[c] = sj[c] - t[c];
+    sum[si + c] = sum[si + c] + t[c];
+    sum[sj + c] = sum[sj + c] - t[c];
   }
 }
 
@@ -187,12 +190,7 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       if constexpr (Cross) {
         store(s.eg + static_cast<std::size_t>(e + w - s.cross0) * KS, t[w]);
       } else {
-        // sum_i += t, sum_j -= t: the lane kernel's mul_add(+-1, t, sum) (g_ji = -g_ij) with
-        // the same bits (one rounding of the exact sum or difference in both forms)
-        double* si = s.sum + I[w];
-        double* sj = s.sum + J[w];
-        store(si, load<V>(si) + t[w]);
-        store(sj, load<V>(sj) - t[w]);
+        push_terms(s.sum, I[w], J[w], t[w]);
       }
     }
   } else {
@@ -211,7 +209,7 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
         double* __restrict eg = s.eg + static_cast<std::size_t>(e + w - s.cross0) * KS;
         for (int c = 0; c < KS; ++c) eg[c] = t[c];
       } else {
-        push_terms<D>(s.sum, s.ei[e + w], s.ej[e + w], t);
+        push_terms<D>(s.sum, I[w], J[w], t);
       }
     }
   }
