@@ -86,6 +86,8 @@ struct RunSummary {
 struct RunResult {
   RunSummary summary;
   std::vector<TeamSample> samples;  ///< empty when OutputSettings::record is false
+  std::string engine;       ///< the engine that ran: "optimised" or "reference"
+  std::string engine_note;  ///< empty, or one line: why the optimised engine did not run it
 };
 
 }  // namespace rendezvous
