@@ -14,6 +14,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   # figures, animation, report test, benchmark peers
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
+  # plain pandas.read_csv of fleet run CSVs (tests/deploy/fleet_test.py)
+  python3-pandas
   # network namespaces, netem, and its netfilter stand-in (iptables statistic match
   # for loss, a netfilter queue for delay) for the fleet fault tests
   iproute2 kmod iptables libnetfilter-queue-dev

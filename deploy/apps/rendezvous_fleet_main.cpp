@@ -38,6 +38,8 @@ int main(int argc, char** argv) {
   };
   auto* up = app.add_subcommand("up", "start the simulator (if enabled), the bearing service and one agent per robot");
   common(up, true);
+  bool quiet = false;
+  up->add_flag("--quiet,-q", quiet, "no progress lines (the final line and errors still print)");
   auto* bs = app.add_subcommand("bearing-service", "motion-capture role: poses in, bearings + rendezvous status out");
   common(bs, false);
   std::string robot;
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
   }
   rd::ProcessOptions opts;
   opts.duration = duration;
+  opts.quiet = quiet;
   if (domain >= 0) opts.domain = domain;
   try {
     const rd::FleetConfig config = rd::load_fleet_config(config_path);

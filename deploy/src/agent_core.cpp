@@ -22,14 +22,15 @@ const char* to_string(InputVerdict v) {
   return "?";
 }
 
-namespace {
-std::shared_ptr<const UnicycleModel> make_structure(const AgentConfig& a) {
+std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& a) {
   auto p = UnicycleParameters::turtlebot3_burger();
   p.head_offset = a.head_offset;
   p.mass = a.virtual_mass;
   p.inertia = a.virtual_inertia;
   return std::make_shared<const UnicycleModel>(p);
 }
+
+namespace {
 int robot_index(const FleetConfig& c, const std::string& robot) {
   const int i = c.index_of(robot);
   if (i < 0) {
@@ -44,7 +45,7 @@ int robot_index(const FleetConfig& c, const std::string& robot) {
 AgentCore::AgentCore(const FleetConfig& config, const std::string& robot)
     : robot_(robot),
       cfg_(config.agent),
-      structure_(make_structure(config.agent)),
+      structure_(agent_structure(config.agent)),
       controller_(structure_, config.agent.gains, config.agent.isolated),
       virtual_({config.agent.virtual_mass, config.agent.virtual_inertia, config.agent.limits}) {
   const int i = robot_index(config, robot);

@@ -31,9 +31,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
 
   std::string header = "wall_time,t,rendezvous,total_distance,active_edges,stale_robots,rejected_poses";
   for (const auto& r : config.robots) header += "," + r + "_x," + r + "_y";
-  csv.line("# rendezvous bearing service log, fleet '" + config.name + "', delta " +
-           log_number(config.sensing.delta) + ", " + std::to_string(config.graph().num_edges()) + " edges");
-  csv.line(header);
+  csv.line(header);  // a plain CSV (pandas.read_csv): what would be a banner goes to the events log
 
   auto participant = std::make_unique<Participant>("rendezvous_bearing_service", config.transport, options.domain_id());
   auto pose_type = new CountingType<geometry_msgs::msg::PoseStampedPubSubType>();
@@ -56,7 +54,9 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   auto event = [&](const std::string& what) {
     events.line(log_wall_time(wall_seconds()) + " t=" + log_number(steady_seconds() - t0) + " " + what);
   };
-  event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()));
+  event("start fleet=" + config.name + " robots=" + std::to_string(n) + " edges=" +
+        std::to_string(config.graph().num_edges()) + " delta=" + log_number(config.sensing.delta) +
+        " domain=" + std::to_string(participant->domain_id()));
 
   rendezvous_msgs::msg::BearingMeasurements out;
   auto on_pose = [&](int i, const geometry_msgs::msg::PoseStamped& msg) {
@@ -163,7 +163,6 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
     const std::string summary = "end reason=" + reason + " rows=" + std::to_string(rows) +
                                 " rejected_poses=" + std::to_string(rejected_total + pose_rejected->load());
     event(summary);
-    csv.line("# " + summary);
   }
   csv.close();
   events.close();

@@ -277,7 +277,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
 
   if (const auto t = root["transport"]) {
-    p.check_keys(t, "transport", {"kind", "interfaces", "initial_peers"});
+    p.check_keys(t, "transport", {"kind", "interfaces", "initial_peers", "participants_per_host"});
     const auto kind = p.text(t["kind"], "transport.kind", "shm");
     if (kind == "shm") c.transport.kind = TransportKind::kSharedMemory;
     else if (kind == "udp_loopback") c.transport.kind = TransportKind::kUdpLoopback;
@@ -290,6 +290,14 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       auto& out = std::string(list) == "interfaces" ? c.transport.interfaces : c.transport.initial_peers;
       for (const auto& e : n) out.push_back(e.as<std::string>());
     }
+    const double per_host = p.number(t["participants_per_host"], "transport.participants_per_host", 0.0, 0.0, 1000.0);
+    if (per_host != std::floor(per_host)) p.fail("transport.participants_per_host", "expected an integer in [0, 1000]");
+    c.transport.participants_per_host = static_cast<int>(per_host);
+  }
+  if (c.transport.kind == TransportKind::kUdp && c.transport.participants_per_host == 0) {
+    // A host of a real fleet runs at most the service, every agent, a simulator or
+    // mocap bridge and a relocation or ROS tool: robots + 4 IDs (docs/deployment.md).
+    c.transport.participants_per_host = static_cast<int>(c.robots.size()) + 4;
   }
 
   if (const auto im = root["impairment"]) {

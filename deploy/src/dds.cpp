@@ -1,5 +1,6 @@
 #include "rendezvous_deploy/dds.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -49,6 +50,23 @@ geometry_msgs::msg::Quaternion quaternion_of_yaw(double yaw) {
   return q;
 }
 
+int peer_range(const TransportConfig& transport, int domain_id) {
+  if (transport.participants_per_host > 0) return transport.participants_per_host;
+  // Fast DDS gives a participant the metatraffic unicast port of its participant ID,
+  // PB + DG * domain + d1 + PG * id (RTPS 9.6.1.1). When that port is taken by another
+  // process it moves up one ID at a time, at most builtin.mutation_tries times, so on
+  // one host every participant of a domain has an ID in [0, mutation_tries] (plus the
+  // IDs a process with several participants starts from). A port-less initial peer is
+  // sent to IDs 0 .. maxInitialPeersRange - 1 only, 4 by default: two participants
+  // with IDs >= 4 never met (docs/deployment.md). Cover every ID, within the valid ports.
+  const auto& wire = dds::PARTICIPANT_QOS_DEFAULT.wire_protocol();
+  const long first = static_cast<long>(wire.port.portBase) + static_cast<long>(wire.port.domainIDGain) * domain_id +
+                     wire.port.offsetd1;
+  const long by_port = (65535 - first) / wire.port.participantIDGain + 1;
+  const long ids = static_cast<long>(wire.builtin.mutation_tries) + 1 + rtps::s_maximumInitialPeersRange;
+  return static_cast<int>(std::max(1L, std::min(ids, by_port)));
+}
+
 Participant::Participant(const std::string& name, const TransportConfig& transport, int domain_id)
     : domain_id_(domain_id) {
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
@@ -63,6 +81,7 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
     case TransportKind::kUdpLoopback: {
       auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
       udp->interfaceWhiteList.push_back("127.0.0.1");
+      udp->maxInitialPeersRange = static_cast<std::uint32_t>(peer_range(transport, domain_id));
       pqos.transport().user_transports.push_back(udp);
       eprosima::fastrtps::rtps::Locator_t peer;
       eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, "127.0.0.1");
@@ -72,6 +91,7 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
     case TransportKind::kUdp: {
       auto udp = std::make_shared<rtps::UDPv4TransportDescriptor>();
       for (const auto& i : transport.interfaces) udp->interfaceWhiteList.push_back(i);
+      udp->maxInitialPeersRange = static_cast<std::uint32_t>(peer_range(transport, domain_id));
       pqos.transport().user_transports.push_back(udp);
       for (const auto& a : transport.initial_peers) {
         eprosima::fastrtps::rtps::Locator_t peer;

@@ -1,4 +1,5 @@
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/fleet_run.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/runtime.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
@@ -30,13 +32,25 @@ struct Child {
   bool exited = false;
 };
 
+/// Forks and execs one fleet process. Every child goes into the fleet's own process
+/// group `group` (0: a new one, led by this child), so the fleet can be signalled as a
+/// whole (kill -- -PGID) and a terminal's Ctrl-C reaches only the launcher, which stops
+/// the children in order. Each child asks for SIGTERM when its parent dies
+/// (PR_SET_PDEATHSIG), so a SIGKILLed launcher leaves no process behind. Linux sends that
+/// signal when the *thread* that forked exits, not the process: spawn only from the
+/// launcher's main thread, which lives as long as the launcher.
 Child spawn(const std::string& name, const std::string& exe, const std::vector<std::string>& args,
-            const std::string& out_path) {
+            const std::string& out_path, pid_t group) {
+  require(::gettid() == ::getpid(), "fleet up: spawn must run on the main thread (parent-death signal)");
   Child c;
   c.name = name;
+  const pid_t parent = ::getpid();
   c.pid = ::fork();
   require(c.pid >= 0, "fleet up: fork failed for ", name);
   if (c.pid == 0) {
+    ::setpgid(0, group);
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(1);  // the launcher died before prctl took effect
     const int fd = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
@@ -51,7 +65,14 @@ Child spawn(const std::string& name, const std::string& exe, const std::vector<s
     std::perror("execv");
     ::_exit(127);
   }
+  ::setpgid(c.pid, group == 0 ? c.pid : group);  // also here, so it holds before either runs on
   return c;
+}
+
+/// spawn() into the group of the fleet's first child.
+void spawn_into(std::vector<Child>& children, const std::string& name, const std::string& exe,
+                const std::vector<std::string>& args, const std::string& out_path) {
+  children.push_back(spawn(name, exe, args, out_path, children.empty() ? 0 : children.front().pid));
 }
 
 void reap(std::vector<Child>& children, bool block_until_all, double timeout) {
@@ -82,6 +103,7 @@ void stop_children(std::vector<Child>& children) {
       c.exited = true;
     }
   }
+  if (!children.empty()) ::killpg(children.front().pid, SIGKILL);  // anything a child left in the group
 }
 
 std::string describe(const Child& c) {
@@ -129,54 +151,130 @@ int send_relocate(const FleetConfig& config, const std::string& robot, const Eig
              : 1;
 }
 
+namespace {
+
+/// Progress of `fleet up` from /rendezvous/status: a few lines a second on a
+/// terminal (one line rewritten in place), one every few seconds otherwise.
+class Progress {
+ public:
+  Progress(bool quiet, double t0_wall) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1), t0_wall_(t0_wall) {}
+  void on_status(const rendezvous_msgs::msg::RendezvousStatus& m) {
+    std::lock_guard lock(mutex_);
+    have_ = true;
+    t_ = stamp_seconds(m.header().stamp()) - t0_wall_;
+    distance_ = m.total_distance();
+    flag_ = m.rendezvous();
+  }
+  void tick(double t) {
+    if (quiet_ || t < next_) return;
+    next_ = t + (tty_ ? 0.25 : 5.0);
+    char buf[160];
+    {
+      std::lock_guard lock(mutex_);
+      if (have_) {
+        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  total distance %7.3f m  rendezvous %d", t_, distance_,
+                      flag_ ? 1 : 0);
+      } else {
+        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  waiting for the bearing service's status", t);
+      }
+    }
+    std::fprintf(stderr, tty_ ? "\r%-70s" : "%s\n", buf);
+    std::fflush(stderr);
+    dirty_ = tty_;
+  }
+  /// Ends the line a terminal is rewriting, before any other output.
+  void finish_line() {
+    if (dirty_) std::fputc('\n', stderr);
+    dirty_ = false;
+  }
+
+ private:
+  const bool quiet_, tty_;
+  const double t0_wall_;
+  std::mutex mutex_;
+  bool have_ = false, flag_ = false, dirty_ = false;
+  double t_ = 0.0, distance_ = 0.0, next_ = 0.0;
+};
+
+}  // namespace
+
 int run_fleet_up(const std::string& config_path, const FleetConfig& config, const ProcessOptions& options,
                  const std::string& self_exe) {
   install_stop_handlers();
   std::filesystem::create_directories(config.log_dir);
+  // An earlier run's result must not pass for this one's while it runs.
+  for (const char* f : {"summary.json", "timeseries.csv", "robots.csv"}) {
+    std::filesystem::remove(std::filesystem::path(config.log_dir) / f);
+  }
   std::vector<Child> children;
   const auto args = common_args(config_path, options);
   auto with = [&](std::vector<std::string> a) {
     a.insert(a.end(), args.begin(), args.end());
     return a;
   };
+  const double t0_wall = wall_seconds();
+  const double t0 = steady_seconds();
   if (config.simulator.enabled) {
-    children.push_back(spawn("simulator", self_exe, with({"sim"}), config.log_dir + "/simulator.out"));
+    spawn_into(children, "simulator", self_exe, with({"sim"}), config.log_dir + "/simulator.out");
   }
-  children.push_back(spawn("bearing_service", self_exe, with({"bearing-service"}),
-                           config.log_dir + "/bearing_service.out"));
+  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}), config.log_dir + "/bearing_service.out");
   for (const auto& r : config.robots) {
-    children.push_back(spawn("agent_" + r, self_exe, with({"agent", "--robot", r}),
-                             config.log_dir + "/agent_" + r + ".out"));
+    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out");
   }
-  std::cerr << "fleet up: " << children.size() << " processes, logs in " << config.log_dir << "\n";
+  if (!options.quiet) {
+    std::cerr << "fleet up: " << children.size() << " processes (process group " << children.front().pid
+              << "), logs in " << config.log_dir << "\n";
+  }
+  // The launcher's own participant (after every fork: see spawn) reads the status.
+  Progress progress(options.quiet, t0_wall);
+  CallbackListener<rendezvous_msgs::msg::RendezvousStatus> status_listener(
+      [&](const rendezvous_msgs::msg::RendezvousStatus& m) { progress.on_status(m); });
+  Participant participant("rendezvous_fleet_up", config.transport, options.domain_id());  // destroyed first
+  dds::TypeSupport status_ts(new rendezvous_msgs::msg::RendezvousStatusPubSubType());
+  participant.reader(config.topics.rendezvous_status, status_ts, QosProfile::kDefault, &status_listener);
+
   auto events = config.events;
   std::sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.time < b.time; });
+  std::vector<SentRelocation> sent;
   std::size_t next_event = 0;
-  const double t0 = steady_seconds();
   int rc = 0;
   while (!stop_requested()) {
     const double t = steady_seconds() - t0;
     if (options.duration > 0.0 && t >= options.duration) break;
+    progress.tick(t);
     if (next_event < events.size() && t >= events[next_event].time) {
       const auto& e = events[next_event++];
       const int r = send_relocate(config, e.robot, e.pose, options);
+      if (r == 0) sent.push_back({t, e.robot});
+      progress.finish_line();
       std::cerr << "fleet up: t=" << t << " relocate " << e.robot << (r == 0 ? " delivered" : " FAILED") << "\n";
       if (r != 0) rc = 1;
     }
     reap(children, false, 0.0);
     const auto dead = std::find_if(children.begin(), children.end(), [](const Child& c) { return c.exited; });
     if (dead != children.end()) {
+      progress.finish_line();
       std::cerr << "fleet up: " << describe(*dead) << " unexpectedly; stopping the fleet\n";
       rc = 1;
       break;
     }
     ::usleep(20000);
   }
+  progress.finish_line();
   stop_children(children);
   for (const auto& c : children) {
     const bool clean = WIFEXITED(c.status) && WEXITSTATUS(c.status) == 0;
     if (!clean) rc = 1;
-    std::cerr << "fleet up: " << describe(c) << "\n";
+    if (!options.quiet || !clean) std::cerr << "fleet up: " << describe(c) << "\n";
+  }
+  // The run as `rendezvous run` writes one (docs/file-formats.md), from the logs.
+  try {
+    const RunResult run = read_fleet_run(config, t0_wall, sent);
+    write_fleet_run(config, run);
+    std::cerr << "fleet up: " << describe_fleet_outcome(run.summary) << "; run output in " << config.log_dir << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "fleet up: no run output: " << e.what() << "\n";
+    rc = 1;
   }
   return rc;
 }
@@ -196,9 +294,9 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
     a.insert(a.end(), args.begin(), args.end());
     return a;
   };
-  children.push_back(spawn("bearing_service", self_exe, with({"bearing-service"}), config.log_dir + "/bearing_service.out"));
+  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}), config.log_dir + "/bearing_service.out");
   for (const auto& r : config.robots) {
-    children.push_back(spawn("agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out"));
+    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out");
   }
   Participant participant("rendezvous_bench", config.transport, options.domain_id());
   dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());

@@ -286,11 +286,12 @@ void write_run_output(const std::string& dir, const Scenario& scenario, const Ru
 
   // summary.json first as "incomplete", then the data, then the final summary.
   nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
+  for (const auto& [key, value] : options.summary_overrides.items()) summary[key] = value;
   summary["complete"] = false;
   write_json(staging / "summary.json", summary);
   write_timeseries(staging / "timeseries.csv", result);
   write_robots(staging / "robots.csv", scenario.setup, result);
-  write_text(staging / "scenario.yaml", emit_resolved(scenario));
+  if (options.scenario_file) write_text(staging / "scenario.yaml", emit_resolved(scenario));
   summary["complete"] = true;
   write_json(staging / "summary.json", summary);
 
@@ -299,7 +300,9 @@ void write_run_output(const std::string& dir, const Scenario& scenario, const Ru
   fs::remove(root / "summary.json", ec);
   if (ec) throw OutputError("cannot replace '" + (root / "summary.json").string() + "': " +
                             ec.message());
-  for (const char* name : kFiles) move_file(staging / name, root / name);
+  for (const char* name : kFiles) {
+    if (options.scenario_file || std::string(name) != "scenario.yaml") move_file(staging / name, root / name);
+  }
   move_file(staging / "summary.json", root / "summary.json");
   fs::remove_all(staging, ec);
 }

@@ -11,15 +11,21 @@ foreach(name cdr_encoding config cores dds_faults)
                        PROPERTIES LABELS deploy TIMEOUT 120)
 endforeach()
 
+# One participant of the all-pairs discovery test (fleet_test.py discovery_*).
+add_executable(deploy_discovery_probe discovery_probe.cpp)
+target_link_libraries(deploy_discovery_probe PRIVATE rendezvous::deploy CLI11::CLI11)
+
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
 # transport (netem case: UDP inside test-made network namespaces, with tc netem or,
 # on kernels without it, iptables loss and rendezvous-netdelay).
 set(domain 120)
-foreach(case experiment2 sigkill_restart impairment bad_input netem)
+foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_udp_loopback discovery_udp
+        launcher_sigkill)
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
                    --exe $<TARGET_FILE:rendezvous_fleet> --netdelay $<TARGET_FILE:rendezvous_netdelay>
+                   --probe $<TARGET_FILE:deploy_discovery_probe> --rendezvous $<TARGET_FILE:rendezvous_cli>
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
   set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)

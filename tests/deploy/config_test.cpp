@@ -95,3 +95,17 @@ TEST(FleetConfig, RealtimeSchedulingIsParsedAndChecked) {
   EXPECT_NE(error_of(std::string(kBase) + "realtime: {prio: 1}").find("realtime.prio: unknown key"),
             std::string::npos);
 }
+
+TEST(FleetConfig, ParticipantsPerHost) {
+  const auto udp = rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp, initial_peers: [10.0.0.2]}\n",
+                                          "test.yaml");
+  EXPECT_EQ(udp.transport.participants_per_host, 3 + 4);  // robots + service, sim, relocate, a ROS tool
+  const auto loop = rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp_loopback}\n", "test.yaml");
+  EXPECT_EQ(loop.transport.participants_per_host, 0);  // every ID Fast DDS can assign (rd::peer_range)
+  const auto set = rd::parse_fleet_config(
+      std::string(kBase) + "transport: {kind: udp_loopback, participants_per_host: 12}\n", "test.yaml");
+  EXPECT_EQ(set.transport.participants_per_host, 12);
+  EXPECT_NE(error_of(std::string(kBase) + "transport: {kind: udp, participants_per_host: 2.5}\n")
+                .find("transport.participants_per_host"),
+            std::string::npos);
+}

@@ -183,3 +183,17 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
   EXPECT_NE(log.find("end reason=duration"), std::string::npos) << log;
   EXPECT_TRUE(std::filesystem::exists(dir + "/state/tb3_0.theta_hat"));
 }
+
+// RTPS 9.6.1.1: participant ID k of domain d listens for discovery on 7400 + 250 d + 10 + 2 k.
+// Fast DDS moves up at most 100 IDs (builtin.mutation_tries) past where a process starts
+// (up to 4 IDs per process here), so 105 IDs cover every participant on one host,
+// unless the port number runs out first.
+TEST(DdsFaults, PeerRangeCoversEveryAssignableId) {
+  rd::TransportConfig loop;
+  loop.kind = rd::TransportKind::kUdpLoopback;
+  EXPECT_EQ(rd::peer_range(loop, 0), 105);
+  EXPECT_EQ(rd::peer_range(loop, 120), 105);                          // 7400 + 30000 + 10 + 2 * 104 < 65536
+  EXPECT_EQ(rd::peer_range(loop, 232), (65535 - (7400 + 250 * 232 + 10)) / 2 + 1);  // 63: the last valid port
+  loop.participants_per_host = 9;
+  EXPECT_EQ(rd::peer_range(loop, 0), 9);
+}

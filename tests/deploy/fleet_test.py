@@ -36,6 +36,8 @@ def write_config(args, name, mutate=None):
     cfg["log_dir"] = os.path.join(args.workdir, "logs")
     cfg["agent"]["state_dir"] = os.path.join(args.workdir, "state")
     cfg["events"] = []
+    if args.transport:
+        cfg["transport"] = {"kind": args.transport}
     if mutate:
         mutate(cfg)
     path = os.path.join(args.workdir, name)
@@ -57,23 +59,24 @@ def start(args, sub, config, extra=(), prefix=()):
 
 
 def read_service_log(log_dir):
-    """The bearing service's CSV: returns (rows, footer). Raises Fail when torn."""
+    """The bearing service's CSV and the end line of its events log: (rows, footer).
+    Raises Fail when the CSV is torn or is not a plain CSV (one header line, no '#')."""
     path = os.path.join(log_dir, "bearing_service.csv")
     with open(path) as f:
         lines = f.read().split("\n")
     check(lines[-1] == "", "bearing_service.csv ends with a newline (no torn last line)")
     lines = lines[:-1]
-    check(lines[0].startswith("# rendezvous bearing service log"), "log starts with its banner")
-    header = lines[1].split(",")
-    footer = lines[-1] if lines[-1].startswith("# end") else None
-    body = lines[2:-1] if footer else lines[2:]
+    check(not any(ln.startswith("#") for ln in lines), "bearing_service.csv is a plain CSV (no '#' lines)")
+    header = lines[0].split(",")
     rows = []
-    for ln in body:
+    for ln in lines[1:]:
         cells = ln.split(",")
         if len(cells) != len(header):
             raise Fail("malformed log row: %r" % ln)
         rows.append(dict(zip(header, cells)))
-    return rows, footer
+    with open(os.path.join(log_dir, "bearing_service.events.log")) as f:
+        ends = [ln for ln in f.read().splitlines() if " end reason=" in ln]
+    return rows, (ends[-1] if ends else None)
 
 
 def flag_changes(rows):
@@ -117,9 +120,61 @@ def wait_flag(log_dir, want, timeout, after=0.0):
 
 def read_service_log_quiet(log_dir):
     with open(os.path.join(log_dir, "bearing_service.csv")) as f:
-        lines = [l for l in f.read().split("\n")[:-1] if l and not l.startswith("#")]
+        lines = [l for l in f.read().split("\n")[:-1] if l]
     header = lines[0].split(",")
     return [dict(zip(header, l.split(","))) for l in lines[1:] if len(l.split(",")) == len(header)], None
+
+
+PROGRESS = re.compile(r"fleet up: t=\s*([0-9.]+) s  total distance\s+([0-9.]+) m  rendezvous ([01])")
+FINAL = re.compile(r"fleet up: rendezvous (reached at t = ([0-9.]+) s|NOT reached)")
+
+
+def check_run_output(args, cfg, rows, stderr):
+    """The fleet run's folder as `rendezvous run` writes one: summary.json,
+    timeseries.csv and robots.csv (docs/file-formats.md) that agree with the
+    bearing service's log; every CSV reads with a plain pandas.read_csv; and
+    `rendezvous plot` makes the figures and the report from it."""
+    import json
+    import pandas
+    log_dir = cfg["log_dir"]
+    with open(os.path.join(log_dir, "summary.json")) as f:
+        summary = json.load(f)
+    check(summary["complete"] is True and summary["source"] == "rendezvous-fleet", "summary.json complete, from the fleet")
+    m = FINAL.search(stderr)
+    check(m is not None, "final line says whether rendezvous was reached: %s" % (m.group(0) if m else None))
+    flags = [r["rendezvous"] == "1" for r in rows]
+    check(summary["rendezvous_reached"] == any(flags) and summary["rendezvous_at_end"] == flags[-1],
+          "summary.json's rendezvous_reached/at_end match the service's log")
+    if summary["rendezvous_reached"]:
+        check(m.group(2) is not None and abs(float(m.group(2)) - summary["rendezvous_time_s"]) < 0.006,
+              "final line's time %s s = summary.json's rendezvous_time_s %.3f s" % (m.group(2), summary["rendezvous_time_s"]))
+    frames = {}
+    for name in sorted(os.listdir(log_dir)):
+        if name.endswith(".csv"):
+            path = os.path.join(log_dir, name)
+            with open(path) as f:
+                header = f.readline().rstrip("\n").split(",")
+            df = pandas.read_csv(path)
+            check(list(df.columns) == header and len(df) > 0 and len(header) > 4,
+                  "pandas.read_csv(%s): %d rows x %d columns, as its header says" % (name, len(df), len(header)))
+            frames[name] = df
+    ts, svc = frames["timeseries.csv"], frames["bearing_service.csv"]
+    check(len(ts) == len(svc) and (ts["total_distance_m"] - svc["total_distance"]).abs().max() < 1e-9
+          and (ts["rendezvous_flag"] == svc["rendezvous"]).all(),
+          "timeseries.csv holds the service's %d samples (distance, flag)" % len(ts))
+    if summary["rendezvous_reached"]:
+        first = ts["rendezvous_flag"].to_numpy().argmax()
+        check(abs(ts["t"][first] - summary["rendezvous_time_s"]) < 1e-9, "rendezvous_time_s is the first flagged sample")
+    rb = frames["robots.csv"]
+    check(len(rb) == len(ts) * len(cfg["robots"]) and list(rb["name"][: len(cfg["robots"])]) == cfg["robots"],
+          "robots.csv: one row per robot per sample")
+    r = subprocess.run([args.rendezvous, "plot", log_dir, "--no-animation"], capture_output=True, text=True, timeout=120)
+    print(r.stdout, r.stderr)
+    check(r.returncode == 0, "rendezvous plot reads the fleet run (exit %d)" % r.returncode)
+    figs = os.listdir(os.path.join(log_dir, "figures"))
+    check(os.path.isfile(os.path.join(log_dir, "report.html")) and any(f.startswith("total_distance") for f in figs),
+          "rendezvous plot wrote report.html and the figures (%d files)" % len(figs))
+    return summary
 
 
 # --------------------------------------------------------------------------
@@ -147,6 +202,16 @@ def case_experiment2(args):
     check(all(r["stale_robots"] == "0" for r in rows if float(r["t"]) > 2.0), "no stale poses after start-up")
     with open(os.path.join(cfg["log_dir"], "simulator.events.log")) as f:
         check("relocate robot=tb3_5" in f.read(), "simulator applied the relocation")
+    prog = [(float(a), float(b), c) for a, b, c in PROGRESS.findall(r.stderr)]
+    print("progress lines:", len(prog))
+    check(6 <= len(prog) <= 10 and all(5.0 - 0.5 < b[0] - a[0] < 5.0 + 0.5 for a, b in zip(prog[1:], prog[2:])),
+          "progress every 5 s when stderr is not a terminal (%d lines)" % len(prog))
+    check(prog[-1][2] == "1" and any(c == "0" for _, _, c in prog), "progress shows the flag going from 0 to 1")
+    summary = check_run_output(args, cfg, rows, r.stderr)
+    ev = summary["events"]
+    check(len(ev) == 1 and ev[0]["robot"] == cfg["robots"].index("tb3_5") and ev[0]["lost"] is True
+          and ev[0]["regained_time_s"] > ev[0]["time_s"],
+          "summary.json records the relocation, lost and regained: %s" % ev)
 
 
 def case_sigkill_restart(args):
@@ -210,10 +275,11 @@ def case_impairment(args):
     def mutate(c):
         c["impairment"] = {"loss": 0.2, "delay": 0.05}
     config, cfg = write_config(args, "fleet.yaml", mutate)
-    r = subprocess.run([args.exe, "up", config, "--duration", "35"], env=env_for(args),
+    r = subprocess.run([args.exe, "up", config, "--duration", "35", "--quiet"], env=env_for(args),
                        capture_output=True, text=True, timeout=90)
     print(r.stderr)
     check(r.returncode == 0, "fleet up exits 0")
+    check(not PROGRESS.search(r.stderr) and FINAL.search(r.stderr), "--quiet: no progress lines, the final line only")
     rows, footer = read_service_log(cfg["log_dir"])
     ch = flag_changes(rows)
     print("flag changes:", ch)
@@ -394,11 +460,145 @@ def case_netem(args):
             have(["ip", "link", "del", "%sh%d" % (ns, k)])
 
 
+def bound_udp_ports():
+    """Local UDP ports bound on 127.0.0.1 or 0.0.0.0 (from /proc/net/udp)."""
+    ports = set()
+    with open("/proc/net/udp") as f:
+        for ln in f.readlines()[1:]:
+            addr, port = ln.split()[1].split(":")
+            if addr in ("0100007F", "00000000"):
+                ports.add(int(port, 16))
+    return ports
+
+
+def discovery(args, kind):
+    """PROBES participants, one process each, on one domain of one host: Fast DDS gives
+    them participant IDs 0..PROBES-1, so IDs above 3 occur on every run. Every probe
+    must hear every other one and match all their readers (all pairs, both ways)."""
+    probes = 10
+    extra = ["--transport", kind] + (["--peer", "127.0.0.1"] if kind == "udp" else [])
+    procs, outs = [], []
+    for k in range(probes):
+        path = os.path.join(args.workdir, "probe_%d.out" % k)
+        outs.append(path)
+        procs.append(subprocess.Popen([args.probe, "--index", str(k), "--count", str(probes), "--domain",
+                                       str(args.domain), "--timeout", "40"] + extra,
+                                      stdout=open(path, "w"), stderr=subprocess.STDOUT))
+    first = 7400 + 250 * args.domain + 10  # metatraffic unicast port of participant ID 0
+    ids = set()
+    try:
+        end = time.time() + 40
+        while time.time() < end:
+            ids |= {(p - first) // 2 for p in bound_udp_ports() if first <= p < first + 2 * 120 and (p - first) % 2 == 0}
+            done = [k for k, o in enumerate(outs) if "complete\n" in open(o).read()]
+            if len(done) == probes or any(p.poll() is not None for p in procs):
+                break
+            time.sleep(0.2)
+    finally:
+        stop_all(procs)
+    print("participant IDs seen bound:", sorted(ids))
+    check(len([i for i in ids if i >= 4]) >= probes - 4, "participant IDs above 3 in use: %s" % sorted(ids))
+    for k, o in enumerate(outs):
+        text = open(o).read()
+        heard = sorted(int(m) for m in re.findall(r"^heard (\d+)$", text, re.M))
+        check("complete\n" in text, "probe %d heard all %d others and matched their readers (heard %s)"
+              % (k, probes - 1, heard))
+
+
+def case_discovery_udp_loopback(args):
+    discovery(args, "udp_loopback")
+
+
+def case_discovery_udp(args):
+    discovery(args, "udp")
+
+
+def children_of(pid):
+    """PIDs whose parent is `pid` (from /proc/*/stat), oldest first."""
+    kids = []
+    for d in os.listdir("/proc"):
+        if d.isdigit():
+            try:
+                with open("/proc/%s/stat" % d) as f:
+                    fields = f.read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                kids.append((int(fields[19]), int(d)))  # start time, pid
+    return [k for _, k in sorted(kids)]
+
+
+def alive(pid):
+    """True while `pid` runs (a zombie counts as ended; reaped here when it is ours)."""
+    try:
+        os.waitpid(pid, os.WNOHANG)
+    except ChildProcessError:
+        pass
+    try:
+        with open("/proc/%d/stat" % pid) as f:
+            return f.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+def case_launcher_sigkill(args):
+    """`fleet up` on a terminal prints progress several times a second; SIGKILL of the
+    launcher ends every child (parent-death signal), each through its SIGTERM path."""
+    import ctypes
+    import pty
+    # Orphans come to this process (a subreaper) instead of init, so they can be reaped here.
+    ctypes.CDLL(None).prctl(36, 1, 0, 0, 0)  # PR_SET_CHILD_SUBREAPER
+    config, cfg = write_config(args, "fleet.yaml")
+    master, slave = pty.openpty()
+    up = subprocess.Popen([args.exe, "up", config, "--duration", "60"], env=env_for(args), stdin=subprocess.DEVNULL,
+                          stdout=slave, stderr=slave)
+    os.close(slave)
+    out = b""
+    end = time.time() + 12
+    kids = []
+    try:
+        while time.time() < end:
+            import select
+            if select.select([master], [], [], 0.2)[0]:
+                try:
+                    out += os.read(master, 65536)
+                except OSError:
+                    break
+            if not kids:
+                kids = children_of(up.pid)
+    finally:
+        kids = children_of(up.pid) if up.poll() is None else kids
+        text = out.decode(errors="replace")
+        stamps = [float(t) for t, _, _ in PROGRESS.findall(text)]
+        up.send_signal(signal.SIGKILL)
+        up.wait()
+    print(text.replace("\r", "\n")[-2000:])
+    check(len(kids) == 2 + len(cfg["robots"]), "launcher had %d children: %s" % (len(kids), kids))
+    groups = {os.getpgid(k) for k in kids}
+    check(groups == {kids[0]} and os.getpgid(0) != kids[0], "children in their own process group %s" % groups)
+    rate = (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 and stamps[-1] > stamps[0] else 0.0
+    check("\r" in text and len(stamps) >= 10 and rate >= 2.0,
+          "progress on a terminal: %d updates, %.1f per second of fleet time" % (len(stamps), rate))
+    deadline = time.time() + 8
+    while time.time() < deadline and any(alive(k) for k in kids):
+        time.sleep(0.1)
+    left = [k for k in kids if alive(k)]
+    for k in left:
+        os.kill(k, signal.SIGKILL)
+    check(not left, "no child survives the launcher's SIGKILL (left: %s)" % left)
+    for r in cfg["robots"]:
+        with open(os.path.join(cfg["log_dir"], "agent_%s.log" % r)) as f:
+            check("end reason=signal=15" in f.read(), "agent %s ended on the parent-death SIGTERM" % r)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case")
     ap.add_argument("--exe", required=True)
     ap.add_argument("--netdelay", default="", help="rendezvous-netdelay (netem case without sch_netem)")
+    ap.add_argument("--probe", default="", help="deploy_discovery_probe (discovery cases)")
+    ap.add_argument("--rendezvous", default="", help="the rendezvous CLI (rendezvous plot of a fleet run)")
+    ap.add_argument("--transport", default="", help="override transport.kind (shm, udp_loopback)")
     ap.add_argument("--source", required=True)
     ap.add_argument("--workdir", required=True)
     ap.add_argument("--domain", type=int, required=True)

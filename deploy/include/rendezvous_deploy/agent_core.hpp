@@ -14,6 +14,10 @@
 
 namespace rendezvous::deploy {
 
+/// The virtual unicycle (Section V) an agent runs law (21) on: the Burger's geometry
+/// with agent.virtual_mass, agent.virtual_inertia and agent.head_offset.
+std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& agent);
+
 /// One neighbour entry as the agent receives it (decoded from the wire).
 struct ReceivedBearing {
   std::string neighbour;

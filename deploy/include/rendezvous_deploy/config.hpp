@@ -48,6 +48,10 @@ struct TransportConfig {
   TransportKind kind = TransportKind::kSharedMemory;
   std::vector<std::string> interfaces;     ///< kUdp: allowed interface addresses
   std::vector<std::string> initial_peers;  ///< kUdp: unicast discovery peers
+  /// How many participant IDs (ports) Fast DDS tries at each port-less initial peer
+  /// (its maxInitialPeersRange). 0 = the default: for kUdpLoopback every ID Fast DDS
+  /// can assign on one host (peer_range_for); for kUdp, robots + 4 per peer address.
+  int participants_per_host = 0;
 };
 
 /// Topic name templates; "{robot}" is replaced by the robot name. ROS names

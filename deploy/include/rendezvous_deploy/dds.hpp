@@ -59,6 +59,12 @@ class CountingType : public PubSubType {
       std::make_shared<std::atomic<std::uint64_t>>(0);
 };
 
+/// How many participant IDs Fast DDS tries at each port-less initial peer (the UDP
+/// transport's maxInitialPeersRange): transport.participants_per_host when set, else
+/// every ID Fast DDS can assign on one host for this domain (its port-mutation range,
+/// bounded by the last valid port).
+int peer_range(const TransportConfig& transport, int domain_id);
+
 /// One DDS participant of the fleet: domain from ROS_DOMAIN_ID (or an override),
 /// transport from the configuration. Owns every entity it creates.
 class Participant {

@@ -13,6 +13,7 @@ namespace rendezvous::deploy {
 struct ProcessOptions {
   double duration = 0.0;        ///< stop after this many seconds; 0 = until SIGINT/SIGTERM
   std::optional<int> domain;    ///< overrides ROS_DOMAIN_ID
+  bool quiet = false;           ///< `up`: no progress lines
   int domain_id() const;
 };
 
@@ -36,7 +37,10 @@ int send_relocate(const FleetConfig& config, const std::string& robot, const Eig
 /// `rendezvous-fleet up CONFIG`: starts the simulator (when enabled), the bearing
 /// service and one agent per robot as child processes of `self_exe`, runs the
 /// configured relocation events, and stops everything on SIGINT/SIGTERM or after
-/// the duration. Child output goes to <log_dir>/<process>.out.
+/// the duration. Child output goes to <log_dir>/<process>.out. Prints progress
+/// (time, total distance, flag (23)) on stderr unless options.quiet, writes the run
+/// output (summary.json, timeseries.csv, robots.csv) into log_dir at the end and a
+/// final line saying whether and when rendezvous was reached.
 int run_fleet_up(const std::string& config_path, const FleetConfig& config,
                  const ProcessOptions& options, const std::string& self_exe);
 

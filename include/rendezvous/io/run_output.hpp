@@ -21,6 +21,12 @@ struct WriteOptions {
   /// Write the measured wall time into summary.json; false writes null, so two
   /// identical runs give byte-identical files.
   bool timing = true;
+  /// Keys set in summary.json after summary_to_json (added, or replacing its value):
+  /// a run that did not come from the simulator (a fleet run) sets what it did not
+  /// measure to null and says where it came from.
+  nlohmann::ordered_json summary_overrides = nlohmann::ordered_json::object();
+  /// Write scenario.yaml. False for a run that has no scenario (a fleet run).
+  bool scenario_file = true;
 };
 
 /// Writes timeseries.csv, robots.csv, scenario.yaml and summary.json into `dir`
