@@ -45,7 +45,7 @@ file(GLOB RENDEZVOUS_DEPLOY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(rendezvous_deploy STATIC ${RENDEZVOUS_DEPLOY_SOURCES})
 add_library(rendezvous::deploy ALIAS rendezvous_deploy)
 target_include_directories(rendezvous_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(rendezvous_deploy PUBLIC rendezvous::rendezvous rendezvous_deploy_types
+target_link_libraries(rendezvous_deploy PUBLIC rendezvous::rendezvous rendezvous::io rendezvous_deploy_types
                                                yaml-cpp Threads::Threads)
 target_compile_features(rendezvous_deploy PUBLIC cxx_std_20)
 target_compile_options(rendezvous_deploy PRIVATE -Wall -Wextra -Wpedantic)

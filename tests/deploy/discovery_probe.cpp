@@ -18,7 +18,7 @@
 #include "rendezvous_msgsPubSubTypes.h"
 
 namespace rd = rendezvous::deploy;
-namespace dds = eprosima::fastdds::dds;
+namespace fdds = eprosima::fastdds::dds;
 
 int main(int argc, char** argv) {
   CLI::App app{"discovery probe: one participant of the all-pairs discovery test"};
@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
     transport.kind = rd::TransportKind::kUdpLoopback;
   }
   rd::Participant participant("rendezvous_probe_" + std::to_string(index), transport, domain);
-  dds::TypeSupport ts(new rendezvous_msgs::msg::RendezvousStatusPubSubType());
+  fdds::TypeSupport ts(new rendezvous_msgs::msg::RendezvousStatusPubSubType());
   auto* writer = participant.writer("/probe/p" + std::to_string(index), ts, rd::QosProfile::kDefault);
   std::mutex mutex;
   std::set<int> heard;
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
   bool complete = false;
   while (!rd::stop_requested() && rd::steady_seconds() < end) {
     writer->write(&msg);
-    dds::PublicationMatchedStatus st;
+    fdds::PublicationMatchedStatus st;
     writer->get_publication_matched_status(st);
     {
       std::lock_guard lock(mutex);
