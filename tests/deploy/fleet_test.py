@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """Fleet integration tests of the DDS deployment: real processes, one
-ROS_DOMAIN_ID per case, shared-memory transport (the netem case uses UDP
-inside network namespaces it creates itself). Exit 0 pass, 1 fail, 77 skip.
+ROS_DOMAIN_ID per case, shared-memory transport (sigkill_restart: udp_loopback;
+the netem case uses UDP inside network namespaces it creates itself; the discovery
+cases run 10 probes on UDP). Exit 0 pass, 1 fail, 77 skip.
 
-Cases: experiment2, sigkill_restart, impairment, bad_input, netem.
+Cases: experiment2, sigkill_restart, impairment, bad_input, netem,
+discovery_udp_loopback, discovery_udp, launcher_sigkill.
 """
 import argparse
 import csv
@@ -215,7 +217,11 @@ def case_experiment2(args):
 
 
 def case_sigkill_restart(args):
-    """SIGKILL one agent: its robot stops within the timeout; restart; rendezvous; input timeouts."""
+    """SIGKILL one agent: its robot stops within the timeout; restart; rendezvous; input timeouts.
+    On udp_loopback by default: after a SIGKILL, Fast DDS's shared memory sometimes never
+    delivered to the restarted agent (docs/deployment.md, "Discovery on UDP")."""
+    if not args.transport:
+        args.transport = "udp_loopback"
     config, cfg = write_config(args, "fleet.yaml")
     log_dir = cfg["log_dir"]
     sim = start(args, "sim", config)
