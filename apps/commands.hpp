@@ -37,5 +37,7 @@ Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);
 Subcommand add_sweep_command(CLI::App& parent);
 Subcommand add_sweep_merge_command(CLI::App& parent);
+Subcommand add_sweep_submit_command(CLI::App& parent);  // Slurm (sweep_submit_command.cpp)
+Subcommand add_sweep_status_command(CLI::App& parent);
 
 }  // namespace rendezvous::cli

@@ -48,6 +48,8 @@ int run_main(int argc, char** argv) {
       add_plot_command(app),
       add_sweep_command(app),
       add_sweep_merge_command(app),
+      add_sweep_submit_command(app),
+      add_sweep_status_command(app),
   };
 
   try {

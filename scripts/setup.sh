@@ -17,6 +17,8 @@ packages=(
   # network namespaces, netem, and its netfilter stand-in (iptables statistic match
   # for loss, a netfilter queue for delay) for the fleet fault tests
   iproute2 kmod iptables libnetfilter-queue-dev
+  # the single-node Slurm cluster of tests/slurm (sweep-submit, docs/sweep.md)
+  munge slurmctld slurmd slurm-client
 )
 
 SUDO=""

@@ -35,6 +35,7 @@ endforeach()
 add_subdirectory(packaging)
 if(TARGET rendezvous_cli)
   add_subdirectory(apps)
+  add_subdirectory(slurm)
 endif()
 add_subdirectory(plots)
 
