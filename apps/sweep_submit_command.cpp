@@ -147,7 +147,7 @@ std::map<std::string, std::pair<std::string, std::string>> query_jobs(const Subm
   if (ids.empty()) return states;
   if (on_path("sacct")) {
     const Captured c = run_captured({"sacct", "-n", "-P", "-X", "-j", ids, "-o", "JobID,State,ExitCode"});
-    if (c.status == 0 && c.out.find("accounting storage is disabled") == std::string::npos)
+    if (c.status == 0 && (c.out + c.err).find("accounting storage is disabled") == std::string::npos)
       states = parse_job_states(c.out);
     else if (note)
       *note = "sacct: " + one_line(c.out + c.err);
