@@ -91,7 +91,9 @@ TEST(SlurmPlan, ResourcesFollowTheProbe) {
   EXPECT_EQ(default_shard_count(p, 901, 1), 3);
   EXPECT_EQ(default_shard_count(p, 900, 2), 1);
   p.mean_run_s = 1000.0;
-  EXPECT_EQ(default_shard_count(p, 12, 1), 12);
+  EXPECT_EQ(default_shard_count(p, 12, 1), 4);  // 12000 s: 3.3 hours
+  p.mean_run_s = 10000.0;
+  EXPECT_EQ(default_shard_count(p, 12, 1), 12);  // one run per shard at most
   EXPECT_EQ(default_shard_count(p, 100000, 1), 1000);
 }
 
