@@ -1,43 +1,105 @@
 """Reading one run directory (docs/file-formats.md) into numpy arrays."""
 import csv
-import json
+import io
 import math
 import os
+import re
 
 import numpy as np
 
 from . import RunDirError
-from .rundata_check import REQUIRED_FILES, check_run_dir  # noqa: F401
+from .rundata_check import REQUIRED_FILES, check_run_dir, read_summary  # noqa: F401
 
 TIMESERIES_REQUIRED = ("t", "total_distance_m", "rendezvous_flag")
 ROBOTS_REQUIRED = ("t", "robot", "name", "model", "q_0", "speed_mps")
 
 
-def _read_csv(path):
-    with open(path, newline="") as f:
-        reader = csv.reader(f)
-        try:
-            header = next(reader)
-        except StopIteration:
-            raise RunDirError("%s is empty" % path)
-        rows = [r for r in reader if r]
-    for k, r in enumerate(rows):
-        if len(r) != len(header):
-            raise RunDirError("%s line %d has %d cells, header has %d"
-                              % (path, k + 2, len(r), len(header)))
-    return header, rows
+def _line_of_offset(data, offset):
+    return data.count(b"\n", 0, offset) + 1
 
 
-def _numeric(rows, cols, path):
-    """Columns `cols` (indices) of `rows` as a float array; empty cells become NaN."""
-    if not rows:
-        return np.zeros((0, len(cols)))
-    a = np.array([[r[c] for c in cols] for r in rows], dtype=object)
-    a[a == ""] = "nan"
+def _read_csv(path, text_columns=(), text_rows_wanted=0):
+    """(header, numeric array, text rows) of one CSV file of docs/file-formats.md.
+
+    The numeric array holds every column except `text_columns` (in header order),
+    empty cells as NaN. `text_rows` holds the text cells of the first `text_rows_wanted`
+    rows (enough to check the robots' names). Raises RunDirError naming the file and line
+    for anything that is not such a file: binary data, a row of the wrong width, a
+    truncated last row, a cell that is not a number."""
+    with open(path, "rb") as f:
+        data = f.read()
+    if not data or data.isspace():
+        raise RunDirError("%s is empty" % path)
+    nul = data.find(b"\0")
+    if nul >= 0:
+        raise RunDirError("%s is not a CSV text file (binary data at line %d)"
+                          % (path, _line_of_offset(data, nul)))
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n")
+    end = data.find(b"\n")
+    if end < 0:
+        raise RunDirError("%s has a header and no samples" % path)
     try:
-        return a.astype(float)
+        header = data[:end].decode("utf-8").split(",")
+    except UnicodeDecodeError:
+        raise RunDirError("%s is not a CSV text file (its header is not UTF-8 text)" % path)
+    body = data[end + 1:]
+    lines = body.count(b"\n")
+    if body and not body.endswith(b"\n"):
+        raise RunDirError("%s: the last row (line %d) is truncated (no end of line)"
+                          % (path, lines + 2))
+    if b"\n\n" in body or body.startswith(b"\n"):
+        k = body.find(b"\n\n") + 1 if not body.startswith(b"\n") else 0
+        raise RunDirError("%s line %d is empty" % (path, _line_of_offset(body, k) + 1))
+    # every row has as many cells as the header: count the separators of the file at once
+    if body.count(b",") != lines * (len(header) - 1) or b'"' in body:
+        _check_widths(path, body, len(header))
+    if b",," in body or b",\n" in body:  # empty cell = not applicable (NaN)
+        body = body.replace(b",,", b",nan,").replace(b",,", b",nan,").replace(b",\n", b",nan\n")
+    numeric = [k for k, c in enumerate(header) if c not in text_columns]
+    if lines == 0:
+        return header, np.zeros((0, len(numeric))), []
+    try:
+        a = np.loadtxt(io.BytesIO(body), delimiter=",", usecols=numeric, dtype=float,
+                       ndmin=2, quotechar='"', encoding="utf-8")
     except ValueError as e:
-        raise RunDirError("%s holds a non-numeric cell (%s)" % (path, e))
+        m = re.search(r"could not convert string (.*) to float64 at row (\d+), column (\d+)",
+                      str(e))
+        if m:
+            col = header[int(m.group(3)) - 1] if int(m.group(3)) - 1 < len(header) else "?"
+            raise RunDirError("%s line %d, column %s: %s is not a number"
+                              % (path, int(m.group(2)) + 2, col, m.group(1)[:40]))
+        raise RunDirError("%s is not a numeric CSV file (%s)" % (path, str(e)[:200]))
+    text_rows = []
+    if text_columns:
+        tcols = [header.index(c) for c in text_columns if c in header]
+        stop = 0
+        for _ in range(text_rows_wanted):
+            stop = body.find(b"\n", stop) + 1 or len(body)
+        for row in csv.reader(io.StringIO(body[:stop].decode("utf-8"))):
+            text_rows.append([row[k] for k in tcols])
+    return header, a, text_rows
+
+
+def _check_widths(path, body, width):
+    """The slow path: the first row whose cell count differs from the header's."""
+    for k, row in enumerate(csv.reader(io.StringIO(body.decode("utf-8", "replace")))):
+        if len(row) != width:
+            raise RunDirError("%s line %d has %d cells, the header has %d"
+                              % (path, k + 2, len(row), width))
+
+
+def _check_time(path, t, what="t"):
+    """Time never runs backwards; line numbers count the header as line 1."""
+    if len(t) > 1:
+        back = np.nonzero(np.diff(t) < 0)[0]
+        if back.size:
+            k = int(back[0])
+            raise RunDirError("%s line %d: time runs backwards (%s = %.17g after %.17g)"
+                              % (path, k + 3, what, t[k + 1], t[k]))
+    bad = np.nonzero(~np.isfinite(t))[0]
+    if bad.size:
+        raise RunDirError("%s line %d: time %s is not a finite number" % (path, bad[0] + 2, what))
 
 
 class RobotSeries:
@@ -129,37 +191,37 @@ class Run:
 def load_run(directory):
     check_run_dir(directory)
     run = Run(directory)
-    spath = os.path.join(directory, "summary.json")
-    try:
-        with open(spath) as f:
-            run.summary = json.load(f)
-    except ValueError as e:
-        raise RunDirError("%s is not valid JSON (%s)" % (spath, e))
-    if not isinstance(run.summary, dict):
-        raise RunDirError("%s is not a JSON object" % spath)
+    run.summary = read_summary(directory)
+    srob = run.summary["robots"]
 
     tpath = os.path.join(directory, "timeseries.csv")
-    header, rows = _read_csv(tpath)
+    header, a, _ = _read_csv(tpath)
     for c in TIMESERIES_REQUIRED:
         if c not in header:
             raise RunDirError("%s has no column %s" % (tpath, c))
-    a = _numeric(rows, range(len(header)), tpath)
     run.ts = {c: a[:, k] for k, c in enumerate(header)}
-    run.ts_rows = len(rows)
+    run.ts_rows = len(a)
     if run.ts_rows == 0:
         raise RunDirError("%s has no samples" % tpath)
+    _check_time(tpath, run.ts["t"])
 
     rpath = os.path.join(directory, "robots.csv")
-    header, rows = _read_csv(rpath)
+    header, num, text = _read_csv(rpath, ("name", "model"), len(srob))
     for c in ROBOTS_REQUIRED:
         if c not in header:
             raise RunDirError("%s has no column %s" % (rpath, c))
-    run.robots_rows = len(rows)
-    col = {c: k for k, c in enumerate(header)}
-    numeric_cols = [k for k, c in enumerate(header) if c not in ("name", "model")]
-    num = _numeric(rows, numeric_cols, rpath)
-    ncol = {header[k]: j for j, k in enumerate(numeric_cols)}
-    idx = num[:, ncol["robot"]].astype(int) if len(rows) else np.zeros(0, int)
+    run.robots_rows = len(num)
+    if run.robots_rows == 0:
+        raise RunDirError("%s has no samples" % rpath)
+    numeric_cols = [c for c in header if c not in ("name", "model")]
+    ncol = {c: j for j, c in enumerate(numeric_cols)}
+    ridx = num[:, ncol["robot"]]
+    n = len(srob)
+    if not np.all((ridx >= 0) & (ridx < n) & (ridx == np.floor(ridx))):
+        k = int(np.nonzero(~((ridx >= 0) & (ridx < n) & (ridx == np.floor(ridx))))[0][0])
+        raise RunDirError("%s line %d: robot %r is not an index 0..%d of summary.json robots"
+                          % (rpath, k + 2, float(ridx[k]), n - 1))
+    idx = ridx.astype(int)
 
     def group(prefix):
         ks = []
@@ -169,25 +231,24 @@ def load_run(directory):
 
     groups = {p: group(p) for p in ("q", "qd", "tau", "u", "theta_hat", "theta")}
     run.dofs = len(groups["q"])
-    srob = run.summary.get("robots") or []
-    n = int(idx.max()) + 1 if len(idx) else 0
+    # Rows are ordered by time, then robot (docs/file-formats.md): robot i is then every
+    # n-th row, a strided view; any other order is grouped by index.
+    interleaved = len(idx) % n == 0 and np.array_equal(idx[:n], np.arange(n)) and \
+        np.array_equal(idx.reshape(-1, n), np.broadcast_to(np.arange(n), (len(idx) // n, n)))
     for i in range(n):
-        sel = np.nonzero(idx == i)[0]
-        if len(sel) == 0:
-            raise RunDirError("%s has no rows for robot %d" % (rpath, i))
-        first = rows[sel[0]]
-        r = RobotSeries(i, first[col["name"]], first[col["model"]])
-        m = num[sel]
+        m = num[i::n] if interleaved else num[np.nonzero(idx == i)[0]]
+        if len(m) == 0:
+            raise RunDirError("%s has no rows for robot %d (%s)" % (rpath, i, srob[i]["name"]))
+        r = RobotSeries(i, srob[i]["name"], srob[i]["model"])
         r.t = m[:, ncol["t"]]
-        info = srob[i] if i < len(srob) and isinstance(srob[i], dict) else {}
-        r.param_names = list(info.get("param_names") or [])
-        r.theta_true = list(info.get("theta") or [])
+        r.param_names = list(srob[i].get("param_names") or [])
+        r.theta_true = list(srob[i].get("theta") or [])
         for p, ks in groups.items():
-            arr = m[:, ks] if ks else np.zeros((len(sel), 0))
+            arr = m[:, ks] if ks else np.zeros((len(m), 0))
             # drop trailing all-empty components (not applicable for this robot's model)
             while arr.shape[1] and np.all(np.isnan(arr[:, -1])):
                 arr = arr[:, :-1]
-            setattr(r, "theta" if p == "theta" else p, arr)
+            setattr(r, p, arr)
         for c, attr in (("speed_mps", "speed"), ("heading_rad", "heading"),
                         ("v_mps", "v"), ("omega_radps", "omega")):
             if c in ncol:
@@ -198,17 +259,20 @@ def load_run(directory):
         if not r.theta_true and r.theta.shape[1]:
             r.theta_true = [float(x) for x in r.theta[0]]
         run.robots.append(r)
+    _check_time(rpath, num[:, ncol["t"]])
+    for k, (name, model) in enumerate(text):
+        i = int(idx[k])
+        if (name, model) != (srob[i]["name"], srob[i]["model"]):
+            raise RunDirError("%s line %d: robot %d is %s (%s), summary.json robots[%d] says "
+                              "%s (%s)" % (rpath, k + 2, i, name, model, i, srob[i]["name"],
+                                           srob[i]["model"]))
 
     names = run.names
-    run.events = [Event(e, names) for e in (run.summary.get("events") or [])
-                  if isinstance(e, dict) and isinstance(e.get("time_s"), (int, float))]
-    g = run.summary.get("graph") or {}
-    for e in g.get("edges") or []:
-        if isinstance(e, (list, tuple)) and len(e) >= 2:
-            w = float(e[2]) if len(e) > 2 and e[2] is not None else 1.0
-            run.edges.append((int(e[0]), int(e[1]), w))
+    run.events = [Event(e, names) for e in (run.summary.get("events") or [])]
+    for e in run.summary["graph"].get("edges") or []:
+        run.edges.append((e[0], e[1], float(e[2]) if len(e) > 2 else 1.0))
     d = run.summary.get("delta_m")
-    run.delta = float(d) if isinstance(d, (int, float)) and math.isfinite(d) else None
+    run.delta = float(d) if d is not None else None
     ypath = os.path.join(directory, "scenario.yaml")
     if os.path.isfile(ypath):
         with open(ypath, errors="replace") as f:
