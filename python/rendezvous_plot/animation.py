@@ -12,7 +12,7 @@ from matplotlib.collections import LineCollection  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
-from .figures import _position_labels, robot_color  # noqa: E402
+from .figures import position_labels, robot_color  # noqa: E402
 
 MAX_FRAMES = 300
 FPS = 15
@@ -54,8 +54,10 @@ def _triangle(p, phi, size):
     return np.array([p + 0.2 * size * d, back + 0.5 * size * n, back - 0.5 * size * n])
 
 
-def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=None):
-    """Write path_stem + '.mp4' (or '.gif' as fallback). Returns (path, n_frames)."""
+def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=None,
+                    on_frame=None):
+    """Write path_stem + '.mp4' (or '.gif' as fallback). Returns (path, n_frames).
+    on_frame(done, total) is called every few frames (progress)."""
     robots = run.robots
     t = robots[0].t
     idx = frame_indices(t)
@@ -74,7 +76,7 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     ax.set_xlim(c[0] - half, c[0] + half)
     ax.set_ylim(c[1] - half, c[1] + half)
     ax.set_aspect("equal")
-    xl, yl = _position_labels(run)
+    xl, yl = position_labels(run)
     ax.set_xlabel(xl, fontsize=8)
     ax.set_ylabel(yl, fontsize=8)
     ax.tick_params(labelsize=7)
@@ -155,7 +157,9 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
         # full savefig per frame).
         canvas.draw()
         background = canvas.copy_from_bbox(fig.bbox)
-        for k in idx:
+        for n, k in enumerate(idx):
+            if on_frame and n % 10 == 0:
+                on_frame(n, len(idx))
             draw(int(k))
             canvas.restore_region(background)
             for a in dynamic:

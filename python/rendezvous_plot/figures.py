@@ -1,14 +1,19 @@
-"""The paper's figures (Figs. 4/9, 5/10, 6/11, 7/12) and three added ones.
+"""The paper's figures (Figs. 4/9, 5/10, 6/11, 7/12) and the added ones.
 
-Every builder takes a loaded Run and returns a matplotlib Figure (Agg canvas, no
-pyplot state). Artists carry a `gid` so tests can find them:
+Every builder takes a loaded Run and a Look (style, titles) and returns a matplotlib
+Figure (Agg canvas, no pyplot state). Labels are mathtext ($\\Delta$, $\\hat\\theta_i$,
+$\\|p_i - p_j\\|$); a figure has no title unless `titles` is asked for, so that it drops
+into a paper as it is. Artists carry a `gid` so tests can find them:
 
   traj:<name>            trajectory line of a robot (after the first event when there is one)
   traj_before:<name>     dashed part before the first event (Experiment 2)
   start:<name> end:<name> markers; edge:<i>-<j> final-time graph edges
   total_distance, flag, active_edges, V, V_distance, V_kinetic, V_estimation
-  speed:<name>, theta_hat:<name>:<param>, theta:<name>:<param>, tau<k>:<name>, u<k>:<name>
-  event:<k>              vertical dashed line of summary.json events[k]
+  speed:<name>, omega:<name>, theta_hat:<name>:<param>, theta:<name>:<param>,
+  tau<k>:<name>, u<k>:<name>
+  limit:v:+ limit:v:-    the linear speed limit (scenario: model max_linear_speed, or
+                         realism.actuation.max_speed), limit:omega:+/- the angular one
+  event:<k>, event_label:<k>  vertical dashed line of summary.json events[k] and its label
 """
 import math
 
@@ -20,36 +25,52 @@ from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.transforms import blended_transform_factory  # noqa: E402
 
 PAPER_FIGURES = ("trajectories", "total_distance", "linear_velocity", "rendezvous_flag")
-ADDED_FIGURES = ("lyapunov", "theta_hat", "control_inputs")
+ADDED_FIGURES = ("angular_velocity", "lyapunov", "theta_hat", "control_inputs")
 ALL_FIGURES = PAPER_FIGURES + ADDED_FIGURES
 
-CAPTIONS = {
-    "trajectories": "Head-point trajectories (paper Figs. 4 and 9): start o, end x, "
-                    "graph edges at the final time as thin lines.",
-    "total_distance": "Total neighbour distance sum over edges |q_i - q_j| (paper Figs. 5 and 10).",
-    "linear_velocity": "Linear velocity v_i (paper Figs. 6 and 11); speed |qd_i| for models "
-                       "without a heading.",
-    "rendezvous_flag": "Rendezvous flag Delta of (23) (paper Figs. 7 and 12) and the number of "
-                       "edges longer than delta.",
-    "lyapunov": "Lyapunov function V of (7) and its three parts.",
-    "theta_hat": "Parameter estimates theta_hat_i (solid) against the true theta_i (dashed, "
-                 "same colour).",
-    "control_inputs": "Generalized force tau_i of law (4) and, where it differs, the native "
-                      "plant input u_i.",
+# --style: rcParams and figure sizes. "paper" fits one column of a two-column paper
+# (IEEE: 3.5 in wide), serif text with STIX mathtext at 8 pt.
+STYLES = {
+    "default": {"rc": {"font.size": 9, "axes.labelsize": 9, "legend.fontsize": 7,
+                       "xtick.labelsize": 8, "ytick.labelsize": 8, "mathtext.fontset": "dejavusans"},
+                "width": 6.4, "height": 4.0, "square": 5.6, "panel": 1.8, "lw": 1.2},
+    "paper": {"rc": {"font.size": 8, "axes.labelsize": 8, "legend.fontsize": 6,
+                     "xtick.labelsize": 7, "ytick.labelsize": 7, "font.family": "serif",
+                     "font.serif": ["STIXGeneral", "DejaVu Serif"], "mathtext.fontset": "stix",
+                     "axes.linewidth": 0.6, "grid.linewidth": 0.3, "lines.markersize": 4,
+                     "xtick.major.width": 0.6, "ytick.major.width": 0.6,
+                     "legend.handlelength": 1.5, "legend.borderpad": 0.3,
+                     "legend.labelspacing": 0.25, "svg.fonttype": "none", "pdf.fonttype": 42},
+              "width": 3.5, "height": 2.3, "square": 3.3, "panel": 1.25, "lw": 0.9},
 }
 
-PARAM_UNITS = {"m": "kg", "I/l^2": "kg"}
+
+class Look:
+    """How the figures are drawn: `style` (a STYLES key), `titles`, `lyapunov_scale`."""
+
+    def __init__(self, style="default", titles=False, lyapunov_scale="auto"):
+        if style not in STYLES:
+            raise ValueError("unknown style %r (choose from %s)" % (style, ", ".join(STYLES)))
+        self.style = style
+        self.titles = titles
+        self.lyapunov_scale = lyapunov_scale
+        self.s = STYLES[style]
+
+    def figure(self, height=None, width=None, square=False):
+        w = width or self.s["width"]
+        h = self.s["square"] if square else (height or self.s["height"])
+        fig = Figure(figsize=(w, h), layout="constrained")
+        FigureCanvasAgg(fig)
+        return fig
+
+    def title(self, ax, run, text):
+        if self.titles:
+            ax.set_title("%s\n%s" % (text, run.title), fontsize="medium")
 
 
 def robot_color(i):
     cycle = matplotlib.rcParams["axes.prop_cycle"].by_key()["color"]
     return cycle[i % len(cycle)]
-
-
-def _new_figure(w=6.4, h=4.0):
-    fig = Figure(figsize=(w, h), layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
 
 
 def _finite(a):
@@ -58,20 +79,130 @@ def _finite(a):
     return a
 
 
+# --- wording that follows the models of the team -------------------------------------
+
+def position_symbol(run):
+    """p for head points (unicycles), q otherwise."""
+    return "p" if run.robots and all(r.is_unicycle for r in run.robots) else "q"
+
+
+def position_labels(run):
+    if run.all_arms:
+        return r"$q_{i,1}$ [rad]", r"$q_{i,2}$ [rad]"
+    if run.any_arm:
+        return r"$q_{i,1}$ [m or rad]", r"$q_{i,2}$ [m or rad]"
+    return r"$x$ [m]", r"$y$ [m]"
+
+
+def trajectory_noun(run):
+    if run.all_arms:
+        return "Joint-space trajectories"
+    if run.robots and all(r.is_unicycle for r in run.robots):
+        return "Head-point trajectories"
+    if run.robots and all(r.model == "point_mass" for r in run.robots):
+        return "Point-mass trajectories"
+    return "Trajectories"
+
+
+def distance_unit(run):
+    return "rad" if run.all_arms else ("m or rad" if run.any_arm else "m")
+
+
+def caption(name, run):
+    """One sentence per figure for report.html, in the team's words."""
+    p = position_symbol(run)
+    noun = trajectory_noun(run)
+    if run.dofs >= 3:
+        noun += " (x-y projection)"
+    caps = {
+        "trajectories": "%s (paper Figs. 4 and 9): start o, end x, graph edges at the final "
+                        "time as thin grey lines%s." % (noun, "; dashed before the first event, "
+                                                       "solid after it" if run.events else ""),
+        "total_distance": "Total neighbour distance, the sum over edges of |%s_i - %s_j| (paper "
+                          "Figs. 5 and 10), with |E| delta dotted." % (p, p),
+        "linear_velocity": ("Linear velocity v_i (paper Figs. 6 and 11)" if _all_v(run) else
+                            "Speed |qd_i| (these models have no heading, so no linear "
+                            "velocity v_i)") + "; dashed: the speed limit the scenario states.",
+        "angular_velocity": "Angular velocity omega_i of the unicycles; dashed: the turn-rate "
+                            "limit the scenario states.",
+        "rendezvous_flag": "Rendezvous flag Delta of (23) (paper Figs. 7 and 12) and the number "
+                           "of edges longer than delta.",
+        "lyapunov": "Lyapunov function V of (7) and its three parts.",
+        "theta_hat": "Parameter estimates theta_hat_i (solid) against the true theta_i (dashed, "
+                     "same colour).",
+        "control_inputs": "Generalized force tau_i of law (4) and, where it differs, the native "
+                          "plant input u_i.",
+    }
+    return caps.get(name, "")
+
+
+def _all_v(run):
+    return bool(run.robots) and all(r.is_unicycle and r.v is not None for r in run.robots)
+
+
+# --- hardware limits ------------------------------------------------------------------
+
+def speed_limits(run):
+    """{"v": (limit, source), "omega": (limit, source)} from the run's scenario.yaml:
+    realism.actuation.max_speed / max_turn_rate (enforced) or else the unicycle models'
+    max_linear_speed / max_angular_speed (recorded), when every robot states the same."""
+    doc = run.scenario_doc or {}
+    out = {}
+    act = (doc.get("realism") or {}).get("actuation") if isinstance(doc.get("realism"),
+                                                                   dict) else None
+    act = act if isinstance(act, dict) else {}
+    robots = doc.get("robots") if isinstance(doc.get("robots"), list) else []
+    for key, a_key, m_key in (("v", "max_speed", "max_linear_speed"),
+                              ("omega", "max_turn_rate", "max_angular_speed")):
+        if _positive(act.get(a_key)):
+            out[key] = (float(act[a_key]), "realism.actuation.%s" % a_key)
+            continue
+        vals = {float(r["model"][m_key]) for r in robots
+                if isinstance(r, dict) and isinstance(r.get("model"), dict)
+                and _positive(r["model"].get(m_key))}
+        if len(vals) == 1 and robots and all(isinstance(r, dict) and isinstance(
+                r.get("model"), dict) and m_key in r["model"] for r in robots):
+            out[key] = (vals.pop(), "model %s" % m_key)
+    return out
+
+
+def _positive(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) and v > 0
+
+
+def _limit_lines(ax, limit, unit, key, lw):
+    value, source = limit
+    enforced = source.startswith("realism")
+    for sign in (1, -1):
+        ax.axhline(sign * value, color="#d62728", ls=(0, (4, 2)), lw=lw * 0.8, zorder=1.5,
+                   label=("limit $\\pm$%.3g %s (%s)" % (value, unit, "enforced" if enforced
+                                                        else "hardware")) if sign > 0
+                   else "_nolegend_", gid="limit:%s:%s" % (key, "+" if sign > 0 else "-"))
+
+
+# --- shared pieces of the time plots --------------------------------------------------
+
 def mark_events(ax, run, label=True):
-    """Vertical dashed line at every summary.json event, labelled 'relocate <name>'."""
+    """A vertical dashed line at every summary.json event; its label ('relocate tb3_5')
+    sits beside the line at the top of the axes, on the side with room."""
     trans = blended_transform_factory(ax.transData, ax.transAxes)
+    t = run.t
+    span = (t[0], t[-1]) if len(t) > 1 else (0.0, 1.0)
     for k, ev in enumerate(run.events):
-        ax.axvline(ev.time, color="0.25", ls="--", lw=0.9, gid="event:%d" % k,
+        ax.axvline(ev.time, color="0.25", ls="--", lw=0.8, gid="event:%d" % k,
                    label="_nolegend_", zorder=1)
         if label:
-            ax.text(ev.time, 0.97, " " + ev.label + " ", transform=trans, ha="right",
-                    va="top", rotation=90, fontsize=7, color="0.25",
-                    gid="event_label:%d" % k)
+            right = (ev.time - span[0]) < 0.7 * (span[1] - span[0])
+            ax.annotate(ev.label, xy=(ev.time, 1.0), xycoords=trans,
+                        xytext=(2.5 if right else -2.5, -2.5), textcoords="offset points",
+                        ha="left" if right else "right", va="top", fontsize="x-small",
+                        color="0.2", gid="event_label:%d" % k, annotation_clip=False,
+                        bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none",
+                              "alpha": 0.8})
 
 
 def _time_axes(ax, run):
-    ax.set_xlabel("time t [s]")
+    ax.set_xlabel(r"time $t$ [s]")
     ax.grid(True, lw=0.3, alpha=0.6)
     t = run.t
     if len(t) > 1:
@@ -81,36 +212,27 @@ def _time_axes(ax, run):
 def _robot_legend(ax, ncol=None, **kw):
     handles, labels = ax.get_legend_handles_labels()
     if handles:
-        ax.legend(handles, labels, fontsize=7, ncol=ncol or min(3, len(labels)), **kw)
+        ax.legend(handles, labels, ncol=ncol or min(3, len(labels)), **kw)
 
 
-def _position_labels(run):
-    if run.all_arms:
-        return "q1 [rad]", "q2 [rad]"
-    if run.any_arm:
-        return "q_0 [m or rad]", "q_1 [m or rad]"
-    return "x [m]", "y [m]"
+# --- the figures -----------------------------------------------------------------------
 
-
-def fig_trajectories(run):
-    fig = _new_figure(6.0, 5.6)
-    ax = fig.add_subplot()
-    title = "Head-point trajectories"
-    if run.all_arms:
-        title = "Joint-space trajectories"
-    if run.dofs == 1:
-        # 1-D robots: position against time
+def fig_trajectories(run, look):
+    lw = look.s["lw"]
+    if run.dofs == 1:  # 1-D robots: position against time
+        fig = look.figure()
+        ax = fig.add_subplot()
         for r in run.robots:
-            ax.plot(r.t, _finite(r.q[:, 0]), color=robot_color(r.index), lw=1.2,
+            ax.plot(r.t, _finite(r.q[:, 0]), color=robot_color(r.index), lw=lw,
                     label=r.name, gid="traj:%s" % r.name)
         mark_events(ax, run)
         _time_axes(ax, run)
-        ax.set_ylabel("q [m]")
-        ax.set_title(title + " (1-D: position against time)\n" + run.title, fontsize=9)
+        ax.set_ylabel(r"$q_i$ [%s]" % distance_unit(run))
+        look.title(ax, run, trajectory_noun(run) + " (1-D: position against time)")
         _robot_legend(ax)
         return fig
-    if run.dofs >= 3:
-        title += " (x-y projection of %d-D positions)" % run.dofs
+    fig = look.figure(square=True)
+    ax = fig.add_subplot()
     t_split = run.events[0].time if run.events else None
     finals = {}
     for r in run.robots:
@@ -120,130 +242,158 @@ def fig_trajectories(run):
             before = r.t < t_split
             after = ~before
             if before.any():
-                ax.plot(q[before, 0], q[before, 1], color=c, lw=1.0, ls="--",
+                ax.plot(q[before, 0], q[before, 1], color=c, lw=0.8 * lw, ls="--",
                         label="_nolegend_", gid="traj_before:%s" % r.name)
             if after.any():
-                ax.plot(q[after, 0], q[after, 1], color=c, lw=1.3, label=r.name,
+                ax.plot(q[after, 0], q[after, 1], color=c, lw=lw, label=r.name,
                         gid="traj:%s" % r.name)
                 k = np.argmax(after)
-                ax.plot([q[k, 0]], [q[k, 1]], ls="none", marker="s", mfc="none", mec=c, ms=6,
+                ax.plot([q[k, 0]], [q[k, 1]], ls="none", marker="s", mfc="none", mec=c,
                         label="_nolegend_", gid="after_event:%s" % r.name)
         else:
-            ax.plot(q[:, 0], q[:, 1], color=c, lw=1.3, label=r.name, gid="traj:%s" % r.name)
-        ax.plot([q[0, 0]], [q[0, 1]], ls="none", marker="o", mfc="none", mec=c, ms=7,
+            ax.plot(q[:, 0], q[:, 1], color=c, lw=lw, label=r.name, gid="traj:%s" % r.name)
+        ax.plot([q[0, 0]], [q[0, 1]], ls="none", marker="o", mfc="none", mec=c,
                 label="_nolegend_", gid="start:%s" % r.name)
-        ax.plot([q[-1, 0]], [q[-1, 1]], ls="none", marker="x", color=c, ms=7, mew=1.5,
+        ax.plot([q[-1, 0]], [q[-1, 1]], ls="none", marker="x", color=c, mew=1.2,
                 label="_nolegend_", gid="end:%s" % r.name)
         finals[r.index] = q[-1]
     for i, j, _w in run.edges:
         if i in finals and j in finals:
             ax.plot([finals[i][0], finals[j][0]], [finals[i][1], finals[j][1]], color="0.45",
-                    lw=0.6, zorder=0, label="_nolegend_", gid="edge:%d-%d" % (i, j))
+                    lw=0.5, zorder=0, label="_nolegend_", gid="edge:%d-%d" % (i, j))
     ax.set_aspect("equal", adjustable="datalim")
-    xl, yl = _position_labels(run)
+    xl, yl = position_labels(run)
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
     ax.grid(True, lw=0.3, alpha=0.6)
-    sub = "o start, x end, thin grey: graph edges at t = %.3g s" % run.t[-1]
-    if t_split is not None:
-        sub += "\ndashed: before %s at t = %.3g s, solid after (square: position after it)" % (
-            run.events[0].label, t_split)
-    ax.set_title("%s\n%s\n%s" % (title, run.title, sub), fontsize=8)
+    title = trajectory_noun(run)
+    if run.dofs >= 3:
+        title += " (x-y projection of %d-D positions)" % run.dofs
+    look.title(ax, run, title)
     _robot_legend(ax, loc="best")
     return fig
 
 
-def fig_total_distance(run):
-    fig = _new_figure()
+def fig_total_distance(run, look):
+    fig = look.figure()
     ax = fig.add_subplot()
-    ax.plot(run.t, _finite(run.ts["total_distance_m"]), color="C0", lw=1.4,
-            label="sum over edges |q_i - q_j|", gid="total_distance")
+    p = position_symbol(run)
+    ax.plot(run.t, _finite(run.ts["total_distance_m"]), color="C0", lw=1.2 * look.s["lw"],
+            label=r"$\sum_{(i,j)\in\mathcal{E}} \|%s_i - %s_j\|$" % (p, p), gid="total_distance")
     if run.delta is not None and run.edges:
-        ax.axhline(len(run.edges) * run.delta, color="0.5", ls=":", lw=1.0,
-                   label="|E| delta = %d x %.3g m" % (len(run.edges), run.delta),
-                   gid="edges_times_delta")
+        ax.axhline(len(run.edges) * run.delta, color="0.5", ls=":", lw=look.s["lw"],
+                   label=r"$|\mathcal{E}|\,\delta$ = %d $\times$ %.3g %s"
+                   % (len(run.edges), run.delta, distance_unit(run)), gid="edges_times_delta")
     mark_events(ax, run)
     _time_axes(ax, run)
-    unit = "rad" if run.all_arms else ("m or rad" if run.any_arm else "m")
-    ax.set_ylabel("total neighbour distance [%s]" % unit)
+    ax.set_ylabel(r"$\sum_{(i,j)\in\mathcal{E}} \|%s_i - %s_j\|$ [%s]" % (p, p, distance_unit(run)))
     ax.set_ylim(bottom=0)
-    ax.set_title("Total neighbour distance\n" + run.title, fontsize=9)
-    ax.legend(fontsize=7)
+    look.title(ax, run, "Total neighbour distance")
+    ax.legend()
     return fig
 
 
-def fig_linear_velocity(run):
-    fig = _new_figure()
+def _velocity_figure(run, look, key):
+    """v_i (or |qd_i|) with key "v", omega_i with key "omega"; the scenario's limit dashed."""
+    fig = look.figure()
     ax = fig.add_subplot()
+    lw = look.s["lw"]
     uni = [r.is_unicycle and r.v is not None for r in run.robots]
     for r, is_v in zip(run.robots, uni):
-        y = r.v if is_v else r.speed
-        label = r.name if (all(uni) or not any(uni) or is_v) else r.name + " (speed |qd|)"
-        ax.plot(r.t, _finite(y), color=robot_color(r.index), lw=1.1, label=label,
-                gid="speed:%s" % r.name)
+        if key == "omega":
+            if r.omega is None:
+                continue
+            y, label, gid = r.omega, r.name, "omega:%s" % r.name
+        else:
+            y = r.v if is_v else r.speed
+            label = r.name if (all(uni) or not any(uni) or is_v) else \
+                r.name + r" ($\|\dot q_i\|$)"
+            gid = "speed:%s" % r.name
+        ax.plot(r.t, _finite(y), color=robot_color(r.index), lw=0.9 * lw, label=label, gid=gid)
+    limits = speed_limits(run)
+    if key == "omega":
+        ax.set_ylabel(r"angular velocity $\omega_i$ [rad/s]")
+        title = "Angular velocities"
+        if "omega" in limits:
+            _limit_lines(ax, limits["omega"], "rad/s", "omega", lw)
+    else:
+        if all(uni):
+            ax.set_ylabel(r"linear velocity $v_i$ [m/s]")
+            title = "Linear velocities"
+        elif not any(uni):
+            unit = "rad/s" if run.all_arms else ("m/s or rad/s" if run.any_arm else "m/s")
+            ax.set_ylabel(r"speed $\|\dot q_i\|$ [%s]" % unit)
+            title = "Speeds (no heading in these models, so no linear velocity)"
+        else:
+            ax.set_ylabel(r"$v_i$ or $\|\dot q_i\|$ [m/s or rad/s]")
+            title = "Linear velocity (unicycles) and speed (others)"
+        if "v" in limits and any(uni):
+            _limit_lines(ax, limits["v"], "m/s", "v", lw)
     mark_events(ax, run)
     _time_axes(ax, run)
-    if all(uni):
-        ax.set_ylabel("linear velocity v_i [m/s]")
-        title = "Linear velocities"
-    elif not any(uni):
-        unit = "rad/s" if run.all_arms else ("m/s or rad/s" if run.any_arm else "m/s")
-        ax.set_ylabel("speed |qd_i| [%s]" % unit)
-        title = "Speeds |qd_i| (no heading in these models, so no linear velocity v_i)"
-    else:
-        ax.set_ylabel("v_i or speed |qd_i| [m/s or rad/s]")
-        title = "Linear velocity v_i (unicycles) and speed |qd_i| (others)"
     ax.axhline(0, color="0.6", lw=0.5, label="_nolegend_")
-    ax.set_title(title + "\n" + run.title, fontsize=9)
-    _robot_legend(ax)
+    look.title(ax, run, title)
+    _robot_legend(ax, ncol=4)
     return fig
 
 
-def fig_rendezvous_flag(run):
-    fig = _new_figure(6.4, 4.4)
+def fig_linear_velocity(run, look):
+    return _velocity_figure(run, look, "v")
+
+
+def fig_angular_velocity(run, look):
+    return _velocity_figure(run, look, "omega")
+
+
+def fig_rendezvous_flag(run, look):
+    fig = look.figure(height=look.s["height"] * 1.1)
     ax, ax2 = fig.subplots(2, 1, sharex=True, gridspec_kw={"height_ratios": [2, 1]})
-    ax.step(run.t, _finite(run.ts["rendezvous_flag"]), where="post", color="C2", lw=1.5,
-            label="Delta", gid="flag")
+    ax.step(run.t, _finite(run.ts["rendezvous_flag"]), where="post", color="C2",
+            lw=1.2 * look.s["lw"], label=r"$\Delta$", gid="flag")
     ax.set_ylim(-0.1, 1.15)
     ax.set_yticks([0, 1])
-    ax.set_ylabel("Delta (0/1)")
+    ax.set_ylabel(r"$\Delta$")
     mark_events(ax, run)
     rt = run.summary.get("rendezvous_time_s")
     if isinstance(rt, (int, float)):
-        ax.plot([rt], [1], ls="none", marker="v", color="C2", ms=6, label="first Delta = 1: "
-                "t = %.4g s" % rt, gid="rendezvous_time")
-    ax.legend(fontsize=7, loc="center right")
+        ax.plot([rt], [1], ls="none", marker="v", color="C2",
+                label=r"first $\Delta = 1$: $t$ = %.4g s" % rt, gid="rendezvous_time")
+    ax.legend(loc="center right")
     ax.grid(True, lw=0.3, alpha=0.6)
-    d = " (delta = %.3g m)" % run.delta if run.delta is not None else ""
-    ax.set_title("Rendezvous flag Delta of (23)%s\n%s" % (d, run.title), fontsize=9)
+    d = r" ($\delta$ = %.3g m)" % run.delta if run.delta is not None else ""
+    look.title(ax, run, r"Rendezvous flag $\Delta$ of (23)%s" % d)
     if "active_edges" in run.ts:
-        ax2.step(run.t, _finite(run.ts["active_edges"]), where="post", color="C1", lw=1.0,
-                 gid="active_edges")
-    ax2.set_ylabel("edges > delta\n[count]", fontsize=8)
+        ax2.step(run.t, _finite(run.ts["active_edges"]), where="post", color="C1",
+                 lw=0.8 * look.s["lw"], gid="active_edges")
+    p = position_symbol(run)
+    ax2.set_ylabel(r"edges with" "\n" r"$\|%s_i - %s_j\| > \delta$" % (p, p), fontsize="small")
     ax2.set_ylim(bottom=-0.3)
     mark_events(ax2, run, label=False)
     _time_axes(ax2, run)
     return fig
 
 
-def fig_lyapunov(run, scale="auto"):
+def fig_lyapunov(run, look):
     """scale: 'linear', 'log', or 'auto' (log when every plotted value is > 0 and the
     range of V spans more than two decades)."""
-    fig = _new_figure()
+    fig = look.figure()
     ax = fig.add_subplot()
-    parts = [("V", "V (7)", "k", 1.6), ("V_distance", "distance part", "C0", 1.0),
-             ("V_kinetic", "kinetic part 1/2 s^T M s", "C1", 1.0),
-             ("V_estimation", "estimation part 1/2 gamma^-1 |theta error|^2", "C2", 1.0)]
+    lw = look.s["lw"]
+    parts = [("V", r"$V$ of (7)", "k", 1.3 * lw),
+             ("V_distance", r"distance part $\frac{1}{2}\sum_i\sum_{j\in N_i} a_{ij}\|q_i - q_j\|$",
+              "C0", 0.8 * lw),
+             ("V_kinetic", r"kinetic part $\frac{1}{2}\sum_i s_i^\top M_i s_i$", "C1", 0.8 * lw),
+             ("V_estimation", r"estimation part $\frac{1}{2}\sum_i \gamma_i^{-1}"
+              r"\|\hat\theta_i - \theta_i\|^2$", "C2", 0.8 * lw)]
     plotted = []
-    for col, label, c, lw in parts:
+    for col, label, c, w in parts:
         if col in run.ts:
             y = _finite(run.ts[col])
-            ax.plot(run.t, y, color=c, lw=lw, label=label, gid=col)
+            ax.plot(run.t, y, color=c, lw=w, label=label, gid=col)
             plotted.append(y)
-    use_log = False
-    if scale == "log":
-        use_log = True
-    elif scale == "auto" and plotted:
+    scale = look.lyapunov_scale
+    use_log = scale == "log"
+    if scale == "auto" and plotted:
         allv = np.concatenate([p[np.isfinite(p)] for p in plotted])
         v = run.ts.get("V")
         if allv.size and np.all(allv > 0) and v is not None:
@@ -253,13 +403,16 @@ def fig_lyapunov(run, scale="auto"):
         ax.set_yscale("log")
     mark_events(ax, run)
     _time_axes(ax, run)
-    ax.set_ylabel("V [J-like]  (log scale)" if use_log else "V [J-like]")
+    ax.set_ylabel(r"$V$ [J-like]")
     note = ""
     if run.summary.get("lyapunov_nonincreasing_without_switch") is False:
         note = " (V increased over a step without an edge switch)"
-    ax.set_title("Lyapunov function%s\n%s" % (note, run.title), fontsize=9)
-    ax.legend(fontsize=7)
+    look.title(ax, run, "Lyapunov function" + note)
+    ax.legend()
     return fig
+
+
+PARAM_SYMBOLS = {"m": (r"$\hat m_i$", "kg"), "I/l^2": (r"$\widehat{I/l^2}_i$", "kg")}
 
 
 def _param_order(run):
@@ -271,64 +424,63 @@ def _param_order(run):
     return names
 
 
-def fig_theta_hat(run):
+def fig_theta_hat(run, look):
     names = _param_order(run)
     n = max(1, len(names))
-    fig = _new_figure(6.4, 1.2 + 2.0 * n)
+    fig = look.figure(height=0.6 + look.s["panel"] * n)
     axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
-    for ax, p in zip(axes, names):
+    for k_ax, (ax, p) in enumerate(zip(axes, names)):
         for r in run.robots:
             if p not in r.param_names:
                 continue
             k = r.param_names.index(p)
             c = robot_color(r.index)
             if k < r.theta_hat.shape[1]:
-                ax.plot(r.t, _finite(r.theta_hat[:, k]), color=c, lw=1.1, label=r.name,
-                        gid="theta_hat:%s:%s" % (r.name, p))
+                ax.plot(r.t, _finite(r.theta_hat[:, k]), color=c, lw=0.9 * look.s["lw"],
+                        label=r.name, gid="theta_hat:%s:%s" % (r.name, p))
             if k < len(r.theta_true):
-                ax.axhline(r.theta_true[k], color=c, ls="--", lw=0.9, label="_nolegend_",
-                           gid="theta:%s:%s" % (r.name, p))
-        unit = PARAM_UNITS.get(p)
-        ax.set_ylabel("%s [%s]" % (p, unit) if unit else p, fontsize=8)
+                ax.axhline(r.theta_true[k], color=c, ls="--", lw=0.7 * look.s["lw"],
+                           label="_nolegend_", gid="theta:%s:%s" % (r.name, p))
+        sym, unit = PARAM_SYMBOLS.get(p, (r"$\hat\theta_{i,%d}$" % (k_ax + 1), None))
+        label = sym if p in PARAM_SYMBOLS else "%s\n%s" % (sym, p)
+        ax.set_ylabel("%s [%s]" % (label, unit) if unit else label, fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
         ax.grid(True, lw=0.3, alpha=0.6)
     _time_axes(axes[-1], run)
-    axes[0].set_title("Parameter estimates theta_hat_i (solid) and true theta_i (dashed)\n"
-                      + run.title, fontsize=9)
+    look.title(axes[0], run, r"Parameter estimates $\hat\theta_i$ (solid) and true $\theta_i$ "
+               "(dashed)")
     _robot_legend(axes[0], loc="upper right")
     return fig
 
 
-def fig_control_inputs(run):
+def fig_control_inputs(run, look):
     D = max((r.tau.shape[1] for r in run.robots), default=0)
     U = max((r.u.shape[1] for r in run.robots), default=0)
-    show_u = False
-    for r in run.robots:
-        if r.u.shape != r.tau.shape or not np.allclose(r.u, r.tau, equal_nan=True):
-            show_u = True
+    show_u = any(r.u.shape != r.tau.shape or not np.allclose(r.u, r.tau, equal_nan=True)
+                 for r in run.robots)
     rows = [("tau", k) for k in range(D)] + ([("u", k) for k in range(U)] if show_u else [])
     n = max(1, len(rows))
-    fig = _new_figure(6.4, 1.2 + 1.7 * n)
+    fig = look.figure(height=0.6 + look.s["panel"] * n)
     axes = fig.subplots(n, 1, sharex=True, squeeze=False)[:, 0]
     for ax, (kind, k) in zip(axes, rows):
         for r in run.robots:
             a = r.tau if kind == "tau" else r.u
             if k < a.shape[1]:
-                ax.plot(r.t, _finite(a[:, k]), color=robot_color(r.index), lw=0.9,
-                        label=r.name, gid="%s%d:%s" % (kind, k, r.name))
+                ax.plot(r.t, _finite(a[:, k]), color=robot_color(r.index),
+                        lw=0.8 * look.s["lw"], label=r.name, gid="%s%d:%s" % (kind, k, r.name))
         if kind == "tau":
             unit = "N m" if run.all_arms else ("N" if not run.any_arm else "N or N m")
-            ax.set_ylabel("tau_%d [%s]" % (k, unit), fontsize=8)
+            ax.set_ylabel(r"$\tau_{i,%d}$ [%s]" % (k + 1, unit), fontsize="small")
         elif all(r.is_unicycle for r in run.robots):
-            ax.set_ylabel(["u_0 force [N]", "u_1 torque [N m]"][k] if k < 2 else "u_%d" % k,
-                          fontsize=8)
+            ax.set_ylabel([r"force $u_{i,1}$ [N]", r"torque $u_{i,2}$ [N m]"][k] if k < 2
+                          else r"$u_{i,%d}$" % (k + 1), fontsize="small")
         else:
-            ax.set_ylabel("u_%d (native)" % k, fontsize=8)
+            ax.set_ylabel(r"$u_{i,%d}$ (native)" % (k + 1), fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
         ax.grid(True, lw=0.3, alpha=0.6)
     _time_axes(axes[-1], run)
-    axes[0].set_title("Control inputs (tau of law (4)%s)\n%s"
-                      % (", u applied to the plant" if show_u else "", run.title), fontsize=9)
+    look.title(axes[0], run, r"Control inputs ($\tau_i$ of law (4)%s)"
+               % (r", $u_i$ applied to the plant" if show_u else ""))
     _robot_legend(axes[0], loc="upper right")
     return fig
 
@@ -337,6 +489,7 @@ BUILDERS = {
     "trajectories": fig_trajectories,
     "total_distance": fig_total_distance,
     "linear_velocity": fig_linear_velocity,
+    "angular_velocity": fig_angular_velocity,
     "rendezvous_flag": fig_rendezvous_flag,
     "lyapunov": fig_lyapunov,
     "theta_hat": fig_theta_hat,
@@ -344,18 +497,50 @@ BUILDERS = {
 }
 
 
-def build_figures(run, names=ALL_FIGURES, lyapunov_scale="auto"):
-    """{name: Figure} for the requested figure names, in order."""
-    out = {}
-    for name in names:
-        if name == "lyapunov":
-            out[name] = fig_lyapunov(run, scale=lyapunov_scale)
-        else:
-            out[name] = BUILDERS[name](run)
-    return out
+def applicable(run, names=ALL_FIGURES):
+    """The figure names that apply to the run (angular_velocity needs a heading)."""
+    return [n for n in names
+            if n != "angular_velocity" or any(r.omega is not None for r in run.robots)]
 
 
-def save_figures(figs, outdir, formats=("png", "svg"), dpi=150):
+def build_figure(run, name, look=None):
+    look = look or Look()
+    with matplotlib.rc_context(look.s["rc"]):
+        return BUILDERS[name](run, look)
+
+
+def build_figures(run, names=ALL_FIGURES, look=None, **look_args):
+    """{name: Figure} for the requested figure names that apply to the run, in order.
+    `look` (or its arguments style=, titles=, lyapunov_scale=) says how they are drawn."""
+    look = look or Look(**look_args)
+    return {name: build_figure(run, name, look) for name in applicable(run, names)}
+
+
+def render(fig, fmt, look=None, dpi=150):
+    """The figure as bytes in `fmt` (png, svg, pdf), drawn in the look's rc settings.
+    The first call lays the figure out; later calls reuse that layout."""
+    import io
+    look = look or Look()
+    buf = io.BytesIO()
+    with matplotlib.rc_context(look.s["rc"]):
+        fig.savefig(buf, format=fmt, dpi=dpi, metadata=_metadata(fmt))
+    if fig.get_layout_engine() is not None:
+        fig.set_layout_engine("none")  # the positions stay; no second layout pass
+    return buf.getvalue()
+
+
+def _metadata(fmt):
+    # no creation date, so that the same run gives byte-identical files
+    if fmt == "svg":
+        return {"Date": None}
+    if fmt == "pdf":
+        return {"CreationDate": None, "ModDate": None}
+    if fmt == "png":
+        return {"Software": None}
+    return None
+
+
+def save_figures(figs, outdir, formats=("png", "svg"), dpi=150, look=None):
     """Write every figure as outdir/<name>.<fmt>; returns {name: {fmt: path}}."""
     import os
     paths = {}
@@ -363,11 +548,12 @@ def save_figures(figs, outdir, formats=("png", "svg"), dpi=150):
         paths[name] = {}
         for fmt in formats:
             p = os.path.join(outdir, "%s.%s" % (name, fmt))
-            kw = {"dpi": dpi} if fmt == "png" else {}
-            fig.savefig(p, format=fmt, **kw)
+            with open(p, "wb") as f:
+                f.write(render(fig, fmt, look, dpi))
             paths[name][fmt] = p
     return paths
 
 
-__all__ = ["build_figures", "save_figures", "mark_events", "robot_color", "ALL_FIGURES",
-           "PAPER_FIGURES", "ADDED_FIGURES", "CAPTIONS", "math"]
+__all__ = ["build_figures", "build_figure", "save_figures", "render", "mark_events",
+           "robot_color", "speed_limits", "caption", "applicable", "Look", "STYLES",
+           "ALL_FIGURES", "PAPER_FIGURES", "ADDED_FIGURES"]

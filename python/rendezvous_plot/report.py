@@ -17,7 +17,7 @@ import json
 import os
 
 from . import __version__
-from .figures import CAPTIONS
+from .figures import caption, position_symbol
 
 SUMMARY_FIELDS = [
     ("scenario", "scenario", ""), ("status", "status", ""), ("complete", "complete", ""),
@@ -77,21 +77,6 @@ def _fmt(v, unit=""):
 
 def _span(id_, v, unit=""):
     return '<span id="%s" data-value="%s">%s</span>' % (_esc(id_), _dv(v), _fmt(v, unit))
-
-
-def _scenario_doc(text):
-    """scenario.yaml parsed with PyYAML, or None (no PyYAML, bad YAML, not a mapping)."""
-    if text is None:
-        return None
-    try:
-        import yaml
-    except ImportError:
-        return None
-    try:
-        doc = yaml.safe_load(text)
-    except Exception:  # noqa: BLE001  (any YAML error: the text is shown verbatim anyway)
-        return None
-    return doc if isinstance(doc, dict) else None
 
 
 def _flatten(node, path=()):
@@ -204,7 +189,7 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
 
     # --- robots (before the figures: the legend names are explained here)
     parts.append('<h2 id="robots">Robots</h2>')
-    doc = _scenario_doc(run.scenario_text)
+    doc = run.scenario_doc
     parts.append('<table id="robots_table"><tr><th>#</th><th>name</th><th>model</th>'
                  '<th>true parameters theta</th><th>physical model (scenario.yaml)</th>'
                  '<th>gains</th><th>peak speed [m/s or rad/s]</th>'
@@ -260,15 +245,19 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
         parts.append('<figure id="figure-%s"><img id="fig-%s" alt="%s" src="data:image/png;'
                      'base64,%s"><figcaption><b>%s.</b> %s%s</figcaption></figure>'
                      % (name, name, _esc(name), base64.b64encode(data).decode("ascii"),
-                        _esc(name), _esc(CAPTIONS.get(name, "")), link))
+                        _esc(name), _esc(caption(name, run)), link))
 
     # --- animation
     parts.append('<h2 id="animation_section">Animation</h2>')
     if animation_path and os.path.isfile(animation_path):
         rel = os.path.relpath(animation_path, os.path.dirname(os.path.abspath(out_path)))
-        parts.append('<p class="muted">Triangles: robots oriented by their heading; dots: head '
-                     'points; dotted circles: radius delta; edges green when |q_i - q_j| &le; '
-                     'delta, grey otherwise. File: <a href="%s">%s</a>.</p>' % (_esc(rel), _esc(rel)))
+        p = position_symbol(run)
+        parts.append('<p class="muted">%sdots: %s; dotted circles: radius delta; edges green '
+                     'when |%s_i - %s_j| &le; delta, grey otherwise. File: <a href="%s">%s</a>.'
+                     '</p>' % ("Triangles: robots oriented by their heading; "
+                               if any(r.heading is not None for r in run.robots) else "",
+                               "head points" if p == "p" else "positions q_i", p, p,
+                               _esc(rel), _esc(rel)))
         if animation_path.endswith(".mp4"):
             src = _data_uri(animation_path, "video/mp4") if video_mode == "embed" else _esc(rel)
             parts.append('<video id="animation" controls muted loop playsinline '

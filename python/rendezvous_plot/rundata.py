@@ -178,6 +178,14 @@ class Run:
         return any(r.model == "two_link_arm" for r in self.robots)
 
     @property
+    def scenario_doc(self):
+        """scenario.yaml parsed with PyYAML (a dict), or None: no file, no PyYAML, bad YAML,
+        not a mapping. Parsed once."""
+        if not hasattr(self, "_scenario_doc"):
+            self._scenario_doc = _parse_yaml(self.scenario_text)
+        return self._scenario_doc
+
+    @property
     def title(self):
         s = str(self.summary.get("scenario", os.path.basename(os.path.abspath(self.dir))))
         status = self.summary.get("status", "?")
@@ -186,6 +194,20 @@ class Run:
         if self.incomplete:
             s += " [INCOMPLETE]"
         return s
+
+
+def _parse_yaml(text):
+    if text is None:
+        return None
+    try:
+        import yaml
+    except ImportError:
+        return None
+    try:
+        doc = yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+    except Exception:  # noqa: BLE001  (any YAML error: the report shows the text verbatim)
+        return None
+    return doc if isinstance(doc, dict) else None
 
 
 def load_run(directory):
