@@ -328,7 +328,12 @@ def _run(args):
         notes.append(msg)
     figdir = os.path.join(args.dir, "figures")
     os.makedirs(figdir, exist_ok=True)
-    progress = Progress(PROG, quiet=args.quiet)
+    # RENDEZVOUS_PLOT_PROGRESS_INTERVAL: seconds between progress lines and before the
+    # first (tests shorten it; default: a line every 3 s in a log, from 1 s on a terminal)
+    interval = os.environ.get("RENDEZVOUS_PLOT_PROGRESS_INTERVAL")
+    kw = {"delay": float(interval), "log_interval": float(interval),
+          "tty_interval": float(interval)} if interval else {}
+    progress = Progress(PROG, quiet=args.quiet, **kw)
     try:
         return _plot(args, run, figdir, notes, timing, progress)
     finally:

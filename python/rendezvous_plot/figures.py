@@ -28,6 +28,10 @@ PAPER_FIGURES = ("trajectories", "total_distance", "linear_velocity", "rendezvou
 ADDED_FIGURES = ("angular_velocity", "lyapunov", "theta_hat", "control_inputs")
 ALL_FIGURES = PAPER_FIGURES + ADDED_FIGURES
 
+# Every style: SVG text stays text (searchable, editable, smaller and faster to write
+# than glyph paths), fixed SVG ids so that the same run gives the same file.
+COMMON_RC = {"svg.fonttype": "none", "svg.hashsalt": "rendezvous_plot", "pdf.fonttype": 42}
+
 # --style: rcParams and figure sizes. "paper" fits one column of a two-column paper
 # (IEEE: 3.5 in wide), serif text with STIX mathtext at 8 pt.
 STYLES = {
@@ -40,7 +44,7 @@ STYLES = {
                      "axes.linewidth": 0.6, "grid.linewidth": 0.3, "lines.markersize": 4,
                      "xtick.major.width": 0.6, "ytick.major.width": 0.6,
                      "legend.handlelength": 1.5, "legend.borderpad": 0.3,
-                     "legend.labelspacing": 0.25, "svg.fonttype": "none", "pdf.fonttype": 42},
+                     "legend.labelspacing": 0.25},
               "width": 3.5, "height": 2.3, "square": 3.3, "panel": 1.25, "lw": 0.9},
 }
 
@@ -54,7 +58,8 @@ class Look:
         self.style = style
         self.titles = titles
         self.lyapunov_scale = lyapunov_scale
-        self.s = STYLES[style]
+        self.s = dict(STYLES[style])
+        self.s["rc"] = dict(COMMON_RC, **self.s["rc"])
 
     def figure(self, height=None, width=None, square=False):
         w = width or self.s["width"]
@@ -191,14 +196,15 @@ def mark_events(ax, run, label=True):
     for k, ev in enumerate(run.events):
         ax.axvline(ev.time, color="0.25", ls="--", lw=0.8, gid="event:%d" % k,
                    label="_nolegend_", zorder=1)
-        if label:
+        if label and span[0] <= ev.time <= span[1]:
             right = (ev.time - span[0]) < 0.7 * (span[1] - span[0])
-            ax.annotate(ev.label, xy=(ev.time, 1.0), xycoords=trans,
+            ann = ax.annotate(ev.label, xy=(ev.time, 1.0), xycoords=trans,
                         xytext=(2.5 if right else -2.5, -2.5), textcoords="offset points",
                         ha="left" if right else "right", va="top", fontsize="x-small",
                         color="0.2", gid="event_label:%d" % k, annotation_clip=False,
                         bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none",
                               "alpha": 0.8})
+            ann.set_in_layout(False)  # inside the axes; the layout need not make room
 
 
 def _time_axes(ax, run):

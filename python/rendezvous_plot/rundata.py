@@ -63,6 +63,11 @@ def _read_csv(path, text_columns=(), text_rows_wanted=0):
         a = np.loadtxt(io.BytesIO(body), delimiter=",", usecols=numeric, dtype=float,
                        ndmin=2, quotechar='"', encoding="utf-8")
     except ValueError as e:
+        try:
+            body.decode("utf-8")
+        except UnicodeDecodeError as u:
+            raise RunDirError("%s is not a CSV text file (binary data at line %d)"
+                              % (path, _line_of_offset(body, u.start) + 1))
         m = re.search(r"could not convert string (.*) to float64 at row (\d+), column (\d+)",
                       str(e))
         if m:
@@ -95,8 +100,8 @@ def _check_time(path, t, what="t"):
         back = np.nonzero(np.diff(t) < 0)[0]
         if back.size:
             k = int(back[0])
-            raise RunDirError("%s line %d: time runs backwards (%s = %.17g after %.17g)"
-                              % (path, k + 3, what, t[k + 1], t[k]))
+            raise RunDirError("%s line %d: time runs backwards (%s = %r after %r)"
+                              % (path, k + 3, what, float(t[k + 1]), float(t[k])))
     bad = np.nonzero(~np.isfinite(t))[0]
     if bad.size:
         raise RunDirError("%s line %d: time %s is not a finite number" % (path, bad[0] + 2, what))

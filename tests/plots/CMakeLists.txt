@@ -62,7 +62,11 @@ add_test(NAME plots_render
 set_tests_properties(plots_render PROPERTIES FIXTURES_REQUIRED plots_run
                      FIXTURES_SETUP plots_report LABELS plots TIMEOUT 300)
 
-foreach(_m test_figures test_cli test_browser)
+if(_plot_cli_target)
+  list(APPEND _plot_env "RENDEZVOUS_CLI=$<TARGET_FILE:${_plot_cli_target}>")
+endif()
+
+foreach(_m test_figures test_paper_figures test_bad_input test_progress test_cli test_browser)
   string(REPLACE "test_" "plots_" _name ${_m})
   add_test(NAME ${_name}
            COMMAND "${RENDEZVOUS_PLOT_PYTHON}" -m unittest -v ${_m}

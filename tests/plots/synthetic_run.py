@@ -159,6 +159,13 @@ def generate(out, duration=60.0, rate=50.0, model="unicycle", event=True, n=6,
         f.write("# synthetic test fixture, not a real scenario\nname: synthetic_fixture\n"
                 "duration: %g\nsensing:\n  delta: %g\ncontroller:\n  k_c: 5.0\n  gamma: 0.5\n"
                 % (duration, delta))
+        # the resolved form of the robots, as `rendezvous run` writes it; a unicycle
+        # model states the TurtleBot3 Burger's limits
+        f.write("robots:\n")
+        for i in range(n):
+            limits = ", max_linear_speed: 0.22, max_angular_speed: 2.84" \
+                if model == "unicycle" else ""
+            f.write("  - {name: tb3_%d, model: {type: %s%s}}\n" % (i, model_name, limits))
     return out
 
 

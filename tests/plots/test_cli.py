@@ -1,6 +1,7 @@
 """The command line: outputs, exit codes and degradation."""
 import json
 import os
+import re
 import shutil
 import subprocess
 import unittest
@@ -122,6 +123,56 @@ class Degradation(unittest.TestCase):
             self.assertIn("INCOMPLETE run", f.read())
 
 
+def option_names(help_text):
+    """The long options a --help text lists in its option table (--help, --version left
+    out); the format of argparse ("  -q, --quiet") and of CLI11 ("  -q,--quiet")."""
+    return set(re.findall(r"^\s+(?:-\w,\s*)?(--[a-z][a-z-]*)", help_text, re.M)) \
+        - {"--help", "--version"}
+
+
+class UsageText(unittest.TestCase):
+    """The usage text lists exactly the options that exist, in Python and in C++."""
+
+    def test_every_listed_option_is_accepted(self):
+        d = sup.synthetic_dir(duration=2.0, event=False)
+        help_text = sup.plot_cli(["--help"]).stdout
+        names = option_names(help_text)
+        self.assertEqual(names, {"--formats", "--dpi", "--style", "--titles", "--no-animation",
+                                 "--no-report", "--lyapunov-scale", "--video", "--timing",
+                                 "--quiet"})
+        p = sup.plot_cli([d, "--formats", "png", "--dpi", "72", "--style", "paper", "--titles",
+                          "--no-animation", "--lyapunov-scale", "log", "--video", "link",
+                          "--timing", "--quiet"])
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertRegex(p.stdout, r"^rendezvous plot: timing: load [\d.]+ s")
+        import struct
+        with open(os.path.join(d, "figures", "total_distance.png"), "rb") as f:
+            data = f.read()
+        k = data.find(b"pHYs")
+        self.assertAlmostEqual(struct.unpack(">I", data[k + 4:k + 8])[0] * 0.0254, 72, delta=1)
+
+    def test_bad_dpi_is_a_usage_error(self):
+        p = sup.plot_cli([sup.synthetic_dir(duration=2.0), "--dpi", "0"])
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("expected a whole number of dots per inch", p.stderr)
+
+    def test_the_cli_lists_the_same_options(self):
+        cli = os.environ.get("RENDEZVOUS_CLI")
+        if not cli:
+            self.skipTest("the rendezvous CLI is not built")
+        cpp = subprocess.run([cli, "plot", "--help"], capture_output=True, text=True)
+        self.assertEqual(cpp.returncode, 0, cpp.stderr)
+        self.assertEqual(option_names(cpp.stdout), option_names(sup.plot_cli(["--help"]).stdout))
+        d = sup.synthetic_dir(duration=2.0, event=False)
+        env = dict(os.environ, RENDEZVOUS_PLOT_PYTHONPATH=sup.PYTHONPATH)
+        p = subprocess.run([cli, "plot", d, "--formats", "png", "--dpi", "72", "--style",
+                            "paper", "--titles", "--no-animation", "--no-report",
+                            "--lyapunov-scale", "linear", "--video", "link", "--timing", "-q"],
+                           capture_output=True, text=True, env=env, timeout=300)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertIn("timing:", p.stdout)
+
+
 class FullOutput(unittest.TestCase):
     """The files a plot of the test run leaves behind (the run is plotted by this test
     unless RENDEZVOUS_PLOT_ALREADY_PLOTTED is set by CTest's fixture)."""
@@ -136,7 +187,7 @@ class FullOutput(unittest.TestCase):
 
     def test_figure_files(self):
         for name in ("trajectories", "total_distance", "linear_velocity", "rendezvous_flag",
-                     "lyapunov", "theta_hat", "control_inputs"):
+                     "angular_velocity", "lyapunov", "theta_hat", "control_inputs"):
             for ext in ("png", "svg"):
                 p = os.path.join(self.fig, "%s.%s" % (name, ext))
                 self.assertTrue(os.path.getsize(p) > 1000, p)

@@ -113,7 +113,7 @@ class FigureContent(unittest.TestCase):
             expect = r.v if (r.is_unicycle and r.v is not None) else r.speed
             np.testing.assert_array_equal(ln.get_ydata(), expect)
         if all(r.model == "unicycle" for r in self.rd.robots):
-            self.assertEqual(fig.axes[0].get_ylabel(), "linear velocity v_i [m/s]")
+            self.assertEqual(fig.axes[0].get_ylabel(), r"linear velocity $v_i$ [m/s]")
             peaks = self.summary["peak_speed_mps"]
             for r, p in zip(self.rd.robots, peaks):
                 self.assertLessEqual(float(np.nanmax(np.abs(r.speed))), p * (1 + 1e-12) + 1e-12)
@@ -160,7 +160,7 @@ class FigureContent(unittest.TestCase):
             for ax in fig.axes:
                 if ax.get_xlabel():
                     self.assertRegex(ax.get_xlabel(), r"\[.+\]", name)
-            self.assertRegex(fig.axes[0].get_ylabel(), r"\[.+\]|\(0/1\)|^m$|^I/l", name)
+            self.assertRegex(fig.axes[0].get_ylabel(), r"\[.+\]|^\$\\Delta\$$|\\hat", name)
 
 
 class OtherModels(unittest.TestCase):
@@ -170,14 +170,16 @@ class OtherModels(unittest.TestCase):
         run = load_run(sup.synthetic_dir(model="two_link_arm", duration=4.0, event=False))
         figs = build_figures(run, ["trajectories", "linear_velocity", "theta_hat"])
         ax = figs["trajectories"].axes[0]
-        self.assertEqual((ax.get_xlabel(), ax.get_ylabel()), ("q1 [rad]", "q2 [rad]"))
-        self.assertIn("speed |qd_i| [rad/s]", figs["linear_velocity"].axes[0].get_ylabel())
+        self.assertEqual((ax.get_xlabel(), ax.get_ylabel()),
+                         (r"$q_{i,1}$ [rad]", r"$q_{i,2}$ [rad]"))
+        self.assertIn(r"speed $\|\dot q_i\|$ [rad/s]",
+                      figs["linear_velocity"].axes[0].get_ylabel())
         self.assertEqual(len(figs["theta_hat"].axes), 5)
         self.assertFalse(lines_by_gid(figs["trajectories"], "traj_before:"))
 
     def test_point_mass_3d_is_projected(self):
         run = load_run(sup.synthetic_dir(model="point_mass3", duration=4.0, event=False))
-        fig = build_figures(run, ["trajectories"])["trajectories"]
+        fig = build_figures(run, ["trajectories"], titles=True)["trajectories"]
         self.assertIn("x-y projection", fig.axes[0].get_title())
         self.assertEqual(len(lines_by_gid(fig, "traj:")), 6)
         for ln in lines_by_gid(fig, "traj:"):
