@@ -8,9 +8,9 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from matplotlib import animation as mpl_animation  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
-from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.patches import Circle, Polygon  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from .figures import position_labels, robot_color  # noqa: E402
 
@@ -82,26 +82,29 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     ax.tick_params(labelsize=7)
     ax.grid(True, lw=0.3, alpha=0.5)
     edges = [(i, j) for i, j, _ in run.edges if i < len(robots) and j < len(robots)]
+    ei = np.array([e[0] for e in edges], int)
+    ej = np.array([e[1] for e in edges], int)
+    # One collection per kind of moving thing (edges, delta circles, robot triangles,
+    # head points): five artists a frame instead of one per robot and kind.
+    colors = [robot_color(r.index) for r in robots]
     lc = LineCollection([], linewidths=1.2, zorder=1, animated=True)
     ax.add_collection(lc)
-    tris, dots, circles = [], [], []
-    for r in robots:
-        col = robot_color(r.index)
-        if r.heading is not None:
-            poly = Polygon(np.zeros((3, 2)), closed=True, fc=col, ec="k", lw=0.4, alpha=0.85,
-                           zorder=3, animated=True)
-            ax.add_patch(poly)
-            tris.append(poly)
-        else:
-            tris.append(None)
-        circ = Circle((0, 0), delta, fill=False, ec=col, lw=0.6, ls=":", zorder=2, animated=True)
-        if delta > 0:
-            ax.add_patch(circ)
-        circles.append(circ)
-        (dot,) = ax.plot([], [], "o", color=col, ms=3.5, zorder=4, label=r.name,
-                         animated=True)
-        dots.append(dot)
-    ax.legend(fontsize=6, loc="upper right", ncol=min(3, len(robots)), framealpha=0.7)
+    ring = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 49)),
+                            np.sin(np.linspace(0, 2 * np.pi, 49))]) * delta
+    circles = LineCollection([], colors=colors, linewidths=0.6, linestyles=":", zorder=2,
+                             animated=True)
+    if delta > 0:
+        ax.add_collection(circles)
+    with_heading = [r.index for r in robots if r.heading is not None]
+    tris = PolyCollection([], facecolors=[colors[i] for i in with_heading], edgecolors="k",
+                          linewidths=0.4, alpha=0.85, zorder=3, animated=True)
+    ax.add_collection(tris)
+    dots = ax.scatter(np.zeros(len(robots)), np.zeros(len(robots)), s=12, c=colors, zorder=4,
+                      animated=True)
+    handles = [Line2D([], [], ls="none", marker="o", ms=3.5, color=c, label=r.name)
+               for r, c in zip(robots, colors)]
+    ax.legend(handles=handles, fontsize=6, loc="upper right", ncol=min(3, len(robots)),
+              framealpha=0.7)
     stamp = ax.text(0.02, 0.97, "", transform=ax.transAxes, va="top", fontsize=8,
                     family="monospace", animated=True)
     title = run.title + ("  (x-y projection)" if run.dofs >= 3 else "")
@@ -109,26 +112,24 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     duration = float(t[-1] - t[0]) if len(t) else 0.0
     speedup = duration / (len(idx) / FPS) if len(idx) else 1.0
     ev_times = [(e.time, e.label) for e in run.events]
+    Q = np.stack([np.nan_to_num(r.q) for r in robots])  # (N, T, D): distances in every dof
+    H = np.stack([np.nan_to_num(r.heading) if r.heading is not None else np.zeros(len(r.t))
+                  for r in robots])
+    flag = run.ts.get("rendezvous_flag")
 
     def draw(k):
         pos = P[:, k]
-        segs, cols = [], []
-        for i, j in edges:
-            segs.append([pos[i], pos[j]])
-            cols.append(NEAR_COLOR if np.linalg.norm(robots[i].q[k] - robots[j].q[k]) <= delta
-                        else FAR_COLOR)
-        lc.set_segments(segs)
-        lc.set_color(cols)
-        for r, poly, dot, circ in zip(robots, tris, dots, circles):
-            p = pos[r.index]
-            dot.set_data([p[0]], [p[1]])
-            circ.center = (p[0], p[1])
-            if poly is not None:
-                ph = r.heading[k]
-                poly.set_xy(_triangle(p, ph if np.isfinite(ph) else 0.0, tri))
+        if edges:
+            near = np.linalg.norm(Q[ei, k] - Q[ej, k], axis=1) <= delta
+            lc.set_segments(np.stack([pos[ei], pos[ej]], axis=1))
+            lc.set_color([NEAR_COLOR if n else FAR_COLOR for n in near])
+        circles.set_segments(pos[:, None, :] + ring[None, :, :])
+        dots.set_offsets(pos)
+        if with_heading:
+            tris.set_verts([_triangle(pos[i], H[i, k], tri) for i in with_heading])
         txt = "t = %6.2f s" % t[k]
-        if "rendezvous_flag" in run.ts and k < len(run.ts["rendezvous_flag"]):
-            txt += "  Delta = %d" % int(run.ts["rendezvous_flag"][k] > 0.5)
+        if flag is not None and k < len(flag):
+            txt += "  Delta = %d" % int(flag[k] > 0.5)
         for te, lab in ev_times:
             if te <= t[k] < te + 2.0:
                 txt += "\n" + lab
@@ -148,8 +149,8 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     else:
         path = path_stem + ".gif"
         writer = mpl_animation.PillowWriter(fps=FPS)
-    dynamic = [lc] + [c for c in circles if delta > 0] + [p for p in tris if p is not None] \
-        + dots + [stamp]
+    dynamic = [lc] + ([circles] if delta > 0 else []) + ([tris] if with_heading else []) \
+        + [dots, stamp]
     canvas = fig.canvas
     with writer.saving(fig, path, dpi):
         # Blitting: the axes, ticks and legend are rendered once; every frame restores
@@ -173,7 +174,7 @@ def _emit_frame(writer, canvas, dynamic):
     buf = canvas.buffer_rgba()
     if isinstance(writer, mpl_animation.FFMpegWriter) and getattr(writer, "_proc", None) \
             and writer.frame_format == "rgba":
-        writer._proc.stdin.write(bytes(buf))
+        writer._proc.stdin.write(buf)  # the buffer itself, no copy
     elif isinstance(writer, mpl_animation.PillowWriter) and hasattr(writer, "_frames"):
         from PIL import Image
         h, w = buf.shape[0], buf.shape[1]
