@@ -202,6 +202,7 @@ def mark_events(ax, run, label=True):
                         xytext=(2.5 if right else -2.5, -2.5), textcoords="offset points",
                         ha="left" if right else "right", va="top", fontsize="x-small",
                         color="0.2", gid="event_label:%d" % k, annotation_clip=False,
+                        zorder=6,  # above a legend that the layout put under it
                         bbox={"boxstyle": "square,pad=0.15", "fc": "white", "ec": "none",
                               "alpha": 0.8})
             ann.set_in_layout(False)  # inside the axes; the layout need not make room
@@ -292,7 +293,7 @@ def fig_total_distance(run, look):
                    % (len(run.edges), run.delta, distance_unit(run)), gid="edges_times_delta")
     mark_events(ax, run)
     _time_axes(ax, run)
-    ax.set_ylabel(r"$\sum_{(i,j)\in\mathcal{E}} \|%s_i - %s_j\|$ [%s]" % (p, p, distance_unit(run)))
+    ax.set_ylabel(r"total distance $\sum\, \|%s_i - %s_j\|$ [%s]" % (p, p, distance_unit(run)))
     ax.set_ylim(bottom=0)
     look.title(ax, run, "Total neighbour distance")
     ax.legend()
@@ -386,11 +387,10 @@ def fig_lyapunov(run, look):
     ax = fig.add_subplot()
     lw = look.s["lw"]
     parts = [("V", r"$V$ of (7)", "k", 1.3 * lw),
-             ("V_distance", r"distance part $\frac{1}{2}\sum_i\sum_{j\in N_i} a_{ij}\|q_i - q_j\|$",
-              "C0", 0.8 * lw),
-             ("V_kinetic", r"kinetic part $\frac{1}{2}\sum_i s_i^\top M_i s_i$", "C1", 0.8 * lw),
-             ("V_estimation", r"estimation part $\frac{1}{2}\sum_i \gamma_i^{-1}"
-              r"\|\hat\theta_i - \theta_i\|^2$", "C2", 0.8 * lw)]
+             ("V_distance", "distance part", "C0", 0.8 * lw),
+             ("V_kinetic", r"kinetic part ($s_i^\top M_i s_i$)", "C1", 0.8 * lw),
+             ("V_estimation", r"estimation part ($\|\hat\theta_i - \theta_i\|^2$)", "C2",
+              0.8 * lw)]
     plotted = []
     for col, label, c, w in parts:
         if col in run.ts:

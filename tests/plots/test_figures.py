@@ -103,7 +103,8 @@ class FigureContent(unittest.TestCase):
             fig = self.figs[name]
             leg = fig.axes[0].get_legend()
             self.assertIsNotNone(leg, name)
-            labels = [t.get_text() for t in leg.get_texts()]
+            labels = [t.get_text() for t in leg.get_texts()
+                      if not t.get_text().startswith("limit ")]  # the speed limit line
             self.assertEqual([lab.split(" (")[0] for lab in labels], self.names, name)
 
     def test_linear_velocity_is_v_for_unicycles(self):

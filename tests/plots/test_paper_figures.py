@@ -41,7 +41,7 @@ class PaperLabels(unittest.TestCase):
         self.assertEqual(f["angular_velocity"].axes[0].get_ylabel(),
                          r"angular velocity $\omega_i$ [rad/s]")
         self.assertEqual(f["total_distance"].axes[0].get_ylabel(),
-                         r"$\sum_{(i,j)\in\mathcal{E}} \|p_i - p_j\|$ [m]")
+                         r"total distance $\sum\, \|p_i - p_j\|$ [m]")
         self.assertEqual(f["rendezvous_flag"].axes[0].get_ylabel(), r"$\Delta$")
         self.assertEqual(f["theta_hat"].axes[0].get_ylabel(), r"$\hat m_i$ [kg]")
         self.assertEqual(f["lyapunov"].axes[0].get_ylabel(), r"$V$ [J-like]")
