@@ -37,7 +37,8 @@ COMMON_RC = {"svg.fonttype": "none", "svg.hashsalt": "rendezvous_plot", "pdf.fon
 STYLES = {
     "default": {"rc": {"font.size": 9, "axes.labelsize": 9, "legend.fontsize": 7,
                        "xtick.labelsize": 8, "ytick.labelsize": 8, "mathtext.fontset": "dejavusans"},
-                "width": 6.4, "height": 4.0, "square": 5.6, "panel": 1.8, "lw": 1.2},
+                "width": 6.4, "height": 4.0, "square": 5.6, "panel": 1.8, "lw": 1.2,
+                "margins": (0.9, 0.15, 0.55, 0.15), "title": 0.45},
     "paper": {"rc": {"font.size": 8, "axes.labelsize": 8, "legend.fontsize": 6,
                      "xtick.labelsize": 7, "ytick.labelsize": 7, "font.family": "serif",
                      "font.serif": ["STIXGeneral", "DejaVu Serif"], "mathtext.fontset": "stix",
@@ -45,7 +46,8 @@ STYLES = {
                      "xtick.major.width": 0.6, "ytick.major.width": 0.6,
                      "legend.handlelength": 1.5, "legend.borderpad": 0.3,
                      "legend.labelspacing": 0.25},
-              "width": 3.5, "height": 2.3, "square": 3.3, "panel": 1.25, "lw": 0.9},
+              "width": 3.5, "height": 2.3, "square": 3.3, "panel": 1.25, "lw": 0.9,
+              "margins": (0.62, 0.08, 0.4, 0.08), "title": 0.36},
 }
 
 
@@ -64,8 +66,22 @@ class Look:
     def figure(self, height=None, width=None, square=False):
         w = width or self.s["width"]
         h = self.s["square"] if square else (height or self.s["height"])
-        fig = Figure(figsize=(w, h), layout="constrained")
+        fig = Figure(figsize=(w, h))
         FigureCanvasAgg(fig)
+        return fig
+
+    def place(self, fig):
+        """Fixed margins in inches (left, right, bottom, top) for the style's font sizes.
+        A layout engine (constrained, tight) measures every tick label two or three
+        times per figure, half the drawing time; these margins fit the labels the
+        builders make. With titles, room for two title lines on top."""
+        left, right, bottom, top = self.s["margins"]
+        if self.titles:
+            top += self.s["title"]
+        w, h = fig.get_size_inches()
+        n = len(fig.axes)
+        fig.subplots_adjust(left=left / w, right=1 - right / w, bottom=bottom / h,
+                            top=1 - top / h, hspace=(0.12 * n) if n > 1 else None)
         return fig
 
     def title(self, ax, run, text):
@@ -512,7 +528,7 @@ def applicable(run, names=ALL_FIGURES):
 def build_figure(run, name, look=None):
     look = look or Look()
     with matplotlib.rc_context(look.s["rc"]):
-        return BUILDERS[name](run, look)
+        return look.place(BUILDERS[name](run, look))
 
 
 def build_figures(run, names=ALL_FIGURES, look=None, **look_args):
@@ -524,14 +540,12 @@ def build_figures(run, names=ALL_FIGURES, look=None, **look_args):
 
 def render(fig, fmt, look=None, dpi=150):
     """The figure as bytes in `fmt` (png, svg, pdf), drawn in the look's rc settings.
-    The first call lays the figure out; later calls reuse that layout."""
+    """
     import io
     look = look or Look()
     buf = io.BytesIO()
     with matplotlib.rc_context(look.s["rc"]):
         fig.savefig(buf, format=fmt, dpi=dpi, metadata=_metadata(fmt))
-    if fig.get_layout_engine() is not None:
-        fig.set_layout_engine("none")  # the positions stay; no second layout pass
     return buf.getvalue()
 
 
