@@ -1,7 +1,6 @@
 """Reading one run directory (docs/file-formats.md) into numpy arrays."""
 import csv
 import io
-import math
 import os
 import re
 

@@ -4,8 +4,6 @@ import copy
 import re
 import unittest
 
-import numpy as np
-
 import plot_test_support as sup
 from rendezvous_plot import load_run
 from rendezvous_plot.figures import Look, build_figures, render, speed_limits

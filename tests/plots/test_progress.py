@@ -1,6 +1,5 @@
 """Progress of `rendezvous plot` (rendezvous_plot/progress.py and the command line)."""
 import io
-import os
 import re
 import time
 import unittest
