@@ -16,6 +16,7 @@ into a paper as it is. Artists carry a `gid` so tests can find them:
   event:<k>, event_label:<k>  vertical dashed line of summary.json events[k] and its label
 """
 import math
+import warnings
 
 import matplotlib
 matplotlib.use("Agg")
@@ -23,6 +24,11 @@ import numpy as np  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.transforms import blended_transform_factory  # noqa: E402
+
+# Only the trajectories ask for loc="best" (their data fill the axes anywhere); the time
+# plots put the legend upper right, which costs nothing to place.
+warnings.filterwarnings("ignore", message='Creating legend with loc="best" can be slow',
+                        category=UserWarning)
 
 PAPER_FIGURES = ("trajectories", "total_distance", "linear_velocity", "rendezvous_flag")
 ADDED_FIGURES = ("angular_velocity", "lyapunov", "theta_hat", "control_inputs")
@@ -232,10 +238,10 @@ def _time_axes(ax, run):
         ax.set_xlim(t[0], t[-1])
 
 
-def _robot_legend(ax, ncol=None, **kw):
+def _robot_legend(ax, ncol=None, loc="upper right"):
     handles, labels = ax.get_legend_handles_labels()
     if handles:
-        ax.legend(handles, labels, ncol=ncol or min(3, len(labels)), **kw)
+        ax.legend(handles, labels, ncol=ncol or min(3, len(labels)), loc=loc)
 
 
 # --- the figures -----------------------------------------------------------------------
@@ -312,7 +318,7 @@ def fig_total_distance(run, look):
     ax.set_ylabel(r"total distance $\sum\, \|%s_i - %s_j\|$ [%s]" % (p, p, distance_unit(run)))
     ax.set_ylim(bottom=0)
     look.title(ax, run, "Total neighbour distance")
-    ax.legend()
+    ax.legend(loc="upper right")
     return fig
 
 
@@ -430,7 +436,7 @@ def fig_lyapunov(run, look):
     if run.summary.get("lyapunov_nonincreasing_without_switch") is False:
         note = " (V increased over a step without an edge switch)"
     look.title(ax, run, "Lyapunov function" + note)
-    ax.legend()
+    ax.legend(loc="upper right")
     return fig
 
 
