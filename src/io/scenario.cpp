@@ -14,9 +14,12 @@
 #include <random>
 #include <set>
 #include <sstream>
+#include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 #include "number_format.hpp"
+#include "rendezvous/io/did_you_mean.hpp"
 #include "rendezvous/graph/generators.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
@@ -131,7 +134,8 @@ std::size_t read_enum(const YAML::Node& n, const std::string& path,
   if (!n.IsScalar()) fail(path, "expected one of: " + join(options) + "; got " + kind(n));
   const auto it = std::find(options.begin(), options.end(), n.Scalar());
   if (it == options.end()) {
-    fail(path, "unknown " + noun + " '" + n.Scalar() + "' (expected one of: " + join(options) + ")");
+    fail(path, "unknown " + noun + " '" + n.Scalar() + "'" + did_you_mean(n.Scalar(), options) +
+                   " (expected one of: " + join(options) + ")");
   }
   return static_cast<std::size_t>(it - options.begin());
 }
@@ -162,6 +166,74 @@ void require_map(const YAML::Node& n, const std::string& path) {
   if (!n.IsMap()) fail(path.empty() ? "scenario" : path, "expected a map, got " + kind(n));
 }
 
+// ---------------------------------------------------------------------------
+// The keys of every map the parser reads: the one list each MapReader checks
+// against, and what scenario_key_sets() reports (docs/scenario-format.md).
+// ---------------------------------------------------------------------------
+
+const std::vector<std::string> kModelTypes = {"unicycle", "point_mass", "two_link_arm"};
+const std::vector<std::string> kGraphTypes = {"ring", "path", "star", "complete",
+                                              "random", "knn", "edges"};
+
+std::vector<ScenarioKeySet> make_key_sets() {
+  std::vector<ScenarioKeySet> k = {
+      {"", "",
+       {"name", "description", "seed", "team", "robots", "graph", "controller", "sensing",
+        "integrator", "simulation", "events", "realism",
+        "sweep"}},  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
+      {"model", "unicycle",
+       {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation", "wheel_radius",
+        "max_linear_speed", "max_angular_speed"}},
+      {"model", "point_mass", {"type", "dim", "mass", "gravity", "drag", "drag_unknown"}},
+      {"model", "two_link_arm", {"type", "m1", "m2", "l1", "l2", "lc1", "lc2", "I1", "I2", "gravity"}},
+      {"gains", "", {"k_c", "gamma"}},
+      {"robots[]", "", {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains"}},
+      {"team", "", {"count", "name_prefix", "model", "initial", "theta_hat", "gains"}},
+      {"team.initial", "", {"random", "poses"}},
+      {"controller", "", {"k_c", "gamma", "timing", "rate_hz", "isolated"}},
+      {"sensing", "", {"delta", "coincidence", "coincidence_radius"}},
+      {"integrator", "", {"type", "step", "rtol", "atol", "min_step", "max_step"}},
+      {"simulation", "",
+       {"duration", "output_rate_hz", "stop_after_rendezvous_s", "divergence_bound"}},
+      {"events[]", "", {"time", "relocate"}},
+      {"events[].relocate", "", {"robot", "pose"}},
+      {"realism", "", {"sensing", "actuation", "plant", "theta_projection"}},
+      {"realism.sensing", "",
+       {"noise_std_deg", "bias_std_deg", "rate", "rate_cutoff_hz", "sample_rate_hz", "latency_s",
+        "dropout_probability", "dropout", "range", "fov_deg"}},
+      {"realism.actuation", "",
+       {"command", "max_force", "max_torque", "max_speed", "max_turn_rate", "time_constant",
+        "virtual_mass", "virtual_inertia"}},
+      {"realism.plant", "",
+       {"linear_friction", "angular_friction", "linear_offset", "angular_offset", "mass_scale"}},
+      {"realism.theta_projection", "", {"enabled", "lower", "upper"}},
+  };
+  // team.initial.random: the box, plus the heading range for unicycles.
+  for (const std::string& m : kModelTypes) {
+    std::vector<std::string> keys = {"min", "max", "min_separation", "max_attempts"};
+    if (m == "unicycle") keys.insert(keys.begin() + 2, "heading");
+    k.push_back({"team.initial.random", m, keys});
+  }
+  // graph: the common keys, plus those of its type.
+  const std::vector<std::vector<std::string>> graph_extra = {
+      {}, {}, {"center"}, {}, {"extra_edge_probability", "seed"}, {"k"}, {"edges"}};
+  for (std::size_t t = 0; t < kGraphTypes.size(); ++t) {
+    std::vector<std::string> keys = {"type", "weight", "allow_disconnected"};
+    keys.insert(keys.end(), graph_extra[t].begin(), graph_extra[t].end());
+    k.push_back({"graph", kGraphTypes[t], keys});
+  }
+  return k;
+}
+
+/// The keys accepted at `path` (for `variant`, the type that selects the list).
+const std::vector<std::string>& keys_at(std::string_view path, std::string_view variant = "") {
+  for (const ScenarioKeySet& s : scenario_key_sets()) {
+    if (s.path == path && s.variant == variant) return s.keys;
+  }
+  throw std::logic_error("scenario parser: no key set for '" + std::string(path) + "' (" +
+                         std::string(variant) + ")");
+}
+
 /// A YAML map whose keys are checked against an allowed list up front, so an
 /// unknown or misspelt key is reported with its full path.
 class MapReader {
@@ -176,7 +248,8 @@ class MapReader {
       const std::string key = it->first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         fail(child(path_, key), "unknown key" + (context.empty() ? "" : " " + context) +
-                                    " (expected one of: " + join(allowed) + ")");
+                                    did_you_mean(key, allowed) + " (expected one of: " +
+                                    join(allowed) + ")");
       }
       if (!seen.insert(key).second) fail(child(path_, key), "duplicate key");
     }
@@ -277,8 +350,6 @@ std::string stem_of(const std::string& origin) {
 // Models
 // ---------------------------------------------------------------------------
 
-const std::vector<std::string> kModelTypes = {"unicycle", "point_mass", "two_link_arm"};
-
 struct ModelBuild {
   std::shared_ptr<const RobotModel> model;
   YAML::Node resolved;  // full parameter map
@@ -297,10 +368,7 @@ std::shared_ptr<const RobotModel> construct(const std::string& path, Make make) 
 }
 
 ModelBuild parse_unicycle(const YAML::Node& node, const std::string& path) {
-  const MapReader r(node, path,
-                    {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation",
-                     "wheel_radius", "max_linear_speed", "max_angular_speed"},
-                    "for model type unicycle");
+  const MapReader r(node, path, keys_at("model", "unicycle"), "for model type unicycle");
   r.choice("preset", {"turtlebot3_burger"}, 0, "preset");
   UnicycleParameters p = UnicycleParameters::turtlebot3_burger();
   p.mass = r.positive("mass", p.mass);
@@ -328,8 +396,7 @@ ModelBuild parse_unicycle(const YAML::Node& node, const std::string& path) {
 }
 
 ModelBuild parse_point_mass(const YAML::Node& node, const std::string& path) {
-  const MapReader r(node, path, {"type", "dim", "mass", "gravity", "drag", "drag_unknown"},
-                    "for model type point_mass");
+  const MapReader r(node, path, keys_at("model", "point_mass"), "for model type point_mass");
   PointMassParameters p;
   if (r.has("dim")) {
     const long long dim = read_int(r.get("dim"), r.at("dim"));
@@ -354,8 +421,7 @@ ModelBuild parse_point_mass(const YAML::Node& node, const std::string& path) {
 }
 
 ModelBuild parse_two_link_arm(const YAML::Node& node, const std::string& path) {
-  const MapReader r(node, path,
-                    {"type", "m1", "m2", "l1", "l2", "lc1", "lc2", "I1", "I2", "gravity"},
+  const MapReader r(node, path, keys_at("model", "two_link_arm"),
                     "for model type two_link_arm");
   TwoLinkArmParameters p;
   p.m1 = r.positive("m1", p.m1);
@@ -438,7 +504,7 @@ Eigen::VectorXd read_theta_hat(const MapReader& r, const RobotModel& m) {
 
 ControllerGains read_gains(const MapReader& r, const ControllerGains& defaults) {
   if (!r.has("gains")) return defaults;
-  const MapReader g(r.get("gains"), r.at("gains"), {"k_c", "gamma"});
+  const MapReader g(r.get("gains"), r.at("gains"), keys_at("gains"));
   ControllerGains out;
   out.k_c = g.positive("k_c", defaults.k_c);
   out.gamma = g.positive("gamma", defaults.gamma);
@@ -456,8 +522,7 @@ Eigen::VectorXd state_from_pose(const RobotModel& m, const std::vector<double>& 
 
 RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, std::size_t index,
                               const ControllerGains& defaults) {
-  const MapReader r(node, path,
-                    {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains"});
+  const MapReader r(node, path, keys_at("robots[]"));
   RobotBuild b;
   b.setup.name = r.text("name", "robot_" + std::to_string(index));
   check_name(b.setup.name, r.at("name"));
@@ -494,9 +559,8 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
   const RobotModel& m = *mb.model;
   const std::size_t box_dims =
       static_cast<std::size_t>(mb.is_unicycle ? 2 : m.num_pose());
-  std::vector<std::string> keys = {"min", "max", "min_separation", "max_attempts"};
-  if (mb.is_unicycle) keys.insert(keys.begin() + 2, "heading");
-  const MapReader r(node, path, keys, "for model type " + m.name());
+  const MapReader r(node, path, keys_at("team.initial.random", m.name()),
+                    "for model type " + m.name());
   const std::string box_meaning = mb.is_unicycle ? "[x_o, y_o]" : pose_meaning(m);
   const std::vector<double> lo = read_numbers(r.required("min"), r.at("min"), box_dims, box_meaning);
   const std::vector<double> hi = read_numbers(r.required("max"), r.at("max"), box_dims, box_meaning);
@@ -558,7 +622,7 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
 
 std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& path,
                                    const ControllerGains& defaults, std::uint64_t seed) {
-  const MapReader r(node, path, {"count", "name_prefix", "model", "initial", "theta_hat", "gains"});
+  const MapReader r(node, path, keys_at("team"));
   const long long count = read_int(r.required("count", "number of robots"), r.at("count"));
   if (count < 1) fail(r.at("count"), "must be >= 1, got " + std::to_string(count));
   if (count > 100000) fail(r.at("count"), "must be <= 100000, got " + std::to_string(count));
@@ -570,7 +634,7 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
   const ControllerGains gains = read_gains(r, defaults);
 
   const MapReader init(r.required("initial", "random: {min, max, ...} or poses: [...]"),
-                       r.at("initial"), {"random", "poses"});
+                       r.at("initial"), keys_at("team.initial"));
   std::vector<std::vector<double>> poses;
   const auto n = static_cast<std::size_t>(count);
   if (init.has("random") == init.has("poses")) {
@@ -628,9 +692,6 @@ int read_robot_ref(const YAML::Node& n, const std::string& path,
 // Graph
 // ---------------------------------------------------------------------------
 
-const std::vector<std::string> kGraphTypes = {"ring", "path", "star", "complete",
-                                              "random", "knn", "edges"};
-
 std::uint64_t splitmix64(std::uint64_t z) {
   z += 0x9e3779b97f4a7c15ULL;
   z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
@@ -659,15 +720,8 @@ std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const st
   }
   const std::size_t type =
       read_enum(node["type"], child(where, "type"), kGraphTypes, "graph type");
-  std::vector<std::string> keys = {"type", "weight", "allow_disconnected"};
-  switch (type) {
-    case 2: keys.push_back("center"); break;
-    case 4: keys.insert(keys.end(), {"extra_edge_probability", "seed"}); break;
-    case 5: keys.push_back("k"); break;
-    case 6: keys.push_back("edges"); break;
-    default: break;
-  }
-  const MapReader r(node, where, keys, "for graph type " + kGraphTypes[type]);
+  const MapReader r(node, where, keys_at("graph", kGraphTypes[type]),
+                    "for graph type " + kGraphTypes[type]);
   const double w = r.positive("weight", 1.0);
   const bool allow_disconnected = r.flag("allow_disconnected", false);
   const int n = static_cast<int>(robots.size());
@@ -756,7 +810,7 @@ YAML::Node section(const MapReader& root, const std::string& key) {
 }
 
 void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGains& gains) {
-  const MapReader r(node, "controller", {"k_c", "gamma", "timing", "rate_hz", "isolated"});
+  const MapReader r(node, "controller", keys_at("controller"));
   gains.k_c = r.positive("k_c", gains.k_c);
   gains.gamma = r.positive("gamma", gains.gamma);
   s.controller.mode = r.choice("timing", kTimings, 0) == 0 ? ControllerTiming::kContinuous
@@ -767,7 +821,7 @@ void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGain
 }
 
 void parse_sensing(const YAML::Node& node, SimulationSetup& s) {
-  const MapReader r(node, "sensing", {"delta", "coincidence", "coincidence_radius"});
+  const MapReader r(node, "sensing", keys_at("sensing"));
   s.sensing.delta = r.nonnegative("delta", s.sensing.delta);
   s.sensing.coincidence = static_cast<CoincidencePolicy>(r.choice("coincidence", kCoincidence, 0));
   s.sensing.coincidence_radius = r.positive("coincidence_radius", s.sensing.coincidence_radius);
@@ -779,7 +833,7 @@ void parse_sensing(const YAML::Node& node, SimulationSetup& s) {
 }
 
 void parse_integrator(const YAML::Node& node, SimulationSetup& s) {
-  const MapReader r(node, "integrator", {"type", "step", "rtol", "atol", "min_step", "max_step"});
+  const MapReader r(node, "integrator", keys_at("integrator"));
   IntegratorSettings& i = s.integrator;
   i.kind = r.choice("type", kIntegrators, 0, "integrator type") == 0
                ? IntegratorKind::kRk4
@@ -796,8 +850,7 @@ void parse_integrator(const YAML::Node& node, SimulationSetup& s) {
 }
 
 void parse_simulation(const YAML::Node& node, SimulationSetup& s) {
-  const MapReader r(node, "simulation",
-                    {"duration", "output_rate_hz", "stop_after_rendezvous_s", "divergence_bound"});
+  const MapReader r(node, "simulation", keys_at("simulation"));
   s.stop.duration = r.positive("duration", s.stop.duration);
   s.output.rate_hz = r.positive("output_rate_hz", s.output.rate_hz);
   if (r.has("stop_after_rendezvous_s")) {
@@ -814,13 +867,10 @@ const std::vector<std::string> kCommands = {"force", "velocity"};
 /// checks are SimulationSetup::validate()'s, so messages are the same for a
 /// scenario and for a setup built in code. An absent limit is off (infinite).
 void parse_realism(const YAML::Node& node, SimulationSetup& s) {
-  const MapReader r(node, "realism", {"sensing", "actuation", "plant", "theta_projection"});
+  const MapReader r(node, "realism", keys_at("realism"));
   RealismSettings& re = s.realism;
   if (r.has("sensing")) {
-    const MapReader n(r.get("sensing"), "realism.sensing",
-                      {"noise_std_deg", "bias_std_deg", "rate", "rate_cutoff_hz",
-                       "sample_rate_hz", "latency_s", "dropout_probability", "dropout", "range",
-                       "fov_deg"});
+    const MapReader n(r.get("sensing"), "realism.sensing", keys_at("realism.sensing"));
     SensingRealism& x = re.sensing;
     x.noise_std_deg = n.number("noise_std_deg", x.noise_std_deg);
     x.bias_std_deg = n.number("bias_std_deg", x.bias_std_deg);
@@ -836,9 +886,7 @@ void parse_realism(const YAML::Node& node, SimulationSetup& s) {
     x.fov_deg = n.number("fov_deg", x.fov_deg);
   }
   if (r.has("actuation")) {
-    const MapReader n(r.get("actuation"), "realism.actuation",
-                      {"command", "max_force", "max_torque", "max_speed", "max_turn_rate",
-                       "time_constant", "virtual_mass", "virtual_inertia"});
+    const MapReader n(r.get("actuation"), "realism.actuation", keys_at("realism.actuation"));
     ActuationRealism& x = re.actuation;
     x.command = n.choice("command", kCommands, 0) == 0 ? CommandPath::kForce
                                                       : CommandPath::kVelocity;
@@ -851,9 +899,7 @@ void parse_realism(const YAML::Node& node, SimulationSetup& s) {
     x.virtual_inertia = n.number("virtual_inertia", x.virtual_inertia);
   }
   if (r.has("plant")) {
-    const MapReader n(r.get("plant"), "realism.plant",
-                      {"linear_friction", "angular_friction", "linear_offset", "angular_offset",
-                       "mass_scale"});
+    const MapReader n(r.get("plant"), "realism.plant", keys_at("realism.plant"));
     PlantMismatch& x = re.plant;
     x.linear_friction = n.number("linear_friction", x.linear_friction);
     x.angular_friction = n.number("angular_friction", x.angular_friction);
@@ -863,7 +909,7 @@ void parse_realism(const YAML::Node& node, SimulationSetup& s) {
   }
   if (r.has("theta_projection")) {
     const MapReader n(r.get("theta_projection"), "realism.theta_projection",
-                      {"enabled", "lower", "upper"});
+                      keys_at("realism.theta_projection"));
     re.projection.enabled = n.flag("enabled", true);
     re.projection.bounds.lower =
         to_vector(read_numbers(n.required("lower", "one bound per parameter"), n.at("lower"), std::nullopt));
@@ -933,7 +979,7 @@ void parse_events(const YAML::Node& node, SimulationSetup& s,
   double last = 0.0;
   for (std::size_t k = 0; k < node.size(); ++k) {
     const std::string at = item("events", k);
-    const MapReader r(node[k], at, {"time", "relocate"});
+    const MapReader r(node[k], at, keys_at("events[]"));
     RelocateEvent e;
     e.time = read_double(r.required("time", "seconds"), r.at("time"));
     if (!(e.time >= 0.0 && e.time <= s.stop.duration)) {
@@ -946,7 +992,7 @@ void parse_events(const YAML::Node& node, SimulationSetup& s,
     }
     last = e.time;
     const MapReader rel(r.required("relocate", "the only event type: {robot, pose}"),
-                        r.at("relocate"), {"robot", "pose"});
+                        r.at("relocate"), keys_at("events[].relocate"));
     e.robot = read_robot_ref(rel.required("robot", "index or name"), rel.at("robot"), robots);
     const RobotModel& m = *robots[static_cast<std::size_t>(e.robot)].setup.model;
     e.pose = to_vector(read_numbers(rel.required("pose", pose_meaning(m)), rel.at("pose"),
@@ -1193,6 +1239,11 @@ std::string read_file(const std::string& path) {
 // Public API
 // ---------------------------------------------------------------------------
 
+const std::vector<ScenarioKeySet>& scenario_key_sets() {
+  static const std::vector<ScenarioKeySet> sets = make_key_sets();
+  return sets;
+}
+
 YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string>& overrides) {
   YAML::Node tree = YAML::Clone(root);
   for (const std::string& o : overrides) apply_override(tree, o);
@@ -1204,10 +1255,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   const YAML::Node tree = apply_overrides(input, overrides);
   if (!present(tree)) fail(origin, "empty scenario (expected a map with team or robots)");
   if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
-  const MapReader root(tree, "",
-                       {"name", "description", "seed", "team", "robots", "graph", "controller",
-                        "sensing", "integrator", "simulation", "events", "realism",
-                        "sweep"});  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
+  const MapReader root(tree, "", keys_at(""));
   Scenario sc;
   sc.name = root.text("name", stem_of(origin));
   check_name(sc.name, "name");

@@ -177,15 +177,32 @@ TEST(ScenarioErrors, MissingFileNamesPathAndReason) {
 
 TEST(ScenarioErrors, UnknownKeyIsReportedWithItsFullPath) {
   EXPECT_EQ(error_of(kBase + "controller: {kc: 1}\n"),
-            "controller.kc: unknown key (expected one of: k_c, gamma, timing, rate_hz, isolated)");
+            "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma, timing, "
+            "rate_hz, isolated)");
   EXPECT_EQ(error_of(kBase + "colour: red\n").rfind("colour: unknown key (expected one of: name,", 0),
             0u);
   EXPECT_EQ(error_of(kBase, {"robots[1].model.masss=2"}),
-            "robots[1].model.masss: unknown key for model type point_mass (expected one of: type, "
+            "robots[1].model.masss: unknown key for model type point_mass; did you mean mass? "
+            "(expected one of: type, "
             "dim, mass, gravity, drag, drag_unknown)");
   EXPECT_EQ(error_of(kBase, {"graph.center=1"}),
             "graph.center: unknown key for graph type ring (expected one of: type, weight, "
             "allow_disconnected)");
+}
+
+TEST(ScenarioErrors, NearMissesOfKeysAndValuesGetASuggestion) {
+  EXPECT_EQ(error_of(kBase + "simulation: {durration: 5}\n"),
+            "simulation.durration: unknown key; did you mean duration? (expected one of: "
+            "duration, output_rate_hz, stop_after_rendezvous_s, divergence_bound)");
+  EXPECT_EQ(error_of(kBase + "sensnig: {delta: 1}\n").rfind(
+                "sensnig: unknown key; did you mean sensing? (expected one of: name,", 0),
+            0u);
+  EXPECT_EQ(error_of(kBase, {"integrator.type=rk5"}),
+            "integrator.type: unknown integrator type 'rk5'; did you mean rk4? (expected one of: "
+            "rk4, dopri5)");
+  EXPECT_EQ(error_of(kBase, {"graph={type: star, centre: 1}"}),
+            "graph.centre: unknown key for graph type star; did you mean center? (expected one "
+            "of: type, weight, allow_disconnected, center)");
 }
 
 TEST(ScenarioErrors, UnknownModelType) {
@@ -257,7 +274,8 @@ TEST(ScenarioErrors, BadOverrides) {
       "--set controller.k_c: malformed value '[1,': "));
   // A created leaf goes through the validator like any other key.
   EXPECT_EQ(error_of(kBase, {"controller.kc=2"}),
-            "controller.kc: unknown key (expected one of: k_c, gamma, timing, rate_hz, isolated)");
+            "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma, timing, "
+            "rate_hz, isolated)");
 }
 
 TEST(ScenarioErrors, Events) {

@@ -55,6 +55,24 @@ YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string
 /// The resolved scenario as YAML text (deterministic; doubles round-trip exactly).
 std::string emit_resolved(const Scenario& scenario);
 
+/// One map of the scenario format and the keys the parser accepts in it.
+struct ScenarioKeySet {
+  /// Where the map sits: "" (the top level), "controller", "robots[]", "team.initial",
+  /// "events[].relocate", ...; "model" is the model map of robots[] and of team,
+  /// "gains" their gains map.
+  std::string path;
+  /// "" or the `type` that selects this list: a model type for "model" and
+  /// "team.initial.random" (unicycles add heading), a graph type for "graph".
+  std::string variant;
+  std::vector<std::string> keys;
+};
+
+/// Every map the parser reads and the keys it accepts there: the very lists the
+/// parser checks keys against (an unknown key is an error naming them, with a
+/// "did you mean" for a near miss). docs/scenario-format.md documents them; a test
+/// holds the two to each other.
+const std::vector<ScenarioKeySet>& scenario_key_sets();
+
 /// One line for humans, e.g. "6 robots (unicycle), graph(6), 8 edges, delta 0.6 m, ...".
 std::string summarize_scenario(const Scenario& scenario);
 
