@@ -229,6 +229,29 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   j["final_spread_m"] = summary.final_spread;
   j["peak_speed_mps"] = summary.peak_speed;
   j["max_theta_hat_norm"] = summary.max_theta_hat_norm;
+  // Peaks of the states v and omega (docs/realism.md): null for a robot whose model
+  // has no such state, as an empty CSV cell in robots.csv.
+  const auto per_model_state = [&setup](const std::vector<double>& peaks, const char* state) {
+    json out = json::array();
+    for (std::size_t i = 0; i < setup.robots.size(); ++i) {
+      const std::vector<std::string> names = setup.robots[i].model->state_names();
+      const bool has = std::find(names.begin(), names.end(), state) != names.end();
+      out.push_back(has && i < peaks.size() ? json(peaks[i]) : json(nullptr));
+    }
+    return out;
+  };
+  j["peak_linear_speed_mps"] = per_model_state(summary.peak_linear_speed, "v");
+  j["peak_angular_speed_radps"] = per_model_state(summary.peak_angular_speed, "omega");
+  json peak_input = json::array();
+  for (const Eigen::VectorXd& u : summary.peak_input) {
+    peak_input.push_back(std::vector<double>(u.data(), u.data() + u.size()));
+  }
+  j["peak_input"] = std::move(peak_input);
+  j["sensing_disconnected"] = summary.sensing_disconnected;
+  j["first_disconnected_time_s"] = optional_json(summary.first_disconnected_time);
+  j["disconnected_duration_s"] = summary.disconnected_duration;
+  j["max_sensing_components"] = summary.max_sensing_components;
+  j["sensor_samples"] = summary.sensor_samples;
   j["lyapunov_nonincreasing_without_switch"] = summary.lyapunov_nonincreasing;
   j["lyapunov_max_increase"] = summary.lyapunov_max_increase;
   j["edge_switches"] = summary.edge_switches;

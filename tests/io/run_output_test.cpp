@@ -2,9 +2,11 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -114,19 +116,101 @@ TEST_F(RunOutputTest, RobotsHasPaddedColumnsAndOneRowPerRobotPerSample) {
   EXPECT_EQ(u0[col("theta_1")], "0.245");  // I / l^2 of the Burger
 }
 
-TEST_F(RunOutputTest, SummaryHasTheDocumentedKeysInOrder) {
+/// The keys of a JSON value in document order, depth first (an array: its first element).
+void collect_keys(const nlohmann::ordered_json& j, std::vector<std::string>& out) {
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) {
+      out.push_back(key);
+      collect_keys(value, out);
+    }
+  } else if (j.is_array() && !j.empty()) {
+    collect_keys(j.front(), out);
+  }
+}
+
+std::string doc_text(const std::string& name) {
+  return read(fs::path(RENDEZVOUS_SOURCE_DIR) / "docs" / name);
+}
+
+/// The keys of the summary.json block of docs/file-formats.md, in order.
+std::vector<std::string> file_formats_summary_keys() {
+  const std::string doc = doc_text("file-formats.md");
+  const std::size_t section = doc.find("## `DIR/summary.json`");
+  const std::size_t open = doc.find("```json", section);
+  const std::size_t close = doc.find("```", open + 7);
+  EXPECT_NE(section, std::string::npos);
+  EXPECT_NE(open, std::string::npos);
+  const std::string block = doc.substr(open, close - open);
+  std::vector<std::string> keys;
+  static const std::regex key(R"re("(\w+)"\s*:)re");
+  for (auto it = std::sregex_iterator(block.begin(), block.end(), key); it != std::sregex_iterator();
+       ++it) {
+    keys.push_back((*it)[1]);
+  }
+  return keys;
+}
+
+/// A run with an event and a sensing range that splits the sensed graph.
+RunResult run_with_event_and_range(Scenario& sc) {
+  sc = parse_scenario_text(kScenario, {"events=[{time: 0.5, relocate: {robot: p2, pose: [1, 2]}}]",
+                                       "realism.sensing.range=2.0"});
+  return Simulator(sc.setup).run();
+}
+
+TEST_F(RunOutputTest, SummaryHasTheKeysDocsFileFormatsNamesInItsOrder) {
+  Scenario sc;
+  const RunResult r = run_with_event_and_range(sc);
+  write_run_output(dir_.string(), sc, r);
+  const auto written = nlohmann::ordered_json::parse(read(dir_ / "summary.json"));
+  std::vector<std::string> keys;
+  collect_keys(written, keys);
+  EXPECT_EQ(keys, file_formats_summary_keys());
+}
+
+TEST_F(RunOutputTest, SummaryWritesTheFieldsDocsRealismNames) {
+  Scenario sc;
+  const RunResult r = run_with_event_and_range(sc);
+  write_run_output(dir_.string(), sc, r);
+  const auto j = nlohmann::ordered_json::parse(read(dir_ / "summary.json"));
+  // The fields of the table headed "`summary.json` field" in docs/realism.md.
+  const std::string doc = doc_text("realism.md");
+  const std::size_t table = doc.find("| `summary.json` field |");
+  ASSERT_NE(table, std::string::npos);
+  std::vector<std::string> fields;
+  std::istringstream rows(doc.substr(table));
+  std::string row;
+  std::getline(rows, row);  // header
+  std::getline(rows, row);  // separator
+  static const std::regex first_cell(R"(^\| `(\w+)` \|)");
+  while (std::getline(rows, row) && row.starts_with("|")) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(row, m, first_cell)) << row;
+    fields.push_back(m[1]);
+  }
+  EXPECT_GE(fields.size(), 5u);
+  for (const std::string& f : fields) EXPECT_TRUE(j.contains(f)) << f << " is not in summary.json";
+  for (const char* f : {"sensing_disconnected", "peak_linear_speed_mps", "peak_angular_speed_radps"}) {
+    EXPECT_NE(std::find(fields.begin(), fields.end(), f), fields.end()) << f;
+  }
+  // The values are the run's: the 2 m range leaves p2 (2.2 m from both unicycles)
+  // unseen, the unicycles (1.9 m apart) move and have peaks of v and omega, the
+  // point mass has no v or omega.
+  EXPECT_EQ(j["sensing_disconnected"], r.summary.sensing_disconnected);
+  EXPECT_TRUE(j["sensing_disconnected"].get<bool>());
+  EXPECT_TRUE(j["first_disconnected_time_s"].is_number());
+  EXPECT_EQ(j["max_sensing_components"], r.summary.max_sensing_components);
+  EXPECT_GT(j["sensor_samples"].get<long>(), 0);
+  EXPECT_EQ(j["peak_linear_speed_mps"][0], r.summary.peak_linear_speed[0]);
+  EXPECT_GT(j["peak_linear_speed_mps"][0].get<double>(), 0.0);
+  EXPECT_EQ(j["peak_angular_speed_radps"][1], r.summary.peak_angular_speed[1]);
+  EXPECT_TRUE(j["peak_linear_speed_mps"][2].is_null());
+  EXPECT_TRUE(j["peak_angular_speed_radps"][2].is_null());
+  EXPECT_EQ(j["peak_input"].size(), 3u);
+}
+
+TEST_F(RunOutputTest, SummaryDescribesTheRun) {
   write_run_output(dir_.string(), scenario_, result_);
   const auto j = nlohmann::ordered_json::parse(read(dir_ / "summary.json"));
-  std::vector<std::string> keys;
-  for (const auto& [key, value] : j.items()) keys.push_back(key);
-  const std::vector<std::string> expected = {
-      "format_version", "scenario", "status", "complete", "message", "failed_robot",
-      "failed_time_s", "end_time_s", "rendezvous_reached", "rendezvous_time_s",
-      "rendezvous_at_end", "events", "final_total_distance_m", "final_spread_m",
-      "peak_speed_mps", "max_theta_hat_norm", "lyapunov_nonincreasing_without_switch",
-      "lyapunov_max_increase", "edge_switches", "steps", "rejected_steps", "wall_time_s",
-      "delta_m", "robots", "graph"};
-  EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["format_version"], 1);
   EXPECT_EQ(j["scenario"], "small");
   EXPECT_EQ(j["status"], "ok");
