@@ -8,6 +8,8 @@ add_executable(rendezvous_cli
   validate_command.cpp
   plot_command.cpp
   plotting.cpp
+  options.cpp
+  progress.cpp
   sweep_command.cpp)
 set_target_properties(rendezvous_cli PROPERTIES OUTPUT_NAME rendezvous)
 target_link_libraries(rendezvous_cli PRIVATE rendezvous::io rendezvous::sweep CLI11::CLI11)

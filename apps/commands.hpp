@@ -7,6 +7,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -31,6 +32,32 @@ struct Subcommand {
 
 /// Prints "rendezvous: error: <message>" as one line on stderr.
 void print_error(const std::string& message);
+/// Prints "rendezvous: warning: <message>" as one line on stderr.
+void print_warning(const std::string& message);
+
+// The options that mean the same thing in every command are added by these, so
+// they are spelt and described the same everywhere (docs/cli.md).
+
+/// The SCENARIO positional (required).
+CLI::Option* add_scenario_argument(CLI::App& app, std::string& path, const std::string& what);
+/// --set KEY=VALUE (repeatable); `extra` is appended to the description.
+CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& sets,
+                            const std::string& extra = "");
+/// --out DIR.
+CLI::Option* add_out_option(CLI::App& app, std::string& dir, const std::string& default_text);
+/// --quiet, -q.
+CLI::Option* add_quiet_flag(CLI::App& app, bool& quiet, const std::string& what);
+/// --no-plots. With `old_no_plot`, the former spelling --no-plot of sweep and
+/// sweep-merge still works, hidden from --help, and says once that it is deprecated.
+void add_no_plots_flag(CLI::App& app, bool& no_plots, const std::string& what, bool old_no_plot);
+
+/// Throws InvalidArgument when `path` is a directory ("scenarios: is a directory,
+/// expected a scenario file ..."); everything else is load_scenario's to report.
+void check_scenario_file(const std::string& path);
+
+/// The parsed subcommand's arguments CLI11 did not recognise, as one error
+/// message with a "did you mean" for an option's near miss; empty when none.
+std::string unknown_arguments_message(const CLI::App& subcommand);
 
 Subcommand add_run_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);

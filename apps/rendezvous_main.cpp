@@ -29,6 +29,11 @@ void print_error(const std::string& message) {
   std::cerr << "rendezvous: error: " << line << std::endl;
 }
 
+void print_warning(const std::string& message) {
+  std::fflush(stdout);
+  std::cerr << "rendezvous: warning: " << message << std::endl;
+}
+
 namespace {
 
 int run_main(int argc, char** argv) {
@@ -50,6 +55,10 @@ int run_main(int argc, char** argv) {
       add_sweep_merge_command(app),
   };
 
+  // Arguments a subcommand does not know are collected, not rejected by CLI11, so
+  // that the error can name the near miss ("did you mean --no-plots?").
+  for (const Subcommand& c : commands) c.app->allow_extras();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -70,7 +79,12 @@ int run_main(int argc, char** argv) {
     return kExitInvalidInput;
   }
   for (const Subcommand& c : commands) {
-    if (c.app->parsed()) return c.run();
+    if (!c.app->parsed()) continue;
+    if (const std::string unknown = unknown_arguments_message(*c.app); !unknown.empty()) {
+      print_error(unknown);
+      return kExitInvalidInput;
+    }
+    return c.run();
   }
   print_error("no subcommand given (see rendezvous --help)");
   return kExitInvalidInput;

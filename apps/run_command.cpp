@@ -1,9 +1,6 @@
 // `rendezvous run SCENARIO`: simulate and write the outputs of docs/file-formats.md.
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -12,6 +9,7 @@
 
 #include "commands.hpp"
 #include "plotting.hpp"
+#include "progress.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -58,31 +56,6 @@ std::string describe_run(const Scenario& sc, const RunSummary& s) {
   return out;
 }
 
-/// A progress line on stderr, only when stderr is a terminal.
-class ProgressLine {
- public:
-  explicit ProgressLine(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO) == 1) {}
-  ~ProgressLine() {
-    if (shown_) std::fprintf(stderr, "\r\033[K");
-  }
-  Simulator::Progress callback() {
-    if (!enabled_) return {};
-    return [this](double t, double duration) {
-      const auto now = std::chrono::steady_clock::now();
-      if (shown_ && now - last_ < std::chrono::milliseconds(100)) return;
-      last_ = now;
-      shown_ = true;
-      std::fprintf(stderr, "\rrendezvous: simulating t = %.2f / %.2f s", t, duration);
-      std::fflush(stderr);
-    };
-  }
-
- private:
-  bool enabled_;
-  bool shown_ = false;
-  std::chrono::steady_clock::time_point last_{};
-};
-
 }  // namespace
 
 Subcommand add_run_command(CLI::App& parent) {
@@ -98,30 +71,30 @@ Subcommand add_run_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "run", "Simulate a scenario and write timeseries.csv, robots.csv, summary.json and "
              "scenario.yaml (docs/file-formats.md)");
-  app->add_option("scenario", options->scenario, "Scenario file (docs/scenario-format.md)")
-      ->required();
-  app->add_option("--out", options->out, "Output directory (default: out/<scenario name>)")
-      ->type_name("DIR");
-  app->add_option("--set", options->sets,
-                  "Override a scenario value, key.path=value (repeatable), e.g. "
-                  "--set controller.k_c=2 --set robots[2].model.mass=1.5")
-      ->allow_extra_args(false)
-      ->type_name("KEY=VALUE");
+  add_scenario_argument(*app, options->scenario, "Scenario file (docs/scenario-format.md)");
+  add_out_option(*app, options->out, "out/<scenario name>");
+  add_set_option(*app, options->sets);
   app->add_flag("--no-timing", options->no_timing,
                 "Write wall_time_s as null so identical runs give byte-identical files");
-  app->add_flag("--no-plots", options->no_plots,
-                "Do not make figures, animation and report.html (rendezvous plot DIR makes them later)");
-  app->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+  add_no_plots_flag(*app, options->no_plots,
+                    "Do not make figures, animation and report.html (rendezvous plot DIR makes "
+                    "them later)",
+                    false);
+  add_quiet_flag(*app, options->quiet, "No progress, and nothing printed on success");
 
   return {app, [options]() {
+            check_scenario_file(options->scenario);
             const Scenario sc = load_scenario(options->scenario, options->sets);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
             check_output_dir(dir);  // fail before a long simulation, not after
             const Simulator simulator(sc.setup);
             RunResult result;
             {
-              ProgressLine progress(!options->quiet);
-              result = simulator.run(progress.callback());
+              ProgressReporter progress("rendezvous run: simulating",
+                                        ProgressReporter::Unit::kSimulatedSeconds, options->quiet);
+              result = simulator.run([&progress](double t, double duration) {
+                progress.update(t, duration);
+              });
             }
             WriteOptions write;
             write.timing = !options->no_timing;
@@ -129,6 +102,11 @@ Subcommand add_run_command(CLI::App& parent) {
             if (!options->no_plots) {
               // The data files are complete at this point; plotting problems only warn
               // (the plotter prints its own one-line warning or error).
+              if (!options->quiet) {
+                std::fflush(stdout);
+                std::cerr << "rendezvous run: making figures, animation and report.html in " << dir
+                          << " (--no-plots skips this)" << std::endl;
+              }
               const int plot = run_plotter(dir, {"-q"});
               if (plot != kPlotOk && plot != kPlotMissingDependency) {
                 std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot

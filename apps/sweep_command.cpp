@@ -4,8 +4,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -15,6 +15,8 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "progress.hpp"
+#include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sweep/sweep.hpp"
 
 #ifndef RENDEZVOUS_SOURCE_PYTHON_DIR
@@ -33,48 +35,6 @@ extern "C" void on_sigint(int) {
   std::signal(SIGINT, SIG_DFL);  // a second Ctrl-C kills at once (finished runs are safe)
   std::signal(SIGTERM, SIG_DFL);
 }
-
-std::string clock_text(double s) {
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, (t / 60) % 60);
-  else std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
-  return buf;
-}
-
-/// "[########......] 1234/3000  41%  12.3 runs/s  ETA 2m10s" on a TTY, redrawn in place.
-class ProgressBar {
- public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled), start_(now()) {}
-  void update(long done, long total, long resumed) {
-    if (!enabled_) return;
-    const double t = now();
-    if (done < total && t - last_ < 0.2) return;
-    last_ = t;
-    const double rate = (done - resumed) / std::max(1e-9, t - start_);
-    const double eta = rate > 0 ? (total - done) / rate : 0.0;
-    const int width = 30;
-    const int fill = total > 0 ? static_cast<int>(width * done / total) : width;
-    std::string bar(static_cast<std::size_t>(fill), '#');
-    bar += std::string(static_cast<std::size_t>(width - fill), '.');
-    std::fprintf(stderr, "\r[%s] %ld/%ld %3.0f%%  %.1f runs/s  ETA %s   ", bar.c_str(), done, total,
-                 total > 0 ? 100.0 * done / total : 100.0, rate, clock_text(eta).c_str());
-    if (done == total) std::fprintf(stderr, "\n");
-    std::fflush(stderr);
-  }
-  void finish() {
-    if (enabled_) std::fprintf(stderr, "\n");
-  }
-
- private:
-  static double now() {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-        .count();
-  }
-  bool enabled_;
-  double start_;
-  double last_ = 0.0;
-};
 
 /// /usr/bin/python3 -m rendezvous_plot.sweep DIR (docs/sweep.md). Returns false
 /// (with a warning) when plotting is not possible; the sweep itself succeeded.
@@ -104,10 +64,26 @@ void plot(const std::string& dir, bool quiet) {
   }
 }
 
+/// Whether the peak v and omega columns apply: the sweep's team has a model with
+/// states v and omega (unicycles); for a merge, which has no scenario, whether any
+/// run moved with a v or omega.
+bool peaks_of_v_omega_apply(const SweepSpec* spec, const SweepOutcome& o) {
+  if (spec) {
+    const Scenario base = parse_scenario_text(spec->base_text, spec->overrides, spec->origin);
+    return std::any_of(base.setup.robots.begin(), base.setup.robots.end(), [](const RobotSetup& r) {
+      const std::vector<std::string> names = r.model->state_names();
+      return std::find(names.begin(), names.end(), "v") != names.end();
+    });
+  }
+  return std::any_of(o.summary.begin(), o.summary.end(), [](const PointSummary& p) {
+    return p.max_peak_linear_speed > 0.0 || p.max_peak_angular_speed > 0.0;
+  });
+}
+
 void print_summary(const SweepSpec* spec, const std::vector<std::string>& keys,
                    const SweepOutcome& o, const std::string& dir, bool quiet) {
   if (quiet) return;
-  std::cout << summary_table(keys, o.summary);
+  std::cout << summary_table(keys, o.summary, peaks_of_v_omega_apply(spec, o));
   std::cout << "rendezvous sweep: " << o.done << " of " << o.total << " runs";
   if (o.resumed) std::cout << " (" << o.resumed << " from before --resume)";
   std::cout << " in " << dir << "/runs.csv";
@@ -128,23 +104,25 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::string scenario, out, shard = "1/1";
     std::vector<std::string> overrides;
     int threads = 0;
-    bool resume = false, no_plot = false, quiet = false, reference = false;
+    bool resume = false, no_plots = false, quiet = false, reference = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "sweep", "Monte Carlo sweep of a scenario's sweep: block (docs/sweep.md)");
-  app->add_option("scenario", o->scenario, "scenario YAML with a sweep: block")->required();
-  app->add_option("--set", o->overrides, "override key=value (repeatable; sweep.* too)");
-  app->add_option("--out", o->out, "output directory (default out/<name>-sweep)");
-  app->add_option("--shard", o->shard, "run part K of N (K/N, 1-based), for job arrays");
-  app->add_option("--threads", o->threads, "worker threads (default: all cores)");
-  app->add_flag("--resume", o->resume, "continue an interrupted sweep in --out");
+  add_scenario_argument(*app, o->scenario, "Scenario file with a sweep: block (docs/sweep.md)");
+  add_set_option(*app, o->overrides, "; sweep.* keys too");
+  add_out_option(*app, o->out, "out/<scenario file stem>-sweep");
+  app->add_option("--shard", o->shard, "Run part K of N (K/N, 1-based), for job arrays")
+      ->type_name("K/N");
+  app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->type_name("N");
+  app->add_flag("--resume", o->resume, "Continue an interrupted sweep in --out");
   app->add_flag("--reference", o->reference,
-                "run every run on the reference Simulator (default: the optimised engine for "
+                "Run every run on the reference Simulator (default: the optimised engine for "
                 "scenarios in its subset)");
-  app->add_flag("--no-plot", o->no_plot, "do not call rendezvous_plot.sweep at the end");
-  app->add_flag("-q,--quiet", o->quiet, "no progress bar, no table");
+  add_no_plots_flag(*app, o->no_plots, "Do not call rendezvous_plot.sweep at the end", true);
+  add_quiet_flag(*app, o->quiet, "No progress, no table");
   return {app, [o]() {
+            check_scenario_file(o->scenario);
             const SweepSpec spec = load_sweep(o->scenario, o->overrides);
             SweepOptions opt;
             opt.shard = parse_shard(o->shard);
@@ -158,11 +136,10 @@ Subcommand add_sweep_command(CLI::App& parent) {
               if (opt.shard.count > 1) opt.out_dir += "-shard" + o->shard.substr(0, o->shard.find('/'));
             }
             opt.stop = &g_stop;
-            ProgressBar bar(!o->quiet && isatty(STDERR_FILENO));
-            long resumed = -1;
-            opt.progress = [&](long done, long total) {
-              if (resumed < 0) resumed = done - 1;
-              bar.update(done, total, resumed);
+            ProgressReporter progress("rendezvous sweep:", ProgressReporter::Unit::kRuns,
+                                      o->quiet);
+            opt.progress = [&progress](long done, long total) {
+              progress.update(static_cast<double>(done), static_cast<double>(total));
             };
             std::signal(SIGINT, on_sigint);
             std::signal(SIGTERM, on_sigint);
@@ -171,15 +148,15 @@ Subcommand add_sweep_command(CLI::App& parent) {
             std::signal(SIGTERM, SIG_DFL);
             std::vector<std::string> keys;
             for (const SweepAxis& a : spec.grid) keys.push_back(a.key);
+            progress.finish();
             if (!out.complete) {
-              bar.finish();
               print_error("interrupted: " + std::to_string(out.done) + " of " +
                           std::to_string(out.total) + " runs finished and saved in " +
                           opt.out_dir + "; continue with --resume");
               return static_cast<int>(kExitInterrupted);
             }
             print_summary(&spec, keys, out, opt.out_dir, o->quiet);
-            if (!o->no_plot && opt.shard.count == 1) plot(opt.out_dir, o->quiet);
+            if (!o->no_plots && opt.shard.count == 1) plot(opt.out_dir, o->quiet);
             return static_cast<int>(kExitOk);
           }};
 }
@@ -188,7 +165,7 @@ Subcommand add_sweep_merge_command(CLI::App& parent) {
   struct Options {
     std::string out;
     std::vector<std::string> inputs;
-    bool allow_incomplete = false, no_plot = false, quiet = false;
+    bool allow_incomplete = false, no_plots = false, quiet = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -196,14 +173,14 @@ Subcommand add_sweep_merge_command(CLI::App& parent) {
   app->add_option("out", o->out, "merged output directory")->required();
   app->add_option("inputs", o->inputs, "shard output directories")->required();
   app->add_flag("--allow-incomplete", o->allow_incomplete, "merge even if runs are missing");
-  app->add_flag("--no-plot", o->no_plot, "do not plot");
-  app->add_flag("-q,--quiet", o->quiet, "no table");
+  add_no_plots_flag(*app, o->no_plots, "Do not call rendezvous_plot.sweep at the end", true);
+  add_quiet_flag(*app, o->quiet, "No table");
   return {app, [o]() {
             const SweepOutcome out = merge_sweeps(o->inputs, o->out, o->allow_incomplete);
             std::vector<std::string> keys;
             read_sweep_rows(o->out, &keys);
             print_summary(nullptr, keys, out, o->out, o->quiet);
-            if (!o->no_plot) plot(o->out, o->quiet);
+            if (!o->no_plots) plot(o->out, o->quiet);
             return static_cast<int>(kExitOk);
           }};
 }

@@ -570,23 +570,29 @@ std::string summary_csv(const std::vector<std::string>& grid_keys,
 }
 
 std::string summary_table(const std::vector<std::string>& grid_keys,
-                          const std::vector<PointSummary>& points) {
+                          const std::vector<PointSummary>& points, bool peak_v_omega) {
   std::ostringstream os;
   os << "|";
   for (const std::string& k : grid_keys) os << ' ' << k << " |";
-  os << " runs | success | median t [s] | p90 t [s] | peak v [m/s] | peak w [rad/s] |\n|";
-  for (std::size_t k = 0; k < grid_keys.size() + 6; ++k) os << "---|";
+  os << " runs | success | median t [s] | p90 t [s] |";
+  if (peak_v_omega) os << " peak v [m/s] | peak w [rad/s] |";
+  os << "\n|";
+  for (std::size_t k = 0; k < grid_keys.size() + (peak_v_omega ? 6 : 4); ++k) os << "---|";
   os << '\n';
   char buf[256];
   for (const PointSummary& p : points) {
     os << "|";
     for (const std::string& v : p.values) os << ' ' << v << " |";
-    std::snprintf(buf, sizeof buf, " %d | %.0f%% | %s | %s | %.3f | %.2f |\n", p.runs,
-                  100.0 * p.success_rate,
+    std::snprintf(buf, sizeof buf, " %d | %.0f%% | %s | %s |", p.runs, 100.0 * p.success_rate,
                   p.median_time ? (std::to_string(*p.median_time).substr(0, 5)).c_str() : "-",
-                  p.p90_time ? (std::to_string(*p.p90_time).substr(0, 5)).c_str() : "-",
-                  p.max_peak_linear_speed, p.max_peak_angular_speed);
+                  p.p90_time ? (std::to_string(*p.p90_time).substr(0, 5)).c_str() : "-");
     os << buf;
+    if (peak_v_omega) {
+      std::snprintf(buf, sizeof buf, " %.3f | %.2f |", p.max_peak_linear_speed,
+                    p.max_peak_angular_speed);
+      os << buf;
+    }
+    os << '\n';
   }
   return os.str();
 }

@@ -1,8 +1,11 @@
 # End-to-end tests of the `rendezvous` executable (apps/): exit codes, one-line
-# errors, shipped scenarios, byte-identical reruns of a resolved scenario.
+# errors, shipped scenarios, byte-identical reruns of a resolved scenario, the
+# command-line vocabulary, progress, and docs/cli.md and the README against the code.
 find_package(nlohmann_json 3 REQUIRED)
-add_executable(apps_cli_test cli_test.cpp)
+add_executable(apps_cli_test cli_test.cpp vocabulary_test.cpp progress_test.cpp docs_test.cpp
+               ${PROJECT_SOURCE_DIR}/apps/progress.cpp)
 target_link_libraries(apps_cli_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_include_directories(apps_cli_test PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_features(apps_cli_test PRIVATE cxx_std_20)
 target_compile_definitions(apps_cli_test PRIVATE
   RENDEZVOUS_CLI="$<TARGET_FILE:rendezvous_cli>"

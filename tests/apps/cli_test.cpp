@@ -15,84 +15,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_fixture.hpp"
+
 namespace {
 
-namespace fs = std::filesystem;
-
-const std::string kCli = RENDEZVOUS_CLI;
-const std::string kScenarios = std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios";
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-std::string quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) {
-    if (c == '\'') {
-      out += "'\\''";
-    } else {
-      out += c;
-    }
-  }
-  return out + "'";
-}
-
-struct Outcome {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-class CliTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("rendezvous_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(tmp_);
-    fs::create_directories(tmp_);
-  }
-  void TearDown() override { fs::remove_all(tmp_); }
-
-  /// Runs the CLI. `run` gets --no-plots unless `plots` is set: the plotting
-  /// package has its own tests (tests/plots) and takes seconds per run.
-  Outcome run(const std::vector<std::string>& args, bool plots = false,
-              const std::string& env = "") const {
-    std::string cmd = env.empty() ? quote(kCli) : env + " " + quote(kCli);
-    for (const std::string& a : args) cmd += " " + quote(a);
-    if (!plots && !args.empty() && args[0] == "run") cmd += " --no-plots";
-    const fs::path out = tmp_ / "stdout.txt";
-    const fs::path err = tmp_ / "stderr.txt";
-    cmd += " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Outcome o;
-    o.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    o.out = read(out);
-    o.err = read(err);
-    return o;
-  }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = tmp_ / name;
-    std::ofstream(p) << text;
-    return p;
-  }
-
-  /// Exit code `code`, nothing on stdout, exactly one line "rendezvous: error: ..." on stderr.
-  void expect_error(const Outcome& o, int code, const std::string& needle) const {
-    EXPECT_EQ(o.code, code) << o.err;
-    EXPECT_EQ(o.out, "");
-    EXPECT_EQ(o.err.rfind("rendezvous: error: ", 0), 0u) << o.err;
-    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
-    EXPECT_NE(o.err.find(needle), std::string::npos) << o.err;
-  }
-
-  fs::path tmp_;
-};
+using namespace rendezvous::cli_testing;
 
 std::vector<std::string> shipped() {
   std::vector<std::string> files;
@@ -138,7 +65,11 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
     const fs::path out = tmp_ / fs::path(file).stem();
     const Outcome o = run({"run", file, "--out", out.string()});
     ASSERT_EQ(o.code, 0) << o.err;
-    EXPECT_EQ(o.err, "");  // no progress line: stderr is not a terminal
+    // stderr is not a terminal: nothing but, for a run of more than 5 s, progress lines.
+    std::istringstream err(o.err);
+    for (std::string line; std::getline(err, line);) {
+      EXPECT_EQ(line.rfind("rendezvous run: simulating ", 0), 0u) << line;
+    }
     EXPECT_EQ(o.out.rfind("rendezvous reached at t = ", 0), 0u) << o.out;
     const auto summary = nlohmann::json::parse(read(out / "summary.json"));
     EXPECT_EQ(summary["status"], "ok");
@@ -272,7 +203,10 @@ TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
                          "simulation.duration=2"},
                         /*plots=*/true, "PYTHONPATH=" + quote((tmp_ / "block").string()));
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << o.err;
+  // "making figures ..." and one warning.
+  EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 2) << o.err;
+  EXPECT_NE(o.err.find("rendezvous run: making figures"), std::string::npos) << o.err;
+  EXPECT_EQ(o.err.find("warning"), o.err.rfind("warning")) << o.err;
   EXPECT_NE(o.err.find("warning"), std::string::npos) << o.err;
   EXPECT_TRUE(fs::exists(out / "summary.json"));
   EXPECT_TRUE(fs::exists(out / "robots.csv"));

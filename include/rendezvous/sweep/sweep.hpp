@@ -153,9 +153,11 @@ std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
                                     const std::vector<RunRow>& rows);
 std::string summary_csv(const std::vector<std::string>& grid_keys,
                         const std::vector<PointSummary>& points);
-/// A fixed-width table for the terminal / docs (Markdown).
+/// A fixed-width table for the terminal / docs (Markdown). The peak v and omega
+/// columns only with `peak_v_omega` (a team with unicycles: other models have no
+/// v or omega, and their peaks are 0).
 std::string summary_table(const std::vector<std::string>& grid_keys,
-                          const std::vector<PointSummary>& points);
+                          const std::vector<PointSummary>& points, bool peak_v_omega = true);
 
 struct SweepOptions {
   std::string out_dir;
