@@ -1,9 +1,10 @@
 // `rendezvous validate SCENARIO`: parse and check a scenario without running it.
 
 #include <cstdio>
+#include <initializer_list>
 #include <iostream>
-#include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "commands.hpp"
@@ -21,6 +22,18 @@ std::string number(double v) {
 /// "; realism: sensing noise_std_deg 2, latency_s 0.1, range 3; actuation velocity,
 /// max_speed 0.22" naming every setting that is not the default (the keys of
 /// docs/scenario-format.md), or "" when realism is off.
+/// "key value" for each listed field of `x` that differs from its default.
+template <typename Settings>
+std::vector<std::string> changed(const Settings& x,
+                                 std::initializer_list<std::pair<const char*, double Settings::*>> fields) {
+  const Settings defaults{};
+  std::vector<std::string> out;
+  for (const auto& [key, member] : fields) {
+    if (x.*member != defaults.*member) out.push_back(std::string(key) + " " + number(x.*member));
+  }
+  return out;
+}
+
 std::string describe_realism(const RealismSettings& re) {
   if (!re.active()) return "";
   std::vector<std::string> parts;
@@ -30,44 +43,34 @@ std::string describe_realism(const RealismSettings& re) {
     for (std::size_t k = 0; k < items.size(); ++k) g += (k == 0 ? " " : ", ") + items[k];
     parts.push_back(g);
   };
-  const auto set = [](std::vector<std::string>& out, const char* key, double v, double off) {
-    if (v != off) out.push_back(std::string(key) + " " + number(v));
-  };
-  const double inf = std::numeric_limits<double>::infinity();
   if (re.sensing.active()) {
-    const SensingRealism& x = re.sensing;
-    const SensingRealism d;
-    std::vector<std::string> items;
-    set(items, "noise_std_deg", x.noise_std_deg, d.noise_std_deg);
-    set(items, "bias_std_deg", x.bias_std_deg, d.bias_std_deg);
-    if (x.rate == BearingRateSource::kEstimated) items.push_back("rate estimated");
-    set(items, "sample_rate_hz", x.sample_rate_hz, d.sample_rate_hz);
-    set(items, "latency_s", x.latency_s, d.latency_s);
-    set(items, "dropout_probability", x.dropout_probability, d.dropout_probability);
-    set(items, "range", x.range, inf);
-    set(items, "fov_deg", x.fov_deg, d.fov_deg);
+    using S = SensingRealism;
+    std::vector<std::string> items =
+        changed(re.sensing, {{"noise_std_deg", &S::noise_std_deg}, {"bias_std_deg", &S::bias_std_deg},
+                             {"sample_rate_hz", &S::sample_rate_hz}, {"latency_s", &S::latency_s},
+                             {"dropout_probability", &S::dropout_probability}, {"range", &S::range},
+                             {"fov_deg", &S::fov_deg}});
+    if (re.sensing.rate == BearingRateSource::kEstimated) items.push_back("rate estimated");
     group("sensing", items);
   }
   if (re.actuation.active()) {
-    const ActuationRealism& x = re.actuation;
-    std::vector<std::string> items;
-    items.push_back(x.command == CommandPath::kVelocity ? "velocity" : "force");
-    set(items, "max_force", x.max_force, inf);
-    set(items, "max_torque", x.max_torque, inf);
-    set(items, "max_speed", x.max_speed, inf);
-    set(items, "max_turn_rate", x.max_turn_rate, inf);
+    using A = ActuationRealism;
+    std::vector<std::string> items = {re.actuation.command == CommandPath::kVelocity ? "velocity"
+                                                                                     : "force"};
+    for (const std::string& i :
+         changed(re.actuation, {{"max_force", &A::max_force}, {"max_torque", &A::max_torque},
+                                {"max_speed", &A::max_speed}, {"max_turn_rate", &A::max_turn_rate}})) {
+      items.push_back(i);
+    }
     group("actuation", items);
   }
   if (re.plant.active()) {
-    const PlantMismatch& x = re.plant;
-    const PlantMismatch d;
-    std::vector<std::string> items;
-    set(items, "linear_friction", x.linear_friction, d.linear_friction);
-    set(items, "angular_friction", x.angular_friction, d.angular_friction);
-    set(items, "linear_offset", x.linear_offset, d.linear_offset);
-    set(items, "angular_offset", x.angular_offset, d.angular_offset);
-    set(items, "mass_scale", x.mass_scale, d.mass_scale);
-    group("plant", items);
+    using P = PlantMismatch;
+    group("plant", changed(re.plant, {{"linear_friction", &P::linear_friction},
+                                      {"angular_friction", &P::angular_friction},
+                                      {"linear_offset", &P::linear_offset},
+                                      {"angular_offset", &P::angular_offset},
+                                      {"mass_scale", &P::mass_scale}}));
   }
   if (re.projection.enabled) parts.push_back("theta_projection on");
   std::string out = "; realism:";
