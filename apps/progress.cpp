@@ -96,6 +96,7 @@ void ProgressReporter::update(double done, double total) {
     if (since_last < interval_s_) return;
     std::fprintf(stderr, "%s\n", line(done, total, since_start(now)).c_str());
     ++logged_;
+    logged_done_ = done;
   }
   last_ = now;
   std::fflush(stderr);
@@ -107,7 +108,7 @@ void ProgressReporter::finish() {
   if (!enabled_) return;
   if (tty_) {
     if (drawn_) std::fprintf(stderr, "\r\033[K");
-  } else if (logged_ > 0) {
+  } else if (logged_ > 0 && logged_done_ != done_) {
     // A log that showed progress also shows where it ended.
     std::fprintf(stderr, "%s\n", line(done_, total_, since_start(Clock::now())).c_str());
   }

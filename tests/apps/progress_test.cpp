@@ -46,10 +46,10 @@ TEST(ProgressLine, NoRateOrEtaBeforeASecondOfWorkIsMeasured) {
   EXPECT_NE(runs.line(10, 3000, 1.0).find("10.0 runs/s  ETA 4m59s"), std::string::npos);
 }
 
-// Long enough for several log lines at a 0.2 s interval: the sampled controller
-// keeps the run on the reference Simulator, ~1 s of wall time or more.
-const std::vector<std::string> kLongRun = {"experiment1.yaml", "--set", "controller.timing=sampled",
-                                           "--set", "simulation.duration=400", "--no-timing"};
+// Long enough for several log lines at a 0.1 s interval: a plant mismatch (realism)
+// keeps the run on the reference Simulator, about a second of CPU.
+const std::vector<std::string> kLongRun = {"experiment1.yaml", "--set", "realism.plant.mass_scale=1.2",
+                                           "--set", "simulation.duration=10", "--no-timing"};
 
 std::vector<std::string> long_run(const std::string& out) {
   std::vector<std::string> args = {"run", kScenarios + "/" + kLongRun[0]};
@@ -60,57 +60,54 @@ std::vector<std::string> long_run(const std::string& out) {
 
 TEST_F(CliTest, RunWritesPeriodicProgressLinesWhenStderrIsAPipe) {
   const Outcome o = run_stderr_piped(long_run((tmp_ / "a").string()),
-                                     "RENDEZVOUS_PROGRESS_INTERVAL_S=0.2");
+                                     "RENDEZVOUS_PROGRESS_INTERVAL_S=0.05");
   ASSERT_EQ(o.code, 0) << o.err;
   static const std::regex progress(
-      R"(^rendezvous run: simulating +\d+%  t = \d+\.\d\d / 400\.00 s  .*(sim s/s|done).*$)");
+      R"(^rendezvous run: simulating +\d+%  t = \d+\.\d\d / 10\.00 s  .*(sim s/s  ETA|done).*$)");
   std::vector<std::string> lines;
   for (const std::string& l : lines_of(o.err)) {
     EXPECT_EQ(l.find('\r'), std::string::npos) << "a log gets no carriage returns: " << l;
     if (std::regex_match(l, progress)) lines.push_back(l);
   }
   ASSERT_GE(lines.size(), 3u) << o.err;  // at least two periodic lines and the last one
-  EXPECT_NE(lines.back().find("100%  t = 400.00 / 400.00 s"), std::string::npos) << lines.back();
-  // Once a second has been measured the lines carry a rate and an ETA.
-  const bool measured = std::any_of(lines.begin(), lines.end(), [](const std::string& l) {
-    return std::regex_search(l, std::regex(R"(\d sim s/s  (ETA \d+m\d\ds|done))"));
-  });
-  EXPECT_TRUE(measured) << o.err;
+  EXPECT_NE(lines.back().find("100%  t = 10.00 / 10.00 s"), std::string::npos) << lines.back();
+  EXPECT_EQ(std::count(lines.begin(), lines.end(), lines.back()), 1) << "the last line twice";
 }
 
 TEST_F(CliTest, QuietRunPrintsNothing) {
   std::vector<std::string> args = long_run((tmp_ / "q").string());
   args.push_back("--quiet");
-  const Outcome o = run_stderr_piped(args, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.2");
+  const Outcome o = run_stderr_piped(args, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.05");
   EXPECT_EQ(o.code, 0);
   EXPECT_EQ(o.err, "");
   EXPECT_EQ(o.out, "");
 }
 
 TEST_F(CliTest, SweepWritesProgressLinesWhenStderrIsAPipeAndNoneWhenQuiet) {
+  // Runs reach the progress callback a chunk (kSweepChunk = 32) at a time: 96 cheap
+  // runs on one thread are three updates, two of them log lines at a 1 ms period.
   const auto scenario = write("s.yaml", R"(
 name: s
 robots:
   - {name: a, model: {type: point_mass}, initial_pose: [0, 0]}
   - {name: b, model: {type: point_mass}, initial_pose: [3, 0]}
 graph: {type: path}
-controller: {timing: sampled}
-simulation: {duration: 60}
-sweep: {seeds: 24}
+simulation: {duration: 10}
+sweep: {seeds: 96}
 )");
   const std::vector<std::string> args = {"sweep", scenario.string(), "--threads", "1", "--no-plots"};
   std::vector<std::string> loud = args;
   loud.insert(loud.end(), {"--out", (tmp_ / "loud").string()});
-  const Outcome o = run_stderr_piped(loud, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.1");
+  const Outcome o = run_stderr_piped(loud, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.001");
   ASSERT_EQ(o.code, 0) << o.err;
-  static const std::regex progress(R"(^rendezvous sweep: +\d+%  \d+/24 runs  .*$)");
+  static const std::regex progress(R"(^rendezvous sweep: +\d+%  \d+/96 runs  .*$)");
   std::size_t n = 0;
   for (const std::string& l : lines_of(o.err)) n += std::regex_match(l, progress) ? 1 : 0;
   EXPECT_GE(n, 2u) << o.err;
 
   std::vector<std::string> quiet = args;
   quiet.insert(quiet.end(), {"--out", (tmp_ / "quiet").string(), "--quiet"});
-  const Outcome q = run_stderr_piped(quiet, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.1");
+  const Outcome q = run_stderr_piped(quiet, "RENDEZVOUS_PROGRESS_INTERVAL_S=0.001");
   EXPECT_EQ(q.code, 0);
   EXPECT_EQ(q.err, "");
   EXPECT_EQ(q.out, "");
