@@ -32,6 +32,10 @@ struct Subcommand {
 /// Prints "rendezvous: error: <message>" as one line on stderr.
 void print_error(const std::string& message);
 
+/// Adds `--engine auto|optimised|reference` (docs/cli.md) to `app`, stored in `value`
+/// (default auto). A value outside the three is a parse error (exit 2).
+void add_engine_option(CLI::App& app, std::string& value);
+
 Subcommand add_run_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);

@@ -29,6 +29,16 @@ void print_error(const std::string& message) {
   std::cerr << "rendezvous: error: " << line << std::endl;
 }
 
+void add_engine_option(CLI::App& app, std::string& value) {
+  value = "auto";
+  app.add_option("--engine", value,
+                 "auto (default): the optimised engine when it supports the scenario, else the "
+                 "reference, said in one stderr line; optimised: fail when it does not; "
+                 "reference: the plain reference Simulator")
+      ->check(CLI::IsMember({"auto", "optimised", "reference"}))
+      ->type_name("KIND");
+}
+
 namespace {
 
 int run_main(int argc, char** argv) {

@@ -14,6 +14,7 @@
 #include "plotting.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
+#include "rendezvous/sim/engine.hpp"
 #include "rendezvous/sim/simulator.hpp"
 
 namespace rendezvous::cli {
@@ -93,6 +94,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool no_timing = false;
     bool no_plots = false;
     bool quiet = false;
+    std::string engine;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -112,17 +114,21 @@ Subcommand add_run_command(CLI::App& parent) {
   app->add_flag("--no-plots", options->no_plots,
                 "Do not make figures, animation and report.html (rendezvous plot DIR makes them later)");
   app->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+  add_engine_option(*app, options->engine);
 
   return {app, [options]() {
             const Scenario sc = load_scenario(options->scenario, options->sets);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
             check_output_dir(dir);  // fail before a long simulation, not after
-            const Simulator simulator(sc.setup);
+            EngineOptions engine;
+            engine.kind = engine_kind_from_string(options->engine);
             RunResult result;
             {
               ProgressLine progress(!options->quiet);
-              result = simulator.run(progress.callback());
+              result = run_simulation(sc.setup, engine, progress.callback());
             }
+            // auto never falls back silently: one line naming the unsupported feature
+            if (!result.engine_note.empty()) std::cerr << "rendezvous: " << result.engine_note << "\n";
             WriteOptions write;
             write.timing = !options->no_timing;
             write_run_output(dir, sc, result, write);

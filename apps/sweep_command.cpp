@@ -129,6 +129,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::vector<std::string> overrides;
     int threads = 0;
     bool resume = false, no_plot = false, quiet = false, reference = false;
+    std::string engine;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -139,9 +140,8 @@ Subcommand add_sweep_command(CLI::App& parent) {
   app->add_option("--shard", o->shard, "run part K of N (K/N, 1-based), for job arrays");
   app->add_option("--threads", o->threads, "worker threads (default: all cores)");
   app->add_flag("--resume", o->resume, "continue an interrupted sweep in --out");
-  app->add_flag("--reference", o->reference,
-                "run every run on the reference Simulator (default: the optimised engine for "
-                "scenarios in its subset)");
+  add_engine_option(*app, o->engine);
+  app->add_flag("--reference", o->reference, "the same as --engine reference (kept for old scripts)");
   app->add_flag("--no-plot", o->no_plot, "do not call rendezvous_plot.sweep at the end");
   app->add_flag("-q,--quiet", o->quiet, "no progress bar, no table");
   return {app, [o]() {
@@ -150,7 +150,12 @@ Subcommand add_sweep_command(CLI::App& parent) {
             opt.shard = parse_shard(o->shard);
             opt.threads = o->threads;
             opt.resume = o->resume;
-            opt.reference_only = o->reference;
+            opt.engine = o->reference ? EngineKind::kReference : engine_kind_from_string(o->engine);
+            // auto never falls back silently: one stderr line, the first time a run does
+            opt.engine_note = [](const std::string& note) {
+              if (isatty(STDERR_FILENO) == 1) std::cerr << "\r\033[K";  // past the progress bar
+              std::cerr << "rendezvous: " << note << std::endl;
+            };
             opt.out_dir = o->out;
             if (opt.out_dir.empty()) {
               const std::string stem = std::filesystem::path(o->scenario).stem().string();

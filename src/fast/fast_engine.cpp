@@ -209,6 +209,12 @@ struct FastEngine::Impl {
   int team_of(int node) const { return node / n; }
   int original(int node) const { return (node / n) * n + perm[node % n]; }
   int internal(int robot) const { return (robot / n) * n + inv_perm[robot % n]; }
+  /// Physical state then theta_hat of global robot r (original numbering) into x.
+  void robot_state(int robot, double* x) const {
+    const int i = internal(robot);
+    for (int c = 0; c < NS + P.num_params; ++c)
+      x[c] = lanes ? lt[i / n].x[cur][c][i % n] : st.y[c * R + i];
+  }
 
   void build();
   void measure(bool count_switches);
@@ -1018,12 +1024,16 @@ std::vector<RunSummary> FastEngine::summaries() const {
 std::vector<double> FastEngine::state(int robot) const {
   const Impl& m = *impl_;
   require(robot >= 0 && robot < m.nreal, "fast: robot out of range");
-  const int i = m.internal(robot);
-  std::vector<double> x;
-  const int np = m.P.num_params;
-  for (int c = 0; c < m.NS + np; ++c)
-    x.push_back(m.lanes ? m.lt[i / m.n].x[m.cur][c][i % m.n] : m.st.y[c * m.R + i]);
+  std::vector<double> x(static_cast<std::size_t>(m.NS + m.P.num_params));
+  m.robot_state(robot, x.data());
   return x;
+}
+
+void FastEngine::team_state(int team, double* y) const {
+  const Impl& m = *impl_;
+  require(team >= 0 && team < m.T, "fast: team out of range");
+  const int w = m.NS + m.P.num_params;
+  for (int r = 0; r < m.n; ++r) m.robot_state(team * m.n + r, y + static_cast<std::size_t>(r) * w);
 }
 
 }  // namespace rendezvous::fast

@@ -121,34 +121,40 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options, bool* use
   return Simulator(std::move(s)).run().summary;
 }
 
+std::string batch_mismatch(const FastProblem& batch, const FastProblem& p) {
+  if (p.model != batch.model || p.robots_per_team != batch.robots_per_team ||
+      p.num_params != batch.num_params)
+    return "a setup has another team shape than the first";
+  if (p.edges.size() != batch.edges.size()) return "a setup has another graph";
+  for (std::size_t e = 0; e < p.edges.size(); ++e)
+    if (p.edges[e].i != batch.edges[e].i || p.edges[e].j != batch.edges[e].j ||
+        p.edges[e].a_ij != batch.edges[e].a_ij)
+      return "a setup has another graph than the first";
+  if (p.delta != batch.delta || p.step != batch.step || p.duration != batch.duration ||
+      p.output_rate_hz != batch.output_rate_hz || p.rendezvous_hold_s != batch.rendezvous_hold_s ||
+      p.divergence_bound != batch.divergence_bound || p.isolated != batch.isolated ||
+      p.gravity != batch.gravity)
+    return "a setup differs from the first in delta, step, duration, output rate, stop "
+           "settings, isolated policy or gravity";
+  if (p.events.size() != batch.events.size()) return "a setup has other events";
+  for (std::size_t e = 0; e < p.events.size(); ++e)
+    if (p.events[e].time != batch.events[e].time)
+      return "a setup has other event times than the first";
+  return {};
+}
+
 namespace {
 
 /// One engine over setups[begin, end) packed as disjoint teams, single-threaded.
 std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastOptions options) {
   FastProblem batch = to_fast_problem(setups[0]);
-  const int n = batch.robots_per_team;
   const int teams = static_cast<int>(setups.size());
   std::vector<FastEvent> events;
   for (int k = 0; k < teams; ++k) {
     FastProblem p = k == 0 ? batch : to_fast_problem(setups[k]);
-    require(p.model == batch.model && p.robots_per_team == n && p.num_params == batch.num_params,
-            "run_batch: a setup has another team shape than the first");
-    require(p.edges.size() == batch.edges.size(), "run_batch: a setup has another graph");
-    for (std::size_t e = 0; e < p.edges.size(); ++e)
-      require(p.edges[e].i == batch.edges[e].i && p.edges[e].j == batch.edges[e].j &&
-                  p.edges[e].a_ij == batch.edges[e].a_ij,
-              "run_batch: a setup has another graph than the first");
-    require(p.delta == batch.delta && p.step == batch.step && p.duration == batch.duration &&
-                p.output_rate_hz == batch.output_rate_hz &&
-                p.rendezvous_hold_s == batch.rendezvous_hold_s &&
-                p.divergence_bound == batch.divergence_bound && p.isolated == batch.isolated &&
-                p.gravity == batch.gravity,
-            "run_batch: a setup differs from the first in delta, step, duration, output "
-            "rate, stop settings, isolated policy or gravity");
-    require(p.events.size() == batch.events.size(), "run_batch: a setup has other events");
+    const std::string mismatch = batch_mismatch(batch, p);
+    require(mismatch.empty(), "run_batch: ", mismatch);
     for (std::size_t e = 0; e < p.events.size(); ++e) {
-      require(p.events[e].time == batch.events[e].time,
-              "run_batch: a setup has other event times than the first");
       FastEvent fe = p.events[e];
       fe.team = k;
       events.push_back(fe);

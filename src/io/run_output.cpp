@@ -286,6 +286,9 @@ void write_run_output(const std::string& dir, const Scenario& scenario, const Ru
 
   // summary.json first as "incomplete", then the data, then the final summary.
   nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
+  summary["engine"] = result.engine.empty() ? nlohmann::ordered_json(nullptr)
+                                            : nlohmann::ordered_json(result.engine);
+  summary["engine_note"] = result.engine_note;
   summary["complete"] = false;
   write_json(staging / "summary.json", summary);
   write_timeseries(staging / "timeseries.csv", result);

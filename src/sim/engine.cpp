@@ -1,9 +1,17 @@
 #include "rendezvous/sim/engine.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <thread>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
+#include "rendezvous/sim/reference_recorder.hpp"
 
 namespace rendezvous {
 
@@ -23,14 +31,15 @@ EngineKind engine_kind_from_string(std::string_view name) {
                         std::string(name.substr(0, 40)) + "'");
 }
 
-namespace {
-
-/// Why the optimised engine cannot run `setup` (empty when it can).
 std::string optimised_refusal(const SimulationSetup& setup) {
-  if (setup.output.record)
-    return "the optimised engine does not record time series yet";
   const fast::Support s = fast::FastSimulator::supports(setup);
   return s.supported ? std::string() : s.reason;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress& progress,
@@ -38,6 +47,74 @@ RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress&
   RunResult r = Simulator(setup).run(progress);
   r.engine = to_string(EngineKind::kReference);
   r.engine_note = std::move(note);
+  return r;
+}
+
+/// The optimised engine with recording: one step at a time, and after each step the
+/// reference's own recording code (ReferenceRecorder) reads the engine's state: the
+/// Lyapunov check after every step, a TeamSample at every output time (the engine
+/// clips its steps to the output grid exactly as the reference does) and at the end.
+/// Only the step loop is the engine's; everything recorded is computed once, by
+/// the code the reference uses.
+RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastOptions& options,
+                                 const Simulator::Progress& progress) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  fast::FastEngine engine(fast::to_fast_problem(setup), options);
+  ReferenceRecorder recorder(setup);
+  RunResult r;
+  RunSummary lyapunov;  // only its Lyapunov fields are used
+  Eigen::VectorXd y(recorder.state_size());
+  engine.team_state(0, y.data());
+  r.samples.push_back(recorder.sample(0.0, y));
+  recorder.check_lyapunov(y, true, lyapunov);
+
+  const double T = setup.stop.duration;
+  const double out_period = 1.0 / setup.output.rate_hz;
+  long next_out = 1;
+  std::size_t next_event = 0;  // the engine applied the events at t = 0 when built
+  while (next_event < setup.events.size() && setup.events[next_event].time <= 0.0) ++next_event;
+  bool restart = false;        // the step before changed the state by an event
+  double progress_next = 0.0;
+  for (bool running = true; running;) {
+    const double t0 = engine.time();
+    running = engine.advance(std::nextafter(t0, std::numeric_limits<double>::infinity()));
+    const double t = engine.time();
+    if (t == t0) break;  // stopped before stepping (rendezvous hold)
+    const RunSummary* stopped = nullptr;
+    std::vector<RunSummary> sums;
+    if (!running) {
+      sums = engine.summaries();
+      stopped = &sums.front();
+      if (stopped->status != RunStatus::kOk) break;  // diverged: parked at the last state
+    }
+    engine.team_state(0, y.data());
+    bool event = false;
+    while (next_event < setup.events.size() && setup.events[next_event].time <= t) {
+      event = true;
+      ++next_event;
+    }
+    // The reference checks V before and after an event and then forgets it; the
+    // state before the event is not seen here, so the check restarts after it.
+    if (!event) recorder.check_lyapunov(y, restart, lyapunov);
+    restart = event;
+    if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
+      r.samples.push_back(recorder.sample(t, y));
+      while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
+    }
+    if (progress && t >= progress_next) {
+      progress(t, T);
+      progress_next = t + T / 100.0;
+    }
+  }
+  r.summary = engine.summaries().front();
+  if (r.samples.back().t < r.summary.end_time) {
+    engine.team_state(0, y.data());
+    r.samples.push_back(recorder.sample(r.summary.end_time, y));
+  }
+  r.summary.lyapunov_nonincreasing = lyapunov.lyapunov_nonincreasing;
+  r.summary.lyapunov_max_increase = lyapunov.lyapunov_max_increase;
+  if (progress) progress(r.summary.end_time, T);
+  r.summary.wall_time_s = seconds_since(wall0);
   return r;
 }
 
@@ -56,23 +133,78 @@ RunResult run_simulation(const SimulationSetup& setup, const EngineOptions& opti
   fast::FastOptions fo;
   fo.threads = options.threads;
   RunResult r;
-  r.summary = fast::FastSimulator(setup, fo).run();
+  if (setup.output.record) {
+    r = run_optimised_recorded(setup, fo, progress);
+  } else {
+    r.summary = fast::FastSimulator(setup, fo).run();
+    if (progress) progress(r.summary.end_time, setup.stop.duration);
+  }
   r.engine = to_string(EngineKind::kOptimised);
   return r;
 }
 
 std::vector<RunSummary> run_simulations(std::span<const SimulationSetup> setups,
-                                        const EngineOptions& options) {
+                                        const EngineOptions& options, std::string* engine_note) {
   require(options.threads >= 1, "engine: threads must be >= 1, got ", options.threads);
-  std::vector<RunSummary> out;
-  out.reserve(setups.size());
-  for (const SimulationSetup& s : setups) {
-    EngineOptions one = options;
-    one.threads = 1;
-    SimulationSetup copy = s;
-    copy.output.record = false;
-    out.push_back(run_simulation(copy, one).summary);
+  for (const SimulationSetup& s : setups) s.validate();
+  // Which runs go to the optimised engine, and in which batch: a batch holds runs of one
+  // team shape (fast::batch_mismatch), tried in order of first appearance.
+  std::vector<int> batch_of(setups.size(), -1);
+  std::vector<std::vector<std::size_t>> batches;
+  std::vector<fast::FastProblem> firsts;
+  for (std::size_t k = 0; k < setups.size(); ++k) {
+    if (options.kind == EngineKind::kReference) break;
+    const std::string refusal = optimised_refusal(setups[k]);
+    if (!refusal.empty()) {
+      require(options.kind != EngineKind::kOptimised, "engine optimised: run ", k, ": ", refusal);
+      if (engine_note && engine_note->empty()) *engine_note = "reference engine: " + refusal;
+      continue;
+    }
+    fast::FastProblem p = fast::to_fast_problem(setups[k]);
+    std::size_t b = 0;
+    while (b < firsts.size() && !fast::batch_mismatch(firsts[b], p).empty()) ++b;
+    if (b == firsts.size()) {
+      firsts.push_back(std::move(p));
+      batches.emplace_back();
+    }
+    batches[b].push_back(k);
+    batch_of[k] = static_cast<int>(b);
   }
+  std::vector<RunSummary> out(setups.size());
+  fast::FastOptions fo;
+  fo.threads = options.threads;
+  for (const std::vector<std::size_t>& b : batches) {
+    std::vector<SimulationSetup> group;
+    group.reserve(b.size());
+    for (std::size_t k : b) group.push_back(setups[k]);
+    std::vector<RunSummary> sums = fast::run_batch(group, fo);
+    for (std::size_t m = 0; m < b.size(); ++m) out[b[m]] = std::move(sums[m]);
+  }
+  // The rest on the reference, run by run, spread over the threads (each run's result
+  // is its own: no dependence on the thread count).
+  std::vector<std::size_t> rest;
+  for (std::size_t k = 0; k < setups.size(); ++k)
+    if (batch_of[k] < 0) rest.push_back(k);
+  std::atomic<std::size_t> next{0};
+  std::vector<std::exception_ptr> errors(rest.size());
+  auto worker = [&] {
+    for (std::size_t m; (m = next.fetch_add(1)) < rest.size();) {
+      try {
+        SimulationSetup copy = setups[rest[m]];
+        copy.output.record = false;
+        out[rest[m]] = Simulator(std::move(copy)).run().summary;
+      } catch (...) {
+        errors[m] = std::current_exception();
+      }
+    }
+  };
+  const int threads = static_cast<int>(std::min<std::size_t>(options.threads, rest.size()));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/integrators.hpp"
+#include "rendezvous/sim/reference_recorder.hpp"
 #include "rendezvous/sim/sensor_pipeline.hpp"
 #include "rendezvous/vehicle/velocity_tracking_unicycle.hpp"
 #include "rendezvous/vehicle/virtual_unicycle.hpp"
@@ -422,6 +423,12 @@ class Run {
   void record(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
   void track(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
 
+ private:
+  friend class ::rendezvous::ReferenceRecorder;
+  TeamSample make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
+  /// The Lyapunov part of track(): V of (7) non-increasing over steps with no switch.
+  void check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSummary& sum);
+
   const SimulationSetup& s_;
   ClosedLoop loop_;
   const Simulator::Progress& progress_;
@@ -440,6 +447,10 @@ class Run {
 
 void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   if (!s_.output.record) return;
+  result_.samples.push_back(make_sample(t, y, modes));
+}
+
+TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   std::vector<ControllerOutput> out;
   std::vector<Eigen::VectorXd> u;
   loop_.control(y, modes, out, u);
@@ -476,7 +487,7 @@ void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
     }
     sample.robots.push_back(std::move(rs));
   }
-  result_.samples.push_back(std::move(sample));
+  return sample;
 }
 
 /// Per-step bookkeeping: peak speeds, theta_hat norms, the rendezvous flag and the
@@ -515,6 +526,10 @@ void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   }
   for (EventOutcome& ev : sum.events)
     if (flag && t >= ev.time && !ev.regained_time) ev.regained_time = t;
+  check_lyapunov(y, modes, sum);
+}
+
+void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSummary& sum) {
   // V of (7) is non-increasing while every edge is active (the bearings are then
   // the ideal ones (2)) and the law is continuous; checked step by step.
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
@@ -838,6 +853,43 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
 RunResult Simulator::run(const Progress& progress) const {
   Run run(plant_setup_, progress);
   return run.execute();
+}
+
+}  // namespace rendezvous
+
+namespace rendezvous {
+
+struct ReferenceRecorder::Impl {
+  explicit Impl(const SimulationSetup& s) : run(s, no_progress) {}
+  Simulator::Progress no_progress;
+  Run run;
+  EdgeModes modes, new_modes;
+};
+
+ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup) {
+  require(setup.controller.mode == ControllerTiming::kContinuous && !setup.realism.active() &&
+              setup.sensing.delta > 0.0,
+          "ReferenceRecorder: needs continuous control, no realism and delta > 0");
+  impl_ = std::make_unique<Impl>(setup);
+  impl_->run.merged_.assign(setup.graph->num_edges(), 0);
+}
+
+ReferenceRecorder::~ReferenceRecorder() = default;
+
+int ReferenceRecorder::state_size() const { return impl_->run.loop_.size(); }
+
+TeamSample ReferenceRecorder::sample(double t, const Eigen::VectorXd& y) {
+  impl_->run.modes_for(y, impl_->new_modes);
+  return impl_->run.make_sample(t, y, impl_->new_modes);
+}
+
+void ReferenceRecorder::check_lyapunov(const Eigen::VectorXd& y, bool restart,
+                                       RunSummary& summary) {
+  Impl& m = *impl_;
+  m.run.modes_for(y, m.new_modes);
+  if (restart || m.new_modes != m.modes) m.run.last_all_active_ = false;
+  m.modes.swap(m.new_modes);
+  m.run.check_lyapunov(y, m.modes, summary);
 }
 
 }  // namespace rendezvous

@@ -398,49 +398,31 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-namespace {
-RunSummary simulate_one(const SimulationSetup& setup, bool reference_only) {
-  return reference_only ? Simulator(setup).run().summary : fast::simulate(setup);
-}
-}  // namespace
-
-RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Scenario sc = scenario_of(spec, run);
-  return row_of(run, simulate_one(sc.setup, reference_only), seconds_since(t0));
+RunRow run_one(const SweepSpec& spec, const RunSpec& run, EngineKind engine) {
+  return run_chunk(spec, std::span<const RunSpec>(&run, 1), engine).front();
 }
 
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              bool reference_only) {
-  // Every scenario is parsed once, whichever way the runs then go.
+                              EngineKind engine, std::string* engine_note) {
+  // Every scenario is parsed once, whichever engine then runs it.
   std::vector<SimulationSetup> setups;
   std::vector<double> parse_time;
-  bool batch = !reference_only && runs.size() >= 2;
   for (const RunSpec& r : runs) {
     const auto t0 = std::chrono::steady_clock::now();
-    setups.push_back(scenario_of(spec, r).setup);
+    SimulationSetup s = scenario_of(spec, r).setup;
+    s.output.record = false;
+    setups.push_back(std::move(s));
     parse_time.push_back(seconds_since(t0));
-    batch = batch && fast::FastSimulator::supports(setups.back()).supported;
   }
+  const auto t0 = std::chrono::steady_clock::now();
+  // One thread: the sweep's workers are the parallelism.
+  EngineOptions options;
+  options.kind = engine;
+  const std::vector<RunSummary> sums = run_simulations(setups, options, engine_note);
+  const double each = seconds_since(t0) / static_cast<double>(runs.size());
   std::vector<RunRow> rows;
-  if (batch) {
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
-      // One thread: the sweep's workers are the parallelism.
-      const std::vector<RunSummary> sums = fast::run_batch(setups);
-      const double each = seconds_since(t0) / static_cast<double>(runs.size());
-      for (std::size_t k = 0; k < runs.size(); ++k)
-        rows.push_back(row_of(runs[k], sums[k], parse_time[k] + each));
-      return rows;
-    } catch (const InvalidArgument&) {
-      // not one team shape (e.g. a random graph per seed): one by one below
-    }
-  }
-  for (std::size_t k = 0; k < runs.size(); ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const RunSummary sum = simulate_one(setups[k], reference_only);
-    rows.push_back(row_of(runs[k], sum, parse_time[k] + seconds_since(t0)));
-  }
+  for (std::size_t k = 0; k < runs.size(); ++k)
+    rows.push_back(row_of(runs[k], sums[k], parse_time[k] + each));
   return rows;
 }
 
@@ -669,9 +651,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       if (k >= pending.size()) return;
       const std::size_t e = std::min(pending.size(), k + chunk);
       std::vector<RunRow> done_rows;
+      std::string note;
       try {
         done_rows = run_chunk(spec, std::span<const RunSpec>(pending).subspan(k, e - k),
-                              options.reference_only);
+                              options.engine, &note);
       } catch (const std::exception& ex) {
         std::lock_guard<std::mutex> g(lock);
         if (error.empty())
@@ -682,6 +665,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
         return;
       }
       std::lock_guard<std::mutex> g(lock);
+      if (!note.empty() && outcome.engine_note.empty()) {
+        outcome.engine_note = note;
+        if (options.engine_note) options.engine_note(note);
+      }
       for (RunRow& row : done_rows) {
         // The row first, then the journal entry: a kill in between redoes the run.
         const std::string line = csv_row(row) + "\n";

@@ -138,9 +138,18 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
     const fs::path out = tmp_ / fs::path(file).stem();
     const Outcome o = run({"run", file, "--out", out.string()});
     ASSERT_EQ(o.code, 0) << o.err;
-    EXPECT_EQ(o.err, "");  // no progress line: stderr is not a terminal
     EXPECT_EQ(o.out.rfind("rendezvous reached at t = ", 0), 0u) << o.out;
     const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    // No progress line (stderr is not a terminal); under --engine auto a scenario the
+    // optimised engine cannot run says so in exactly one line.
+    if (summary["engine"] == "optimised") {
+      EXPECT_EQ(o.err, "");
+      EXPECT_EQ(summary["engine_note"], "");
+    } else {
+      EXPECT_EQ(summary["engine"], "reference");
+      EXPECT_EQ(o.err, "rendezvous: " + summary["engine_note"].get<std::string>() + "\n");
+      EXPECT_EQ(o.err.rfind("rendezvous: reference engine: ", 0), 0u) << o.err;
+    }
     EXPECT_EQ(summary["status"], "ok");
     EXPECT_EQ(summary["complete"], true);
     EXPECT_EQ(summary["rendezvous_reached"], true);
@@ -149,6 +158,42 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
       EXPECT_TRUE(fs::exists(out / f)) << f;
     }
   }
+}
+
+TEST_F(CliTest, EngineFlagOfRunAndSweep) {
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string arms = kScenarios + "/arms.yaml";
+  const std::string shorter = "simulation.duration=1";
+  for (const char* kind : {"auto", "optimised", "reference"}) {
+    const fs::path out = tmp_ / kind;
+    const Outcome o = run({"run", e1, "--set", shorter, "--engine", kind, "--out", out.string()});
+    ASSERT_EQ(o.code, 0) << kind << ": " << o.err;
+    EXPECT_EQ(o.err, "") << kind;
+    const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(summary["engine"], std::string(kind) == "reference" ? "reference" : "optimised");
+  }
+  // The arms have no optimised kernel: auto says so once, optimised refuses.
+  const Outcome fb = run({"run", arms, "--set", shorter, "--out", (tmp_ / "arms").string()});
+  ASSERT_EQ(fb.code, 0) << fb.err;
+  EXPECT_EQ(fb.err, "rendezvous: reference engine: model 'two_link_arm' has no fast kernel\n");
+  expect_error(run({"run", arms, "--set", shorter, "--engine", "optimised", "--out",
+                    (tmp_ / "arms2").string()}),
+               2, "engine optimised: model 'two_link_arm' has no fast kernel");
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"run", e1, "--engine", "fast"},
+        {"sweep", e1, "--engine", "fast"}, {"run", e1, "--engine"}}) {
+    expect_error(run(args), 2, "--engine");
+  }
+  // sweep: the same values; a fallback is one line, not one per run.
+  const std::string grid = "sweep.grid={controller.k_c: [5]}";
+  const Outcome sw = run({"sweep", arms, "--set", shorter, "--set", "sweep.seeds=3", "--set", grid,
+                          "--out", (tmp_ / "sw").string(), "--no-plot", "-q", "--threads", "1"});
+  ASSERT_EQ(sw.code, 0) << sw.err;
+  EXPECT_EQ(sw.err, "rendezvous: reference engine: model 'two_link_arm' has no fast kernel\n");
+  const Outcome so = run({"sweep", arms, "--set", shorter, "--set", "sweep.seeds=2", "--set", grid,
+                          "--out", (tmp_ / "so").string(), "--no-plot", "-q", "--engine", "optimised"});
+  EXPECT_EQ(so.code, 2) << so.err;
+  EXPECT_NE(so.err.find("engine optimised: "), std::string::npos) << so.err;
 }
 
 TEST_F(CliTest, Experiment2LosesAndRegainsRendezvous) {

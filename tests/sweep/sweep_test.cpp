@@ -252,7 +252,7 @@ sweep:
   const std::vector<RunSpec> runs = expand_runs(spec);
   ASSERT_EQ(runs.size(), 4u);
   for (const RunSpec& run : runs) {
-    const RunRow f = run_one(spec, run), r = run_one(spec, run, true);
+    const RunRow f = run_one(spec, run), r = run_one(spec, run, EngineKind::kReference);
     EXPECT_EQ(f.status, r.status);
     EXPECT_EQ(f.success, r.success);
     EXPECT_EQ(f.rendezvous_reached, r.rendezvous_reached);

@@ -56,6 +56,10 @@ FastProblem to_fast_problem(const SimulationSetup& setup);
 RunSummary simulate(const SimulationSetup& setup, FastOptions options = {},
                     bool* used_fast = nullptr);
 
+/// Why `p` cannot join a batch whose first run is `first` (run_batch's conditions
+/// below), or empty when it can.
+std::string batch_mismatch(const FastProblem& first, const FastProblem& p);
+
 /// Many runs of one team shape at once (a sweep): every setup must be supported and
 /// share the model kind, graph, delta, step, duration, output rate, stop settings and
 /// event times/robots (poses, parameters, gains and initial states may differ). Groups

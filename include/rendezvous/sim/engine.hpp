@@ -32,13 +32,25 @@ struct EngineOptions {
 /// Python module and the benchmarks. Validates the setup (throws InvalidArgument
 /// naming the bad field). RunResult::engine names the engine that ran and
 /// RunResult::engine_note says, in one line, why kAuto did not use the optimised one.
+/// With OutputSettings::record the optimised engine records the same time series
+/// and Lyapunov summary fields as the reference, through the reference's recording
+/// code (ReferenceRecorder); docs/simulator.md gives the agreement per quantity.
 RunResult run_simulation(const SimulationSetup& setup, const EngineOptions& options = {},
                          const Simulator::Progress& progress = {});
 
+/// Why the optimised engine cannot run `setup`, in one line naming the first
+/// unsupported feature; empty when it can.
+std::string optimised_refusal(const SimulationSetup& setup);
+
 /// Summaries of many independent runs (a sweep), in the order of `setups`, each as
 /// run_simulation() with record = false would give it; results do not depend on
-/// options.threads. (For now the runs go one after another on the calling thread.)
+/// options.threads. With kAuto / kOptimised the runs the optimised engine supports
+/// are grouped by team shape and each group runs as one fast::run_batch (parallel
+/// over options.threads); the others run one by one on the reference, spread over
+/// the threads. `engine_note` (optional) receives the first run's fallback line
+/// ("reference engine: <reason>"), or stays empty when every run was optimised.
 std::vector<RunSummary> run_simulations(std::span<const SimulationSetup> setups,
-                                        const EngineOptions& options = {});
+                                        const EngineOptions& options = {},
+                                        std::string* engine_note = nullptr);
 
 }  // namespace rendezvous

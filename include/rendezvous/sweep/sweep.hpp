@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/sim/engine.hpp"
 
 namespace rendezvous {
 
@@ -108,22 +109,25 @@ struct RunRow {
   std::string overrides;  ///< run_overrides() joined with ';'
 };
 
-/// Runs one sweep run (no time series kept): on the optimised engine when the run's
-/// scenario is in its subset (rendezvous::fast::FastSimulator::supports), else, or
-/// with reference_only, on the reference Simulator. The two agree within the tests'
-/// 1e-9 (tests/fast, tests/sweep); the row does not say which ran.
-RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only = false);
+/// Runs one sweep run (no time series kept) through rendezvous::run_simulations:
+/// with EngineKind::kAuto on the optimised engine when the run's scenario is in its
+/// subset (rendezvous::optimised_refusal), else on the reference Simulator. The two
+/// agree within the tests' 1e-9 (tests/fast, tests/sweep); the row does not say
+/// which ran.
+RunRow run_one(const SweepSpec& spec, const RunSpec& run, EngineKind engine = EngineKind::kAuto);
 
 /// Runs handed to one sweep worker at a time.
 inline constexpr std::size_t kSweepChunk = 32;
 
-/// run_one for consecutive runs. When all of them are in the optimised engine's
-/// subset and share one team shape (fast::run_batch's conditions), they run as one
-/// batch, whose results are bit-identical to running each alone; their wall_time is
-/// the run's own parse time plus the batch's time divided by the number of runs.
-/// Otherwise run by run. Each scenario is parsed once either way.
+/// run_one for consecutive runs, as one rendezvous::run_simulations call: the runs in
+/// the optimised engine's subset are batched by team shape (fast::run_batch, whose
+/// results are bit-identical to running each alone), the others run one by one on
+/// the reference. A run's wall_time is its own parse time plus the call's time
+/// divided by the number of runs. Each scenario is parsed once. `engine_note`
+/// (optional) receives the first fallback line (run_simulations).
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              bool reference_only = false);
+                              EngineKind engine = EngineKind::kAuto,
+                              std::string* engine_note = nullptr);
 
 std::string csv_header(const std::vector<std::string>& grid_keys);
 std::string csv_row(const RunRow& row);
@@ -163,7 +167,10 @@ struct SweepOptions {
   int threads = 0;      ///< 0: all cores
   bool resume = false;  ///< continue an interrupted sweep in out_dir
   long max_runs = -1;   ///< stop after this many new runs (tests; -1 = all)
-  bool reference_only = false;  ///< every run on the reference Simulator (see run_one)
+  EngineKind engine = EngineKind::kAuto;  ///< which engine runs the runs (see run_one)
+  /// Called once (under the writer lock), the first time a run falls back from the
+  /// optimised engine under kAuto, with the one-line reason (SweepOutcome::engine_note).
+  std::function<void(const std::string& note)> engine_note;
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): take no new runs
   /// Called after each finished run (under the writer lock) with done / total.
   std::function<void(long done, long total)> progress;
@@ -178,6 +185,7 @@ struct SweepOutcome {
   bool interrupted = false;
   double wall_time_s = 0.0;
   std::vector<PointSummary> summary;
+  std::string engine_note;  ///< the first fallback line of a run (empty: none fell back)
 };
 
 /// Runs (or resumes) the sweep into options.out_dir: runs.csv, journal.txt and,

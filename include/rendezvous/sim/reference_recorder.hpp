@@ -1,0 +1,42 @@
+#pragma once
+
+#include <memory>
+
+#include <Eigen/Dense>
+
+#include "rendezvous/sim/run_result.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous {
+
+/// The reference Simulator's recording (its output sample and its step-by-step
+/// Lyapunov check, src/sim/simulator.cpp), driven by states computed elsewhere: the
+/// optimised engine records through this one piece of code, so the two engines'
+/// time series differ only as much as their states do.
+///
+/// For setups with continuous control, no realism and delta > 0 (what the optimised
+/// engine runs); the constructor throws InvalidArgument otherwise. `setup` must
+/// outlive the recorder. A state y is the reference's flat layout
+/// [x_0; theta_hat_0; x_1; theta_hat_1; ...].
+class ReferenceRecorder {
+ public:
+  explicit ReferenceRecorder(const SimulationSetup& setup);
+  ~ReferenceRecorder();
+  ReferenceRecorder(const ReferenceRecorder&) = delete;
+  ReferenceRecorder& operator=(const ReferenceRecorder&) = delete;
+
+  int state_size() const;
+  /// The TeamSample at time t (edge modes of (22) from y, law (4)-(5) evaluated at y).
+  TeamSample sample(double t, const Eigen::VectorXd& y);
+  /// After a step ending at y (or at t = 0): the check of docs/simulator.md, "V of (7)
+  /// non-increasing over steps with every edge active and no switch", into
+  /// summary.lyapunov_nonincreasing / lyapunov_max_increase. `restart` forgets the
+  /// previous V (the first call, and a state changed by an event).
+  void check_lyapunov(const Eigen::VectorXd& y, bool restart, RunSummary& summary);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace rendezvous

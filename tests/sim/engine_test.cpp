@@ -1,0 +1,249 @@
+// rendezvous::run_simulation / run_simulations (include/rendezvous/sim/engine.hpp):
+// every shipped scenario under --engine auto against --engine reference, the
+// fallback note, and the batch path against single runs.
+
+#include "rendezvous/sim/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/error.hpp"
+#include "rendezvous/io/scenario.hpp"
+
+namespace rendezvous {
+namespace {
+
+// Agreement of the optimised engine's recording with the reference's
+// (docs/simulator.md, "Engines"). Both record through the same code
+// (ReferenceRecorder), so a recorded quantity differs only as much as the states
+// do: the engine's law does the same arithmetic in another order (src/fast/law_terms.hpp),
+// which leaves the states within ~1e-14 of the reference's over 60 s
+// (tests/fast/fast_simulator_test.cpp). Every real-valued quantity is held to
+// kRel relative to max(1, |reference|): 1e-9 leaves five decades for other compilers
+// and for the amplification of the law near delta (terms in 1/|q_i - q_j|).
+// The flag (23) and the active edges compare equal: they would differ only if a
+// distance sat within ~1e-14 of delta at a sample.
+constexpr double kRel = 1e-9;
+// Times: the optimised engine adds the step to the time (t + h), the reference counts
+// steps from the last boundary (t_b + k h); between boundaries the two differ in the
+// last bits (output samples and events sit on boundaries, where both are exact).
+constexpr double kTime = 1e-12;
+
+void near_time(const std::optional<double>& a, const std::optional<double>& ref, const std::string& what) {
+  ASSERT_EQ(a.has_value(), ref.has_value()) << what;
+  if (a) EXPECT_NEAR(*a, *ref, kTime) << what;
+}
+
+void near(double a, double ref, const std::string& what) {
+  EXPECT_LE(std::abs(a - ref), kRel * std::max(1.0, std::abs(ref))) << what << ": " << a << " vs " << ref;
+}
+
+void near(const Eigen::VectorXd& a, const Eigen::VectorXd& ref, const std::string& what) {
+  ASSERT_EQ(a.size(), ref.size()) << what;
+  for (Eigen::Index k = 0; k < a.size(); ++k) near(a[k], ref[k], what + "[" + std::to_string(k) + "]");
+}
+
+void near(const std::optional<double>& a, const std::optional<double>& ref, const std::string& what) {
+  ASSERT_EQ(a.has_value(), ref.has_value()) << what;
+  if (a) near(*a, *ref, what);
+}
+
+/// The summary of one engine against the reference's, field by field.
+void expect_summary_near(const RunSummary& a, const RunSummary& r) {
+  EXPECT_EQ(a.status, r.status);
+  EXPECT_EQ(a.message, r.message);
+  EXPECT_NEAR(a.end_time, r.end_time, kTime);
+  EXPECT_EQ(a.steps, r.steps);
+  EXPECT_EQ(a.rendezvous_reached, r.rendezvous_reached);
+  near_time(a.rendezvous_time, r.rendezvous_time, "rendezvous_time");
+  EXPECT_EQ(a.rendezvous_at_end, r.rendezvous_at_end);
+  EXPECT_EQ(a.edge_switches, r.edge_switches);
+  near_time(a.first_switch_off_time, r.first_switch_off_time, "first_switch_off_time");
+  ASSERT_EQ(a.events.size(), r.events.size());
+  for (std::size_t k = 0; k < a.events.size(); ++k) {
+    EXPECT_EQ(a.events[k].lost, r.events[k].lost);
+    near_time(a.events[k].regained_time, r.events[k].regained_time, "regained_time");
+  }
+  near(a.final_total_distance, r.final_total_distance, "final_total_distance");
+  near(a.final_spread, r.final_spread, "final_spread");
+  ASSERT_EQ(a.peak_speed.size(), r.peak_speed.size());
+  for (std::size_t i = 0; i < a.peak_speed.size(); ++i) {
+    near(a.peak_speed[i], r.peak_speed[i], "peak_speed");
+    near(a.max_theta_hat_norm[i], r.max_theta_hat_norm[i], "max_theta_hat_norm");
+    near(a.peak_linear_speed[i], r.peak_linear_speed[i], "peak_linear_speed");
+    near(a.peak_angular_speed[i], r.peak_angular_speed[i], "peak_angular_speed");
+  }
+  EXPECT_EQ(a.lyapunov_nonincreasing, r.lyapunov_nonincreasing);
+  // V's largest rise over steps without a switch: rounding noise of V (its sum of
+  // terms), so held to kRel of V(0) rather than of itself.
+  EXPECT_LE(std::abs(a.lyapunov_max_increase - r.lyapunov_max_increase), 1e-9);
+}
+
+void expect_samples_near(const RunResult& a, const RunResult& r) {
+  ASSERT_EQ(a.samples.size(), r.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    const TeamSample& s = a.samples[k];
+    const TeamSample& q = r.samples[k];
+    const std::string at = "sample " + std::to_string(k) + " t=" + std::to_string(q.t) + " ";
+    ASSERT_NEAR(s.t, q.t, kTime) << at;
+    EXPECT_EQ(s.rendezvous, q.rendezvous) << at;
+    EXPECT_EQ(s.active_edges, q.active_edges) << at;
+    near(s.total_distance, q.total_distance, at + "total_distance");
+    near(s.spread, q.spread, at + "spread");
+    near(s.V.total, q.V.total, at + "V");
+    near(s.V.distance, q.V.distance, at + "V.distance");
+    near(s.V.kinetic, q.V.kinetic, at + "V.kinetic");
+    near(s.V.estimation, q.V.estimation, at + "V.estimation");
+    near(s.V_dot, q.V_dot, at + "V_dot");
+    ASSERT_EQ(s.robots.size(), q.robots.size());
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const RobotSample& x = s.robots[i];
+      const RobotSample& y = q.robots[i];
+      const std::string who = at + "robot " + std::to_string(i) + " ";
+      near(x.q, y.q, who + "q");
+      near(x.qd, y.qd, who + "qd");
+      near(x.x, y.x, who + "x");
+      near(x.tau, y.tau, who + "tau");
+      near(x.u, y.u, who + "u");
+      near(x.theta_hat, y.theta_hat, who + "theta_hat");
+      near(x.speed, y.speed, who + "speed");
+      near(x.heading, y.heading, who + "heading");
+      near(x.v, y.v, who + "v");
+      near(x.omega, y.omega, who + "omega");
+    }
+  }
+}
+
+/// Bit for bit (the same code ran).
+void expect_identical(const RunResult& a, const RunResult& r) {
+  ASSERT_EQ(a.samples.size(), r.samples.size());
+  for (std::size_t k = 0; k < a.samples.size(); ++k) {
+    EXPECT_EQ(a.samples[k].t, r.samples[k].t);
+    EXPECT_EQ(a.samples[k].V.total, r.samples[k].V.total);
+    EXPECT_EQ(a.samples[k].V_dot, r.samples[k].V_dot);
+    for (std::size_t i = 0; i < a.samples[k].robots.size(); ++i) {
+      EXPECT_EQ(a.samples[k].robots[i].x, r.samples[k].robots[i].x);
+      EXPECT_EQ(a.samples[k].robots[i].u, r.samples[k].robots[i].u);
+    }
+  }
+  EXPECT_EQ(a.summary.final_total_distance, r.summary.final_total_distance);
+  EXPECT_EQ(a.summary.peak_speed, r.summary.peak_speed);
+  EXPECT_EQ(a.summary.lyapunov_max_increase, r.summary.lyapunov_max_increase);
+}
+
+std::vector<std::string> shipped_scenarios() {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::directory_iterator(RENDEZVOUS_SOURCE_DIR "/scenarios"))
+    if (e.path().extension() == ".yaml") out.push_back(e.path().stem().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+class ShippedScenario : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ShippedScenario, AutoAgreesWithReference) {
+  // The scenarios that fall back run the same code twice: a shorter run is enough.
+  const std::string path = RENDEZVOUS_SOURCE_DIR "/scenarios/" + GetParam() + ".yaml";
+  Scenario sc = load_scenario(path);
+  const bool optimised = optimised_refusal(sc.setup).empty();
+  if (!optimised) sc = load_scenario(path, {"simulation.duration=3"});
+  const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+  const RunResult aut = run_simulation(sc.setup, {EngineKind::kAuto, 1});
+  EXPECT_EQ(ref.engine, "reference");
+  EXPECT_TRUE(ref.engine_note.empty());
+  ASSERT_FALSE(ref.samples.empty());
+  if (optimised) {
+    EXPECT_EQ(aut.engine, "optimised");
+    EXPECT_TRUE(aut.engine_note.empty());
+    expect_summary_near(aut.summary, ref.summary);
+    expect_samples_near(aut, ref);
+  } else {
+    EXPECT_EQ(aut.engine, "reference");
+    EXPECT_EQ(aut.engine_note, "reference engine: " + optimised_refusal(sc.setup));
+    expect_identical(aut, ref);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Engine, ShippedScenario, ::testing::ValuesIn(shipped_scenarios()),
+                         [](const auto& info) { return info.param; });
+
+Scenario experiment1(const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> all = {"simulation.duration=6"};
+  all.insert(all.end(), sets.begin(), sets.end());
+  return load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment1.yaml", all);
+}
+
+TEST(RunSimulation, OptimisedRefusesWhatItCannotRun) {
+  const Scenario sc = experiment1({"integrator.type=dormand_prince"});
+  const std::string why = optimised_refusal(sc.setup);
+  ASSERT_FALSE(why.empty());
+  EXPECT_NE(why.find("RK4"), std::string::npos) << why;
+  try {
+    run_simulation(sc.setup, {EngineKind::kOptimised, 1});
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()), "engine optimised: " + why);
+  }
+  const RunResult r = run_simulation(sc.setup, {EngineKind::kAuto, 1});
+  EXPECT_EQ(r.engine, "reference");
+  EXPECT_EQ(r.engine_note, "reference engine: " + why);
+}
+
+TEST(RunSimulation, SummaryWithoutRecordingMatchesRecordedRun) {
+  // The record = false path (sweeps) gives the recorded run's summary except the
+  // Lyapunov check, which is part of recording.
+  Scenario sc = experiment1();
+  const RunResult rec = run_simulation(sc.setup, {EngineKind::kOptimised, 1});
+  sc.setup.output.record = false;
+  const RunResult bare = run_simulation(sc.setup, {EngineKind::kOptimised, 1});
+  EXPECT_TRUE(bare.samples.empty());
+  EXPECT_EQ(bare.summary.final_total_distance, rec.summary.final_total_distance);
+  EXPECT_EQ(bare.summary.peak_speed, rec.summary.peak_speed);
+  EXPECT_EQ(bare.summary.end_time, rec.summary.end_time);
+  EXPECT_EQ(bare.summary.edge_switches, rec.summary.edge_switches);
+}
+
+TEST(RunSimulation, EngineNamesParse) {
+  for (EngineKind k : {EngineKind::kAuto, EngineKind::kOptimised, EngineKind::kReference})
+    EXPECT_EQ(engine_kind_from_string(to_string(k)), k);
+  try {
+    engine_kind_from_string("fast");
+    FAIL() << "expected InvalidArgument";
+  } catch (const InvalidArgument& e) {
+    EXPECT_EQ(std::string(e.what()), "engine: expected auto, optimised or reference, got 'fast'");
+  }
+}
+
+TEST(RunSimulations, BatchesMatchSingleRunsForAnyThreadCount) {
+  // Two team shapes (another delta), a run the optimised engine refuses (sampled
+  // control), and seeds that vary the initial poses.
+  std::vector<SimulationSetup> setups;
+  for (const char* seed : {"seed=1", "seed=2", "seed=3"}) setups.push_back(experiment1({seed}).setup);
+  setups.push_back(experiment1({"sensing.delta=0.5"}).setup);
+  setups.push_back(experiment1({"controller.timing=sampled"}).setup);
+  setups.push_back(experiment1({"seed=4"}).setup);
+  std::string note;
+  const std::vector<RunSummary> one = run_simulations(setups, {EngineKind::kAuto, 1}, &note);
+  EXPECT_EQ(note, "reference engine: " + optimised_refusal(setups[4]));
+  const std::vector<RunSummary> two = run_simulations(setups, {EngineKind::kAuto, 2});
+  ASSERT_EQ(one.size(), setups.size());
+  for (std::size_t k = 0; k < setups.size(); ++k) {
+    SimulationSetup s = setups[k];
+    s.output.record = false;
+    const RunSummary alone = run_simulation(s, {EngineKind::kAuto, 1}).summary;
+    EXPECT_EQ(one[k].final_total_distance, alone.final_total_distance) << k;
+    EXPECT_EQ(one[k].peak_speed, alone.peak_speed) << k;
+    EXPECT_EQ(one[k].end_time, alone.end_time) << k;
+    EXPECT_EQ(two[k].final_total_distance, alone.final_total_distance) << k;
+    EXPECT_EQ(two[k].peak_speed, alone.peak_speed) << k;
+  }
+  EXPECT_THROW(run_simulations(setups, {EngineKind::kOptimised, 1}), InvalidArgument);
+}
+
+}  // namespace
+}  // namespace rendezvous
