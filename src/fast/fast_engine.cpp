@@ -1029,6 +1029,11 @@ std::vector<double> FastEngine::state(int robot) const {
   return x;
 }
 
+long FastEngine::active_edges(int team) const {
+  require(team >= 0 && team < impl_->T, "fast: team out of range");
+  return impl_->team_active[team];
+}
+
 void FastEngine::team_state(int team, double* y) const {
   const Impl& m = *impl_;
   require(team >= 0 && team < m.T, "fast: team out of range");

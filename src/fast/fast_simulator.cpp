@@ -9,6 +9,7 @@
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/simulator.hpp"
+#include "../sim/parallel_for.hpp"
 
 namespace rendezvous::fast {
 namespace {
@@ -200,25 +201,10 @@ std::vector<RunSummary> run_batch(std::span<const SimulationSetup> setups, FastO
                                                              threads_wanted));
   const std::size_t groups = (setups.size() + kGroup - 1) / kGroup;
   std::vector<std::vector<RunSummary>> out(groups);
-  std::vector<std::exception_ptr> errors(groups);
-  std::atomic<std::size_t> next{0};
-  auto worker = [&] {
-    for (std::size_t g; (g = next.fetch_add(1)) < groups;) {
-      try {
-        const std::size_t b = g * kGroup, e = std::min(setups.size(), b + kGroup);
-        out[g] = run_group(setups.subspan(b, e - b), options);
-      } catch (...) {
-        errors[g] = std::current_exception();
-      }
-    }
-  };
-  const int threads = static_cast<int>(std::min<std::size_t>(options.threads, groups));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  detail::parallel_for(groups, options.threads, [&](std::size_t g) {
+    const std::size_t b = g * kGroup, e = std::min(setups.size(), b + kGroup);
+    out[g] = run_group(setups.subspan(b, e - b), options);
+  });
   std::vector<RunSummary> all;
   all.reserve(setups.size());
   for (auto& g : out)

@@ -1,17 +1,15 @@
 #include "rendezvous/sim/engine.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <limits>
-#include <thread>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
+#include "parallel_for.hpp"
 
 namespace rendezvous {
 
@@ -50,56 +48,61 @@ RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress&
   return r;
 }
 
-/// The optimised engine with recording: one step at a time, and after each step the
-/// reference's own recording code (ReferenceRecorder) reads the engine's state: the
-/// Lyapunov check after every step, a TeamSample at every output time (the engine
-/// clips its steps to the output grid exactly as the reference does) and at the end.
-/// Only the step loop is the engine's; everything recorded is computed once, by
-/// the code the reference uses.
+/// The optimised engine with recording: one step at a time, and the reference's own
+/// recording code (ReferenceRecorder) reads the engine's state: a TeamSample at every
+/// output time (the engine clips its steps to the output grid exactly as the
+/// reference does) and at the end, and the Lyapunov check after every step. The
+/// engine decides a state's edge modes at the start of the next step, so the check of
+/// the state at t runs one step later, on a copy of it, only when every edge is
+/// active (else it only breaks the chain of compared steps).
 RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastOptions& options,
                                  const Simulator::Progress& progress) {
   const auto wall0 = std::chrono::steady_clock::now();
   fast::FastEngine engine(fast::to_fast_problem(setup), options);
   ReferenceRecorder recorder(setup);
+  const long num_edges = setup.graph->num_edges();
   RunResult r;
   RunSummary lyapunov;  // only its Lyapunov fields are used
-  Eigen::VectorXd y(recorder.state_size());
+  Eigen::VectorXd y(recorder.state_size()), y_prev(recorder.state_size());
   engine.team_state(0, y.data());
   r.samples.push_back(recorder.sample(0.0, y));
-  recorder.check_lyapunov(y, true, lyapunov);
+  auto check_prev = [&] { recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov); };
 
   const double T = setup.stop.duration;
   const double out_period = 1.0 / setup.output.rate_hz;
   long next_out = 1;
   std::size_t next_event = 0;  // the engine applied the events at t = 0 when built
   while (next_event < setup.events.size() && setup.events[next_event].time <= 0.0) ++next_event;
-  bool restart = false;        // the step before changed the state by an event
   double progress_next = 0.0;
+  bool after_event = false;  // the last step ended at an event
   for (bool running = true; running;) {
     const double t0 = engine.time();
+    y_prev.swap(y);  // the state at t0
     running = engine.advance(std::nextafter(t0, std::numeric_limits<double>::infinity()));
     const double t = engine.time();
-    if (t == t0) break;  // stopped before stepping (rendezvous hold)
-    const RunSummary* stopped = nullptr;
-    std::vector<RunSummary> sums;
-    if (!running) {
-      sums = engine.summaries();
-      stopped = &sums.front();
-      if (stopped->status != RunStatus::kOk) break;  // diverged: parked at the last state
-    }
-    engine.team_state(0, y.data());
-    bool event = false;
+    bool event_now = false;
     while (next_event < setup.events.size() && setup.events[next_event].time <= t) {
-      event = true;
+      event_now = true;
       ++next_event;
     }
-    // The reference checks V before and after an event and then forgets it; the
-    // state before the event is not seen here, so the check restarts after it.
-    if (!event) recorder.check_lyapunov(y, restart, lyapunov);
-    restart = event;
+    const bool ended = !running && t >= T && t != t0;
+    // The state at t0: after an event the reference starts the check afresh one step
+    // later, so it is skipped; when the step ended at an event or at the end, the
+    // engine has decided newer modes since, so the reference's own decide them.
+    if (after_event) recorder.restart_lyapunov();
+    else if (event_now || ended) recorder.check_lyapunov(y_prev, recorder.all_edges_active(y_prev), lyapunov);
+    else check_prev();
+    after_event = event_now;
+    engine.team_state(0, y.data());
+    if (t == t0) break;  // stopped before stepping (rendezvous hold)
+    if (!running && engine.summaries().front().status != RunStatus::kOk) break;  // diverged
     if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
       r.samples.push_back(recorder.sample(t, y));
       while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
+    }
+    if (ended && !event_now) {  // the end: the engine decided the final modes (measure at T)
+      y_prev = y;
+      check_prev();
     }
     if (progress && t >= progress_next) {
       progress(t, T);
@@ -185,26 +188,11 @@ std::vector<RunSummary> run_simulations(std::span<const SimulationSetup> setups,
   std::vector<std::size_t> rest;
   for (std::size_t k = 0; k < setups.size(); ++k)
     if (batch_of[k] < 0) rest.push_back(k);
-  std::atomic<std::size_t> next{0};
-  std::vector<std::exception_ptr> errors(rest.size());
-  auto worker = [&] {
-    for (std::size_t m; (m = next.fetch_add(1)) < rest.size();) {
-      try {
-        SimulationSetup copy = setups[rest[m]];
-        copy.output.record = false;
-        out[rest[m]] = Simulator(std::move(copy)).run().summary;
-      } catch (...) {
-        errors[m] = std::current_exception();
-      }
-    }
-  };
-  const int threads = static_cast<int>(std::min<std::size_t>(options.threads, rest.size()));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
-  for (const auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  detail::parallel_for(rest.size(), options.threads, [&](std::size_t m) {
+    SimulationSetup copy = setups[rest[m]];
+    copy.output.record = false;
+    out[rest[m]] = Simulator(std::move(copy)).run().summary;
+  });
   return out;
 }
 

@@ -883,13 +883,22 @@ TeamSample ReferenceRecorder::sample(double t, const Eigen::VectorXd& y) {
   return impl_->run.make_sample(t, y, impl_->new_modes);
 }
 
-void ReferenceRecorder::check_lyapunov(const Eigen::VectorXd& y, bool restart,
+void ReferenceRecorder::check_lyapunov(const Eigen::VectorXd& y, bool all_edges_active,
                                        RunSummary& summary) {
   Impl& m = *impl_;
-  m.run.modes_for(y, m.new_modes);
-  if (restart || m.new_modes != m.modes) m.run.last_all_active_ = false;
-  m.modes.swap(m.new_modes);
+  if (!all_edges_active) {
+    m.run.last_all_active_ = false;
+    return;
+  }
+  m.modes.assign(m.run.loop_.num_edges(), 1);
   m.run.check_lyapunov(y, m.modes, summary);
+}
+
+void ReferenceRecorder::restart_lyapunov() { impl_->run.last_all_active_ = false; }
+
+bool ReferenceRecorder::all_edges_active(const Eigen::VectorXd& y) {
+  impl_->run.modes_for(y, impl_->new_modes);
+  return std::all_of(impl_->new_modes.begin(), impl_->new_modes.end(), [](char m) { return m != 0; });
 }
 
 }  // namespace rendezvous

@@ -149,9 +149,12 @@ class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 TEST_P(ShippedScenario, AutoAgreesWithReference) {
   // The scenarios that fall back run the same code twice: a shorter run is enough.
   const std::string path = RENDEZVOUS_SOURCE_DIR "/scenarios/" + GetParam() + ".yaml";
+  // Experiment 2 keeps its length (the relocation is at 28 s); the others stop once
+  // the team has met and settled (or, for the fallbacks, after 3 s).
   Scenario sc = load_scenario(path);
   const bool optimised = optimised_refusal(sc.setup).empty();
   if (!optimised) sc = load_scenario(path, {"simulation.duration=3"});
+  else if (sc.setup.events.empty()) sc = load_scenario(path, {"simulation.duration=10"});
   const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
   const RunResult aut = run_simulation(sc.setup, {EngineKind::kAuto, 1});
   EXPECT_EQ(ref.engine, "reference");
@@ -179,7 +182,7 @@ Scenario experiment1(const std::vector<std::string>& sets = {}) {
 }
 
 TEST(RunSimulation, OptimisedRefusesWhatItCannotRun) {
-  const Scenario sc = experiment1({"integrator.type=dormand_prince"});
+  const Scenario sc = experiment1({"integrator.type=dopri5"});
   const std::string why = optimised_refusal(sc.setup);
   ASSERT_FALSE(why.empty());
   EXPECT_NE(why.find("RK4"), std::string::npos) << why;

@@ -44,6 +44,9 @@ class FastEngine {
   std::vector<RunSummary> summaries() const;
   /// Physical state then theta_hat of global robot r (original numbering), now.
   std::vector<double> state(int robot) const;
+  /// Edges of team `team` active (|q_i - q_j| > delta) at the start of the last step
+  /// taken, or after the last event or the end (the modes the engine last decided).
+  long active_edges(int team) const;
   /// The state of every robot of team `team`, robot by robot in original numbering
   /// (rendezvous::Simulator's layout [x_0; theta_hat_0; x_1; ...]), into y, which
   /// holds robots_per_team * (num_states + num_params) doubles. No allocation.

@@ -30,9 +30,14 @@ class ReferenceRecorder {
   TeamSample sample(double t, const Eigen::VectorXd& y);
   /// After a step ending at y (or at t = 0): the check of docs/simulator.md, "V of (7)
   /// non-increasing over steps with every edge active and no switch", into
-  /// summary.lyapunov_nonincreasing / lyapunov_max_increase. `restart` forgets the
-  /// previous V (the first call, and a state changed by an event).
-  void check_lyapunov(const Eigen::VectorXd& y, bool restart, RunSummary& summary);
+  /// summary.lyapunov_nonincreasing / lyapunov_max_increase. The caller says whether
+  /// every edge of (22) is active at y (then V is evaluated; two consecutive steps
+  /// with every edge active cannot have switched one).
+  void check_lyapunov(const Eigen::VectorXd& y, bool all_edges_active, RunSummary& summary);
+  /// Forgets the previous V (a state changed by an event).
+  void restart_lyapunov();
+  /// Whether every edge is active at y (the reference's modes of (22)).
+  bool all_edges_active(const Eigen::VectorXd& y);
 
  private:
   struct Impl;
