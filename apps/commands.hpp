@@ -59,6 +59,10 @@ void check_scenario_file(const std::string& path);
 /// message with a "did you mean" for an option's near miss; empty when none.
 std::string unknown_arguments_message(const CLI::App& subcommand);
 
+/// Adds `--engine auto|optimised|reference` (docs/cli.md) to `app`, stored in `value`
+/// (default auto). A value outside the three is a parse error (exit 2).
+void add_engine_option(CLI::App& app, std::string& value);
+
 Subcommand add_run_command(CLI::App& parent);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);

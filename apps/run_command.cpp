@@ -12,6 +12,7 @@
 #include "progress.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
+#include "rendezvous/sim/engine.hpp"
 #include "rendezvous/sim/simulator.hpp"
 
 namespace rendezvous::cli {
@@ -66,6 +67,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool no_timing = false;
     bool no_plots = false;
     bool quiet = false;
+    std::string engine;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -81,21 +83,25 @@ Subcommand add_run_command(CLI::App& parent) {
                     "them later)",
                     false);
   add_quiet_flag(*app, options->quiet, "No progress, and nothing printed on success");
+  add_engine_option(*app, options->engine);
 
   return {app, [options]() {
             check_scenario_file(options->scenario);
             const Scenario sc = load_scenario(options->scenario, options->sets);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
             check_output_dir(dir);  // fail before a long simulation, not after
-            const Simulator simulator(sc.setup);
+            EngineOptions engine;
+            engine.kind = engine_kind_from_string(options->engine);
             RunResult result;
             {
               ProgressReporter progress("rendezvous run: simulating",
                                         ProgressReporter::Unit::kSimulatedSeconds, options->quiet);
-              result = simulator.run([&progress](double t, double duration) {
+              result = run_simulation(sc.setup, engine, [&progress](double t, double duration) {
                 progress.update(t, duration);
               });
             }
+            // auto never falls back silently: one line naming the unsupported feature
+            if (!result.engine_note.empty()) std::cerr << "rendezvous: " << result.engine_note << "\n";
             WriteOptions write;
             write.timing = !options->no_timing;
             write_run_output(dir, sc, result, write);

@@ -105,6 +105,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::vector<std::string> overrides;
     int threads = 0;
     bool resume = false, no_plots = false, quiet = false, reference = false;
+    std::string engine;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -116,9 +117,9 @@ Subcommand add_sweep_command(CLI::App& parent) {
       ->type_name("K/N");
   app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->type_name("N");
   app->add_flag("--resume", o->resume, "Continue an interrupted sweep in --out");
+  add_engine_option(*app, o->engine);
   app->add_flag("--reference", o->reference,
-                "Run every run on the reference Simulator (default: the optimised engine for "
-                "scenarios in its subset)");
+                "The same as --engine reference (kept for old scripts)");
   add_no_plots_flag(*app, o->no_plots, "Do not call rendezvous_plot.sweep at the end", true);
   add_quiet_flag(*app, o->quiet, "No progress, no table");
   return {app, [o]() {
@@ -128,7 +129,12 @@ Subcommand add_sweep_command(CLI::App& parent) {
             opt.shard = parse_shard(o->shard);
             opt.threads = o->threads;
             opt.resume = o->resume;
-            opt.reference_only = o->reference;
+            opt.engine = o->reference ? EngineKind::kReference : engine_kind_from_string(o->engine);
+            // auto never falls back silently: one stderr line, the first time a run does
+            opt.engine_note = [](const std::string& note) {
+              if (isatty(STDERR_FILENO) == 1) std::cerr << "\r\033[K";  // past the progress bar
+              std::cerr << "rendezvous: " << note << std::endl;
+            };
             opt.out_dir = o->out;
             if (opt.out_dir.empty()) {
               const std::string stem = std::filesystem::path(o->scenario).stem().string();

@@ -309,6 +309,9 @@ void write_run_output(const std::string& dir, const Scenario& scenario, const Ru
 
   // summary.json first as "incomplete", then the data, then the final summary.
   nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
+  summary["engine"] = result.engine.empty() ? nlohmann::ordered_json(nullptr)
+                                            : nlohmann::ordered_json(result.engine);
+  summary["engine_note"] = result.engine_note;
   for (const auto& [key, value] : options.summary_overrides.items()) summary[key] = value;
   summary["complete"] = false;
   write_json(staging / "summary.json", summary);
