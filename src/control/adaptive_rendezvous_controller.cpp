@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "rendezvous/control/bearing_references.hpp"
 #include "rendezvous/error.hpp"
 
 namespace rendezvous {
@@ -20,35 +21,17 @@ ControllerOutput AdaptiveRendezvousController::compute(
     const Eigen::Ref<const Eigen::VectorXd>& own_state,
     std::span<const NeighbourMeasurement> neighbours,
     const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const {
-  const int d = structure_->num_dofs();
-  const int p = structure_->num_params();
-  require(theta_hat.size() == p, "AdaptiveRendezvousController: theta_hat must have ", p,
-          " entries, got ", theta_hat.size());
-  require(theta_hat.allFinite(), "AdaptiveRendezvousController: theta_hat must be finite");
-
+  BearingReferences ref = bearing_references(*structure_, own_state, neighbours, theta_hat,
+                                             "AdaptiveRendezvousController");
   ControllerOutput out;
-  out.qd_r = Eigen::VectorXd::Zero(d);
-  out.qdd_r = Eigen::VectorXd::Zero(d);
-  for (std::size_t k = 0; k < neighbours.size(); ++k) {
-    const NeighbourMeasurement& n = neighbours[k];
-    require(n.g_ij.size() == d && n.gd_ij.size() == d, "AdaptiveRendezvousController: neighbour ",
-            k, " bearing must have ", d, " entries, got g: ", n.g_ij.size(),
-            ", gd: ", n.gd_ij.size());
-    require(n.g_ij.allFinite() && n.gd_ij.allFinite() && std::isfinite(n.a_ij),
-            "AdaptiveRendezvousController: neighbour ", k, " measurement must be finite");
-    require(n.a_ij >= 0.0, "AdaptiveRendezvousController: neighbour ", k,
-            " weight a_ij must be >= 0, got ", n.a_ij);
-    out.qd_r += n.a_ij * n.g_ij;    // (5): qd_r = sum_j a_ij g_ij
-    out.qdd_r += n.a_ij * n.gd_ij;  // qdd_r = sum_j a_ij gd_ij (NOTES item 3)
-    if (n.g_ij.squaredNorm() > 0.0) ++out.active_bearings;
-  }
-
-  const Eigen::VectorXd qd = structure_->qd(own_state);
-  out.s = qd - out.qd_r;  // (5): s = qd - qd_r
+  out.qd_r = std::move(ref.qd_r);
+  out.qdd_r = std::move(ref.qdd_r);
+  out.s = std::move(ref.s);
+  out.active_bearings = ref.active_bearings;
 
   if (out.active_bearings == 0 && policy_ == IsolatedPolicy::kZeroForce) {
-    out.tau = Eigen::VectorXd::Zero(d);
-    out.theta_hat_dot = Eigen::VectorXd::Zero(p);
+    out.tau = Eigen::VectorXd::Zero(structure_->num_dofs());
+    out.theta_hat_dot = Eigen::VectorXd::Zero(structure_->num_params());
     return out;
   }
 

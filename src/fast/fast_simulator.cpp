@@ -26,6 +26,10 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   if (!(s.sensing.delta > 0.0)) return no("delta = 0 (coincidence policies need the reference)");
   if (s.realism.active())
     return no("realism (noise, latency, saturation, plant mismatch, projection) is on");
+  for (std::size_t i = 0; i < s.robots.size(); ++i)
+    if (s.robots[i].law)
+      return no("robots[" + std::to_string(i) + "] has its own control law ('" +
+                s.robots[i].law->name() + "'), which only the reference engine runs");
   const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
   if (!u0 && !p0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");

@@ -121,6 +121,15 @@ void SimulationSetup::validate() const {
     require(positive(r.gains.k_c), "robots[", i, "].gains.k_c: must be > 0, got ", r.gains.k_c);
     require(positive(r.gains.gamma), "robots[", i, "].gains.gamma: must be > 0, got ",
             r.gains.gamma);
+    if (r.law) {
+      require(r.law->num_dofs() == r.model->num_dofs() &&
+                  r.law->num_params() == r.model->num_params() &&
+                  r.law->structure().num_states() == r.model->num_states(),
+              "robots[", i, "].law: control law '", r.law->name(), "' is built for ",
+              r.law->num_dofs(), " coordinates and ", r.law->num_params(),
+              " parameters, the robot's model has ", r.model->num_dofs(), " and ",
+              r.model->num_params());
+    }
   }
   require(std::isfinite(sensing.delta) && sensing.delta >= 0.0,
           "sensing.delta: must be >= 0, got ", sensing.delta);

@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/integrators.hpp"
@@ -34,7 +35,8 @@ class ClosedLoop {
       offset += r.model->num_states();
       th_off_.push_back(offset);
       offset += r.model->num_params();
-      controllers_.emplace_back(r.model, r.gains, s.isolated);
+      laws_.push_back(r.law ? r.law
+                            : std::make_shared<const AdaptiveLaw>(r.model, r.gains, s.isolated));
     }
     size_ = offset;
     const int n = num_robots();
@@ -190,11 +192,11 @@ class ClosedLoop {
         // Section V: the law runs on the robot's pose and the virtual velocity eta.
         Eigen::VectorXd xc = x(y, i);
         xc.tail<2>() = eta_[i];
-        out[i] = controllers_[i].compute(xc, meas_[i], theta_hat(y, i));
+        out[i] = laws_[i]->compute(xc, meas_[i], theta_hat(y, i));
         u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
       } else {
         const auto xi = x(y, i);
-        out[i] = controllers_[i].compute(xi, meas_[i], theta_hat(y, i));
+        out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
         u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
       }
       if (saturate_u_) saturate(u[i]);
@@ -302,7 +304,7 @@ class ClosedLoop {
   const SimulationSetup& s_;
   std::vector<int> x_off_, th_off_;
   int size_ = 0;
-  std::vector<AdaptiveRendezvousController> controllers_;
+  std::vector<std::shared_ptr<const ControlLaw>> laws_;  ///< one per robot
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
   mutable std::vector<ControllerOutput> scratch_out_;

@@ -8,6 +8,7 @@
 #include <Eigen/Dense>
 
 #include "rendezvous/control/adaptive_rendezvous_controller.hpp"
+#include "rendezvous/control/control_law.hpp"
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/model/robot_model.hpp"
 #include "rendezvous/sim/realism.hpp"
@@ -23,6 +24,9 @@ struct RobotSetup {
   ControllerGains gains;
   Eigen::VectorXd initial_state;      ///< physical state x_i(t0)
   Eigen::VectorXd initial_theta_hat;  ///< theta_hat_i(t0), arbitrary (Section III-A)
+  /// Robot i's control law; null: the adaptive law (4)-(5), AdaptiveLaw(model, gains,
+  /// isolated). Only the reference Simulator runs a law set here.
+  std::shared_ptr<const ControlLaw> law;
 };
 
 enum class IntegratorKind {
