@@ -14,6 +14,11 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   # figures, animation, report test, benchmark peers
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
+  # the rendezvous Python module (docs/python.md) and its tests; pandas and tqdm
+  # give Result.to_pandas() and the progress bars; nbclient and ipykernel run the
+  # example notebook in the tests
+  pybind11-dev python3-dev python3-pytest python3-pandas python3-tqdm
+  python3-nbclient python3-nbformat python3-ipykernel
   # network namespaces, netem, and its netfilter stand-in (iptables statistic match
   # for loss, a netfilter queue for delay) for the fleet fault tests
   iproute2 kmod iptables libnetfilter-queue-dev
@@ -25,5 +30,13 @@ export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update
 $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
 
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRENDEZVOUS_BUILD_PYTHON=ON
 cmake --build build -j"$(nproc)"
+
+# `import rendezvous` for Debian's /usr/bin/python3 (and so for Jupyter kernels)
+# with no PYTHONPATH: build/python/rendezvous.pth names this build's module folder
+# and python/ (docs/python.md). A .pth rather than a copy, so that a rebuild is
+# what the next interpreter imports.
+site="$(/usr/bin/python3 -c 'import sysconfig; print(sysconfig.get_path("platlib"))')"
+$SUDO mkdir -p "$site"
+$SUDO install -m 644 build/python/rendezvous.pth "$site/rendezvous.pth"

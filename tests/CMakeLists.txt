@@ -37,6 +37,7 @@ if(TARGET rendezvous_cli)
   add_subdirectory(apps)
 endif()
 add_subdirectory(plots)
+add_subdirectory(python)
 
 # The lane kernel's x86-64-v3 and AVX-512 objects may define nothing shared but their
 # entry points: a shared inline function compiled there could be the copy the linker
