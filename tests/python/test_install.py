@@ -50,7 +50,10 @@ def test_stub_declares_every_public_name_with_its_signature():
 
     def params(fn):
         a = fn.args
-        return [x.arg for x in a.posonlyargs + a.args + a.kwonlyargs]
+        names = [x.arg for x in a.posonlyargs + a.args]
+        names += [a.vararg.arg] if a.vararg else []
+        names += [x.arg for x in a.kwonlyargs]
+        return names + ([a.kwarg.arg] if a.kwarg else [])
 
     def check(fn_stub, fn_real, where):
         real = [p for p in inspect.signature(fn_real).parameters]

@@ -36,7 +36,9 @@ def test_the_adaptive_law_in_python_matches_the_built_in_law():
     sc = rendezvous.Scenario.from_dict(SMALL)
     ref = rendezvous.run(sc, engine="reference")
     mine = rendezvous.run(sc, law=adaptive_py)
-    assert mine.engine == "reference" and "own control law" in mine.engine_note
+    assert mine.engine == "reference"
+    summary_only = rendezvous.run(sc, law=adaptive_py, record=False)
+    assert summary_only.engine == "reference" and "own control law" in summary_only.engine_note
     assert mine.laws == ["python:adaptive_py"] * 3 and ref.laws == ["adaptive"] * 3
     for name in ("q", "qd", "tau", "theta_hat", "V", "V_dot", "total_distance"):
         np.testing.assert_allclose(getattr(mine, name), getattr(ref, name), rtol=1e-9,
