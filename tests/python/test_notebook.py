@@ -8,10 +8,13 @@ import nbformat
 from conftest import SOURCE_DIR
 
 
-def test_quickstart_notebook_executes():
+def test_quickstart_notebook_executes(monkeypatch):
+    # The kernel inherits this environment (PYTHONPATH = this build tree), but
+    # draws with Jupyter's inline backend, as it would for a user.
+    monkeypatch.delenv("MPLBACKEND", raising=False)
+    monkeypatch.setenv("PYDEVD_DISABLE_FILE_VALIDATION", "1")
     examples = os.path.join(SOURCE_DIR, "examples")
     nb = nbformat.read(os.path.join(examples, "rendezvous_quickstart.ipynb"), as_version=4)
-    # The kernel inherits this environment (PYTHONPATH = this build tree).
     nbclient.NotebookClient(nb, timeout=600, kernel_name="python3",
                             resources={"metadata": {"path": examples}}).execute()
     text = "\n".join(o.get("text", "") for c in nb.cells if c.cell_type == "code"

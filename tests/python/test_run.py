@@ -78,7 +78,8 @@ def test_to_pandas_equals_the_cli_csv(built_in_python):
     _, r, d = built_in_python
     for table, name in (("timeseries", "timeseries.csv"), ("robots", "robots.csv")):
         mine = r.to_pandas(table)
-        theirs = pd.read_csv(d / "cli" / name, keep_default_na=False, na_values=[""])
+        theirs = pd.read_csv(d / "cli" / name, keep_default_na=False, na_values=[""],
+                             float_precision="round_trip")
         assert list(mine.columns) == list(theirs.columns), table
         for c in theirs.columns:
             a, b = mine[c].to_numpy(), theirs[c].to_numpy()
