@@ -92,8 +92,14 @@ class Result:
         """The paper's figures (rendezvous_plot.figures) as a dict name -> matplotlib
         Figure: trajectories, total_distance, linear_velocity, rendezvous_flag,
         lyapunov, theta_hat, control_inputs (or only ``names``)."""
+        import matplotlib
+        backend = matplotlib.get_backend()
         from rendezvous_plot import load_run
         from rendezvous_plot.figures import ALL_FIGURES, build_figures
+        if matplotlib.get_backend() != backend:
+            # rendezvous_plot.figures selects Agg when imported; give a notebook back
+            # its own backend (e.g. inline) for the user's next pyplot figures.
+            matplotlib.use(backend)
         with tempfile.TemporaryDirectory(prefix="rendezvous_plot_") as d:
             run = load_run(self.save(d, timing=False))
         return build_figures(run, tuple(names) if names else ALL_FIGURES)
