@@ -14,11 +14,10 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   # figures, animation, report test, benchmark peers
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
-  # plain pandas.read_csv of fleet run CSVs (tests/deploy/fleet_test.py)
-  python3-pandas
   # the rendezvous Python module (docs/python.md) and its tests; pandas and tqdm
-  # give Result.to_pandas() and the progress bars; nbclient and ipykernel run the
-  # example notebook in the tests
+  # give Result.to_pandas() and the progress bars (pandas also reads the fleet's CSVs
+  # in tests/deploy/fleet_test.py); nbclient and ipykernel run the example notebook
+  # in the tests
   pybind11-dev python3-dev python3-pytest python3-pandas python3-tqdm
   python3-nbclient python3-nbformat python3-ipykernel
   # network namespaces, netem, and its netfilter stand-in (iptables statistic match
