@@ -1,7 +1,10 @@
 # Tests of the DDS deployment (deploy/). Label: deploy.
 find_package(GTest REQUIRED)
 include(GoogleTest)
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# The fleet tests read the run folders with numpy and pandas: Debian's interpreter
+# (python3-numpy, python3-pandas), not whatever python3 comes first on PATH.
+set(RENDEZVOUS_FLEET_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH
+    "Python interpreter with numpy and pandas for the fleet tests")
 
 foreach(name cdr_encoding config cores dds_faults)
   add_executable(deploy_${name}_test ${name}_test.cpp)
@@ -23,7 +26,7 @@ foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_ud
         launcher_sigkill)
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
+           COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
                    --exe $<TARGET_FILE:rendezvous_fleet> --netdelay $<TARGET_FILE:rendezvous_netdelay>
                    --probe $<TARGET_FILE:deploy_discovery_probe> --rendezvous $<TARGET_FILE:rendezvous_cli>
                    --source ${PROJECT_SOURCE_DIR}
