@@ -73,21 +73,14 @@ def check_run_dir(directory):
                               % (directory, name))
 
 
+_KINDS = ((type(None), NULL), (bool, BOOL), (int, INT), (float, NUMBER), (str, STRING),
+          (list, LIST), (dict, OBJECT))  # bool before int: True is an int in Python
+
+
 def kind_of(v):
-    if v is None:
-        return NULL
-    if isinstance(v, bool):
-        return BOOL
-    if isinstance(v, int):
-        return INT
-    if isinstance(v, float):
-        return NUMBER
-    if isinstance(v, str):
-        return STRING
-    if isinstance(v, list):
-        return LIST
-    if isinstance(v, dict):
-        return OBJECT
+    for t, kind in _KINDS:
+        if isinstance(v, t):
+            return kind
     return type(v).__name__
 
 
