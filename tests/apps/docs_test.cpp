@@ -27,6 +27,20 @@ std::set<std::string> long_flags(const std::string& text) {
   return out;
 }
 
+/// The options of a command's --help: the first column of its option lines
+/// ("  -q,--quiet    No progress ..."), not the words of the descriptions.
+std::set<std::string> help_flags(const std::string& help) {
+  std::set<std::string> out;
+  std::istringstream in(help);
+  for (std::string line; std::getline(in, line);) {
+    const std::size_t start = line.find_first_not_of(' ');
+    if (start == std::string::npos || line[start] != '-') continue;
+    const std::string names = line.substr(start, line.find("  ", start) - start);
+    for (const std::string& f : long_flags(names)) out.insert(f);
+  }
+  return out;
+}
+
 /// The synopsis line of docs/cli.md for `rendezvous <command>`.
 std::string usage_line(const std::string& command) {
   std::istringstream doc(read(fs::path(RENDEZVOUS_SOURCE_DIR) / "docs/cli.md"));
@@ -41,13 +55,13 @@ TEST_F(CliTest, DocsCliUsageLinesListTheOptionsOfEachCommand) {
     const std::string usage = usage_line(command);
     ASSERT_FALSE(usage.empty()) << "docs/cli.md has no usage line for " << command;
     std::set<std::string> documented = long_flags(usage);
-    std::set<std::string> accepted = long_flags(run({command, "--help"}).out);
+    std::set<std::string> accepted = help_flags(run({command, "--help"}).out);
     accepted.erase("--help");
     EXPECT_EQ(documented, accepted) << "docs/cli.md: " << usage;
   }
   // plot's options are the plotting package's (docs/figures.md); what the usage
   // line lists must at least exist.
-  const std::set<std::string> plot = long_flags(run({"plot", "--help"}).out);
+  const std::set<std::string> plot = help_flags(run({"plot", "--help"}).out);
   for (const std::string& f : long_flags(usage_line("plot"))) {
     EXPECT_TRUE(plot.count(f)) << "docs/cli.md lists plot " << f << ", which plot rejects";
   }
