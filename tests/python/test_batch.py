@@ -76,9 +76,9 @@ def test_gil_is_released_during_run_batch(seeds):
     n = _count_while(worker)
     elapsed = time.perf_counter() - t0
     assert elapsed > 0.05, "batch too short to judge"
-    # Measured here: millions per second; with the GIL held, only the iterations
-    # before the batch starts and after it ends.
-    assert n / elapsed > 1e4, "%d Python iterations in %.2f s" % (n, elapsed)
+    # Measured on the loaded 2-core machine: 1.8e5-2.4e5 iterations/s; with the
+    # GIL held in run_batch (mutation), 7.8e3/s.
+    assert n / elapsed > 5e4, "%d Python iterations in %.2f s" % (n, elapsed)
 
 
 def test_two_threads_run_batches_in_parallel(seeds):
