@@ -181,41 +181,54 @@ SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k
   // and the projection does not lengthen distances), so the result is exact,
   // including the tie order. O(n k) for points of bounded density.
   const int gd = static_cast<int>(std::min<Eigen::Index>(positions.rows(), 3));
+  // Exact only while squared distances are finite: the largest one is at most the
+  // sum over every coordinate of its span squared.
+  double span_sq = 0.0;
+  for (Eigen::Index d = 0; d < positions.rows(); ++d) {
+    const double span = positions.row(d).maxCoeff() - positions.row(d).minCoeff();
+    span_sq += span * span;
+    require(std::isfinite(span_sq), "k_nearest: positions span ", span, " in coordinate ", d,
+            ", so squared distances overflow (spans up to about 1e150 are supported)");
+  }
   std::array<double, 3> lo{0, 0, 0}, extent{0, 0, 0};
   for (int d = 0; d < gd; ++d) {
     lo[d] = positions.row(d).minCoeff();
     extent[d] = positions.row(d).maxCoeff() - lo[d];
-    require(std::isfinite(extent[d]), "k_nearest: positions span too large a range");
   }
   const double per_cell = std::max(2.0, k / 2.0);
   double side = 0.0;
   std::array<bool, 3> active{false, false, false};
   for (int d = 0; d < gd; ++d) active[d] = extent[d] > 0.0;
   for (int pass = 0; pass < 3; ++pass) {  // dimensions thinner than a cell do not count
-    double volume = 1.0;
+    double log_volume = 0.0;  // in logs: a product of three spans near 1e150 overflows
     int dims = 0;
     for (int d = 0; d < gd; ++d)
       if (active[d]) {
-        volume *= extent[d];
+        log_volume += std::log(extent[d]);
         ++dims;
       }
-    side = dims == 0 ? 1.0 : std::pow(volume * per_cell / n, 1.0 / dims);
+    side = dims == 0 ? 1.0 : std::exp((log_volume + std::log(per_cell / n)) / dims);
     for (int d = 0; d < gd; ++d) active[d] = active[d] && extent[d] >= side;
   }
   if (!(side > 0.0) || !std::isfinite(side)) side = 1.0;
+  // Cell counts and coordinates are computed in double and clamped before the
+  // conversion, which is undefined for values beyond int64.
+  constexpr double kMaxCellsPerDim = 1 << 20;
+  const auto cell_index = [](double x, double max_index) {
+    return static_cast<std::int64_t>(std::clamp(x, 0.0, max_index));
+  };
   std::array<std::int64_t, 3> cells{1, 1, 1};
   auto count_cells = [&] {
-    std::int64_t total = 1;
+    std::int64_t total = 1;  // at most 2^60
     for (int d = 0; d < gd; ++d) {
-      cells[d] = std::min<std::int64_t>(static_cast<std::int64_t>(extent[d] / side) + 1, 1 << 20);
+      cells[d] = cell_index(extent[d] / side, kMaxCellsPerDim - 1) + 1;
       total *= cells[d];
     }
     return total;
   };
   while (count_cells() > 4 * static_cast<std::int64_t>(n) + 64) side *= 2.0;
   auto cell_coord = [&](int p, int d) {
-    return std::min<std::int64_t>(cells[d] - 1,
-                                  static_cast<std::int64_t>((positions(d, p) - lo[d]) / side));
+    return cell_index((positions(d, p) - lo[d]) / side, static_cast<double>(cells[d] - 1));
   };
   auto flat = [&](std::int64_t c0, std::int64_t c1, std::int64_t c2) {
     return static_cast<std::size_t>(c0 + cells[0] * (c1 + cells[1] * c2));

@@ -264,6 +264,34 @@ TEST(Generators, KNearestThrowsWhenDisconnectedUnlessAllowed) {
   EXPECT_TRUE(k_nearest(p, 3).is_connected());
 }
 
+TEST(Generators, KNearestIsExactForHugeSpans) {
+  // Spans near 1e150 in three coordinates: the cell volume (1e450) and the cell
+  // counts overflowed before (signed overflow converting to int64), while every
+  // squared distance still fits a double.
+  Eigen::MatrixXd p = random_points(3, 40, 11);
+  p.row(0) *= 1e150;
+  p.row(1) *= 3e149;
+  p.row(2) *= 1e-300;
+  for (int k : {1, 2, 5}) {
+    EXPECT_EQ(sorted_pairs(k_nearest(p, k, 1.0, kAllowDisconnected)), brute_k_nearest(p, k))
+        << "k = " << k;
+  }
+  // One far point on an otherwise unit-scale team (the mutated scenarios' 1e308 case,
+  // scaled so squared distances stay finite).
+  Eigen::MatrixXd q = random_points(3, 5, 12, 3.0);
+  q(0, 2) = -1e150;
+  EXPECT_EQ(sorted_pairs(k_nearest(q, 2, 1.0, kAllowDisconnected)), brute_k_nearest(q, 2));
+}
+
+TEST(Generators, KNearestRefusesSpansWhoseSquaresOverflow) {
+  Eigen::MatrixXd p(2, 3);
+  p << -1e308, 0, 1,
+       0, 10, 0;
+  expect_invalid([&] { (void)k_nearest(p, 1, 1.0, kAllowDisconnected); },
+                 "k_nearest: positions span 1e+308 in coordinate 0, so squared distances "
+                 "overflow (spans up to about 1e150 are supported)");
+}
+
 TEST(Generators, KNearestRejectsBadArguments) {
   const Eigen::MatrixXd p = random_points(2, 5, 3);
   expect_invalid([&] { (void)k_nearest(p, 0); },
