@@ -3,6 +3,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "commands.hpp"
 #include "rendezvous/error.hpp"
+#include "rendezvous/io/printable.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 
@@ -26,7 +28,8 @@ void print_error(const std::string& message) {
     if (c == '\n' || c == '\r') c = ' ';
   }
   std::fflush(stdout);
-  std::cerr << "rendezvous: error: " << line << std::endl;
+  // Escaped and capped: an echoed value may be megabytes or raw binary.
+  std::cerr << "rendezvous: error: " << rendezvous::printable(line, 2000) << std::endl;
 }
 
 namespace {
@@ -89,6 +92,10 @@ int main(int argc, char** argv) {
   } catch (const rendezvous::InvalidArgument& e) {  // includes ScenarioError
     print_error(e.what());
     return kExitInvalidInput;
+  } catch (const std::bad_alloc&) {
+    print_error("out of memory (a scenario whose limits were raised may ask for more than this "
+                "machine has; see limits in docs/scenario-format.md)");
+    return kExitInternal;
   } catch (const std::exception& e) {
     print_error(std::string("internal error: ") + e.what());
     return kExitInternal;

@@ -1,6 +1,7 @@
 #include "rendezvous/io/scenario.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cerrno>
 #include <charconv>
@@ -15,8 +16,10 @@
 #include <set>
 #include <sstream>
 #include <system_error>
+#include <unordered_map>
 
 #include "number_format.hpp"
+#include "rendezvous/io/printable.hpp"
 #include "rendezvous/graph/generators.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
@@ -32,8 +35,12 @@ using io_detail::format_double;
 // ---------------------------------------------------------------------------
 
 [[noreturn]] void fail(const std::string& path, const std::string& reason) {
-  throw ScenarioError(path.empty() ? reason : path + ": " + reason);
+  // Values are quoted short by quoted(); the cap here bounds a long key path.
+  throw ScenarioError(printable(path.empty() ? reason : path + ": " + reason, 1000));
 }
+
+/// A user value in a message: quoted, escaped and cut to 80 bytes (printable()).
+std::string quoted(const std::string& value) { return "'" + printable(value) + "'"; }
 
 std::string child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
@@ -56,7 +63,7 @@ std::string join(const std::vector<std::string>& words) {
 std::string kind(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Null: return "null";
-    case YAML::NodeType::Scalar: return "'" + n.Scalar() + "'";
+    case YAML::NodeType::Scalar: return quoted(n.Scalar());
     case YAML::NodeType::Sequence: return "a list";
     case YAML::NodeType::Map: return "a map";
     case YAML::NodeType::Undefined: break;
@@ -65,6 +72,34 @@ std::string kind(const YAML::Node& n) {
 }
 
 bool present(const YAML::Node& n) { return n.IsDefined() && !n.IsNull(); }
+
+// ---------------------------------------------------------------------------
+// Limits on the work a scenario asks for (ScenarioLimits)
+// ---------------------------------------------------------------------------
+
+/// A count for a message: a whole number below 1e15, else three digits.
+std::string amount(double v) {
+  if (!std::isfinite(v)) return "more than 1.8e308";
+  char buf[48];
+  if (v < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.0f", std::ceil(v));
+  } else {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  }
+  return buf;
+}
+
+/// Largest team.count, whatever limits.robots says (robot indices are int).
+constexpr long long kMaxRobots = 10'000'000;
+
+/// Refuses `implied` above limits.<key>, naming what implies it and the override.
+void check_limit(const std::string& path, const std::string& what, double implied,
+                 const std::string& noun, const char* key, double limit) {
+  if (implied <= limit) return;
+  fail(path, what + " implies " + amount(implied) + " " + noun + ", above limits." + key + " = " +
+                 amount(limit) + "; raise limits." + key +
+                 " (docs/scenario-format.md) if you mean it");
+}
 
 // ---------------------------------------------------------------------------
 // Scalars
@@ -92,7 +127,7 @@ std::optional<Int> parse_integer(std::string s) {
 double read_double(const YAML::Node& n, const std::string& path) {
   if (!n.IsScalar()) fail(path, "expected a number, got " + kind(n));
   const std::optional<double> v = parse_double(n.Scalar());
-  if (!v) fail(path, "expected a number, got '" + n.Scalar() + "'");
+  if (!v) fail(path, "expected a number, got " + quoted(n.Scalar()));
   if (!std::isfinite(*v)) fail(path, "must be finite, got " + n.Scalar());
   return *v;
 }
@@ -100,14 +135,14 @@ double read_double(const YAML::Node& n, const std::string& path) {
 long long read_int(const YAML::Node& n, const std::string& path) {
   if (!n.IsScalar()) fail(path, "expected an integer, got " + kind(n));
   const std::optional<long long> v = parse_integer<long long>(n.Scalar());
-  if (!v) fail(path, "expected an integer, got '" + n.Scalar() + "'");
+  if (!v) fail(path, "expected an integer, got " + quoted(n.Scalar()));
   return *v;
 }
 
 std::uint64_t read_uint64(const YAML::Node& n, const std::string& path) {
   if (!n.IsScalar()) fail(path, "expected a non-negative integer, got " + kind(n));
   const std::optional<std::uint64_t> v = parse_integer<std::uint64_t>(n.Scalar());
-  if (!v) fail(path, "expected a non-negative integer below 2^64, got '" + n.Scalar() + "'");
+  if (!v) fail(path, "expected a non-negative integer below 2^64, got " + quoted(n.Scalar()));
   return *v;
 }
 
@@ -131,7 +166,7 @@ std::size_t read_enum(const YAML::Node& n, const std::string& path,
   if (!n.IsScalar()) fail(path, "expected one of: " + join(options) + "; got " + kind(n));
   const auto it = std::find(options.begin(), options.end(), n.Scalar());
   if (it == options.end()) {
-    fail(path, "unknown " + noun + " '" + n.Scalar() + "' (expected one of: " + join(options) + ")");
+    fail(path, "unknown " + noun + " " + quoted(n.Scalar()) + " (expected one of: " + join(options) + ")");
   }
   return static_cast<std::size_t>(it - options.begin());
 }
@@ -175,7 +210,7 @@ class MapReader {
       if (!it->first.IsScalar()) fail(path_, "map keys must be words, got " + kind(it->first));
       const std::string key = it->first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
-        fail(child(path_, key), "unknown key" + (context.empty() ? "" : " " + context) +
+        fail(child(path_, printable(key, 40)), "unknown key" + (context.empty() ? "" : " " + context) +
                                     " (expected one of: " + join(allowed) + ")");
       }
       if (!seen.insert(key).second) fail(child(path_, key), "duplicate key");
@@ -254,10 +289,10 @@ void check_name(const std::string& name, const std::string& path) {
     const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                     c == '_' || c == '-' || c == '.';
     if (!ok) {
-      fail(path, "may contain only letters, digits, '_', '-' and '.', got '" + name + "'");
+      fail(path, "may contain only letters, digits, '_', '-' and '.', got " + quoted(name));
     }
   }
-  if (name[0] == '.') fail(path, "must not start with '.', got '" + name + "'");
+  if (name[0] == '.') fail(path, "must not start with '.', got " + quoted(name));
 }
 
 std::string stem_of(const std::string& origin) {
@@ -488,6 +523,63 @@ RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, s
   return b;
 }
 
+/// The accepted points of a random draw, hashed into cells of side min_sep on
+/// their first three coordinates, so that a candidate is compared only with the
+/// points of its own and the adjacent cells (any point closer than min_sep is
+/// there: the projection does not lengthen distances). The accept decision is the
+/// same as comparing with every accepted point, in linear time for a bounded
+/// density; min_sep = 0 accepts every point without comparing.
+class SeparationGrid {
+ public:
+  explicit SeparationGrid(double min_sep) : min_sep_(min_sep) {}
+
+  /// Adds q and returns true when it is at least min_sep from every point added.
+  bool try_add(const Eigen::VectorXd& q) {
+    if (!(min_sep_ > 0.0)) return true;
+    const Key home = key(q);
+    const int dims = static_cast<int>(std::min<Eigen::Index>(q.size(), 3));
+    int neighbours = 1;
+    for (int d = 0; d < dims; ++d) neighbours *= 3;
+    for (int code = 0; code < neighbours; ++code) {
+      Key k = home;
+      for (int d = 0, rest = code; d < dims; ++d, rest /= 3) k[d] += rest % 3 - 1;
+      const auto it = cells_.find(k);
+      if (it == cells_.end()) continue;
+      for (const std::size_t p : it->second) {
+        if ((q - points_[p]).norm() < min_sep_) return false;
+      }
+    }
+    cells_[home].push_back(points_.size());
+    points_.push_back(q);
+    return true;
+  }
+
+ private:
+  using Key = std::array<std::int64_t, 3>;
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+      for (const std::int64_t c : k) h = (h ^ static_cast<std::uint64_t>(c)) * 0x100000001b3ULL;
+      return static_cast<std::size_t>(h);
+    }
+  };
+  Key key(const Eigen::VectorXd& q) const {
+    // Clamped before the conversion (undefined beyond int64); clamping is monotone,
+    // so points in adjacent cells stay in adjacent (or the same) cells.
+    constexpr double kMax = 0x1.0p50;
+    Key k{0, 0, 0};
+    for (Eigen::Index d = 0; d < std::min<Eigen::Index>(q.size(), 3); ++d) {
+      k[static_cast<std::size_t>(d)] =
+          static_cast<std::int64_t>(std::clamp(std::floor(q[d] / min_sep_), -kMax, kMax));
+    }
+    return k;
+  }
+
+  double min_sep_;
+  std::vector<Eigen::VectorXd> points_;
+  std::unordered_map<Key, std::vector<std::size_t>, KeyHash> cells_;
+};
+
 std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const std::string& path,
                                                    const ModelBuild& mb, std::size_t count,
                                                    std::uint64_t seed) {
@@ -531,20 +623,16 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
     return a + (b - a) * u;
   };
   std::vector<std::vector<double>> poses;
-  std::vector<Eigen::VectorXd> accepted_q;
+  poses.reserve(count);
+  SeparationGrid accepted(min_sep);
   for (std::size_t i = 0; i < count; ++i) {
     bool placed = false;
     for (long long attempt = 0; attempt < max_attempts && !placed; ++attempt) {
       std::vector<double> pose;
       for (std::size_t k = 0; k < box_dims; ++k) pose.push_back(uniform(lo[k], hi[k]));
       if (mb.is_unicycle) pose.push_back(uniform(heading[0], heading[1]));
-      const Eigen::VectorXd q = m.q(m.rest_state(to_vector(pose)));
-      placed = std::all_of(accepted_q.begin(), accepted_q.end(),
-                           [&](const Eigen::VectorXd& other) { return (q - other).norm() >= min_sep; });
-      if (placed) {
-        poses.push_back(pose);
-        accepted_q.push_back(q);
-      }
+      placed = accepted.try_add(m.q(m.rest_state(to_vector(pose))));
+      if (placed) poses.push_back(pose);
     }
     if (!placed) {
       fail(r.at("min_separation"),
@@ -557,11 +645,16 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
 }
 
 std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& path,
-                                   const ControllerGains& defaults, std::uint64_t seed) {
+                                   const ControllerGains& defaults, std::uint64_t seed,
+                                   const ScenarioLimits& limits) {
   const MapReader r(node, path, {"count", "name_prefix", "model", "initial", "theta_hat", "gains"});
   const long long count = read_int(r.required("count", "number of robots"), r.at("count"));
   if (count < 1) fail(r.at("count"), "must be >= 1, got " + std::to_string(count));
-  if (count > 100000) fail(r.at("count"), "must be <= 100000, got " + std::to_string(count));
+  check_limit(r.at("count"), "a team of " + std::to_string(count) + " robots",
+              static_cast<double>(count), "robots", "robots", limits.robots);
+  if (count > kMaxRobots) {
+    fail(r.at("count"), "must be <= " + std::to_string(kMaxRobots) + ", got " + std::to_string(count));
+  }
   const std::string prefix = r.text("name_prefix", "robot_");
   const ModelBuild mb =
       parse_model(r.required("model", "a map with a type: " + join(kModelTypes)), r.at("model"));
@@ -621,7 +714,7 @@ int read_robot_ref(const YAML::Node& n, const std::string& path,
   for (int i = 0; i < count; ++i) {
     if (robots[static_cast<std::size_t>(i)].setup.name == n.Scalar()) return i;
   }
-  fail(path, "no robot named '" + n.Scalar() + "'");
+  fail(path, "no robot named " + quoted(n.Scalar()));
 }
 
 // ---------------------------------------------------------------------------
@@ -652,7 +745,7 @@ SensingGraph build_graph(const std::string& path, Make make) {
 
 std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const std::string& where,
                                                 const std::vector<RobotBuild>& robots,
-                                                std::uint64_t seed) {
+                                                std::uint64_t seed, const ScenarioLimits& limits) {
   require_map(node, where);
   if (!present(node["type"])) {
     fail(child(where, "type"), "missing (expected one of: " + join(kGraphTypes) + ")");
@@ -672,6 +765,29 @@ std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const st
   const bool allow_disconnected = r.flag("allow_disconnected", false);
   const int n = static_cast<int>(robots.size());
   const SensingGraph::Options lenient{true};
+  {  // the edges it implies, checked before any is made
+    const double nn = n;
+    const double pairs = nn * (nn - 1) / 2;
+    double edges = nn - 1;  // path, star, and the tree of random
+    std::string what = "a " + kGraphTypes[type] + " graph on " + std::to_string(n) + " robots";
+    if (type == 0) edges = nn;
+    if (type == 3) edges = pairs;
+    if (type == 4 && r.has("extra_edge_probability")) {
+      const double p = std::clamp(r.number("extra_edge_probability", 0.0), 0.0, 1.0);
+      edges += p * (pairs - edges);
+      what += " with extra_edge_probability " + format_double(p) + " (expected)";
+    }
+    if (type == 5 && r.has("k")) {
+      const double k = std::max(0.0, read_double(r.get("k"), r.at("k")));
+      edges = std::min(pairs, nn * k);
+      what += " with k = " + format_double(k) + " (at most)";
+    }
+    if (type == 6 && r.get("edges").IsSequence()) {
+      edges = static_cast<double>(r.get("edges").size());
+      what = "a list of " + amount(edges) + " edges";
+    }
+    check_limit(where, what, edges, "edges", "edges", limits.edges);
+  }
 
   const SensingGraph g = build_graph(where, [&]() -> SensingGraph {
     switch (type) {
@@ -804,6 +920,54 @@ void parse_simulation(const YAML::Node& node, SimulationSetup& s) {
     s.stop.rendezvous_hold_s = r.nonnegative("stop_after_rendezvous_s", 0.0);
   }
   s.stop.divergence_bound = r.positive("divergence_bound", s.stop.divergence_bound);
+}
+
+/// limits: {steps, output_rows, robots, edges} (ScenarioLimits).
+ScenarioLimits parse_limits(const YAML::Node& node) {
+  const MapReader r(node, "limits", {"steps", "output_rows", "robots", "edges"});
+  ScenarioLimits l;
+  l.steps = r.positive("steps", l.steps);
+  l.output_rows = r.positive("output_rows", l.output_rows);
+  l.robots = r.positive("robots", l.robots);
+  l.edges = r.positive("edges", l.edges);
+  return l;
+}
+
+/// Refuses a run that implies more integrator steps or output rows than the limits:
+/// every step, output sample, controller tick and sensor sample ends a step, so the
+/// finest of them over the duration is a lower bound on the steps.
+void check_work(const SimulationSetup& s, const ScenarioLimits& limits) {
+  const double T = s.stop.duration;
+  const std::string over = " over " + format_double(T) + " s (simulation.duration)";
+  struct Source {
+    std::string path, what;
+    double steps;
+  };
+  std::vector<Source> sources;
+  if (s.integrator.kind == IntegratorKind::kRk4) {
+    sources.push_back({"integrator.step", "a step of " + format_double(s.integrator.step) + " s" + over,
+                       T / s.integrator.step});
+  } else {
+    sources.push_back({"integrator.max_step",
+                       "a largest step of " + format_double(s.integrator.max_step) + " s" + over,
+                       T / s.integrator.max_step});
+  }
+  const auto rate = [&](const std::string& path, double hz) {
+    sources.push_back({path, format_double(hz) + " Hz" + over, T * hz});
+  };
+  rate("simulation.output_rate_hz", s.output.rate_hz);
+  if (s.controller.mode == ControllerTiming::kSampled) rate("controller.rate_hz", s.controller.rate_hz);
+  if (s.realism.sensing.active() && s.realism.sensing.sample_rate_hz > 0.0) {
+    rate("realism.sensing.sample_rate_hz", s.realism.sensing.sample_rate_hz);
+  }
+  const Source& finest = *std::max_element(
+      sources.begin(), sources.end(), [](const Source& a, const Source& b) { return a.steps < b.steps; });
+  check_limit(finest.path, finest.what, finest.steps, "integrator steps", "steps", limits.steps);
+  const double rows = (std::floor(T * s.output.rate_hz) + 2) * static_cast<double>(s.robots.size());
+  check_limit("simulation.output_rate_hz",
+              format_double(s.output.rate_hz) + " Hz" + over + " for " +
+                  std::to_string(s.robots.size()) + " robots",
+              rows, "rows of robots.csv", "output_rows", limits.output_rows);
 }
 
 const std::vector<std::string> kRateSources = {"exact", "estimated"};
@@ -1043,6 +1207,14 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
   }
   root["events"] = events;
   if (s.realism.active()) root["realism"] = resolve_realism(s.realism);
+  if (!(sc.limits == ScenarioLimits{})) {  // only raised or lowered limits are written
+    YAML::Node lim(YAML::NodeType::Map);
+    lim["steps"] = num(sc.limits.steps);
+    lim["output_rows"] = num(sc.limits.output_rows);
+    lim["robots"] = num(sc.limits.robots);
+    lim["edges"] = num(sc.limits.edges);
+    root["limits"] = lim;
+  }
   return root;
 }
 
@@ -1103,7 +1275,7 @@ std::vector<PathStep> parse_override_path(const std::string& path, const std::st
       const std::string digits = path.substr(pos + 1, close - pos - 1);
       const auto idx = parse_integer<std::size_t>(digits);
       if (!idx || digits.empty() || digits[0] == '+') {
-        fail(where, "list index must be a non-negative integer, got '" + digits + "'");
+        fail(where, "list index must be a non-negative integer, got " + quoted(digits));
       }
       steps.push_back({"", *idx});
       pos = close + 1;
@@ -1130,7 +1302,7 @@ void apply_override(YAML::Node& root, const std::string& text) {
   try {
     value = YAML::Load(text.substr(eq + 1));
   } catch (const YAML::Exception& e) {
-    fail(where, "malformed value '" + text.substr(eq + 1) + "': " + e.msg);
+    fail(where, "malformed value " + quoted(text.substr(eq + 1)) + ": " + e.msg);
   }
   const std::vector<PathStep> steps = parse_override_path(path, where);
 
@@ -1206,7 +1378,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
   const MapReader root(tree, "",
                        {"name", "description", "seed", "team", "robots", "graph", "controller",
-                        "sensing", "integrator", "simulation", "events", "realism",
+                        "sensing", "integrator", "simulation", "events", "realism", "limits",
                         "sweep"});  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
   Scenario sc;
   sc.name = root.text("name", stem_of(origin));
@@ -1215,6 +1387,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   sc.seed = root.has("seed") ? read_uint64(root.get("seed"), "seed") : 0;
 
   SimulationSetup& s = sc.setup;
+  sc.limits = parse_limits(section(root, "limits"));
   ControllerGains gains;
   parse_controller(section(root, "controller"), s, gains);
 
@@ -1223,12 +1396,14 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
     fail("robots", "give either team (a generated team) or robots (an explicit list), not both");
   }
   if (root.has("team")) {
-    robots = parse_team(root.get("team"), "team", gains, sc.seed);
+    robots = parse_team(root.get("team"), "team", gains, sc.seed, sc.limits);
   } else if (root.has("robots")) {
     const YAML::Node list = root.get("robots");
     if (!list.IsSequence() || list.size() == 0) {
       fail("robots", "expected a non-empty list of robots, got " + kind(list));
     }
+    check_limit("robots", "a list of " + std::to_string(list.size()) + " robots",
+                static_cast<double>(list.size()), "robots", "robots", sc.limits.robots);
     for (std::size_t i = 0; i < list.size(); ++i) {
       robots.push_back(parse_listed_robot(list[i], item("robots", i), i, gains));
     }
@@ -1252,7 +1427,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   }
 
   s.graph = parse_graph(root.required("graph", "a map with type: " + join(kGraphTypes)), "graph",
-                        robots, sc.seed);
+                        robots, sc.seed, sc.limits);
   parse_sensing(section(root, "sensing"), s);
   parse_integrator(section(root, "integrator"), s);
   parse_simulation(section(root, "simulation"), s);
@@ -1260,6 +1435,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   if (root.has("events")) parse_events(root.get("events"), s, robots);
   if (root.has("realism")) parse_realism(root.get("realism"), s);
   s.realism.seed = sc.seed;  // noise, bias and dropout streams
+  check_work(s, sc.limits);
 
   try {
     s.validate();
@@ -1270,18 +1446,30 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   return sc;
 }
 
+YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(text);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(printable(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
+                                      std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg,
+                                  1000));
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError(printable(origin + ": malformed YAML: " + e.msg, 1000));
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark at = documents[1].Mark();
+    const std::string where =
+        at.is_null() ? origin : origin + ":" + std::to_string(at.line + 1) + ":" + std::to_string(at.column + 1);
+    fail(where, "a second YAML document (a scenario file holds one; remove the '---' "
+                "separator or split the file)");
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
 Scenario parse_scenario_text(const std::string& text, const std::vector<std::string>& overrides,
                              const std::string& origin) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
-                        std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg);
-  } catch (const YAML::Exception& e) {
-    throw ScenarioError(origin + ": malformed YAML: " + e.msg);
-  }
-  return parse_scenario(root, overrides, origin);
+  return parse_scenario(load_scenario_yaml(text, origin), overrides, origin);
 }
 
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides) {

@@ -508,6 +508,128 @@ TEST(ScenarioShipped, EveryScenarioParses) {
   }
 }
 
+// ---------------------------------------------------------------------------
+// Limits on the work a scenario asks for (docs/scenario-format.md, limits)
+// ---------------------------------------------------------------------------
+
+TEST(ScenarioLimits, RefuseStepsSamplesRobotsAndEdgesWithTheNumberImplied) {
+  const std::string raise = " (docs/scenario-format.md) if you mean it";
+  EXPECT_EQ(error_of(kBase, {"integrator.step=5e-324"}),
+            "integrator.step: a step of 5e-324 s over 60 s (simulation.duration) implies more "
+            "than 1.8e308 integrator steps, above limits.steps = 100000000; raise limits.steps" +
+                raise);
+  EXPECT_EQ(error_of(kBase, {"simulation.duration=1e308"}),
+            "integrator.step: a step of 0.001 s over 1e+308 s (simulation.duration) implies "
+            "more than 1.8e308 integrator steps, above limits.steps = 100000000; raise "
+            "limits.steps" + raise);
+  EXPECT_EQ(error_of(kBase, {"controller.timing=sampled", "controller.rate_hz=1e308"}),
+            "controller.rate_hz: 1e+308 Hz over 60 s (simulation.duration) implies more than "
+            "1.8e308 integrator steps, above limits.steps = 100000000; raise limits.steps" + raise);
+  EXPECT_EQ(error_of(kBase, {"integrator={type: dopri5, min_step: 5e-324, max_step: 5e-324}"}),
+            "integrator.max_step: a largest step of 5e-324 s over 60 s (simulation.duration) "
+            "implies more than 1.8e308 integrator steps, above limits.steps = 100000000; raise "
+            "limits.steps" + raise);
+  EXPECT_EQ(error_of(kBase, {"simulation.output_rate_hz=1e9"}),
+            "simulation.output_rate_hz: 1000000000 Hz over 60 s (simulation.duration) implies "
+            "60000000000 integrator steps, above limits.steps = 100000000; raise limits.steps" +
+                raise);
+  EXPECT_EQ(error_of(kBase, {"simulation.output_rate_hz=1e5", "limits.steps=1e12"}),
+            "simulation.output_rate_hz: 100000 Hz over 60 s (simulation.duration) for 3 robots "
+            "implies 18000006 rows of robots.csv, above limits.output_rows = 5000000; raise "
+            "limits.output_rows" + raise);
+  EXPECT_EQ(error_of(kTeam, {"team.count=100000", "graph.type=path"}),
+            "team.count: a team of 100000 robots implies 100000 robots, above limits.robots = "
+            "10000; raise limits.robots" + raise);
+  EXPECT_EQ(error_of(kTeam, {"team.count=30000", "graph.type=complete", "limits.robots=1e5",
+                             "team.initial.random.min_separation=0"}),
+            "graph: a complete graph on 30000 robots implies 449985000 edges, above limits.edges "
+            "= 1000000; raise limits.edges" + raise);
+  EXPECT_EQ(error_of(kBase, {"limits.robots=2"}),
+            "robots: a list of 3 robots implies 3 robots, above limits.robots = 2; raise "
+            "limits.robots" + raise);
+  EXPECT_EQ(error_of(kBase, {"limits.stepz=1"}),
+            "limits.stepz: unknown key (expected one of: steps, output_rows, robots, edges)");
+}
+
+TEST(ScenarioLimits, ARaisedLimitIsTheOverrideAndSurvivesTheResolvedScenario) {
+  const Scenario sc = parse(kBase, {"simulation.output_rate_hz=1e9", "simulation.duration=0.5",
+                                    "limits.steps=1e9", "limits.output_rows=2e9"});
+  EXPECT_EQ(sc.limits.steps, 1e9);
+  const Scenario again = parse_scenario_text(emit_resolved(sc), {}, "again.yaml");
+  EXPECT_EQ(again.limits, sc.limits);
+  EXPECT_EQ(emit_resolved(again), emit_resolved(sc));
+  // Default limits are not written.
+  EXPECT_EQ(emit_resolved(parse(kBase)).find("limits"), std::string::npos);
+}
+
+TEST(ScenarioLimits, ALargeTeamWithoutSeparationIsDrawnWithoutComparisons) {
+  // 10^5 robots (limits raised) on a path: the draw is linear; before, it compared
+  // every robot with every accepted one (105 s for validate).
+  const Scenario sc = parse(R"(
+team:
+  count: 100000
+  model: {type: point_mass}
+  initial: {random: {min: [0, 0], max: [100, 100]}}
+graph: {type: path}
+limits: {robots: 100000, output_rows: 1e12}
+)");
+  EXPECT_EQ(sc.setup.robots.size(), 100000u);
+}
+
+TEST(Scenario, TeamDrawWithSeparationMatchesTheDocumentedAlgorithm) {
+  // A dense 3-D team: many rejections, so the grid's decision is compared with the
+  // documented one (each candidate against every robot accepted before).
+  const Scenario sc = parse(R"(
+seed: 3
+team:
+  count: 150
+  model: {type: point_mass, dim: 3}
+  initial: {random: {min: [0, 0, 0], max: [5, 5, 5], min_separation: 0.6}}
+graph: {type: knn, k: 3, allow_disconnected: true}
+)");
+  std::mt19937_64 rng(3);
+  const auto u = [&rng](double lo, double hi) {
+    return lo + (hi - lo) * (static_cast<double>(rng() >> 11) * 0x1.0p-53);
+  };
+  std::vector<Eigen::Vector3d> accepted;
+  while (accepted.size() < 150) {
+    Eigen::Vector3d q;
+    for (int k = 0; k < 3; ++k) q[k] = u(0.0, 5.0);
+    bool ok = true;
+    for (const Eigen::Vector3d& o : accepted) ok = ok && (q - o).norm() >= 0.6;
+    if (ok) accepted.push_back(q);
+  }
+  for (std::size_t i = 0; i < accepted.size(); ++i) {
+    EXPECT_EQ(sc.setup.robots[i].initial_state.head(3), accepted[i]) << "robot " << i;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Messages: echoed values are capped and escaped; one document per file
+// ---------------------------------------------------------------------------
+
+TEST(ScenarioErrors, EchoedValuesAreCappedAndEscaped) {
+  const std::string big(1 << 20, '7');
+  const std::string e = error_of(kBase, {"controller.k_c=x" + big});
+  EXPECT_EQ(e, "controller.k_c: expected a number, got 'x" + std::string(79, '7') +
+                   "...(1048497 more bytes)'");
+  EXPECT_EQ(error_of(kBase, {"graph.type=\"ri\\0ng\\x7f\""}),
+            "graph.type: unknown graph type 'ri\\x00ng\\x7F' (expected one of: ring, path, "
+            "star, complete, random, knn, edges)");
+  EXPECT_EQ(error_of("name: x\nrobots: []\ngraph: {type: ring}\n\xff: 1\n").find('\xff'),
+            std::string::npos);
+  const std::string key_error = error_of(kBase, {"controller." + big + "=1"});
+  EXPECT_LT(key_error.size(), 1100u);
+  EXPECT_NE(key_error.find("more bytes"), std::string::npos) << key_error.substr(0, 200);
+}
+
+TEST(ScenarioErrors, ASecondYamlDocumentIsAnError) {
+  EXPECT_EQ(error_of(kBase + "---\nname: other\n"),
+            "scenario.yaml:9:1: a second YAML document (a scenario file holds one; remove the "
+            "'---' separator or split the file)");
+  EXPECT_NO_THROW(parse("---\n" + kBase));  // a document start marker alone is fine
+}
+
 TEST(ScenarioShipped, ExperimentsUseThePapersSettings) {
   for (const char* name : {"experiment1", "experiment2"}) {
     SCOPED_TRACE(name);

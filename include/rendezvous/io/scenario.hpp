@@ -20,12 +20,24 @@ class ScenarioError : public InvalidArgument {
   explicit ScenarioError(const std::string& what) : InvalidArgument(what) {}
 };
 
+/// Bounds on the work a scenario may ask for (the scenario's `limits:` section,
+/// docs/scenario-format.md). Validation refuses a scenario that implies more, naming
+/// the number it implies and the limit; raising a limit is the override.
+struct ScenarioLimits {
+  double steps = 1e8;        ///< integrator steps, at least duration / the finest step or period
+  double output_rows = 5e6;  ///< rows of robots.csv: output samples x robots
+  double robots = 1e4;       ///< robots in the team
+  double edges = 1e6;        ///< edges of the sensing graph
+  bool operator==(const ScenarioLimits&) const = default;
+};
+
 /// A parsed and validated scenario (format: docs/scenario-format.md).
 struct Scenario {
   std::string name;         ///< names the default output directory out/<name>
   std::string description;
   std::uint64_t seed = 0;   ///< drives every random draw (initial poses, random graphs)
   SimulationSetup setup;    ///< ready for Simulator; setup.validate() has passed
+  ScenarioLimits limits;    ///< the bounds it was checked against
   /// The resolved scenario: every default and every random draw written out
   /// (explicit robots with full model parameters and initial_state, the graph as
   /// an edge list). Parsing it again gives the same setup, bit for bit.
@@ -39,6 +51,11 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
 Scenario parse_scenario_text(const std::string& text,
                              const std::vector<std::string>& overrides = {},
                              const std::string& origin = "<string>");
+
+/// The YAML tree of a scenario file's text, which must hold one document (a second
+/// one is an error, not ignored). Throws ScenarioError:
+/// "<origin>:<line>:<col>: malformed YAML: ..." or "...: a second YAML document ...".
+YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin);
 
 /// Validates an already-loaded YAML tree (the tree itself is not modified).
 /// `origin` names the source in messages and, when it is a file name, gives the
