@@ -428,6 +428,9 @@ class Run {
   RunResult result_;
   std::vector<double> dist_;
   std::vector<char> merged_;
+  /// Time of each edge's last mode switch: a switch is located only when the edge
+  /// has not switched within the last integrator.step (see the step loop).
+  std::vector<double> last_switch_;
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
   double last_V_ = kInf;
@@ -554,6 +557,7 @@ RunResult Run::execute() {
     }
   }
   merged_.assign(loop_.num_edges(), 0);
+  last_switch_.assign(loop_.num_edges(), -kInf);
 
   Eigen::VectorXd y = loop_.initial_state();
   Eigen::VectorXd y_new(y.size());
@@ -570,6 +574,12 @@ RunResult Run::execute() {
   double last_event_time = -1.0;
 
   const OdeRhs f = [&](double, const Eigen::VectorXd& yy, Eigen::VectorXd& dy) {
+    // A stage state that overflowed: NaN, so that check_divergence() ends the run
+    // as diverged instead of the models refusing the non-finite input.
+    if (!yy.allFinite()) {
+      dy.setConstant(yy.size(), std::numeric_limits<double>::quiet_NaN());
+      return;
+    }
     loop_.rhs(yy, modes, held(), dy);
   };
 
@@ -629,6 +639,16 @@ RunResult Run::execute() {
   };
   long next_sense = 1;
 
+  // A value that overflows inside the law or a model (a finite state, a non-finite
+  // force) makes a component refuse it with InvalidArgument: the setup was
+  // validated, so that is this run diverging. It ends as kDiverged with its outputs
+  // up to the last finite state, like check_divergence().
+  const auto diverged_inside = [&](const InvalidArgument& e) {
+    std::ostringstream os;
+    os << "a value became non-finite at t = " << t << " s (" << e.what() << ")";
+    finish_early(RunStatus::kDiverged, -1, t, os.str());
+  };
+  try {
   apply_events();
   if (pipeline_) sense_sample(0.0, y, modes);
   if (sampled()) do_tick();
@@ -651,6 +671,7 @@ RunResult Run::execute() {
   double segment_start = 0.0;  // last boundary reached
   long segment_steps = 0;      // fixed steps taken since it
   const bool adaptive = s_.integrator.kind == IntegratorKind::kDormandPrince54;
+  double chatter_until = -kInf;  // an edge switched twice within integrator.step
   double progress_next = 0.0;
 
   while (sum.status == RunStatus::kOk && t < T) {
@@ -661,6 +682,8 @@ RunResult Run::execute() {
     if (pipeline_) boundary = std::min(boundary, static_cast<double>(next_sense) * sense_period_);
 
     double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
+    // While an edge chatters, adaptive steps are at most integrator.step (below).
+    if (adaptive && t < chatter_until) step = std::min(step, s_.integrator.step);
     bool to_boundary = false;
     if (t + step >= boundary - 1e-12 * std::max(1.0, std::abs(boundary))) {
       step = boundary - t;
@@ -709,13 +732,21 @@ RunResult Run::execute() {
       // crossing (secant location) so the switch is not stepped over blindly.
       const std::vector<char> merged_before = merged_;
       modes_for(y_new, new_modes);
+      //
+      // An edge that switched less than integrator.step ago is chattering: the law
+      // pushes its distance back across delta at once (sliding along |q_i - q_j| =
+      // delta), and locating every crossing shrinks the steps geometrically towards
+      // min_step (scenarios/arms.yaml with dopri5: 1.26 million steps to t = 1 s).
+      // Such a switch is not located; it happens at the step's end as with RK4, and
+      // for integrator.step after it steps are at most integrator.step long, so the
+      // sliding is resolved as RK4 at that step resolves it (docs/simulator.md).
       if (adaptive && new_modes != modes && step > s_.integrator.min_step * 2) {
         std::vector<double> d_end = dist_;
         loop_.edge_distances(y, dist_);
         double frac = 1.0;
         const double thr = ideal() ? s_.sensing.coincidence_radius : delta();
         for (std::size_t e = 0; e < modes.size(); ++e) {
-          if (new_modes[e] == modes[e]) continue;
+          if (new_modes[e] == modes[e] || t - last_switch_[e] < s_.integrator.step) continue;
           const double d0 = dist_[e] - thr, d1 = d_end[e] - thr;
           if (d0 != d1) frac = std::min(frac, std::clamp(d0 / (d0 - d1), 0.0, 1.0));
         }
@@ -740,6 +771,9 @@ RunResult Run::execute() {
       if (new_modes != modes) {
         for (std::size_t e = 0; e < modes.size(); ++e) {
           sum.edge_switches += new_modes[e] != modes[e];
+          if (new_modes[e] == modes[e]) continue;
+          if (t - last_switch_[e] < s_.integrator.step) chatter_until = t_new + s_.integrator.step;
+          last_switch_[e] = t_new;
           if (modes[e] && !new_modes[e] && !sum.first_switch_off_time) sum.first_switch_off_time = t_new;
         }
         last_all_active_ = false;
@@ -798,11 +832,18 @@ RunResult Run::execute() {
       progress_next = t + T / 100.0;
     }
   }
+  } catch (const InvalidArgument& e) {
+    diverged_inside(e);
+  }
 
   sum.end_time = t;
   // The final sample (if the run did not end on the output grid).
   if (s_.output.record && (result_.samples.empty() || result_.samples.back().t < t)) {
-    record(t, y, modes);
+    try {
+      record(t, y, modes);
+    } catch (const InvalidArgument& e) {
+      if (sum.status == RunStatus::kOk) diverged_inside(e);
+    }
   }
   loop_.edge_distances(y, dist_);
   sum.final_total_distance = 0.0;

@@ -101,6 +101,23 @@ TEST(FastSimulator, ReportsDivergenceLikeTheReference) {
   expect_agree(fast, ref);
 }
 
+TEST(FastSimulator, ValuesThatOverflowDuringTheRunEndItAsDivergedLikeTheReference) {
+  for (const auto& [name, yaml] : testing::overflowing_scenarios()) {
+    SCOPED_TRACE(name);
+    SimulationSetup s = parse_scenario_text(yaml).setup;
+    s.output.record = false;
+    if (!FastSimulator::supports(s).supported) continue;  // realism: reference only
+    RunSummary fast;
+    ASSERT_NO_THROW(fast = FastSimulator(s).run());
+    EXPECT_EQ(fast.status, RunStatus::kDiverged) << fast.message;
+    EXPECT_EQ(fast.status, Simulator(s).run().summary.status);
+    std::vector<SimulationSetup> batch = {s, s};
+    const std::vector<RunSummary> both = run_batch(batch);
+    EXPECT_EQ(both[0].status, RunStatus::kDiverged);
+    EXPECT_EQ(both[1].status, RunStatus::kDiverged);
+  }
+}
+
 TEST(FastSimulator, RefusesUnsupportedSetupsAndSimulateFallsBack) {
   SimulationSetup s = testing::experiment1(2, 2.0);
   s.output.record = false;

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <memory>
 #include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "rendezvous/graph/sensing_graph.hpp"
@@ -13,6 +15,27 @@
 #include "rendezvous/sim/simulation_setup.hpp"
 
 namespace rendezvous::testing {
+
+/// Scenarios (YAML) whose values are finite but overflow during the run, found by
+/// mutating the shipped scenarios (issue 15): each must end as diverged, never throw.
+/// The first element names the mutation; `noise_std_deg` needs the realism path
+/// (reference engine only).
+inline std::vector<std::pair<std::string, std::string>> overflowing_scenarios() {
+  const auto two = [](const std::string& model_a, const std::string& rest) {
+    return "name: overflow\nrobots:\n  - {name: a, model: {type: point_mass" + model_a +
+           "}, initial_pose: [0, 0]}\n  - {name: b, model: {type: point_mass}, initial_pose: [1, "
+           "0.5]}\nsimulation: {duration: 2}\n" + rest;
+  };
+  const std::string path = "graph: {type: path}\n";
+  return {
+      {"mass 1e-300", two(", mass: 1e-300", path)},
+      {"k_c 1e200", two("", path + "controller: {k_c: 1e200}\n")},
+      {"gravity 1e308", two(", gravity: 1e308", path)},
+      {"drag 1e308", two(", drag: 1e308", path)},
+      {"edge weight 1e308", two("", "graph: {type: edges, edges: [[0, 1, 1e308]]}\n")},
+      {"noise_std_deg 1e308", two("", path + "realism: {sensing: {noise_std_deg: 1e308}}\n")},
+  };
+}
 
 /// The project's 6-node stand-in for Fig. 2: a ring plus the chords 0-3 and 1-4.
 inline std::shared_ptr<const SensingGraph> six_node_graph() {

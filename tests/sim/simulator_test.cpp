@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/io/scenario.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
 #include "sim/sim_fixtures.hpp"
 #include "test_util.hpp"
@@ -246,6 +247,19 @@ TEST(Simulator, DivergenceIsDetectedAndReported) {
   ASSERT_TRUE(r.summary.failed_robot.has_value());
   EXPECT_NE(r.summary.message.find("diverged at t = "), std::string::npos);
   EXPECT_TRUE(all_finite(r));
+}
+
+TEST(Simulator, ValuesThatOverflowDuringTheRunEndItAsDivergedWithItsOutputs) {
+  for (const auto& [name, yaml] : testing::overflowing_scenarios()) {
+    SCOPED_TRACE(name);
+    const Scenario sc = parse_scenario_text(yaml);
+    RunResult r;
+    ASSERT_NO_THROW(r = Simulator(sc.setup).run());
+    EXPECT_EQ(r.summary.status, RunStatus::kDiverged) << r.summary.message;
+    EXPECT_FALSE(r.summary.message.empty());
+    EXPECT_FALSE(r.samples.empty());
+    EXPECT_TRUE(all_finite(r));
+  }
 }
 
 TEST(Simulator, RejectsBadSetupsNamingTheField) {
