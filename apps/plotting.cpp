@@ -1,5 +1,6 @@
 #include "plotting.hpp"
 
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,7 +41,8 @@ std::string interpreter() {
 
 }  // namespace
 
-int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args) {
+int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args,
+                const volatile std::sig_atomic_t* stop) {
   const std::string python = interpreter();
   std::vector<std::string> args{python, "-m", "rendezvous_plot", dir};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
@@ -66,8 +68,10 @@ int run_plotter(const std::string& dir, const std::vector<std::string>& extra_ar
     return kPlotMissingDependency;
   }
   int status = 0;
+  bool killed = false;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) return kPlotFailed;
+    if (stop && *stop && !killed) killed = ::kill(pid, SIGTERM) == 0;
   }
   if (WIFEXITED(status)) {
     // exec failure in the child shows as 127

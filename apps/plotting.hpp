@@ -3,6 +3,7 @@
 // Runs the project's plotting package (python/rendezvous_plot, docs/figures.md)
 // as a child process: no shell, argv passed as is.
 
+#include <csignal>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ enum PlotExit : int {
 /// The interpreter is $RENDEZVOUS_PYTHON, else /usr/bin/python3, else python3 on
 /// PATH; the package is found next to the installed executable
 /// (<prefix>/share/rendezvous/python) or, in a build tree, in the source tree.
-int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args);
+/// When `stop` becomes non-zero while it waits (a signal handler sets it), the
+/// plotter is sent SIGTERM.
+int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args,
+                const volatile std::sig_atomic_t* stop = nullptr);
 
 }  // namespace rendezvous::cli

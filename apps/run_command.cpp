@@ -1,17 +1,21 @@
 // `rendezvous run SCENARIO`: simulate and write the outputs of docs/file-formats.md.
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "plotting.hpp"
+#include "rendezvous/io/output_folder.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -83,6 +87,42 @@ class ProgressLine {
   std::chrono::steady_clock::time_point last_{};
 };
 
+/// SIGINT, SIGTERM and SIGHUP while a run is under way. During the simulation the
+/// staging folder is still empty: the handler removes it (rmdir is async-signal-safe)
+/// and lets the signal end the process. Afterwards it only records the signal, and
+/// the run discards the staging folder at its next check, so an interrupted run
+/// leaves neither a half-written folder nor a changed --out.
+volatile std::sig_atomic_t g_signal = 0;
+std::atomic<const char*> g_empty_staging{nullptr};
+
+extern "C" void on_stop_signal(int sig) {
+  if (const char* dir = g_empty_staging.load()) {
+    ::rmdir(dir);
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    return;
+  }
+  g_signal = sig;
+}
+
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;  // no SA_RESTART: waiting for the plotter returns EINTR
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
+/// Ends the process with the recorded signal after discarding the staging folder.
+void stop_if_signalled(OutputFolder& folder) {
+  if (g_signal == 0) return;
+  const int sig = g_signal;
+  folder.discard();
+  print_error("interrupted by signal " + std::to_string(sig) + "; " + folder.target() +
+              " is unchanged");
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 }  // namespace
 
 Subcommand add_run_command(CLI::App& parent) {
@@ -93,6 +133,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool no_timing = false;
     bool no_plots = false;
     bool quiet = false;
+    bool force = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -112,29 +153,45 @@ Subcommand add_run_command(CLI::App& parent) {
   app->add_flag("--no-plots", options->no_plots,
                 "Do not make figures, animation and report.html (rendezvous plot DIR makes them later)");
   app->add_flag("--quiet,-q", options->quiet, "Print nothing on success");
+  app->add_flag("--force", options->force,
+                "Replace --out even if it holds files that are not an earlier run's output "
+                "(they are deleted)");
 
   return {app, [options]() {
             const Scenario sc = load_scenario(options->scenario, options->sets);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
-            check_output_dir(dir);  // fail before a long simulation, not after
+            // Checked before a long simulation, not after; everything is written into
+            // the staging folder and replaces dir as a whole at the end.
+            OutputFolder folder(dir, OutputKind::kRun, options->force);
+            struct Armed {  // the handler's rmdir only while the simulation runs
+              explicit Armed(const std::string& d) { g_empty_staging.store(d.c_str()); }
+              ~Armed() { g_empty_staging.store(nullptr); }
+            };
+            std::optional<Armed> armed(std::in_place, folder.staging());
+            catch_stop_signals();
             const Simulator simulator(sc.setup);
             RunResult result;
             {
               ProgressLine progress(!options->quiet);
               result = simulator.run(progress.callback());
             }
+            armed.reset();
+            stop_if_signalled(folder);
             WriteOptions write;
             write.timing = !options->no_timing;
-            write_run_output(dir, sc, result, write);
+            write_run_files(folder.staging(), sc, result, write);
+            stop_if_signalled(folder);
             if (!options->no_plots) {
               // The data files are complete at this point; plotting problems only warn
               // (the plotter prints its own one-line warning or error).
-              const int plot = run_plotter(dir, {"-q"});
+              const int plot = run_plotter(folder.staging(), {"-q"}, &g_signal);
+              stop_if_signalled(folder);
               if (plot != kPlotOk && plot != kPlotMissingDependency) {
                 std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot
                           << "); the run's data files are complete\n";
               }
             }
+            folder.publish();
 
             const RunSummary& s = result.summary;
             if (!options->quiet || s.status != RunStatus::kOk) {

@@ -128,7 +128,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::string scenario, out, shard = "1/1";
     std::vector<std::string> overrides;
     int threads = 0;
-    bool resume = false, no_plot = false, quiet = false, reference = false;
+    bool resume = false, no_plot = false, quiet = false, reference = false, force = false;
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -139,6 +139,9 @@ Subcommand add_sweep_command(CLI::App& parent) {
   app->add_option("--shard", o->shard, "run part K of N (K/N, 1-based), for job arrays");
   app->add_option("--threads", o->threads, "worker threads (default: all cores)");
   app->add_flag("--resume", o->resume, "continue an interrupted sweep in --out");
+  app->add_flag("--force", o->force,
+                "replace --out even if it holds files that are not an earlier sweep's output "
+                "(they are deleted)");
   app->add_flag("--reference", o->reference,
                 "run every run on the reference Simulator (default: the optimised engine for "
                 "scenarios in its subset)");
@@ -150,6 +153,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
             opt.shard = parse_shard(o->shard);
             opt.threads = o->threads;
             opt.resume = o->resume;
+            opt.force = o->force;
             opt.reference_only = o->reference;
             opt.out_dir = o->out;
             if (opt.out_dir.empty()) {
@@ -175,7 +179,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
               bar.finish();
               print_error("interrupted: " + std::to_string(out.done) + " of " +
                           std::to_string(out.total) + " runs finished and saved in " +
-                          opt.out_dir + "; continue with --resume");
+                          out.saved_in + "; continue with --resume --out " + opt.out_dir);
               return static_cast<int>(kExitInterrupted);
             }
             print_summary(&spec, keys, out, opt.out_dir, o->quiet);

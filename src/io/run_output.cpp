@@ -8,6 +8,7 @@
 #include <system_error>
 
 #include "number_format.hpp"
+#include "rendezvous/io/output_folder.hpp"
 
 namespace rendezvous {
 namespace {
@@ -15,8 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 using io_detail::append_double;
 using io_detail::append_int;
-
-const char* const kFiles[] = {"timeseries.csv", "robots.csv", "scenario.yaml"};
 
 /// Sizes of the padded column groups of robots.csv (docs/file-formats.md).
 struct Widths {
@@ -170,13 +169,6 @@ nlohmann::ordered_json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json(nullptr);
 }
 
-void move_file(const fs::path& from, const fs::path& to) {
-  std::error_code ec;
-  fs::rename(from, to, ec);
-  if (ec) throw OutputError("cannot move '" + from.string() + "' to '" + to.string() + "': " +
-                            ec.message());
-}
-
 }  // namespace
 
 std::vector<std::string> timeseries_columns() {
@@ -254,54 +246,25 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   return j;
 }
 
-void check_output_dir(const std::string& dir) {
+void write_run_files(const std::string& dir, const Scenario& scenario, const RunResult& result,
+                     const WriteOptions& options) {
   const fs::path root(dir);
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (ec) throw OutputError("cannot create output directory '" + dir + "': " + ec.message());
-  if (!fs::is_directory(root, ec)) throw OutputError("cannot write to '" + dir + "': not a directory");
-  const fs::path probe = root / ".partial";
-  fs::create_directories(probe, ec);
-  if (ec) throw OutputError("cannot create '" + probe.string() + "': " + ec.message());
-  write_text(probe / ".probe", "");
-  fs::remove_all(probe, ec);
+  // summary.json first as "incomplete", then the data, then the final summary.
+  nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
+  summary["complete"] = false;
+  write_json(root / "summary.json", summary);
+  write_timeseries(root / "timeseries.csv", result);
+  write_robots(root / "robots.csv", scenario.setup, result);
+  write_text(root / "scenario.yaml", emit_resolved(scenario));
+  summary["complete"] = true;
+  write_json(root / "summary.json", summary);
 }
 
 void write_run_output(const std::string& dir, const Scenario& scenario, const RunResult& result,
                       const WriteOptions& options) {
-  const fs::path root(dir);
-  std::error_code ec;
-  fs::create_directories(root, ec);
-  if (ec) {
-    throw OutputError("cannot create output directory '" + dir + "': " + ec.message());
-  }
-  if (!fs::is_directory(root, ec)) {
-    throw OutputError("cannot write to '" + dir + "': not a directory");
-  }
-  const fs::path staging = root / ".partial";
-  fs::remove_all(staging, ec);
-  if (ec) throw OutputError("cannot clear '" + staging.string() + "': " + ec.message());
-  fs::create_directory(staging, ec);
-  if (ec) throw OutputError("cannot create '" + staging.string() + "': " + ec.message());
-
-  // summary.json first as "incomplete", then the data, then the final summary.
-  nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
-  summary["complete"] = false;
-  write_json(staging / "summary.json", summary);
-  write_timeseries(staging / "timeseries.csv", result);
-  write_robots(staging / "robots.csv", scenario.setup, result);
-  write_text(staging / "scenario.yaml", emit_resolved(scenario));
-  summary["complete"] = true;
-  write_json(staging / "summary.json", summary);
-
-  // Publish: an earlier complete summary goes first, so a mix of old and new
-  // files is never presented as complete; summary.json arrives last.
-  fs::remove(root / "summary.json", ec);
-  if (ec) throw OutputError("cannot replace '" + (root / "summary.json").string() + "': " +
-                            ec.message());
-  for (const char* name : kFiles) move_file(staging / name, root / name);
-  move_file(staging / "summary.json", root / "summary.json");
-  fs::remove_all(staging, ec);
+  OutputFolder folder(dir, OutputKind::kRun, options.force);
+  write_run_files(folder.staging(), scenario, result, options);
+  folder.publish();
 }
 
 }  // namespace rendezvous

@@ -17,6 +17,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include "rendezvous/fast/fast_simulator.hpp"
+#include "rendezvous/io/output_folder.hpp"
+#include "rendezvous/io/printable.hpp"
+#include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sensing/bearing_noise.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -26,7 +29,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-[[noreturn]] void fail(const std::string& what) { throw SweepError(what); }
+// Escaped and capped (printable()): messages echo user values.
+[[noreturn]] void fail(const std::string& what) { throw SweepError(printable(what, 1000)); }
 
 std::string fmt(double v) {
   if (std::isnan(v)) return "nan";
@@ -228,7 +232,7 @@ SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::strin
   spec.overrides = overrides;
   YAML::Node root;
   try {
-    root = apply_overrides(YAML::Load(text), overrides);
+    root = apply_overrides(load_scenario_yaml(text, origin), overrides);
   } catch (const YAML::Exception& e) {
     fail(origin + ": malformed YAML: " + e.msg);
   }
@@ -411,7 +415,7 @@ RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only) {
 }
 
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              bool reference_only) {
+                              bool reference_only, const std::function<void(const RunRow&)>& on_row) {
   // Every scenario is parsed once, whichever way the runs then go.
   std::vector<SimulationSetup> setups;
   std::vector<double> parse_time;
@@ -429,8 +433,10 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
       // One thread: the sweep's workers are the parallelism.
       const std::vector<RunSummary> sums = fast::run_batch(setups);
       const double each = seconds_since(t0) / static_cast<double>(runs.size());
-      for (std::size_t k = 0; k < runs.size(); ++k)
+      for (std::size_t k = 0; k < runs.size(); ++k) {
         rows.push_back(row_of(runs[k], sums[k], parse_time[k] + each));
+        if (on_row) on_row(rows.back());
+      }
       return rows;
     } catch (const InvalidArgument&) {
       // not one team shape (e.g. a random graph per seed): one by one below
@@ -440,6 +446,7 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
     const auto t0 = std::chrono::steady_clock::now();
     const RunSummary sum = simulate_one(setups[k], reference_only);
     rows.push_back(row_of(runs[k], sum, parse_time[k] + seconds_since(t0)));
+    if (on_row) on_row(rows.back());  // journaled as it finishes
   }
   return rows;
 }
@@ -598,8 +605,28 @@ std::string summary_table(const std::vector<std::string>& grid_keys,
 SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   if (options.out_dir.empty()) fail("--out: no output directory given");
-  const fs::path dir(options.out_dir);
+  // A new sweep over a non-empty --out (an earlier sweep, or anything with --force)
+  // runs in a sibling staging folder that replaces --out as a whole when the sweep
+  // completes; --resume continues it there (docs/sweep.md).
+  const std::string staged = staging_path(options.out_dir, ".partial-sweep");
   std::error_code ec;
+  bool replace = false;
+  if (options.resume && fs::exists(fs::path(staged) / "journal.txt", ec)) {
+    replace = true;
+  } else if (options.resume && fs::exists(fs::path(options.out_dir) / "journal.txt", ec)) {
+    // continued in place below
+  } else if (fs::is_directory(options.out_dir, ec) && !fs::is_empty(options.out_dir, ec)) {
+    if (!options.force && is_output_of(options.out_dir, OutputKind::kSweep) &&
+        !fs::exists(fs::path(options.out_dir) / "summary.csv", ec)) {
+      fail(options.out_dir + " holds an unfinished sweep (journal.txt, no summary.csv); pass "
+           "--resume to continue it, or --force to replace it");
+    }
+    const std::string why = output_folder_refusal(options.out_dir, OutputKind::kSweep, options.force);
+    if (!why.empty()) throw OutputError(printable(why, 1000));
+    replace = true;
+    fs::remove_all(staged, ec);
+  }
+  const fs::path dir(replace ? staged : options.out_dir);
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) fail(dir.string() + ": cannot create the output directory");
   const fs::path csv = dir / "runs.csv", journal = dir / "journal.txt";
@@ -609,10 +636,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
 
   std::vector<RunRow> rows;
   std::set<long> done;
-  if (fs::exists(journal)) {
-    if (!options.resume)
-      fail(dir.string() + " already holds a sweep (journal.txt); pass --resume to continue it "
-           "or choose another --out");
+  if (fs::exists(journal)) {  // only with --resume: a new sweep starts in an empty folder
     const Journal j = read_journal(journal);
     std::ostringstream fp;
     fp << std::hex << spec.fingerprint();
@@ -655,9 +679,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   int threads = options.threads > 0 ? options.threads
                                     : static_cast<int>(std::thread::hardware_concurrency());
   threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
-  // Chunks of up to kSweepChunk runs, small enough that every thread gets work.
-  const std::size_t chunk = std::max<std::size_t>(
-      1, std::min(kSweepChunk, (pending.size() + threads - 1) / static_cast<std::size_t>(threads)));
+  // One run at a time per worker (kSweepChunk), so each run is journaled as it
+  // finishes and a stop takes effect between runs.
+  const std::size_t chunk = kSweepChunk;
   auto worker = [&]() {
     for (;;) {
       if (options.stop && options.stop->load()) return;
@@ -668,10 +692,23 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
       const std::size_t k = next.fetch_add(chunk);
       if (k >= pending.size()) return;
       const std::size_t e = std::min(pending.size(), k + chunk);
-      std::vector<RunRow> done_rows;
+      // Each run is journaled as soon as it finishes: the row first, then the journal
+      // entry, both flushed (a kill in between redoes the run).
+      const auto journal_row = [&](const RunRow& row) {
+        const std::string line = csv_row(row) + "\n";
+        std::lock_guard<std::mutex> g(lock);
+        std::fputs(line.c_str(), csv_out);
+        std::fflush(csv_out);
+        std::fprintf(journal_out, "done %ld\n", row.run_id);
+        std::fflush(journal_out);
+        rows.push_back(row);
+        ++finished;
+        ++outcome.ran;
+        if (options.progress) options.progress(finished, outcome.total);
+      };
       try {
-        done_rows = run_chunk(spec, std::span<const RunSpec>(pending).subspan(k, e - k),
-                              options.reference_only);
+        run_chunk(spec, std::span<const RunSpec>(pending).subspan(k, e - k), options.reference_only,
+                  journal_row);
       } catch (const std::exception& ex) {
         std::lock_guard<std::mutex> g(lock);
         if (error.empty())
@@ -680,19 +717,6 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
                                     std::to_string(pending[e - 1].run_id)) +
                   ": " + ex.what();
         return;
-      }
-      std::lock_guard<std::mutex> g(lock);
-      for (RunRow& row : done_rows) {
-        // The row first, then the journal entry: a kill in between redoes the run.
-        const std::string line = csv_row(row) + "\n";
-        std::fputs(line.c_str(), csv_out);
-        std::fflush(csv_out);
-        std::fprintf(journal_out, "done %ld\n", row.run_id);
-        std::fflush(journal_out);
-        rows.push_back(std::move(row));
-        ++finished;
-        ++outcome.ran;
-        if (options.progress) options.progress(finished, outcome.total);
       }
     }
   };
@@ -715,7 +739,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     for (const RunRow& r : rows) text += csv_row(r) + "\n";
     write_file_atomically(csv, text);
     write_file_atomically(dir / "summary.csv", summary_csv(keys, outcome.summary));
+    if (replace) replace_folder(dir.string(), options.out_dir);
   }
+  outcome.saved_in = outcome.complete ? options.out_dir : dir.string();
   outcome.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;

@@ -1,10 +1,12 @@
 // End-to-end tests of the `rendezvous` executable: exit codes, one-line errors,
 // every shipped scenario, and byte-identical reruns of a resolved scenario.
 
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -243,6 +245,154 @@ TEST_F(CliTest, CoincidenceStopIsExitCode4) {
   EXPECT_EQ(o.code, 4) << o.err;
   EXPECT_EQ(o.err.rfind("rendezvous: error: run stopped: ", 0), 0u) << o.err;
   EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["status"], "coincidence");
+}
+
+TEST_F(CliTest, ValuesThatOverflowDuringTheRunExitWith3AndCompleteOutputs) {
+  // Found by mutating the shipped scenarios: validate said OK, then the run ended
+  // with exit 2 and no outputs ("point_mass: state must be finite").
+  const std::string two =
+      "robots:\n  - {name: a, model: {type: point_mass, mass: 1e-300}, initial_pose: [0, 0]}\n"
+      "  - {name: b, model: {type: point_mass}, initial_pose: [1, 0.5]}\n"
+      "graph: {type: path}\nsimulation: {duration: 2}\n";
+  const fs::path file = write("tiny_mass.yaml", two);
+  EXPECT_EQ(run({"validate", file.string()}).code, 0);
+  for (const std::string& k_c : {"5", "1e200"}) {
+    SCOPED_TRACE(k_c);
+    const fs::path out = tmp_ / ("o" + k_c);
+    const Outcome o = run({"run", file.string(), "--out", out.string(), "--set",
+                           "controller.k_c=" + k_c, "--set",
+                           k_c == "5" ? "robots[0].model.mass=1e-300" : "robots[0].model.mass=1"});
+    EXPECT_EQ(o.code, 3) << o.err;
+    EXPECT_EQ(o.err.rfind("rendezvous: error: run diverged: ", 0), 0u) << o.err;
+    const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+    EXPECT_EQ(summary["status"], "diverged");
+    EXPECT_EQ(summary["complete"], true);
+    for (const char* f : {"timeseries.csv", "robots.csv", "scenario.yaml"}) {
+      EXPECT_TRUE(fs::exists(out / f)) << f;
+    }
+  }
+}
+
+TEST_F(CliTest, WorkBeyondTheLimitsIsRefusedByValidateWithTheNumberItImplies) {
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  expect_error(run({"validate", e1, "--set", "integrator.step=5e-324"}), 2,
+               "integrator.step: a step of 5e-324 s over 40 s (simulation.duration) implies more "
+               "than 1.8e308 integrator steps, above limits.steps = 100000000");
+  expect_error(run({"validate", e1, "--set", "team.count=30000", "--set", "graph={type: complete}",
+                    "--set", "limits.robots=30000", "--set", "team.initial.random.min_separation=0"}),
+               2, "graph: a complete graph on 30000 robots implies 449985000 edges");
+  const Outcome raised = run({"validate", e1, "--set", "simulation.output_rate_hz=1e4", "--set",
+                              "limits.steps=1e9", "--set", "limits.output_rows=1e8"});
+  EXPECT_EQ(raised.code, 0) << raised.err;
+}
+
+TEST_F(CliTest, ErrorLinesCapAndEscapeTheValuesTheyEcho) {
+  std::string big = "controller.k_c=";
+  big += std::string(1 << 20, 'x');
+  const Outcome o = run({"validate", kScenarios + "/experiment1.yaml", "--set", big});
+  expect_error(o, 2, "controller.k_c: expected a number, got 'xxxx");
+  EXPECT_LT(o.err.size(), 300u);
+  const fs::path bin = write("binary.yaml", std::string("name: x\nteam: {count: \"\xff\x01\"}\n"));
+  const Outcome b = run({"validate", bin.string()});
+  EXPECT_EQ(b.code, 2) << b.err;
+  EXPECT_EQ(b.err.find('\xff'), std::string::npos) << b.err;
+  EXPECT_EQ(b.err.find('\x01'), std::string::npos) << b.err;
+  expect_error(run({"validate", write("two.yaml", "name: x\n---\nname: y\n").string()}), 2,
+               "two.yaml:3:1: a second YAML document");
+}
+
+// ---------------------------------------------------------------------------
+// Output folders: replaced as a whole, never mixed, never half-written
+// ---------------------------------------------------------------------------
+
+std::vector<std::string> entries(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST_F(CliTest, RunReplacesAnEarlierRunsFolderAsAWhole) {
+  const fs::path out = tmp_ / "e1";
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=2"}).code, 0);
+  // What an earlier plotted run leaves: the report and figures of that run.
+  std::ofstream(out / "report.html") << "<p>rendezvous at 4.85 s</p>";
+  fs::create_directories(out / "figures");
+  std::ofstream(out / "figures" / "trajectories.png") << "old";
+  const Outcome o = run({"run", e1, "--out", out.string(), "--set", "simulation.duration=3"});
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(entries(out), (std::vector<std::string>{"robots.csv", "scenario.yaml", "summary.json",
+                                                    "timeseries.csv"}));
+  EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["end_time_s"], 3.0);
+  EXPECT_EQ(entries(tmp_), (std::vector<std::string>{"e1", "stderr.txt", "stdout.txt"}));
+}
+
+TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
+  const fs::path out = tmp_ / "mine";
+  fs::create_directories(out);
+  std::ofstream(out / "notes.txt") << "keep me";
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  expect_error(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}), 5,
+               "'" + out.string() + "' is not empty and is not an earlier run's output (it holds "
+               "'notes.txt'); choose another --out, or pass --force to replace it and everything "
+               "in it");
+  EXPECT_EQ(read(out / "notes.txt"), "keep me");
+  const Outcome forced =
+      run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1", "--force"});
+  ASSERT_EQ(forced.code, 0) << forced.err;
+  EXPECT_FALSE(fs::exists(out / "notes.txt"));
+  EXPECT_TRUE(fs::exists(out / "summary.json"));
+  // sweep: the same rule.
+  const fs::path sw = tmp_ / "sweep_mine";
+  fs::create_directories(sw);
+  std::ofstream(sw / "notes.txt") << "keep me";
+  expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", sw.string(), "-q",
+                    "--no-plot"}),
+               5, "is not empty and is not an earlier sweep's output (it holds 'notes.txt')");
+  expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", out.string(), "-q",
+                    "--no-plot"}),
+               5, "is not an earlier sweep's output (it holds a run's output)");
+}
+
+TEST_F(CliTest, AFullDiskLeavesTheEarlierRunIntactAndNoStagingFolder) {
+  const fs::path out = tmp_ / "e1";
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}).code, 0);
+  const std::string before = read(out / "summary.json");
+  // Files may grow to 64 KiB only (EFBIG, as on a full disk; SIGXFSZ ignored).
+  const Outcome o = run({"run", e1, "--out", out.string(), "--set", "simulation.duration=20"},
+                        false, "trap '' XFSZ; ulimit -f 64;");
+  expect_error(o, 5, "File too large");
+  EXPECT_EQ(read(out / "summary.json"), before);
+  EXPECT_EQ(entries(tmp_), (std::vector<std::string>{"e1", "stderr.txt", "stdout.txt"}));
+}
+
+TEST_F(CliTest, ASigtermDuringTheRunLeavesTheEarlierRunIntactAndNoStagingFolder) {
+  const fs::path out = tmp_ / "e1";
+  const std::string e1 = kScenarios + "/experiment1.yaml";
+  ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}).code, 0);
+  const std::string before = read(out / "summary.json");
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    execl(kCli.c_str(), kCli.c_str(), "run", e1.c_str(), "--out", out.c_str(), "--no-plots",
+          "--set", "simulation.duration=10000",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // The staging folder exists from before the simulation starts.
+  const fs::path staging = tmp_ / (".e1.partial-" + std::to_string(pid));
+  for (int k = 0; k < 2000 && !fs::exists(staging); ++k) usleep(5000);
+  EXPECT_TRUE(fs::exists(staging));
+  kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGTERM) << status;
+  EXPECT_FALSE(fs::exists(staging));
+  EXPECT_EQ(read(out / "summary.json"), before);
 }
 
 // ---------------------------------------------------------------------------

@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "rendezvous/io/output_folder.hpp"
 #include "rendezvous/sim/simulator.hpp"
 #include "test_util.hpp"
 
@@ -138,7 +139,6 @@ TEST_F(RunOutputTest, SummaryHasTheDocumentedKeysInOrder) {
   EXPECT_EQ(j["graph"]["num_nodes"], 3);
   EXPECT_EQ(j["graph"]["edges"].size(), 3u);
   EXPECT_EQ(j["graph"]["edges"][0].size(), 3u);
-  EXPECT_FALSE(fs::exists(dir_ / ".partial"));
   EXPECT_EQ(read(dir_ / "scenario.yaml"), emit_resolved(scenario_));
 }
 
@@ -161,7 +161,6 @@ TEST_F(RunOutputTest, UnwritableDirectoryThrowsOneLineNamingPathAndReason) {
   EXPECT_TRUE(testing::throws_with<OutputError>(
       [&] { write_run_output(bad, scenario_, result_); },
       "cannot create output directory '" + bad + "': Not a directory"));
-  EXPECT_TRUE(testing::throws_with<OutputError>([&] { check_output_dir(bad); }, bad));
 }
 
 TEST_F(RunOutputTest, AFailedWriteLeavesThePreviousRunIntact) {
@@ -191,16 +190,16 @@ TEST_F(RunOutputTest, AFailedWriteLeavesThePreviousRunIntact) {
   setrlimit(RLIMIT_FSIZE, &old);
   std::signal(SIGXFSZ, old_handler);
   ASSERT_TRUE(threw);
-  EXPECT_NE(message.find(".partial/"), std::string::npos) << message;
+  const std::string staging = staging_path(dir_.string(), ".partial-" + std::to_string(::getpid()));
+  EXPECT_NE(message.find(staging + "/robots.csv"), std::string::npos) << message;
   EXPECT_NE(message.find("File too large"), std::string::npos) << message;
   for (const auto& [f, text] : before) EXPECT_EQ(read(dir_ / f), text) << f;
-  // The staged, unfinished run is marked incomplete.
-  const auto staged = nlohmann::json::parse(read(dir_ / ".partial" / "summary.json"));
-  EXPECT_EQ(staged["complete"], false);
-  // The next successful write replaces everything and clears the staging area.
+  // The staging folder of the failed write is gone: nothing half-written is left.
+  EXPECT_FALSE(fs::exists(staging));
+  // The next successful write replaces everything.
   write_run_output(dir_.string(), longer, big, {.timing = false});
   EXPECT_EQ(nlohmann::json::parse(read(dir_ / "summary.json"))["end_time_s"], 5.0);
-  EXPECT_FALSE(fs::exists(dir_ / ".partial"));
+  EXPECT_FALSE(fs::exists(staging));
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 
 #include "rendezvous/fast/fast_simulator.hpp"
 
+#include "rendezvous/io/output_folder.hpp"
+#include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 
 namespace rendezvous {
@@ -167,6 +169,100 @@ TEST(Sweep, InterruptedSweepResumesToTheSameRows) {
   const SweepSpec other = parse_sweep_text(kBase, {"sweep.seeds=2"}, "tiny.yaml");
   EXPECT_NE(error_of([&] { run_sweep(other, o); }).find("belongs to another sweep"),
             std::string::npos);
+}
+
+TEST(Sweep, EachRunIsJournaledAsItFinishes) {
+  // One worker, reference runs: stopping after the first journaled run leaves exactly
+  // that run done (before, the worker journaled its whole chunk of 12 at its end, so
+  // a kill lost them all).
+  const SweepSpec spec = parse_sweep_text(kBase, {}, "tiny.yaml");
+  const fs::path dir = scratch("journal_each");
+  std::atomic<bool> stop{false};
+  SweepOptions o;
+  o.out_dir = dir.string();
+  o.threads = 1;
+  o.stop = &stop;
+  std::vector<long> journaled_at_progress;
+  o.progress = [&](long done, long) {
+    std::ifstream j(dir / "journal.txt");
+    long lines = -1;  // the header
+    for (std::string line; std::getline(j, line);) ++lines;
+    journaled_at_progress.push_back(lines);
+    if (done == 1) stop = true;
+  };
+  const SweepOutcome out = run_sweep(spec, o);
+  EXPECT_EQ(out.done, 1);
+  EXPECT_FALSE(out.complete);
+  EXPECT_EQ(journaled_at_progress, std::vector<long>{1});
+}
+
+TEST(Sweep, ReplacesAnEarlierSweepAsAWholeAndRefusesOtherFolders) {
+  const SweepSpec spec = parse_sweep_text(kBase, {"sweep.seeds=1", "sweep.grid={controller.k_c: [5]}"},
+                                          "tiny.yaml");
+  const fs::path dir = scratch("replace");
+  SweepOptions o;
+  o.out_dir = dir.string();
+  o.threads = 1;
+  ASSERT_TRUE(run_sweep(spec, o).complete);
+  fs::create_directories(dir / "figures");  // a stale figure of an earlier sweep
+  std::ofstream(dir / "figures" / "sweep_old_key.png") << "stale";
+  const SweepOutcome again = run_sweep(spec, o);  // a finished sweep: replaced whole
+  EXPECT_TRUE(again.complete);
+  EXPECT_EQ(again.saved_in, dir.string());
+  EXPECT_FALSE(fs::exists(dir / "figures"));
+  EXPECT_TRUE(fs::exists(dir / "summary.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(staging_path(dir.string(), ".partial-sweep"))));
+
+  // A folder holding anything else is refused unless force.
+  const fs::path other = scratch("other");
+  fs::create_directories(other);
+  std::ofstream(other / "notes.txt") << "mine";
+  o.out_dir = other.string();
+  try {
+    run_sweep(spec, o);
+    ADD_FAILURE() << "no error";
+  } catch (const OutputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "'" + other.string() + "' is not empty and is not an earlier sweep's output (it "
+              "holds 'notes.txt'); choose another --out, or pass --force to replace it and "
+              "everything in it");
+  }
+  EXPECT_TRUE(fs::exists(other / "notes.txt"));
+  o.force = true;
+  EXPECT_TRUE(run_sweep(spec, o).complete);
+  EXPECT_FALSE(fs::exists(other / "notes.txt"));
+  EXPECT_TRUE(fs::exists(other / "journal.txt"));
+}
+
+TEST(Sweep, ARunThatOverflowsIsJournaledAsDivergedAndTheSweepGoesOn) {
+  // Point masses with one tiny mass: its acceleration overflows within a step. On
+  // the reference engine that used to throw and abort the whole sweep.
+  const std::string text = R"(
+name: overflow_sweep
+robots:
+  - {name: a, model: {type: point_mass}, initial_pose: [0, 0]}
+  - {name: b, model: {type: point_mass}, initial_pose: [1, 0.5]}
+graph: {type: path}
+simulation: {duration: 2}
+sweep:
+  grid:
+    robots[0].model.mass: [1, 1e-300]
+)";
+  const SweepSpec spec = parse_sweep_text(text, {}, "overflow.yaml");
+  for (const bool reference : {true, false}) {
+    SCOPED_TRACE(reference ? "reference" : "optimised");
+    const fs::path dir = scratch(reference ? "overflow_ref" : "overflow_fast");
+    SweepOptions o;
+    o.out_dir = dir.string();
+    o.threads = 1;
+    o.reference_only = reference;
+    const SweepOutcome out = run_sweep(spec, o);
+    EXPECT_TRUE(out.complete);
+    const std::vector<RunRow> rows = read_sweep_rows(dir.string(), nullptr);
+    ASSERT_EQ(rows.size(), 2u);
+    EXPECT_EQ(rows[0].status, "ok");
+    EXPECT_EQ(rows[1].status, "diverged");
+  }
 }
 
 TEST(Sweep, ShardsMergeToTheUnshardedSweep) {

@@ -21,18 +21,21 @@ struct WriteOptions {
   /// Write the measured wall time into summary.json; false writes null, so two
   /// identical runs give byte-identical files.
   bool timing = true;
+  /// Replace a non-empty `dir` that is not an earlier run's output (OutputFolder).
+  bool force = false;
 };
 
-/// Writes timeseries.csv, robots.csv, scenario.yaml and summary.json into `dir`
-/// as docs/file-formats.md specifies. Files are staged in dir/.partial/ and moved
-/// into dir only when all are complete (summary.json last); an earlier run's
-/// files in dir survive until then. Throws OutputError.
+/// Writes timeseries.csv, robots.csv, scenario.yaml and summary.json as
+/// docs/file-formats.md specifies, replacing `dir` as a whole (OutputFolder: the
+/// files are written beside it and swapped in when all are complete). Throws
+/// OutputError; `dir` then still holds its earlier content.
 void write_run_output(const std::string& dir, const Scenario& scenario, const RunResult& result,
                       const WriteOptions& options = {});
 
-/// Creates `dir` if needed and checks that files can be written in it, so a run
-/// can fail fast before simulating. Throws OutputError.
-void check_output_dir(const std::string& dir);
+/// Writes the same files into the existing folder `dir` (OutputFolder::staging()),
+/// summary.json first with "complete": false and last with true. Throws OutputError.
+void write_run_files(const std::string& dir, const Scenario& scenario, const RunResult& result,
+                     const WriteOptions& options = {});
 
 /// The content of summary.json (with "complete": true).
 nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummary& summary,

@@ -114,16 +114,22 @@ struct RunRow {
 /// 1e-9 (tests/fast, tests/sweep); the row does not say which ran.
 RunRow run_one(const SweepSpec& spec, const RunSpec& run, bool reference_only = false);
 
-/// Runs handed to one sweep worker at a time.
-inline constexpr std::size_t kSweepChunk = 32;
+/// Runs handed to one sweep worker at a time: one, so each run is journaled as it
+/// finishes. (Batches of 32 through fast::run_batch were not faster: 128 runs of
+/// experiment1 for 10 s on 2 threads took 7.0-7.6 s in chunks of 32, 7.2 s one by
+/// one; docs/sweep.md.)
+inline constexpr std::size_t kSweepChunk = 1;
 
 /// run_one for consecutive runs. When all of them are in the optimised engine's
 /// subset and share one team shape (fast::run_batch's conditions), they run as one
 /// batch, whose results are bit-identical to running each alone; their wall_time is
 /// the run's own parse time plus the batch's time divided by the number of runs.
-/// Otherwise run by run. Each scenario is parsed once either way.
+/// Otherwise run by run. Each scenario is parsed once either way. `on_row`, when
+/// given, gets each row as soon as it is known: as each run finishes when run by
+/// run, after the batch when batched.
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              bool reference_only = false);
+                              bool reference_only = false,
+                              const std::function<void(const RunRow&)>& on_row = {});
 
 std::string csv_header(const std::vector<std::string>& grid_keys);
 std::string csv_row(const RunRow& row);
@@ -162,6 +168,7 @@ struct SweepOptions {
   Shard shard;
   int threads = 0;      ///< 0: all cores
   bool resume = false;  ///< continue an interrupted sweep in out_dir
+  bool force = false;   ///< replace a non-empty out_dir that is not an earlier sweep's output
   long max_runs = -1;   ///< stop after this many new runs (tests; -1 = all)
   bool reference_only = false;  ///< every run on the reference Simulator (see run_one)
   const std::atomic<bool>* stop = nullptr;  ///< set (e.g. by SIGINT): take no new runs
@@ -178,6 +185,9 @@ struct SweepOutcome {
   bool interrupted = false;
   double wall_time_s = 0.0;
   std::vector<PointSummary> summary;
+  /// Where the runs are: out_dir, or while a sweep that replaces out_dir is
+  /// unfinished, its staging folder beside it (which --resume continues).
+  std::string saved_in;
 };
 
 /// Runs (or resumes) the sweep into options.out_dir: runs.csv, journal.txt and,
