@@ -288,7 +288,7 @@ TEST_F(CliTest, WorkBeyondTheLimitsIsRefusedByValidateWithTheNumberItImplies) {
 
 TEST_F(CliTest, ErrorLinesCapAndEscapeTheValuesTheyEcho) {
   std::string big = "controller.k_c=";
-  big += std::string(1 << 20, 'x');
+  big += std::string(100000, 'x');  // one argument may hold at most 128 KiB
   const Outcome o = run({"validate", kScenarios + "/experiment1.yaml", "--set", big});
   expect_error(o, 2, "controller.k_c: expected a number, got 'xxxx");
   EXPECT_LT(o.err.size(), 300u);
