@@ -1,15 +1,22 @@
 // `rendezvous run SCENARIO`: simulate and write the outputs of docs/file-formats.md.
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "plotting.hpp"
 #include "progress.hpp"
+#include "rendezvous/io/output_folder.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/engine.hpp"
@@ -57,6 +64,42 @@ std::string describe_run(const Scenario& sc, const RunSummary& s) {
   return out;
 }
 
+/// SIGINT, SIGTERM and SIGHUP while a run is under way. During the simulation the
+/// staging folder is still empty: the handler removes it (rmdir is async-signal-safe)
+/// and lets the signal end the process. Afterwards it only records the signal, and
+/// the run discards the staging folder at its next check, so an interrupted run
+/// leaves neither a half-written folder nor a changed --out.
+volatile std::sig_atomic_t g_signal = 0;
+std::atomic<const char*> g_empty_staging{nullptr};
+
+extern "C" void on_stop_signal(int sig) {
+  if (const char* dir = g_empty_staging.load()) {
+    ::rmdir(dir);
+    ::signal(sig, SIG_DFL);
+    ::raise(sig);
+    return;
+  }
+  g_signal = sig;
+}
+
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;  // no SA_RESTART: waiting for the plotter returns EINTR
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
+}
+
+/// Ends the process with the recorded signal after discarding the staging folder.
+void stop_if_signalled(OutputFolder& folder) {
+  if (g_signal == 0) return;
+  const int sig = g_signal;
+  folder.discard();
+  print_error("interrupted by signal " + std::to_string(sig) + "; " + folder.target() +
+              " is unchanged");
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
 }  // namespace
 
 Subcommand add_run_command(CLI::App& parent) {
@@ -68,6 +111,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool no_plots = false;
     bool quiet = false;
     std::string engine;
+    bool force = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -84,12 +128,23 @@ Subcommand add_run_command(CLI::App& parent) {
                     false);
   add_quiet_flag(*app, options->quiet, "No progress, and nothing printed on success");
   add_engine_option(*app, options->engine);
+  app->add_flag("--force", options->force,
+                "Replace --out even if it holds files that are not an earlier run's output "
+                "(they are deleted)");
 
   return {app, [options]() {
             check_scenario_file(options->scenario);
             const Scenario sc = load_scenario(options->scenario, options->sets);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
-            check_output_dir(dir);  // fail before a long simulation, not after
+            // Checked before a long simulation, not after; everything is written into
+            // the staging folder and replaces dir as a whole at the end.
+            OutputFolder folder(dir, OutputKind::kRun, options->force);
+            struct Armed {  // the handler's rmdir only while the simulation runs
+              explicit Armed(const std::string& d) { g_empty_staging.store(d.c_str()); }
+              ~Armed() { g_empty_staging.store(nullptr); }
+            };
+            std::optional<Armed> armed(std::in_place, folder.staging());
+            catch_stop_signals();
             EngineOptions engine;
             engine.kind = engine_kind_from_string(options->engine);
             RunResult result;
@@ -100,11 +155,14 @@ Subcommand add_run_command(CLI::App& parent) {
                 progress.update(t, duration);
               });
             }
+            armed.reset();
             // auto never falls back silently: one line naming the unsupported feature
             if (!result.engine_note.empty()) std::cerr << "rendezvous: " << result.engine_note << "\n";
+            stop_if_signalled(folder);
             WriteOptions write;
             write.timing = !options->no_timing;
-            write_run_output(dir, sc, result, write);
+            write_run_files(folder.staging(), sc, result, write);
+            stop_if_signalled(folder);
             if (!options->no_plots) {
               // The data files are complete at this point; plotting problems only warn
               // (the plotter prints its own one-line warning or error).
@@ -113,12 +171,14 @@ Subcommand add_run_command(CLI::App& parent) {
                 std::cerr << "rendezvous run: making figures, animation and report.html in " << dir
                           << " (--no-plots skips this)" << std::endl;
               }
-              const int plot = run_plotter(dir, {"-q"});
+              const int plot = run_plotter(folder.staging(), {"-q"}, &g_signal);
+              stop_if_signalled(folder);
               if (plot != kPlotOk && plot != kPlotMissingDependency) {
                 std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot
                           << "); the run's data files are complete\n";
               }
             }
+            folder.publish();
 
             const RunSummary& s = result.summary;
             if (!options->quiet || s.status != RunStatus::kOk) {

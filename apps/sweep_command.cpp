@@ -104,7 +104,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::string scenario, out, shard = "1/1";
     std::vector<std::string> overrides;
     int threads = 0;
-    bool resume = false, no_plots = false, quiet = false, reference = false;
+    bool resume = false, no_plots = false, quiet = false, reference = false, force = false;
     std::string engine;
   };
   auto o = std::make_shared<Options>();
@@ -118,6 +118,9 @@ Subcommand add_sweep_command(CLI::App& parent) {
   app->add_option("--threads", o->threads, "Worker threads (default: all cores)")->type_name("N");
   app->add_flag("--resume", o->resume, "Continue an interrupted sweep in --out");
   add_engine_option(*app, o->engine);
+  app->add_flag("--force", o->force,
+                "Replace --out even if it holds files that are not an earlier sweep's output "
+                "(they are deleted)");
   app->add_flag("--reference", o->reference,
                 "The same as --engine reference (kept for old scripts)");
   add_no_plots_flag(*app, o->no_plots, "Do not call rendezvous_plot.sweep at the end", true);
@@ -129,6 +132,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
             opt.shard = parse_shard(o->shard);
             opt.threads = o->threads;
             opt.resume = o->resume;
+            opt.force = o->force;
             opt.engine = o->reference ? EngineKind::kReference : engine_kind_from_string(o->engine);
             // auto never falls back silently: one stderr line, the first time a run does
             opt.engine_note = [](const std::string& note) {
@@ -158,7 +162,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
             if (!out.complete) {
               print_error("interrupted: " + std::to_string(out.done) + " of " +
                           std::to_string(out.total) + " runs finished and saved in " +
-                          opt.out_dir + "; continue with --resume");
+                          out.saved_in + "; continue with --resume --out " + opt.out_dir);
               return static_cast<int>(kExitInterrupted);
             }
             print_summary(&spec, keys, out, opt.out_dir, o->quiet);

@@ -116,7 +116,11 @@ struct RunRow {
 /// which ran.
 RunRow run_one(const SweepSpec& spec, const RunSpec& run, EngineKind engine = EngineKind::kAuto);
 
-/// Runs handed to one sweep worker at a time.
+/// Runs handed to one sweep worker at a time. A chunk the optimised engine runs
+/// whole goes through it as one batch (several teams per core hide the latency of
+/// one team's chain) and its rows are journaled together when the batch ends; a chunk
+/// with any run the optimised engine cannot take runs one by one, each journaled as
+/// it finishes (docs/sweep.md, journaling).
 inline constexpr std::size_t kSweepChunk = 32;
 
 /// run_one for consecutive runs, as one rendezvous::run_simulations call: the runs in
@@ -124,10 +128,16 @@ inline constexpr std::size_t kSweepChunk = 32;
 /// results are bit-identical to running each alone), the others run one by one on
 /// the reference. A run's wall_time is its own parse time plus the call's time
 /// divided by the number of runs. Each scenario is parsed once. `engine_note`
-/// (optional) receives the first fallback line (run_simulations).
+/// (optional) receives the first fallback line (run_simulations). `on_row`, when
+/// given, gets each row as soon as it is known: after the batch when every run of the
+/// chunk is in the optimised engine's subset, else as each run finishes (they then
+/// run one by one, and once `stop` is set no further run of the chunk starts: the
+/// rows returned are those that ran).
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
                               EngineKind engine = EngineKind::kAuto,
-                              std::string* engine_note = nullptr);
+                              std::string* engine_note = nullptr,
+                              const std::function<void(const RunRow&)>& on_row = {},
+                              const std::atomic<bool>* stop = nullptr);
 
 std::string csv_header(const std::vector<std::string>& grid_keys);
 std::string csv_row(const RunRow& row);
@@ -168,6 +178,7 @@ struct SweepOptions {
   Shard shard;
   int threads = 0;      ///< 0: all cores
   bool resume = false;  ///< continue an interrupted sweep in out_dir
+  bool force = false;   ///< replace a non-empty out_dir that is not an earlier sweep's output
   long max_runs = -1;   ///< stop after this many new runs (tests; -1 = all)
   EngineKind engine = EngineKind::kAuto;  ///< which engine runs the runs (see run_one)
   /// Called once (under the writer lock), the first time a run falls back from the
@@ -188,6 +199,9 @@ struct SweepOutcome {
   double wall_time_s = 0.0;
   std::vector<PointSummary> summary;
   std::string engine_note;  ///< the first fallback line of a run (empty: none fell back)
+  /// Where the runs are: out_dir, or while a sweep that replaces out_dir is
+  /// unfinished, its staging folder beside it (which --resume continues).
+  std::string saved_in;
 };
 
 /// Runs (or resumes) the sweep into options.out_dir: runs.csv, journal.txt and,
