@@ -48,3 +48,12 @@ if(RENDEZVOUS_NM)
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/fast/check_isa_symbols.cmake)
   set_tests_properties(fast.lane_kernel_isa_objects_define_only_their_entry_points PROPERTIES LABELS fast)
 endif()
+
+# RENDEZVOUS_MAX_ISA (src/fast/lane_kernel.hpp) is read once per process: one process
+# per value, each running the test that checks it.
+foreach(cap baseline x86-64-v3 avx512 bogus)
+  add_test(NAME fast.isa_cap_${cap}
+           COMMAND fast_lane_kernel_test --gtest_filter=LaneKernel.EnvironmentCapsTheInstructionSet)
+  set_tests_properties(fast.isa_cap_${cap} PROPERTIES LABELS fast ENVIRONMENT "RENDEZVOUS_MAX_ISA=${cap}"
+                       FAIL_REGULAR_EXPRESSION "SKIPPED")
+endforeach()

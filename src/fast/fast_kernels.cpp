@@ -19,10 +19,10 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 }  // namespace kernel_isa_v3
 
 namespace {
-/// x86-64-v3 (AVX2 and FMA) when the processor has it, by the lane kernel's own test.
-/// Both builds give the same bits.
+/// x86-64-v3 (AVX2 and FMA) when the processor has it and RENDEZVOUS_MAX_ISA allows
+/// it (isa_supported). Both builds give the same bits.
 bool use_v3() {
-  static const bool v3 = lane_isa_resolve(-1) >= 1;
+  static const bool v3 = isa_supported() >= 1;
   return v3;
 }
 }  // namespace

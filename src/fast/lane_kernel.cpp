@@ -1,5 +1,9 @@
 #include "lane_kernel.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
 #include "rendezvous/error.hpp"
 
 namespace rendezvous::fast {
@@ -9,13 +13,44 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges) {
          2 * num_dofs(kind) + 2 <= kLaneStates;
 }
 
+namespace {
+
+/// RENDEZVOUS_MAX_ISA, parsed once: the best build the process may use (0, 1, 2), or
+/// -1 for a value that is none of the names.
+int isa_cap() {
+  static const int cap = [] {
+    const char* env = std::getenv("RENDEZVOUS_MAX_ISA");
+    if (env == nullptr || *env == '\0') return 2;
+    const std::string v = env;
+    if (v == "baseline") return 0;
+    if (v == "x86-64-v3") return 1;
+    if (v == "avx512") return 2;
+    return -1;
+  }();
+  return cap;
+}
+
+}  // namespace
+
+int isa_supported() {
+  static const int best = [] {
+    const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+    const bool avx512 = v3 && __builtin_cpu_supports("avx512f");
+    return std::min(avx512 ? 2 : v3 ? 1 : 0, std::max(isa_cap(), 0));
+  }();
+  return best;
+}
+
 int lane_isa_resolve(int isa) {
-  static const bool v3 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
-  static const bool avx512 = v3 && __builtin_cpu_supports("avx512f");
-  if (isa < 0) return avx512 ? 2 : v3 ? 1 : 0;
+  require(isa_cap() >= 0, "fast: RENDEZVOUS_MAX_ISA must be baseline, x86-64-v3 or avx512, got '",
+          std::getenv("RENDEZVOUS_MAX_ISA"), "'");
+  const bool v3 = isa_supported() >= 1, avx512 = isa_supported() >= 2;
+  if (isa < 0) return isa_supported();
   require(isa <= 2, "fast: lane_isa must be -1, 0, 1 or 2, got ", isa);
-  require(isa != 1 || v3, "fast: lane_isa = 1 needs AVX2 and FMA, which this processor lacks");
-  require(isa != 2 || avx512, "fast: lane_isa = 2 needs AVX-512F, which this processor lacks");
+  require(isa != 1 || v3,
+          "fast: lane_isa = 1 needs AVX2 and FMA, which this processor lacks (or RENDEZVOUS_MAX_ISA excludes)");
+  require(isa != 2 || avx512,
+          "fast: lane_isa = 2 needs AVX-512F, which this processor lacks (or RENDEZVOUS_MAX_ISA excludes)");
   return isa;
 }
 

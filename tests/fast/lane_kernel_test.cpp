@@ -5,6 +5,7 @@
 // divergence), and every build (baseline, x86-64-v3, AVX-512) against the others.
 
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -247,6 +248,39 @@ TEST(LaneKernel, UnknownInstructionSetIsAnError) {
   o.lane_isa = 3;
   const std::string what = construction_error(team(6, ModelKind::kUnicycle, false, 1.0, 1), o);
   EXPECT_NE(what.find("lane_isa must be -1, 0, 1 or 2, got 3"), std::string::npos) << what;
+}
+
+// RENDEZVOUS_MAX_ISA caps the builds a process may run (src/fast/lane_kernel.hpp). It is
+// read once per process, so ctest runs this test in processes of its own with the
+// variable set (tests/CMakeLists.txt: fast.isa_cap_*); without it the test is skipped.
+TEST(LaneKernel, EnvironmentCapsTheInstructionSet) {
+  const char* env = std::getenv("RENDEZVOUS_MAX_ISA");
+  if (env == nullptr) GTEST_SKIP() << "RENDEZVOUS_MAX_ISA is not set (ctest sets it)";
+  const std::string cap = env;
+  const FastProblem p = team(6, ModelKind::kUnicycle, false, 1.0, 1);
+  FastOptions o;
+  o.lane_kernel = 1;
+  if (cap != "baseline" && cap != "x86-64-v3" && cap != "avx512") {
+    const std::string what = construction_error(p, o);
+    EXPECT_NE(what.find("RENDEZVOUS_MAX_ISA must be baseline, x86-64-v3 or avx512, got '" + cap + "'"),
+              std::string::npos)
+        << what;
+    return;
+  }
+  const int limit = cap == "baseline" ? 0 : cap == "x86-64-v3" ? 1 : 2;
+  for (int isa = limit + 1; isa <= 2; ++isa) {
+    o.lane_isa = isa;
+    const std::string what = construction_error(p, o);
+    EXPECT_NE(what.find("RENDEZVOUS_MAX_ISA excludes"), std::string::npos) << isa << ": " << what;
+  }
+  // Below the cap every build still runs, with the same bits as the baseline.
+  const Outcome base = run(p, 1, 0);
+  for (int isa = 1; isa <= limit; ++isa) {
+    if (isa == 1 && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"))) continue;
+    if (isa == 2 && !__builtin_cpu_supports("avx512f")) continue;
+    expect_same_bits(base, run(p, 1, isa));
+  }
+  expect_same_bits(base, run(p, 1, -1));
 }
 
 TEST(LaneKernel, RequiredButTheTeamDoesNotFitIsAnError) {
