@@ -6,7 +6,6 @@
 #include <cstring>
 
 #include "lane_kernel.hpp"
-#include "lane_select.hpp"
 #include "law_terms.hpp"
 #include "sincos_poly.hpp"
 
@@ -37,32 +36,15 @@ RDV_INLINE V vsqrt(V x) {
   for (int w = 0; w < kLanes; ++w) r[w] = __builtin_sqrt(x[w]);  // -fno-math-errno: one vsqrtpd
   return r;
 }
-RDV_INLINE V vmax(V a, V b) { return lane_maximum(a, b); }
-RDV_INLINE V vabs(V x) { return lane_abs(x); }
-/// Lane w of the result is robot (idx[w] mod kLanes)'s value. Where a register holds
-/// fewer than kLanes doubles (x86-64-v3), each half of the result is a two-register
-/// permute of x's halves, which GCC compiles to vpermd and a blend (a permute of the
-/// whole vector it would do lane by lane through memory).
-RDV_INLINE V perm(V x, M idx) {
-  if constexpr (kRegisterLanes >= kLanes) {
-    return __builtin_shuffle(x, idx);
-  } else {
-    const auto xl = low_half(x), xh = high_half(x);
-    return join_halves(__builtin_shuffle(xl, xh, low_half(idx)),
-                       __builtin_shuffle(xl, xh, high_half(idx)));
-  }
-}
+RDV_INLINE V vmax(V a, V b) { return a < b ? b : a; }
+RDV_INLINE V vabs(V x) { return x < 0.0 ? -x : x; }
+/// Lane w of the result is robot idx[w]'s value.
+RDV_INLINE V perm(V x, M idx) { return __builtin_shuffle(x, idx); }
 /// Lane w of the result is edge idx[w]'s value in a table of EG vectors.
 template <int EG>
 RDV_INLINE V pick(const double (*table)[kLanes], M idx) {
-  if constexpr (EG == 1) {
-    return perm(ld(table[0]), idx);
-  } else if constexpr (kRegisterLanes >= kLanes) {
-    return __builtin_shuffle(ld(table[0]), ld(table[1]), idx);
-  } else {
-    const M upper = -((idx >> 3) & 1);  // all ones where idx[w] >= kLanes
-    return select(upper, perm(ld(table[1]), idx), perm(ld(table[0]), idx));
-  }
+  if constexpr (EG == 1) return __builtin_shuffle(ld(table[0]), idx);
+  else return __builtin_shuffle(ld(table[0]), ld(table[1]), idx);
 }
 
 /// Bearings (22) and rates of every edge of one team: compute_edges().
@@ -82,7 +64,7 @@ RDV_INLINE void edges(const LaneGraph& g, LaneTeam& t, double delta) {
     const V dist = vsqrt(d2);
     V on;
     if constexpr (Decide) {
-      on = select(gt(dist, splat(delta)), splat(1.0), splat(0.0));  // (22): |q_j - q_i| > delta
+      on = dist > delta ? splat(1.0) : splat(0.0);  // (22): |q_j - q_i| > delta
       st(t.on[e], on);
     } else {
       on = ld(t.on[e]);
@@ -113,7 +95,7 @@ RDV_INLINE void sums(const LaneGraph& g, const LaneTeam& t, bool zero_force, V* 
     na += pick<EG>(t.on, idx);  // (off the dependency chain: no branch)
   }
   // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
-  keep = zero_force ? select(eq(na, splat(0.0)), splat(0.0), splat(1.0)) : splat(1.0);
+  keep = zero_force ? (na == 0.0 ? splat(0.0) : splat(1.0)) : splat(1.0);
 }
 
 /// The RK4 stage update of rk_lanes(): running sum in acc, next stage state in out.
@@ -130,7 +112,7 @@ RDV_INLINE void rk(LaneTeam& t, int cur, const V* kx, double c, V* out) {
 template <int N>
 RDV_INLINE void check(const LaneGraph& g, LaneTeam& t, const V* out, double bound) {
   V viol = splat(0.0);
-    for (int cc = 0; cc < N; ++cc) viol += select(le(vabs(out[cc]), splat(bound)), splat(0.0), splat(1.0));
+    for (int cc = 0; cc < N; ++cc) viol += vabs(out[cc]) <= bound ? splat(0.0) : splat(1.0);
   viol *= ld(g.valid);
   double any = 0.0;
     for (int w = 0; w < kLanes; ++w) any += viol[w];

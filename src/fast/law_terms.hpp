@@ -9,7 +9,6 @@
 // Every function here is always inlined, so no vector crosses a call boundary.
 #pragma GCC diagnostic ignored "-Wpsabi"
 
-#include "lane_select.hpp"
 #include "mul_add.hpp"
 #include "sincos_poly.hpp"
 
@@ -32,9 +31,8 @@ template <class V, int D>
 RDV_LAW_INLINE void edge_terms(const V* dx, const V* rel, V d2, V dist, V on, V weight, V* ag,
                                V* agd) {
   const V one = V{} + 1.0;
-  const auto active = ne(on, V{});
-  const V inv = 1.0 / select(active, dist, one);
-  const V inv2 = 1.0 / select(active, d2, one);
+  const V inv = 1.0 / (on != 0.0 ? dist : one);
+  const V inv2 = 1.0 / (on != 0.0 ? d2 : one);
   V dr = V{};
   for (int c = 0; c < D; ++c) dr = mul_add(dx[c], rel[c], dr);  // dx . rel
   const V t = dr * inv2;
@@ -103,17 +101,17 @@ RDV_LAW_INLINE double lane_max(V x) {
     V y;
     if constexpr (W == 8) {
       y = __builtin_shufflevector(x, x, 4, 5, 6, 7, 0, 1, 2, 3);
-      x = lane_maximum(x, y);
+      x = x < y ? y : x;
     }
     if constexpr (W >= 4) {
       if constexpr (W == 8) y = __builtin_shufflevector(x, x, 2, 3, 0, 1, 6, 7, 4, 5);
       else y = __builtin_shufflevector(x, x, 2, 3, 0, 1);
-      x = lane_maximum(x, y);
+      x = x < y ? y : x;
     }
     if constexpr (W == 8) y = __builtin_shufflevector(x, x, 1, 0, 3, 2, 5, 4, 7, 6);
     else if constexpr (W == 4) y = __builtin_shufflevector(x, x, 1, 0, 3, 2);
     else y = __builtin_shufflevector(x, x, 1, 0);
-    x = lane_maximum(x, y);
+    x = x < y ? y : x;
     return x[0];
   }
 }
@@ -128,12 +126,12 @@ RDV_LAW_INLINE void stage_trig(V bs, V bc, V delta, V phi, V& sn, V& cs) {
   constexpr double kSmall = 0.0625;
   // Lane by lane, so a lane's result does not depend on the lanes beside it (a NaN
   // lane keeps the angle addition's NaN).
-  const auto big = gt(lane_abs(delta), V{} + kSmall);
-  if (lane_max(select(big, V{} + 1.0, V{})) > 0.0) [[unlikely]] {
+  const auto big = (delta < 0.0 ? -delta : delta) > kSmall;
+  if (lane_max(big ? V{} + 1.0 : V{}) > 0.0) [[unlikely]] {
     V fs, fc;
     sincos_poly(phi, fs, fc);
-    sn = select(big, fs, sn);
-    cs = select(big, fc, cs);
+    sn = big ? fs : sn;
+    cs = big ? fc : cs;
   }
 }
 

@@ -4,7 +4,6 @@
 // double or a GCC vector of doubles; every lane does the same IEEE operations, so
 // the result does not depend on the vector width or the instruction set.
 
-#include "lane_select.hpp"
 #include "mul_add.hpp"
 
 namespace rendezvous::fast {
@@ -43,13 +42,13 @@ template <class V>
   const V wv = 1.0 - hz;
   const V cp = wv + (((1.0 - wv) - hz) + z * rc);
   const V one = V{} + 1.0, mone = V{} - 1.0, zero = V{};
-  const auto odd = eq(kq, one) | eq(kq, mone);
-  const V ss = select(odd, cp, sp);
-  const V cc = select(odd, sp, cp);
-  const auto neg_s = lt(kq, zero) | gt(kq, zero + 1.5);
-  const auto neg_c = gt(kq, zero + 0.5) | lt(kq, zero - 1.5);
-  s_out = select(neg_s, -ss, ss);
-  c_out = select(neg_c, -cc, cc);
+  const auto odd = (kq == one) | (kq == mone);
+  const V ss = odd ? cp : sp;
+  const V cc = odd ? sp : cp;
+  const auto neg_s = (kq < zero) | (kq > zero + 1.5);
+  const auto neg_c = (kq > zero + 0.5) | (kq < zero - 1.5);
+  s_out = neg_s ? -ss : ss;
+  c_out = neg_c ? -cc : cc;
 }
 
 /// sin and cos of x + d from s = sin x and c = cos x, for |d| <= 1/16: Taylor
