@@ -1,4 +1,5 @@
 #include "fast_kernels.hpp"
+#include "isa.hpp"
 #include "lane_kernel.hpp"
 
 #include "law_terms.hpp"

@@ -1,3 +1,4 @@
+#include "isa.hpp"
 #include "lane_kernel.hpp"
 
 #include <algorithm>

@@ -90,14 +90,6 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
               double h, int steps, int isa = -1);
 
-/// The best build this process may run: 0 baseline, 1 x86-64-v3 (AVX2 and FMA), 2
-/// AVX-512F; what the processor reports, capped by the environment variable
-/// RENDEZVOUS_MAX_ISA (`baseline`, `x86-64-v3` or `avx512`; a value that is none of
-/// these caps at baseline here and makes lane_isa_resolve throw). The cap lets one
-/// machine run what a processor without AVX-512 (or AVX2) runs. The general kernels'
-/// build follows it too (fast_kernels.cpp).
-int isa_supported();
-
 /// The build lane_step runs for `isa` (FastOptions::lane_isa) on this processor: 0, 1
 /// or 2. Throws InvalidArgument when the processor lacks the instruction set (or
 /// RENDEZVOUS_MAX_ISA excludes it, or is not a valid name).
