@@ -91,7 +91,8 @@ int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
               double h, int steps, int isa = -1);
 
 /// The build lane_step runs for `isa` (FastOptions::lane_isa) on this processor: 0, 1
-/// or 2. Throws InvalidArgument when the processor lacks the instruction set.
+/// or 2. Throws InvalidArgument when the processor lacks the instruction set (or
+/// RENDEZVOUS_MAX_ISA excludes it, or is not a valid name).
 int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
