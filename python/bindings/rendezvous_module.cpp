@@ -450,7 +450,7 @@ py::dict sweep(const std::string& path, const std::string& text,
   options.threads = threads;
   options.resume = resume;
   options.max_runs = max_runs;
-  options.reference_only = reference_only;
+  options.engine = reference_only ? EngineKind::kReference : EngineKind::kAuto;
   options.stop = &relay.failed();
   if (relay.enabled())
     options.progress = [&relay](long done, long total) {

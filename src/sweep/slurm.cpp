@@ -43,7 +43,8 @@ CostProbe probe_cost(const SweepSpec& spec, int runs, bool reference_only) {
   for (int i = 0; i < k; ++i) {
     const long id = k == 1 ? 0 : static_cast<long>(std::llround(static_cast<double>(i) * (n - 1) / (k - 1)));
     const auto t0 = std::chrono::steady_clock::now();
-    run_one(spec, all[static_cast<std::size_t>(id)], reference_only);
+    run_one(spec, all[static_cast<std::size_t>(id)],
+            reference_only ? EngineKind::kReference : EngineKind::kAuto);
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     total += s;
     probe.max_run_s = std::max(probe.max_run_s, s);

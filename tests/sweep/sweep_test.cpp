@@ -255,7 +255,7 @@ sweep:
     SweepOptions o;
     o.out_dir = dir.string();
     o.threads = 1;
-    o.reference_only = reference;
+    o.engine = reference ? EngineKind::kReference : EngineKind::kAuto;
     const SweepOutcome out = run_sweep(spec, o);
     EXPECT_TRUE(out.complete);
     const std::vector<RunRow> rows = read_sweep_rows(dir.string(), nullptr);
