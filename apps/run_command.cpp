@@ -157,7 +157,9 @@ Subcommand add_run_command(CLI::App& parent) {
             }
             armed.reset();
             // auto never falls back silently: one line naming the unsupported feature
-            if (!result.engine_note.empty()) std::cerr << "rendezvous: " << result.engine_note << "\n";
+            // (with --quiet it is only in summary.json's engine_note)
+            if (!result.engine_note.empty() && !options->quiet)
+              std::cerr << "rendezvous: " << result.engine_note << "\n";
             stop_if_signalled(folder);
             WriteOptions write;
             write.timing = !options->no_timing;

@@ -122,11 +122,11 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   // sweep: the same values; a fallback is one line, not one per run.
   const std::string grid = "sweep.grid={controller.k_c: [5]}";
   const Outcome sw = run({"sweep", arms, "--set", shorter, "--set", "sweep.seeds=3", "--set", grid,
-                          "--out", (tmp_ / "sw").string(), "--no-plot", "-q", "--threads", "1"});
+                          "--out", (tmp_ / "sw").string(), "--no-plots", "-q", "--threads", "1"});
   ASSERT_EQ(sw.code, 0) << sw.err;
   EXPECT_EQ(sw.err, "rendezvous: reference engine: model 'two_link_arm' has no fast kernel\n");
   const Outcome so = run({"sweep", arms, "--set", shorter, "--set", "sweep.seeds=2", "--set", grid,
-                          "--out", (tmp_ / "so").string(), "--no-plot", "-q", "--engine", "optimised"});
+                          "--out", (tmp_ / "so").string(), "--no-plots", "-q", "--engine", "optimised"});
   EXPECT_EQ(so.code, 2) << so.err;
   EXPECT_NE(so.err.find("engine optimised: "), std::string::npos) << so.err;
 }
@@ -221,7 +221,9 @@ TEST_F(CliTest, CoincidenceStopIsExitCode4) {
       run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
            "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
   EXPECT_EQ(o.code, 4) << o.err;
-  EXPECT_EQ(o.err.rfind("rendezvous: error: run stopped: ", 0), 0u) << o.err;
+  // delta = 0 runs on the reference engine: its one note line, then the error line.
+  EXPECT_NE(o.err.find("rendezvous: reference engine: "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("\nrendezvous: error: run stopped: "), std::string::npos) << o.err;
   EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["status"], "coincidence");
 }
 
@@ -326,10 +328,10 @@ TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
   fs::create_directories(sw);
   std::ofstream(sw / "notes.txt") << "keep me";
   expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", sw.string(), "-q",
-                    "--no-plot"}),
+                    "--no-plots"}),
                5, "is not empty and is not an earlier sweep's output (it holds 'notes.txt')");
   expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", out.string(), "-q",
-                    "--no-plot"}),
+                    "--no-plots"}),
                5, "is not an earlier sweep's output (it holds a run's output)");
 }
 

@@ -105,8 +105,8 @@ TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
   EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos) << events;
   EXPECT_NE(events.find("reason=reordered count=3"), std::string::npos) << events;
   EXPECT_NE(events.find("end reason=duration"), std::string::npos);
-  const auto csv = slurp(dir + "/bearing_service.csv");
-  EXPECT_NE(csv.find("rejected_poses=3"), std::string::npos);
+  // The end line with the counts is in the events log (the CSV is plain data).
+  EXPECT_NE(events.find("rejected_poses=3"), std::string::npos) << events;
 }
 
 TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeout) {

@@ -566,7 +566,8 @@ TEST(ScenarioLimits, RefuseStepsSamplesRobotsAndEdgesWithTheNumberImplied) {
             "robots: a list of 3 robots implies 3 robots, above limits.robots = 2; raise "
             "limits.robots" + raise);
   EXPECT_EQ(error_of(kBase, {"limits.stepz=1"}),
-            "limits.stepz: unknown key (expected one of: steps, output_rows, robots, edges)");
+            "limits.stepz: unknown key; did you mean steps? (expected one of: steps, output_rows, "
+            "robots, edges)");
 }
 
 TEST(ScenarioLimits, ARaisedLimitIsTheOverrideAndSurvivesTheResolvedScenario) {

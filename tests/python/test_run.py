@@ -62,6 +62,9 @@ def test_summary_equals_the_cli_summary_json(built_in_python):
     mine = dict(r.summary)
     assert mine.pop("wall_time_s") > 0
     assert cli_summary.pop("wall_time_s") is None
+    # summary.json also names the engine; the result carries it as attributes
+    assert cli_summary.pop("engine") == r.engine
+    assert cli_summary.pop("engine_note") == r.engine_note
     assert mine == cli_summary
     assert r.status == "ok"
 
