@@ -156,7 +156,9 @@ void write_fleet_run(const FleetConfig& config, const RunResult& run) {
                                {"edge_switches", nullptr},
                                {"steps", nullptr},
                                {"rejected_steps", nullptr}};
-  write_run_output(config.log_dir, scenario, run, options);
+  // Into the fleet's own log folder, beside the processes' logs (not a folder that
+  // write_run_output would replace as a whole).
+  write_run_files(config.log_dir, scenario, run, options);
 }
 
 std::string describe_fleet_outcome(const RunSummary& s) {

@@ -35,12 +35,13 @@ SUMMARY_KEYS = {
     "final_total_distance_m": (False, (NUMBER, NULL)),
     "final_spread_m": (False, (NUMBER, NULL)),
     "peak_speed_mps": (False, (LIST,)),
-    "max_theta_hat_norm": (False, (LIST,)),
+    # null in a fleet run's summary (docs/deployment.md: what the fleet does not measure)
+    "max_theta_hat_norm": (False, (LIST, NULL)),
     "lyapunov_nonincreasing_without_switch": (False, (BOOL, NULL)),
     "lyapunov_max_increase": (False, (NUMBER, NULL)),
-    "edge_switches": (False, (INT,)),
-    "steps": (False, (INT,)),
-    "rejected_steps": (False, (INT,)),
+    "edge_switches": (False, (INT, NULL)),
+    "steps": (False, (INT, NULL)),
+    "rejected_steps": (False, (INT, NULL)),
     "wall_time_s": (False, (NUMBER, NULL)),
     "delta_m": (False, (NUMBER, NULL)),
 }
@@ -119,7 +120,7 @@ def check_summary(path, summary):
                 raise RunDirError("%s has no key %s" % (path, key))
             continue
         _check_value(_path(path, key), summary[key], kinds)
-        for k, item in enumerate(summary[key] if key in LIST_ITEMS else ()):
+        for k, item in enumerate(summary[key] if key in LIST_ITEMS and summary[key] is not None else ()):
             _check_value("%s[%d]" % (_path(path, key), k), item, LIST_ITEMS[key])
     robots = summary["robots"]
     if not robots:
