@@ -308,7 +308,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             const std::string fp = fingerprint_hex(spec);
 
             SubmissionRecord record;
-            std::vector<int> todo;
+            std::vector<int> shards_to_submit;
             long runs_per_shard = 0;
             if (o->resume) {
               record = read_submission(dir);
@@ -327,10 +327,10 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
                      "); wait for them (rendezvous sweep-status " + dir + " --wait) or scancel them");
               for (const ShardState& s : v.shards) {
                 if (s.complete()) continue;
-                todo.push_back(s.index);
+                shards_to_submit.push_back(s.index);
                 runs_per_shard = std::max(runs_per_shard, s.runs - s.done);
               }
-              if (todo.empty() && v.merged == runs) {
+              if (shards_to_submit.empty() && v.merged == runs) {
                 if (!o->quiet) std::cout << "rendezvous sweep-submit: all " << record.shards
                                          << " shards are done and merged in " << dir << "; nothing to submit\n";
                 return static_cast<int>(kExitOk);
@@ -351,7 +351,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
               record.fingerprint = fp;
               record.runs = runs;
               record.shards = o->shards != 0 ? o->shards : default_shard_count(probe, runs, o->cpus);
-              for (int k = 1; k <= record.shards; ++k) todo.push_back(k);
+              for (int k = 1; k <= record.shards; ++k) shards_to_submit.push_back(k);
               runs_per_shard = runs_in_shard(runs, 1, record.shards);
             }
             SlurmPlan plan;
@@ -359,7 +359,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             plan.dir = dir;
             plan.overrides = o->overrides;
             plan.shards = record.shards;
-            plan.array = todo;
+            plan.array = shards_to_submit;
             plan.job_name = o->job_name.empty() ? "rv-" + stem : o->job_name;
             plan.partition = o->partition;
             plan.account = o->account;
@@ -377,7 +377,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             write_text(slurm_scenario_path(dir), spec.base_text, false);
             const std::string array_sh = dir + "/slurm/shards.sbatch", merge_sh = dir + "/slurm/merge.sbatch",
                               report_sh = dir + "/slurm/report.sbatch";
-            if (!todo.empty()) write_text(array_sh, array_script(plan), true);
+            if (!shards_to_submit.empty()) write_text(array_sh, array_script(plan), true);
             write_text(merge_sh, merge_script(plan), true);
             write_text(report_sh, report_script(plan), true);
             if (!o->quiet) {
@@ -394,15 +394,15 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             }
 
             if (o->dry_run) {
-              if (!todo.empty()) std::cout << "sbatch --parsable " << array_sh << "\n";
-              const std::string dep = todo.empty() ? "" : "--dependency=afterok:<array job> --kill-on-invalid-dep=yes ";
+              if (!shards_to_submit.empty()) std::cout << "sbatch --parsable " << array_sh << "\n";
+              const std::string dep = shards_to_submit.empty() ? "" : "--dependency=afterok:<array job> --kill-on-invalid-dep=yes ";
               std::cout << "sbatch --parsable " << dep << merge_sh << "\n";
-              if (!todo.empty()) std::cout << "sbatch --parsable --dependency=afterany:<array job> " << report_sh << "\n";
+              if (!shards_to_submit.empty()) std::cout << "sbatch --parsable --dependency=afterany:<array job> " << report_sh << "\n";
               std::cout << "dry run: scripts in " << dir << "/slurm; nothing submitted\n";
               return static_cast<int>(kExitOk);
             }
             std::string array_id, merge_id, report_id;
-            if (!todo.empty()) array_id = sbatch({array_sh}, "job array");
+            if (!shards_to_submit.empty()) array_id = sbatch({array_sh}, "job array");
             try {
               if (array_id.empty()) {
                 merge_id = sbatch({merge_sh}, "merge job");
@@ -417,7 +417,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
                 if (!id.empty()) run_captured({"scancel", id});
               throw;
             }
-            if (!array_id.empty()) record.jobs.push_back({"array", array_id, todo});
+            if (!array_id.empty()) record.jobs.push_back({"array", array_id, shards_to_submit});
             record.jobs.push_back({"merge", merge_id, {}});
             if (!report_id.empty()) record.jobs.push_back({"report", report_id, {}});
             write_submission(dir, record);
@@ -425,7 +425,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
               std::cout << (array_id.empty() ? merge_id : array_id) << "\n";
             } else {
               if (!array_id.empty())
-                std::cout << "submitted shards " << array_ranges(todo) << " of " << record.shards
+                std::cout << "submitted shards " << array_ranges(shards_to_submit) << " of " << record.shards
                           << " as job array " << array_id << "; merge job " << merge_id
                           << " runs after all succeed, report job " << report_id << " after all end\n";
               else
