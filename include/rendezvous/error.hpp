@@ -14,6 +14,15 @@ class InvalidArgument : public std::invalid_argument {
   explicit InvalidArgument(const std::string& what) : std::invalid_argument(what) {}
 };
 
+/// A value that must be finite is not: an overflow, or a NaN from 0/0 or inf - inf.
+/// During a validated run this means the run diverged (the simulator ends it as
+/// RunStatus::kDiverged, docs/simulator.md); on the way in it is a bad argument,
+/// hence the base class. Thrown by require_finite().
+class NonFiniteValue : public InvalidArgument {
+ public:
+  using InvalidArgument::InvalidArgument;
+};
+
 /// Throws InvalidArgument with the streamed message when `condition` is false.
 /// Used at component boundaries only, never inside per-step hot paths.
 template <typename... Parts>
@@ -22,6 +31,16 @@ void require(bool condition, const Parts&... parts) {
     std::ostringstream os;
     (os << ... << parts);
     throw InvalidArgument(os.str());
+  }
+}
+
+/// Throws NonFiniteValue with the streamed message when `condition` is false.
+template <typename... Parts>
+void require_finite(bool condition, const Parts&... parts) {
+  if (!condition) {
+    std::ostringstream os;
+    (os << ... << parts);
+    throw NonFiniteValue(os.str());
   }
 }
 

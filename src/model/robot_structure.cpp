@@ -10,7 +10,7 @@ void RobotStructure::check_size(const char* what, const Eigen::Ref<const Eigen::
   if (v.size() == expected && v.allFinite()) return;
   require(v.size() == expected, name(), ": ", what, " must have ", expected, " entries, got ",
           v.size());
-  require(false, name(), ": ", what, " must be finite");
+  require_finite(false, name(), ": ", what, " must be finite");
 }
 
 std::vector<std::string> RobotStructure::do_state_names() const {

@@ -12,7 +12,7 @@ void check_pair(const Eigen::Ref<const Eigen::VectorXd>& a,
   require(a.size() >= 2, "bearing: dimension must be >= 2, got ", a.size());
   require(a.size() == b.size(), "bearing: ", what, " have different dimensions (", a.size(),
           " and ", b.size(), ")");
-  require(a.allFinite() && b.allFinite(), "bearing: ", what, " must be finite");
+  require_finite(a.allFinite() && b.allFinite(), "bearing: ", what, " must be finite");
 }
 
 }  // namespace

@@ -657,10 +657,10 @@ RunResult Run::execute() {
   long next_sense = 1;
 
   // A value that overflows inside the law or a model (a finite state, a non-finite
-  // force) makes a component refuse it with InvalidArgument: the setup was
+  // force) makes a component refuse it with NonFiniteValue: the setup was
   // validated, so that is this run diverging. It ends as kDiverged with its outputs
   // up to the last finite state, like check_divergence().
-  const auto diverged_inside = [&](const InvalidArgument& e) {
+  const auto diverged_inside = [&](const NonFiniteValue& e) {
     std::ostringstream os;
     os << "a value became non-finite at t = " << t << " s (" << e.what() << ")";
     finish_early(RunStatus::kDiverged, -1, t, os.str());
@@ -849,7 +849,7 @@ RunResult Run::execute() {
       progress_next = t + T / 100.0;
     }
   }
-  } catch (const InvalidArgument& e) {
+  } catch (const NonFiniteValue& e) {
     diverged_inside(e);
   }
 
@@ -858,7 +858,7 @@ RunResult Run::execute() {
   if (s_.output.record && (result_.samples.empty() || result_.samples.back().t < t)) {
     try {
       record(t, y, modes);
-    } catch (const InvalidArgument& e) {
+    } catch (const NonFiniteValue& e) {
       if (sum.status == RunStatus::kOk) diverged_inside(e);
     }
   }

@@ -92,6 +92,23 @@ TEST(ControlLaw, WrongOutputSizesAreReportedWithTheLawsName) {
                                            "ControlLaw: robot structure is null"));
 }
 
+TEST(ControlLaw, ALawsWrongOutputEndsTheRunAsAnErrorNotAsDivergence) {
+  // Only a non-finite value (NonFiniteValue) ends a run as diverged; a law that
+  // breaks its interface is the caller's error and leaves Simulator::run.
+  SimulationSetup s = testing::point_masses(3, 11, 0.3, 1.0);
+  s.robots[1].law = std::make_shared<BrokenLaw>(s.robots[1].model);
+  bool threw_invalid = false, threw_non_finite = false;
+  try {
+    Simulator(s).run();
+  } catch (const NonFiniteValue&) {
+    threw_non_finite = true;
+  } catch (const InvalidArgument& e) {
+    threw_invalid = std::string(e.what()).find("control law 'broken'") != std::string::npos;
+  }
+  EXPECT_TRUE(threw_invalid);
+  EXPECT_FALSE(threw_non_finite);
+}
+
 TEST(ControlLaw, SimulatorWithTheDefaultAndAnExplicitAdaptiveLawGivesTheSameBits) {
   const SimulationSetup a = testing::experiment1(5, 2.0);
   SimulationSetup b = a;

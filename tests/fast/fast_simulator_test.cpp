@@ -101,11 +101,7 @@ TEST(FastSimulator, ReportsDivergenceLikeTheReference) {
   expect_agree(fast, ref);
 }
 
-// DISABLED: fails in this build. On the reference engine a value that overflows
-// inside a step still escapes as InvalidArgument ("point_mass: state must be
-// finite") instead of ending the run as diverged; the fix of issue 15 item 3 is
-// not finished for this path. Re-enable when it is.
-TEST(FastSimulator, DISABLED_ValuesThatOverflowDuringTheRunEndItAsDivergedLikeTheReference) {
+TEST(FastSimulator, ValuesThatOverflowDuringTheRunEndItAsDivergedLikeTheReference) {
   for (const auto& [name, yaml] : testing::overflowing_scenarios()) {
     SCOPED_TRACE(name);
     SimulationSetup s = parse_scenario_text(yaml).setup;

@@ -249,11 +249,7 @@ TEST(Simulator, DivergenceIsDetectedAndReported) {
   EXPECT_TRUE(all_finite(r));
 }
 
-// DISABLED: fails in this build. On the reference engine a value that overflows
-// inside a step still escapes as InvalidArgument ("point_mass: state must be
-// finite") instead of ending the run as diverged; the fix of issue 15 item 3 is
-// not finished for this path. Re-enable when it is.
-TEST(Simulator, DISABLED_ValuesThatOverflowDuringTheRunEndItAsDivergedWithItsOutputs) {
+TEST(Simulator, ValuesThatOverflowDuringTheRunEndItAsDivergedWithItsOutputs) {
   for (const auto& [name, yaml] : testing::overflowing_scenarios()) {
     SCOPED_TRACE(name);
     const Scenario sc = parse_scenario_text(yaml);

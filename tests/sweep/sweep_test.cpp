@@ -234,11 +234,7 @@ TEST(Sweep, ReplacesAnEarlierSweepAsAWholeAndRefusesOtherFolders) {
   EXPECT_TRUE(fs::exists(other / "journal.txt"));
 }
 
-// DISABLED: fails in this build. On the reference engine a value that overflows
-// inside a step still escapes as InvalidArgument ("point_mass: state must be
-// finite") instead of ending the run as diverged; the fix of issue 15 item 3 is
-// not finished for this path. Re-enable when it is.
-TEST(Sweep, DISABLED_ARunThatOverflowsIsJournaledAsDivergedAndTheSweepGoesOn) {
+TEST(Sweep, ARunThatOverflowsIsJournaledAsDivergedAndTheSweepGoesOn) {
   // Point masses with one tiny mass: its acceleration overflows within a step. On
   // the reference engine that used to throw and abort the whole sweep.
   const std::string text = R"(
