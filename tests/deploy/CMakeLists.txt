@@ -18,17 +18,27 @@ endforeach()
 add_executable(deploy_discovery_probe discovery_probe.cpp)
 target_link_libraries(deploy_discovery_probe PRIVATE rendezvous::deploy CLI11::CLI11)
 
+# A ROS 2 peer on a second DDS vendor, Eclipse Cyclone DDS (Debian cyclonedds-dev),
+# with types written from the ROS 2 .msg definitions (interop/ros2_wire.idl,
+# compiled by Cyclone's idlc): fleet_test.py's interop_* cases.
+enable_language(C)
+find_package(CycloneDDS REQUIRED)
+idlc_generate(TARGET deploy_ros2_wire_cyclone FILES interop/ros2_wire.idl DEFAULT_EXTENSIBILITY final)
+add_executable(deploy_cyclone_peer interop/cyclone_peer.c)
+target_link_libraries(deploy_cyclone_peer PRIVATE deploy_ros2_wire_cyclone CycloneDDS::ddsc m)
+
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
 # transport (netem case: UDP inside test-made network namespaces, with tc netem or,
 # on kernels without it, iptables loss and rendezvous-netdelay).
 set(domain 120)
 foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_udp_loopback discovery_udp
-        launcher_sigkill)
+        launcher_sigkill interop_cyclone interop_cyclone_stamped interop_cyclone_plays_robots)
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
                    --exe $<TARGET_FILE:rendezvous_fleet> --netdelay $<TARGET_FILE:rendezvous_netdelay>
                    --probe $<TARGET_FILE:deploy_discovery_probe> --rendezvous $<TARGET_FILE:rendezvous_cli>
+                   --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer>
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
   set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)

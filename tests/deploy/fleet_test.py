@@ -5,10 +5,13 @@ the netem case uses UDP inside network namespaces it creates itself; the discove
 cases run 10 probes on UDP). Exit 0 pass, 1 fail, 77 skip.
 
 Cases: experiment2, sigkill_restart, impairment, bad_input, netem,
-discovery_udp_loopback, discovery_udp, launcher_sigkill.
+discovery_udp_loopback, discovery_udp, launcher_sigkill, interop_cyclone,
+interop_cyclone_stamped, interop_cyclone_plays_robots (a Cyclone DDS peer on
+udp_loopback).
 """
 import argparse
 import csv
+import math
 import os
 import re
 import shutil
@@ -599,6 +602,106 @@ def case_launcher_sigkill(args):
             check("end reason=signal=15" in f.read(), "agent %s ended on the parent-death SIGTERM" % r)
 
 
+def run_cyclone(args, mode, extra, duration):
+    """Starts the Cyclone DDS peer (tests/deploy/interop/cyclone_peer.c); returns the Popen."""
+    if not args.cyclone_peer:
+        raise Fail("--cyclone-peer is required for the interop cases")
+    cmd = [args.cyclone_peer, mode, "--duration", str(duration)] + list(extra)
+    return subprocess.Popen(cmd, env=env_for(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+def cyclone_result(proc, timeout):
+    import json
+    out, err = proc.communicate(timeout=timeout)
+    if proc.returncode != 0:
+        raise Fail("cyclone_peer exited %d: %s" % (proc.returncode, err.strip()))
+    print("cyclone_peer:", out)
+    return json.loads(out)
+
+
+def interop_listen(args, cmd_vel_type, relocate_and_mismatch):
+    """The fleet on udp_loopback with a Cyclone DDS peer subscribed to every topic."""
+    def mutate(c):
+        c["transport"] = {"kind": "udp_loopback"}
+        c["topics"]["cmd_vel_type"] = cmd_vel_type
+    config, cfg = write_config(args, "fleet.yaml", mutate)
+    robots = cfg["robots"]
+    extra = ["--robots", ",".join(robots), "--cmd-vel-type", cmd_vel_type]
+    if relocate_and_mismatch:
+        extra += ["--relocate", "tb3_5", "1.8", "1.8", "0.0", "--relocate-at", "6", "--mismatch"]
+    up = subprocess.Popen([args.exe, "up", config, "--duration", "14", "--quiet"], env=env_for(args),
+                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(1.0)
+    peer = run_cyclone(args, "listen", extra, 12)
+    res = cyclone_result(peer, 40)
+    _, err = up.communicate(timeout=60)
+    check(up.returncode == 0, "fleet up exits 0: %s" % err.strip()[-300:])
+    # Rates (docs/deployment.md): mocap 100 Hz and bearings per pose, per robot; cmd_vel
+    # per bearing sample; odometry 50 Hz; status 20 Hz. About 10 s overlap: a quarter
+    # of each nominal count is a safe floor on a loaded machine.
+    n = len(robots)
+    floors = {"pose": 0.25 * 100 * 10 * n, "bearings": 0.25 * 100 * 10 * n, "cmd_vel": 0.25 * 50 * 10 * n,
+              "odom": 0.25 * 50 * 10 * n, "agent_status": n, "rendezvous_status": 0.25 * 20 * 10}
+    for topic, floor in floors.items():
+        t = res[topic]
+        check(t["count"] >= floor, "Cyclone received %d %s samples (>= %d)" % (t["count"], topic, floor))
+        check(t["implausible"] == 0, "every %s sample decodes to plausible values (%d not)" % (topic, t["implausible"]))
+    return res, cfg
+
+
+def case_interop_cyclone(args):
+    """Cyclone DDS subscribes to every topic, sends a relocation, and mismatched QoS is refused."""
+    res, cfg = interop_listen(args, "twist", True)
+    rel = res["relocate"]
+    check(rel["sent"] and rel["matched_readers"] >= 1, "Cyclone's relocation writer matched the simulator")
+    check(0 <= rel["min_distance"] < 0.05,
+          "the relocated robot's pose came within %.4f m of the pose Cyclone sent" % rel["min_distance"])
+    with open(os.path.join(cfg["log_dir"], "simulator.events.log")) as f:
+        check("relocate robot=tb3_5 pose=1.8,1.8,0" in f.read(), "the simulator logged Cyclone's relocation")
+    mm = res["mismatch"]
+    check(mm["reader_incompatible"] >= 1 and mm["reader_matched"] == 0 and mm["reader_samples"] == 0,
+          "a reliable reader of the best-effort pose topic is refused: %s" % mm)
+    check(mm["writer_incompatible"] >= 1 and mm["writer_matched"] == 0,
+          "a best-effort writer of the reliable cmd_vel topic is refused: %s" % mm)
+
+
+def case_interop_cyclone_stamped(args):
+    """Cyclone DDS reads cmd_vel as geometry_msgs/TwistStamped (enable_stamped_cmd_vel: true)."""
+    interop_listen(args, "twist_stamped", False)
+
+
+def case_interop_cyclone_plays_robots(args):
+    """Cyclone DDS plays the motion capture and the robots (the project's simulator off);
+    the project's bearing service and agents drive them to rendezvous."""
+    def mutate(c):
+        c["transport"] = {"kind": "udp_loopback"}
+        c["simulator"]["enabled"] = False
+    config, cfg = write_config(args, "fleet.yaml", mutate)
+    robots = cfg["robots"]
+    initial = "/".join(",".join(str(v) for v in cfg["simulator"]["initial"][r]) for r in robots)
+    peer = run_cyclone(args, "play", ["--robots", ",".join(robots), "--initial", initial, "--rate", "100"], 27)
+    time.sleep(0.5)
+    r = subprocess.run([args.exe, "up", config, "--duration", "25", "--quiet"], env=env_for(args),
+                       capture_output=True, text=True, timeout=90)
+    res = cyclone_result(peer, 40)
+    check(r.returncode == 0, "fleet up (no simulator) exits 0: %s" % r.stderr.strip()[-300:])
+    check(all(res["commands"][x] >= 500 for x in robots), "Cyclone received every robot's cmd_vel: %s" % res["commands"])
+    check(res["implausible_commands"] == 0, "every command within a Burger's limits")
+    rows, _ = read_service_log(cfg["log_dir"])
+    reached = [t for t, f in flag_changes(rows) if f]
+    check(reached and rows[-1]["rendezvous"] == "1",
+          "rendezvous reached (t = %s s) and held, with Cyclone as the robots" % (reached[:1] or None))
+    # The service logs head points (offset l along the heading); those of the poses
+    # Cyclone played last must be where the service saw the robots last (at rest).
+    l = cfg["agent"]["head_offset"]
+    last = rows[-1]
+    for x in robots:
+        px, py, th = res["final"][x]
+        hx, hy = px + l * math.cos(th), py + l * math.sin(th)
+        d = math.hypot(hx - float(last[x + "_x"]), hy - float(last[x + "_y"]))
+        check(d < 0.01, "%s: Cyclone's last pose is the service's last head point (%.4f m off)" % (x, d))
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case")
@@ -606,6 +709,7 @@ def main():
     ap.add_argument("--netdelay", default="", help="rendezvous-netdelay (netem case without sch_netem)")
     ap.add_argument("--probe", default="", help="deploy_discovery_probe (discovery cases)")
     ap.add_argument("--rendezvous", default="", help="the rendezvous CLI (rendezvous plot of a fleet run)")
+    ap.add_argument("--cyclone-peer", default="", help="deploy_cyclone_peer (interop cases)")
     ap.add_argument("--transport", default="", help="override transport.kind (shm, udp_loopback)")
     ap.add_argument("--source", required=True)
     ap.add_argument("--workdir", required=True)
