@@ -32,7 +32,8 @@ target_link_libraries(deploy_cyclone_peer PRIVATE deploy_ros2_wire_cyclone Cyclo
 # on kernels without it, iptables loss and rendezvous-netdelay).
 set(domain 120)
 foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_udp_loopback discovery_udp
-        launcher_sigkill interop_cyclone interop_cyclone_stamped interop_cyclone_plays_robots)
+        launcher_sigkill interop_cyclone interop_cyclone_stamped interop_cyclone_plays_robots
+        interop_cyclone_netns)
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}

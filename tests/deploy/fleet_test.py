@@ -7,7 +7,7 @@ cases run 10 probes on UDP). Exit 0 pass, 1 fail, 77 skip.
 Cases: experiment2, sigkill_restart, impairment, bad_input, netem,
 discovery_udp_loopback, discovery_udp, launcher_sigkill, interop_cyclone,
 interop_cyclone_stamped, interop_cyclone_plays_robots (a Cyclone DDS peer on
-udp_loopback).
+udp_loopback), interop_cyclone_netns (the peer in a network namespace, over udp).
 """
 import argparse
 import csv
@@ -602,12 +602,16 @@ def case_launcher_sigkill(args):
             check("end reason=signal=15" in f.read(), "agent %s ended on the parent-death SIGTERM" % r)
 
 
-def run_cyclone(args, mode, extra, duration):
-    """Starts the Cyclone DDS peer (tests/deploy/interop/cyclone_peer.c); returns the Popen."""
+def run_cyclone(args, mode, extra, duration, prefix=(), uri=None):
+    """Starts the Cyclone DDS peer (tests/deploy/interop/cyclone_peer.c); returns the Popen.
+    `uri` is its CYCLONEDDS_URI (default: loopback, unicast to 127.0.0.1)."""
     if not args.cyclone_peer:
         raise Fail("--cyclone-peer is required for the interop cases")
-    cmd = [args.cyclone_peer, mode, "--duration", str(duration)] + list(extra)
-    return subprocess.Popen(cmd, env=env_for(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    cmd = list(prefix) + [args.cyclone_peer, mode, "--duration", str(duration)] + list(extra)
+    env = env_for(args)
+    if uri:
+        env["CYCLONEDDS_URI"] = uri
+    return subprocess.Popen(cmd, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def cyclone_result(proc, timeout):
@@ -619,10 +623,11 @@ def cyclone_result(proc, timeout):
     return json.loads(out)
 
 
-def interop_listen(args, cmd_vel_type, relocate_and_mismatch):
-    """The fleet on udp_loopback with a Cyclone DDS peer subscribed to every topic."""
+def interop_listen(args, cmd_vel_type, relocate_and_mismatch, transport=None, prefix=(), uri=None):
+    """The fleet (udp_loopback unless `transport`) with a Cyclone DDS peer subscribed to
+    every topic (run under `prefix`, e.g. in a network namespace, with CYCLONEDDS_URI `uri`)."""
     def mutate(c):
-        c["transport"] = {"kind": "udp_loopback"}
+        c["transport"] = transport or {"kind": "udp_loopback"}
         c["topics"]["cmd_vel_type"] = cmd_vel_type
     config, cfg = write_config(args, "fleet.yaml", mutate)
     robots = cfg["robots"]
@@ -632,7 +637,7 @@ def interop_listen(args, cmd_vel_type, relocate_and_mismatch):
     up = subprocess.Popen([args.exe, "up", config, "--duration", "14", "--quiet"], env=env_for(args),
                           stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(1.0)
-    peer = run_cyclone(args, "listen", extra, 12)
+    peer = run_cyclone(args, "listen", extra, 12, prefix, uri)
     res = cyclone_result(peer, 40)
     _, err = up.communicate(timeout=60)
     check(up.returncode == 0, "fleet up exits 0: %s" % err.strip()[-300:])
@@ -668,6 +673,35 @@ def case_interop_cyclone(args):
 def case_interop_cyclone_stamped(args):
     """Cyclone DDS reads cmd_vel as geometry_msgs/TwistStamped (enable_stamped_cmd_vel: true)."""
     interop_listen(args, "twist_stamped", False)
+
+
+def case_interop_cyclone_netns(args):
+    """The fleet on `udp` in this namespace, the Cyclone DDS peer in a network namespace of
+    its own behind a veth pair: discovery and data cross a real interface, not loopback."""
+    ns = "rdvc%d" % args.domain
+    probe = have(["ip", "netns", "add", ns])
+    if probe.returncode != 0:
+        print("SKIP: cannot create network namespaces (ip netns add: %s)" % probe.stderr.strip())
+        return SKIP
+    host, peer = "10.214.%d.1" % (args.domain % 250), "10.214.%d.2" % (args.domain % 250)
+    hdev, pdev = ns + "h", ns + "p"
+    try:
+        for c in (["ip", "link", "add", hdev, "type", "veth", "peer", "name", pdev, "netns", ns],
+                  ["ip", "addr", "add", host + "/24", "dev", hdev], ["ip", "link", "set", hdev, "up"],
+                  ["ip", "-n", ns, "addr", "add", peer + "/24", "dev", pdev],
+                  ["ip", "-n", ns, "link", "set", pdev, "up"], ["ip", "-n", ns, "link", "set", "lo", "up"]):
+            r = have(c)
+            if r.returncode != 0:
+                raise Fail("netns setup failed: %s: %s" % (" ".join(c), r.stderr))
+        uri = ("<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"%s\"/>"
+               "</Interfaces><AllowMulticast>false</AllowMulticast></General><Discovery>"
+               "<ParticipantIndex>auto</ParticipantIndex><Peers><Peer address=\"%s\"/></Peers>"
+               "</Discovery></Domain></CycloneDDS>" % (peer, host))
+        interop_listen(args, "twist", False, {"kind": "udp", "interfaces": [host], "initial_peers": [host, peer]},
+                       ["ip", "netns", "exec", ns], uri)
+    finally:
+        have(["ip", "link", "del", hdev])
+        have(["ip", "netns", "del", ns])
 
 
 def case_interop_cyclone_plays_robots(args):
