@@ -41,8 +41,23 @@ target_link_libraries(rendezvous_deploy_types PUBLIC fastcdr fastrtps)
 target_compile_features(rendezvous_deploy_types PUBLIC cxx_std_20)
 set_target_properties(rendezvous_deploy_types PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# The ROS 2 .msg definitions (deploy/msg: the project's package and the standard
+# types it uses), embedded as the ros2msg schemas of MCAP recordings.
+file(GLOB_RECURSE RENDEZVOUS_MSG_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${RENDEZVOUS_MSG_FILES})
+set(RENDEZVOUS_MSG_DEFINITIONS "")
+foreach(msg_file ${RENDEZVOUS_MSG_FILES})
+  file(RELATIVE_PATH msg_name ${CMAKE_CURRENT_SOURCE_DIR}/msg ${msg_file})
+  string(REGEX REPLACE "^ros2_std/" "" msg_name ${msg_name})
+  string(REGEX REPLACE "\\.msg$" "" msg_name ${msg_name})
+  file(READ ${msg_file} msg_text)
+  string(APPEND RENDEZVOUS_MSG_DEFINITIONS "      {\"${msg_name}\", R\"rosmsg(${msg_text})rosmsg\"},\n")
+endforeach()
+configure_file(src/ros2_msg_definitions.cpp.in ${RENDEZVOUS_DEPLOY_GEN_DIR}/ros2_msg_definitions.cpp @ONLY)
+
 file(GLOB RENDEZVOUS_DEPLOY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-add_library(rendezvous_deploy STATIC ${RENDEZVOUS_DEPLOY_SOURCES})
+add_library(rendezvous_deploy STATIC ${RENDEZVOUS_DEPLOY_SOURCES}
+            ${RENDEZVOUS_DEPLOY_GEN_DIR}/ros2_msg_definitions.cpp)
 add_library(rendezvous::deploy ALIAS rendezvous_deploy)
 target_include_directories(rendezvous_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rendezvous_deploy PUBLIC rendezvous::rendezvous rendezvous::io rendezvous_deploy_types

@@ -8,7 +8,7 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   # C++ libraries
-  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
+  libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   # DDS middleware (distributed deployment)
   libfastrtps-dev libfastcdr-dev fastddsgen
@@ -29,6 +29,10 @@ packages=(
   munge slurmctld slurmd slurm-client
 )
 
+# node and npm run the test clients written with Foxglove's readers (tests/node);
+# Debian's nodejs and npm, unless the machine already has a node with its npm.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then packages+=(nodejs npm); fi
+
 SUDO=""
 if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
@@ -37,6 +41,9 @@ $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRENDEZVOUS_BUILD_PYTHON=ON
 cmake --build build -j"$(nproc)"
+
+# The npm packages of the node test clients, at the versions package-lock.json pins.
+npm ci --prefix tests/node --no-audit --no-fund
 
 # `import rendezvous` for Debian's /usr/bin/python3 (and so for Jupyter kernels)
 # with no PYTHONPATH: build/python/rendezvous.pth names this build's module folder

@@ -40,6 +40,12 @@ int main(int argc, char** argv) {
   common(up, true);
   bool quiet = false;
   up->add_flag("--quiet,-q", quiet, "no progress lines (the final line and errors still print)");
+  std::string record_path;
+  up->add_option("--record", record_path,
+                 "record every topic into this MCAP file (ROS 2 bag format; docs/deployment.md)");
+  auto* record = app.add_subcommand("record", "record every topic of the fleet into an MCAP file");
+  common(record, false);
+  record->add_option("--output", record_path, "the MCAP file to write")->required();
   auto* bs = app.add_subcommand("bearing-service", "motion-capture role: poses in, bearings + rendezvous status out");
   common(bs, false);
   std::string robot;
@@ -68,6 +74,7 @@ int main(int argc, char** argv) {
   rd::ProcessOptions opts;
   opts.duration = duration;
   opts.quiet = quiet;
+  opts.record = record_path;
   if (domain >= 0) opts.domain = domain;
   try {
     const rd::FleetConfig config = rd::load_fleet_config(config_path);
@@ -81,6 +88,7 @@ int main(int argc, char** argv) {
     (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists
     if (*up) return rd::run_fleet_up(config_path, config, opts, self_exe());
     if (*bs) return rd::run_bearing_service(config, opts);
+    if (*record) return rd::run_recorder(config, opts, record_path);
     if (*agent) return rd::run_agent(config, robot, opts);
     if (*sim) return rd::run_simulator(config, opts);
     if (*relocate) return rd::send_relocate(config, robot, {pose[0], pose[1], pose[2]}, opts);

@@ -2,6 +2,7 @@
 # Kept apart from the core so the core depends on Eigen only.
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)  # CRC-32 of the MCAP writer
 
 file(GLOB RENDEZVOUS_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(rendezvous_io STATIC ${RENDEZVOUS_IO_SOURCES})
@@ -13,6 +14,7 @@ target_include_directories(rendezvous_io PUBLIC
 # Public: Scenario holds a YAML::Node and summary_to_json returns nlohmann::ordered_json.
 target_link_libraries(rendezvous_io PUBLIC rendezvous::rendezvous yaml-cpp
                                            nlohmann_json::nlohmann_json)
+target_link_libraries(rendezvous_io PRIVATE ZLIB::ZLIB)
 target_compile_options(rendezvous_io PRIVATE -Wall -Wextra -Wpedantic)
 set_target_properties(rendezvous_io PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME io)
 

@@ -6,7 +6,7 @@ include(GoogleTest)
 set(RENDEZVOUS_FLEET_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python interpreter with numpy and pandas for the fleet tests")
 
-foreach(name cdr_encoding config cores dds_faults)
+foreach(name cdr_encoding config cores dds_faults ros2_schemas)
   add_executable(deploy_${name}_test ${name}_test.cpp)
   target_link_libraries(deploy_${name}_test PRIVATE rendezvous::deploy GTest::gtest_main)
   target_compile_definitions(deploy_${name}_test PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -27,19 +27,28 @@ idlc_generate(TARGET deploy_ros2_wire_cyclone FILES interop/ros2_wire.idl DEFAUL
 add_executable(deploy_cyclone_peer interop/cyclone_peer.c)
 target_link_libraries(deploy_cyclone_peer PRIVATE deploy_ros2_wire_cyclone CycloneDDS::ddsc m)
 
+# MCAP recordings are read back with Foxglove's readers (tests/node: npm ci there,
+# as scripts/setup.sh does) under node.
+find_program(RENDEZVOUS_NODE node)
+set(_mcap_cases mcap_record)
+if(NOT RENDEZVOUS_NODE)
+  message(WARNING "node not found: the MCAP recording tests are not registered (Debian: nodejs)")
+  set(_mcap_cases)
+endif()
+
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
 # transport (netem case: UDP inside test-made network namespaces, with tc netem or,
 # on kernels without it, iptables loss and rendezvous-netdelay).
 set(domain 120)
 foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_udp_loopback discovery_udp
         launcher_sigkill interop_cyclone interop_cyclone_stamped interop_cyclone_plays_robots
-        interop_cyclone_netns)
+        interop_cyclone_netns ${_mcap_cases})
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}
                    --exe $<TARGET_FILE:rendezvous_fleet> --netdelay $<TARGET_FILE:rendezvous_netdelay>
                    --probe $<TARGET_FILE:deploy_discovery_probe> --rendezvous $<TARGET_FILE:rendezvous_cli>
-                   --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer>
+                   --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer> --node "${RENDEZVOUS_NODE}"
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
   set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)

@@ -7,7 +7,8 @@ cases run 10 probes on UDP). Exit 0 pass, 1 fail, 77 skip.
 Cases: experiment2, sigkill_restart, impairment, bad_input, netem,
 discovery_udp_loopback, discovery_udp, launcher_sigkill, interop_cyclone,
 interop_cyclone_stamped, interop_cyclone_plays_robots (a Cyclone DDS peer on
-udp_loopback), interop_cyclone_netns (the peer in a network namespace, over udp).
+udp_loopback), interop_cyclone_netns (the peer in a network namespace, over udp),
+mcap_record (`up --record`, read back with Foxglove's MCAP readers under node).
 """
 import argparse
 import csv
@@ -736,6 +737,77 @@ def case_interop_cyclone_plays_robots(args):
         check(d < 0.01, "%s: Cyclone's last pose is the service's last head point (%.4f m off)" % (x, d))
 
 
+def read_mcap(args, path):
+    """The recording as Foxglove's readers decode it (tests/node/check_mcap.mjs)."""
+    import json
+    if not args.node:
+        raise Fail("--node is required for the MCAP cases")
+    r = subprocess.run([args.node, os.path.join(args.source, "tests/node/check_mcap.mjs"), path],
+                       capture_output=True, text=True, timeout=120)
+    check(r.returncode == 0, "Foxglove's MCAP readers accept %s (CRCs, index, schemas): %s"
+          % (os.path.basename(path), r.stderr.strip()))
+    return json.loads(r.stdout)
+
+
+def case_mcap_record(args):
+    """`up --record FILE.mcap`: every topic with its ros2msg schema, decodable by
+    @mcap/core + @foxglove/rosmsg2-serialization, with the values the logs hold."""
+    config, cfg = write_config(args, "fleet.yaml")
+    rec = os.path.join(args.workdir, "fleet.mcap")
+    r = subprocess.run([args.exe, "up", config, "--duration", "8", "--quiet", "--record", rec], env=env_for(args),
+                       capture_output=True, text=True, timeout=90)
+    check(r.returncode == 0, "fleet up --record exits 0: %s" % r.stderr.strip()[-300:])
+    check(os.path.exists(rec) and not os.path.exists(rec + ".partial"), "the recording is in place, no .partial left")
+    d = read_mcap(args, rec)
+    check(d["profile"] == "ros2", "MCAP profile ros2")
+    robots = cfg["robots"]
+    expected = {"/rendezvous/status": "rendezvous_msgs/msg/RendezvousStatus",
+                "/fleet_sim/relocate": "rendezvous_msgs/msg/RelocateRobot"}
+    for x in robots:
+        expected.update({"/vrpn_mocap/%s/pose" % x: "geometry_msgs/msg/PoseStamped",
+                         "/%s/bearings" % x: "rendezvous_msgs/msg/BearingMeasurements",
+                         "/%s/cmd_vel" % x: "geometry_msgs/msg/Twist",
+                         "/%s/odom" % x: "nav_msgs/msg/Odometry",
+                         "/%s/agent_status" % x: "rendezvous_msgs/msg/AgentStatus"})
+    got = {t: v["schema"] for t, v in d["topics"].items()}
+    check(got == expected, "one channel per topic with its ROS 2 type (%d channels)" % len(got))
+    check(all(v["schema_encoding"] == "ros2msg" and v["message_encoding"] == "cdr" for v in d["topics"].values()),
+          "ros2msg schemas, cdr messages")
+    # Rates: mocap 100 Hz, odometry 50 Hz, status 20 Hz; about 7 s recorded.
+    for t, floor in (("/vrpn_mocap/tb3_0/pose", 300), ("/tb3_0/bearings", 300), ("/tb3_0/cmd_vel", 150),
+                     ("/tb3_0/odom", 150), ("/tb3_0/agent_status", 5), ("/rendezvous/status", 60)):
+        check(d["topics"][t]["count"] >= floor, "%s: %d messages (>= %d)" % (t, d["topics"][t]["count"], floor))
+    check(d["statistics"]["message_count"] == sum(v["count"] for v in d["topics"].values()),
+          "the Statistics record counts every message (%d)" % d["statistics"]["message_count"])
+    # Values: each recorded status equals the bearing service's CSV row written with it.
+    rows, _ = read_service_log(cfg["log_dir"])
+    by_wall = sorted((float(x["wall_time"]), x) for x in rows)
+    import bisect
+    walls = [w for w, _ in by_wall]
+    status = d["messages"]["/rendezvous/status"]
+    matched, differ = 0, []
+    for m in status:
+        v = m["value"]
+        stamp = v["header"]["stamp"]["sec"] + 1e-9 * v["header"]["stamp"]["nanosec"]
+        k = bisect.bisect_left(walls, stamp)
+        near = [by_wall[j][1] for j in (k - 1, k) if 0 <= j < len(walls) and abs(walls[j] - stamp) < 0.005]
+        if not near:
+            continue
+        row = near[0]
+        matched += 1
+        if not ((row["rendezvous"] == "1") == v["rendezvous"] and int(row["active_edges"]) == v["active_edges"]
+                and abs(float(row["total_distance"]) - v["total_distance"]) <= 1e-5 * max(1.0, v["total_distance"])):
+            differ.append((stamp, row["total_distance"], v["total_distance"]))
+    check(matched >= 0.9 * len(status), "%d of %d recorded statuses matched to a CSV row" % (matched, len(status)))
+    check(not differ, "every matched status equals its CSV row (flag, edges, total distance): %s" % differ[:3])
+    # Poses: unit quaternions, stamps increasing, and the log time never before the stamp.
+    poses = d["messages"]["/vrpn_mocap/tb3_0/pose"]
+    stamps = [p["value"]["header"]["stamp"]["sec"] * 1e9 + p["value"]["header"]["stamp"]["nanosec"] for p in poses]
+    quat = [p["value"]["pose"]["orientation"] for p in poses]
+    check(all(abs(q["x"] ** 2 + q["y"] ** 2 + q["z"] ** 2 + q["w"] ** 2 - 1) < 1e-9 for q in quat)
+          and all(a < b for a, b in zip(stamps, stamps[1:])), "recorded poses: unit quaternions, increasing stamps")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("case")
@@ -743,6 +815,7 @@ def main():
     ap.add_argument("--netdelay", default="", help="rendezvous-netdelay (netem case without sch_netem)")
     ap.add_argument("--probe", default="", help="deploy_discovery_probe (discovery cases)")
     ap.add_argument("--rendezvous", default="", help="the rendezvous CLI (rendezvous plot of a fleet run)")
+    ap.add_argument("--node", default="", help="node (MCAP cases: Foxglove's readers in tests/node)")
     ap.add_argument("--cyclone-peer", default="", help="deploy_cyclone_peer (interop cases)")
     ap.add_argument("--transport", default="", help="override transport.kind (shm, udp_loopback)")
     ap.add_argument("--source", required=True)

@@ -14,6 +14,7 @@ struct ProcessOptions {
   double duration = 0.0;        ///< stop after this many seconds; 0 = until SIGINT/SIGTERM
   std::optional<int> domain;    ///< overrides ROS_DOMAIN_ID
   bool quiet = false;           ///< `up`: no progress lines
+  std::string record;           ///< `up`: record every topic into this MCAP file (empty: no)
   int domain_id() const;
 };
 
@@ -29,6 +30,13 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
 /// The fleet simulator (N Burgers + motion capture + odometry).
 int run_simulator(const FleetConfig& config, const ProcessOptions& options);
 
+/// `rendezvous-fleet record`: subscribes to every topic of the fleet (per robot the
+/// mocap pose, bearings, cmd_vel, odometry and agent status; the rendezvous status
+/// and the relocation topic) and writes each sample, CDR-encoded with its ros2msg
+/// schema, into the MCAP file `output` (closed on SIGINT/SIGTERM or after the
+/// duration; written as `<output>.partial` until then). Returns the exit code.
+int run_recorder(const FleetConfig& config, const ProcessOptions& options, const std::string& output);
+
 /// Publishes one RelocateRobot command (reliable) and waits for the simulator to
 /// acknowledge it (up to `wait` seconds). Returns 0 when delivered.
 int send_relocate(const FleetConfig& config, const std::string& robot, const Eigen::Vector3d& pose,
@@ -37,7 +45,8 @@ int send_relocate(const FleetConfig& config, const std::string& robot, const Eig
 /// `rendezvous-fleet up CONFIG`: starts the simulator (when enabled), the bearing
 /// service and one agent per robot as child processes of `self_exe`, runs the
 /// configured relocation events, and stops everything on SIGINT/SIGTERM or after
-/// the duration. Child output goes to <log_dir>/<process>.out. Prints progress
+/// the duration. With options.record, a recorder (run_recorder) is started first and
+/// stopped last. Child output goes to <log_dir>/<process>.out. Prints progress
 /// (time, total distance, flag (23)) on stderr unless options.quiet, writes the run
 /// output (summary.json, timeseries.csv, robots.csv) into log_dir at the end and a
 /// final line saying whether and when rendezvous was reached.
