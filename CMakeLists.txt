@@ -70,11 +70,13 @@ add_subdirectory(src/sweep)
 
 add_subdirectory(python)
 
+# Declared before apps/: the CLI's `run --mcap` uses the deployment's message types.
+option(RENDEZVOUS_BUILD_DEPLOY "Build the DDS deployment" ON)
+
 if(RENDEZVOUS_BUILD_APPS)
   add_subdirectory(apps)
 endif()
 
-option(RENDEZVOUS_BUILD_DEPLOY "Build the DDS deployment" ON)
 if(RENDEZVOUS_BUILD_DEPLOY)
   add_subdirectory(deploy)
 endif()

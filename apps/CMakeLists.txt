@@ -17,4 +17,9 @@ target_link_libraries(rendezvous_cli PRIVATE rendezvous::io rendezvous::sweep CL
 target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}"
   RENDEZVOUS_SOURCE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(rendezvous_cli PRIVATE -Wall -Wextra -Wpedantic)
+if(RENDEZVOUS_BUILD_DEPLOY)
+  # `run --mcap`: the run as a ROS 2 bag, with the deployment's message types.
+  target_link_libraries(rendezvous_cli PRIVATE rendezvous::deploy)
+  target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_HAVE_RUN_MCAP)
+endif()
 install(TARGETS rendezvous_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,6 +21,9 @@
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/engine.hpp"
 #include "rendezvous/sim/simulator.hpp"
+#ifdef RENDEZVOUS_HAVE_RUN_MCAP
+#include "rendezvous_deploy/run_mcap.hpp"
+#endif
 
 namespace rendezvous::cli {
 namespace {
@@ -112,6 +115,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool quiet = false;
     std::string engine;
     bool force = false;
+    bool mcap = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -128,6 +132,11 @@ Subcommand add_run_command(CLI::App& parent) {
                     false);
   add_quiet_flag(*app, options->quiet, "No progress, and nothing printed on success");
   add_engine_option(*app, options->engine);
+#ifdef RENDEZVOUS_HAVE_RUN_MCAP
+  app->add_flag("--mcap", options->mcap,
+                "Also write run.mcap: the run as a ROS 2 bag (poses, odometry, bearings, status; "
+                "docs/file-formats.md)");
+#endif
   app->add_flag("--force", options->force,
                 "Replace --out even if it holds files that are not an earlier run's output "
                 "(they are deleted)");
@@ -164,6 +173,9 @@ Subcommand add_run_command(CLI::App& parent) {
             WriteOptions write;
             write.timing = !options->no_timing;
             write_run_files(folder.staging(), sc, result, write);
+#ifdef RENDEZVOUS_HAVE_RUN_MCAP
+            if (options->mcap) deploy::write_run_mcap(folder.staging() + "/run.mcap", sc.setup, result);
+#endif
             stop_if_signalled(folder);
             if (!options->no_plots) {
               // The data files are complete at this point; plotting problems only warn

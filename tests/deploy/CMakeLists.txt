@@ -36,6 +36,14 @@ if(NOT RENDEZVOUS_NODE)
   set(_mcap_cases)
 endif()
 
+if(RENDEZVOUS_NODE)
+  add_test(NAME deploy.run_mcap
+           COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_test.py
+                   --rendezvous $<TARGET_FILE:rendezvous_cli> --node "${RENDEZVOUS_NODE}"
+                   --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/run_mcap)
+  set_tests_properties(deploy.run_mcap PROPERTIES LABELS deploy TIMEOUT 120)
+endif()
+
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
 # transport (netem case: UDP inside test-made network namespaces, with tc netem or,
 # on kernels without it, iptables loss and rendezvous-netdelay).

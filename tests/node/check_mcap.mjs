@@ -22,7 +22,12 @@ function fail(msg) {
   process.exit(1);
 }
 
-const bytes = new Uint8Array(await readFile(path));
+let bytes;
+try {
+  bytes = new Uint8Array(await readFile(path));
+} catch (e) {
+  fail(`cannot read: ${e.message}`);
+}
 
 // 1. The whole file as a stream of records.
 const stream = new McapStreamReader({ validateCrcs: true });
