@@ -10,6 +10,8 @@ find_package(fastrtps REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(Boost 1.74 REQUIRED)  # Beast (header-only): the live view's WebSocket server
+find_package(nlohmann_json 3 REQUIRED)
 find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 set(RENDEZVOUS_DEPLOY_IDL
@@ -62,6 +64,7 @@ add_library(rendezvous::deploy ALIAS rendezvous_deploy)
 target_include_directories(rendezvous_deploy PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(rendezvous_deploy PUBLIC rendezvous::rendezvous rendezvous::io rendezvous_deploy_types
                                                yaml-cpp Threads::Threads)
+target_link_libraries(rendezvous_deploy PRIVATE Boost::headers nlohmann_json::nlohmann_json)
 target_compile_features(rendezvous_deploy PUBLIC cxx_std_20)
 target_compile_options(rendezvous_deploy PRIVATE -Wall -Wextra -Wpedantic)
 

@@ -14,6 +14,8 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen
   # a second DDS vendor, the ROS 2 peer of the interoperation tests (docs/deployment.md)
   cyclonedds-dev cyclonedds-tools
+  # the live view's WebSocket server (Boost.Beast, header-only)
+  libboost-dev
   # figures, animation, report test, benchmark peers
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
   # the rendezvous Python module (docs/python.md) and its tests; pandas and tqdm

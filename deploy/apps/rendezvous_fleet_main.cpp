@@ -41,11 +41,23 @@ int main(int argc, char** argv) {
   bool quiet = false;
   up->add_flag("--quiet,-q", quiet, "no progress lines (the final line and errors still print)");
   std::string record_path;
+  int live_port = -1;
+  std::string live_address = "127.0.0.1";
+  auto live_options = [&](CLI::App* sub) {
+    sub->add_option("--foxglove", live_port,
+                    "serve a live view (Foxglove WebSocket protocol) on this port (0: any free port)")
+        ->check(CLI::Range(0, 65535));
+    sub->add_option("--foxglove-address", live_address,
+                    "address of the live view (default 127.0.0.1; any other address exposes the fleet's "
+                    "data to that network: docs/deployment.md)");
+  };
   up->add_option("--record", record_path,
                  "record every topic into this MCAP file (ROS 2 bag format; docs/deployment.md)");
-  auto* record = app.add_subcommand("record", "record every topic of the fleet into an MCAP file");
+  live_options(up);
+  auto* record = app.add_subcommand("record", "record every topic of the fleet into an MCAP file and/or serve it live");
   common(record, false);
-  record->add_option("--output", record_path, "the MCAP file to write")->required();
+  record->add_option("--output", record_path, "the MCAP file to write");
+  live_options(record);
   auto* bs = app.add_subcommand("bearing-service", "motion-capture role: poses in, bearings + rendezvous status out");
   common(bs, false);
   std::string robot;
@@ -75,6 +87,8 @@ int main(int argc, char** argv) {
   opts.duration = duration;
   opts.quiet = quiet;
   opts.record = record_path;
+  opts.live_port = live_port;
+  opts.live_address = live_address;
   if (domain >= 0) opts.domain = domain;
   try {
     const rd::FleetConfig config = rd::load_fleet_config(config_path);
@@ -88,7 +102,7 @@ int main(int argc, char** argv) {
     (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists
     if (*up) return rd::run_fleet_up(config_path, config, opts, self_exe());
     if (*bs) return rd::run_bearing_service(config, opts);
-    if (*record) return rd::run_recorder(config, opts, record_path);
+    if (*record) return rd::run_recorder(config, opts, {record_path, live_port, live_address});
     if (*agent) return rd::run_agent(config, robot, opts);
     if (*sim) return rd::run_simulator(config, opts);
     if (*relocate) return rd::send_relocate(config, robot, {pose[0], pose[1], pose[2]}, opts);

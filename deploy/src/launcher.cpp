@@ -214,9 +214,12 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   };
   const double t0_wall = wall_seconds();
   const double t0 = steady_seconds();
-  if (!options.record.empty()) {  // first, so that it is stopped last (stop_children)
-    const std::string out = std::filesystem::absolute(options.record).string();
-    spawn_into(children, "recorder", self_exe, with({"record", "--output", out}), config.log_dir + "/recorder.out");
+  if (!options.record.empty() || options.live_port >= 0) {  // first: stopped last (stop_children)
+    std::vector<std::string> a{"record"};
+    if (!options.record.empty()) a.insert(a.end(), {"--output", std::filesystem::absolute(options.record).string()});
+    if (options.live_port >= 0)
+      a.insert(a.end(), {"--foxglove", std::to_string(options.live_port), "--foxglove-address", options.live_address});
+    spawn_into(children, "recorder", self_exe, with(a), config.log_dir + "/recorder.out");
   }
   if (config.simulator.enabled) {
     spawn_into(children, "simulator", self_exe, with({"sim"}), config.log_dir + "/simulator.out");

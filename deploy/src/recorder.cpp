@@ -1,6 +1,8 @@
 // `rendezvous-fleet record`: every topic of the fleet into one MCAP file, as
 // `ros2 bag record` stores it (docs/deployment.md, "Recordings").
 #include <chrono>
+#include <functional>
+#include <optional>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -10,8 +12,10 @@
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include "rendezvous/error.hpp"
 #include "rendezvous/io/mcap_writer.hpp"
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/foxglove_server.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/ros2_schemas.hpp"
 #include "rendezvous_deploy/runtime.hpp"
@@ -30,38 +34,63 @@ std::uint64_t wall_ns() {
                                         .count());
 }
 
-/// The MCAP file and what the listeners share: one mutex around the writer.
-class Recording {
+/// Where the samples go: the MCAP file and/or the live view. Listener threads
+/// call write(); the MCAP writer is behind a mutex, the server takes any thread.
+class Sink {
  public:
-  explicit Recording(const std::string& path) : mcap_(path, "ros2", "rendezvous-fleet record") {}
+  struct Topic {
+    std::string topic, type;
+    QosProfile qos;
+  };
 
-  std::uint16_t channel(const std::string& type, const std::string& topic, QosProfile qos) {
-    std::lock_guard lock(mutex_);
-    auto it = schemas_.find(type);
-    if (it == schemas_.end()) it = schemas_.emplace(type, mcap_.add_schema(type, "ros2msg", ros2msg_schema(type))).first;
-    // As ros2 bag: the publishers' QoS, here the profile the project's writers use.
-    const std::string profile = qos == QosProfile::kDefault
-                                    ? "reliability: reliable, durability: volatile, history: keep_last, depth: 10"
-                                    : "reliability: best_effort, durability: volatile, history: keep_last, depth: 5";
-    return mcap_.add_channel(it->second, topic, "cdr", {{"offered_qos_profiles", profile}});
+  Sink(const std::vector<Topic>& topics, const RecorderOptions& o) : topics_(topics) {
+    if (!o.mcap.empty()) {
+      mcap_.emplace(o.mcap, "ros2", "rendezvous-fleet record");
+      std::map<std::string, std::uint16_t> schemas;
+      for (const Topic& t : topics) {
+        auto it = schemas.find(t.type);
+        if (it == schemas.end()) it = schemas.emplace(t.type, mcap_->add_schema(t.type, "ros2msg", ros2msg_schema(t.type))).first;
+        // As ros2 bag: the publishers' QoS, here the profile the project's writers use.
+        const std::string profile = t.qos == QosProfile::kDefault
+                                        ? "reliability: reliable, durability: volatile, history: keep_last, depth: 10"
+                                        : "reliability: best_effort, durability: volatile, history: keep_last, depth: 5";
+        mcap_channels_.push_back(mcap_->add_channel(it->second, t.topic, "cdr", {{"offered_qos_profiles", profile}}));
+      }
+      sequence_.assign(topics.size(), 0);
+    }
+    if (o.live_port >= 0) {
+      std::vector<FoxgloveServer::Channel> channels;
+      for (const Topic& t : topics) channels.push_back({t.topic, t.type, ros2msg_schema(t.type)});
+      live_.emplace(o.live_address, o.live_port, std::move(channels), "rendezvous-fleet");
+    }
   }
 
-  void write(std::uint16_t channel, std::uint64_t publish_ns, const eprosima::fastrtps::rtps::SerializedPayload_t& p) {
+  int live_port() const { return live_ ? live_->port() : -1; }
+
+  void write(std::size_t topic, std::uint64_t publish_ns, const eprosima::fastrtps::rtps::SerializedPayload_t& p) {
+    const std::uint64_t now = wall_ns();
+    if (live_) live_->publish(topic, now, {p.data, p.length});
+    if (!mcap_) return;
     std::lock_guard lock(mutex_);
-    mcap_.write(channel, ++sequence_[channel], wall_ns(), publish_ns, {p.data, p.length});
+    mcap_->write(mcap_channels_[topic], ++sequence_[topic], now, publish_ns, {p.data, p.length});
   }
 
+  /// Stops the live view and completes the MCAP file; returns the messages recorded.
   std::uint64_t close() {
+    live_.reset();
     std::lock_guard lock(mutex_);
-    mcap_.close();
-    return mcap_.message_count();
+    if (!mcap_) return 0;
+    mcap_->close();
+    return mcap_->message_count();
   }
 
  private:
+  std::vector<Topic> topics_;
   std::mutex mutex_;
-  McapWriter mcap_;
-  std::map<std::string, std::uint16_t> schemas_;
-  std::map<std::uint16_t, std::uint32_t> sequence_;
+  std::optional<McapWriter> mcap_;
+  std::vector<std::uint16_t> mcap_channels_;
+  std::vector<std::uint32_t> sequence_;
+  std::optional<FoxgloveServer> live_;
 };
 
 /// Takes each sample of a topic and records it re-encoded as CDR (with its
@@ -69,7 +98,7 @@ class Recording {
 template <typename T, typename PubSubType>
 class RecordingListener : public dds::DataReaderListener {
  public:
-  RecordingListener(Recording& rec, std::uint16_t channel) : rec_(rec), channel_(channel) {}
+  RecordingListener(Sink& sink, std::size_t topic) : sink_(sink), topic_(topic) {}
   void on_data_available(dds::DataReader* reader) override {
     dds::SampleInfo info;
     while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
@@ -79,28 +108,33 @@ class RecordingListener : public dds::DataReaderListener {
       const auto& ts = info.source_timestamp;
       const std::uint64_t publish_ns =
           static_cast<std::uint64_t>(ts.seconds()) * 1000000000ull + ts.nanosec();
-      rec_.write(channel_, publish_ns, payload);
+      sink_.write(topic_, publish_ns, payload);
     }
   }
 
  private:
-  Recording& rec_;
-  std::uint16_t channel_;
+  Sink& sink_;
+  std::size_t topic_;
   PubSubType type_;
   T sample_;
 };
 
 }  // namespace
 
-int run_recorder(const FleetConfig& config, const ProcessOptions& options, const std::string& output) {
+int run_recorder(const FleetConfig& config, const ProcessOptions& options, const RecorderOptions& recorder) {
   install_stop_handlers();
-  Recording rec(output);
-  std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
-  auto participant = std::make_unique<Participant>("rendezvous_recorder", config.transport, options.domain_id());
+  require(!recorder.mcap.empty() || recorder.live_port >= 0, "record: give --output FILE.mcap, --foxglove PORT, or both");
+  // Every topic of docs/deployment.md's table: its ROS name, type and QoS, and a
+  // reader that hands each sample to the sink (one listener per topic).
+  std::vector<Sink::Topic> topics;
+  std::vector<std::function<void(Sink&, Participant&, std::vector<std::unique_ptr<dds::DataReaderListener>>&)>> readers;
   auto add = [&]<typename T, typename PubSubType>(const std::string& topic, const std::string& type, QosProfile qos) {
-    const std::uint16_t ch = rec.channel(type, topic, qos);
-    listeners.push_back(std::make_unique<RecordingListener<T, PubSubType>>(rec, ch));
-    participant->reader(topic, dds::TypeSupport(new PubSubType()), qos, listeners.back().get());
+    const std::size_t index = topics.size();
+    topics.push_back({topic, type, qos});
+    readers.push_back([index, topic, qos](Sink& sink, Participant& p, auto& listeners) {
+      listeners.push_back(std::make_unique<RecordingListener<T, PubSubType>>(sink, index));
+      p.reader(topic, dds::TypeSupport(new PubSubType()), qos, listeners.back().get());
+    });
   };
   using namespace geometry_msgs::msg;
   using namespace rendezvous_msgs::msg;
@@ -127,13 +161,22 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
                                                                         QosProfile::kDefault);
   add.template operator()<RelocateRobot, RelocateRobotPubSubType>(t.relocate, "rendezvous_msgs/msg/RelocateRobot",
                                                                   QosProfile::kDefault);
+  Sink sink(topics, recorder);
+  if (sink.live_port() >= 0) {
+    std::cerr << "record: live view (foxglove.websocket.v1) on ws://" << recorder.live_address << ":"
+              << sink.live_port() << std::endl;
+  }
+  std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
+  auto participant = std::make_unique<Participant>("rendezvous_recorder", config.transport, options.domain_id());
+  for (auto& make : readers) make(sink, *participant, listeners);
   const double t0 = steady_seconds();
   while (!stop_requested() && (options.duration <= 0.0 || steady_seconds() - t0 < options.duration)) {
     sleep_unless_stopped(0.05);
   }
   participant.reset();  // no listener runs past this point
-  const std::uint64_t n = rec.close();
-  std::cerr << "record: " << n << " messages on " << listeners.size() << " topics in " << output << "\n";
+  const std::uint64_t n = sink.close();
+  if (!recorder.mcap.empty())
+    std::cerr << "record: " << n << " messages on " << topics.size() << " topics in " << recorder.mcap << "\n";
   return 0;
 }
 

@@ -30,7 +30,7 @@ target_link_libraries(deploy_cyclone_peer PRIVATE deploy_ros2_wire_cyclone Cyclo
 # MCAP recordings are read back with Foxglove's readers (tests/node: npm ci there,
 # as scripts/setup.sh does) under node.
 find_program(RENDEZVOUS_NODE node)
-set(_mcap_cases mcap_record)
+set(_mcap_cases mcap_record live_view)
 if(NOT RENDEZVOUS_NODE)
   message(WARNING "node not found: the MCAP recording tests are not registered (Debian: nodejs)")
   set(_mcap_cases)

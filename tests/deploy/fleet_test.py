@@ -8,7 +8,8 @@ Cases: experiment2, sigkill_restart, impairment, bad_input, netem,
 discovery_udp_loopback, discovery_udp, launcher_sigkill, interop_cyclone,
 interop_cyclone_stamped, interop_cyclone_plays_robots (a Cyclone DDS peer on
 udp_loopback), interop_cyclone_netns (the peer in a network namespace, over udp),
-mcap_record (`up --record`, read back with Foxglove's MCAP readers under node).
+mcap_record (`up --record`, read back with Foxglove's MCAP readers under node),
+live_view (`up --foxglove`, read with Foxglove's ws-protocol client under node).
 """
 import argparse
 import csv
@@ -749,6 +750,68 @@ def read_mcap(args, path):
     return json.loads(r.stdout)
 
 
+def statuses_match_csv(rows, status):
+    """Each RendezvousStatus (decoded) equals the bearing-service CSV row written with it
+    (matched by its stamp to the row's wall time, within 5 ms)."""
+    import bisect
+    by_wall = sorted((float(x["wall_time"]), x) for x in rows)
+    walls = [w for w, _ in by_wall]
+    matched, differ = 0, []
+    for v in status:
+        stamp = v["header"]["stamp"]["sec"] + 1e-9 * v["header"]["stamp"]["nanosec"]
+        k = bisect.bisect_left(walls, stamp)
+        near = [by_wall[j][1] for j in (k - 1, k) if 0 <= j < len(walls) and abs(walls[j] - stamp) < 0.005]
+        if not near:
+            continue
+        row = near[0]
+        matched += 1
+        if not ((row["rendezvous"] == "1") == v["rendezvous"] and int(row["active_edges"]) == v["active_edges"]
+                and abs(float(row["total_distance"]) - v["total_distance"]) <= 1e-5 * max(1.0, v["total_distance"])):
+            differ.append((stamp, row["total_distance"], v["total_distance"]))
+    check(matched >= 0.9 * len(status), "%d of %d statuses matched to a CSV row" % (matched, len(status)))
+    check(not differ, "every matched status equals its CSV row (flag, edges, total distance): %s" % differ[:3])
+
+
+def case_live_view(args):
+    """`up --foxglove 0`: a foxglove.websocket.v1 server on 127.0.0.1, read with
+    Foxglove's @foxglove/ws-protocol client under node; values equal the CSV."""
+    if not args.node:
+        raise Fail("--node is required for the live view case")
+    config, cfg = write_config(args, "fleet.yaml")
+    up = subprocess.Popen([args.exe, "up", config, "--duration", "12", "--quiet", "--foxglove", "0"],
+                          env=env_for(args), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    port, deadline = None, time.time() + 20
+    out_path = os.path.join(cfg["log_dir"], "recorder.out")
+    while port is None and time.time() < deadline:
+        time.sleep(0.2)
+        if os.path.exists(out_path):
+            m = re.search(r"ws://127\.0\.0\.1:(\d+)", open(out_path).read())
+            port = int(m.group(1)) if m else None
+    check(port is not None, "the recorder says where the live view listens")
+    ss = have(["ss", "-ltnH", "sport = :%d" % port])
+    check(ss.returncode == 0 and "127.0.0.1:%d" % port in ss.stdout and "0.0.0.0:%d" % port not in ss.stdout,
+          "the live view listens on 127.0.0.1 only: %s" % ss.stdout.strip())
+    time.sleep(2.0)  # let the fleet start publishing
+    r = subprocess.run([args.node, os.path.join(args.source, "tests/node/check_live.mjs"), "ws://127.0.0.1:%d" % port,
+                        "4", "/rendezvous/status", "/tb3_0/bearings", "/vrpn_mocap/tb3_0/pose"],
+                       capture_output=True, text=True, timeout=60)
+    _, err = up.communicate(timeout=60)
+    check(up.returncode == 0, "fleet up --foxglove exits 0: %s" % err.strip()[-300:])
+    check(r.returncode == 0, "Foxglove's ws-protocol client decodes the live view: %s" % r.stderr.strip())
+    import json
+    d = json.loads(r.stdout)
+    check(d["refused_without_subprotocol"] == 400, "a client without foxglove.websocket.v1 is refused (HTTP 400)")
+    check(len(d["channels"]) == 5 * len(cfg["robots"]) + 2, "every topic advertised (%d channels)" % len(d["channels"]))
+    check(any("unknown channel" in m for m in d["error_statuses"]), "a subscription to an unknown channel gets an error status")
+    msgs = d["messages"]
+    for t, floor in (("/rendezvous/status", 40), ("/tb3_0/bearings", 150), ("/vrpn_mocap/tb3_0/pose", 150)):
+        check(len(msgs[t]) >= floor, "%s: %d live messages in 4 s (>= %d)" % (t, len(msgs[t]), floor))
+    rows, _ = read_service_log(cfg["log_dir"])
+    statuses_match_csv(rows, [m["value"] for m in msgs["/rendezvous/status"]])
+    b = msgs["/tb3_0/bearings"][-1]["value"]
+    check(b["robot"] == "tb3_0" and len(b["neighbours"]) == 3, "bearings decode: tb3_0 with its 3 neighbours")
+
+
 def case_mcap_record(args):
     """`up --record FILE.mcap`: every topic with its ros2msg schema, decodable by
     @mcap/core + @foxglove/rosmsg2-serialization, with the values the logs hold."""
@@ -781,25 +844,7 @@ def case_mcap_record(args):
           "the Statistics record counts every message (%d)" % d["statistics"]["message_count"])
     # Values: each recorded status equals the bearing service's CSV row written with it.
     rows, _ = read_service_log(cfg["log_dir"])
-    by_wall = sorted((float(x["wall_time"]), x) for x in rows)
-    import bisect
-    walls = [w for w, _ in by_wall]
-    status = d["messages"]["/rendezvous/status"]
-    matched, differ = 0, []
-    for m in status:
-        v = m["value"]
-        stamp = v["header"]["stamp"]["sec"] + 1e-9 * v["header"]["stamp"]["nanosec"]
-        k = bisect.bisect_left(walls, stamp)
-        near = [by_wall[j][1] for j in (k - 1, k) if 0 <= j < len(walls) and abs(walls[j] - stamp) < 0.005]
-        if not near:
-            continue
-        row = near[0]
-        matched += 1
-        if not ((row["rendezvous"] == "1") == v["rendezvous"] and int(row["active_edges"]) == v["active_edges"]
-                and abs(float(row["total_distance"]) - v["total_distance"]) <= 1e-5 * max(1.0, v["total_distance"])):
-            differ.append((stamp, row["total_distance"], v["total_distance"]))
-    check(matched >= 0.9 * len(status), "%d of %d recorded statuses matched to a CSV row" % (matched, len(status)))
-    check(not differ, "every matched status equals its CSV row (flag, edges, total distance): %s" % differ[:3])
+    statuses_match_csv(rows, [m["value"] for m in d["messages"]["/rendezvous/status"]])
     # Poses: unit quaternions, stamps increasing, and the log time never before the stamp.
     poses = d["messages"]["/vrpn_mocap/tb3_0/pose"]
     stamps = [p["value"]["header"]["stamp"]["sec"] * 1e9 + p["value"]["header"]["stamp"]["nanosec"] for p in poses]

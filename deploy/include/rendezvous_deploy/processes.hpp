@@ -15,6 +15,8 @@ struct ProcessOptions {
   std::optional<int> domain;    ///< overrides ROS_DOMAIN_ID
   bool quiet = false;           ///< `up`: no progress lines
   std::string record;           ///< `up`: record every topic into this MCAP file (empty: no)
+  int live_port = -1;           ///< `up`: serve the live view on this port (-1: no; 0: any)
+  std::string live_address = "127.0.0.1";  ///< `up`: the live view's address
   int domain_id() const;
 };
 
@@ -33,9 +35,15 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options);
 /// `rendezvous-fleet record`: subscribes to every topic of the fleet (per robot the
 /// mocap pose, bearings, cmd_vel, odometry and agent status; the rendezvous status
 /// and the relocation topic) and writes each sample, CDR-encoded with its ros2msg
-/// schema, into the MCAP file `output` (closed on SIGINT/SIGTERM or after the
-/// duration; written as `<output>.partial` until then). Returns the exit code.
-int run_recorder(const FleetConfig& config, const ProcessOptions& options, const std::string& output);
+/// schema, into the MCAP file recorder.mcap (closed on SIGINT/SIGTERM or after the
+/// duration; written as `<file>.partial` until then), and/or serves the samples
+/// live over the Foxglove WebSocket protocol (FoxgloveServer). Returns the exit code.
+struct RecorderOptions {
+  std::string mcap;                        ///< MCAP file to write (empty: none)
+  int live_port = -1;                      ///< Foxglove WebSocket port (-1: none, 0: any free)
+  std::string live_address = "127.0.0.1";  ///< its address; anything but loopback exposes the data
+};
+int run_recorder(const FleetConfig& config, const ProcessOptions& options, const RecorderOptions& recorder);
 
 /// Publishes one RelocateRobot command (reliable) and waits for the simulator to
 /// acknowledge it (up to `wait` seconds). Returns 0 when delivered.
