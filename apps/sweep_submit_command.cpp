@@ -119,12 +119,6 @@ std::string one_line(const std::string& text) {
   return s.empty() ? "(no message)" : s;
 }
 
-std::string fingerprint_hex(const SweepSpec& spec) {
-  std::ostringstream os;
-  os << std::hex << spec.fingerprint();
-  return os.str();
-}
-
 std::string absolute(const std::string& p) { return fs::absolute(p).lexically_normal().string(); }
 
 void write_text(const std::string& path, const std::string& text, bool executable) {
@@ -305,7 +299,7 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
                    std::to_string(o->shards));
             const std::string stem = fs::path(o->scenario).stem().string();
             const std::string dir = absolute(o->out.empty() ? "out/" + stem + "-sweep" : o->out);
-            const std::string fp = fingerprint_hex(spec);
+            const std::string fp = spec.fingerprint_hex();
 
             SubmissionRecord record;
             std::vector<int> shards_to_submit;

@@ -20,6 +20,9 @@ packages=(
   # in the tests
   pybind11-dev python3-dev python3-pytest python3-pandas python3-tqdm
   python3-nbclient python3-nbformat python3-ipykernel
+  # rendezvous.sweep(..., executor=client): a sweep's shards on a dask.distributed
+  # Client (docs/python.md; tests/python/test_dask.py starts a LocalCluster)
+  python3-distributed
   # network namespaces, netem, and its netfilter stand-in (iptables statistic match
   # for loss, a netfilter queue for delay) for the fleet fault tests
   iproute2 kmod iptables libnetfilter-queue-dev

@@ -1,6 +1,7 @@
 // The compiled part of the `rendezvous` Python module (docs/python.md): scenarios
 // (rendezvous::io), one run through rendezvous::run_simulation, batches through
-// rendezvous::run_simulations and sweeps through rendezvous::run_sweep. Every
+// rendezvous::run_simulations and sweeps through rendezvous::run_sweep (whole, or
+// in sweep-submit's shards and merge for an executor such as a dask Client). Every
 // simulation runs with the GIL released. The public API is the pure-Python package
 // python/rendezvous/, which wraps what is bound here.
 
@@ -20,6 +21,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 #include "rendezvous/control/bearing_references.hpp"
@@ -28,6 +30,7 @@
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/engine.hpp"
+#include "rendezvous/sweep/slurm.hpp"
 #include "rendezvous/sweep/sweep.hpp"
 
 namespace py = pybind11;
@@ -439,32 +442,20 @@ py::dict run_batch(const py::list& scenarios,
   return pack_summaries(sums);
 }
 
-py::dict sweep(const std::string& path, const std::string& text,
-               const std::vector<std::string>& overrides, const std::string& out_dir, int threads,
-               bool resume, long max_runs, bool reference_only, py::object progress) {
-  const SweepSpec spec = text.empty() ? load_sweep(path, overrides)
-                                      : parse_sweep_text(text, overrides, path);
-  ProgressRelay relay(std::move(progress));
-  SweepOptions options;
-  options.out_dir = out_dir;
-  options.threads = threads;
-  options.resume = resume;
-  options.max_runs = max_runs;
-  options.engine = reference_only ? EngineKind::kReference : EngineKind::kAuto;
-  options.stop = &relay.failed();
-  if (relay.enabled())
-    options.progress = [&relay](long done, long total) {
-      relay.report(static_cast<double>(done), static_cast<double>(total), done == total);
-    };
-  SweepOutcome outcome;
+SweepSpec sweep_spec_of(const std::string& path, const std::string& text,
+                        const std::vector<std::string>& overrides) {
+  return text.empty() ? load_sweep(path, overrides) : parse_sweep_text(text, overrides, path);
+}
+
+/// What sweep() and sweep_merge() return: the rows of dir/runs.csv in run_id order
+/// as columns, and the outcome's counts.
+py::dict sweep_result(const SweepOutcome& outcome, const std::string& dir) {
   std::vector<RunRow> rows;
   std::vector<std::string> keys;
   {
     py::gil_scoped_release nogil;
-    outcome = run_sweep(spec, options);
-    rows = read_sweep_rows(out_dir, &keys);
+    rows = read_sweep_rows(dir, &keys);
   }
-  relay.rethrow();
   std::sort(rows.begin(), rows.end(),
             [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
   py::dict out;
@@ -477,6 +468,105 @@ py::dict sweep(const std::string& path, const std::string& text,
   out["wall_time_s"] = outcome.wall_time_s;
   out["summary_table"] = summary_table(keys, outcome.summary);
   return out;
+}
+
+/// run_sweep of `spec` into out_dir (shard index/count of it: the --shard of
+/// `rendezvous sweep`), with the progress relay and stop of the Python caller.
+SweepOutcome run_sweep_relayed(const SweepSpec& spec, const std::string& out_dir, Shard shard,
+                               int threads, bool resume, long max_runs, bool reference_only,
+                               py::object progress) {
+  ProgressRelay relay(std::move(progress));
+  SweepOptions options;
+  options.out_dir = out_dir;
+  options.shard = shard;
+  options.threads = threads;
+  options.resume = resume;
+  options.max_runs = max_runs;
+  options.engine = reference_only ? EngineKind::kReference : EngineKind::kAuto;
+  options.stop = &relay.failed();
+  if (relay.enabled())
+    options.progress = [&relay](long done, long total) {
+      relay.report(static_cast<double>(done), static_cast<double>(total), done == total);
+    };
+  SweepOutcome outcome;
+  {
+    py::gil_scoped_release nogil;
+    outcome = run_sweep(spec, options);
+  }
+  relay.rethrow();
+  return outcome;
+}
+
+py::dict sweep(const std::string& path, const std::string& text,
+               const std::vector<std::string>& overrides, const std::string& out_dir, int threads,
+               bool resume, long max_runs, bool reference_only, py::object progress) {
+  const SweepSpec spec = sweep_spec_of(path, text, overrides);
+  const SweepOutcome outcome = run_sweep_relayed(spec, out_dir, Shard{}, threads, resume, max_runs,
+                                                 reference_only, std::move(progress));
+  return sweep_result(outcome, out_dir);
+}
+
+// ---------------------------------------------------------------------------
+// A sweep in shards run elsewhere (rendezvous.sweep(..., executor=client)): the
+// layout and the two steps of sweep-submit (include/rendezvous/sweep/slurm.hpp).
+// Shard K runs `rendezvous sweep --shard K/N --out DIR/shards/K --resume`'s
+// run_sweep; the merge is sweep-merge's merge_sweeps of DIR/shards/1..N into DIR.
+// ---------------------------------------------------------------------------
+
+/// The parsed sweep as a worker needs it: the scenario text (sweep block
+/// included), its run count and fingerprint.
+py::dict sweep_spec(const std::string& path, const std::string& text,
+                    const std::vector<std::string>& overrides) {
+  const SweepSpec spec = sweep_spec_of(path, text, overrides);
+  py::dict out;
+  out["base_text"] = spec.base_text;
+  out["runs"] = spec.num_runs();
+  out["fingerprint"] = spec.fingerprint_hex();
+  return out;
+}
+
+/// One shard into shard_dir(dir, index), continuing its journal (as an array task
+/// of sweep-submit does).
+py::dict sweep_shard(const std::string& origin, const std::string& text,
+                     const std::vector<std::string>& overrides, const std::string& dir, int index,
+                     int count, int threads, bool reference_only) {
+  const SweepSpec spec = parse_sweep_text(text, overrides, origin);
+  const Shard shard = parse_shard(std::to_string(index) + "/" + std::to_string(count));
+  const std::string out_dir = shard_dir(dir, index);
+  const SweepOutcome o = run_sweep_relayed(spec, out_dir, shard, threads, true, -1, reference_only,
+                                           py::none());
+  py::dict out;
+  out["dir"] = out_dir;
+  out["total"] = o.total;
+  out["done"] = o.done;
+  out["ran"] = o.ran;
+  out["complete"] = o.complete;
+  out["wall_time_s"] = o.wall_time_s;
+  return out;
+}
+
+/// (index, runs, done) of every shard of dir from its journal (read_shard_states:
+/// a journal of another sweep or shard count is a SweepError).
+std::vector<std::tuple<int, long, long>> sweep_shard_states(const std::string& dir,
+                                                            const std::string& fingerprint,
+                                                            int shards, long runs) {
+  SubmissionRecord record;
+  record.fingerprint = fingerprint;
+  record.shards = shards;
+  record.runs = runs;
+  std::vector<std::tuple<int, long, long>> out;
+  for (const ShardState& s : read_shard_states(dir, record)) out.emplace_back(s.index, s.runs, s.done);
+  return out;
+}
+
+/// merge_sweeps(shard_dirs(dir, shards), dir), then the rows as sweep() returns them.
+py::dict sweep_merge(const std::string& dir, int shards) {
+  SweepOutcome outcome;
+  {
+    py::gil_scoped_release nogil;
+    outcome = merge_sweeps(shard_dirs(dir, shards), dir);
+  }
+  return sweep_result(outcome, dir);
 }
 
 }  // namespace
@@ -585,4 +675,11 @@ PYBIND11_MODULE(_rendezvous, m) {
   m.def("sweep", &rp::sweep, py::arg("path"), py::arg("text"), py::arg("overrides"),
         py::arg("out_dir"), py::arg("threads"), py::arg("resume"), py::arg("max_runs"),
         py::arg("reference_only"), py::arg("progress"));
+  m.def("sweep_spec", &rp::sweep_spec, py::arg("path"), py::arg("text"), py::arg("overrides"));
+  m.def("sweep_shard", &rp::sweep_shard, py::arg("origin"), py::arg("text"), py::arg("overrides"),
+        py::arg("dir"), py::arg("index"), py::arg("count"), py::arg("threads"),
+        py::arg("reference_only"));
+  m.def("sweep_shard_states", &rp::sweep_shard_states, py::arg("dir"), py::arg("fingerprint"),
+        py::arg("shards"), py::arg("runs"));
+  m.def("sweep_merge", &rp::sweep_merge, py::arg("dir"), py::arg("shards"));
 }

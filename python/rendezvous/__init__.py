@@ -15,6 +15,7 @@ ScenarioError (a ValueError) whose message is the line ``rendezvous`` prints.
 import _rendezvous as _core
 
 from .batch import Table, run_batch, sweep
+from .executor import ShardFailed
 from .result import Result
 from .scenario import InvalidArgument, OutputError, Scenario, ScenarioError, SweepError, as_scenario
 
@@ -79,4 +80,4 @@ def run(scenario, engine="auto", threads=1, record=True, progress=None, law=None
 
 
 __all__ = ["ENGINES", "InvalidArgument", "Observation", "OutputError", "Result", "Scenario", "ScenarioError",
-           "SweepError", "Table", "__version__", "as_scenario", "run", "run_batch", "sweep"]
+           "ShardFailed", "SweepError", "Table", "__version__", "as_scenario", "run", "run_batch", "sweep"]

@@ -100,7 +100,7 @@ def run_batch(scenarios, engine="auto", threads=None, progress=True, chunk=32):
 
 
 def sweep(source, overrides=(), out_dir=None, threads=None, progress=True, resume=False,
-          max_runs=-1, reference_only=False):
+          max_runs=-1, reference_only=False, executor=None, shards=None):
     """Runs a Monte Carlo sweep (docs/sweep.md) as ``rendezvous sweep`` does and
     returns its runs.csv as a :class:`Table`, in run_id order.
 
@@ -111,12 +111,23 @@ def sweep(source, overrides=(), out_dir=None, threads=None, progress=True, resum
     (default: all cores); ``progress`` gets (done, total). Ctrl-C (or an exception
     in the callback) stops taking new runs; finished ones stay in out_dir.
 
+    ``executor``: a ``dask.distributed`` Client (docs/python.md, "On a cluster").
+    The sweep is then cut into ``shards`` shards (default: the client's worker
+    threads, at most the runs), each run on a worker as ``rendezvous sweep --shard
+    K/N --out OUT/shards/K`` with ``threads`` threads (default 1), and merged into
+    out_dir as ``rendezvous sweep-merge`` does: the same rows as a local sweep.
+    out_dir must be on a filesystem the workers share (the default temporary
+    folder serves a LocalCluster only). ``progress`` is told after each shard; a
+    failed shard raises :class:`ShardFailed` naming it, once the other shards have
+    ended (``resume=True`` then reruns only the unfinished shards).
+
     The table's columns: run_id, point, replicate, seed, one column per grid key
     (the values as written), status, success, rendezvous_reached, rendezvous_time,
     final_spread, final_total_distance, peak_head_speed, peak_linear_speed,
     peak_angular_speed, max_theta_hat_norm, sensing_disconnected, end_time,
     wall_time, overrides; its attributes grid_keys, total, done, complete,
-    wall_time_s and summary_table (the per-point table the CLI prints).
+    wall_time_s and summary_table (the per-point table the CLI prints), and with
+    an executor ran and shards.
     """
     overrides = [str(o) for o in overrides]
     if isinstance(source, dict):
@@ -127,14 +138,25 @@ def sweep(source, overrides=(), out_dir=None, threads=None, progress=True, resum
                         "resolved Scenario has none (use run_batch for a list of scenarios)")
     else:
         path, text = os.fspath(source), ""
+    if executor is None and shards is not None:
+        raise TypeError("sweep: shards= needs executor= (a dask.distributed Client); the "
+                        "command line runs one shard with rendezvous sweep --shard K/N")
+    if executor is not None and max_runs != -1:
+        raise TypeError("sweep: max_runs= is not supported with executor=")
     cb, close = progress_callback(progress, "sweep", "run")
     tmp = None
     if out_dir is None:
         tmp = tempfile.TemporaryDirectory(prefix="rendezvous_sweep_")
         out_dir = tmp.name
     try:
-        out = _core.sweep(path, text, overrides, os.fspath(out_dir), _threads(threads),
-                          bool(resume), int(max_runs), bool(reference_only), cb)
+        if executor is None:
+            out = _core.sweep(path, text, overrides, os.fspath(out_dir), _threads(threads),
+                              bool(resume), int(max_runs), bool(reference_only), cb)
+        else:
+            from .executor import sweep_on
+            out = sweep_on(executor, path, text, overrides, os.path.abspath(os.fspath(out_dir)),
+                           shards, 1 if threads is None else int(threads), bool(resume),
+                           bool(reference_only), cb, tmp is None)
     finally:
         close()
         if tmp is not None:

@@ -92,6 +92,11 @@ std::string slurm_scenario_path(const std::string& dir) { return dir + "/slurm/s
 std::string shard_dir(const std::string& dir, int index) {
   return dir + "/shards/" + std::to_string(index);
 }
+std::vector<std::string> shard_dirs(const std::string& dir, int count) {
+  std::vector<std::string> out;
+  for (int k = 1; k <= count; ++k) out.push_back(shard_dir(dir, k));
+  return out;
+}
 std::string submission_path(const std::string& dir) { return dir + "/slurm/submission.txt"; }
 
 std::string array_ranges(const std::vector<int>& shards) {
@@ -138,7 +143,7 @@ std::string merge_script(const SlurmPlan& p) {
   s += "# Written by rendezvous sweep-submit (docs/sweep.md): merges the " +
        std::to_string(p.shards) + " shards into " + p.dir + " once all succeeded (afterok).\n";
   s += "set -eu\nexec " + shell_quote(p.exe) + " sweep-merge " + shell_quote(p.dir);
-  for (int k = 1; k <= p.shards; ++k) s += " " + shell_quote(shard_dir(p.dir, k));
+  for (const std::string& d : shard_dirs(p.dir, p.shards)) s += " " + shell_quote(d);
   s += p.plot ? " -q" : " --no-plot -q";
   return s + "\n";
 }

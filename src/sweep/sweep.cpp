@@ -113,8 +113,7 @@ const char* const kJournalMagic = "rendezvous-sweep-journal v1";
 
 std::string journal_header(const SweepSpec& spec, const Shard& shard) {
   std::ostringstream os;
-  os << kJournalMagic << " fingerprint " << std::hex << spec.fingerprint() << std::dec
-     << " shard " << shard.index << "/" << shard.count << " runs " << spec.num_runs();
+  os << kJournalMagic << " fingerprint " << spec.fingerprint_hex() << " shard " << shard.index << "/" << shard.count << " runs " << spec.num_runs();
   return os.str();
 }
 
@@ -222,6 +221,12 @@ std::uint64_t SweepSpec::fingerprint() const {
   h = fnv1a(h, random_graph_extra_edge_probability ? fmt(*random_graph_extra_edge_probability)
                                                    : "-");
   return h;
+}
+
+std::string SweepSpec::fingerprint_hex() const {
+  std::ostringstream os;
+  os << std::hex << fingerprint();
+  return os.str();
 }
 
 SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::string>& overrides,
@@ -643,9 +648,7 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   std::set<long> done;
   if (fs::exists(journal)) {  // only with --resume: a new sweep starts in an empty folder
     const Journal j = read_journal(journal);
-    std::ostringstream fp;
-    fp << std::hex << spec.fingerprint();
-    if (j.fingerprint != fp.str() || j.shard.index != options.shard.index ||
+    if (j.fingerprint != spec.fingerprint_hex() || j.shard.index != options.shard.index ||
         j.shard.count != options.shard.count)
       fail(dir.string() + ": the journal belongs to another sweep or shard (" +
            "scenario, --set, grid, seeds and --shard must be the same to resume)");

@@ -30,3 +30,7 @@ foreach(_file ${_py_tests})
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(${_test} PROPERTIES ENVIRONMENT "${_py_env}" LABELS python TIMEOUT 600)
 endforeach()
+# test_dask.py starts a LocalCluster of two worker processes (python3-distributed).
+if(TEST python.dask)
+  set_tests_properties(python.dask PROPERTIES LABELS "python;dask" TIMEOUT 120)
+endif()

@@ -116,6 +116,8 @@ TEST(SlurmPlan, ScriptsRunEveryShardIntoItsOwnDirectory) {
   EXPECT_NE(a.find("--resume"), std::string::npos);
   const std::string m = merge_script(p);
   for (int k = 1; k <= 4; ++k) EXPECT_NE(m.find(shell_quote(shard_dir(p.dir, k))), std::string::npos);
+  EXPECT_EQ(shard_dirs(p.dir, 2),
+            (std::vector<std::string>{"/scratch/it's/sweep/shards/1", "/scratch/it's/sweep/shards/2"}));
   EXPECT_NE(report_script(p).find("sweep-status"), std::string::npos);
 
   // The exec line, run by /bin/sh with echo in place of the program, gives the
@@ -184,6 +186,7 @@ TEST(SlurmPlan, ShardStatesComeFromTheJournals) {
   std::ostringstream fp;
   fp << std::hex << spec.fingerprint();
   r.fingerprint = fp.str();
+  EXPECT_EQ(spec.fingerprint_hex(), fp.str());
   r.shards = 3;
   r.runs = spec.num_runs();
   r.jobs = {{"array", "7", {1, 2}}};

@@ -62,8 +62,11 @@ struct SlurmPlan {
 
 /// DIR/slurm/scenario.yaml: the frozen copy of the scenario every shard runs.
 std::string slurm_scenario_path(const std::string& dir);
-/// DIR/shards/K: the --out of shard K.
+/// DIR/shards/K: the --out of shard K. The same layout serves every executor of the
+/// shards (the Slurm array here, a dask.distributed Client from Python: docs/python.md).
 std::string shard_dir(const std::string& dir, int index);
+/// shard_dir(dir, 1) ... shard_dir(dir, count): the inputs of the merge into DIR.
+std::vector<std::string> shard_dirs(const std::string& dir, int count);
 /// "1-4" or "3,5,7-9" for --array.
 std::string array_ranges(const std::vector<int>& shards);
 /// Single-quotes a word for /bin/sh.

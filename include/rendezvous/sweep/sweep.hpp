@@ -48,6 +48,8 @@ struct SweepSpec {
   std::vector<std::string> point_values(int point) const;
   /// A hash of everything that defines the runs (not the shard).
   std::uint64_t fingerprint() const;
+  /// fingerprint() as the journals write it (lower-case hex).
+  std::string fingerprint_hex() const;
 };
 
 /// Reads a scenario file with a `sweep:` block (docs/sweep.md); `overrides` apply
