@@ -19,16 +19,24 @@ namespace fs = std::filesystem;
 
 const char* const kSubmissionMagic = "rendezvous-slurm-sweep v1";
 
+/// One #SBATCH line, its value quoted (sbatch_quote).
+std::string sbatch_line(const std::string& option, const std::string& value) {
+  return "#SBATCH " + option + "=" + sbatch_quote(value, option) + "\n";
+}
+
 /// The #SBATCH lines every job of the sweep shares.
 std::string common_header(const SlurmPlan& p, const std::string& name, const std::string& time,
                           const std::string& log) {
   std::string s = "#!/bin/bash\n";
-  s += "#SBATCH --job-name=" + name + "\n";
-  if (!p.partition.empty()) s += "#SBATCH --partition=" + p.partition + "\n";
-  if (!p.account.empty()) s += "#SBATCH --account=" + p.account + "\n";
-  s += "#SBATCH --time=" + time + "\n";
-  s += "#SBATCH --mem=" + p.resources.mem + "\n";
-  s += "#SBATCH --output=" + p.dir + "/slurm/logs/" + log + "\n";
+  s += sbatch_line("--job-name", name);
+  if (!p.partition.empty()) s += sbatch_line("--partition", p.partition);
+  if (!p.account.empty()) s += sbatch_line("--account", p.account);
+  s += sbatch_line("--time", time);
+  s += sbatch_line("--mem", p.resources.mem);
+  // In --output, % starts one of Slurm's replacement symbols (%a, %A, %j); %% is a %.
+  std::string dir;
+  for (char c : p.dir) dir += c == '%' ? std::string("%%") : std::string(1, c);
+  s += sbatch_line("--output", dir + "/slurm/logs/" + log);
   return s;
 }
 
@@ -119,6 +127,20 @@ std::string shell_quote(const std::string& word) {
   std::string out = "'";
   for (char c : word) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return out + "'";
+}
+
+std::string sbatch_quote(const std::string& value, const std::string& what) {
+  if (value.find_first_of("\n\r") != std::string::npos)
+    fail(what + ": a line break cannot go in an #SBATCH line");
+  // sbatch's #SBATCH parser: quotes group words, a backslash escapes the next
+  // character (in quotes too), an unquoted # starts a comment.
+  if (!value.empty() && value.find_first_of(" \t\"'\\#") == std::string::npos) return value;
+  std::string out = "\"";
+  for (char c : value) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::string array_script(const SlurmPlan& p) {

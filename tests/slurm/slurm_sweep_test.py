@@ -10,7 +10,11 @@ Starts the cluster of slurm_cluster.py, then:
      in the report, the merge job cancelled (afterok), nothing merged;
   4. --resume resubmits shard 3 alone; the merge job then writes DIR/runs.csv;
   5. DIR/runs.csv equals a local `rendezvous sweep` of the same sweep row for row
-     apart from wall_time_s, and summary.csv byte for byte.
+     apart from wall_time_s, and summary.csv byte for byte;
+  6. a cancelled task: with the partition down the jobs wait, shard 2 is cancelled
+     (scancel), the partition comes back: sweep-status names shard 2 as failed,
+     the merge job is cancelled (afterok) and nothing merged, --resume reruns shard 2 alone and merges.
+DIR and the job names hold blanks, '#' and '%' (quoted in the #SBATCH lines).
 The cluster and every process it started are stopped, whatever happens.
 Exit 77 (ctest: skipped) only when this machine cannot start slurmd.
 """
@@ -85,9 +89,9 @@ def check_sweep(cluster, a):
     scenario = os.path.join(a.source, "scenarios", "experiment1.yaml")
     sweep = ["--set", "simulation.duration=4", "--set", "sweep.seeds=4",
              "--set", "sweep.grid={controller.k_c: [2, 5, 8]}"]  # 12 runs
-    out = os.path.join(a.workdir, "slurm-sweep")
+    out = os.path.join(a.workdir, "slurm sweep #1 (50%)")
     base = [exe, "sweep-submit", scenario, *sweep]
-    submit = base + ["--out", out, "--shards", "4", "--no-plot", "--job-name", "rvtest"]
+    submit = base + ["--out", out, "--shards", "4", "--no-plot", "--job-name", "rv test"]
 
     # 1. bad input: one line, exit 2, nothing queued
     no_sbatch = dict(cluster.env, PATH=tempfile.mkdtemp(dir=a.workdir))
@@ -108,6 +112,8 @@ def check_sweep(cluster, a):
         assert os.path.isfile(os.path.join(out, "slurm", s)), s
     script = open(os.path.join(out, "slurm", "shards.sbatch")).read()
     assert "#SBATCH --array=1-4\n" in script and '--shard "${SLURM_ARRAY_TASK_ID}/4"' in script, script
+    assert '#SBATCH --job-name="rv test"\n' in script, script
+    assert '#SBATCH --output="%s/slurm/logs/shard-%%a-%%A.out"\n' % out.replace("%", "%%") in script, script
     assert not os.path.exists(os.path.join(out, "slurm", "submission.txt"))
     assert queue(cluster) == ""
 
@@ -157,6 +163,39 @@ def check_sweep(cluster, a):
     assert open(os.path.join(out, "summary.csv")).read() == open(os.path.join(local, "summary.csv")).read()
     print(f"equal: 12 rows of {out}/runs.csv == {local}/runs.csv (wall_time_s aside), summary.csv identical; "
           f"first submission (4 tasks, 1 failing) {t_first:.1f} s, resume (1 task + merge) {t_second:.1f} s")
+
+    # 6. a cancelled task (scancel while the partition is down, so that it has not run)
+    cancelled = os.path.join(a.workdir, "cancelled sweep")
+    csubmit = base + ["--out", cancelled, "--shards", "4", "--no-plot", "--job-name", "rv cancel"]
+    partition = f"PartitionName={cluster.partition}"
+    run(cluster, ["scontrol", "update", partition, "State=DOWN"])
+    try:
+        array = run(cluster, csubmit + ["-q"]).stdout.strip()
+        assert array.isdigit(), array
+        run(cluster, ["scancel", f"{array}_2"])
+    finally:
+        run(cluster, ["scontrol", "update", partition, "State=UP"])
+    t_cancel = time.monotonic()
+    status = run(cluster, [exe, "sweep-status", cancelled, "--wait", "--poll", "0.5"]).stdout
+    lines = {l.split()[0]: l for l in status.splitlines() if l[:5].strip().isdigit()}
+    # The journal decides: shard 2 was submitted, holds none of its runs and is no
+    # longer queued. Its Slurm state is not asserted: this cluster keeps no
+    # accounting, and its controller did not list the task cancelled while pending
+    # (nor the failed task of step 3) in `squeue -t all` (seen with Debian's Slurm 22.05).
+    assert " failed " in lines["2"] and f"{array}_2" in lines["2"], lines["2"]
+    for k in ("1", "3", "4"):
+        assert " done " in lines[k], lines[k]
+    assert "3 done, 0 running, 0 pending, 1 failed" in status and " CANCELLED; merged: no" in status, status
+    assert "resubmit the unfinished shards" in status, status
+    run(cluster, base + ["--out", cancelled, "--resume", "--no-plot"])
+    status = run(cluster, [exe, "sweep-status", cancelled, "--wait", "--poll", "0.5"]).stdout
+    t_cancel = time.monotonic() - t_cancel
+    assert "4 done, 0 running, 0 pending, 0 failed" in status and "merged: 12 of 12 runs" in status, status
+    arrays = [l for l in open(os.path.join(cancelled, "slurm", "submission.txt")) if l.startswith("array ")]
+    assert len(arrays) == 2 and arrays[1].split()[2] == "2", arrays
+    assert rows_without_wall_time(os.path.join(cancelled, "runs.csv")) == local_rows
+    print(f"cancelled: shard 2 ({array}_2) cancelled, reported failed, resumed alone and merged in "
+          f"{t_cancel:.1f} s; its runs.csv equals the local sweep's")
 
 
 if __name__ == "__main__":

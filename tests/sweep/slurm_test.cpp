@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -135,6 +136,66 @@ TEST(SlurmPlan, ScriptsRunEveryShardIntoItsOwnDirectory) {
                                          "--shard", "3/4", "--out", "/scratch/it's/sweep/shards/3",
                                          "--threads", "2", "--resume", "--no-plot", "-q"};
   EXPECT_EQ(words, want);
+}
+
+/// An #SBATCH value read back by the rules of sbatch's own parser (src/sbatch/opt.c,
+/// _get_argument): ' or " group characters, blanks included; a backslash takes the
+/// next character as it is, inside quotes too; an unquoted # ends the line; an
+/// unquoted blank ends the argument.
+std::string read_back(const std::string& text) {
+  std::string out;
+  char quote = 0;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c == '\\' && i + 1 < text.size()) {
+      out += text[++i];
+    } else if (quote != 0) {
+      if (c == quote) quote = 0;
+      else out += c;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#' || c == ' ' || c == '\t') {
+      break;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+TEST(SlurmPlan, SbatchValuesWithBlanksQuotesAndHashesReadBackWhole) {
+  for (const std::string v : {"rv-x", "/scratch/my sweeps/x", "it's", "a \"b\" c", "back\\slash",
+                              "/data/run #1/logs/shard-%a-%A.out", "tab\there", ""}) {
+    EXPECT_EQ(read_back(sbatch_quote(v, "--output")), v) << sbatch_quote(v, "--output");
+  }
+  EXPECT_EQ(sbatch_quote("rv-x", "--job-name"), "rv-x");  // plain words stay as they are
+  try {
+    sbatch_quote("a\nb", "--job-name");
+    ADD_FAILURE() << "a line break was accepted";
+  } catch (const SweepError& e) {
+    EXPECT_STREQ(e.what(), "--job-name: a line break cannot go in an #SBATCH line");
+  }
+  // Every #SBATCH line of the scripts reads back to the value given.
+  SlurmPlan p;
+  p.exe = "/opt/rv/bin/rendezvous";
+  p.dir = "/scratch/my sweeps/run #1 (50%)";
+  p.shards = 2;
+  p.array = {1, 2};
+  p.job_name = "rv test";
+  p.account = "lab \"a\"";
+  p.resources = {1, "0:05:00", "256M"};
+  std::map<std::string, std::string> got;
+  std::istringstream in(array_script(p));
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("#SBATCH --", 0) != 0) continue;
+    const std::string arg = line.substr(8);
+    const auto eq = arg.find('=');
+    got[arg.substr(0, eq)] = read_back(arg.substr(eq + 1));
+  }
+  EXPECT_EQ(got["--job-name"], "rv test");
+  EXPECT_EQ(got["--account"], "lab \"a\"");
+  EXPECT_EQ(got["--output"], "/scratch/my sweeps/run #1 (50%%)/slurm/logs/shard-%a-%A.out");
+  EXPECT_EQ(got["--array"], "1-2");
 }
 
 TEST(SlurmPlan, SubmissionRecordRoundTrips) {

@@ -71,6 +71,10 @@ std::vector<std::string> shard_dirs(const std::string& dir, int count);
 std::string array_ranges(const std::vector<int>& shards);
 /// Single-quotes a word for /bin/sh.
 std::string shell_quote(const std::string& word);
+/// A value for an #SBATCH line as sbatch reads it back: as is when it has no
+/// blank, quote, backslash or #, else in double quotes with " and \ escaped.
+/// A line break cannot be written: SweepError naming `what` (the option).
+std::string sbatch_quote(const std::string& value, const std::string& what);
 
 /// The three batch scripts (bash): the array of shards, the merge (sweep-merge DIR
 /// DIR/shards/1 ... N), the report (sweep-status DIR > DIR/slurm/report.txt).
