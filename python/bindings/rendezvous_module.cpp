@@ -447,6 +447,17 @@ SweepSpec sweep_spec_of(const std::string& path, const std::string& text,
   return text.empty() ? load_sweep(path, overrides) : parse_sweep_text(text, overrides, path);
 }
 
+/// The counts of a sweep's (or a shard's) outcome.
+py::dict outcome_counts(const SweepOutcome& outcome) {
+  py::dict out;
+  out["total"] = outcome.total;
+  out["done"] = outcome.done;
+  out["ran"] = outcome.ran;
+  out["complete"] = outcome.complete;
+  out["wall_time_s"] = outcome.wall_time_s;
+  return out;
+}
+
 /// What sweep() and sweep_merge() return: the rows of dir/runs.csv in run_id order
 /// as columns, and the outcome's counts.
 py::dict sweep_result(const SweepOutcome& outcome, const std::string& dir) {
@@ -458,14 +469,9 @@ py::dict sweep_result(const SweepOutcome& outcome, const std::string& dir) {
   }
   std::sort(rows.begin(), rows.end(),
             [](const RunRow& a, const RunRow& b) { return a.run_id < b.run_id; });
-  py::dict out;
+  py::dict out = outcome_counts(outcome);
   out["columns"] = pack_rows(keys, rows);
   out["grid_keys"] = keys;
-  out["total"] = outcome.total;
-  out["done"] = outcome.done;
-  out["ran"] = outcome.ran;
-  out["complete"] = outcome.complete;
-  out["wall_time_s"] = outcome.wall_time_s;
   out["summary_table"] = summary_table(keys, outcome.summary);
   return out;
 }
@@ -535,13 +541,8 @@ py::dict sweep_shard(const std::string& origin, const std::string& text,
   const std::string out_dir = shard_dir(dir, index);
   const SweepOutcome o = run_sweep_relayed(spec, out_dir, shard, threads, true, -1, reference_only,
                                            py::none());
-  py::dict out;
+  py::dict out = outcome_counts(o);
   out["dir"] = out_dir;
-  out["total"] = o.total;
-  out["done"] = o.done;
-  out["ran"] = o.ran;
-  out["complete"] = o.complete;
-  out["wall_time_s"] = o.wall_time_s;
   return out;
 }
 
