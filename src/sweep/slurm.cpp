@@ -19,16 +19,24 @@ namespace fs = std::filesystem;
 
 const char* const kSubmissionMagic = "rendezvous-slurm-sweep v1";
 
+/// One #SBATCH line, its value quoted (sbatch_quote).
+std::string sbatch_line(const std::string& option, const std::string& value) {
+  return "#SBATCH " + option + "=" + sbatch_quote(value, option) + "\n";
+}
+
 /// The #SBATCH lines every job of the sweep shares.
 std::string common_header(const SlurmPlan& p, const std::string& name, const std::string& time,
                           const std::string& log) {
   std::string s = "#!/bin/bash\n";
-  s += "#SBATCH --job-name=" + name + "\n";
-  if (!p.partition.empty()) s += "#SBATCH --partition=" + p.partition + "\n";
-  if (!p.account.empty()) s += "#SBATCH --account=" + p.account + "\n";
-  s += "#SBATCH --time=" + time + "\n";
-  s += "#SBATCH --mem=" + p.resources.mem + "\n";
-  s += "#SBATCH --output=" + p.dir + "/slurm/logs/" + log + "\n";
+  s += sbatch_line("--job-name", name);
+  if (!p.partition.empty()) s += sbatch_line("--partition", p.partition);
+  if (!p.account.empty()) s += sbatch_line("--account", p.account);
+  s += sbatch_line("--time", time);
+  s += sbatch_line("--mem", p.resources.mem);
+  // In --output, % starts one of Slurm's replacement symbols (%a, %A, %j); %% is a %.
+  std::string dir;
+  for (char c : p.dir) dir += c == '%' ? std::string("%%") : std::string(1, c);
+  s += sbatch_line("--output", dir + "/slurm/logs/" + log);
   return s;
 }
 
@@ -92,6 +100,11 @@ std::string slurm_scenario_path(const std::string& dir) { return dir + "/slurm/s
 std::string shard_dir(const std::string& dir, int index) {
   return dir + "/shards/" + std::to_string(index);
 }
+std::vector<std::string> shard_dirs(const std::string& dir, int count) {
+  std::vector<std::string> out;
+  for (int k = 1; k <= count; ++k) out.push_back(shard_dir(dir, k));
+  return out;
+}
 std::string submission_path(const std::string& dir) { return dir + "/slurm/submission.txt"; }
 
 std::string array_ranges(const std::vector<int>& shards) {
@@ -116,6 +129,20 @@ std::string shell_quote(const std::string& word) {
   return out + "'";
 }
 
+std::string sbatch_quote(const std::string& value, const std::string& what) {
+  if (value.find_first_of("\n\r") != std::string::npos)
+    fail(what + ": a line break cannot go in an #SBATCH line");
+  // sbatch's #SBATCH parser: quotes group words, a backslash escapes the next
+  // character (in quotes too), an unquoted # starts a comment.
+  if (!value.empty() && value.find_first_of(" \t\"'\\#") == std::string::npos) return value;
+  std::string out = "\"";
+  for (char c : value) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
 std::string array_script(const SlurmPlan& p) {
   std::string s = common_header(p, p.job_name, p.resources.time, "shard-%a-%A.out");
   s += "#SBATCH --array=" + array_ranges(p.array) + "\n";
@@ -138,7 +165,7 @@ std::string merge_script(const SlurmPlan& p) {
   s += "# Written by rendezvous sweep-submit (docs/sweep.md): merges the " +
        std::to_string(p.shards) + " shards into " + p.dir + " once all succeeded (afterok).\n";
   s += "set -eu\nexec " + shell_quote(p.exe) + " sweep-merge " + shell_quote(p.dir);
-  for (int k = 1; k <= p.shards; ++k) s += " " + shell_quote(shard_dir(p.dir, k));
+  for (const std::string& d : shard_dirs(p.dir, p.shards)) s += " " + shell_quote(d);
   s += p.plot ? " -q" : " --no-plot -q";
   return s + "\n";
 }
