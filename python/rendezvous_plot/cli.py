@@ -139,9 +139,15 @@ class _Tasks:
     forked helpers: each takes the next task from a counter in shared memory, so a
     helper that finishes the animation early goes on with figures."""
 
+    # Longest first, so that the two processes end together: the animation, then the
+    # figures with most panels (measured: each panel costs about as much as a figure).
+    FIRST = ("control_inputs", "theta_hat", "rendezvous_flag", "trajectories")
+
     def __init__(self, names, animation):
         import multiprocessing
-        self.tasks = (["animation"] if animation else []) + list(names)
+        first = [n for n in self.FIRST if n in names]
+        self.tasks = (["animation"] if animation else []) + first + \
+            [n for n in names if n not in first]
         self.counter = multiprocessing.Value("i", 0)
 
     def take(self):
@@ -343,7 +349,8 @@ def _run(args):
 def _plot(args, run, figdir, notes, timing, progress):
     from .figures import ALL_FIGURES, Look, applicable
     t0 = time.perf_counter()
-    look = Look(style=args.style, titles=args.titles, lyapunov_scale=args.lyapunov_scale)
+    look = Look(style=args.style, titles=args.titles, lyapunov_scale=args.lyapunov_scale,
+                dpi=args.dpi)
     names = applicable(run, ALL_FIGURES)
     plotter = _Plotter(args, run, figdir, look, progress)
     plotter.run_all(names)

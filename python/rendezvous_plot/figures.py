@@ -21,7 +21,7 @@ import warnings
 import matplotlib
 matplotlib.use("Agg")
 import numpy as np  # noqa: E402
-from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
+from matplotlib.backends.backend_agg import FigureCanvasAgg, RendererAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.transforms import blended_transform_factory  # noqa: E402
 
@@ -36,7 +36,12 @@ ALL_FIGURES = PAPER_FIGURES + ADDED_FIGURES
 
 # Every style: SVG text stays text (searchable, editable, smaller and faster to write
 # than glyph paths), fixed SVG ids so that the same run gives the same file.
-COMMON_RC = {"svg.fonttype": "none", "svg.hashsalt": "rendezvous_plot", "pdf.fonttype": 42}
+# Cost, not looks: every axes has the same light grid, set here so that each tick is
+# made with it (ax.grid() afterwards restyles every tick again); a fixed title height
+# (1.0, where the automatic placement puts it above axes without top tick labels, as
+# all of these are) spares measuring the x axis on every draw.
+COMMON_RC = {"svg.fonttype": "none", "svg.hashsalt": "rendezvous_plot", "pdf.fonttype": 42,
+             "axes.grid": True, "grid.linewidth": 0.3, "grid.alpha": 0.6, "axes.titley": 1.0}
 
 # --style: rcParams and figure sizes. "paper" fits one column of a two-column paper
 # (IEEE: 3.5 in wide), serif text with STIX mathtext at 8 pt.
@@ -57,23 +62,46 @@ STYLES = {
 }
 
 
-class Look:
-    """How the figures are drawn: `style` (a STYLES key), `titles`, `lyapunov_scale`."""
+class _Canvas(FigureCanvasAgg):
+    """An Agg canvas drawing on one renderer per pixel size and dpi, shared by the
+    figures of this process (drawn one after the other): matplotlib caches text extents
+    per renderer, so the tick and axis labels the figures have in common are measured
+    once, and each pixel buffer is allocated once. A figure's buffer_rgba() is only valid
+    until the next figure of its size is drawn."""
+    _renderers = {}
 
-    def __init__(self, style="default", titles=False, lyapunov_scale="auto"):
+    def get_renderer(self, cleared=False):
+        w, h = self.figure.bbox.size
+        key = (w, h, self.figure.dpi)
+        renderer = _Canvas._renderers.get(key)
+        if renderer is None:
+            renderer = _Canvas._renderers[key] = RendererAgg(w, h, self.figure.dpi)
+        elif cleared:
+            renderer.clear()
+        self.renderer, self._lastKey = renderer, key
+        return renderer
+
+
+class Look:
+    """How the figures are drawn: `style` (a STYLES key), `titles`, `lyapunov_scale`,
+    and `dpi`, the resolution of the PNG files (figures are built at it, so that what
+    is measured while building holds for the PNG)."""
+
+    def __init__(self, style="default", titles=False, lyapunov_scale="auto", dpi=150):
         if style not in STYLES:
             raise ValueError("unknown style %r (choose from %s)" % (style, ", ".join(STYLES)))
         self.style = style
         self.titles = titles
         self.lyapunov_scale = lyapunov_scale
+        self.dpi = dpi
         self.s = dict(STYLES[style])
         self.s["rc"] = dict(COMMON_RC, **self.s["rc"])
 
     def figure(self, height=None, width=None, square=False):
         w = width or self.s["width"]
         h = self.s["square"] if square else (height or self.s["height"])
-        fig = Figure(figsize=(w, h))
-        FigureCanvasAgg(fig)
+        fig = Figure(figsize=(w, h), dpi=self.dpi)
+        _Canvas(fig)
         return fig
 
     def place(self, fig):
@@ -232,7 +260,6 @@ def mark_events(ax, run, label=True):
 
 def _time_axes(ax, run):
     ax.set_xlabel(r"time $t$ [s]")
-    ax.grid(True, lw=0.3, alpha=0.6)
     t = run.t
     if len(t) > 1:
         ax.set_xlim(t[0], t[-1])
@@ -294,7 +321,6 @@ def fig_trajectories(run, look):
     xl, yl = position_labels(run)
     ax.set_xlabel(xl)
     ax.set_ylabel(yl)
-    ax.grid(True, lw=0.3, alpha=0.6)
     title = trajectory_noun(run)
     if run.dofs >= 3:
         title += " (x-y projection of %d-D positions)" % run.dofs
@@ -388,7 +414,6 @@ def fig_rendezvous_flag(run, look):
         ax.plot([rt], [1], ls="none", marker="v", color="C2",
                 label=r"first $\Delta = 1$: $t$ = %.4g s" % rt, gid="rendezvous_time")
     ax.legend(loc="center right")
-    ax.grid(True, lw=0.3, alpha=0.6)
     d = r" ($\delta$ = %.3g m)" % run.delta if run.delta is not None else ""
     look.title(ax, run, r"Rendezvous flag $\Delta$ of (23)%s" % d)
     if "active_edges" in run.ts:
@@ -473,7 +498,6 @@ def fig_theta_hat(run, look):
         label = sym if p in PARAM_SYMBOLS else "%s\n%s" % (sym, p)
         ax.set_ylabel("%s [%s]" % (label, unit) if unit else label, fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
-        ax.grid(True, lw=0.3, alpha=0.6)
     _time_axes(axes[-1], run)
     look.title(axes[0], run, r"Parameter estimates $\hat\theta_i$ (solid) and true $\theta_i$ "
                "(dashed)")
@@ -505,7 +529,6 @@ def fig_control_inputs(run, look):
         else:
             ax.set_ylabel(r"$u_{i,%d}$ (native)" % (k + 1), fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
-        ax.grid(True, lw=0.3, alpha=0.6)
     _time_axes(axes[-1], run)
     look.title(axes[0], run, r"Control inputs ($\tau_i$ of law (4)%s)"
                % (r", $u_i$ applied to the plant" if show_u else ""))
@@ -545,13 +568,42 @@ def build_figures(run, names=ALL_FIGURES, look=None, **look_args):
 
 
 def render(fig, fmt, look=None, dpi=150):
-    """The figure as bytes in `fmt` (png, svg, pdf), drawn in the look's rc settings.
-    """
+    """The figure as bytes in `fmt` (png, svg, pdf), drawn in the look's rc settings."""
     import io
     look = look or Look()
-    buf = io.BytesIO()
     with matplotlib.rc_context(look.s["rc"]):
+        if fmt == "png":
+            return _png(fig, dpi)
+        buf = io.BytesIO()
         fig.savefig(buf, format=fmt, dpi=dpi, metadata=_metadata(fmt))
+    return buf.getvalue()
+
+
+# zlib strategy of the PNG encoder: Z_RLE. On these figures (white, thin anti-aliased
+# lines) it compresses about as well as the default strategy in 40 % less time.
+_PNG_ZLIB_STRATEGY = 3
+
+
+def _png(fig, dpi):
+    """The pixels savefig(format="png", dpi=dpi) writes, encoded at less cost: drawn on
+    the figure's Agg canvas, then written by Pillow as RGB when every pixel is opaque (as
+    the figures are: savefig keeps an alpha channel of 255 everywhere), without a date
+    or software tag so that the same run gives the same bytes."""
+    import io
+    from PIL import Image
+    old = fig.dpi
+    fig.dpi = dpi
+    try:
+        fig.canvas.draw()
+        rgba = np.asarray(fig.canvas.buffer_rgba())
+        if (rgba[:, :, 3] == 255).all():
+            image = Image.fromarray(np.ascontiguousarray(rgba[:, :, :3]), "RGB")
+        else:
+            image = Image.fromarray(rgba.copy(), "RGBA")
+    finally:
+        fig.dpi = old
+    buf = io.BytesIO()
+    image.save(buf, format="png", dpi=(dpi, dpi), compress_type=_PNG_ZLIB_STRATEGY)
     return buf.getvalue()
 
 
