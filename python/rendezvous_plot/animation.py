@@ -9,6 +9,7 @@ import numpy as np  # noqa: E402
 from matplotlib import animation as mpl_animation  # noqa: E402
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.collections import LineCollection, PolyCollection  # noqa: E402
+from matplotlib.colors import to_rgba_array  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
@@ -47,11 +48,17 @@ def frame_indices(t, max_frames=MAX_FRAMES, fps=FPS):
     return np.unique(idx)
 
 
-def _triangle(p, phi, size):
-    d = np.array([math.cos(phi), math.sin(phi)])
-    n = np.array([-d[1], d[0]])
+def _triangles(p, phi, size):
+    """Heading triangles (..., 3, 2) of head points p (..., 2) and headings phi (...):
+    tip 0.2 size ahead of the point, base 1.6 size behind it, size wide. The sines are
+    libm's (math), one by one, so that every platform draws the same frames."""
+    cos = np.array([math.cos(x) for x in phi.ravel()]).reshape(phi.shape)
+    sin = np.array([math.sin(x) for x in phi.ravel()]).reshape(phi.shape)
+    d = np.stack([cos, sin], axis=-1)
+    n = np.stack([-sin, cos], axis=-1)
     back = p - 1.6 * size * d
-    return np.array([p + 0.2 * size * d, back + 0.5 * size * n, back - 0.5 * size * n])
+    return np.stack([p + 0.2 * size * d, back + 0.5 * size * n, back - 0.5 * size * n],
+                    axis=-2)
 
 
 def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=None,
@@ -84,17 +91,17 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     edges = [(i, j) for i, j, _ in run.edges if i < len(robots) and j < len(robots)]
     ei = np.array([e[0] for e in edges], int)
     ej = np.array([e[1] for e in edges], int)
-    # One collection per kind of moving thing (edges, delta circles, robot triangles,
-    # head points): five artists a frame instead of one per robot and kind.
+    # One collection per kind of moving thing: the graph's edges and the delta circles
+    # around the robots (one line collection, edges drawn first), the robot triangles,
+    # the head points; four artists a frame instead of one per robot and kind.
     colors = [robot_color(r.index) for r in robots]
-    lc = LineCollection([], linewidths=1.2, zorder=1, animated=True)
-    ax.add_collection(lc)
     ring = np.column_stack([np.cos(np.linspace(0, 2 * np.pi, 49)),
                             np.sin(np.linspace(0, 2 * np.pi, 49))]) * delta
-    circles = LineCollection([], colors=colors, linewidths=0.6, linestyles=":", zorder=2,
-                             animated=True)
-    if delta > 0:
-        ax.add_collection(circles)
+    n_ring = len(robots) if delta > 0 else 0
+    links = LineCollection([], linewidths=[1.2] * len(edges) + [0.6] * n_ring,
+                           linestyles=["solid"] * len(edges) + [":"] * n_ring, zorder=1,
+                           animated=True)
+    ax.add_collection(links)
     with_heading = [r.index for r in robots if r.heading is not None]
     tris = PolyCollection([], facecolors=[colors[i] for i in with_heading], edgecolors="k",
                           linewidths=0.4, alpha=0.85, zorder=3, animated=True)
@@ -117,23 +124,42 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
                   for r in robots])
     flag = run.ts.get("rendezvous_flag")
 
-    def draw(k):
-        pos = P[:, k]
-        if edges:
-            near = np.linalg.norm(Q[ei, k] - Q[ej, k], axis=1) <= delta
-            lc.set_segments(np.stack([pos[ei], pos[ej]], axis=1))
-            lc.set_color([NEAR_COLOR if n else FAR_COLOR for n in near])
-        circles.set_segments(pos[:, None, :] + ring[None, :, :])
-        dots.set_offsets(pos)
-        if with_heading:
-            tris.set_verts([_triangle(pos[i], H[i, k], tri) for i in with_heading])
+    # Every frame's geometry at once (numpy over frames), with the operations of the
+    # per-frame code it replaces, so that the frames are the same to the bit.
+    F = len(idx)
+    pos_f = np.ascontiguousarray(P[:, idx].transpose(1, 0, 2))  # (F, N, 2)
+    paths_f = [[] for _ in range(F)]
+    rgba_f = np.zeros((F, 0, 4))
+    if edges:
+        near_f = np.linalg.norm(Q[ei][:, idx] - Q[ej][:, idx], axis=2).T <= delta  # (F, E)
+        seg_f = np.stack([pos_f[:, ei], pos_f[:, ej]], axis=2)  # (F, E, 2, 2)
+        rgba_f = np.where(near_f[:, :, None], to_rgba_array(NEAR_COLOR),
+                          to_rgba_array(FAR_COLOR))
+        paths_f = [list(s) for s in seg_f]
+    if n_ring:
+        ring_f = pos_f[:, :, None, :] + ring[None, None, :, :]  # (F, N, 49, 2)
+        paths_f = [p + list(r) for p, r in zip(paths_f, ring_f)]
+        rgba_f = np.concatenate([rgba_f, np.broadcast_to(to_rgba_array(colors),
+                                                         (F, n_ring, 4))], axis=1)
+    if with_heading:
+        tri_f = _triangles(pos_f[:, with_heading], H[with_heading][:, idx].T, tri)
+    labels = []
+    for k in idx:
         txt = "t = %6.2f s" % t[k]
         if flag is not None and k < len(flag):
             txt += "  Delta = %d" % int(flag[k] > 0.5)
         for te, lab in ev_times:
             if te <= t[k] < te + 2.0:
                 txt += "\n" + lab
-        stamp.set_text(txt)
+        labels.append(txt)
+
+    def draw(n):
+        links.set_segments(paths_f[n])
+        links.set_color(rgba_f[n])
+        dots.set_offsets(pos_f[n])
+        if with_heading:
+            tris.set_verts(tri_f[n])
+        stamp.set_text(labels[n])
 
     use_mp4 = prefer == "mp4" and ffmpeg_h264_available()
     if prefer == "mp4" and not use_mp4 and warn:
@@ -149,7 +175,7 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
     else:
         path = path_stem + ".gif"
         writer = mpl_animation.PillowWriter(fps=FPS)
-    dynamic = [lc] + ([circles] if delta > 0 else []) + ([tris] if with_heading else []) \
+    dynamic = ([links] if F and paths_f[0] else []) + ([tris] if with_heading else []) \
         + [dots, stamp]
     canvas = fig.canvas
     with writer.saving(fig, path, dpi):
@@ -157,16 +183,17 @@ def write_animation(run, path_stem, prefer="mp4", size_in=4.8, dpi=100, warn=Non
         # that background and draws only the moving artists (about 10x faster than a
         # full savefig per frame).
         canvas.draw()
-        background = canvas.copy_from_bbox(fig.bbox)
-        for n, k in enumerate(idx):
+        pixels = np.asarray(canvas.buffer_rgba())
+        background = pixels.copy()
+        for n in range(F):
             if on_frame and n % 10 == 0:
-                on_frame(n, len(idx))
-            draw(int(k))
-            canvas.restore_region(background)
+                on_frame(n, F)
+            draw(n)
+            np.copyto(pixels, background)
             for a in dynamic:
                 ax.draw_artist(a)
             _emit_frame(writer, canvas, dynamic)
-    return path, len(idx)
+    return path, F
 
 
 def _emit_frame(writer, canvas, dynamic):
