@@ -66,7 +66,8 @@ if(_plot_cli_target)
   list(APPEND _plot_env "RENDEZVOUS_CLI=$<TARGET_FILE:${_plot_cli_target}>")
 endif()
 
-foreach(_m test_figures test_paper_figures test_bad_input test_progress test_cli test_browser)
+foreach(_m test_figures test_paper_figures test_bad_input test_progress test_cli test_browser
+           test_readme_images test_png_writer)
   string(REPLACE "test_" "plots_" _name ${_m})
   add_test(NAME ${_name}
            COMMAND "${RENDEZVOUS_PLOT_PYTHON}" -m unittest -v ${_m}
