@@ -22,6 +22,8 @@
 #include "rendezvous/sim/engine.hpp"
 #include "rendezvous/sim/simulator.hpp"
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
+#include "rendezvous_deploy/foxglove_server.hpp"
+#include "rendezvous_deploy/ros2_schemas.hpp"
 #include "rendezvous_deploy/run_mcap.hpp"
 #endif
 
@@ -116,6 +118,8 @@ Subcommand add_run_command(CLI::App& parent) {
     std::string engine;
     bool force = false;
     bool mcap = false;
+    int live_port = -1;
+    std::string live_address = "127.0.0.1";
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -136,6 +140,13 @@ Subcommand add_run_command(CLI::App& parent) {
   app->add_flag("--mcap", options->mcap,
                 "Also write run.mcap: the run as a ROS 2 bag (poses, odometry, bearings, status; "
                 "docs/file-formats.md)");
+  app->add_option("--foxglove", options->live_port,
+                  "Serve the run live over the Foxglove WebSocket protocol on this port while it "
+                  "runs (0: any free port; the same topics as run.mcap)")
+      ->check(CLI::Range(0, 65535));
+  app->add_option("--foxglove-address", options->live_address,
+                  "Address of the live view (default 127.0.0.1; any other address exposes the run "
+                  "to that network)");
 #endif
   app->add_flag("--force", options->force,
                 "Replace --out even if it holds files that are not an earlier run's output "
@@ -156,6 +167,26 @@ Subcommand add_run_command(CLI::App& parent) {
             catch_stop_signals();
             EngineOptions engine;
             engine.kind = engine_kind_from_string(options->engine);
+#ifdef RENDEZVOUS_HAVE_RUN_MCAP
+            // The live view: each sample is encoded and sent as soon as the engine makes it.
+            std::optional<deploy::RunMessages> live_messages;
+            std::optional<deploy::FoxgloveServer> live;
+            if (options->live_port >= 0) {
+              live_messages.emplace(sc.setup);
+              std::vector<deploy::FoxgloveServer::Channel> channels;
+              for (const auto& t : live_messages->topics())
+                channels.push_back({t.topic, t.type, deploy::ros2msg_schema(t.type)});
+              live.emplace(options->live_address, options->live_port, std::move(channels), "rendezvous run");
+              std::cerr << "rendezvous run: live view (foxglove.websocket.v1) on ws://" << options->live_address
+                        << ":" << live->port() << std::endl;
+              engine.on_sample = [&](const TeamSample& sample) {
+                live_messages->encode(sample, [&](std::size_t topic, std::uint64_t t_ns,
+                                                  std::span<const std::uint8_t> cdr) {
+                  live->publish(topic, t_ns, cdr);
+                });
+              };
+            }
+#endif
             RunResult result;
             {
               ProgressReporter progress("rendezvous run: simulating",

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 
 #include "rendezvous/io/mcap_writer.hpp"
 #include "rendezvous/sensing/bearing.hpp"
@@ -14,34 +15,15 @@ namespace rendezvous::deploy {
 
 namespace {
 
-/// One channel per topic, one schema per type, messages CDR-encoded by the
-/// generated type support (the bytes a DDS writer would send).
-class RunRecording {
- public:
-  explicit RunRecording(const std::string& path) : mcap_(path, "ros2", "rendezvous run") {}
-
-  std::uint16_t channel(const std::string& type, const std::string& topic) {
-    auto it = schemas_.find(type);
-    if (it == schemas_.end())
-      it = schemas_.emplace(type, mcap_.add_schema(type, "ros2msg", ros2msg_schema(type))).first;
-    return mcap_.add_channel(it->second, topic, "cdr");
-  }
-
-  template <typename PubSubType, typename T>
-  void write(std::uint16_t channel, std::uint64_t t_ns, T& message) {
-    PubSubType type;
-    eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&message)());
-    type.serialize(&message, &payload);
-    mcap_.write(channel, ++sequence_[channel], t_ns, t_ns, {payload.data, payload.length});
-  }
-
-  void close() { mcap_.close(); }
-
- private:
-  McapWriter mcap_;
-  std::map<std::string, std::uint16_t> schemas_;
-  std::map<std::uint16_t, std::uint32_t> sequence_;
-};
+/// The CDR bytes of a message, as its generated type support serializes it (the
+/// bytes a DDS writer would send).
+template <typename PubSubType, typename T>
+void emit_cdr(const RunMessages::Emit& emit, std::size_t topic, std::uint64_t t_ns, T& message) {
+  PubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&message)());
+  type.serialize(&message, &payload);
+  emit(topic, t_ns, {payload.data, payload.length});
+}
 
 builtin_interfaces::msg::Time stamp_of(std::uint64_t t_ns) {
   builtin_interfaces::msg::Time s;
@@ -61,78 +43,94 @@ geometry_msgs::msg::Pose pose_of(const RobotSample& r) {
 
 }  // namespace
 
-void write_run_mcap(const std::string& path, const SimulationSetup& setup, const RunResult& result) {
-  RunRecording rec(path);
-  const std::size_t n = setup.robots.size();
-  std::vector<std::uint16_t> pose_ch(n), odom_ch(n), bearing_ch(n);
+RunMessages::RunMessages(const SimulationSetup& setup) : setup_(setup) {
+  // Per robot: pose, odometry, bearings (indices 3 i, 3 i + 1, 3 i + 2); then the status.
+  for (const RobotSetup& r : setup.robots) {
+    topics_.push_back({"/vrpn_mocap/" + r.name + "/pose", "geometry_msgs/msg/PoseStamped"});
+    topics_.push_back({"/" + r.name + "/odom", "nav_msgs/msg/Odometry"});
+    topics_.push_back({"/" + r.name + "/bearings", "rendezvous_msgs/msg/BearingMeasurements"});
+  }
+  topics_.push_back({"/rendezvous/status", "rendezvous_msgs/msg/RendezvousStatus"});
+}
+
+void RunMessages::encode(const TeamSample& s, const Emit& emit) {
+  const std::size_t n = setup_.robots.size();
+  const double delta = setup_.sensing.delta;
+  const auto t_ns = static_cast<std::uint64_t>(std::llround(s.t * 1e9));
+  std_msgs::msg::Header header;
+  header.stamp(stamp_of(t_ns));
+  header.frame_id("world");
+  ++sequence_;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string& r = setup.robots[i].name;
-    pose_ch[i] = rec.channel("geometry_msgs/msg/PoseStamped", "/vrpn_mocap/" + r + "/pose");
-    odom_ch[i] = rec.channel("nav_msgs/msg/Odometry", "/" + r + "/odom");
-    bearing_ch[i] = rec.channel("rendezvous_msgs/msg/BearingMeasurements", "/" + r + "/bearings");
-  }
-  const std::uint16_t status_ch = rec.channel("rendezvous_msgs/msg/RendezvousStatus", "/rendezvous/status");
-  const double delta = setup.sensing.delta;
-  std::uint64_t seq = 0;
-  for (const TeamSample& s : result.samples) {
-    const auto t_ns = static_cast<std::uint64_t>(std::llround(s.t * 1e9));
-    std_msgs::msg::Header header;
-    header.stamp(stamp_of(t_ns));
-    header.frame_id("world");
-    ++seq;
-    for (std::size_t i = 0; i < n; ++i) {
-      const RobotSample& r = s.robots[i];
-      geometry_msgs::msg::PoseStamped pose;
-      pose.header(header);
-      pose.pose(pose_of(r));
-      rec.write<geometry_msgs::msg::PoseStampedPubSubType>(pose_ch[i], t_ns, pose);
+    const RobotSample& r = s.robots[i];
+    geometry_msgs::msg::PoseStamped pose;
+    pose.header(header);
+    pose.pose(pose_of(r));
+    emit_cdr<geometry_msgs::msg::PoseStampedPubSubType>(emit, 3 * i, t_ns, pose);
 
-      nav_msgs::msg::Odometry odom;
-      odom.header(header);
-      odom.child_frame_id(setup.robots[i].name);
-      odom.pose().pose(pose.pose());
-      if (r.v && r.omega) {  // a unicycle: body-frame forward speed and turn rate
-        odom.twist().twist().linear().x(*r.v);
-        odom.twist().twist().angular().z(*r.omega);
-      } else {  // otherwise the velocity of q, world frame
-        odom.twist().twist().linear().x(r.qd.size() > 0 ? r.qd[0] : 0.0);
-        odom.twist().twist().linear().y(r.qd.size() > 1 ? r.qd[1] : 0.0);
-        odom.twist().twist().linear().z(r.qd.size() > 2 ? r.qd[2] : 0.0);
-      }
-      rec.write<nav_msgs::msg::OdometryPubSubType>(odom_ch[i], t_ns, odom);
-
-      rendezvous_msgs::msg::BearingMeasurements b;
-      b.header(header);
-      b.robot(setup.robots[i].name);
-      b.sequence_number(seq);
-      b.heading(r.heading.value_or(0.0));
-      b.turn_rate(r.omega.value_or(0.0));
-      b.pose_valid(true);
-      for (const Neighbour& nb : setup.graph->neighbours(static_cast<int>(i))) {
-        const RobotSample& o = s.robots[static_cast<std::size_t>(nb.j)];
-        rendezvous_msgs::msg::NeighbourBearing m;
-        m.neighbour(setup.robots[static_cast<std::size_t>(nb.j)].name);
-        m.valid(true);
-        const BearingReading g = sense_bearing(r.q, o.q, r.qd, o.qd, delta);  // (22) and its rate
-        m.active(g.active);
-        if (g.g.size() == 2) {  // the message carries planar bearings; zero in 3-D
-          m.g({g.g[0], g.g[1]});
-          m.g_dot({g.gd[0], g.gd[1]});
-        }
-        b.neighbours().push_back(m);
-      }
-      rec.write<rendezvous_msgs::msg::BearingMeasurementsPubSubType>(bearing_ch[i], t_ns, b);
+    nav_msgs::msg::Odometry odom;
+    odom.header(header);
+    odom.child_frame_id(setup_.robots[i].name);
+    odom.pose().pose(pose.pose());
+    if (r.v && r.omega) {  // a unicycle: body-frame forward speed and turn rate
+      odom.twist().twist().linear().x(*r.v);
+      odom.twist().twist().angular().z(*r.omega);
+    } else {  // otherwise the velocity of q, world frame
+      odom.twist().twist().linear().x(r.qd.size() > 0 ? r.qd[0] : 0.0);
+      odom.twist().twist().linear().y(r.qd.size() > 1 ? r.qd[1] : 0.0);
+      odom.twist().twist().linear().z(r.qd.size() > 2 ? r.qd[2] : 0.0);
     }
-    rendezvous_msgs::msg::RendezvousStatus st;
-    st.header(header);
-    st.rendezvous(s.rendezvous);
-    st.total_distance(s.total_distance);
-    st.active_edges(static_cast<std::uint32_t>(s.active_edges));
-    st.stale_robots(0);
-    st.delta(delta);
-    rec.write<rendezvous_msgs::msg::RendezvousStatusPubSubType>(status_ch, t_ns, st);
+    emit_cdr<nav_msgs::msg::OdometryPubSubType>(emit, 3 * i + 1, t_ns, odom);
+
+    rendezvous_msgs::msg::BearingMeasurements b;
+    b.header(header);
+    b.robot(setup_.robots[i].name);
+    b.sequence_number(sequence_);
+    b.heading(r.heading.value_or(0.0));
+    b.turn_rate(r.omega.value_or(0.0));
+    b.pose_valid(true);
+    for (const Neighbour& nb : setup_.graph->neighbours(static_cast<int>(i))) {
+      const RobotSample& o = s.robots[static_cast<std::size_t>(nb.j)];
+      rendezvous_msgs::msg::NeighbourBearing m;
+      m.neighbour(setup_.robots[static_cast<std::size_t>(nb.j)].name);
+      m.valid(true);
+      const BearingReading g = sense_bearing(r.q, o.q, r.qd, o.qd, delta);  // (22) and its rate
+      m.active(g.active);
+      if (g.g.size() == 2) {  // the message carries planar bearings; zero in 3-D
+        m.g({g.g[0], g.g[1]});
+        m.g_dot({g.gd[0], g.gd[1]});
+      }
+      b.neighbours().push_back(m);
+    }
+    emit_cdr<rendezvous_msgs::msg::BearingMeasurementsPubSubType>(emit, 3 * i + 2, t_ns, b);
   }
-  rec.close();
+  rendezvous_msgs::msg::RendezvousStatus st;
+  st.header(header);
+  st.rendezvous(s.rendezvous);
+  st.total_distance(s.total_distance);
+  st.active_edges(static_cast<std::uint32_t>(s.active_edges));
+  st.stale_robots(0);
+  st.delta(delta);
+  emit_cdr<rendezvous_msgs::msg::RendezvousStatusPubSubType>(emit, 3 * n, t_ns, st);
+}
+
+void write_run_mcap(const std::string& path, const SimulationSetup& setup, const RunResult& result) {
+  McapWriter mcap(path, "ros2", "rendezvous run");
+  RunMessages messages(setup);
+  std::map<std::string, std::uint16_t> schemas;
+  std::vector<std::uint16_t> channels;
+  for (const auto& t : messages.topics()) {
+    auto it = schemas.find(t.type);
+    if (it == schemas.end()) it = schemas.emplace(t.type, mcap.add_schema(t.type, "ros2msg", ros2msg_schema(t.type))).first;
+    channels.push_back(mcap.add_channel(it->second, t.topic, "cdr"));
+  }
+  std::vector<std::uint32_t> sequence(channels.size(), 0);
+  for (const TeamSample& s : result.samples) {
+    messages.encode(s, [&](std::size_t topic, std::uint64_t t_ns, std::span<const std::uint8_t> cdr) {
+      mcap.write(channels[topic], ++sequence[topic], t_ns, t_ns, cdr);
+    });
+  }
+  mcap.close();
 }
 
 }  // namespace rendezvous::deploy

@@ -41,8 +41,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 }
 
 RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress& progress,
-                        std::string note) {
-  RunResult r = Simulator(setup).run(progress);
+                        const Simulator::SampleObserver& on_sample, std::string note) {
+  RunResult r = Simulator(setup).run(progress, on_sample);
   r.engine = to_string(EngineKind::kReference);
   r.engine_note = std::move(note);
   return r;
@@ -56,7 +56,8 @@ RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress&
 /// the state at t runs one step later, on a copy of it, only when every edge is
 /// active (else it only breaks the chain of compared steps).
 RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastOptions& options,
-                                 const Simulator::Progress& progress) {
+                                 const Simulator::Progress& progress,
+                                 const Simulator::SampleObserver& on_sample) {
   const auto wall0 = std::chrono::steady_clock::now();
   fast::FastEngine engine(fast::to_fast_problem(setup), options);
   ReferenceRecorder recorder(setup);
@@ -64,8 +65,12 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   RunResult r;
   RunSummary lyapunov;  // only its Lyapunov fields are used
   Eigen::VectorXd y(recorder.state_size()), y_prev(recorder.state_size());
+  auto push_sample = [&](TeamSample&& sample) {
+    r.samples.push_back(std::move(sample));
+    if (on_sample) on_sample(r.samples.back());
+  };
   engine.team_state(0, y.data());
-  r.samples.push_back(recorder.sample(0.0, y));
+  push_sample(recorder.sample(0.0, y));
   auto check_prev = [&] { recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov); };
 
   const double T = setup.stop.duration;
@@ -97,7 +102,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     if (t == t0) break;  // stopped before stepping (rendezvous hold)
     if (!running && engine.summaries().front().status != RunStatus::kOk) break;  // diverged
     if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
-      r.samples.push_back(recorder.sample(t, y));
+      push_sample(recorder.sample(t, y));
       while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
     }
     if (ended && !event_now) {  // the end: the engine decided the final modes (measure at T)
@@ -112,7 +117,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   r.summary = engine.summaries().front();
   if (r.samples.back().t < r.summary.end_time) {
     engine.team_state(0, y.data());
-    r.samples.push_back(recorder.sample(r.summary.end_time, y));
+    push_sample(recorder.sample(r.summary.end_time, y));
   }
   r.summary.lyapunov_nonincreasing = lyapunov.lyapunov_nonincreasing;
   r.summary.lyapunov_max_increase = lyapunov.lyapunov_max_increase;
@@ -127,17 +132,17 @@ RunResult run_simulation(const SimulationSetup& setup, const EngineOptions& opti
                          const Simulator::Progress& progress) {
   require(options.threads >= 1, "engine: threads must be >= 1, got ", options.threads);
   setup.validate();
-  if (options.kind == EngineKind::kReference) return run_reference(setup, progress, {});
+  if (options.kind == EngineKind::kReference) return run_reference(setup, progress, options.on_sample, {});
   const std::string refusal = optimised_refusal(setup);
   if (!refusal.empty()) {
     require(options.kind != EngineKind::kOptimised, "engine optimised: ", refusal);
-    return run_reference(setup, progress, "reference engine: " + refusal);
+    return run_reference(setup, progress, options.on_sample, "reference engine: " + refusal);
   }
   fast::FastOptions fo;
   fo.threads = options.threads;
   RunResult r;
   if (setup.output.record) {
-    r = run_optimised_recorded(setup, fo, progress);
+    r = run_optimised_recorded(setup, fo, progress, options.on_sample);
   } else {
     r.summary = fast::FastSimulator(setup, fo).run();
     if (progress) progress(r.summary.end_time, setup.stop.duration);

@@ -324,8 +324,9 @@ class ClosedLoop {
 /// Runs one simulation; all mutable run data lives here, not in the Simulator.
 class Run {
  public:
-  Run(const SimulationSetup& s, const Simulator::Progress& progress)
-      : s_(s), loop_(s), progress_(progress) {
+  Run(const SimulationSetup& s, const Simulator::Progress& progress,
+      const Simulator::SampleObserver& on_sample)
+      : s_(s), loop_(s), progress_(progress), on_sample_(on_sample) {
     const SensingRealism& sr = s.realism.sensing;
     if (sr.active()) {
       sense_period_ = sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step;
@@ -434,6 +435,7 @@ class Run {
   const SimulationSetup& s_;
   ClosedLoop loop_;
   const Simulator::Progress& progress_;
+  const Simulator::SampleObserver& on_sample_;
   RunResult result_;
   std::vector<double> dist_;
   std::vector<char> merged_;
@@ -453,6 +455,7 @@ class Run {
 void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   if (!s_.output.record) return;
   result_.samples.push_back(make_sample(t, y, modes));
+  if (on_sample_) on_sample_(result_.samples.back());
 }
 
 TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
@@ -893,8 +896,8 @@ Simulator::Simulator(SimulationSetup setup) : setup_(std::move(setup)) {
   }
 }
 
-RunResult Simulator::run(const Progress& progress) const {
-  Run run(plant_setup_, progress);
+RunResult Simulator::run(const Progress& progress, const SampleObserver& on_sample) const {
+  Run run(plant_setup_, progress, on_sample);
   return run.execute();
 }
 
@@ -903,8 +906,9 @@ RunResult Simulator::run(const Progress& progress) const {
 namespace rendezvous {
 
 struct ReferenceRecorder::Impl {
-  explicit Impl(const SimulationSetup& s) : run(s, no_progress) {}
+  explicit Impl(const SimulationSetup& s) : run(s, no_progress, no_observer) {}
   Simulator::Progress no_progress;
+  Simulator::SampleObserver no_observer;
   Run run;
   EdgeModes modes, new_modes;
 };

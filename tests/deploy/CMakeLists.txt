@@ -42,6 +42,11 @@ if(RENDEZVOUS_NODE)
                    --rendezvous $<TARGET_FILE:rendezvous_cli> --node "${RENDEZVOUS_NODE}"
                    --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/run_mcap)
   set_tests_properties(deploy.run_mcap PROPERTIES LABELS deploy TIMEOUT 120)
+  add_test(NAME deploy.run_live_view
+           COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_test.py --live
+                   --rendezvous $<TARGET_FILE:rendezvous_cli> --node "${RENDEZVOUS_NODE}"
+                   --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/run_live_view)
+  set_tests_properties(deploy.run_live_view PROPERTIES LABELS deploy TIMEOUT 300)
 endif()
 
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory

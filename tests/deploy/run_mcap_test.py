@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
-"""`rendezvous run --mcap`: the run as a ROS 2 bag (docs/file-formats.md, run.mcap).
+"""`rendezvous run --mcap`: the run as a ROS 2 bag (docs/file-formats.md, run.mcap);
+with --live, `rendezvous run --foxglove 0`: the same messages served while the run runs.
 Read back with Foxglove's readers (tests/node/check_mcap.mjs under node); its values
 must equal robots.csv and timeseries.csv of the same run, and its bearings equal (22)
 and its rate recomputed here from the CSV's q and qd. Exit 0 pass, 1 fail."""
@@ -19,9 +20,12 @@ def main():
     ap.add_argument("--node", required=True)
     ap.add_argument("--source", required=True)
     ap.add_argument("--workdir", required=True)
+    ap.add_argument("--live", action="store_true", help="test the live view instead")
     a = ap.parse_args()
     shutil.rmtree(a.workdir, ignore_errors=True)
     os.makedirs(a.workdir)
+    if a.live:
+        return live(a)
     out = os.path.join(a.workdir, "run")
     r = subprocess.run([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1.yaml"), "--set",
                         "simulation.duration=2", "--out", out, "--no-plots", "--quiet", "--mcap"],
@@ -96,6 +100,50 @@ def main():
         return 1
     print("ok: run.mcap decodes; %d statuses, %d poses per robot and %d bearings equal the CSVs and (22)"
           % (len(status), len(by[names[0]]), checked))
+    return 0
+
+
+def live(a):
+    """A 60 s Experiment 1 on the reference engine (several seconds of wall time) with
+    --foxglove 0; Foxglove's ws-protocol client (tests/node/check_live.mjs) reads it
+    for 2 s while it runs; every status it got equals timeseries.csv at its time."""
+    import re
+    out = os.path.join(a.workdir, "run")
+    run = subprocess.Popen([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1.yaml"), "--set",
+                            "simulation.duration=60", "--engine", "reference", "--out", out, "--no-plots",
+                            "--quiet", "--foxglove", "0"], stderr=subprocess.PIPE, text=True)
+    line = run.stderr.readline()
+    m = re.search(r"ws://127\.0\.0\.1:(\d+)", line)
+    if not m:
+        run.kill()
+        print("FAIL: run --foxglove did not say where it serves: %r" % line)
+        return 1
+    c = subprocess.run([a.node, os.path.join(a.source, "tests/node/check_live.mjs"), "ws://127.0.0.1:" + m.group(1),
+                        "2", "/rendezvous/status", "/tb3_0/bearings"], capture_output=True, text=True, timeout=60)
+    err = run.stderr.read()
+    run.wait(timeout=300)
+    if run.returncode != 0 or c.returncode != 0:
+        print("FAIL: run exit %d (%s), client exit %d (%s)" % (run.returncode, err.strip(), c.returncode, c.stderr.strip()))
+        return 1
+    d = json.loads(c.stdout)
+    with open(os.path.join(out, "timeseries.csv")) as f:
+        series = {round(float(r["t"]) * 1e9): r for r in csv.DictReader(f)}
+    status = d["messages"]["/rendezvous/status"]
+    bad = [m for m in status if m["timestamp"] not in series
+           or float(series[m["timestamp"]]["total_distance_m"]) != m["value"]["total_distance"]
+           or (series[m["timestamp"]]["rendezvous_flag"] == "1") != m["value"]["rendezvous"]]
+    if d["refused_without_subprotocol"] != 400 or len(d["channels"]) != 19 or len(status) < 10 or bad:
+        print("FAIL: refused %s, %d channels, %d statuses, %d differ from timeseries.csv (first %s)"
+              % (d["refused_without_subprotocol"], len(d["channels"]), len(status), len(bad), bad[:1]))
+        return 1
+    ts = [m["timestamp"] for m in status]
+    nb = len(d["messages"]["/tb3_0/bearings"])
+    # The client stops after 2 s: a sample's messages can be split by that cut.
+    if ts != sorted(ts) or abs(nb - len(status)) > 1:
+        print("FAIL: live samples out of order, or %d bearing messages for %d statuses" % (nb, len(status)))
+        return 1
+    print("ok: %d live statuses (t = %.2f..%.2f s) equal timeseries.csv; %d bearing messages"
+          % (len(status), ts[0] / 1e9, ts[-1] / 1e9, len(d["messages"]["/tb3_0/bearings"])))
     return 0
 
 

@@ -1,6 +1,10 @@
 #pragma once
 
+#include <cstdint>
+#include <functional>
+#include <span>
 #include <string>
+#include <vector>
 
 #include "rendezvous/sim/run_result.hpp"
 #include "rendezvous/sim/simulation_setup.hpp"
@@ -20,5 +24,27 @@ namespace rendezvous::deploy {
 ///   /rendezvous/status    rendezvous_msgs/RendezvousStatus     flag (23), total distance
 /// Throws OutputError on I/O failure; the file is complete only once renamed into place.
 void write_run_mcap(const std::string& path, const SimulationSetup& setup, const RunResult& result);
+
+/// The messages of write_run_mcap, one sample at a time: the MCAP file and the live
+/// view of `rendezvous run --foxglove` (FoxgloveServer) both encode with this.
+class RunMessages {
+ public:
+  struct Topic {
+    std::string topic;  ///< ROS name
+    std::string type;   ///< e.g. "geometry_msgs/msg/PoseStamped"
+  };
+  using Emit = std::function<void(std::size_t topic, std::uint64_t t_ns, std::span<const std::uint8_t> cdr)>;
+
+  explicit RunMessages(const SimulationSetup& setup);
+  const std::vector<Topic>& topics() const { return topics_; }
+  /// Calls emit for every message of `sample` (topic: an index into topics()), CDR
+  /// bytes with their encapsulation header, at t_ns = the sample's time.
+  void encode(const TeamSample& sample, const Emit& emit);
+
+ private:
+  const SimulationSetup& setup_;
+  std::vector<Topic> topics_;
+  std::uint64_t sequence_ = 0;
+};
 
 }  // namespace rendezvous::deploy

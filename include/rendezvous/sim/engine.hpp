@@ -26,6 +26,9 @@ EngineKind engine_kind_from_string(std::string_view name);
 struct EngineOptions {
   EngineKind kind = EngineKind::kAuto;
   int threads = 1;  ///< worker threads (inside one run, or across the runs of a batch)
+  /// run_simulation() only: called with each recorded sample as soon as either
+  /// engine makes it, in time order (`rendezvous run --foxglove`'s live view).
+  Simulator::SampleObserver on_sample;
 };
 
 /// The one entry point for a single run, used by `rendezvous run`, the sweep, the

@@ -20,7 +20,9 @@ class Simulator {
   /// Called now and then with the current simulated time (for progress bars).
   using Progress = std::function<void(double t, double duration)>;
 
-  RunResult run(const Progress& progress = {}) const;
+  /// Called with each recorded sample as soon as it is made (a live view of the run).
+  using SampleObserver = std::function<void(const TeamSample&)>;
+  RunResult run(const Progress& progress = {}, const SampleObserver& on_sample = {}) const;
 
  private:
   SimulationSetup setup_;
