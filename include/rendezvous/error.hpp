@@ -23,25 +23,27 @@ class NonFiniteValue : public InvalidArgument {
   using InvalidArgument::InvalidArgument;
 };
 
+namespace detail {
+/// The parts streamed into one message.
+template <typename... Parts>
+std::string streamed(const Parts&... parts) {
+  std::ostringstream os;
+  (os << ... << parts);
+  return os.str();
+}
+}  // namespace detail
+
 /// Throws InvalidArgument with the streamed message when `condition` is false.
 /// Used at component boundaries only, never inside per-step hot paths.
 template <typename... Parts>
 void require(bool condition, const Parts&... parts) {
-  if (!condition) {
-    std::ostringstream os;
-    (os << ... << parts);
-    throw InvalidArgument(os.str());
-  }
+  if (!condition) throw InvalidArgument(detail::streamed(parts...));
 }
 
 /// Throws NonFiniteValue with the streamed message when `condition` is false.
 template <typename... Parts>
 void require_finite(bool condition, const Parts&... parts) {
-  if (!condition) {
-    std::ostringstream os;
-    (os << ... << parts);
-    throw NonFiniteValue(os.str());
-  }
+  if (!condition) throw NonFiniteValue(detail::streamed(parts...));
 }
 
 }  // namespace rendezvous

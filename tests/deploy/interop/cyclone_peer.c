@@ -90,21 +90,17 @@ static dds_entity_t topic(dds_entity_t pp, const dds_topic_descriptor_t* desc, c
   return t;
 }
 
-static dds_entity_t reader(dds_entity_t pp, dds_entity_t t, int sensor) {
+/* A reader or a writer (dds_create_reader / dds_create_writer) with ROS's QoS. */
+typedef dds_entity_t (*CreateEndpoint)(dds_entity_t, dds_entity_t, const dds_qos_t*, const dds_listener_t*);
+static dds_entity_t endpoint(dds_entity_t pp, dds_entity_t t, int sensor, CreateEndpoint create) {
   dds_qos_t* q = ros_qos(sensor);
-  const dds_entity_t r = dds_create_reader(pp, t, q, NULL);
+  const dds_entity_t e = create(pp, t, q, NULL);
   dds_delete_qos(q);
-  check_dds(r, "create reader");
-  return r;
+  check_dds(e, create == dds_create_reader ? "create reader" : "create writer");
+  return e;
 }
-
-static dds_entity_t writer(dds_entity_t pp, dds_entity_t t, int sensor) {
-  dds_qos_t* q = ros_qos(sensor);
-  const dds_entity_t w = dds_create_writer(pp, t, q, NULL);
-  dds_delete_qos(q);
-  check_dds(w, "create writer");
-  return w;
-}
+static dds_entity_t reader(dds_entity_t pp, dds_entity_t t, int sensor) { return endpoint(pp, t, sensor, dds_create_reader); }
+static dds_entity_t writer(dds_entity_t pp, dds_entity_t t, int sensor) { return endpoint(pp, t, sensor, dds_create_writer); }
 
 static int finite_quat_unit(const geometry_msgs_msg_dds__Quaternion_* q) {
   const double n = q->x * q->x + q->y * q->y + q->z * q->z + q->w * q->w;
