@@ -138,8 +138,9 @@ def live(a):
         return 1
     ts = [m["timestamp"] for m in status]
     nb = len(d["messages"]["/tb3_0/bearings"])
-    # The client stops after 2 s: a sample's messages can be split by that cut.
-    if ts != sorted(ts) or abs(nb - len(status)) > 1:
+    # The two subscriptions start one after the other and the client stops after 2 s:
+    # at each end a sample's messages can be split, so the counts may differ by 2.
+    if ts != sorted(ts) or abs(nb - len(status)) > 2:
         print("FAIL: live samples out of order, or %d bearing messages for %d statuses" % (nb, len(status)))
         return 1
     print("ok: %d live statuses (t = %.2f..%.2f s) equal timeseries.csv; %d bearing messages"
