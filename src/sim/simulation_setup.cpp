@@ -129,6 +129,11 @@ void SimulationSetup::validate() const {
               r.law->num_dofs(), " coordinates and ", r.law->num_params(),
               " parameters, the robot's model has ", r.model->num_dofs(), " and ",
               r.model->num_params());
+      require(r.law->output() == LawOutput::kForce ||
+                  realism.actuation.command == CommandPath::kVelocity,
+              "robots[", i, "].law: control law '", r.law->name(),
+              "' commands a velocity, which only Section V's velocity path sends to a robot "
+              "(realism.actuation.command: velocity)");
     }
   }
   require(std::isfinite(sensing.delta) && sensing.delta >= 0.0,

@@ -213,7 +213,16 @@ class ClosedLoop {
   void velocity_update(const Eigen::VectorXd& y, const EdgeModes& modes, double dt) {
     control(y, modes, scratch_out_, scratch_u_);
     for (int i = 0; i < num_robots(); ++i) {
-      eta_[i] = virtual_[i].step(eta_[i], scratch_u_[i].head<2>(), dt);
+      if (laws_[i]->output() == LawOutput::kVelocity) {
+        // A kinematic law: its qd_r is the head-point velocity to command, sent
+        // through the inverse of (12) within the hardware limits, with no virtual
+        // dynamics (no dynamics compensation).
+        const double phi = x(y, i)[phi_idx_[i]];
+        eta_[i] = virtual_[i].parameters().limits.clamp(
+            plant_[i].command_for_head_velocity(phi, scratch_out_[i].qd_r.head<2>()));
+      } else {
+        eta_[i] = virtual_[i].step(eta_[i], scratch_u_[i].head<2>(), dt);
+      }
       held_u_[i] = scratch_u_[i];
       held_theta_dot_[i] = scratch_out_[i].theta_hat_dot;
     }
@@ -448,6 +457,7 @@ class Run {
   std::vector<int> v_idx_, w_idx_;
   double sense_period_ = kInf;
   bool bounded_ = false;
+  double effort_t_ = 0.0;  ///< time of the last control-effort update
 };
 
 void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
@@ -510,19 +520,25 @@ void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
         sum.peak_angular_speed[i] = std::max(sum.peak_angular_speed[i], std::abs(xi[w_idx_[i]]));
     }
   }
-  // The input applied at this time: the held one, or (continuous law with
-  // saturation) the law evaluated at the step end.
-  if (held() || s_.realism.actuation.active()) {
+  // The input applied at this time: the held one, or (continuous law) the law
+  // evaluated at the step end. Its peak (realism only) and the control effort
+  // sum_i |tau_i|^2 over the time since the last call (right-endpoint rule).
+  {
     std::vector<ControllerOutput> out;
     std::vector<Eigen::VectorXd> u;
     if (!held()) loop_.control(y, modes, out, u);
     const std::vector<Eigen::VectorXd>& applied = held() ? loop_.held_u() : u;
+    double tau2 = 0.0;
     for (int i = 0; i < loop_.num_robots(); ++i) {
       if (applied[i].size() == 0) continue;
+      tau2 += s_.robots[i].model->force_from_input(loop_.x(y, i), applied[i]).squaredNorm();
+      if (!held() && !s_.realism.actuation.active()) continue;
       if (sum.peak_input[i].size() != applied[i].size())
         sum.peak_input[i] = Eigen::VectorXd::Zero(applied[i].size());
       sum.peak_input[i] = sum.peak_input[i].cwiseMax(applied[i].cwiseAbs());
     }
+    if (sum.control_effort) *sum.control_effort += (t - effort_t_) * tau2;
+    effort_t_ = t;
   }
   const bool flag = rendezvous_flag(modes);
   if (flag && !sum.rendezvous_reached) {
@@ -564,6 +580,9 @@ RunResult Run::execute() {
   sum.peak_linear_speed.assign(n, 0.0);
   sum.peak_angular_speed.assign(n, 0.0);
   sum.peak_input.assign(n, Eigen::VectorXd());
+  sum.control_effort = 0.0;
+  for (const RobotSetup& r : s_.robots)
+    if (r.law && r.law->output() == LawOutput::kVelocity) sum.control_effort.reset();
   v_idx_.assign(n, -1);
   w_idx_.assign(n, -1);
   for (int i = 0; i < n; ++i) {

@@ -12,6 +12,18 @@
 
 namespace rendezvous {
 
+/// What a law's output drives (ControlLaw::output()).
+enum class LawOutput {
+  /// The generalized force tau of (4): the plant's input on the force path, the
+  /// virtual dynamics' input (10) on Section V's velocity path. Every law of (4).
+  kForce,
+  /// A velocity command for the generalized coordinates: ControllerOutput::qd_r is
+  /// the commanded qd (tau and theta_hat_dot are zero). A kinematic law; it runs only
+  /// on Section V's velocity path, where the command is sent to the robot with no
+  /// dynamics compensation (SimulationSetup::validate refuses it elsewhere).
+  kVelocity,
+};
+
 /// Robot i's control law: one component with one interface, so that a new law
 /// is one class deriving from this and the reference simulator runs any law per
 /// robot (RobotSetup::law). compute() receives exactly Problem 1's information:
@@ -32,6 +44,8 @@ class ControlLaw {
   int num_params() const { return structure_->num_params(); }
   /// Names the law in results and messages, e.g. "adaptive".
   std::string name() const { return do_name(); }
+  /// What the output drives: a force (default) or a velocity command.
+  LawOutput output() const { return do_output(); }
 
   /// Evaluates the law (NVI). Throws InvalidArgument on bad inputs (the law's own
   /// checks) and when the law returns vectors of the wrong size (the message names
@@ -49,6 +63,7 @@ class ControlLaw {
                                       std::span<const NeighbourMeasurement> neighbours,
                                       const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const = 0;
   virtual std::string do_name() const = 0;
+  virtual LawOutput do_output() const { return LawOutput::kForce; }
 
   std::shared_ptr<const RobotStructure> structure_;
 };
