@@ -24,6 +24,7 @@
 
 #include "rendezvous/control/bearing_references.hpp"
 #include "rendezvous/control/control_law.hpp"
+#include "rendezvous/control/law_registry.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/io/run_output.hpp"
 #include "rendezvous/io/scenario.hpp"
@@ -206,6 +207,8 @@ py::dict pack_summaries(const std::vector<RunSummary>& sums) {
   out["peak_speed"] = matrix(B, N, [&](auto b, auto i) { return per_robot(at(b).peak_speed, i); });
   out["max_theta_hat_norm"] =
       matrix(B, N, [&](auto b, auto i) { return per_robot(at(b).max_theta_hat_norm, i); });
+  out["control_effort"] =
+      column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
   return out;
 }
 
@@ -240,6 +243,8 @@ py::dict pack_rows(const std::vector<std::string>& keys, const std::vector<RunRo
   out["peak_linear_speed"] = column<double>(B, [&](auto b) { return at(b).peak_linear_speed; });
   out["peak_angular_speed"] = column<double>(B, [&](auto b) { return at(b).peak_angular_speed; });
   out["max_theta_hat_norm"] = column<double>(B, [&](auto b) { return at(b).max_theta_hat_norm; });
+  out["control_effort"] =
+      column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
   out["sensing_disconnected"] =
       column<bool>(B, [&](auto b) { return at(b).sensing_disconnected; });
   out["end_time"] = column<double>(B, [&](auto b) { return at(b).end_time; });
@@ -548,6 +553,8 @@ PYBIND11_MODULE(_rendezvous, m) {
 
   m.def("run", &rp::run, py::arg("scenario"), py::arg("engine"), py::arg("threads"),
         py::arg("record"), py::arg("progress"), py::arg("laws"));
+  m.def("law_names", &law_names,
+        "The built-in control laws, the values of the scenario key controller.law.");
 
   py::class_<rp::Observation, std::shared_ptr<rp::Observation>>(
       m, "Observation",

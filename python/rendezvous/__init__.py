@@ -24,6 +24,9 @@ Observation = _core.Observation
 
 ENGINES = ("auto", "optimised", "reference")
 
+#: The built-in control laws (scenario key ``controller.law``, docs/baselines.md).
+LAWS = tuple(_core.law_names())
+
 
 def _laws(law, sc):
     """law= of run(): None, a callable for every robot, a list (one per robot, None =
@@ -66,9 +69,16 @@ def run(scenario, engine="auto", threads=1, record=True, progress=None, law=None
     robot (None keeps the adaptive law), or a dict robot name -> callable. ``obs``
     is an :class:`Observation` with Problem 1's information only. Python laws run
     on the reference engine; ``Result.laws`` names the law of each robot.
+    A string selects a built-in C++ law for every robot, the scenario key
+    ``controller.law`` (one of :data:`LAWS`: "adaptive", "frozen", "known",
+    "kinematic"; docs/baselines.md); a bad name raises ScenarioError naming
+    ``controller.law``.
     """
     from .batch import progress_callback
     sc = as_scenario(scenario)
+    if isinstance(law, str):
+        sc = sc.with_overrides("controller.law=" + law)
+        law = None
     cb, close = progress_callback(progress, "simulating", "s")
     try:
         handle = _core.run(sc._impl, str(engine), int(threads), bool(record), cb,
@@ -78,5 +88,5 @@ def run(scenario, engine="auto", threads=1, record=True, progress=None, law=None
     return Result(handle, sc)
 
 
-__all__ = ["ENGINES", "InvalidArgument", "Observation", "OutputError", "Result", "Scenario", "ScenarioError",
+__all__ = ["ENGINES", "LAWS", "InvalidArgument", "Observation", "OutputError", "Result", "Scenario", "ScenarioError",
            "SweepError", "Table", "__version__", "as_scenario", "run", "run_batch", "sweep"]

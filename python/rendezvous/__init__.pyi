@@ -8,6 +8,7 @@ import numpy.typing as npt
 
 __version__: str
 ENGINES: tuple[str, str, str]
+LAWS: tuple[str, ...]
 
 PathLike = Union[str, os.PathLike[str]]
 ScenarioLike = Union["Scenario", PathLike, Dict[str, Any]]
@@ -117,7 +118,7 @@ class Table:
 
 def run(scenario: ScenarioLike, engine: str = ..., threads: int = ..., record: bool = ...,
         progress: Progress = ...,
-        law: Union[None, Law, Sequence[Optional[Law]], Dict[str, Law]] = ...) -> Result: ...
+        law: Union[None, str, Law, Sequence[Optional[Law]], Dict[str, Law]] = ...) -> Result: ...
 def run_batch(scenarios: Iterable[ScenarioLike], engine: str = ..., threads: Optional[int] = ...,
               progress: Progress = ..., chunk: int = ...) -> Table: ...
 def sweep(source: Union[PathLike, Dict[str, Any]], overrides: Iterable[str] = ...,

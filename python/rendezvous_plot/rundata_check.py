@@ -44,6 +44,8 @@ SUMMARY_KEYS = {
     "rejected_steps": (False, (INT, NULL)),
     "wall_time_s": (False, (NUMBER, NULL)),
     "delta_m": (False, (NUMBER, NULL)),
+    "control_effort_N2s": (False, (NUMBER, NULL)),
+    "laws": (False, (LIST,)),
 }
 ROBOT_KEYS = {
     "name": (True, (STRING,)),
@@ -60,7 +62,7 @@ EVENT_KEYS = {
     "regained_time_s": (False, (NUMBER, NULL)),
 }
 # list key -> kind of every element
-LIST_ITEMS = {"peak_speed_mps": (NUMBER, NULL), "max_theta_hat_norm": (NUMBER, NULL),
+LIST_ITEMS = {"peak_speed_mps": (NUMBER, NULL), "laws": (STRING,), "max_theta_hat_norm": (NUMBER, NULL),
               "param_names": (STRING,), "theta": (NUMBER, NULL), "state_names": (STRING,)}
 
 

@@ -16,7 +16,8 @@ import sys
 
 FIXED = ["runs", "successes", "success_rate", "median_rendezvous_time_s",
          "p90_rendezvous_time_s", "median_final_spread_m", "diverged",
-         "sensing_disconnected", "max_peak_linear_speed_mps", "max_peak_angular_speed_radps"]
+         "sensing_disconnected", "max_peak_linear_speed_mps", "max_peak_angular_speed_radps",
+         "median_final_total_distance_m", "median_peak_head_speed_mps", "median_control_effort_N2s"]
 
 
 def read_summary(path):
@@ -47,12 +48,20 @@ def plot_key(key, keys, rows, out_dir, Figure, FigureCanvasAgg):
     for r in rows:
         label = ", ".join(f"{k.split('.')[-1]} = {r[k]}" for k in others) or "all runs"
         groups.setdefault(label, []).append(r)
+    # A key with words (controller.law: adaptive, frozen, ...) is categorical: one
+    # position per value, in the grid's order, labelled with the value.
+    values = list(dict.fromkeys(r[key] for r in rows))
+    categorical = any(number(v) != number(v) for v in values)
+
+    def xpos(v):
+        return float(values.index(v)) if categorical else number(v)
+
     fig = Figure(figsize=(7.0, 6.0))
     FigureCanvasAgg(fig)
     top, bottom = fig.subplots(2, 1, sharex=True)
     for i, (label, rs) in enumerate(groups.items()):
-        rs = sorted(rs, key=lambda r: number(r[key]))
-        x = [number(r[key]) for r in rs]
+        rs = sorted(rs, key=lambda r: xpos(r[key]))
+        x = [xpos(r[key]) for r in rs]
         color = f"C{i % 10}"
         top.plot(x, [100.0 * number(r["success_rate"]) for r in rs], "o-", color=color, label=label)
         med = [number(r["median_rendezvous_time_s"]) if r["median_rendezvous_time_s"] else float("nan") for r in rs]
@@ -67,6 +76,9 @@ def plot_key(key, keys, rows, out_dir, Figure, FigureCanvasAgg):
     top.legend(fontsize=7, loc="lower left")
     bottom.set_ylabel("rendezvous time [s]")
     bottom.set_xlabel(key)
+    if categorical:
+        bottom.set_xticks(range(len(values)))
+        bottom.set_xticklabels(values)
     bottom.grid(True, alpha=0.3)
     bottom.legend(fontsize=6, ncol=2, loc="upper left")
     fig.tight_layout()

@@ -239,6 +239,10 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
     peak_input.push_back(std::vector<double>(u.data(), u.data() + u.size()));
   }
   j["peak_input"] = std::move(peak_input);
+  j["control_effort_N2s"] = optional_json(summary.control_effort);
+  json laws = json::array();
+  for (const RobotSetup& r : setup.robots) laws.push_back(r.law ? r.law->name() : "adaptive");
+  j["laws"] = std::move(laws);
   j["sensing_disconnected"] = summary.sensing_disconnected;
   j["first_disconnected_time_s"] = optional_json(summary.first_disconnected_time);
   j["disconnected_duration_s"] = summary.disconnected_duration;

@@ -23,6 +23,7 @@
 #include "number_format.hpp"
 #include "rendezvous/io/did_you_mean.hpp"
 #include "rendezvous/io/printable.hpp"
+#include "rendezvous/control/law_registry.hpp"
 #include "rendezvous/graph/generators.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
@@ -225,7 +226,7 @@ std::vector<ScenarioKeySet> make_key_sets() {
       {"robots[]", "", {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains"}},
       {"team", "", {"count", "name_prefix", "model", "initial", "theta_hat", "gains"}},
       {"team.initial", "", {"random", "poses"}},
-      {"controller", "", {"k_c", "gamma", "timing", "rate_hz", "isolated"}},
+      {"controller", "", {"k_c", "gamma", "timing", "rate_hz", "isolated", "law"}},
       {"sensing", "", {"delta", "coincidence", "coincidence_radius"}},
       {"integrator", "", {"type", "step", "rtol", "atol", "min_step", "max_step"}},
       {"simulation", "",
@@ -926,8 +927,12 @@ YAML::Node section(const MapReader& root, const std::string& key) {
   return root.has(key) ? root.get(key) : YAML::Node(YAML::NodeType::Map);
 }
 
-void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGains& gains) {
+/// Reads `controller`; `law` receives controller.law (a name of registered_laws()).
+void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGains& gains,
+                      std::string& law) {
   const MapReader r(node, "controller", keys_at("controller"));
+  const std::vector<std::string> laws = law_names();
+  law = laws[r.choice("law", laws, 0, "control law")];
   gains.k_c = r.positive("k_c", gains.k_c);
   gains.gamma = r.positive("gamma", gains.gamma);
   s.controller.mode = r.choice("timing", kTimings, 0) == 0 ? ControllerTiming::kContinuous
@@ -1175,7 +1180,7 @@ const char* timing_name(ControllerTiming t) {
 }
 
 YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
-                   const ControllerGains& gains) {
+                   const ControllerGains& gains, const std::string& law) {
   const SimulationSetup& s = sc.setup;
   YAML::Node root(YAML::NodeType::Map);
   root["name"] = str(sc.name);
@@ -1217,6 +1222,7 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
   c["timing"] = word(timing_name(s.controller.mode));
   c["rate_hz"] = num(s.controller.rate_hz);
   c["isolated"] = word(kIsolated[s.isolated == IsolatedPolicy::kDampToRest ? 0 : 1]);
+  c["law"] = word(law);
   root["controller"] = c;
 
   YAML::Node sen(YAML::NodeType::Map);
@@ -1423,6 +1429,24 @@ YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string
   return tree;
 }
 
+/// controller.law: every robot runs the registered law `law`. "adaptive" stays the
+/// default (RobotSetup::law null), which the optimised engine also runs. "known" is
+/// built with the robot's model parameters and starts theta_hat at them, so the
+/// recorded theta_hat is the value the law uses.
+void build_laws(const std::string& law, const SimulationSetup& s, std::vector<RobotBuild>& robots) {
+  if (law == "adaptive") return;
+  if (law == "kinematic") {
+    if (s.realism.actuation.command != CommandPath::kVelocity)
+      fail("controller.law", "'kinematic' commands a velocity, which only Section V's velocity "
+                             "path sends to a robot; set realism.actuation.command: velocity");
+  }
+  for (RobotBuild& b : robots) {
+    const LawContext context{b.setup.model, b.setup.gains, s.isolated, b.setup.model->theta()};
+    if (law == "known") b.setup.initial_theta_hat = b.setup.model->theta();
+    b.setup.law = make_law(law, context);
+  }
+}
+
 Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>& overrides,
                         const std::string& origin) {
   const YAML::Node tree = apply_overrides(input, overrides);
@@ -1438,7 +1462,8 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   SimulationSetup& s = sc.setup;
   sc.limits = parse_limits(section(root, "limits"));
   ControllerGains gains;
-  parse_controller(section(root, "controller"), s, gains);
+  std::string law;
+  parse_controller(section(root, "controller"), s, gains, law);
 
   std::vector<RobotBuild> robots;
   if (root.has("team") && root.has("robots")) {
@@ -1480,9 +1505,10 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   parse_sensing(section(root, "sensing"), s);
   parse_integrator(section(root, "integrator"), s);
   parse_simulation(section(root, "simulation"), s);
-  for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
   if (root.has("events")) parse_events(root.get("events"), s, robots);
   if (root.has("realism")) parse_realism(root.get("realism"), s);
+  build_laws(law, s, robots);
+  for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
   s.realism.seed = sc.seed;  // noise, bias and dropout streams
   check_work(s, sc.limits);
 
@@ -1491,7 +1517,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   } catch (const InvalidArgument& e) {
     throw ScenarioError(e.what());
   }
-  sc.resolved = resolve(sc, robots, gains);
+  sc.resolved = resolve(sc, robots, gains, law);
   return sc;
 }
 
@@ -1565,6 +1591,7 @@ std::string summarize_scenario(const Scenario& scenario) {
   } else {
     os << "per-robot gains, ";
   }
+  if (s.robots.front().law) os << "law " << s.robots.front().law->name() << ", ";
   os << (s.integrator.kind == IntegratorKind::kRk4 ? "rk4 step " : "dopri5 initial step ")
      << format_double(s.integrator.step) << " s, " << format_double(s.stop.duration) << " s, "
      << s.events.size() << (s.events.size() == 1 ? " event" : " events");

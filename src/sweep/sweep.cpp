@@ -390,6 +390,7 @@ RunRow row_of(const RunSpec& run, const RunSummary& s, double wall_time) {
     row.peak_angular_speed = std::max(row.peak_angular_speed, v);
   for (double v : s.max_theta_hat_norm)
     row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
+  row.control_effort = s.control_effort;
   row.sensing_disconnected = s.sensing_disconnected;
   row.end_time = s.end_time;
   row.wall_time = wall_time;
@@ -458,8 +459,8 @@ namespace {
 const char* const kColumnsAfterKeys =
     "status,success,rendezvous_reached,rendezvous_time_s,final_spread_m,final_total_distance_m,"
     "peak_head_speed_mps,peak_linear_speed_mps,peak_angular_speed_radps,max_theta_hat_norm,"
-    "sensing_disconnected,end_time_s,wall_time_s,overrides";
-constexpr std::size_t kNumFixedColumns = 4 + 14;
+    "control_effort_N2s,sensing_disconnected,end_time_s,wall_time_s,overrides";
+constexpr std::size_t kNumFixedColumns = 4 + 15;
 }  // namespace
 
 std::string csv_header(const std::vector<std::string>& grid_keys) {
@@ -476,7 +477,8 @@ std::string csv_row(const RunRow& r) {
      << ',' << (r.rendezvous_time ? fmt(*r.rendezvous_time) : "") << ',' << fmt(r.final_spread)
      << ',' << fmt(r.final_total_distance) << ',' << fmt(r.peak_head_speed) << ','
      << fmt(r.peak_linear_speed) << ',' << fmt(r.peak_angular_speed) << ','
-     << fmt(r.max_theta_hat_norm) << ',' << (r.sensing_disconnected ? 1 : 0) << ','
+     << fmt(r.max_theta_hat_norm) << ',' << (r.control_effort ? fmt(*r.control_effort) : "")
+     << ',' << (r.sensing_disconnected ? 1 : 0) << ','
      << fmt(r.end_time) << ',' << fmt(r.wall_time) << ',' << csv_field(r.overrides);
   return os.str();
 }
@@ -505,6 +507,8 @@ RunRow parse_csv_row(const std::string& line, std::size_t num_keys) {
   r.peak_linear_speed = to_double(f[k++], "peak_linear_speed_mps");
   r.peak_angular_speed = to_double(f[k++], "peak_angular_speed_radps");
   r.max_theta_hat_norm = to_double(f[k++], "max_theta_hat_norm");
+  if (!f[k].empty()) r.control_effort = to_double(f[k], "control_effort_N2s");
+  ++k;
   r.sensing_disconnected = f[k++] == "1";
   r.end_time = to_double(f[k++], "end_time_s");
   r.wall_time = to_double(f[k++], "wall_time_s");
@@ -535,7 +539,7 @@ std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
     PointSummary s;
     s.point = point;
     s.values = list.front()->values;
-    std::vector<double> times, spreads;
+    std::vector<double> times, spreads, distances, peaks, efforts;
     for (const RunRow* r : list) {
       ++s.runs;
       s.successes += r->success;
@@ -543,6 +547,9 @@ std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
       s.disconnected += r->sensing_disconnected;
       if (r->success && r->rendezvous_time) times.push_back(*r->rendezvous_time);
       spreads.push_back(r->final_spread);
+      distances.push_back(r->final_total_distance);
+      peaks.push_back(r->peak_head_speed);
+      if (r->control_effort) efforts.push_back(*r->control_effort);
       s.max_peak_linear_speed = std::max(s.max_peak_linear_speed, r->peak_linear_speed);
       s.max_peak_angular_speed = std::max(s.max_peak_angular_speed, r->peak_angular_speed);
     }
@@ -550,6 +557,9 @@ std::vector<PointSummary> summarize(const std::vector<std::string>& grid_keys,
     s.median_time = percentile(times, 50);
     s.p90_time = percentile(times, 90);
     s.median_final_spread = *percentile(spreads, 50);
+    s.median_final_total_distance = *percentile(distances, 50);
+    s.median_peak_head_speed = *percentile(peaks, 50);
+    s.median_control_effort = percentile(efforts, 50);
     out.push_back(std::move(s));
   }
   return out;
@@ -562,7 +572,8 @@ std::string summary_csv(const std::vector<std::string>& grid_keys,
   for (const std::string& k : grid_keys) os << ',' << csv_field(k);
   os << ",runs,successes,success_rate,median_rendezvous_time_s,p90_rendezvous_time_s,"
         "median_final_spread_m,diverged,sensing_disconnected,max_peak_linear_speed_mps,"
-        "max_peak_angular_speed_radps\n";
+        "max_peak_angular_speed_radps,median_final_total_distance_m,median_peak_head_speed_mps,"
+        "median_control_effort_N2s\n";
   for (const PointSummary& p : points) {
     os << p.point;
     for (const std::string& v : p.values) os << ',' << csv_field(v);
@@ -570,7 +581,9 @@ std::string summary_csv(const std::vector<std::string>& grid_keys,
        << (p.median_time ? fmt(*p.median_time) : "") << ','
        << (p.p90_time ? fmt(*p.p90_time) : "") << ',' << fmt(p.median_final_spread) << ','
        << p.diverged << ',' << p.disconnected << ',' << fmt(p.max_peak_linear_speed) << ','
-       << fmt(p.max_peak_angular_speed) << '\n';
+       << fmt(p.max_peak_angular_speed) << ',' << fmt(p.median_final_total_distance) << ','
+       << fmt(p.median_peak_head_speed) << ','
+       << (p.median_control_effort ? fmt(*p.median_control_effort) : "") << '\n';
   }
   return os.str();
 }
@@ -580,18 +593,24 @@ std::string summary_table(const std::vector<std::string>& grid_keys,
   std::ostringstream os;
   os << "|";
   for (const std::string& k : grid_keys) os << ' ' << k << " |";
-  os << " runs | success | median t [s] | p90 t [s] |";
+  os << " runs | success | diverged | median t [s] | p90 t [s] | median final dist [m] |"
+        " median peak speed | median effort |";
   if (peak_v_omega) os << " peak v [m/s] | peak w [rad/s] |";
   os << "\n|";
-  for (std::size_t k = 0; k < grid_keys.size() + (peak_v_omega ? 6 : 4); ++k) os << "---|";
+  for (std::size_t k = 0; k < grid_keys.size() + (peak_v_omega ? 10 : 8); ++k) os << "---|";
   os << '\n';
   char buf[256];
   for (const PointSummary& p : points) {
     os << "|";
     for (const std::string& v : p.values) os << ' ' << v << " |";
-    std::snprintf(buf, sizeof buf, " %d | %.0f%% | %s | %s |", p.runs, 100.0 * p.success_rate,
+    std::snprintf(buf, sizeof buf, " %d | %.0f%% | %d | %s | %s |", p.runs, 100.0 * p.success_rate,
+                  p.diverged,
                   p.median_time ? (std::to_string(*p.median_time).substr(0, 5)).c_str() : "-",
                   p.p90_time ? (std::to_string(*p.p90_time).substr(0, 5)).c_str() : "-");
+    os << buf;
+    std::snprintf(buf, sizeof buf, " %.3f | %.3f | %s |", p.median_final_total_distance,
+                  p.median_peak_head_speed,
+                  p.median_control_effort ? fmt(*p.median_control_effort).c_str() : "-");
     os << buf;
     if (peak_v_omega) {
       std::snprintf(buf, sizeof buf, " %.3f | %.2f |", p.max_peak_linear_speed,

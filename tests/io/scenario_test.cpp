@@ -178,7 +178,7 @@ TEST(ScenarioErrors, MissingFileNamesPathAndReason) {
 TEST(ScenarioErrors, UnknownKeyIsReportedWithItsFullPath) {
   EXPECT_EQ(error_of(kBase + "controller: {kc: 1}\n"),
             "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma, timing, "
-            "rate_hz, isolated)");
+            "rate_hz, isolated, law)");
   EXPECT_EQ(error_of(kBase + "colour: red\n").rfind("colour: unknown key (expected one of: name,", 0),
             0u);
   EXPECT_EQ(error_of(kBase, {"robots[1].model.masss=2"}),
@@ -275,7 +275,7 @@ TEST(ScenarioErrors, BadOverrides) {
   // A created leaf goes through the validator like any other key.
   EXPECT_EQ(error_of(kBase, {"controller.kc=2"}),
             "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma, timing, "
-            "rate_hz, isolated)");
+            "rate_hz, isolated, law)");
 }
 
 TEST(ScenarioErrors, Events) {
@@ -653,6 +653,40 @@ TEST(ScenarioShipped, ExperimentsUseThePapersSettings) {
     EXPECT_TRUE(sc.setup.graph->is_connected());
     for (const Edge& e : sc.setup.graph->edges()) EXPECT_EQ(e.weight, 1.0);
   }
+}
+
+TEST(ScenarioLaw, ControllerLawSelectsARegisteredLawForEveryRobot) {
+  const Scenario adaptive = parse(kTeam);
+  for (const RobotSetup& r : adaptive.setup.robots) EXPECT_EQ(r.law, nullptr);  // the default
+  EXPECT_EQ(adaptive.resolved["controller"]["law"].as<std::string>(), "adaptive");
+  const Scenario frozen = parse(kTeam, {"controller.law=frozen"});
+  for (const RobotSetup& r : frozen.setup.robots) {
+    ASSERT_NE(r.law, nullptr);
+    EXPECT_EQ(r.law->name(), "frozen");
+  }
+  EXPECT_NE(summarize_scenario(frozen).find("law frozen"), std::string::npos);
+  // The resolved scenario names the law and parses to the same setup.
+  const Scenario again = parse_scenario_text(emit_resolved(frozen), {}, "resolved.yaml");
+  EXPECT_EQ(again.setup.robots[2].law->name(), "frozen");
+  EXPECT_EQ(emit_resolved(again), emit_resolved(frozen));
+  // known: theta_hat starts at the model's theta, which the law holds.
+  const Scenario known = parse(kTeam, {"controller.law=known"});
+  for (const RobotSetup& r : known.setup.robots) {
+    EXPECT_EQ(r.law->name(), "known");
+    EXPECT_EQ(r.initial_theta_hat, r.model->theta());
+  }
+}
+
+TEST(ScenarioLaw, BadLawValuesNameTheKeyPath) {
+  EXPECT_EQ(error_of(kTeam, {"controller.law=pid"}),
+            "controller.law: unknown control law 'pid' (expected one of: adaptive, frozen, known, "
+            "kinematic)");
+  EXPECT_EQ(error_of(kTeam, {"controller.law=kinematic"}),
+            "controller.law: 'kinematic' commands a velocity, which only Section V's velocity "
+            "path sends to a robot; set realism.actuation.command: velocity");
+  const Scenario k =
+      parse(kTeam, {"controller.law=kinematic", "realism.actuation.command=velocity"});
+  EXPECT_EQ(k.setup.robots[0].law->name(), "kinematic");
 }
 
 }  // namespace

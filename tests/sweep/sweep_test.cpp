@@ -443,5 +443,43 @@ TEST(Sweep, ShippedRobustnessStudyParses) {
   EXPECT_EQ(spec.grid[1].values.back(), "0.2");
 }
 
+TEST(Sweep, ShippedLawComparisonRunsEveryLawOnTheSameSeeds) {
+  // scenarios/compare_laws.yaml, shortened: one seed, 3 s.
+  const SweepSpec spec =
+      load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/compare_laws.yaml",
+                 {"sweep.seeds=1", "simulation.duration=3"});
+  EXPECT_GE(spec.seeds, 1);
+  ASSERT_EQ(spec.grid.size(), 1u);
+  EXPECT_EQ(spec.grid[0].key, "controller.law");
+  const fs::path dir = scratch("compare_laws");
+  SweepOptions o;
+  o.out_dir = dir.string();
+  ASSERT_TRUE(run_sweep(spec, o).complete);
+  std::vector<std::string> keys;
+  const std::vector<RunRow> rows = read_sweep_rows(dir.string(), &keys);
+  ASSERT_EQ(rows.size(), 4u);
+  const std::vector<std::string> laws = {"adaptive", "frozen", "known", "kinematic"};
+  for (std::size_t k = 0; k < rows.size(); ++k) {
+    SCOPED_TRACE(laws[k]);
+    EXPECT_EQ(rows[k].values, std::vector<std::string>{laws[k]});
+    EXPECT_EQ(rows[k].seed, rows[0].seed);  // common random numbers
+    EXPECT_EQ(rows[k].status, "ok");
+    EXPECT_GT(rows[k].peak_head_speed, 0.0);
+    // Effort: a force law's is positive; the kinematic law has none.
+    EXPECT_EQ(rows[k].control_effort.has_value(), laws[k] != "kinematic");
+    if (rows[k].control_effort) EXPECT_GT(*rows[k].control_effort, 0.0);
+  }
+  // Different laws, different runs.
+  EXPECT_NE(rows[0].final_total_distance, rows[1].final_total_distance);
+  EXPECT_NE(rows[0].final_total_distance, rows[3].final_total_distance);
+  std::ifstream in(dir / "summary.csv");
+  std::string header;
+  std::getline(in, header);
+  EXPECT_NE(header.find(",median_final_total_distance_m,median_peak_head_speed_mps,"
+                        "median_control_effort_N2s"),
+            std::string::npos)
+      << header;
+}
+
 }  // namespace
 }  // namespace rendezvous

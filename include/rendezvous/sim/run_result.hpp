@@ -67,6 +67,11 @@ struct RunSummary {
   std::vector<double> peak_linear_speed;   ///< per robot, max |v| (models with a state "v"), else 0
   std::vector<double> peak_angular_speed;  ///< per robot, max |omega| (state "omega"), else 0
   std::vector<Eigen::VectorXd> peak_input; ///< per robot, component-wise max |u| applied at step ends
+  /// Control effort: integral over the run of sum_i |tau_i|^2 [N^2 s for a unicycle's
+  /// head point], tau_i the generalized force of the input applied (right-endpoint rule
+  /// over the integrator steps). Null when the engine does not compute it (the
+  /// optimised one) or a robot's law outputs no force (LawOutput::kVelocity).
+  std::optional<double> control_effort;
   /// Sensing limits (range, field of view): the sensed graph split into several
   /// components at some sample (docs/realism.md).
   bool sensing_disconnected = false;

@@ -103,6 +103,9 @@ struct RunRow {
   double peak_linear_speed = 0.0;   ///< max |v|
   double peak_angular_speed = 0.0;  ///< max |omega|
   double max_theta_hat_norm = 0.0;
+  /// RunSummary::control_effort (sum over robots of the integral of |tau_i|^2); empty
+  /// on the optimised engine and for a velocity-commanding law.
+  std::optional<double> control_effort;
   bool sensing_disconnected = false;
   double end_time = 0.0;
   double wall_time = 0.0;
@@ -157,6 +160,9 @@ struct PointSummary {
   double median_final_spread = 0.0;
   double max_peak_linear_speed = 0.0;
   double max_peak_angular_speed = 0.0;
+  double median_final_total_distance = 0.0;
+  double median_peak_head_speed = 0.0;          ///< median over runs of the run's max |qd|
+  std::optional<double> median_control_effort;  ///< over the runs that have one
 };
 
 /// Percentile p in [0, 100] by linear interpolation between order statistics
