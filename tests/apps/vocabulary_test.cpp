@@ -62,7 +62,7 @@ TEST_F(CliTest, SweepTablePrintsThePeaksThatApplyToTheModel) {
   const Outcome o = run({"sweep", pm.string(), "--out", (tmp_ / "pm2").string(), "--threads", "1",
                          "--no-plots"});
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_NE(o.out.find("| runs | success | median t [s] | p90 t [s] |"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("| runs | success | diverged | median t [s] | p90 t [s] | median final dist [m] |"), std::string::npos) << o.out;
   EXPECT_EQ(o.out.find("peak v"), std::string::npos) << o.out;  // point masses have no v, omega
   // Unicycles have them.
   const auto uni = write("uni.yaml", R"(
