@@ -88,7 +88,9 @@ def run_batch(scenarios, engine="auto", threads=None, progress=True, chunk=32):
 
     Columns: status, message, rendezvous_reached, rendezvous_at_end,
     rendezvous_time (NaN if never), end_time, final_total_distance, final_spread,
-    steps, wall_time, and (runs, robots) arrays peak_speed, max_theta_hat_norm.
+    steps, wall_time, control_effort (NaN on the optimised engine and for the
+    kinematic law, docs/file-formats.md), and (runs, robots) arrays peak_speed,
+    max_theta_hat_norm.
     """
     items = [as_scenario(s)._impl for s in scenarios]
     cb, close = progress_callback(progress, "runs", "run")
@@ -114,7 +116,8 @@ def sweep(source, overrides=(), out_dir=None, threads=None, progress=True, resum
     The table's columns: run_id, point, replicate, seed, one column per grid key
     (the values as written), status, success, rendezvous_reached, rendezvous_time,
     final_spread, final_total_distance, peak_head_speed, peak_linear_speed,
-    peak_angular_speed, max_theta_hat_norm, sensing_disconnected, end_time,
+    peak_angular_speed, max_theta_hat_norm, control_effort (NaN where runs.csv's
+    control_effort_N2s is empty), sensing_disconnected, end_time,
     wall_time, overrides; its attributes grid_keys, total, done, complete,
     wall_time_s and summary_table (the per-point table the CLI prints).
     """

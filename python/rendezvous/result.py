@@ -35,7 +35,8 @@ class Result:
       robots.csv leaves the cell empty.
     - ``theta`` (N, P): the true parameters (NaN-padded), for plots against the estimate.
 
-    ``laws`` names each robot's control law ("adaptive", or "python:<name>"),
+    ``laws`` names each robot's control law ("adaptive", a built-in baseline such as
+    "frozen" (docs/baselines.md), or "python:<name>"),
     ``summary`` is summary.json's content as a dict, ``engine`` the engine that ran
     ("optimised" or "reference") and ``engine_note`` why not the optimised one
     (empty otherwise). With ``record=False`` the arrays have T = 0.

@@ -41,3 +41,19 @@ def test_a_bad_law_name_names_the_key():
                             "adaptive, frozen, known, kinematic)")
     with pytest.raises(rendezvous.ScenarioError, match="realism.actuation.command: velocity"):
         rendezvous.run(SMALL, law="kinematic")
+
+
+def test_control_effort_is_the_integral_of_tau_squared():
+    # Recorded at every step (500 Hz = 1 / step), the right-endpoint sum of
+    # sum_i |tau_i|^2 over the samples is the summary's control effort.
+    sc = rendezvous.Scenario.from_dict(SMALL, ["simulation.output_rate_hz=500"])
+    r = rendezvous.run(sc, law="frozen")
+    t = r.t
+    tau2 = (r.tau ** 2).sum(axis=(1, 2))
+    expected = float(np.sum(np.diff(t) * tau2[1:]))
+    assert expected > 0.0
+    assert r.summary["control_effort_N2s"] == pytest.approx(expected, rel=1e-12)
+    # The batch table carries it; the optimised engine does not compute it.
+    tab = rendezvous.run_batch([sc.with_overrides("controller.law=frozen"), sc], progress=None)
+    assert tab["control_effort"][0] == r.summary["control_effort_N2s"]
+    assert np.isnan(tab["control_effort"][1])
