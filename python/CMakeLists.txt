@@ -49,8 +49,8 @@ set_target_properties(rendezvous_python PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${RENDEZVOUS_PYTHON_BUILD_DIR})
 file(WRITE ${RENDEZVOUS_PYTHON_BUILD_DIR}/rendezvous.pth
      "${RENDEZVOUS_PYTHON_BUILD_DIR}\n${CMAKE_CURRENT_SOURCE_DIR}\n")
-# An installed copy (cmake --install): the extension, its stub and the package go
-# beside rendezvous_plot in ${RENDEZVOUS_PYTHON_INSTALL_DIR}.
+# An installed copy (cmake --install): the extension module and the package (with its
+# .pyi type hints) are installed beside rendezvous_plot in ${RENDEZVOUS_PYTHON_INSTALL_DIR}.
 install(TARGETS rendezvous_python LIBRARY DESTINATION ${RENDEZVOUS_PYTHON_INSTALL_DIR}
         COMPONENT python)
 install(DIRECTORY rendezvous DESTINATION ${RENDEZVOUS_PYTHON_INSTALL_DIR} COMPONENT python

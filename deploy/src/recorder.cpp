@@ -43,7 +43,7 @@ class Sink {
     QosProfile qos;
   };
 
-  Sink(const std::vector<Topic>& topics, const RecorderOptions& o) : topics_(topics) {
+  Sink(const std::vector<Topic>& topics, const RecorderOptions& o) {
     if (!o.mcap.empty()) {
       mcap_.emplace(o.mcap, "ros2", "rendezvous-fleet record");
       std::map<std::string, std::uint16_t> schemas;
@@ -85,7 +85,6 @@ class Sink {
   }
 
  private:
-  std::vector<Topic> topics_;
   std::mutex mutex_;
   std::optional<McapWriter> mcap_;
   std::vector<std::uint16_t> mcap_channels_;

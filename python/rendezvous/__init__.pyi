@@ -1,4 +1,4 @@
-# Type stub of the rendezvous package (docs/python.md). tests/python/test_install.py
+# Type hints (a .pyi stub file) of the rendezvous package, docs/python.md. tests/python/test_install.py
 # checks that it declares every public name with the module's parameter names.
 import os
 from typing import Any, Callable, Dict, Iterable, KeysView, List, Optional, Sequence, Union

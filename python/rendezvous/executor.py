@@ -74,12 +74,12 @@ def sweep_on(client, path, text, overrides, out_dir, shards, threads, resume, re
     # shard count is an error, a complete shard is not run again.
     states = _core.sweep_shard_states(out_dir, spec["fingerprint"], shards, runs)
     done = {k: d for k, _, d in states}
-    todo = [k for k, n, d in states if d < n]
+    unfinished = [k for k, n, d in states if d < n]
     if report:
         report(sum(done.values()), runs)
     token = uuid.uuid4().hex[:8]
     futures = {}
-    for k in todo:
+    for k in unfinished:
         f = client.submit(run_shard, path, spec["base_text"], list(overrides), out_dir, k, shards,
                           threads, reference_only, pure=False,
                           key="rendezvous-shard-%d-of-%d-%s" % (k, shards, token))

@@ -613,9 +613,10 @@ std::string summary_table(const std::vector<std::string>& grid_keys,
                   p.median_time ? (std::to_string(*p.median_time).substr(0, 5)).c_str() : "-",
                   p.p90_time ? (std::to_string(*p.p90_time).substr(0, 5)).c_str() : "-");
     os << buf;
+    char effort[32] = "-";  // N^2 s, to 4 significant digits (runs.csv keeps every digit)
+    if (p.median_control_effort) std::snprintf(effort, sizeof effort, "%.4g", *p.median_control_effort);
     std::snprintf(buf, sizeof buf, " %.3f | %.3f | %s |", p.median_final_total_distance,
-                  p.median_peak_head_speed,
-                  p.median_control_effort ? fmt(*p.median_control_effort).c_str() : "-");
+                  p.median_peak_head_speed, effort);
     os << buf;
     if (peak_v_omega) {
       std::snprintf(buf, sizeof buf, " %.3f | %.2f |", p.max_peak_linear_speed,

@@ -1,5 +1,5 @@
 """The module as a user gets it: Debian's /usr/bin/python3, any folder, no PYTHONPATH;
-and the stub that editors read."""
+and the .pyi type hints that editors read."""
 import ast
 import inspect
 import os
