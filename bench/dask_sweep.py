@@ -33,7 +33,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--exe", required=True, help="the rendezvous executable (the local sweep)")
     ap.add_argument("--out", required=True, help="scratch folder (replaced)")
-    ap.add_argument("--scenario", default=os.path.join(here, "scenarios", "experiment1.yaml"))
+    ap.add_argument("--scenario", default=os.path.join(here, "scenarios", "experiment1_ideal.yaml"))
     ap.add_argument("--set", action="append", dest="overrides",
                     default=None, help="override (repeatable; default: 200 seeds of 60 s, k_c = 5)")
     ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")

@@ -11,7 +11,7 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 unset RENDEZVOUS_PLOT_PYTHONPATH
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-"$new" run "$here/scenarios/experiment1.yaml" --out "$work/run" --no-plots -q >/dev/null
+"$new" run "$here/scenarios/experiment1_ideal.yaml" --out "$work/run" --no-plots -q >/dev/null
 sample() {  # case label binary plot-options...
   local case=$1 label=$2 bin=$3
   shift 3

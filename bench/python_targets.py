@@ -6,7 +6,7 @@
 
 (a) rendezvous.run(Experiment 1) from Python, wall time around the call (arrays
     included: the Result's q, qd, theta_hat, tau, u are touched), against the same
-    run's engine time in C++: `rendezvous run scenarios/experiment1.yaml --no-plots`
+    run's engine time in C++: `rendezvous run scenarios/experiment1_ideal.yaml --no-plots`
     and its summary.json wall_time_s. Target: within 1.5x.
 (b) a Python law on Experiment 1 (6 robots, --law-duration s at 1 kHz): the adaptive
     law (4) as a Python callable through rendezvous.run(law=...) against a plain
@@ -31,7 +31,7 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 SOURCE = os.path.dirname(HERE)
-EXPERIMENT1 = os.path.join(SOURCE, "scenarios", "experiment1.yaml")
+EXPERIMENT1 = os.path.join(SOURCE, "scenarios", "experiment1_ideal.yaml")
 K_C, GAMMA = 5.0, 0.5
 
 

@@ -30,3 +30,14 @@ controller: {k_c: 5, gamma: 0.5, timing: continuous, isolated: damp_to_rest}
 sensing: {delta: 0.6}                      # proximity threshold of (22) [m]
 integrator: {type: rk4, step: 0.001}
 simulation: {duration: 40, output_rate_hz: 50}
+
+# Section V's pipeline as it ran on the robots (docs/realism.md):
+# - the virtual controller integrates (10) under law (21) and sends its (v, omega) as
+#   velocity commands, saturated to a Burger's 0.22 m/s and 2.84 rad/s; the robot
+#   tracks them with a 0.1 s first-order lag;
+# - motion capture (VICON in the paper, which does not state its rate; 100 Hz here)
+#   supplies the bearings; gd_ij is the finite difference of the robot's own bearings
+#   through a 5 Hz low-pass.
+realism:
+  actuation: {command: velocity, max_speed: 0.22, max_turn_rate: 2.84, time_constant: 0.1}
+  sensing: {sample_rate_hz: 100, rate: estimated, rate_cutoff_hz: 5}

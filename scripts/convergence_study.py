@@ -5,7 +5,7 @@ Runs `rendezvous run` with RK4 at several steps and Dormand-Prince 5(4) at sever
 tolerances, and prints the largest head-point deviation from a reference
 (Dormand-Prince at rtol 1e-12) over the first T seconds.
 
-    scripts/convergence_study.py [--cli build/apps/rendezvous] [--scenario scenarios/experiment1.yaml] [--duration 5]
+    scripts/convergence_study.py [--cli build/apps/rendezvous] [--scenario scenarios/experiment1_ideal.yaml] [--duration 5]
 """
 import argparse
 import csv
@@ -36,7 +36,7 @@ def main():
     root = Path(__file__).resolve().parent.parent
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--cli", default=str(root / "build/apps/rendezvous"))
-    p.add_argument("--scenario", default=str(root / "scenarios/experiment1.yaml"))
+    p.add_argument("--scenario", default=str(root / "scenarios/experiment1_ideal.yaml"))
     p.add_argument("--duration", type=float, default=5.0)
     a = p.parse_args()
     cases = [("dopri5 rtol 1e-12 (reference)", ["integrator.type=dopri5", "integrator.rtol=1e-12", "integrator.atol=1e-15"])]

@@ -55,7 +55,7 @@ TEST_F(CliTest, ValidateEachShippedScenario) {
     EXPECT_EQ(o.out.rfind("scenario OK: ", 0), 0u) << o.out;
     EXPECT_EQ(o.err, "");
   }
-  const Outcome o = run({"validate", kScenarios + "/experiment1.yaml"});
+  const Outcome o = run({"validate", kScenarios + "/experiment1_ideal.yaml"});
   EXPECT_NE(o.out.find("6 robots (unicycle)"), std::string::npos) << o.out;
 }
 
@@ -96,7 +96,7 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
 }
 
 TEST_F(CliTest, EngineFlagOfRunAndSweep) {
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   const std::string arms = kScenarios + "/arms.yaml";
   const std::string shorter = "simulation.duration=1";
   for (const char* kind : {"auto", "optimised", "reference"}) {
@@ -133,7 +133,7 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
 
 TEST_F(CliTest, Experiment2LosesAndRegainsRendezvous) {
   const fs::path out = tmp_ / "e2";
-  const Outcome o = run({"run", kScenarios + "/experiment2.yaml", "--out", out.string()});
+  const Outcome o = run({"run", kScenarios + "/experiment2_ideal.yaml", "--out", out.string()});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_NE(o.out.find("lost at 28.00 s (event: relocate tb3_5); regained at "), std::string::npos)
       << o.out;
@@ -146,7 +146,7 @@ TEST_F(CliTest, Experiment2LosesAndRegainsRendezvous) {
 TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
   const fs::path a = tmp_ / "a";
   const fs::path b = tmp_ / "b";
-  ASSERT_EQ(run({"run", kScenarios + "/experiment2.yaml", "--out", a.string(), "--no-timing",
+  ASSERT_EQ(run({"run", kScenarios + "/experiment2_ideal.yaml", "--out", a.string(), "--no-timing",
                  "--quiet"})
                 .code,
             0);
@@ -172,7 +172,7 @@ TEST_F(CliTest, OverridesAndDefaultOutputDirectory) {
 }
 
 TEST_F(CliTest, InvalidInputIsOneLineAndExitCode2) {
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   expect_error(run({"validate", write("bad.yaml", "name: x\nteam: {count: [1\n").string()}), 2,
                "bad.yaml:");
   expect_error(run({"validate", write("bad.yaml", "name: x\nteam: {count: [1\n").string()}), 2,
@@ -199,13 +199,13 @@ TEST_F(CliTest, InvalidInputIsOneLineAndExitCode2) {
 TEST_F(CliTest, UnwritableOutputIsExitCode5) {
   std::ofstream(tmp_ / "file") << "x";
   const std::string bad = (tmp_ / "file" / "out").string();
-  expect_error(run({"run", kScenarios + "/experiment1.yaml", "--out", bad}), 5,
+  expect_error(run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", bad}), 5,
                "cannot create output directory '" + bad + "': Not a directory");
 }
 
 TEST_F(CliTest, DivergenceIsExitCode3AndStillWritesTheRun) {
   const fs::path out = tmp_ / "div";
-  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+  const Outcome o = run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
                          "simulation.divergence_bound=1"});
   EXPECT_EQ(o.code, 3) << o.err;
   EXPECT_EQ(o.err.rfind("rendezvous: error: run diverged: ", 0), 0u) << o.err;
@@ -218,7 +218,7 @@ TEST_F(CliTest, DivergenceIsExitCode3AndStillWritesTheRun) {
 TEST_F(CliTest, CoincidenceStopIsExitCode4) {
   const fs::path out = tmp_ / "coin";
   const Outcome o =
-      run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+      run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
            "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
   EXPECT_EQ(o.code, 4) << o.err;
   // delta = 0 runs on the reference engine: its one note line, then the error line.
@@ -254,7 +254,7 @@ TEST_F(CliTest, ValuesThatOverflowDuringTheRunExitWith3AndCompleteOutputs) {
 }
 
 TEST_F(CliTest, WorkBeyondTheLimitsIsRefusedByValidateWithTheNumberItImplies) {
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   expect_error(run({"validate", e1, "--set", "integrator.step=5e-324"}), 2,
                "integrator.step: a step of 5e-324 s over 40 s (simulation.duration) implies more "
                "than 1.8e308 integrator steps, above limits.steps = 100000000");
@@ -269,7 +269,7 @@ TEST_F(CliTest, WorkBeyondTheLimitsIsRefusedByValidateWithTheNumberItImplies) {
 TEST_F(CliTest, ErrorLinesCapAndEscapeTheValuesTheyEcho) {
   std::string big = "controller.k_c=";
   big += std::string(100000, 'x');  // one argument may hold at most 128 KiB
-  const Outcome o = run({"validate", kScenarios + "/experiment1.yaml", "--set", big});
+  const Outcome o = run({"validate", kScenarios + "/experiment1_ideal.yaml", "--set", big});
   expect_error(o, 2, "controller.k_c: expected a number, got 'xxxx");
   EXPECT_LT(o.err.size(), 300u);
   const fs::path bin = write("binary.yaml", std::string("name: x\nteam: {count: \"\xff\x01\"}\n"));
@@ -294,7 +294,7 @@ std::vector<std::string> entries(const fs::path& dir) {
 
 TEST_F(CliTest, RunReplacesAnEarlierRunsFolderAsAWhole) {
   const fs::path out = tmp_ / "e1";
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=2"}).code, 0);
   // What an earlier plotted run leaves: the report and figures of that run.
   std::ofstream(out / "report.html") << "<p>rendezvous at 4.85 s</p>";
@@ -312,7 +312,7 @@ TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
   const fs::path out = tmp_ / "mine";
   fs::create_directories(out);
   std::ofstream(out / "notes.txt") << "keep me";
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   expect_error(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}), 5,
                "'" + out.string() + "' is not empty and is not an earlier run's output (it holds "
                "'notes.txt'); choose another --out, or pass --force to replace it and everything "
@@ -337,7 +337,7 @@ TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
 
 TEST_F(CliTest, AFullDiskLeavesTheEarlierRunIntactAndNoStagingFolder) {
   const fs::path out = tmp_ / "e1";
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}).code, 0);
   const std::string before = read(out / "summary.json");
   // Files may grow to 64 KiB only (EFBIG, as on a full disk; SIGXFSZ ignored).
@@ -350,7 +350,7 @@ TEST_F(CliTest, AFullDiskLeavesTheEarlierRunIntactAndNoStagingFolder) {
 
 TEST_F(CliTest, ASigtermDuringTheRunLeavesTheEarlierRunIntactAndNoStagingFolder) {
   const fs::path out = tmp_ / "e1";
-  const std::string e1 = kScenarios + "/experiment1.yaml";
+  const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}).code, 0);
   const std::string before = read(out / "summary.json");
   const pid_t pid = fork();
@@ -382,7 +382,7 @@ TEST_F(CliTest, ASigtermDuringTheRunLeavesTheEarlierRunIntactAndNoStagingFolder)
 
 TEST_F(CliTest, RunWritesFiguresAndReportByDefault) {
   const fs::path out = tmp_ / "e1";
-  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+  const Outcome o = run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
                          "simulation.duration=5"},
                         /*plots=*/true);
   ASSERT_EQ(o.code, 0) << o.err;
@@ -398,7 +398,7 @@ TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
   fs::create_directories(block);
   std::ofstream(block / "__init__.py") << "raise ImportError('matplotlib blocked by the test')\n";
   const fs::path out = tmp_ / "e1";
-  const Outcome o = run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+  const Outcome o = run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
                          "simulation.duration=2"},
                         /*plots=*/true, "PYTHONPATH=" + quote((tmp_ / "block").string()));
   EXPECT_EQ(o.code, 0) << o.err;
@@ -417,7 +417,7 @@ TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
 
 TEST_F(CliTest, PlotRemakesFiguresAndRejectsADirectoryThatIsNotARun) {
   const fs::path out = tmp_ / "e1";
-  ASSERT_EQ(run({"run", kScenarios + "/experiment1.yaml", "--out", out.string(), "--set",
+  ASSERT_EQ(run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
                  "simulation.duration=3"}).code,
             0);
   EXPECT_FALSE(fs::exists(out / "report.html"));

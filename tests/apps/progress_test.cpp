@@ -48,7 +48,7 @@ TEST(ProgressLine, NoRateOrEtaBeforeASecondOfWorkIsMeasured) {
 
 // Long enough for several log lines at a 0.1 s interval: a plant mismatch (realism)
 // keeps the run on the reference Simulator, about a second of CPU.
-const std::vector<std::string> kLongRun = {"experiment1.yaml", "--set", "realism.plant.mass_scale=1.2",
+const std::vector<std::string> kLongRun = {"experiment1_ideal.yaml", "--set", "realism.plant.mass_scale=1.2",
                                            "--set", "simulation.duration=10", "--no-timing"};
 
 std::vector<std::string> long_run(const std::string& out) {

@@ -81,7 +81,7 @@ sweep: {seeds: 2}
 }
 
 TEST_F(CliTest, UnknownFlagsGetADidYouMean) {
-  const std::string scenario = kScenarios + "/experiment1.yaml";
+  const std::string scenario = kScenarios + "/experiment1_ideal.yaml";
   expect_error(run({"run", scenario, "--no-plot", "--out", (tmp_ / "x").string()}), 2,
                "run: unknown option --no-plot; did you mean --no-plots? (see rendezvous run --help)");
   expect_error(run({"sweep", scenario, "--qiet"}), 2,
@@ -101,7 +101,7 @@ TEST_F(CliTest, UnknownScenarioKeysGetADidYouMean) {
                                      "controller: {kc: 2}\n");
   expect_error(run({"validate", bad.string()}), 2,
                "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma,");
-  expect_error(run({"validate", kScenarios + "/experiment1.yaml", "--set", "sensing.detla=1"}), 2,
+  expect_error(run({"validate", kScenarios + "/experiment1_ideal.yaml", "--set", "sensing.detla=1"}), 2,
                "sensing.detla: unknown key; did you mean delta?");
 }
 
@@ -113,7 +113,7 @@ TEST_F(CliTest, ADirectoryGivenAsTheScenarioSaysSo) {
 }
 
 TEST_F(CliTest, ValidateNamesTheRealismSettingsWhenOn) {
-  const std::string scenario = kScenarios + "/experiment1.yaml";
+  const std::string scenario = kScenarios + "/experiment1_ideal.yaml";
   const Outcome off = run({"validate", scenario});
   EXPECT_EQ(off.code, 0) << off.err;
   EXPECT_EQ(off.out.find("realism"), std::string::npos) << off.out;

@@ -27,7 +27,7 @@ def main():
     if a.live:
         return live(a)
     out = os.path.join(a.workdir, "run")
-    r = subprocess.run([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1.yaml"), "--set",
+    r = subprocess.run([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1_ideal.yaml"), "--set",
                         "simulation.duration=2", "--out", out, "--no-plots", "--quiet", "--mcap"],
                        capture_output=True, text=True)
     if r.returncode != 0:
@@ -109,7 +109,7 @@ def live(a):
     for 2 s while it runs; every status it got equals timeseries.csv at its time."""
     import re
     out = os.path.join(a.workdir, "run")
-    run = subprocess.Popen([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1.yaml"), "--set",
+    run = subprocess.Popen([a.rendezvous, "run", os.path.join(a.source, "scenarios/experiment1_ideal.yaml"), "--set",
                             "simulation.duration=60", "--engine", "reference", "--out", out, "--no-plots",
                             "--quiet", "--foxglove", "0"], stderr=subprocess.PIPE, text=True)
     line = run.stderr.readline()

@@ -57,9 +57,9 @@ void expect_agree(const RunSummary& fast, const RunSummary& ref) {
 }
 
 TEST(FastSimulator, AgreesWithReferenceOnShippedExperiment1) {
-  // scenarios/experiment1.yaml: 6 Burgers, k_c = 5, gamma = 0.5, a_ij = 1, delta = 0.6,
+  // scenarios/experiment1_ideal.yaml: 6 Burgers, k_c = 5, gamma = 0.5, a_ij = 1, delta = 0.6,
   // RK4 at 1 kHz, run for 60 s.
-  const SimulationSetup s = shipped("experiment1", 60.0);
+  const SimulationSetup s = shipped("experiment1_ideal", 60.0);
   ASSERT_TRUE(FastSimulator::supports(s).supported) << FastSimulator::supports(s).reason;
   const RunSummary ref = Simulator(s).run().summary;
   const RunSummary fast = FastSimulator(s).run();
@@ -69,7 +69,7 @@ TEST(FastSimulator, AgreesWithReferenceOnShippedExperiment1) {
 }
 
 TEST(FastSimulator, AgreesWithReferenceOnShippedExperiment2WithRelocation) {
-  const SimulationSetup s = shipped("experiment2", 40.0);
+  const SimulationSetup s = shipped("experiment2_ideal", 40.0);
   ASSERT_EQ(s.events.size(), 1u);
   const RunSummary ref = Simulator(s).run().summary;
   const RunSummary fast = FastSimulator(s).run();

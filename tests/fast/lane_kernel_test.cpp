@@ -95,7 +95,7 @@ FastProblem team(int n, ModelKind kind, bool complete, double duration, std::uin
 }
 
 TEST(LaneKernel, BitIdenticalToTheGeneralKernelOnShippedExperiment1) {
-  const FastProblem p = shipped("experiment1", 10.0);  // 6 robots, 8 edges: one edge vector
+  const FastProblem p = shipped("experiment1_ideal", 10.0);  // 6 robots, 8 edges: one edge vector
   const Outcome lanes = run(p, 1), general = run(p, 0);
   ASSERT_EQ(lanes.summary[0].status, RunStatus::kOk);
   EXPECT_TRUE(lanes.summary[0].rendezvous_reached);
@@ -103,7 +103,7 @@ TEST(LaneKernel, BitIdenticalToTheGeneralKernelOnShippedExperiment1) {
 }
 
 TEST(LaneKernel, BitIdenticalOnShippedExperiment2WithItsRelocation) {
-  const FastProblem p = shipped("experiment2", 32.0);
+  const FastProblem p = shipped("experiment2_ideal", 32.0);
   ASSERT_FALSE(p.events.empty());
   const Outcome lanes = run(p, 1), general = run(p, 0);
   ASSERT_EQ(lanes.summary[0].events.size(), 1u);
@@ -164,7 +164,7 @@ TEST(LaneKernel, StepsRunBackToBackMatchTheGeneralKernelWhenAdvancedInPieces) {
   // stop, bit for bit.
   for (const double hold : {-1.0, 0.3}) {
     SCOPED_TRACE("hold " + std::to_string(hold));
-    FastProblem p = shipped("experiment1", 6.0);
+    FastProblem p = shipped("experiment1_ideal", 6.0);
     p.rendezvous_hold_s = hold;
     FastOptions lo, go;
     lo.lane_kernel = 1;
@@ -218,7 +218,7 @@ TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
 
 TEST(LaneKernel, EveryBuildGivesTheSameBits) {
   // Baseline (FMA in software) against the x86-64-v3 and AVX-512 builds, where present.
-  const FastProblem p = shipped("experiment2", 30.0);
+  const FastProblem p = shipped("experiment2_ideal", 30.0);
   const FastProblem q = team(8, ModelKind::kPointMass2, false, 3.0, 5);
   const Outcome pb = run(p, 1, 0), qb = run(q, 1, 0);
   int builds = 0;

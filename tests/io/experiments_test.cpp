@@ -20,7 +20,7 @@ class ExperimentSeeds : public ::testing::TestWithParam<int> {};
 
 TEST_P(ExperimentSeeds, Experiment1ReachesRendezvous) {
   const int seed = GetParam();
-  const Scenario sc = load_scenario(scenario_path("experiment1.yaml"),
+  const Scenario sc = load_scenario(scenario_path("experiment1_ideal.yaml"),
                                     {"seed=" + std::to_string(seed),
                                      "simulation.stop_after_rendezvous_s=2"});
   const RunSummary s = Simulator(sc.setup).run().summary;
@@ -31,7 +31,7 @@ TEST_P(ExperimentSeeds, Experiment1ReachesRendezvous) {
 
 TEST_P(ExperimentSeeds, Experiment2LosesRendezvousAtTheEventAndRegainsIt) {
   const int seed = GetParam();
-  const Scenario sc = load_scenario(scenario_path("experiment2.yaml"),
+  const Scenario sc = load_scenario(scenario_path("experiment2_ideal.yaml"),
                                     {"seed=" + std::to_string(seed),
                                      "simulation.stop_after_rendezvous_s=2"});
   ASSERT_EQ(sc.setup.events.size(), 1u);
@@ -74,7 +74,7 @@ TEST(ShippedScenarios, ThetaHatStaysBoundedAndRunsStayFinite) {
 namespace rendezvous {
 namespace {
 
-// RK4 at a fine step and Dormand-Prince agree on experiment1.yaml. The tolerance,
+// RK4 at a fine step and Dormand-Prince agree on experiment1_ideal.yaml. The tolerance,
 // 1e-3 m on every head point over the first 5 s, comes from the convergence study
 // in docs/simulator.md (measured: 2.6e-4 m for h = 1e-4 against rtol 1e-12; RK4's
 // error is first order because edges switch at step ends).
@@ -82,7 +82,7 @@ TEST(ShippedScenarios, Rk4AndDormandPrinceAgreeOnExperiment1) {
   const std::vector<std::string> common{"simulation.duration=5", "simulation.output_rate_hz=100"};
   auto with = [&](std::vector<std::string> extra) {
     extra.insert(extra.end(), common.begin(), common.end());
-    return Simulator(load_scenario(scenario_path("experiment1.yaml"), extra).setup).run();
+    return Simulator(load_scenario(scenario_path("experiment1_ideal.yaml"), extra).setup).run();
   };
   const RunResult rk4 = with({"integrator.type=rk4", "integrator.step=1e-4"});
   const RunResult dp = with({"integrator.type=dopri5", "integrator.rtol=1e-9", "integrator.atol=1e-12"});

@@ -636,7 +636,7 @@ TEST(ScenarioErrors, ASecondYamlDocumentIsAnError) {
 }
 
 TEST(ScenarioShipped, ExperimentsUseThePapersSettings) {
-  for (const char* name : {"experiment1", "experiment2"}) {
+  for (const char* name : {"experiment1", "experiment2", "experiment1_ideal", "experiment2_ideal"}) {
     SCOPED_TRACE(name);
     const Scenario sc =
         load_scenario(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/" + name + ".yaml");

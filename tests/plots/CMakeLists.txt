@@ -36,7 +36,7 @@ if(_plot_cli_target)
   set(_plot_kind real)
   add_test(NAME plots_make_run
            COMMAND $<TARGET_FILE:${_plot_cli_target}> run
-                   ${PROJECT_SOURCE_DIR}/scenarios/experiment2.yaml --out ${_plot_run} --no-plots)
+                   ${PROJECT_SOURCE_DIR}/scenarios/experiment2_ideal.yaml --out ${_plot_run} --no-plots)
 else()
   set(_plot_kind synthetic)
   add_test(NAME plots_make_run

@@ -83,7 +83,7 @@ class FigureContent(unittest.TestCase):
         events = self.summary["events"]
         if not events:
             self.skipTest("run has no event")
-        if self.summary.get("scenario") in ("experiment2", "synthetic_fixture"):
+        if self.summary.get("scenario") in ("experiment2_ideal", "synthetic_fixture"):
             self.assertEqual(events[0]["time_s"], 28.0)
         robot = self.names[events[0]["robot"]]
         for name, fig in self.figs.items():

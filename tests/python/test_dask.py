@@ -40,7 +40,7 @@ def rows_without_wall_time(path):
 
 
 def test_failed_shard_is_named_resumed_alone_and_the_merge_equals_a_local_sweep(client, tmp_path):
-    exp1 = scenario_path("experiment1.yaml")
+    exp1 = scenario_path("experiment1_ideal.yaml")
     out = tmp_path / "dask-sweep"
     (out / "shards").mkdir(parents=True)
     blocker = out / "shards" / "3"
@@ -90,7 +90,7 @@ def test_failed_shard_is_named_resumed_alone_and_the_merge_equals_a_local_sweep(
 
 
 def test_a_fresh_sweep_equals_the_local_one_and_refuses_a_used_out_dir(client, tmp_path):
-    exp1 = scenario_path("experiment1.yaml")
+    exp1 = scenario_path("experiment1_ideal.yaml")
     spec = ["simulation.duration=2", "sweep.seeds=3"]  # 3 runs
     t = rendezvous.sweep(exp1, spec, out_dir=tmp_path / "d", executor=client, progress=None)
     assert t.shards == 2 and t.ran == 3  # default: one shard per worker thread
@@ -109,7 +109,7 @@ def test_a_fresh_sweep_equals_the_local_one_and_refuses_a_used_out_dir(client, t
 
 
 def test_an_executor_that_is_not_a_client_or_dask_missing_is_one_clear_error(tmp_path):
-    exp1 = scenario_path("experiment1.yaml")
+    exp1 = scenario_path("experiment1_ideal.yaml")
     with pytest.raises(TypeError, match="executor must be a dask.distributed Client, got object"):
         rendezvous.sweep(exp1, ["sweep.seeds=2"], executor=object(), progress=None)
     # Without dask.distributed (an import that fails): one line naming the package.

@@ -14,8 +14,8 @@ def test_scenario_error_is_a_value_error():
 
 
 def test_from_yaml_reads_experiment1():
-    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1.yaml"))
-    assert sc.name == "experiment1"
+    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1_ideal.yaml"))
+    assert sc.name == "experiment1_ideal"
     assert sc.num_robots == 6
     assert sc.robot_names == ["tb3_%d" % i for i in range(6)]
     assert sc.model_names == ["unicycle"] * 6
@@ -26,10 +26,10 @@ def test_from_yaml_reads_experiment1():
 
 
 def test_to_yaml_is_what_the_cli_writes_and_reads_back_to_itself(tmp_path):
-    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1.yaml"),
+    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1_ideal.yaml"),
                                        ["simulation.duration=0.1"])
     text = sc.to_yaml()
-    cli("run", scenario_path("experiment1.yaml"), "--set", "simulation.duration=0.1",
+    cli("run", scenario_path("experiment1_ideal.yaml"), "--set", "simulation.duration=0.1",
         "--out", tmp_path / "cli", "--no-plots", "-q")
     assert (tmp_path / "cli" / "scenario.yaml").read_text() == text
     again = rendezvous.Scenario.from_text(text)
@@ -58,7 +58,7 @@ def test_from_dict_accepts_numpy_values(small):
 
 
 def test_with_overrides_and_with_seed_redo_the_source():
-    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1.yaml"))
+    sc = rendezvous.Scenario.from_yaml(scenario_path("experiment1_ideal.yaml"))
     k2 = sc.with_overrides("controller.k_c=2")
     assert "k_c: 2" in k2.to_yaml() and "k_c: 5" not in k2.to_yaml()
     assert sc.with_seed(1).to_yaml() == sc.to_yaml()
@@ -95,7 +95,7 @@ def test_missing_file_error_is_the_cli_line(tmp_path):
 
 
 def test_override_error_is_the_cli_line():
-    path = scenario_path("experiment1.yaml")
+    path = scenario_path("experiment1_ideal.yaml")
     expected = cli_error_line("validate", path, "--set", "controller.k_c=abc")
     with pytest.raises(rendezvous.ScenarioError) as e:
         rendezvous.Scenario.from_yaml(path, ["controller.k_c=abc"])

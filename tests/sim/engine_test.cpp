@@ -178,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(Engine, ShippedScenario, ::testing::ValuesIn(shipped_sc
 Scenario experiment1(const std::vector<std::string>& sets = {}) {
   std::vector<std::string> all = {"simulation.duration=6"};
   all.insert(all.end(), sets.begin(), sets.end());
-  return load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment1.yaml", all);
+  return load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment1_ideal.yaml", all);
 }
 
 TEST(RunSimulation, OptimisedRefusesWhatItCannotRun) {

@@ -86,7 +86,7 @@ def queue(cluster):
 
 def check_sweep(cluster, a):
     exe = a.exe
-    scenario = os.path.join(a.source, "scenarios", "experiment1.yaml")
+    scenario = os.path.join(a.source, "scenarios", "experiment1_ideal.yaml")
     sweep = ["--set", "simulation.duration=4", "--set", "sweep.seeds=4",
              "--set", "sweep.grid={controller.k_c: [2, 5, 8]}"]  # 12 runs
     out = os.path.join(a.workdir, "slurm sweep #1 (50%)")
