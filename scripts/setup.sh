@@ -16,6 +16,9 @@ packages=(
   cyclonedds-dev cyclonedds-tools
   # the live view's WebSocket server (Boost.Beast, header-only)
   libboost-dev
+  # the secure fleet's keystore (`rendezvous-fleet keystore create`: CAs, certificates,
+  # S/MIME-signed governance and permissions; docs/deployment.md)
+  openssl
   # figures, animation, report test, benchmark peers
   python3 python3-matplotlib python3-numpy python3-scipy python3-yaml ffmpeg chromium
   # the rendezvous Python module (docs/python.md) and its tests; pandas and tqdm

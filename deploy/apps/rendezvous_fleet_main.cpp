@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "rendezvous_deploy/config.hpp"
+#include "rendezvous_deploy/keystore.hpp"
 #include "rendezvous_deploy/processes.hpp"
 
 namespace rd = rendezvous::deploy;
@@ -78,6 +79,18 @@ int main(int argc, char** argv) {
   common(bench, true);
   bench->add_option("--rate", rate, "pose rate per robot [Hz]");
 
+  auto* keystore = app.add_subcommand("keystore", "DDS Security: an SROS2-style keystore for the fleet");
+  keystore->require_subcommand(1);
+  auto* ks_create = keystore->add_subcommand(
+      "create", "create DIR: identity and permissions CAs, and one enclave per process with exactly its topics");
+  std::string keystore_dir;
+  rd::KeystoreOptions ks_options;
+  ks_create->add_option("dir", keystore_dir, "the keystore directory to create")->required();
+  ks_create->add_option("--config", config_path, "fleet configuration (YAML): its robots and topics")->required();
+  ks_create->add_option("--days", ks_options.validity_days, "validity of the certificates and permissions [days]")
+      ->capture_default_str();
+  ks_create->add_flag("--force", ks_options.force, "replace DIR when it is not empty (what it held is deleted)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -92,11 +105,20 @@ int main(int argc, char** argv) {
   if (domain >= 0) opts.domain = domain;
   try {
     const rd::FleetConfig config = rd::load_fleet_config(config_path);
+    if (*ks_create) {
+      rd::create_keystore(keystore_dir, config, ks_options);
+      std::cout << "keystore " << keystore_dir << ": " << rd::fleet_grants(config).size()
+                << " enclaves; turn it on with `security: {keystore: " << keystore_dir << "}` in " << config_path
+                << "\n";
+      return 0;
+    }
     if (*validate) {
       std::cout << config_path << ": ok: fleet '" << config.name << "', " << config.num_robots() << " robots, "
                 << config.edges.size() << " edges, a_ij " << config.weight << ", delta " << config.sensing.delta
                 << ", cmd_vel " << (config.topics.cmd_vel_type == rd::CmdVelType::kTwist ? "Twist" : "TwistStamped")
-                << ", simulator " << (config.simulator.enabled ? "on" : "off") << "\n";
+                << ", simulator " << (config.simulator.enabled ? "on" : "off") << ", security "
+                << (config.transport.keystore.empty() ? "off" : "on (keystore " + config.transport.keystore + ")")
+                << "\n";
       return 0;
     }
     (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists

@@ -9,6 +9,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/security.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -64,7 +65,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     }
   }
 
-  auto participant = std::make_unique<Participant>("rendezvous_agent_" + robot, config.transport,
+  auto participant = std::make_unique<Participant>(participant_names::agent(robot), config.transport,
                                                    options.domain_id());
   const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
   dds::TypeSupport cmd_ts(stamped ? static_cast<dds::TopicDataType*>(new geometry_msgs::msg::TwistStampedPubSubType())

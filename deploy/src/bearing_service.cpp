@@ -10,6 +10,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/security.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -33,7 +34,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   for (const auto& r : config.robots) header += "," + r + "_x," + r + "_y";
   csv.line(header);  // a plain CSV (pandas.read_csv): what would be a banner goes to the events log
 
-  auto participant = std::make_unique<Participant>("rendezvous_bearing_service", config.transport, options.domain_id());
+  auto participant = std::make_unique<Participant>(participant_names::kBearingService, config.transport, options.domain_id());
   auto pose_type = new CountingType<geometry_msgs::msg::PoseStampedPubSubType>();
   auto pose_rejected = pose_type->rejected_;
   dds::TypeSupport pose_ts(pose_type);

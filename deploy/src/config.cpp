@@ -137,7 +137,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
   if (!root || !root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   p.check_keys(root, "", {"name", "robots", "graph", "topics", "sensing", "agent", "simulator",
-                          "transport", "impairment", "realtime", "log_dir", "events"});
+                          "transport", "impairment", "realtime", "log_dir", "events", "security"});
   FleetConfig c;
   c.source = source;
   c.name = p.text(root["name"], "name", c.name);
@@ -315,6 +315,12 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
 
   c.log_dir = p.text(root["log_dir"], "log_dir", c.log_dir);
+
+  if (const auto sec = root["security"]) {
+    p.check_keys(sec, "security", {"keystore"});
+    c.transport.keystore = p.text(sec["keystore"], "security.keystore", "");
+    if (c.transport.keystore.empty()) p.fail("security.keystore", "expected the keystore directory (rendezvous-fleet keystore create DIR)");
+  }
 
   if (const auto ev = root["events"]) {
     if (!ev.IsSequence()) p.fail("events", "expected a list");

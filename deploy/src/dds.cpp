@@ -1,15 +1,19 @@
 #include "rendezvous_deploy/dds.hpp"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+
+#include "rendezvous_deploy/security.hpp"
 
 namespace rendezvous::deploy {
 
@@ -69,6 +73,11 @@ int peer_range(const TransportConfig& transport, int domain_id) {
 
 Participant::Participant(const std::string& name, const TransportConfig& transport, int domain_id)
     : domain_id_(domain_id) {
+  // Fast DDS logs errors only; RENDEZVOUS_DDS_LOG=warning shows its warnings too
+  // (why a secure participant was refused, docs/deployment.md).
+  if (const char* level = std::getenv("RENDEZVOUS_DDS_LOG"); level != nullptr && std::string(level) == "warning") {
+    dds::Log::SetVerbosity(dds::Log::Kind::Warning);
+  }
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
   pqos.name(name);
   pqos.transport().use_builtin_transports = false;
@@ -106,8 +115,12 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
   // unreachable on the others. Room for 32, here and in the remote proxies.
   pqos.allocation().locators.max_unicast_locators = 32;
   pqos.allocation().locators.max_multicast_locators = 4;
+  if (!transport.keystore.empty()) enable_security(pqos, transport.keystore, enclave_of(name));
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain_id, pqos);
-  require(participant_ != nullptr, "Participant: cannot create a DDS participant on domain ", domain_id);
+  require(participant_ != nullptr, "Participant: cannot create a DDS participant on domain ", domain_id,
+          transport.keystore.empty() ? std::string()
+                                     : " with DDS Security as enclave " + enclave_of(name) + " of keystore " +
+                                           transport.keystore + " (Fast DDS logs why above)");
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   require(publisher_ != nullptr && subscriber_ != nullptr, "Participant: cannot create publisher/subscriber");
@@ -158,7 +171,8 @@ dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSuppo
   // link (docs/deployment.md). Heartbeat timing is not part of QoS matching.
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   auto* w = publisher_->create_datawriter(t, wq);
-  require(w != nullptr, "Participant: cannot create a writer on ", ros_name);
+  require(w != nullptr, "Participant: cannot create a writer on ", ros_name,
+          participant_->get_qos().properties().properties().empty() ? "" : " (not granted by the enclave's permissions?)");
   return w;
 }
 
@@ -168,7 +182,8 @@ dds::DataReader* Participant::reader(const std::string& ros_name, dds::TypeSuppo
   dds::DataReaderQos rq = dds::DATAREADER_QOS_DEFAULT;
   apply(rq, qos);
   auto* r = subscriber_->create_datareader(t, rq, listener, dds::StatusMask::data_available());
-  require(r != nullptr, "Participant: cannot create a reader on ", ros_name);
+  require(r != nullptr, "Participant: cannot create a reader on ", ros_name,
+          participant_->get_qos().properties().properties().empty() ? "" : " (not granted by the enclave's permissions?)");
   return r;
 }
 

@@ -16,6 +16,7 @@
 #include "rendezvous_deploy/fleet_run.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/security.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -123,7 +124,7 @@ std::vector<std::string> common_args(const std::string& config_path, const Proce
 int send_relocate(const FleetConfig& config, const std::string& robot, const Eigen::Vector3d& pose,
                   const ProcessOptions& options, double wait) {
   if (config.index_of(robot) < 0) throw ConfigError(config.source + ": unknown robot '" + robot + "'");
-  Participant participant("rendezvous_relocate", config.transport, options.domain_id());
+  Participant participant(participant_names::kRelocate, config.transport, options.domain_id());
   dds::TypeSupport ts(new rendezvous_msgs::msg::RelocateRobotPubSubType());
   auto* w = participant.writer(config.topics.relocate, ts, QosProfile::kDefault);
   // Wait for the simulator's reader to match, then send reliably.
@@ -236,7 +237,7 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   Progress progress(options.quiet, t0_wall);
   CallbackListener<rendezvous_msgs::msg::RendezvousStatus> status_listener(
       [&](const rendezvous_msgs::msg::RendezvousStatus& m) { progress.on_status(m); });
-  Participant participant("rendezvous_fleet_up", config.transport, options.domain_id());  // destroyed first
+  Participant participant(participant_names::kFleetUp, config.transport, options.domain_id());  // destroyed first
   dds::TypeSupport status_ts(new rendezvous_msgs::msg::RendezvousStatusPubSubType());
   participant.reader(config.topics.rendezvous_status, status_ts, QosProfile::kDefault, &status_listener);
 
@@ -305,7 +306,7 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
   for (const auto& r : config.robots) {
     spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out");
   }
-  Participant participant("rendezvous_bench", config.transport, options.domain_id());
+  Participant participant(participant_names::kBench, config.transport, options.domain_id());
   dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
   dds::TypeSupport cmd_ts(new geometry_msgs::msg::TwistStampedPubSubType());
   std::vector<dds::DataWriter*> writers;

@@ -19,6 +19,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/ros2_schemas.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/security.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -166,7 +167,7 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
               << sink.live_port() << std::endl;
   }
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
-  auto participant = std::make_unique<Participant>("rendezvous_recorder", config.transport, options.domain_id());
+  auto participant = std::make_unique<Participant>(participant_names::kRecorder, config.transport, options.domain_id());
   for (auto& make : readers) make(sink, *participant, listeners);
   const double t0 = steady_seconds();
   while (!stop_requested() && (options.duration <= 0.0 || steady_seconds() - t0 < options.duration)) {

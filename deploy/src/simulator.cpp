@@ -8,6 +8,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/security.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -36,7 +37,7 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   }
   csv.line(header);
 
-  auto participant = std::make_unique<Participant>("rendezvous_fleet_sim", config.transport, options.domain_id());
+  auto participant = std::make_unique<Participant>(participant_names::kSimulator, config.transport, options.domain_id());
   const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
   dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
   dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());

@@ -6,7 +6,7 @@ include(GoogleTest)
 set(RENDEZVOUS_FLEET_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python interpreter with numpy and pandas for the fleet tests")
 
-foreach(name cdr_encoding config cores dds_faults ros2_schemas)
+foreach(name cdr_encoding config cores dds_faults ros2_schemas security)
   add_executable(deploy_${name}_test ${name}_test.cpp)
   target_link_libraries(deploy_${name}_test PRIVATE rendezvous::deploy GTest::gtest_main)
   target_compile_definitions(deploy_${name}_test PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -65,4 +65,15 @@ foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_ud
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
   set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)
+endforeach()
+
+# The secure fleet (DDS Security through an SROS2-style keystore): secure_fleet_test.py.
+foreach(case rendezvous outsiders permissions capture)
+  math(EXPR domain "${domain} + 1")
+  add_test(NAME deploy.secure.${case}
+           COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/secure_fleet_test.py ${case}
+                   --exe $<TARGET_FILE:rendezvous_fleet> --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer>
+                   --source ${PROJECT_SOURCE_DIR}
+                   --workdir ${CMAKE_CURRENT_BINARY_DIR}/secure_${case} --domain ${domain})
+  set_tests_properties(deploy.secure.${case} PROPERTIES LABELS deploy TIMEOUT 180 SKIP_RETURN_CODE 77)
 endforeach()

@@ -52,6 +52,11 @@ struct TransportConfig {
   /// (its maxInitialPeersRange). 0 = the default: for kUdpLoopback every ID Fast DDS
   /// can assign on one host (peer_range_for); for kUdp, robots + 4 per peer address.
   int participants_per_host = 0;
+  /// DDS Security (docs/deployment.md, "A secure fleet"): an SROS2-style keystore
+  /// (`rendezvous-fleet keystore create`) from the top-level `security: {keystore: DIR}`
+  /// block; every process then authenticates as its enclave, is allowed only its own
+  /// topics, and encrypts what it sends. Empty: security off.
+  std::string keystore;
 };
 
 /// Topic name templates; "{robot}" is replaced by the robot name. ROS names
