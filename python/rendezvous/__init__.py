@@ -3,7 +3,7 @@
 The simulator of the C++ library (docs/python.md)::
 
     import rendezvous
-    sc = rendezvous.Scenario.from_yaml("scenarios/experiment1.yaml")
+    sc = rendezvous.Scenario.from_yaml("scenarios/experiment1_ideal.yaml")
     r = rendezvous.run(sc)                  # Result: numpy arrays, r.summary (dict)
     r.q.shape                               # (samples, robots, d)
     batch = rendezvous.run_batch([sc.with_seed(s) for s in range(100)])

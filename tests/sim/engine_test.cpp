@@ -149,11 +149,11 @@ class ShippedScenario : public ::testing::TestWithParam<std::string> {};
 TEST_P(ShippedScenario, AutoAgreesWithReference) {
   // The scenarios that fall back run the same code twice: a shorter run is enough.
   const std::string path = RENDEZVOUS_SOURCE_DIR "/scenarios/" + GetParam() + ".yaml";
-  // Experiment 2 keeps its length (the relocation is at 28 s); the others stop once
-  // the team has met and settled (or, for the fallbacks, after 3 s).
+  // Scenarios with events keep their length (Experiment 2's relocation is at 28 s); the
+  // others stop once the team has met and settled (or, for the fallbacks, after 3 s).
   Scenario sc = load_scenario(path);
   const bool optimised = optimised_refusal(sc.setup).empty();
-  if (!optimised) sc = load_scenario(path, {"simulation.duration=3"});
+  if (!optimised && sc.setup.events.empty()) sc = load_scenario(path, {"simulation.duration=3"});
   else if (sc.setup.events.empty()) sc = load_scenario(path, {"simulation.duration=10"});
   const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
   const RunResult aut = run_simulation(sc.setup, {EngineKind::kAuto, 1});
