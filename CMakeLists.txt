@@ -25,6 +25,7 @@ file(GLOB RENDEZVOUS_CORE_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/sensing/*.cpp
      ${PROJECT_SOURCE_DIR}/src/control/*.cpp
      ${PROJECT_SOURCE_DIR}/src/vehicle/*.cpp
+     ${PROJECT_SOURCE_DIR}/src/safety/*.cpp
      ${PROJECT_SOURCE_DIR}/src/sim/*.cpp
      ${PROJECT_SOURCE_DIR}/src/fast/*.cpp)
 add_library(rendezvous ${RENDEZVOUS_CORE_SOURCES})

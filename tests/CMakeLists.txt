@@ -8,6 +8,7 @@ file(GLOB RENDEZVOUS_TEST_SOURCES CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/sensing/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/control/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/vehicle/*_test.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/safety/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/io/*_test.cpp
      ${CMAKE_CURRENT_SOURCE_DIR}/sweep/*_test.cpp
