@@ -96,7 +96,10 @@ int main(int argc, char** argv) {
       std::cout << config_path << ": ok: fleet '" << config.name << "', " << config.num_robots() << " robots, "
                 << config.edges.size() << " edges, a_ij " << config.weight << ", delta " << config.sensing.delta
                 << ", cmd_vel " << (config.topics.cmd_vel_type == rd::CmdVelType::kTwist ? "Twist" : "TwistStamped")
-                << ", simulator " << (config.simulator.enabled ? "on" : "off") << "\n";
+                << ", simulator " << (config.simulator.enabled ? "on" : "off") << ", safety filter ";
+      if (config.safety.filter == rd::SafetyFilterKind::kCbf) std::cout << "cbf (margin " << config.safety.margin << " m)";
+      else std::cout << "none";
+      std::cout << "\n";
       return 0;
     }
     (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists

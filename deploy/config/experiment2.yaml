@@ -45,6 +45,7 @@ simulator:
   command_timeout: 0.5
   head_offset: 0.1
   limits: {max_linear: 0.22, max_angular: 2.84}
+  footprint_radius: 0.11   # the Burgers' discs, seen by the simulated LDS-01 on /{robot}/scan
   initial:
     tb3_0: [-1.2, -1.0, 0.5]
     tb3_1: [1.3, -1.1, 2.0]
@@ -52,6 +53,8 @@ simulator:
     tb3_3: [0.2, 1.4, 1.0]
     tb3_4: [-1.4, 1.2, -1.0]
     tb3_5: [-0.3, -1.5, 3.0]
+# The agents' safety filter on their scans (docs/safety.md): `filter: cbf` turns it on.
+safety: {filter: none, margin: 0.05}
 transport: {kind: shm}
 log_dir: fleet_runs/experiment2
 events:

@@ -37,5 +37,8 @@ agent:
   state_dir: fleet_runs/real/state
 simulator: {enabled: false}
 # Agents may run on the robots or on the host; UDP on the lab network.
+# `filter: cbf` filters cmd_vel with each robot's own /{robot}/scan and /{robot}/odom;
+# a Burger's LDS-01 sits 32 mm behind the axle.
+safety: {filter: none, margin: 0.05, body_radius: 0.11, sensor_offset: [-0.032, 0.0]}
 transport: {kind: udp}
 log_dir: fleet_runs/real

@@ -1,11 +1,15 @@
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 
 #include "rendezvous_deploy/agent_core.hpp"
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/laser_scan_msg.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
@@ -83,6 +87,18 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   bool odom_seen = false;
   double odom_time = -1e300;
   Eigen::Vector2d odom_heading_rate = Eigen::Vector2d::Zero();
+  Pose2d odom_pose;  // own pose in the odometry frame (the safety filter's odometry)
+
+  // The safety filter (docs/safety.md) and the state it needs: the newest scan and
+  // the odometry pose it arrived at. Reported in the log and in AgentStatus.
+  std::optional<SafetyFilter> safety;
+  if (config.safety.filter == SafetyFilterKind::kCbf) safety.emplace(safety_filter_parameters(config));
+  std::optional<LaserScan> held_scan;
+  double scan_time = -1e300;
+  Pose2d scan_pose;
+  std::uint64_t safety_interventions = 0, safety_infeasible = 0, safety_no_scan = 0, bad_scans = 0;
+  double safety_min_barrier = std::numeric_limits<double>::infinity();
+  double safety_max_correction = 0.0;
   AgentMode mode = kWaiting;
   std::uint64_t rejected = 0;
   std::uint64_t accepted = 0;
@@ -104,6 +120,37 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
       twist.angular(ang);
       cmd_writer->write(&twist);
     }
+  };
+
+  // The law's command through the safety filter (when on), under `mutex`. Without a
+  // scan newer than safety.scan_timeout the robot cannot see: zero command.
+  auto safe_command = [&](const Eigen::Vector2d& command, double now) -> Eigen::Vector2d {
+    if (!safety) return command;
+    if (!held_scan || now - scan_time > config.safety.scan_timeout) {
+      ++safety_no_scan;
+      if (safety_no_scan <= 20 || safety_no_scan % 100 == 0) {
+        event("safety_no_scan age=" + log_number(std::min(now - scan_time, 1e9)) + " count=" +
+              std::to_string(safety_no_scan) + " -> zero velocity");
+      }
+      safety_min_barrier = std::numeric_limits<double>::infinity();
+      return Eigen::Vector2d::Zero();
+    }
+    const auto result = safety->filter(*held_scan, scan_pose, odom_pose, command);
+    const auto& r = result.report;
+    safety_min_barrier = r.min_barrier;
+    if (r.intervened) {
+      ++safety_interventions;
+      safety_infeasible += r.infeasible;
+      safety_max_correction = std::max(safety_max_correction, r.correction);
+      if (safety_interventions <= 20 || safety_interventions % 100 == 0 || r.infeasible) {
+        event("safety_intervened count=" + std::to_string(safety_interventions) + " correction=" +
+              log_number(r.correction) + " active=" + std::to_string(r.num_active) + " min_barrier=" +
+              log_number(r.min_barrier) + " infeasible=" + (r.infeasible ? "1" : "0") + " cmd=" +
+              log_number(command[0]) + "," + log_number(command[1]) + " -> " + log_number(result.command[0]) + "," +
+              log_number(result.command[1]));
+      }
+    }
+    return result.command;
   };
 
   auto on_bearings = [&](const ReceivedMeasurements& in, builtin_interfaces::msg::Time stamp) {
@@ -136,7 +183,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
       event(std::string(mode == kWaiting ? "inputs_ok" : "fault_cleared") + " running");
       mode = kRunning;
     }
-    publish(step.command, stamp);
+    publish(safe_command(step.command, now), stamp);
   };
 
   ImpairedLink link(config.impairment, std::hash<std::string>{}(robot) ^ 0x5eedULL);
@@ -149,16 +196,41 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   participant->reader(FleetConfig::topic_for(config.topics.bearings, robot), bearing_ts,
                       QosProfile::kSensorData, &bearing_listener);
   std::unique_ptr<CallbackListener<nav_msgs::msg::Odometry>> odom_listener;
-  if (ac.heading_source == HeadingSource::kOdometry) {
+  if (ac.heading_source == HeadingSource::kOdometry || safety) {
     dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
     odom_listener = std::make_unique<CallbackListener<nav_msgs::msg::Odometry>>([&](const nav_msgs::msg::Odometry& o) {
       std::lock_guard lock(mutex);
+      const auto& position = o.pose().pose().position();
+      const double yaw = yaw_of(o.pose().pose().orientation());
+      if (!std::isfinite(position.x()) || !std::isfinite(position.y()) || !std::isfinite(yaw)) return;
       odom_seen = true;
       odom_time = steady_seconds();
-      odom_heading_rate = {yaw_of(o.pose().pose().orientation()), o.twist().twist().angular().z()};
+      odom_heading_rate = {yaw, o.twist().twist().angular().z()};
+      odom_pose = {position.x(), position.y(), yaw};
     });
     participant->reader(FleetConfig::topic_for(config.topics.odom, robot), odom_ts, QosProfile::kDefault,
                         odom_listener.get());
+  }
+  std::unique_ptr<CallbackListener<sensor_msgs::msg::LaserScan>> scan_listener;
+  if (safety) {
+    dds::TypeSupport scan_ts(new sensor_msgs::msg::LaserScanPubSubType());
+    scan_listener =
+        std::make_unique<CallbackListener<sensor_msgs::msg::LaserScan>>([&](const sensor_msgs::msg::LaserScan& m) {
+          std::lock_guard lock(mutex);
+          if (!usable(m)) {
+            if (++bad_scans <= 20 || bad_scans % 100 == 0)
+              event("rejected_scan reason=bad_geometry count=" + std::to_string(bad_scans));
+            return;
+          }
+          held_scan = from_message(m);
+          scan_time = steady_seconds();
+          scan_pose = odom_pose;  // where the robot was when it saw this
+        });
+    participant->reader(FleetConfig::topic_for(config.topics.scan, robot), scan_ts, QosProfile::kSensorData,
+                        scan_listener.get());
+    event("safety filter=cbf margin=" + log_number(config.safety.margin) + " alpha=" +
+          log_number(config.safety.alpha) + " body_radius=" + log_number(config.safety.body_radius) +
+          " scan=" + FleetConfig::topic_for(config.topics.scan, robot));
   }
   event("start domain=" + std::to_string(participant->domain_id()) + " neighbours=" +
         std::to_string(core.neighbour_names().size()) + " a_ij=" + log_number(config.weight) + " k_c=" +
@@ -176,6 +248,10 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     status.theta_hat({state.theta_hat[0], state.theta_hat[1]});
     status.rejected_messages(rejected + undecodable->load());
     status.input_age(age);
+    status.safety_filter(safety.has_value());
+    status.safety_interventions(safety_interventions);
+    status.safety_infeasible(safety_infeasible);
+    status.safety_min_barrier(safety_min_barrier);
   };
   auto publish_status = [&](const std::string& detail, double age) {
     fill_status(detail, age);
@@ -235,7 +311,11 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   cmd_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
   event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
         " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected + undecodable->load()) +
-        " theta_hat=" + log_number(state.theta_hat[0]) + "," + log_number(state.theta_hat[1]));
+        " theta_hat=" + log_number(state.theta_hat[0]) + "," + log_number(state.theta_hat[1]) +
+        (safety ? " safety_interventions=" + std::to_string(safety_interventions) + " safety_infeasible=" +
+                      std::to_string(safety_infeasible) + " safety_no_scan=" + std::to_string(safety_no_scan) +
+                      " safety_max_correction=" + log_number(safety_max_correction)
+                : std::string()));
   participant.reset();
   log.close();
   return 0;

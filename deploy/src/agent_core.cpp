@@ -30,6 +30,18 @@ std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& a) {
   return std::make_shared<const UnicycleModel>(p);
 }
 
+SafetyFilter::Parameters safety_filter_parameters(const FleetConfig& config) {
+  SafetyFilter::Parameters p;
+  p.body_radius = config.safety.body_radius;
+  p.head_offset = config.agent.head_offset;
+  p.margin = config.safety.margin;
+  p.alpha = config.safety.alpha;
+  p.limits = config.agent.limits;
+  p.num_sectors = config.safety.num_sectors;
+  p.sensor_offset = config.safety.sensor_offset;
+  return p;
+}
+
 namespace {
 int robot_index(const FleetConfig& c, const std::string& robot) {
   const int i = c.index_of(robot);

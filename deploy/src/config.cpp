@@ -137,7 +137,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
   if (!root || !root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   p.check_keys(root, "", {"name", "robots", "graph", "topics", "sensing", "agent", "simulator",
-                          "transport", "impairment", "realtime", "log_dir", "events"});
+                          "transport", "impairment", "realtime", "safety", "log_dir", "events"});
   FleetConfig c;
   c.source = source;
   c.name = p.text(root["name"], "name", c.name);
@@ -184,7 +184,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
 
   if (const auto t = root["topics"]) {
     p.check_keys(t, "topics", {"cmd_vel", "cmd_vel_type", "mocap_pose", "odom", "bearings",
-                               "agent_status", "rendezvous_status", "relocate"});
+                               "agent_status", "rendezvous_status", "relocate", "scan"});
     auto& o = c.topics;
     o.cmd_vel = topic_pattern(p, t["cmd_vel"], "topics.cmd_vel", o.cmd_vel, true);
     o.mocap_pose = topic_pattern(p, t["mocap_pose"], "topics.mocap_pose", o.mocap_pose, true);
@@ -194,6 +194,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     o.rendezvous_status =
         topic_pattern(p, t["rendezvous_status"], "topics.rendezvous_status", o.rendezvous_status, false);
     o.relocate = topic_pattern(p, t["relocate"], "topics.relocate", o.relocate, false);
+    o.scan = topic_pattern(p, t["scan"], "topics.scan", o.scan, true);
     const auto type = p.text(t["cmd_vel_type"], "topics.cmd_vel_type", "twist");
     if (type == "twist") o.cmd_vel_type = CmdVelType::kTwist;
     else if (type == "twist_stamped") o.cmd_vel_type = CmdVelType::kTwistStamped;
@@ -247,7 +248,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   if (const auto s = root["simulator"]) {
     p.check_keys(s, "simulator", {"enabled", "rate_hz", "mocap_rate_hz", "odom_rate_hz",
                                   "time_constant", "command_timeout", "head_offset", "limits",
-                                  "initial"});
+                                  "initial", "footprint_radius", "lidar"});
     auto& o = c.simulator;
     o.enabled = p.boolean(s["enabled"], "simulator.enabled", o.enabled);
     o.rate_hz = p.number(s["rate_hz"], "simulator.rate_hz", o.rate_hz, 0, 10000, true);
@@ -257,6 +258,24 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     o.command_timeout = p.number(s["command_timeout"], "simulator.command_timeout", o.command_timeout, 0, 60, true);
     o.head_offset = p.number(s["head_offset"], "simulator.head_offset", o.head_offset, 0, 10, true);
     o.limits = parse_limits(p, s["limits"], "simulator.limits", o.limits);
+    o.footprint_radius =
+        p.number(s["footprint_radius"], "simulator.footprint_radius", o.footprint_radius, 0, 10, true);
+    if (const auto l = s["lidar"]) {
+      p.check_keys(l, "simulator.lidar", {"enabled", "rate_hz", "num_beams", "range_min", "range_max"});
+      auto& lo = o.lidar;
+      lo.enabled = p.boolean(l["enabled"], "simulator.lidar.enabled", lo.enabled);
+      lo.rate_hz = p.number(l["rate_hz"], "simulator.lidar.rate_hz", lo.rate_hz, 0, 1000, true);
+      const double beams = p.number(l["num_beams"], "simulator.lidar.num_beams", lo.num_beams, 1, 100000);
+      if (beams != std::floor(beams)) p.fail("simulator.lidar.num_beams", "expected an integer in [1, 100000]");
+      lo.num_beams = static_cast<int>(beams);
+      lo.range_min = p.number(l["range_min"], "simulator.lidar.range_min", lo.range_min, 0, 1000);
+      lo.range_max = p.number(l["range_max"], "simulator.lidar.range_max", lo.range_max, lo.range_min, 1000, true);
+      if (lo.range_max <= lo.range_min) {
+        std::ostringstream os;
+        os << "expected a value above range_min (" << lo.range_min << "), got " << lo.range_max;
+        p.fail("simulator.lidar.range_max", os.str());
+      }
+    }
     if (const auto init = s["initial"]) {
       if (!init.IsMap()) p.fail("simulator.initial", "expected a mapping robot: [x, y, yaw]");
       for (const auto& kv : init) {
@@ -312,6 +331,28 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     if (prio != std::floor(prio)) p.fail("realtime.priority", "expected an integer in [0, 99]");
     c.realtime.priority = static_cast<int>(prio);
     c.realtime.lock_memory = p.boolean(rt["lock_memory"], "realtime.lock_memory", false);
+  }
+
+  c.safety.body_radius = c.simulator.footprint_radius;
+  if (const auto sf = root["safety"]) {
+    p.check_keys(sf, "safety", {"filter", "margin", "alpha", "body_radius", "num_sectors", "scan_timeout",
+                                "sensor_offset"});
+    auto& o = c.safety;
+    const auto kind = p.text(sf["filter"], "safety.filter", "none");
+    if (kind == "none") o.filter = SafetyFilterKind::kNone;
+    else if (kind == "cbf") o.filter = SafetyFilterKind::kCbf;
+    else p.fail("safety.filter", "expected 'none' or 'cbf', got '" + kind + "'");
+    o.margin = p.number(sf["margin"], "safety.margin", o.margin, 0, 10);
+    o.alpha = p.number(sf["alpha"], "safety.alpha", o.alpha, 0, 1000, true);
+    o.body_radius = p.number(sf["body_radius"], "safety.body_radius", o.body_radius, 0, 10, true);
+    const double sectors = p.number(sf["num_sectors"], "safety.num_sectors", o.num_sectors, 1, 3600);
+    if (sectors != std::floor(sectors)) p.fail("safety.num_sectors", "expected an integer in [1, 3600]");
+    o.num_sectors = static_cast<int>(sectors);
+    o.scan_timeout = p.number(sf["scan_timeout"], "safety.scan_timeout", o.scan_timeout, 0, 60, true);
+    if (sf["sensor_offset"]) {
+      const auto v = p.numbers(sf["sensor_offset"], "safety.sensor_offset", 2);
+      o.sensor_offset = {v[0], v[1]};
+    }
   }
 
   c.log_dir = p.text(root["log_dir"], "log_dir", c.log_dir);

@@ -154,6 +154,8 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
         FleetConfig::topic_for(t.odom, r), "nav_msgs/msg/Odometry", QosProfile::kDefault);
     add.template operator()<AgentStatus, AgentStatusPubSubType>(FleetConfig::topic_for(t.agent_status, r),
                                                                 "rendezvous_msgs/msg/AgentStatus", QosProfile::kDefault);
+    add.template operator()<sensor_msgs::msg::LaserScan, sensor_msgs::msg::LaserScanPubSubType>(
+        FleetConfig::topic_for(t.scan, r), "sensor_msgs/msg/LaserScan", QosProfile::kSensorData);
   }
   add.template operator()<RendezvousStatus, RendezvousStatusPubSubType>(t.rendezvous_status,
                                                                         "rendezvous_msgs/msg/RendezvousStatus",

@@ -1,10 +1,14 @@
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <memory>
 #include <mutex>
+#include <string>
 
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous/safety/lidar.hpp"
 #include "rendezvous_deploy/fleet_plant.hpp"
+#include "rendezvous_deploy/laser_scan_msg.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
@@ -47,8 +51,14 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   dds::TypeSupport twist_ts(twist_type), twist_stamped_ts(twist_stamped_type);
   dds::TypeSupport relocate_ts(new rendezvous_msgs::msg::RelocateRobotPubSubType());
 
-  std::vector<dds::DataWriter*> pose_writers, odom_writers;
+  dds::TypeSupport scan_ts(new sensor_msgs::msg::LaserScanPubSubType());
+  std::vector<dds::DataWriter*> pose_writers, odom_writers, scan_writers;
   for (const auto& r : config.robots) {
+    if (sc.lidar.enabled) {
+      // As a Burger's LDS-01 driver: /<robot>/scan, sensor-data QoS.
+      scan_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.scan, r), scan_ts,
+                                                 QosProfile::kSensorData));
+    }
     pose_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.mocap_pose, r), pose_ts,
                                                QosProfile::kSensorData));
     odom_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.odom, r), odom_ts,
@@ -110,12 +120,25 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       });
   participant->reader(config.topics.relocate, relocate_ts, QosProfile::kDefault, &relocate_listener);
   event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()) +
-        " rate_hz=" + log_number(sc.rate_hz) + " lag=" + log_number(sc.time_constant) + " command_timeout=" + log_number(sc.command_timeout));
+        " rate_hz=" + log_number(sc.rate_hz) + " lag=" + log_number(sc.time_constant) + " command_timeout=" + log_number(sc.command_timeout) +
+        " footprint_radius=" + log_number(sc.footprint_radius) + " scan_hz=" +
+        log_number(sc.lidar.enabled ? sc.lidar.rate_hz : 0.0));
 
   const double dt = 1.0 / sc.rate_hz;
   const int mocap_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.mocap_rate_hz)));
   const int odom_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.odom_rate_hz)));
   const int log_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / 20.0)));
+  const int scan_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.lidar.rate_hz)));
+  LidarModel::Parameters lidar_parameters;
+  lidar_parameters.num_beams = sc.lidar.num_beams;
+  lidar_parameters.range_min = sc.lidar.range_min;
+  lidar_parameters.range_max = sc.lidar.range_max;
+  lidar_parameters.scan_time = scan_every / sc.rate_hz;
+  const LidarModel lidar(lidar_parameters);
+  std::vector<Disc> others;
+  // The smallest clearance between two footprints over the run, checked every step.
+  double min_clearance = std::numeric_limits<double>::infinity(), min_clearance_t = 0.0;
+  std::string min_clearance_pair = "none";
   geometry_msgs::msg::PoseStamped pose_msg;
   nav_msgs::msg::Odometry odom_msg;
   double next = steady_seconds();
@@ -128,6 +151,16 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
     std::lock_guard lock(mutex);
     const double now = steady_seconds();
     plant.step(dt, now);
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        const double c = (plant.state(i).head<2>() - plant.state(j).head<2>()).norm() - 2.0 * sc.footprint_radius;
+        if (c < min_clearance) {
+          min_clearance = c;
+          min_clearance_t = now - t0;
+          min_clearance_pair = config.robots[i] + "," + config.robots[j];
+        }
+      }
+    }
     const auto stamp = now_stamp();
     for (int i = 0; i < n; ++i) {
       const bool s = plant.stopped(i, now);
@@ -158,6 +191,20 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
         odom_writers[i]->write(&odom_msg);
       }
     }
+    if (sc.lidar.enabled && k % scan_every == 0) {
+      // Each robot's LiDAR, at its centroid, sees the other robots' footprints (the
+      // fleet is small: every other robot is a candidate; LidarModel culls by range).
+      for (int i = 0; i < n; ++i) {
+        others.clear();
+        for (int j = 0; j < n; ++j) {
+          if (j != i) others.push_back({plant.state(j).head<2>(), sc.footprint_radius});
+        }
+        const auto& x = plant.state(i);
+        const LaserScan scan = lidar.scan({x[0], x[1], x[2]}, others);
+        auto message = to_message(scan, stamp, config.robots[i] + "/base_scan");
+        scan_writers[i]->write(&message);
+      }
+    }
     if (k % log_every == 0) {
       std::string row = log_wall_time(wall_seconds()) + "," + log_number(now - t0);
       for (int i = 0; i < n; ++i) {
@@ -177,7 +224,8 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   std::uint64_t rej = undecodable_a->load() + undecodable_b->load();
   for (auto r : rejected_cmds) rej += r;
   event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
-        " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej));
+        " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej) +
+        " min_clearance=" + log_number(min_clearance) + " pair=" + min_clearance_pair + " at_t=" + log_number(min_clearance_t));
   csv.close();
   events.close();
   return 0;

@@ -31,9 +31,12 @@ target_link_libraries(deploy_cyclone_peer PRIVATE deploy_ros2_wire_cyclone Cyclo
 # as scripts/setup.sh does) under node.
 find_program(RENDEZVOUS_NODE node)
 set(_mcap_cases mcap_record live_view)
+# The LiDAR and safety-filter cases read their scans and statuses from a recording.
+set(_scan_cases lidar_scan safety_filter)
 if(NOT RENDEZVOUS_NODE)
   message(WARNING "node not found: the MCAP recording tests are not registered (Debian: nodejs)")
   set(_mcap_cases)
+  set(_scan_cases)
 endif()
 
 if(RENDEZVOUS_NODE)
@@ -55,7 +58,7 @@ endif()
 set(domain 120)
 foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_udp_loopback discovery_udp
         launcher_sigkill interop_cyclone interop_cyclone_stamped interop_cyclone_plays_robots
-        interop_cyclone_netns ${_mcap_cases})
+        interop_cyclone_netns ${_mcap_cases} ${_scan_cases})
   math(EXPR domain "${domain} + 1")
   add_test(NAME deploy.fleet.${case}
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fleet_test.py ${case}

@@ -7,9 +7,11 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/laser_scan_msg.hpp"
 #include "ros2_stdPubSubTypes.h"
 
 namespace rd = rendezvous::deploy;
@@ -68,6 +70,46 @@ TEST(CdrEncoding, PoseStampedMatchesHandWrittenBytesWithAlignmentFromAfterHeader
   f64(expected, 0x3FF0000000000000ULL);  // orientation.w
   EXPECT_EQ(encode<geometry_msgs::msg::PoseStampedPubSubType>(p), expected);
   EXPECT_EQ(expected.size(), 4u + 24u + 56u);
+}
+
+TEST(CdrEncoding, LaserScanMatchesHandWrittenBytes) {
+  // sensor_msgs/LaserScan from rendezvous::LaserScan (deploy/src/laser_scan_msg.cpp):
+  // float32 fields, then the ranges and the (empty) intensities as sequences.
+  rendezvous::LaserScan scan;
+  scan.angle_min = 0.0f;
+  scan.angle_max = 1.5f;        // 0x3FC00000
+  scan.angle_increment = 0.5f;  // 0x3F000000
+  scan.time_increment = 0.0f;
+  scan.scan_time = 0.25f;  // 0x3E800000
+  scan.range_min = 0.125f;  // 0x3E000000
+  scan.range_max = 4.0f;    // 0x40800000
+  scan.ranges = {2.0f, std::numeric_limits<float>::infinity()};  // 0x40000000, 0x7F800000
+  builtin_interfaces::msg::Time stamp;
+  stamp.sec(1);
+  stamp.nanosec(2);
+  sensor_msgs::msg::LaserScan m = rd::to_message(scan, stamp, "a/base_scan");
+  Bytes expected{0x00, 0x01, 0x00, 0x00};
+  expected.insert(expected.end(), {0x01, 0x00, 0x00, 0x00});  // stamp.sec @0
+  expected.insert(expected.end(), {0x02, 0x00, 0x00, 0x00});  // stamp.nanosec @4
+  expected.insert(expected.end(), {0x0C, 0x00, 0x00, 0x00});  // frame_id length incl. NUL @8
+  expected.insert(expected.end(), {'a', '/', 'b', 'a', 's', 'e', '_', 's', 'c', 'a', 'n', 0x00});  // @12..23
+  for (std::uint32_t bits : {0x00000000u, 0x3FC00000u, 0x3F000000u, 0x00000000u, 0x3E800000u, 0x3E000000u,
+                             0x40800000u, 2u, 0x40000000u, 0x7F800000u, 0u}) {
+    for (int k = 0; k < 4; ++k) expected.push_back(static_cast<std::uint8_t>(bits >> (8 * k)));
+  }  // angle_min @24 .. range_max @48, ranges length @52 and its two floats, intensities length @64
+  sensor_msgs::msg::LaserScanPubSubType type;
+  eprosima::fastrtps::rtps::SerializedPayload_t payload(type.getSerializedSizeProvider(&m)());
+  ASSERT_TRUE(type.serialize(&m, &payload));
+  EXPECT_EQ(Bytes(payload.data, payload.data + payload.length), expected);
+  EXPECT_STREQ(type.getName(), "sensor_msgs::msg::dds_::LaserScan_");
+  // And back, field for field.
+  const rendezvous::LaserScan back = rd::from_message(m);
+  EXPECT_EQ(back.ranges, scan.ranges);
+  EXPECT_EQ(back.angle_increment, scan.angle_increment);
+  EXPECT_EQ(back.range_max, scan.range_max);
+  EXPECT_TRUE(rd::usable(m));
+  m.angle_increment(0.0f);
+  EXPECT_FALSE(rd::usable(m));
 }
 
 TEST(CdrEncoding, TypeNamesAreRos2Names) {

@@ -109,3 +109,36 @@ TEST(FleetConfig, ParticipantsPerHost) {
                 .find("transport.participants_per_host"),
             std::string::npos);
 }
+
+TEST(FleetConfig, LidarAndSafetyFilterAreParsedWithBurgerDefaults) {
+  const auto d = rd::parse_fleet_config(kBase, "test.yaml");
+  EXPECT_EQ(rd::FleetConfig::topic_for(d.topics.scan, "b"), "/b/scan");
+  EXPECT_TRUE(d.simulator.lidar.enabled);
+  EXPECT_EQ(d.simulator.lidar.num_beams, 360);
+  EXPECT_DOUBLE_EQ(d.simulator.lidar.rate_hz, 5.0);
+  EXPECT_DOUBLE_EQ(d.simulator.footprint_radius, 0.11);
+  EXPECT_EQ(d.safety.filter, rd::SafetyFilterKind::kNone);  // off by default
+  const auto c = rd::parse_fleet_config(
+      std::string(kBase) +
+          "simulator: {footprint_radius: 0.13, lidar: {rate_hz: 10, range_max: 8}, initial: {a: [0, 0, 0], "
+          "b: [1, 0, 0], c: [2, 0, 0]}}\nsafety: {filter: cbf, margin: 0.1, sensor_offset: [-0.032, 0]}\n",
+      "test.yaml");
+  EXPECT_EQ(c.safety.filter, rd::SafetyFilterKind::kCbf);
+  EXPECT_DOUBLE_EQ(c.safety.margin, 0.1);
+  EXPECT_DOUBLE_EQ(c.safety.body_radius, 0.13);  // the simulator's footprint unless given
+  EXPECT_DOUBLE_EQ(c.safety.sensor_offset.x(), -0.032);
+  EXPECT_DOUBLE_EQ(c.simulator.lidar.range_max, 8.0);
+  EXPECT_DOUBLE_EQ(c.simulator.lidar.rate_hz, 10.0);
+  EXPECT_EQ(error_of(std::string(kBase) + "safety: {filter: cbf, margin: -0.01}"),
+            "test.yaml: safety.margin: expected a value in [0, 10], got -0.01");
+  EXPECT_EQ(error_of(std::string(kBase) + "safety: {filter: qp}"),
+            "test.yaml: safety.filter: expected 'none' or 'cbf', got 'qp'");
+  EXPECT_EQ(error_of(std::string(kBase) + "simulator: {footprint_radius: 0, initial: {a: [0, 0, 0], b: [1, 0, 0], "
+                                          "c: [2, 0, 0]}}"),
+            "test.yaml: simulator.footprint_radius: expected a value in (0, 10], got 0");
+  EXPECT_EQ(error_of(std::string(kBase) + "simulator: {lidar: {range_min: 4}, initial: {a: [0, 0, 0], "
+                                          "b: [1, 0, 0], c: [2, 0, 0]}}"),
+            "test.yaml: simulator.lidar.range_max: expected a value above range_min (4), got 3.5");
+  EXPECT_EQ(error_of(std::string(kBase) + "topics: {scan: /scan}"),
+            "test.yaml: topics.scan: expected a template containing {robot}, got '/scan'");
+}

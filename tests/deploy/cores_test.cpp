@@ -122,6 +122,24 @@ TEST(AgentCore, CommandsStayWithinTheBurgerLimits) {
   EXPECT_GT(vmax, 0.1);  // it does drive towards the bearings
 }
 
+TEST(AgentCore, SafetyFilterTakesTheLawsHeadPointAndLimits) {
+  auto c = experiment2();
+  c.agent.head_offset = 0.08;
+  c.agent.limits = {0.2, 2.5};
+  c.safety.margin = 0.07;
+  c.safety.body_radius = 0.12;
+  c.safety.sensor_offset = {-0.032, 0.0};
+  const auto p = rd::safety_filter_parameters(c);
+  EXPECT_EQ(p.sensor_offset, Eigen::Vector2d(-0.032, 0.0));
+  EXPECT_EQ(p.head_offset, 0.08);
+  EXPECT_EQ(p.limits.max_linear, 0.2);
+  EXPECT_EQ(p.limits.max_angular, 2.5);
+  EXPECT_EQ(p.margin, 0.07);
+  EXPECT_EQ(p.body_radius, 0.12);
+  EXPECT_EQ(p.alpha, c.safety.alpha);
+  EXPECT_EQ(p.num_sectors, c.safety.num_sectors);
+}
+
 TEST(AgentCore, ThetaHatStateFileRoundTripAndForeignFile) {
   const auto dir = std::filesystem::temp_directory_path() / "rendezvous_theta_test";
   std::filesystem::create_directories(dir);

@@ -9,7 +9,9 @@ discovery_udp_loopback, discovery_udp, launcher_sigkill, interop_cyclone,
 interop_cyclone_stamped, interop_cyclone_plays_robots (a Cyclone DDS peer on
 udp_loopback), interop_cyclone_netns (the peer in a network namespace, over udp),
 mcap_record (`up --record`, read back with Foxglove's MCAP readers under node),
-live_view (`up --foxglove`, read with Foxglove's ws-protocol client under node).
+live_view (`up --foxglove`, read with Foxglove's ws-protocol client under node),
+lidar_scan (the simulator's /<robot>/scan against the poses, decoded by Foxglove's
+readers), safety_filter (the agents' CBF filter on: interventions, clearance).
 """
 import argparse
 import csv
@@ -801,7 +803,7 @@ def case_live_view(args):
     import json
     d = json.loads(r.stdout)
     check(d["refused_without_subprotocol"] == 400, "a client without foxglove.websocket.v1 is refused (HTTP 400)")
-    check(len(d["channels"]) == 5 * len(cfg["robots"]) + 2, "every topic advertised (%d channels)" % len(d["channels"]))
+    check(len(d["channels"]) == 6 * len(cfg["robots"]) + 2, "every topic advertised (%d channels)" % len(d["channels"]))
     check(any("unknown channel" in m for m in d["error_statuses"]), "a subscription to an unknown channel gets an error status")
     msgs = d["messages"]
     for t, floor in (("/rendezvous/status", 40), ("/tb3_0/bearings", 150), ("/vrpn_mocap/tb3_0/pose", 150)):
@@ -831,14 +833,16 @@ def case_mcap_record(args):
                          "/%s/bearings" % x: "rendezvous_msgs/msg/BearingMeasurements",
                          "/%s/cmd_vel" % x: "geometry_msgs/msg/Twist",
                          "/%s/odom" % x: "nav_msgs/msg/Odometry",
-                         "/%s/agent_status" % x: "rendezvous_msgs/msg/AgentStatus"})
+                         "/%s/agent_status" % x: "rendezvous_msgs/msg/AgentStatus",
+                         "/%s/scan" % x: "sensor_msgs/msg/LaserScan"})
     got = {t: v["schema"] for t, v in d["topics"].items()}
     check(got == expected, "one channel per topic with its ROS 2 type (%d channels)" % len(got))
     check(all(v["schema_encoding"] == "ros2msg" and v["message_encoding"] == "cdr" for v in d["topics"].values()),
           "ros2msg schemas, cdr messages")
     # Rates: mocap 100 Hz, odometry 50 Hz, status 20 Hz; about 7 s recorded.
     for t, floor in (("/vrpn_mocap/tb3_0/pose", 300), ("/tb3_0/bearings", 300), ("/tb3_0/cmd_vel", 150),
-                     ("/tb3_0/odom", 150), ("/tb3_0/agent_status", 5), ("/rendezvous/status", 60)):
+                     ("/tb3_0/odom", 150), ("/tb3_0/agent_status", 5), ("/rendezvous/status", 60),
+                     ("/tb3_0/scan", 25)):
         check(d["topics"][t]["count"] >= floor, "%s: %d messages (>= %d)" % (t, d["topics"][t]["count"], floor))
     check(d["statistics"]["message_count"] == sum(v["count"] for v in d["topics"].values()),
           "the Statistics record counts every message (%d)" % d["statistics"]["message_count"])
@@ -851,6 +855,128 @@ def case_mcap_record(args):
     quat = [p["value"]["pose"]["orientation"] for p in poses]
     check(all(abs(q["x"] ** 2 + q["y"] ** 2 + q["z"] ** 2 + q["w"] ** 2 - 1) < 1e-9 for q in quat)
           and all(a < b for a, b in zip(stamps, stamps[1:])), "recorded poses: unit quaternions, increasing stamps")
+
+
+def ray_disc(origin, angle, centre, radius):
+    """Distance along the ray from `origin` at `angle` to the disc, or inf: the near
+    root of |o + t u - c| = r (written here independently of src/safety/lidar.cpp)."""
+    ux, uy = math.cos(angle), math.sin(angle)
+    dx, dy = centre[0] - origin[0], centre[1] - origin[1]
+    along = dx * ux + dy * uy
+    disc = radius * radius - (dx * dx + dy * dy) + along * along
+    if along <= 0 or disc < 0:
+        return math.inf
+    return along - math.sqrt(disc)
+
+
+def case_lidar_scan(args):
+    """The simulator's scans (sensor_msgs/LaserScan, LDS-01 geometry) recorded and decoded
+    with Foxglove's readers: every beam equals the ray-disc range to the other robots'
+    footprints at the poses the configuration gives (the robots are never commanded, so
+    they stay there), and each robot's nearest return is its nearest neighbour."""
+    config, cfg = write_config(args, "fleet.yaml")
+    rec = os.path.join(args.workdir, "scan.mcap")
+    recorder = start(args, "record", config, ["--output=" + rec, "--duration=5"])
+    sim = start(args, "sim", config, ["--duration=5"])
+    try:
+        check(recorder.wait(30) == 0 and sim.wait(30) == 0, "sim and record exit 0")
+    finally:
+        stop_all([recorder, sim])
+    d = read_mcap(args, rec)
+    radius = cfg.get("simulator", {}).get("footprint_radius", 0.11)
+    poses = {r: cfg["simulator"]["initial"][r] for r in cfg["robots"]}
+    inc = 2 * math.pi / 360
+    # Half a beam off the centre line, a disc at distance D reads D cos(h) - sqrt(r^2 - D^2 sin^2 h)
+    # instead of D - r: the most the nearest return can exceed the true distance.
+    half = inc / 2
+    for r in cfg["robots"]:
+        topic = "/%s/scan" % r
+        check(d["topics"].get(topic, {}).get("schema") == "sensor_msgs/msg/LaserScan", "%s recorded as LaserScan" % topic)
+        msgs = d["messages"][topic]
+        span = (msgs[-1]["log_time"] - msgs[0]["log_time"]) * 1e-9
+        rate = (len(msgs) - 1) / span if span > 0 else 0
+        check(len(msgs) >= 12 and 4.0 <= rate <= 6.0, "%s: %d scans at %.2f Hz (5 Hz)" % (topic, len(msgs), rate))
+        v = msgs[-1]["value"]
+        check(v["header"]["frame_id"] == r + "/base_scan" and len(v["ranges"]) == 360 and v["intensities"] == []
+              and v["angle_min"] == 0 and abs(v["angle_increment"] - inc) < 1e-7
+              and abs(v["angle_max"] - 359 * inc) < 1e-5 and abs(v["range_min"] - 0.12) < 1e-7
+              and abs(v["range_max"] - 3.5) < 1e-7 and abs(v["scan_time"] - 0.2) < 1e-7 and v["time_increment"] == 0,
+              "%s: LDS-01 geometry, frame %s, 360 ranges, no intensities" % (topic, v["header"]["frame_id"]))
+        x, y, phi = poses[r]
+        others = [(poses[o][0], poses[o][1]) for o in cfg["robots"] if o != r]
+        worst, hits = 0.0, 0
+        for k, got in enumerate(v["ranges"]):
+            want = min(ray_disc((x, y), phi + k * inc, c, radius) for c in others)
+            want = want if 0.12 <= want <= 3.5 else math.inf  # JSON carries +-inf as null
+            if got is None:
+                worst = max(worst, 0.0 if math.isinf(want) else math.inf)
+            else:
+                hits += 1
+                worst = max(worst, abs(got - want))
+        check(worst < 2e-6 and hits > 0, "%s: all 360 beams equal the ray-disc ranges (%d returns, worst %.2g m)"
+              % (topic, hits, worst))
+        dist = [math.hypot(cx - x, cy - y) for cx, cy in others]
+        j = min(range(len(others)), key=lambda i: dist[i])
+        near = min(g for g in v["ranges"] if g is not None)
+        beam = min((g, k) for k, g in enumerate(v["ranges"]) if g is not None)[1]
+        bearing = math.degrees(math.atan2(others[j][1] - y, others[j][0] - x) - phi) % 360
+        slack = dist[j] * math.cos(half) - math.sqrt(radius ** 2 - (dist[j] * math.sin(half)) ** 2) - (dist[j] - radius)
+        off = abs((beam - bearing + 180) % 360 - 180)
+        check(-1e-6 <= near - (dist[j] - radius) <= slack + 1e-6 and off <= 0.5 + 1e-9,
+              "%s: nearest return %.4f m at beam %d; the nearest neighbour's surface is %.4f m away at %.2f deg"
+              % (topic, near, beam, dist[j] - radius, bearing))
+
+
+def case_safety_filter(args):
+    """Experiment 2's fleet (delta 0.3 m) with `safety: {filter: cbf}`: the agents' cmd_vel are altered,
+    the minimum clearance between footprints (the simulator's, every 5 ms) stays above
+    the margin, and AgentStatus reports the interventions."""
+    margin = 0.05
+    # delta 0.3 m: the law brings the robots close (an unfiltered run came within
+    # 0.039 m; docs/deployment.md, "LiDAR scans and the safety filter").
+
+    def mutate(c):
+        c["sensing"]["delta"] = 0.3
+        c["safety"] = {"filter": "cbf", "margin": margin}
+    config, cfg = write_config(args, "fleet.yaml", mutate)
+    rec = os.path.join(args.workdir, "fleet.mcap")
+    r = subprocess.run([args.exe, "up", config, "--duration", "25", "--quiet", "--record", rec], env=env_for(args),
+                       capture_output=True, text=True, timeout=90)
+    print(r.stderr)
+    check(r.returncode == 0, "fleet up with the safety filter exits 0")
+    log_dir = cfg["log_dir"]
+    counts = {}
+    for x in cfg["robots"]:
+        with open(os.path.join(log_dir, "agent_%s.log" % x)) as f:
+            a = f.read()
+        check("safety filter=cbf margin=%g" % margin in a, "%s runs the filter" % x)
+        m = re.search(r"end reason=\S+ .* safety_interventions=(\d+) safety_infeasible=(\d+) safety_no_scan=(\d+)", a)
+        check(m is not None, "%s's end line reports the filter" % x)
+        counts[x] = tuple(int(g) for g in m.groups())
+    print("interventions, infeasible, no-scan zero commands per agent:", counts)
+    check(sum(1 for c in counts.values() if c[0] > 0) >= 2, "the filter altered the cmd_vel of %d agents"
+          % sum(1 for c in counts.values() if c[0] > 0))
+    with open(os.path.join(log_dir, "simulator.events.log")) as f:
+        end = [ln for ln in f.read().splitlines() if " end reason=" in ln][-1]
+    m = re.search(r"min_clearance=([-0-9.e+]+) pair=(\S+) at_t=([0-9.e+]+)", end)
+    check(m is not None, "the simulator reports the minimum clearance: %s" % end)
+    clearance = float(m.group(1))
+    check(clearance >= margin - 0.005, "minimum clearance %.4f m (%s at t = %s s) >= margin %.2f m - 5 mm"
+          % (clearance, m.group(2), m.group(3), margin))
+    d = read_mcap(args, rec)
+    for x in cfg["robots"]:
+        # The statuses count up to the end line's totals (the shutdown status may come
+        # after the recorder stopped).
+        status = [m["value"] for m in d["messages"]["/%s/agent_status" % x]]
+        seen = [v["safety_interventions"] for v in status]
+        check(all(v["safety_filter"] is True for v in status) and seen == sorted(seen)
+              and seen[-1] <= counts[x][0] and (seen[-1] > 0) == (counts[x][0] > 0)
+              and all(v["safety_infeasible"] <= counts[x][1] for v in status),
+              "%s's AgentStatus reports the filter and counts up to %d of its %d interventions"
+              % (x, seen[-1], counts[x][0]))
+    rows, _ = read_service_log(log_dir)
+    reached = [t for t, f in flag_changes(rows) if f]
+    print("rendezvous with the filter:", "reached at t = %.2f s" % reached[0] if reached else "not reached in 25 s")
 
 
 def main():

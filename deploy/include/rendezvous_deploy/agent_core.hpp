@@ -9,6 +9,7 @@
 
 #include "rendezvous/control/adaptive_rendezvous_controller.hpp"
 #include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/safety/safety_filter.hpp"
 #include "rendezvous/vehicle/virtual_unicycle.hpp"
 #include "rendezvous_deploy/config.hpp"
 
@@ -17,6 +18,11 @@ namespace rendezvous::deploy {
 /// The virtual unicycle (Section V) an agent runs law (21) on: the Burger's geometry
 /// with agent.virtual_mass, agent.virtual_inertia and agent.head_offset.
 std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& agent);
+
+/// The agent's safety filter (config `safety:`): the law's head point (agent.head_offset)
+/// and limits (agent.limits), the body radius, margin, alpha, sectors and sensor
+/// offset of `safety:`.
+SafetyFilter::Parameters safety_filter_parameters(const FleetConfig& config);
 
 /// One neighbour entry as the agent receives it (decoded from the wire).
 struct ReceivedBearing {

@@ -65,6 +65,7 @@ struct TopicConfig {
   std::string agent_status = "/{robot}/agent_status";
   std::string rendezvous_status = "/rendezvous/status";
   std::string relocate = "/fleet_sim/relocate";
+  std::string scan = "/{robot}/scan";  ///< sensor_msgs/LaserScan, frame <robot>/base_scan
 };
 
 struct SensingConfig {
@@ -109,6 +110,16 @@ struct RealtimeConfig {
   bool lock_memory = false;
 };
 
+/// The simulated LiDAR of every robot (rendezvous::LidarModel; docs/safety.md).
+/// Defaults: a Burger's LDS-01.
+struct LidarConfig {
+  bool enabled = true;      ///< publish /<robot>/scan
+  double rate_hz = 5.0;     ///< scans per second
+  int num_beams = 360;      ///< over 360 degrees from angle 0
+  double range_min = 0.12;  ///< [m]
+  double range_max = 3.5;   ///< [m]
+};
+
 struct SimulatorConfig {
   bool enabled = true;
   double rate_hz = 200.0;          ///< integration rate (RK4)
@@ -119,6 +130,30 @@ struct SimulatorConfig {
   double head_offset = 0.1;
   VelocityLimits limits{0.22, 2.84};
   std::map<std::string, Eigen::Vector3d> initial;  ///< centroid pose per robot
+  /// Radius [m] of every robot's disc footprint about its centroid (the axle centre),
+  /// the body the other robots' LiDARs see. A Burger's 138 x 178 mm body reaches
+  /// about 0.11 m from its centre.
+  double footprint_radius = 0.11;
+  LidarConfig lidar;
+};
+
+enum class SafetyFilterKind {
+  kNone,  ///< cmd_vel is the law's command (default)
+  kCbf,   ///< rendezvous::SafetyFilter on the robot's own /<robot>/scan
+};
+
+/// The agents' safety filter between the law and cmd_vel (docs/safety.md,
+/// docs/deployment.md "LiDAR scans and the safety filter").
+struct SafetyConfig {
+  SafetyFilterKind filter = SafetyFilterKind::kNone;
+  double margin = 0.05;       ///< clearance to keep [m], >= 0
+  double alpha = 2.0;         ///< CBF gain [1/s]
+  double body_radius = 0.11;  ///< own footprint radius [m]; default simulator.footprint_radius
+  int num_sectors = 36;       ///< constraints: nearest scan point per sector
+  double scan_timeout = 0.5;  ///< a scan older than this is no scan: zero command [s]
+  /// [m] the LiDAR's origin in the robot's frame (x forward from the centroid); the
+  /// simulator's is at the centroid, a real Burger's at (-0.032, 0).
+  Eigen::Vector2d sensor_offset = Eigen::Vector2d::Zero();
 };
 
 struct RelocateEvent {
@@ -140,6 +175,7 @@ struct FleetConfig {
   TransportConfig transport;
   ImpairmentConfig impairment;
   RealtimeConfig realtime;
+  SafetyConfig safety;
   std::string log_dir = "fleet_logs";
   std::vector<RelocateEvent> events;
 

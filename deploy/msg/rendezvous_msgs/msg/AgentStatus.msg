@@ -6,3 +6,10 @@ string detail
 float64[] theta_hat
 uint64 rejected_messages
 float64 input_age
+# Safety filter (docs/safety.md): whether it is on, how many commands it changed and
+# how many of those were infeasible since the agent started, and the smallest
+# barrier min_k h_k [m] of the last filtered command (+inf: nothing in view or off).
+bool safety_filter
+uint64 safety_interventions
+uint64 safety_infeasible
+float64 safety_min_barrier
