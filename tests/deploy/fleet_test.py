@@ -646,11 +646,13 @@ def interop_listen(args, cmd_vel_type, relocate_and_mismatch, transport=None, pr
     _, err = up.communicate(timeout=60)
     check(up.returncode == 0, "fleet up exits 0: %s" % err.strip()[-300:])
     # Rates (docs/deployment.md): mocap 100 Hz and bearings per pose, per robot; cmd_vel
-    # per bearing sample; odometry 50 Hz; status 20 Hz. About 10 s overlap: a quarter
+    # per bearing sample; odometry 50 Hz; status 20 Hz; scans 5 Hz. About 10 s overlap: a quarter
     # of each nominal count is a safe floor on a loaded machine.
     n = len(robots)
     floors = {"pose": 0.25 * 100 * 10 * n, "bearings": 0.25 * 100 * 10 * n, "cmd_vel": 0.25 * 50 * 10 * n,
               "odom": 0.25 * 50 * 10 * n, "agent_status": n, "rendezvous_status": 0.25 * 20 * 10}
+    if cfg.get("simulator", {}).get("enabled", False):
+        floors["scan"] = 0.25 * 5 * 10 * n  # sensor_msgs/LaserScan at 5 Hz (the simulator's LDS-01)
     for topic, floor in floors.items():
         t = res[topic]
         check(t["count"] >= floor, "Cyclone received %d %s samples (>= %d)" % (t["count"], topic, floor))

@@ -5,7 +5,7 @@
  *
  *   cyclone_peer listen --robots a,b,... --duration S [--cmd-vel-type twist|twist_stamped]
  *                       [--relocate ROBOT X Y YAW --relocate-at T] [--mismatch]
- *     subscribes to every topic of docs/deployment.md's table, checks each sample's
+ *     subscribes to every topic of docs/deployment.md's table (scans included), checks each sample's
  *     values and prints one JSON object: per topic the count and the number of
  *     implausible samples; optionally sends a relocation and reports how close the
  *     robot's motion-capture pose came to it; --mismatch adds a reliable reader on a
@@ -309,6 +309,27 @@ static int check_agent_status(const void* s, int i, void* c) {
   return ok;
 }
 
+/* A Burger's LDS-01 scan of robot i: its frame, 360 beams at 1 degree from 0, 0.12 to
+ * 3.5 m, every range a return within them or +-inf (REP 117), at least one return. */
+static int check_scan(const void* s, int i, void* c) {
+  const sensor_msgs_msg_dds__LaserScan_* m = s;
+  const Listen* L = c;
+  char frame[160];
+  snprintf(frame, sizeof frame, "%s/base_scan", L->args->robots[i]);
+  int ok = strcmp(m->header.frame_id, frame) == 0 && m->ranges._length == 360 && m->intensities._length == 0 &&
+           m->angle_min == 0.0f && fabs(m->angle_increment - 3.14159265358979323846 / 180.0) < 1e-6 &&
+           fabs(m->range_min - 0.12) < 1e-6 && fabs(m->range_max - 3.5) < 1e-6 &&
+           fabs(stamp_s(&m->header.stamp) - now_s()) < 5.0;
+  uint32_t returns = 0;
+  for (uint32_t k = 0; k < m->ranges._length; ++k) {
+    const float r = m->ranges._buffer[k];
+    if (isinf(r)) continue;
+    if (r >= m->range_min && r <= m->range_max) ++returns;
+    else ok = 0;
+  }
+  return ok && returns > 0;
+}
+
 static int check_status(const void* s, int i, void* c) {
   (void)i, (void)c;
   const rendezvous_msgs_msg_dds__RendezvousStatus_* m = s;
@@ -318,14 +339,16 @@ static int check_status(const void* s, int i, void* c) {
 
 static int listen_main(const Args* a) {
   const dds_entity_t pp = participant();
-  dds_entity_t pose[MAX_ROBOTS], bear[MAX_ROBOTS], cmd[MAX_ROBOTS], odom[MAX_ROBOTS], agent[MAX_ROBOTS];
-  Tally t_pose = {0, 0}, t_bear = {0, 0}, t_cmd = {0, 0}, t_odom = {0, 0}, t_agent = {0, 0}, t_status = {0, 0};
+  dds_entity_t pose[MAX_ROBOTS], bear[MAX_ROBOTS], cmd[MAX_ROBOTS], odom[MAX_ROBOTS], agent[MAX_ROBOTS], scan[MAX_ROBOTS];
+  Tally t_pose = {0, 0}, t_bear = {0, 0}, t_cmd = {0, 0}, t_odom = {0, 0}, t_agent = {0, 0}, t_status = {0, 0},
+        t_scan = {0, 0};
   for (int i = 0; i < a->n; ++i) {
     pose[i] = reader(pp, topic(pp, &geometry_msgs_msg_dds__PoseStamped__desc, "rt/vrpn_mocap/%s/pose", a->robots[i]), 1);
     bear[i] = reader(pp, topic(pp, &rendezvous_msgs_msg_dds__BearingMeasurements__desc, "rt/%s/bearings", a->robots[i]), 1);
     cmd[i] = reader(pp, topic(pp, a->stamped ? &geometry_msgs_msg_dds__TwistStamped__desc : &geometry_msgs_msg_dds__Twist__desc, "rt/%s/cmd_vel", a->robots[i]), 0);
     odom[i] = reader(pp, topic(pp, &nav_msgs_msg_dds__Odometry__desc, "rt/%s/odom", a->robots[i]), 0);
     agent[i] = reader(pp, topic(pp, &rendezvous_msgs_msg_dds__AgentStatus__desc, "rt/%s/agent_status", a->robots[i]), 0);
+    scan[i] = reader(pp, topic(pp, &sensor_msgs_msg_dds__LaserScan__desc, "rt/%s/scan", a->robots[i]), 1);
   }
   const dds_entity_t status = reader(pp, topic(pp, &rendezvous_msgs_msg_dds__RendezvousStatus__desc, "rt/rendezvous/status", ""), 0);
   const dds_entity_t relocate_t = topic(pp, &rendezvous_msgs_msg_dds__RelocateRobot__desc, "rt/fleet_sim/relocate", "");
@@ -358,6 +381,7 @@ static int listen_main(const Args* a) {
       drain(cmd[i], &t_cmd, a->stamped ? check_twist_stamped : check_twist, i, &L);
       drain(odom[i], &t_odom, check_odom, i, &L);
       drain(agent[i], &t_agent, check_agent_status, i, &L);
+      drain(scan[i], &t_scan, check_scan, i, &L);
     }
     drain(status, &t_status, check_status, 0, &L);
     if (bad_reader) {
@@ -389,6 +413,7 @@ static int listen_main(const Args* a) {
   tally_json("cmd_vel", &t_cmd, 0);
   tally_json("odom", &t_odom, 0);
   tally_json("agent_status", &t_agent, 0);
+  tally_json("scan", &t_scan, 0);
   tally_json("rendezvous_status", &t_status, 0);
   if (a->mismatch) {
     dds_requested_incompatible_qos_status_t rq;
