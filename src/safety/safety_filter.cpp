@@ -79,6 +79,12 @@ SafetyFilter::Result SafetyFilter::filter(const LaserScan& scan, const Pose2d& s
   }
   report.num_constraints = static_cast<int>(constraints.size());
 
+  if (!command.allFinite()) {  // no command to stay close to: stop
+    result.command.setZero();
+    report.intervened = true;
+    report.correction = std::numeric_limits<double>::infinity();
+    return result;
+  }
   const Eigen::Vector2d clamped = p.limits.clamp(command);
   const Eigen::Vector2d desired(clamped[0], l * clamped[1]);
   const Eigen::Vector2d box(p.limits.max_linear, std::abs(l) * p.limits.max_angular);

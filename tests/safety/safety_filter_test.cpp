@@ -44,6 +44,10 @@ TEST(SafetyFilter, LeavesTheCommandAloneFarFromEverything) {
   EXPECT_EQ(empty.report.num_constraints, 0);
   EXPECT_FALSE(empty.report.intervened);
   EXPECT_EQ(empty.report.min_barrier, std::numeric_limits<double>::infinity());
+  // A non-finite command stops the robot.
+  const auto nan = filter.filter(lidar.empty_scan(), Eigen::Vector2d(std::nan(""), 0.1));
+  EXPECT_EQ(nan.command, Eigen::Vector2d::Zero());
+  EXPECT_TRUE(nan.report.intervened);
 }
 
 TEST(SafetyFilter, OneObstacleAheadCapsTheSpeedAtAlphaTimesTheBarrier) {

@@ -65,7 +65,9 @@ class SafetyFilter {
 
   /// Filters `command` = (v, omega) with `scan`, taken when the robot's axle centre was
   /// at `scan_pose`; `pose` is the robot's pose now (both in one odometry frame). The
-  /// command is first clamped to the limits. Does not throw; NaN ranges are ignored.
+  /// command is first clamped to the limits. Does not throw; NaN ranges are ignored;
+  /// a non-finite command gives zero (intervened, correction +inf). The poses must be
+  /// finite (a NaN pose drops every point).
   Result filter(const LaserScan& scan, const Pose2d& scan_pose, const Pose2d& pose,
                 const Eigen::Vector2d& command) const;
 
