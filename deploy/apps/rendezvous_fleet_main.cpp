@@ -118,7 +118,10 @@ int main(int argc, char** argv) {
                 << ", cmd_vel " << (config.topics.cmd_vel_type == rd::CmdVelType::kTwist ? "Twist" : "TwistStamped")
                 << ", simulator " << (config.simulator.enabled ? "on" : "off") << ", security "
                 << (config.transport.keystore.empty() ? "off" : "on (keystore " + config.transport.keystore + ")")
-                << "\n";
+                << ", safety filter ";
+      if (config.safety.filter == rd::SafetyFilterKind::kCbf) std::cout << "cbf (margin " << config.safety.margin << " m)";
+      else std::cout << "none";
+      std::cout << "\n";
       return 0;
     }
     (void)opts.domain_id();  // validates ROS_DOMAIN_ID before any DDS entity exists

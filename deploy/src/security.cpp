@@ -33,14 +33,14 @@ std::vector<Grant> fleet_grants(const FleetConfig& config) {
   std::vector<Grant> grants;
   for (const auto& r : config.robots) {
     auto own = [&](const std::string& pattern) { return dds_topic_name(FleetConfig::topic_for(pattern, r)); };
-    grants.push_back({enclave_of(pn::agent(r)), {own(t.cmd_vel), own(t.agent_status)}, {own(t.bearings), own(t.odom)}});
+    grants.push_back({enclave_of(pn::agent(r)), {own(t.cmd_vel), own(t.agent_status)}, {own(t.bearings), own(t.odom), own(t.scan)}});
   }
-  grants.push_back({enclave_of(pn::kSimulator), join({each(t.mocap_pose), each(t.odom)}),
+  grants.push_back({enclave_of(pn::kSimulator), join({each(t.mocap_pose), each(t.odom), each(t.scan)}),
                     join({each(t.cmd_vel), {dds_topic_name(t.relocate)}})});
   grants.push_back({enclave_of(pn::kBearingService), join({each(t.bearings), {dds_topic_name(t.rendezvous_status)}}),
                     each(t.mocap_pose)});
   grants.push_back({enclave_of(pn::kRecorder), {},
-                    join({each(t.mocap_pose), each(t.bearings), each(t.cmd_vel), each(t.odom), each(t.agent_status),
+                    join({each(t.mocap_pose), each(t.bearings), each(t.cmd_vel), each(t.odom), each(t.scan), each(t.agent_status),
                           {dds_topic_name(t.rendezvous_status), dds_topic_name(t.relocate)}})});
   grants.push_back({enclave_of(pn::kRelocate), {dds_topic_name(t.relocate)}, {}});
   grants.push_back({enclave_of(pn::kFleetUp), {}, {dds_topic_name(t.rendezvous_status)}});

@@ -29,7 +29,7 @@ TEST(Security, AnAgentMayPublishOnlyItsOwnCommandsAndStatusAndReadOnlyItsOwnInpu
   const auto grants = rd::fleet_grants(shipped());
   const rd::Grant& a = grant(grants, "/rendezvous/agent_tb3_2");
   EXPECT_EQ(a.publish, (std::vector<std::string>{"rt/tb3_2/cmd_vel", "rt/tb3_2/agent_status"}));
-  EXPECT_EQ(a.subscribe, (std::vector<std::string>{"rt/tb3_2/bearings", "rt/tb3_2/odom"}));
+  EXPECT_EQ(a.subscribe, (std::vector<std::string>{"rt/tb3_2/bearings", "rt/tb3_2/odom", "rt/tb3_2/scan"}));
 }
 
 TEST(Security, EveryCommandTopicHasExactlyOneAgentAndOnlyTheRobotsReadIt) {
