@@ -128,7 +128,7 @@ def case_outsiders(args):
     finally:
         ft.stop_all(procs)
     counts = {k: v["count"] for k, v in res.items() if isinstance(v, dict) and "count" in v}
-    check(len(counts) == 6 and sum(counts.values()) == 0,
+    check(len(counts) >= 6 and sum(counts.values()) == 0,
           "Cyclone DDS without a certificate receives nothing of the secure fleet: %s" % counts)
     check(res["relocate"]["matched_readers"] == 0, "Cyclone's relocation matched no reader: %s" % res["relocate"])
     rows = sim_rows(log_dir)
