@@ -155,6 +155,7 @@ Subcommand add_run_command(CLI::App& parent) {
   return {app, [options]() {
             check_scenario_file(options->scenario);
             const Scenario sc = load_scenario(options->scenario, options->sets);
+            for (const std::string& w : sc.warnings) print_warning(w);
             const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
             // Checked before a long simulation, not after; everything is written into
             // the staging folder and replaces dir as a whole at the end.

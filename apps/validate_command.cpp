@@ -97,6 +97,7 @@ Subcommand add_validate_command(CLI::App& parent) {
   return {app, [options]() {
             check_scenario_file(options->scenario);
             const Scenario sc = load_scenario(options->scenario, options->sets);
+            for (const std::string& w : sc.warnings) print_warning(w);
             if (options->resolved) {
               std::cout << emit_resolved(sc);
             } else {

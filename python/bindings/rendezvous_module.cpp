@@ -162,6 +162,7 @@ py::dict pack_samples(const Scenario& sc, const RunResult& r) {
   out["V_kinetic"] = column<double>(T, [&](auto k) { return at(k).V.kinetic; });
   out["V_estimation"] = column<double>(T, [&](auto k) { return at(k).V.estimation; });
   out["V_dot"] = column<double>(T, [&](auto k) { return at(k).V_dot; });
+  out["min_clearance"] = column<double>(T, [&](auto k) { return at(k).min_clearance.value_or(kNaN); });
   out["q"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).q; });
   out["qd"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).qd; });
   out["tau"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).tau; });

@@ -10,7 +10,7 @@ TIMESERIES_COLUMNS = (
     ("t", "t"), ("total_distance_m", "total_distance"), ("rendezvous_flag", "rendezvous_flag"),
     ("active_edges", "active_edges"), ("spread_m", "spread"), ("V", "V"),
     ("V_distance", "V_distance"), ("V_kinetic", "V_kinetic"),
-    ("V_estimation", "V_estimation"), ("V_dot", "V_dot"))
+    ("V_estimation", "V_estimation"), ("V_dot", "V_dot"), ("min_clearance_m", "min_clearance"))
 # robots.csv's per-robot columns after t, robot, name, model: (prefix or name, attribute).
 ROBOT_COLUMNS = (
     ("q_", "q"), ("qd_", "qd"), ("speed_mps", "speed"), ("heading_rad", "heading"),
@@ -27,7 +27,8 @@ class Result:
     - ``t`` (T,) [s]; ``total_distance`` (T,), sum over edges of |q_i - q_j| (Figs. 5, 10);
       ``rendezvous_flag`` (T,) bool, Delta of (23); ``active_edges`` (T,) int;
       ``spread`` (T,); ``V``, ``V_distance``, ``V_kinetic``, ``V_estimation`` (T,), (7);
-      ``V_dot`` (T,), (8) as corrected.
+      ``V_dot`` (T,), (8) as corrected; ``min_clearance`` (T,), the smallest gap between
+      two robots' bodies (docs/bodies.md; NaN with one robot).
     - ``q``, ``qd``, ``tau`` (T, N, d); ``u`` (T, N, U) native inputs; ``theta_hat``
       (T, N, P); ``x`` (T, N, S) physical states; ``speed``, ``heading``, ``v``,
       ``omega`` (T, N). Entries a robot's model does not have (a shorter ``u`` or

@@ -14,6 +14,9 @@ into a paper as it is. Artists carry a `gid` so tests can find them:
   limit:v:+ limit:v:-    the linear speed limit (scenario: model max_linear_speed, or
                          realism.actuation.max_speed), limit:omega:+/- the angular one
   event:<k>, event_label:<k>  vertical dashed line of summary.json events[k] and its label
+  collision:<k>          red cross at the top of a time plot at the first contact onset of
+                         summary.json collision_pairs[k] (docs/bodies.md)
+  collision_at:<k>       red cross on the trajectories where that pair first touched
 """
 import math
 import warnings
@@ -258,6 +261,38 @@ def mark_events(ax, run, label=True):
             ann.set_in_layout(False)  # inside the axes; the layout need not make room
 
 
+COLLISION_COLOR = "#d62728"
+
+
+def mark_collisions(ax, run):
+    """A red cross at the top edge of the axes at each colliding pair's first contact
+    onset (summary.json collision_pairs); not in the legend, which names the robots."""
+    if not run.collisions:
+        return
+    trans = blended_transform_factory(ax.transData, ax.transAxes)
+    for k, c in enumerate(run.collisions):
+        ax.plot([c.time], [0.97], transform=trans, ls="none", marker="x", ms=5, mew=1.2,
+                color=COLLISION_COLOR, clip_on=False, zorder=6, gid="collision:%d" % k,
+                label="_nolegend_")
+
+
+def _mark_collisions_on_paths(ax, run):
+    """A red cross midway between the two robots' positions at each pair's first onset
+    (the recorded sample nearest to it)."""
+    by_name = {r.name: r for r in run.robots}
+    for k, c in enumerate(run.collisions):
+        ra, rb = by_name.get(c.a), by_name.get(c.b)
+        if ra is None or rb is None or not len(ra.t) or not len(rb.t):
+            continue
+        ia = int(np.argmin(np.abs(ra.t - c.time)))
+        ib = int(np.argmin(np.abs(rb.t - c.time)))
+        mid = 0.5 * (ra.q[ia, :2] + rb.q[ib, :2])
+        if np.all(np.isfinite(mid)):
+            ax.plot([mid[0]], [mid[1]], ls="none", marker="x", ms=6, mew=1.4,
+                    color=COLLISION_COLOR, zorder=5, gid="collision_at:%d" % k,
+                    label="_nolegend_")
+
+
 def _time_axes(ax, run):
     ax.set_xlabel(r"time $t$ [s]")
     t = run.t
@@ -282,6 +317,7 @@ def fig_trajectories(run, look):
             ax.plot(r.t, _finite(r.q[:, 0]), color=robot_color(r.index), lw=lw,
                     label=r.name, gid="traj:%s" % r.name)
         mark_events(ax, run)
+        mark_collisions(ax, run)
         _time_axes(ax, run)
         ax.set_ylabel(r"$q_i$ [%s]" % distance_unit(run))
         look.title(ax, run, trajectory_noun(run) + " (1-D: position against time)")
@@ -325,6 +361,7 @@ def fig_trajectories(run, look):
     if run.dofs >= 3:
         title += " (x-y projection of %d-D positions)" % run.dofs
     look.title(ax, run, title)
+    _mark_collisions_on_paths(ax, run)
     _robot_legend(ax, loc="best")
     return fig
 
@@ -340,6 +377,7 @@ def fig_total_distance(run, look):
                    label=r"$|\mathcal{E}|\,\delta$ = %d $\times$ %.3g %s"
                    % (len(run.edges), run.delta, distance_unit(run)), gid="edges_times_delta")
     mark_events(ax, run)
+    mark_collisions(ax, run)
     _time_axes(ax, run)
     ax.set_ylabel(r"total distance $\sum\, \|%s_i - %s_j\|$ [%s]" % (p, p, distance_unit(run)))
     ax.set_ylim(bottom=0)
@@ -385,6 +423,7 @@ def _velocity_figure(run, look, key):
         if "v" in limits and any(uni):
             _limit_lines(ax, limits["v"], "m/s", "v", lw)
     mark_events(ax, run)
+    mark_collisions(ax, run)
     _time_axes(ax, run)
     ax.axhline(0, color="0.6", lw=0.5, label="_nolegend_")
     look.title(ax, run, title)
@@ -409,6 +448,7 @@ def fig_rendezvous_flag(run, look):
     ax.set_yticks([0, 1])
     ax.set_ylabel(r"$\Delta$")
     mark_events(ax, run)
+    mark_collisions(ax, run)
     rt = run.summary.get("rendezvous_time_s")
     if isinstance(rt, (int, float)):
         ax.plot([rt], [1], ls="none", marker="v", color="C2",
@@ -423,6 +463,7 @@ def fig_rendezvous_flag(run, look):
     ax2.set_ylabel(r"edges with" "\n" r"$\|%s_i - %s_j\| > \delta$" % (p, p), fontsize="small")
     ax2.set_ylim(bottom=-0.3)
     mark_events(ax2, run, label=False)
+    mark_collisions(ax2, run)
     _time_axes(ax2, run)
     return fig
 
@@ -455,6 +496,7 @@ def fig_lyapunov(run, look):
     if use_log:
         ax.set_yscale("log")
     mark_events(ax, run)
+    mark_collisions(ax, run)
     _time_axes(ax, run)
     ax.set_ylabel(r"$V$ [J-like]")
     note = ""
@@ -498,6 +540,7 @@ def fig_theta_hat(run, look):
         label = sym if p in PARAM_SYMBOLS else "%s\n%s" % (sym, p)
         ax.set_ylabel("%s [%s]" % (label, unit) if unit else label, fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
+        mark_collisions(ax, run)
     _time_axes(axes[-1], run)
     look.title(axes[0], run, r"Parameter estimates $\hat\theta_i$ (solid) and true $\theta_i$ "
                "(dashed)")
@@ -529,6 +572,7 @@ def fig_control_inputs(run, look):
         else:
             ax.set_ylabel(r"$u_{i,%d}$ (native)" % (k + 1), fontsize="small")
         mark_events(ax, run, label=(ax is axes[0]))
+        mark_collisions(ax, run)
     _time_axes(axes[-1], run)
     look.title(axes[0], run, r"Control inputs ($\tau_i$ of law (4)%s)"
                % (r", $u_i$ applied to the plant" if show_u else ""))
@@ -633,5 +677,6 @@ def save_figures(figs, outdir, formats=("png", "svg"), dpi=150, look=None):
 
 
 __all__ = ["build_figures", "build_figure", "save_figures", "render", "mark_events",
+           "mark_collisions",
            "robot_color", "speed_limits", "caption", "applicable", "Look", "STYLES",
            "ALL_FIGURES", "PAPER_FIGURES", "ADDED_FIGURES"]

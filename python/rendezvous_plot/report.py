@@ -28,6 +28,12 @@ SUMMARY_FIELDS = [
     ("final_total_distance_m", "final total neighbour distance", "m"),
     ("final_spread_m", "final spread (largest pairwise distance)", "m"),
     ("delta_m", "delta", "m"), ("edge_switches", "edge switches", ""),
+    ("collision_mode", "collision mode (docs/bodies.md)", ""),
+    ("collisions", "collisions (contact onsets)", ""),
+    ("first_collision_time_s", "first collision", "s"),
+    ("contact_time_s", "time in contact", "s"),
+    ("min_clearance_m", "minimum clearance between bodies", "m"),
+    ("min_clearance_time_s", "minimum clearance at", "s"),
     ("lyapunov_nonincreasing_without_switch", "V non-increasing without switch", ""),
     ("lyapunov_max_increase", "largest V increase without switch", ""),
     ("failed_robot", "failed robot", ""), ("failed_time_s", "failed at", "s"),
@@ -187,6 +193,24 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
     else:
         parts.append('<p id="events_none">No events.</p>')
 
+    parts.append('<h2 id="collisions">Collisions</h2>')
+    pairs = [c for c in (s.get("collision_pairs") or []) if isinstance(c, dict)]
+    if pairs:
+        parts.append('<table id="collisions_table"><tr><th>#</th><th>robots</th><th>collisions</th>'
+                     '<th>first at</th><th>time in contact</th><th>largest overlap</th></tr>')
+        for k, c in enumerate(pairs):
+            rb = c.get("robots") or []
+            who = " &ndash; ".join(_esc(x) for x in rb)
+            parts.append(
+                '<tr id="collision_%d" data-robots="%s" data-first-time-s="%s"><td>%d</td><td>%s</td>'
+                '<td>%s</td><td>%s</td><td>%s</td><td>%s</td></tr>'
+                % (k, _esc(",".join(str(x) for x in rb)), _dv(c.get("first_time_s")), k, who,
+                   _fmt(c.get("collisions")), _fmt(c.get("first_time_s"), "s"),
+                   _fmt(c.get("contact_time_s"), "s"), _fmt(c.get("max_penetration_m"), "m")))
+        parts.append('</table>')
+    elif "collisions" in s:
+        parts.append('<p id="collisions_none">No two bodies touched.</p>')
+
     # --- robots (before the figures: the legend names are explained here)
     parts.append('<h2 id="robots">Robots</h2>')
     doc = run.scenario_doc
@@ -270,7 +294,7 @@ def write_report(run, out_path, png_bytes, svg_rel=None, animation_path=None,
         parts.append('<p id="animation_missing">No animation was generated%s.</p>'
                      % (" (--no-animation)" if animation_path is None else ""))
 
-    toc = ('<p id="toc"><a href="#summary">summary</a> &middot; <a href="#events">events</a> '
+    toc = ('<p id="toc"><a href="#summary">summary</a> &middot; <a href="#events">events</a> &middot; <a href="#collisions">collisions</a> '
            '&middot; <a href="#robots">robots</a> &middot; <a href="#figures">figures</a> '
            '&middot; <a href="#animation_section">animation</a> &middot; '
            '<a href="#scenario">scenario</a></p>')

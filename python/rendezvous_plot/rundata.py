@@ -147,6 +147,20 @@ class Event:
         self.raw = d
 
 
+class Collision:
+    """One pair of summary.json collision_pairs (docs/bodies.md): the robots' names, the
+    time of its first contact onset and its number of onsets."""
+
+    def __init__(self, d):
+        robots = d.get("robots") or ["?", "?"]
+        self.a, self.b = (str(robots[0]), str(robots[1])) if len(robots) == 2 else ("?", "?")
+        self.time = d.get("first_time_s")
+        self.count = d.get("collisions") or 0
+        self.contact_time = d.get("contact_time_s")
+        self.label = "collision %s-%s" % (self.a, self.b)
+        self.raw = d
+
+
 class Run:
     def __init__(self, directory):
         self.dir = directory
@@ -157,6 +171,7 @@ class Run:
         self.robots_rows = 0
         self.scenario_text = None
         self.events = []
+        self.collisions = []   # Collision, one per pair of summary.json collision_pairs
         self.edges = []        # (i, j, weight)
         self.delta = None
         self.dofs = 0
@@ -295,6 +310,8 @@ def load_run(directory):
 
     names = run.names
     run.events = [Event(e, names) for e in (run.summary.get("events") or [])]
+    run.collisions = [Collision(c) for c in (run.summary.get("collision_pairs") or [])
+                      if isinstance(c, dict) and isinstance(c.get("first_time_s"), (int, float))]
     for e in run.summary["graph"].get("edges") or []:
         run.edges.append((e[0], e[1], float(e[2]) if len(e) > 2 else 1.0))
     d = run.summary.get("delta_m")

@@ -46,6 +46,11 @@ SUMMARY_KEYS = {
     "delta_m": (False, (NUMBER, NULL)),
     "control_effort_N2s": (False, (NUMBER, NULL)),
     "laws": (False, (LIST,)),
+    "collisions": (False, (INT, NULL)),
+    "first_collision_time_s": (False, (NUMBER, NULL)),
+    "collision_pairs": (False, (LIST,)),
+    "contact_time_s": (False, (NUMBER, NULL)),
+    "min_clearance_m": (False, (NUMBER, NULL)),
 }
 ROBOT_KEYS = {
     "name": (True, (STRING,)),

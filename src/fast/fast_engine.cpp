@@ -1034,6 +1034,11 @@ long FastEngine::active_edges(int team) const {
   return impl_->team_active[team];
 }
 
+bool FastEngine::team_running(int team) const {
+  require(team >= 0 && team < impl_->T, "fast: team out of range");
+  return !impl_->teams[static_cast<std::size_t>(team)].done;
+}
+
 void FastEngine::team_state(int team, double* y) const {
   const Impl& m = *impl_;
   require(team >= 0 && team < m.T, "fast: team out of range");

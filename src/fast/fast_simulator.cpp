@@ -1,6 +1,10 @@
 #include "rendezvous/fast/fast_simulator.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <span>
 #include <atomic>
 #include <exception>
 #include <thread>
@@ -8,6 +12,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/simulator.hpp"
 #include "../sim/parallel_for.hpp"
 
@@ -15,6 +20,46 @@ namespace rendezvous::fast {
 namespace {
 
 Support no(const std::string& why) { return {false, why}; }
+
+/// engine.run() with the collision report of every team (docs/bodies.md): one step at a
+/// time, and CollisionMonitor (the reference's own reporting code) is shown each running
+/// team's state at t = 0 and after every step. setups[k] is team k.
+std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
+                                             std::span<const SimulationSetup> setups) {
+  const std::size_t teams = setups.size();
+  std::vector<std::unique_ptr<CollisionMonitor>> monitors;
+  std::vector<Eigen::VectorXd> y(teams);
+  std::vector<char> running(teams, 1);
+  for (std::size_t k = 0; k < teams; ++k) {
+    monitors.push_back(std::make_unique<CollisionMonitor>(setups[k]));
+    int size = 0;
+    for (const RobotSetup& r : setups[k].robots) size += r.model->num_states() + r.model->num_params();
+    y[k].resize(size);
+    engine.team_state(static_cast<int>(k), y[k].data());
+    monitors[k]->observe(engine.time(), y[k]);
+  }
+  const double T = setups.front().stop.duration;
+  for (bool more = true; more;) {
+    const double t0 = engine.time();
+    more = engine.advance(std::nextafter(t0, std::numeric_limits<double>::infinity()));
+    const double t = engine.time();
+    if (t == t0) break;  // every team stopped before stepping
+    for (std::size_t k = 0; k < teams; ++k) {
+      if (!running[k]) continue;
+      const bool still = engine.team_running(static_cast<int>(k));
+      // A team that stopped in this step (diverged, or held rendezvous) did not take it;
+      // one that reached the end did.
+      if (still || t >= T) {
+        engine.team_state(static_cast<int>(k), y[k].data());
+        monitors[k]->observe(t, y[k]);
+      }
+      running[k] = still;
+    }
+  }
+  std::vector<RunSummary> sums = engine.summaries();
+  for (std::size_t k = 0; k < teams; ++k) monitors[k]->write(sums[k]);
+  return sums;
+}
 
 }  // namespace
 
@@ -27,6 +72,8 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   if (!(s.sensing.delta > 0.0)) return no("delta = 0 (coincidence policies need the reference)");
   if (s.realism.active())
     return no("realism (noise, latency, saturation, plant mismatch, projection) is on");
+  if (s.bodies.collision == CollisionMode::kContact)
+    return no("bodies.collision: contact (contact forces run on the reference Simulator)");
   for (std::size_t i = 0; i < s.robots.size(); ++i)
     if (s.robots[i].law)
       return no("robots[" + std::to_string(i) + "] has its own control law ('" +
@@ -102,15 +149,14 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
 }
 
 FastSimulator::FastSimulator(const SimulationSetup& setup, FastOptions options)
-    : problem_(to_fast_problem(setup)), options_(options) {}
+    : problem_(to_fast_problem(setup)), options_(options), setup_(setup) {}
 
 RunSummary FastSimulator::run() const { return run_with_state().summary; }
 
 FastSimulator::Result FastSimulator::run_with_state() const {
   FastEngine engine(problem_, options_);
-  engine.run();
   Result r;
-  r.summary = engine.summaries().front();
+  r.summary = run_reporting_bodies(engine, std::span<const SimulationSetup>(&setup_, 1)).front();
   for (int i = 0; i < engine.num_robots(); ++i) r.final_state.push_back(engine.state(i));
   return r;
 }
@@ -186,8 +232,7 @@ std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastO
   options.spatial_renumber = 0;  // as each run alone (teams are small)
   options.threads = 1;
   FastEngine engine(std::move(batch), options);
-  engine.run();
-  return engine.summaries();
+  return run_reporting_bodies(engine, setups);
 }
 
 }  // namespace

@@ -120,6 +120,7 @@ void write_timeseries(const fs::path& path, const RunResult& result) {
       out += ',';
       append_double(out, v);
     }
+    append_optional(out, s.min_clearance);
     out += '\n';
     f.flush_if_large();
   }
@@ -173,7 +174,8 @@ nlohmann::ordered_json optional_json(const std::optional<double>& v) {
 
 std::vector<std::string> timeseries_columns() {
   return {"t",  "total_distance_m", "rendezvous_flag", "active_edges", "spread_m",
-          "V",  "V_distance",       "V_kinetic",       "V_estimation", "V_dot"};
+          "V",  "V_distance",       "V_kinetic",       "V_estimation", "V_dot",
+          "min_clearance_m"};
 }
 
 std::vector<std::string> robots_columns(const SimulationSetup& setup) {
@@ -250,6 +252,35 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   j["sensor_samples"] = summary.sensor_samples;
   j["lyapunov_nonincreasing_without_switch"] = summary.lyapunov_nonincreasing;
   j["lyapunov_max_increase"] = summary.lyapunov_max_increase;
+  // Bodies (docs/bodies.md): every pair of robots, checked at every integrator step.
+  const auto robot_name = [&setup](int i) {
+    return i >= 0 && i < static_cast<int>(setup.robots.size()) ? json(setup.robots[i].name) : json(i);
+  };
+  j["collision_mode"] = to_string(setup.bodies.collision);
+  j["collisions"] = summary.collisions;
+  j["first_collision_time_s"] = optional_json(summary.first_collision_time);
+  json pairs = json::array();
+  for (const CollisionPair& p : summary.collision_pairs) {
+    json pj;
+    pj["robots"] = json::array({robot_name(p.a), robot_name(p.b)});
+    pj["collisions"] = p.onsets;
+    pj["first_time_s"] = p.first_time;
+    pj["contact_time_s"] = p.contact_time;
+    pj["max_penetration_m"] = p.max_penetration;
+    pairs.push_back(std::move(pj));
+  }
+  j["collision_pairs"] = std::move(pairs);
+  j["contact_time_s"] = summary.contact_time;
+  j["max_penetration_m"] = summary.max_penetration;
+  j["min_clearance_m"] = optional_json(summary.min_clearance);
+  j["min_clearance_time_s"] = optional_json(summary.min_clearance_time);
+  j["min_clearance_robots"] =
+      summary.min_clearance_pair
+          ? json::array({robot_name(summary.min_clearance_pair->first), robot_name(summary.min_clearance_pair->second)})
+          : json(nullptr);
+  json footprints = json::array();
+  for (const RobotSetup& r : setup.robots) footprints.push_back(r.footprint());
+  j["footprint_m"] = std::move(footprints);
   j["edge_switches"] = summary.edge_switches;
   j["steps"] = summary.steps;
   j["rejected_steps"] = summary.rejected_steps;

@@ -215,7 +215,7 @@ std::vector<ScenarioKeySet> make_key_sets() {
   std::vector<ScenarioKeySet> k = {
       {"", "",
        {"name", "description", "seed", "team", "robots", "graph", "controller", "sensing",
-        "integrator", "simulation", "events", "realism", "limits",
+        "integrator", "simulation", "events", "realism", "bodies", "limits",
         "sweep"}},  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
       {"model", "unicycle",
        {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation", "wheel_radius",
@@ -223,8 +223,9 @@ std::vector<ScenarioKeySet> make_key_sets() {
       {"model", "point_mass", {"type", "dim", "mass", "gravity", "drag", "drag_unknown"}},
       {"model", "two_link_arm", {"type", "m1", "m2", "l1", "l2", "lc1", "lc2", "I1", "I2", "gravity"}},
       {"gains", "", {"k_c", "gamma"}},
-      {"robots[]", "", {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains"}},
-      {"team", "", {"count", "name_prefix", "model", "initial", "theta_hat", "gains"}},
+      {"robots[]", "",
+       {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains", "footprint"}},
+      {"team", "", {"count", "name_prefix", "model", "initial", "theta_hat", "gains", "footprint"}},
       {"team.initial", "", {"random", "poses"}},
       {"controller", "", {"k_c", "gamma", "timing", "rate_hz", "isolated", "law"}},
       {"sensing", "", {"delta", "coincidence", "coincidence_radius"}},
@@ -243,6 +244,7 @@ std::vector<ScenarioKeySet> make_key_sets() {
       {"realism.plant", "",
        {"linear_friction", "angular_friction", "linear_offset", "angular_offset", "mass_scale"}},
       {"realism.theta_projection", "", {"enabled", "lower", "upper"}},
+      {"bodies", "", {"collision", "stiffness", "damping", "friction", "slip_speed"}},
       {"limits", "", {"steps", "output_rows", "robots", "edges"}},
   };
   // team.initial.random: the box, plus the heading range for unicycles.
@@ -548,6 +550,16 @@ ControllerGains read_gains(const MapReader& r, const ControllerGains& defaults) 
   return out;
 }
 
+/// footprint: the body's radius (docs/bodies.md); absent: the model's default.
+std::optional<double> read_footprint(const MapReader& r) {
+  if (!r.has("footprint")) return std::nullopt;
+  const double v = read_double(r.get("footprint"), r.at("footprint"));
+  if (!(std::isfinite(v) && v > 0.0)) {
+    fail(r.at("footprint"), "must be a radius > 0 (the body's disc or sphere), got " + format_double(v));
+  }
+  return v;
+}
+
 Eigen::VectorXd state_from_pose(const RobotModel& m, const std::vector<double>& pose,
                                 const std::string& path) {
   try {
@@ -585,6 +597,7 @@ RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, s
   }
   b.setup.initial_theta_hat = read_theta_hat(r, m);
   b.setup.gains = read_gains(r, defaults);
+  b.setup.footprint_radius = read_footprint(r);
   b.setup.model = mb.model;
   b.resolved_model = mb.resolved;
   return b;
@@ -727,6 +740,7 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
   const RobotModel& m = *mb.model;
   const Eigen::VectorXd theta_hat = read_theta_hat(r, m);
   const ControllerGains gains = read_gains(r, defaults);
+  const std::optional<double> footprint = read_footprint(r);
 
   const MapReader init(r.required("initial", "random: {min, max, ...} or poses: [...]"),
                        r.at("initial"), keys_at("team.initial"));
@@ -760,6 +774,7 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
     b.setup.gains = gains;
     b.setup.initial_state = state_from_pose(m, poses[i], r.at("initial"));
     b.setup.initial_theta_hat = theta_hat;
+    b.setup.footprint_radius = footprint;
     b.resolved_model = YAML::Clone(mb.resolved);
     robots.push_back(std::move(b));
   }
@@ -1143,6 +1158,62 @@ YAML::Node resolve_realism(const RealismSettings& re) {
   return out;
 }
 
+const std::vector<std::string> kCollisionModes = {"ghost", "contact"};
+
+/// bodies: {collision, stiffness, damping, friction, slip_speed} (docs/bodies.md).
+void parse_bodies(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "bodies", keys_at("bodies"));
+  BodySettings& b = s.bodies;
+  b.collision = r.choice("collision", kCollisionModes, 0, "collision mode") == 0
+                    ? CollisionMode::kGhost
+                    : CollisionMode::kContact;
+  ContactParameters& k = b.contact;
+  k.stiffness = r.positive("stiffness", k.stiffness);
+  k.damping = r.nonnegative("damping", k.damping);
+  k.friction = r.nonnegative("friction", k.friction);
+  k.slip_speed = r.positive("slip_speed", k.slip_speed);
+  const bool contact_keys = r.has("stiffness") || r.has("damping") || r.has("friction") || r.has("slip_speed");
+  if (contact_keys && b.collision != CollisionMode::kContact) {
+    fail(r.at("collision"), "the contact parameters (stiffness, damping, friction, slip_speed) "
+                            "need collision: contact");
+  }
+}
+
+/// The bodies block of the resolved scenario; absent when it is the default.
+YAML::Node resolve_bodies(const BodySettings& b) {
+  YAML::Node n(YAML::NodeType::Map);
+  n["collision"] = word(to_string(b.collision));
+  if (b.collision == CollisionMode::kContact) {
+    n["stiffness"] = num(b.contact.stiffness);
+    n["damping"] = num(b.contact.damping);
+    n["friction"] = num(b.contact.friction);
+    n["slip_speed"] = num(b.contact.slip_speed);
+  }
+  return n;
+}
+
+/// Footprints that make rendezvous at delta impossible without contact: two bodies
+/// whose centres are within delta of each other overlap when r_i + r_j > delta.
+std::vector<std::string> body_warnings(const SimulationSetup& s) {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const double r = s.robots[i].footprint();
+    if (r > s.sensing.delta / 2.0) {
+      std::ostringstream os;
+      os << item("robots", i) << ".footprint: " << format_double(r) << " is larger than half of "
+         << "sensing.delta = " << format_double(s.sensing.delta)
+         << ": rendezvous with that delta needs the bodies to touch (bodies overlap in ghost mode, "
+            "push each other in contact mode)";
+      out.push_back(os.str());
+      if (out.size() == 3 && s.robots.size() > 3) {
+        out.push_back("(the same holds for further robots; warnings stop here)");
+        break;
+      }
+    }
+  }
+  return out;
+}
+
 void parse_events(const YAML::Node& node, SimulationSetup& s,
                   const std::vector<RobotBuild>& robots) {
   if (!node.IsSequence()) fail("events", "expected a list of events, got " + kind(node));
@@ -1198,6 +1269,7 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
     g["k_c"] = num(b.setup.gains.k_c);
     g["gamma"] = num(b.setup.gains.gamma);
     r["gains"] = g;
+    if (b.setup.footprint_radius) r["footprint"] = num(*b.setup.footprint_radius);
     list.push_back(r);
   }
   root["robots"] = list;
@@ -1260,6 +1332,7 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
   }
   root["events"] = events;
   if (s.realism.active()) root["realism"] = resolve_realism(s.realism);
+  if (!(s.bodies == BodySettings{})) root["bodies"] = resolve_bodies(s.bodies);
   if (!(sc.limits == ScenarioLimits{})) {  // only raised or lowered limits are written
     YAML::Node lim(YAML::NodeType::Map);
     lim["steps"] = num(sc.limits.steps);
@@ -1507,6 +1580,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   parse_simulation(section(root, "simulation"), s);
   if (root.has("events")) parse_events(root.get("events"), s, robots);
   if (root.has("realism")) parse_realism(root.get("realism"), s);
+  if (root.has("bodies")) parse_bodies(root.get("bodies"), s);
   build_laws(law, s, robots);
   for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
   s.realism.seed = sc.seed;  // noise, bias and dropout streams
@@ -1518,6 +1592,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
     throw ScenarioError(e.what());
   }
   sc.resolved = resolve(sc, robots, gains, law);
+  sc.warnings = body_warnings(s);
   return sc;
 }
 

@@ -36,6 +36,49 @@ Eigen::VectorXd RobotModel::generalized_acceleration(
   return do_M(x).ldlt().solve(rhs);
 }
 
+Eigen::VectorXd RobotModel::body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  check_size("state", x, num_states());
+  return do_body_centre(x);
+}
+
+Eigen::VectorXd RobotModel::body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  check_size("state", x, num_states());
+  return do_body_velocity(x);
+}
+
+Eigen::VectorXd RobotModel::input_from_body_force(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& force) const {
+  check_size("state", x, num_states());
+  check_size("body force", force, num_dofs());
+  return do_input_from_body_force(x, force);
+}
+
+double RobotModel::body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  check_size("state", x, num_states());
+  return do_body_mass(x);
+}
+
+// The fully actuated convention: the body is centred at q, u = tau, and a force at the
+// body centre is a generalized force (J_b = I).
+Eigen::VectorXd RobotModel::do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return q(x);
+}
+
+Eigen::VectorXd RobotModel::do_body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return qd(x);
+}
+
+Eigen::VectorXd RobotModel::do_input_from_body_force(const Eigen::Ref<const Eigen::VectorXd>&,
+                                                     const Eigen::Ref<const Eigen::VectorXd>& force) const {
+  return force;
+}
+
+double RobotModel::do_body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  // 1 / lambda_max(M^{-1}) = lambda_min(M), M symmetric positive definite (Property 1).
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(do_M(x), Eigen::EigenvaluesOnly);
+  return eig.eigenvalues().minCoeff();
+}
+
 std::unique_ptr<RobotModel> RobotModel::with_theta(
     const Eigen::Ref<const Eigen::VectorXd>& theta) const {
   check_size("theta", theta, num_params());

@@ -54,6 +54,23 @@ Eigen::VectorXd UnicycleModel::do_q(const Eigen::Ref<const Eigen::VectorXd>& x) 
   return Eigen::Vector2d(x(0) + l * std::cos(x(2)), x(1) + l * std::sin(x(2)));
 }
 
+Eigen::VectorXd UnicycleModel::do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return x.head<2>();  // the centroid p_o of (9), not the head point (11)
+}
+
+Eigen::VectorXd UnicycleModel::do_body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  // (9): pd_o = v [cos phi; sin phi]
+  return Eigen::Vector2d(x(3) * std::cos(x(2)), x(3) * std::sin(x(2)));
+}
+
+Eigen::VectorXd UnicycleModel::do_input_from_body_force(
+    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& force) const {
+  // J_b = d pd_o / d(v, omega) = [cos phi, 0; sin phi, 0]: u += J_b^T F. The lateral part
+  // of F is taken by the wheels (the no-slip constraint of (9)); F acts through the
+  // centroid, so it adds no torque.
+  return Eigen::Vector2d(std::cos(x(2)) * force(0) + std::sin(x(2)) * force(1), 0.0);
+}
+
 Eigen::VectorXd UnicycleModel::do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   // (12): pd = [cos phi, -l sin phi; sin phi, l cos phi] [v; omega]
   const double l = parameters_.head_offset;

@@ -8,6 +8,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
+#include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "parallel_for.hpp"
 
@@ -69,8 +70,10 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     r.samples.push_back(std::move(sample));
     if (on_sample) on_sample(r.samples.back());
   };
+  CollisionMonitor bodies(setup);  // the collision report, step by step (docs/bodies.md)
   engine.team_state(0, y.data());
   push_sample(recorder.sample(0.0, y));
+  bodies.observe(0.0, y);
   auto check_prev = [&] { recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov); };
 
   const double T = setup.stop.duration;
@@ -101,6 +104,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     engine.team_state(0, y.data());
     if (t == t0) break;  // stopped before stepping (rendezvous hold)
     if (!running && engine.summaries().front().status != RunStatus::kOk) break;  // diverged
+    if (engine.team_running(0) || t >= T) bodies.observe(t, y);
     if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
       push_sample(recorder.sample(t, y));
       while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
@@ -115,6 +119,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     }
   }
   r.summary = engine.summaries().front();
+  bodies.write(r.summary);
   if (r.samples.back().t < r.summary.end_time) {
     engine.team_state(0, y.data());
     push_sample(recorder.sample(r.summary.end_time, y));

@@ -1,6 +1,8 @@
 #include "rendezvous/sim/simulation_setup.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/sensing/measurement_buffer.hpp"
@@ -95,6 +97,44 @@ void validate_realism(const SimulationSetup& setup) {
   }
 }
 
+/// Footprints and the contact model (docs/bodies.md).
+void validate_bodies(const SimulationSetup& setup) {
+  for (std::size_t i = 0; i < setup.robots.size(); ++i) {
+    const RobotSetup& r = setup.robots[i];
+    require(!r.footprint_radius || positive(*r.footprint_radius), "robots[", i,
+            "].footprint: must be > 0 and finite, got ", r.footprint_radius.value_or(0.0));
+  }
+  const BodySettings& b = setup.bodies;
+  if (b.collision != CollisionMode::kContact) return;
+  const ContactParameters& k = b.contact;
+  require(positive(k.stiffness), "bodies.stiffness: must be > 0, got ", k.stiffness);
+  require(std::isfinite(k.damping) && k.damping >= 0.0, "bodies.damping: must be >= 0, got ",
+          k.damping);
+  require(std::isfinite(k.friction) && k.friction >= 0.0, "bodies.friction: must be >= 0, got ",
+          k.friction);
+  require(positive(k.slip_speed), "bodies.slip_speed: must be > 0, got ", k.slip_speed);
+  const ActuationRealism& a = setup.realism.actuation;
+  require(a.command != CommandPath::kVelocity || a.time_constant > 0.0,
+          "bodies.collision: contact on the velocity path needs realism.actuation.time_constant "
+          "> 0 (with 0 the robot's velocity is set by the command and no force can act on it)");
+  // Stability at the RK4 step: the stiffest pair is the two lightest bodies,
+  // m_eff = m_min / 2; the contact's natural frequency w = sqrt(k / m_eff) must satisfy
+  // w h <= 0.5 (>= 12 steps per period 2 pi / w, far inside RK4's bound w h < 2.83), and
+  // its damping c h / m_eff <= 0.5.
+  if (setup.integrator.kind != IntegratorKind::kRk4) return;
+  double m_min = std::numeric_limits<double>::infinity();
+  for (const RobotSetup& r : setup.robots) m_min = std::min(m_min, r.model->body_mass(r.initial_state));
+  const double m_eff = m_min / 2.0, h = setup.integrator.step;
+  const double k_max = m_eff * (0.5 / h) * (0.5 / h);
+  require(k.stiffness <= k_max, "bodies.stiffness: ", k.stiffness,
+          " N/m is too stiff for integrator.step = ", h, " s with a body of ", m_min,
+          " kg (needs sqrt(k / m_eff) h <= 0.5, m_eff = ", m_eff, " kg: k <= ", k_max,
+          " N/m); lower it or the step");
+  require(k.damping * h / m_eff <= 0.5, "bodies.damping: ", k.damping,
+          " N s/m is too large for integrator.step = ", h, " s (needs c h / m_eff <= 0.5, m_eff = ",
+          m_eff, " kg: c <= ", 0.5 * m_eff / h, " N s/m)");
+}
+
 }  // namespace
 
 void SimulationSetup::validate() const {
@@ -165,6 +205,7 @@ void SimulationSetup::validate() const {
   require(positive(output.rate_hz), "simulation.output_rate_hz: must be > 0, got ",
           output.rate_hz);
   validate_realism(*this);
+  validate_bodies(*this);
   double last = 0.0;
   for (std::size_t k = 0; k < events.size(); ++k) {
     const RelocateEvent& e = events[k];

@@ -10,6 +10,9 @@
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/sim/body_grid.hpp"
+#include "rendezvous/sim/collision_monitor.hpp"
+#include "rendezvous/sim/contact_model.hpp"
 #include "rendezvous/sim/integrators.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "rendezvous/sim/sensor_pipeline.hpp"
@@ -56,6 +59,14 @@ class ClosedLoop {
     friction_ = re.plant.linear_friction != 0.0 || re.plant.angular_friction != 0.0;
     offsets_ = !velocity_ && (re.plant.linear_offset != 0.0 || re.plant.angular_offset != 0.0);
     project_ = re.projection.enabled;
+    contact_ = s.bodies.collision == CollisionMode::kContact;
+    if (contact_) {
+      body_dim_ = s.robots.front().model->num_dofs();
+      for (const RobotSetup& r : s.robots) radii_.push_back(r.footprint());
+      centres_.resize(radii_.size() * static_cast<std::size_t>(body_dim_));
+      body_vel_.resize(centres_.size());
+      contact_u_.resize(n);
+    }
     heading_.assign(n, std::numeric_limits<double>::quiet_NaN());
     phi_idx_.assign(n, -1);
     for (int i = 0; i < n; ++i) {
@@ -259,16 +270,58 @@ class ClosedLoop {
     }
   }
 
+  /// bodies.collision: contact (docs/bodies.md): the native input each robot's contact
+  /// forces add, into contact_u_. Every overlapping pair (BodyGrid) pushes with
+  /// contact_force() at the body centres, equal and opposite, mapped by each model's
+  /// input_from_body_force() (J_b^T F).
+  void contact_inputs(const Eigen::VectorXd& y) const {
+    const int n = num_robots();
+    const auto d = static_cast<std::size_t>(body_dim_);
+    for (int i = 0; i < n; ++i) {
+      const RobotModel& m = *s_.robots[i].model;
+      const auto xi = x(y, i);
+      const Eigen::VectorXd c = m.body_centre(xi), v = m.body_velocity(xi);
+      for (std::size_t k = 0; k < d; ++k) {
+        centres_[i * d + k] = c[static_cast<Eigen::Index>(k)];
+        body_vel_[i * d + k] = v[static_cast<Eigen::Index>(k)];
+      }
+      contact_u_[i].setZero(m.num_inputs());
+    }
+    grid_.build(centres_, body_dim_, radii_);
+    grid_.contacts(contacts_);
+    const auto at = [&](const std::vector<double>& a, int i) {
+      return Eigen::Map<const Eigen::VectorXd>(a.data() + static_cast<std::size_t>(i) * d,
+                                               static_cast<Eigen::Index>(d));
+    };
+    for (const BodyContact& k : contacts_) {
+      const Eigen::VectorXd f = contact_force(s_.bodies.contact, at(centres_, k.i), at(centres_, k.j),
+                                              at(body_vel_, k.i), at(body_vel_, k.j),
+                                              radii_[k.i], radii_[k.j]);  // on j
+      contact_u_[k.j] += s_.robots[k.j].model->input_from_body_force(x(y, k.j), f);
+      contact_u_[k.i] += s_.robots[k.i].model->input_from_body_force(x(y, k.i), -f);
+    }
+  }
+
   /// y' for the continuous controller (sampled = false) or with the held inputs.
   void rhs(const Eigen::VectorXd& y, const EdgeModes& modes, bool sampled,
            Eigen::VectorXd& dy) const {
     if (!sampled) control(y, modes, scratch_out_, scratch_u_);
+    if (contact_) contact_inputs(y);
     for (int i = 0; i < num_robots(); ++i) {
       const RobotModel& m = *s_.robots[i].model;
-      const Eigen::VectorXd& u = sampled ? held_u_[i] : scratch_u_[i];
+      const Eigen::VectorXd& u_law = sampled ? held_u_[i] : scratch_u_[i];
+      if (contact_ && !velocity_) contact_u_[i] += u_law;  // the force path: u + J_b^T F
+      const Eigen::VectorXd& u = contact_ && !velocity_ ? contact_u_[i] : u_law;
       const Eigen::VectorXd& thd = sampled ? held_theta_dot_[i] : scratch_out_[i].theta_hat_dot;
       if (velocity_) {
         dy.segment<5>(x_off_[i]) = plant_[i].derivative(x(y, i), eta_[i]);
+        // The velocity servo's plant is the robot's body (10): a contact force adds its
+        // acceleration J_b^T F / Mbar on top of the servo's lag (docs/bodies.md).
+        if (contact_) {
+          const auto xi = x(y, i);
+          dy.segment<5>(x_off_[i]) += m.state_derivative(xi, contact_u_[i]) -
+                                      m.state_derivative(xi, Eigen::VectorXd::Zero(m.num_inputs()));
+        }
       } else if (friction_ || speed_limit_ || offsets_) {
         dy.segment(x_off_[i], m.num_states()) = plant_derivative(i, x(y, i), u);
       } else {
@@ -323,6 +376,13 @@ class ClosedLoop {
   bool external_meas_ = false;
   bool velocity_ = false, saturate_u_ = false, speed_limit_ = false, friction_ = false;
   bool offsets_ = false, project_ = false;
+  bool contact_ = false;
+  int body_dim_ = 2;
+  std::vector<double> radii_;
+  mutable std::vector<double> centres_, body_vel_;
+  mutable BodyGrid grid_;
+  mutable std::vector<BodyContact> contacts_;
+  mutable std::vector<Eigen::VectorXd> contact_u_;
   mutable std::vector<double> heading_;
   std::vector<int> phi_idx_;
   std::vector<VirtualUnicycle> virtual_;
@@ -335,7 +395,7 @@ class Run {
  public:
   Run(const SimulationSetup& s, const Simulator::Progress& progress,
       const Simulator::SampleObserver& on_sample)
-      : s_(s), loop_(s), progress_(progress), on_sample_(on_sample) {
+      : s_(s), loop_(s), monitor_(s), progress_(progress), on_sample_(on_sample) {
     const SensingRealism& sr = s.realism.sensing;
     if (sr.active()) {
       sense_period_ = sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step;
@@ -443,6 +503,7 @@ class Run {
 
   const SimulationSetup& s_;
   ClosedLoop loop_;
+  CollisionMonitor monitor_;
   const Simulator::Progress& progress_;
   const Simulator::SampleObserver& on_sample_;
   RunResult result_;
@@ -483,6 +544,7 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
     sample.active_edges += modes[e] ? 1 : 0;
   }
   sample.rendezvous = rendezvous_flag(modes);
+  if (const ClosestBodies c = monitor_.closest(y); c.i >= 0) sample.min_clearance = c.gap;
   const auto& q = loop_.q();
   for (std::size_t i = 0; i < q.size(); ++i)
     for (std::size_t j = i + 1; j < q.size(); ++j)
@@ -512,6 +574,7 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
 /// Lyapunov monotonicity check.
 void Run::track(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   RunSummary& sum = result_.summary;
+  monitor_.observe(t, y);
   loop_.kinematics(y);
   for (int i = 0; i < loop_.num_robots(); ++i) {
     sum.peak_speed[i] = std::max(sum.peak_speed[i], loop_.qd()[i].norm());
@@ -893,6 +956,7 @@ RunResult Run::execute() {
     for (std::size_t j = i + 1; j < q.size(); ++j)
       sum.final_spread = std::max(sum.final_spread, (q[i] - q[j]).norm());
   sum.rendezvous_at_end = rendezvous_flag(modes);
+  monitor_.write(sum);
   if (progress_) progress_(t, T);
   sum.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

@@ -79,11 +79,11 @@ TEST_F(RunOutputTest, TimeseriesHasTheDocumentedColumnsAndOneRowPerSample) {
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(rows[0],
             "t,total_distance_m,rendezvous_flag,active_edges,spread_m,V,V_distance,V_kinetic,"
-            "V_estimation,V_dot");
+            "V_estimation,V_dot,min_clearance_m");
   ASSERT_FALSE(result_.samples.empty());
   EXPECT_EQ(rows.size(), result_.samples.size() + 1);
   EXPECT_EQ(rows[1].substr(0, 2), "0,");
-  for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_EQ(split(rows[k]).size(), 10u) << rows[k];
+  for (std::size_t k = 1; k < rows.size(); ++k) EXPECT_EQ(split(rows[k]).size(), 11u) << rows[k];
 }
 
 TEST_F(RunOutputTest, RobotsHasPaddedColumnsAndOneRowPerRobotPerSample) {

@@ -67,6 +67,7 @@ if(_plot_cli_target)
 endif()
 
 foreach(_m test_figures test_paper_figures test_bad_input test_progress test_cli test_browser
+           test_collision_marks
            test_readme_images test_png_writer)
   string(REPLACE "test_" "plots_" _name ${_m})
   add_test(NAME ${_name}

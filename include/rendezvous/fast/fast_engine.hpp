@@ -47,6 +47,9 @@ class FastEngine {
   /// Edges of team `team` active (|q_i - q_j| > delta) at the start of the last step
   /// taken, or after the last event or the end (the modes the engine last decided).
   long active_edges(int team) const;
+  /// Whether team `team` is still stepping (it has not diverged, stopped after
+  /// rendezvous, or reached the end).
+  bool team_running(int team) const;
   /// The state of every robot of team `team`, robot by robot in original numbering
   /// (rendezvous::Simulator's layout [x_0; theta_hat_0; x_1; ...]), into y, which
   /// holds robots_per_team * (num_states + num_params) doubles. No allocation.

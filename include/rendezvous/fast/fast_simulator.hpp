@@ -24,6 +24,9 @@ struct Support {
 /// else (sampled control, Dormand-Prince, delta = 0 policies, realism, mixed or other models)
 /// is refused by the constructor; simulate() falls back to the reference Simulator.
 ///
+/// The collision report (docs/bodies.md) comes from the reference's CollisionMonitor,
+/// shown every team's state after every step (the engine then steps one step at a
+/// time); bodies.collision: contact is refused (only the reference applies contact forces).
 /// The summary carries the reference's fields except the Lyapunov ones
 /// (lyapunov_nonincreasing, lyapunov_max_increase stay at their defaults); nothing
 /// is recorded (OutputSettings::record is ignored; the output rate still clips steps).
@@ -46,6 +49,7 @@ class FastSimulator {
  private:
   FastProblem problem_;
   FastOptions options_;
+  SimulationSetup setup_;  ///< the bodies' footprints and models, for the collision report
 };
 
 /// Converts a supported setup (throws InvalidArgument otherwise).

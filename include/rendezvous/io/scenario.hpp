@@ -42,6 +42,10 @@ struct Scenario {
   /// (explicit robots with full model parameters and initial_state, the graph as
   /// an edge list). Parsing it again gives the same setup, bit for bit.
   YAML::Node resolved;
+  /// Lines for the user that do not stop the run (e.g. "robots[0].footprint: 0.4 is
+  /// larger than half of sensing.delta = 0.6: ..."); `rendezvous run` prints each as
+  /// "rendezvous: warning: <line>" on stderr.
+  std::vector<std::string> warnings;
 };
 
 /// Reads, applies `overrides`, validates. Throws ScenarioError.

@@ -62,6 +62,9 @@ class PointMassModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& tau) const override;
   Eigen::VectorXd do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
+  /// Bodies: centred at q; 0.1 m by default, of the order of a small ground robot's
+  /// footprint (a convention: a point mass has no size of its own).
+  double do_default_footprint_radius() const override { return 0.1; }
   Eigen::VectorXd do_rest_state(const Eigen::Ref<const Eigen::VectorXd>& pose) const override;
   Eigen::VectorXd do_pose(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
 

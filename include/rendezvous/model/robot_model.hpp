@@ -40,6 +40,28 @@ class RobotModel : public RobotStructure {
   Eigen::VectorXd generalized_acceleration(const Eigen::Ref<const Eigen::VectorXd>& x,
                                            const Eigen::Ref<const Eigen::VectorXd>& tau) const;
 
+  // Bodies (docs/bodies.md). Every robot is a rigid disc (d = 2) or sphere (d = 3) in
+  // the space its bearings live in; the default fully actuated convention is a body
+  // centred at q. The unicycle's body is centred at its centroid (x_o, y_o), not at the
+  // head point q of (11).
+
+  /// Radius of the footprint disc or sphere when the scenario sets none [m, or rad in
+  /// joint space for an arm]; > 0.
+  double default_footprint_radius() const { return do_default_footprint_radius(); }
+  /// Centre of the body at state x (num_dofs() entries).
+  Eigen::VectorXd body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// Its velocity.
+  Eigen::VectorXd body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// The native input a force F applied at the body centre adds to u: J_b^T F, with J_b
+  /// the Jacobian of body_velocity() with respect to the model's velocity coordinates
+  /// (unicycle: [F . e_phi, 0], the wheels take the lateral part; fully actuated: F).
+  Eigen::VectorXd input_from_body_force(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                        const Eigen::Ref<const Eigen::VectorXd>& force) const;
+  /// The smallest mass the body presents to a force at its centre at state x,
+  /// 1 / lambda_max(J_b Mbar^{-1} J_b^T) over the directions it can move in (unicycle:
+  /// m; point mass: m; arm: lambda_min(M(x))): the contact model's stability bound.
+  double body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+
   /// The same model with another true parameter vector (all entries must be
   /// physically admissible for the model, e.g. positive masses).
   std::unique_ptr<RobotModel> with_theta(const Eigen::Ref<const Eigen::VectorXd>& theta) const;
@@ -51,6 +73,12 @@ class RobotModel : public RobotStructure {
   virtual Eigen::VectorXd do_G(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::VectorXd do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
                                               const Eigen::Ref<const Eigen::VectorXd>& u) const = 0;
+  virtual double do_default_footprint_radius() const = 0;
+  virtual Eigen::VectorXd do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  virtual Eigen::VectorXd do_body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  virtual Eigen::VectorXd do_input_from_body_force(
+      const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& force) const;
+  virtual double do_body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   virtual std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const = 0;
 };

@@ -29,6 +29,12 @@ struct UnicycleParameters {
   /// I = m r^2 / 2 = 2.45e-3 kg m^2: a uniform solid cylinder of the Burger's
   /// ~0.14 m footprint diameter (r = 0.07 m) about its vertical axis.
   static UnicycleParameters turtlebot3_burger();
+
+  /// The Burger's footprint radius [m]: the disc about the centroid that holds its
+  /// 138 x 178 mm body (ROBOTIS e-Manual, TurtleBot3 specifications), the half
+  /// diagonal sqrt(0.069^2 + 0.089^2) = 0.1126 m rounded up to 0.113 m. The default
+  /// footprint of every unicycle (docs/bodies.md).
+  static constexpr double kBurgerFootprintRadius = 0.113;
 };
 
 /// Unicycle robot of Section IV viewed through its head point.
@@ -74,6 +80,20 @@ class UnicycleModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   Eigen::VectorXd do_rest_state(const Eigen::Ref<const Eigen::VectorXd>& pose) const override;
   Eigen::VectorXd do_pose(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
+
+  // Bodies: centred at the centroid (x_o, y_o); a force F there adds F . e_phi to the
+  // force along the heading of (10) and no torque (it acts through the centroid).
+  double do_default_footprint_radius() const override {
+    return UnicycleParameters::kBurgerFootprintRadius;
+  }
+  Eigen::VectorXd do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
+  Eigen::VectorXd do_body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
+  Eigen::VectorXd do_input_from_body_force(
+      const Eigen::Ref<const Eigen::VectorXd>& x,
+      const Eigen::Ref<const Eigen::VectorXd>& force) const override;
+  double do_body_mass(const Eigen::Ref<const Eigen::VectorXd>&) const override {
+    return parameters_.mass;
+  }
 
   const Eigen::VectorXd& do_theta() const override { return theta_; }
   Eigen::MatrixXd do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const override;

@@ -2,6 +2,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -40,6 +41,9 @@ struct TeamSample {
   double V_dot = 0.0;           ///< (8) as corrected, -sum(k_c|s|^2 + |qd_r|^2)
   int active_edges = 0;         ///< edges with |q_i - q_j| > delta
   double spread = 0.0;          ///< largest pairwise distance
+  /// Smallest gap between two robots' bodies, |c_i - c_j| - r_i - r_j over every pair
+  /// (docs/bodies.md), negative when bodies overlap; null with one robot.
+  std::optional<double> min_clearance;
   std::vector<RobotSample> robots;
 };
 
@@ -48,6 +52,15 @@ struct EventOutcome {
   int robot = 0;
   bool lost = false;                    ///< Delta was 1 just before and 0 just after
   std::optional<double> regained_time;  ///< first time Delta = 1 at or after the event
+};
+
+/// Two robots whose bodies overlapped during a run (docs/bodies.md).
+struct CollisionPair {
+  int a = 0, b = 0;             ///< robot indices, a < b
+  long onsets = 0;              ///< contact onsets (collisions) of this pair
+  double first_time = 0.0;      ///< time of the first onset [s]
+  double contact_time = 0.0;    ///< total time in contact [s]
+  double max_penetration = 0.0; ///< largest overlap r_a + r_b - |c_a - c_b| [m]
 };
 
 struct RunSummary {
@@ -81,6 +94,15 @@ struct RunSummary {
   long sensor_samples = 0;             ///< samples taken by the sensor pipeline (0 = ideal sensing)
   bool lyapunov_nonincreasing = true;  ///< V non-increasing over every step with no edge switch
   double lyapunov_max_increase = 0.0;  ///< largest V(t+h) - V(t) over steps with no edge switch
+  // Bodies (docs/bodies.md), from CollisionMonitor: every pair of robots, at every step.
+  long collisions = 0;                          ///< contact onsets over all pairs
+  std::optional<double> first_collision_time;  ///< first onset
+  std::vector<CollisionPair> collision_pairs;   ///< pairs that touched, by (a, b)
+  double contact_time = 0.0;   ///< time with at least one pair in contact [s]
+  double max_penetration = 0.0;  ///< largest overlap of any pair [m]
+  std::optional<double> min_clearance;        ///< smallest gap over the run [m]; null with one robot
+  std::optional<double> min_clearance_time;   ///< when it occurred
+  std::optional<std::pair<int, int>> min_clearance_pair;  ///< which pair
   long edge_switches = 0;
   std::optional<double> first_switch_off_time;  ///< first time an edge came within delta
   long steps = 0;

@@ -11,6 +11,7 @@
 #include "rendezvous/control/control_law.hpp"
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/model/robot_model.hpp"
+#include "rendezvous/sim/contact_model.hpp"
 #include "rendezvous/sim/realism.hpp"
 
 namespace rendezvous {
@@ -27,6 +28,14 @@ struct RobotSetup {
   /// Robot i's control law; null: the adaptive law (4)-(5), AdaptiveLaw(model, gains,
   /// isolated). Only the reference Simulator runs a law set here.
   std::shared_ptr<const ControlLaw> law;
+  /// Radius of the robot's body, a disc (a sphere for d = 3) about
+  /// model->body_centre() (docs/bodies.md); unset: model->default_footprint_radius().
+  std::optional<double> footprint_radius;
+
+  /// The footprint radius in use.
+  double footprint() const {
+    return footprint_radius ? *footprint_radius : model->default_footprint_radius();
+  }
 };
 
 enum class IntegratorKind {
@@ -99,6 +108,7 @@ struct SimulationSetup {
   StopSettings stop;
   OutputSettings output;
   RealismSettings realism;  ///< real-world sensing, actuation and plant; all off by default
+  BodySettings bodies;      ///< what collisions do (docs/bodies.md); ghost by default
 
   void validate() const;
 };

@@ -1,0 +1,72 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <span>
+#include <vector>
+
+namespace rendezvous {
+
+/// Two bodies that overlap: gap = |c_i - c_j| - r_i - r_j < 0 (a gap of exactly 0,
+/// touching, is not a contact).
+struct BodyContact {
+  int i = 0, j = 0;  ///< i < j
+  double gap = 0.0;  ///< [m], < 0: minus the penetration depth
+};
+
+/// The pair of bodies with the smallest gap (the minimum clearance).
+struct ClosestBodies {
+  int i = -1, j = -1;  ///< -1 when there are fewer than two bodies
+  double gap = std::numeric_limits<double>::infinity();
+};
+
+/// Contact detection between every pair of discs (d = 2) or spheres (d = 3; d = 1
+/// also works) with a uniform grid, a cell list: a body is compared only with the
+/// bodies of its own and the 3^d adjacent cells, so the work is linear in the number of
+/// bodies for a bounded density. Cells are hashed into an open-addressing table
+/// of at least 2n slots (no allocation once the table has grown to n).
+///
+/// contacts(): with cells of side s >= 2 max r, bodies in non-adjacent cells are at
+/// least s apart and cannot overlap, so every contact is found.
+/// closest(): cells start at s = max(2 max r, extent / n^(1/d)) (about one body per
+/// cell for a uniform team). A pair in non-adjacent cells has a gap >= s - 2 max r, so
+/// the best gap found among adjacent cells is exact once it is <= s - 2 max r;
+/// otherwise s doubles and the search repeats (a sparse team, a few rounds).
+/// Both agree exactly with the O(n^2) comparison of every pair (tests/sim/body_grid_test).
+/// Teams of at most kDirect bodies compare every pair directly (cheaper than binning).
+class BodyGrid {
+ public:
+  static constexpr int kDirect = 8;
+
+  /// centres: n bodies of dim (1 to 3) coordinates each, body after body; radii: n
+  /// entries > 0. The spans must stay valid until the next build().
+  void build(std::span<const double> centres, int dim, std::span<const double> radii);
+
+  /// Every overlapping pair, sorted by (i, j), into out (cleared first).
+  void contacts(std::vector<BodyContact>& out);
+  /// The smallest gap over all pairs (the first such pair in (i, j) order on a tie).
+  ClosestBodies closest();
+
+ private:
+  using Key = std::array<std::int64_t, 3>;
+  void bin(double cell);
+  std::size_t slot_of(const Key& k) const;
+  Key key_of(int body) const;
+  /// Calls visit(i, j, gap) for each pair of bodies in the same or adjacent cells, i < j.
+  template <typename Visit>
+  void for_each_near_pair(Visit&& visit) const;
+
+  std::span<const double> c_;
+  std::span<const double> r_;
+  int n_ = 0, dim_ = 2;
+  double r_max_ = 0.0, extent_ = 0.0;
+  std::array<double, 3> lo_{};
+  double cell_ = 0.0;  ///< side of the current binning; 0: not binned since build()
+  std::vector<Key> keys_;               ///< per body, its cell
+  std::vector<Key> slot_key_;           ///< per slot, its cell
+  std::vector<char> slot_used_;
+  std::vector<int> slot_start_, slot_count_, body_slot_, order_;
+};
+
+}  // namespace rendezvous

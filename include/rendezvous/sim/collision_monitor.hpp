@@ -1,0 +1,58 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "rendezvous/sim/body_grid.hpp"
+#include "rendezvous/sim/run_result.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
+
+namespace rendezvous {
+
+/// The collision report of a run (docs/bodies.md): it is shown the team's bodies at
+/// t = 0 and at the end of every integrator step (and after an event), finds every
+/// overlapping pair with a BodyGrid (all pairs, neighbours or not) and the minimum
+/// clearance, and writes RunSummary's collision fields. Both engines report through
+/// this one piece of code. Counting is step by step: a step that ends with a pair
+/// overlapping adds its length to that pair's (and the team's) contact time; a pair
+/// that overlaps at the end of a step but did not at the end of the one before is a
+/// collision (contact onset) at that time.
+class CollisionMonitor {
+ public:
+  /// Radii from RobotSetup::footprint(); `setup` must outlive the monitor.
+  explicit CollisionMonitor(const SimulationSetup& setup);
+
+  /// The team at time t (>= the last time seen); y in the reference layout
+  /// [x_0; theta_hat_0; x_1; theta_hat_1; ...]. A non-finite state is ignored.
+  void observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// The closest pair of bodies in state y (gap = the minimum clearance).
+  ClosestBodies closest(const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// Writes the collision fields of summary (collisions ... min_clearance_pair).
+  void write(RunSummary& summary) const;
+
+ private:
+  bool load(const Eigen::Ref<const Eigen::VectorXd>& y);
+
+  const SimulationSetup& setup_;
+  std::vector<int> offset_;  ///< of x_i in y
+  std::vector<double> radii_, centres_;
+  int dim_ = 2;
+  BodyGrid grid_;
+  std::vector<BodyContact> now_;
+  std::vector<std::pair<int, int>> touching_;  ///< pairs overlapping at the last time seen
+  std::map<std::pair<int, int>, CollisionPair> pairs_;
+  bool seen_ = false;
+  double t_last_ = 0.0;
+  long collisions_ = 0;
+  std::optional<double> first_collision_;
+  double contact_time_ = 0.0;
+  double max_penetration_ = 0.0;
+  ClosestBodies min_;
+  double min_time_ = 0.0;
+};
+
+}  // namespace rendezvous

@@ -1,0 +1,158 @@
+#include "rendezvous/sim/body_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace rendezvous {
+namespace {
+
+std::size_t hash_key(const std::array<std::int64_t, 3>& k) {
+  std::uint64_t h = 0x9e3779b97f4a7c15ULL;
+  for (const std::int64_t c : k) h = (h ^ static_cast<std::uint64_t>(c)) * 0x100000001b3ULL;
+  return static_cast<std::size_t>(h ^ (h >> 29));
+}
+
+}  // namespace
+
+void BodyGrid::build(std::span<const double> centres, int dim, std::span<const double> radii) {
+  c_ = centres;
+  r_ = radii;
+  dim_ = std::clamp(dim, 1, 3);
+  n_ = static_cast<int>(radii.size());
+  cell_ = 0.0;
+  r_max_ = 0.0;
+  for (double r : radii) r_max_ = std::max(r_max_, r);
+  extent_ = 0.0;
+  for (int d = 0; d < dim_; ++d) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (int b = 0; b < n_; ++b) {
+      lo = std::min(lo, c_[static_cast<std::size_t>(b * dim + d)]);
+      hi = std::max(hi, c_[static_cast<std::size_t>(b * dim + d)]);
+    }
+    lo_[static_cast<std::size_t>(d)] = n_ > 0 ? lo : 0.0;
+    if (n_ > 0) extent_ = std::max(extent_, hi - lo);
+  }
+}
+
+BodyGrid::Key BodyGrid::key_of(int body) const {
+  // Clamped before the conversion (undefined beyond int64); clamping is monotone, so
+  // bodies in adjacent cells stay in adjacent (or the same) cells.
+  constexpr double kMax = 0x1.0p50;
+  Key k{0, 0, 0};
+  for (int d = 0; d < dim_; ++d) {
+    const double x = c_[static_cast<std::size_t>(body * dim_ + d)] - lo_[static_cast<std::size_t>(d)];
+    k[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -kMax, kMax));
+  }
+  return k;
+}
+
+std::size_t BodyGrid::slot_of(const Key& k) const {
+  const std::size_t mask = slot_key_.size() - 1;
+  std::size_t s = hash_key(k) & mask;
+  while (slot_used_[s] && slot_key_[s] != k) s = (s + 1) & mask;
+  return s;
+}
+
+void BodyGrid::bin(double cell) {
+  cell_ = cell;
+  std::size_t size = 4;
+  while (size < 2 * static_cast<std::size_t>(n_)) size *= 2;
+  slot_key_.resize(size);
+  slot_used_.assign(size, 0);
+  slot_count_.assign(size, 0);
+  slot_start_.resize(size);
+  keys_.resize(static_cast<std::size_t>(n_));
+  body_slot_.resize(static_cast<std::size_t>(n_));
+  order_.resize(static_cast<std::size_t>(n_));
+  for (int b = 0; b < n_; ++b) {
+    const Key k = key_of(b);
+    keys_[static_cast<std::size_t>(b)] = k;
+    const std::size_t s = slot_of(k);
+    slot_used_[s] = 1;
+    slot_key_[s] = k;
+    ++slot_count_[s];
+    body_slot_[static_cast<std::size_t>(b)] = static_cast<int>(s);
+  }
+  int start = 0;
+  for (std::size_t s = 0; s < size; ++s) {
+    slot_start_[s] = start;
+    start += slot_count_[s];
+  }
+  std::vector<int>& fill = slot_count_;  // reused as the fill position
+  for (std::size_t s = 0; s < size; ++s) fill[s] = slot_start_[s];
+  for (int b = 0; b < n_; ++b) order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(body_slot_[static_cast<std::size_t>(b)])]++)] = b;
+  // slot_count_ now holds each slot's end.
+}
+
+template <typename Visit>
+void BodyGrid::for_each_near_pair(Visit&& visit) const {
+  if (n_ <= kDirect) {  // a small team: every pair directly (a superset of the near pairs)
+    for (int b = 0; b < n_; ++b)
+      for (int j = b + 1; j < n_; ++j) {
+        double d2 = 0.0;
+        for (int d = 0; d < dim_; ++d) {
+          const double e = c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
+          d2 += e * e;
+        }
+        visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
+      }
+    return;
+  }
+  int neighbours = 1;
+  for (int d = 0; d < dim_; ++d) neighbours *= 3;
+  for (int b = 0; b < n_; ++b) {
+    const Key home = keys_[static_cast<std::size_t>(b)];
+    for (int code = 0; code < neighbours; ++code) {
+      Key k = home;
+      for (int d = 0, rest = code; d < dim_; ++d, rest /= 3) k[static_cast<std::size_t>(d)] += rest % 3 - 1;
+      const std::size_t s = slot_of(k);
+      if (!slot_used_[s]) continue;
+      for (int m = slot_start_[s]; m < slot_count_[s]; ++m) {
+        const int j = order_[static_cast<std::size_t>(m)];
+        if (j <= b) continue;
+        double d2 = 0.0;
+        for (int d = 0; d < dim_; ++d) {
+          const double e = c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
+          d2 += e * e;
+        }
+        visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
+      }
+    }
+  }
+}
+
+void BodyGrid::contacts(std::vector<BodyContact>& out) {
+  out.clear();
+  if (n_ < 2) return;
+  if (n_ > kDirect && (!(cell_ >= 2.0 * r_max_) || cell_ == 0.0)) bin(2.0 * r_max_);
+  for_each_near_pair([&](int i, int j, double gap) {
+    if (gap < 0.0) out.push_back({i, j, gap});
+  });
+  std::sort(out.begin(), out.end(),
+            [](const BodyContact& a, const BodyContact& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+}
+
+ClosestBodies BodyGrid::closest() {
+  ClosestBodies best;
+  if (n_ < 2) return best;
+  double cell = 2.0 * r_max_;
+  const double per_axis = std::ceil(std::pow(static_cast<double>(n_), 1.0 / dim_));
+  cell = std::max(cell, extent_ / per_axis);
+  if (!(cell > 0.0)) cell = 1.0;  // every body at one point with... radii are > 0: unreachable
+  for (;;) {
+    if (n_ <= kDirect) cell = std::numeric_limits<double>::infinity();  // one pass, every pair
+    else bin(cell);
+    best = ClosestBodies{};
+    for_each_near_pair([&](int i, int j, double gap) {
+      if (gap < best.gap || (gap == best.gap && (i < best.i || (i == best.i && j < best.j)))) {
+        best = {i, j, gap};
+      }
+    });
+    // Exact: pairs in non-adjacent cells have gap >= cell - 2 r_max; with cell > extent
+    // every pair is in the same or adjacent cells.
+    if (best.gap <= cell - 2.0 * r_max_ || cell > extent_) return best;
+    cell *= 2.0;
+  }
+}
+
+}  // namespace rendezvous

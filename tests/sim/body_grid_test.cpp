@@ -1,0 +1,131 @@
+#include "rendezvous/sim/body_grid.hpp"
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace rendezvous {
+namespace {
+
+struct Team {
+  int dim = 2;
+  std::vector<double> centres, radii;
+};
+
+Team random_team(int n, int dim, double box, double r_lo, double r_hi, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> pos(-box, box), rad(r_lo, r_hi);
+  Team t;
+  t.dim = dim;
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < dim; ++d) t.centres.push_back(pos(rng));
+    t.radii.push_back(rad(rng));
+  }
+  return t;
+}
+
+double gap(const Team& t, int i, int j) {
+  double d2 = 0.0;
+  for (int d = 0; d < t.dim; ++d) {
+    const double e = t.centres[j * t.dim + d] - t.centres[i * t.dim + d];
+    d2 += e * e;
+  }
+  return std::sqrt(d2) - t.radii[i] - t.radii[j];
+}
+
+/// The O(n^2) oracle: every pair.
+void brute_force(const Team& t, std::vector<BodyContact>& contacts, ClosestBodies& best) {
+  const int n = static_cast<int>(t.radii.size());
+  contacts.clear();
+  best = {};
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      const double g = gap(t, i, j);
+      if (g < 0.0) contacts.push_back({i, j, g});
+      if (g < best.gap) best = {i, j, g};
+    }
+}
+
+void expect_same(const Team& t) {
+  BodyGrid grid;
+  grid.build(t.centres, t.dim, t.radii);
+  std::vector<BodyContact> got, want;
+  ClosestBodies best;
+  brute_force(t, want, best);
+  const ClosestBodies c = grid.closest();
+  grid.contacts(got);
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t k = 0; k < got.size(); ++k) {
+    EXPECT_EQ(got[k].i, want[k].i);
+    EXPECT_EQ(got[k].j, want[k].j);
+    EXPECT_EQ(got[k].gap, want[k].gap);
+  }
+  EXPECT_EQ(c.i, best.i);
+  EXPECT_EQ(c.j, best.j);
+  EXPECT_EQ(c.gap, best.gap);
+  // contacts() alone (its own binning) gives the same list.
+  BodyGrid fresh;
+  fresh.build(t.centres, t.dim, t.radii);
+  std::vector<BodyContact> again;
+  fresh.contacts(again);
+  EXPECT_EQ(again.size(), want.size());
+}
+
+TEST(BodyGrid, MatchesBruteForceOnRandomPlanarTeams) {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    // dense (many contacts) and sparse (closest pair far apart) teams, 9 to 300 bodies
+    const int n = 9 + static_cast<int>(seed * 15);
+    expect_same(random_team(n, 2, 0.5 + 0.5 * static_cast<double>(seed), 0.05, 0.2, seed));
+  }
+}
+
+TEST(BodyGrid, MatchesBruteForceInThreeDimensionsAndOne) {
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    expect_same(random_team(50 + 20 * static_cast<int>(seed), 3, 1.0 + static_cast<double>(seed),
+                            0.05, 0.3, 100 + seed));
+    expect_same(random_team(40, 1, 3.0, 0.01, 0.05, 200 + seed));
+  }
+}
+
+TEST(BodyGrid, MatchesBruteForceForLargeTeams) {
+  expect_same(random_team(3000, 2, 30.0, 0.05, 0.15, 7));
+  expect_same(random_team(2000, 3, 8.0, 0.05, 0.15, 8));
+}
+
+TEST(BodyGrid, SmallTeamsAndSparseTeams) {
+  expect_same(random_team(2, 2, 1.0, 0.1, 0.1, 3));
+  expect_same(random_team(8, 2, 1.0, 0.1, 0.2, 4));  // the direct path
+  // A sparse team: the closest pair is many cells apart at the first binning.
+  Team t;
+  t.dim = 2;
+  t.radii.assign(12, 0.1);
+  for (int i = 0; i < 12; ++i) {
+    t.centres.push_back(100.0 * i * i);
+    t.centres.push_back(0.0);
+  }
+  expect_same(t);
+  BodyGrid g;
+  g.build(t.centres, 2, t.radii);
+  EXPECT_NEAR(g.closest().gap, 100.0 - 0.2, 1e-12);
+  // One body: no pair.
+  BodyGrid one;
+  const std::vector<double> c{1.0, 2.0}, r{0.1};
+  one.build(c, 2, r);
+  EXPECT_EQ(one.closest().i, -1);
+  std::vector<BodyContact> none;
+  one.contacts(none);
+  EXPECT_TRUE(none.empty());
+}
+
+TEST(BodyGrid, EveryBodyAtOnePoint) {
+  Team t;
+  t.dim = 2;
+  t.radii.assign(20, 0.1);
+  t.centres.assign(40, 0.5);
+  expect_same(t);  // 190 contacts, gap -0.2
+}
+
+}  // namespace
+}  // namespace rendezvous
