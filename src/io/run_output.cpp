@@ -281,6 +281,19 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   json footprints = json::array();
   for (const RobotSetup& r : setup.robots) footprints.push_back(r.footprint());
   j["footprint_m"] = std::move(footprints);
+  // The safety filter (docs/safety.md).
+  j["safety_filter"] = to_string(setup.safety.filter);
+  j["safety_commands"] = summary.safety_commands;
+  j["safety_interventions"] = summary.safety_interventions;
+  j["safety_intervention_fraction"] =
+      summary.safety_commands > 0
+          ? json(static_cast<double>(summary.safety_interventions) / static_cast<double>(summary.safety_commands))
+          : json(nullptr);
+  j["safety_intervention_time_s"] = summary.safety_intervention_time;
+  j["safety_infeasible"] = summary.safety_infeasible;
+  j["safety_max_correction_mps"] = summary.safety_max_correction;
+  j["safety_mean_correction_mps"] = summary.safety_mean_correction;
+  j["lidar_scans"] = summary.lidar_scans;
   j["edge_switches"] = summary.edge_switches;
   j["steps"] = summary.steps;
   j["rejected_steps"] = summary.rejected_steps;

@@ -215,7 +215,7 @@ std::vector<ScenarioKeySet> make_key_sets() {
   std::vector<ScenarioKeySet> k = {
       {"", "",
        {"name", "description", "seed", "team", "robots", "graph", "controller", "sensing",
-        "integrator", "simulation", "events", "realism", "bodies", "limits",
+        "integrator", "simulation", "events", "realism", "bodies", "safety", "limits",
         "sweep"}},  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
       {"model", "unicycle",
        {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation", "wheel_radius",
@@ -245,6 +245,8 @@ std::vector<ScenarioKeySet> make_key_sets() {
        {"linear_friction", "angular_friction", "linear_offset", "angular_offset", "mass_scale"}},
       {"realism.theta_projection", "", {"enabled", "lower", "upper"}},
       {"bodies", "", {"collision", "stiffness", "damping", "friction", "slip_speed"}},
+      {"safety", "",
+       {"filter", "margin", "alpha", "sectors", "lidar_rate_hz", "beams", "range_min", "range_max"}},
       {"limits", "", {"steps", "output_rows", "robots", "edges"}},
   };
   // team.initial.random: the box, plus the heading range for unicycles.
@@ -1192,6 +1194,48 @@ YAML::Node resolve_bodies(const BodySettings& b) {
   return n;
 }
 
+const std::vector<std::string> kSafetyFilters = {"none", "cbf"};
+
+/// safety: {filter, margin, alpha, sectors, lidar_rate_hz, beams, range_min, range_max}
+/// (docs/safety.md).
+void parse_safety(const YAML::Node& node, SimulationSetup& s) {
+  const MapReader r(node, "safety", keys_at("safety"));
+  SafetySettings& f = s.safety;
+  f.filter = r.choice("filter", kSafetyFilters, 0, "safety filter") == 0 ? SafetyFilterKind::kNone
+                                                                         : SafetyFilterKind::kCbf;
+  f.margin = r.nonnegative("margin", f.margin);
+  f.alpha = r.positive("alpha", f.alpha);
+  const auto count = [&](const char* key, int fallback) {
+    if (!r.has(key)) return fallback;
+    const long long v = read_int(r.get(key), r.at(key));
+    if (v < 1 || v > 100000) fail(r.at(key), "must be in [1, 100000], got " + std::to_string(v));
+    return static_cast<int>(v);
+  };
+  f.sectors = count("sectors", f.sectors);
+  f.beams = count("beams", f.beams);
+  f.lidar_rate_hz = r.positive("lidar_rate_hz", f.lidar_rate_hz);
+  f.range_min = r.nonnegative("range_min", f.range_min);
+  f.range_max = r.positive("range_max", f.range_max);
+  if (!(f.range_max > f.range_min)) {
+    fail(r.at("range_max"), "must be > range_min = " + format_double(f.range_min) + ", got " +
+                                format_double(f.range_max));
+  }
+}
+
+/// The safety block of the resolved scenario; absent when the filter is off.
+YAML::Node resolve_safety(const SafetySettings& f) {
+  YAML::Node n(YAML::NodeType::Map);
+  n["filter"] = word(to_string(f.filter));
+  n["margin"] = num(f.margin);
+  n["alpha"] = num(f.alpha);
+  n["sectors"] = integer(f.sectors);
+  n["lidar_rate_hz"] = num(f.lidar_rate_hz);
+  n["beams"] = integer(f.beams);
+  n["range_min"] = num(f.range_min);
+  n["range_max"] = num(f.range_max);
+  return n;
+}
+
 /// Footprints that make rendezvous at delta impossible without contact: two bodies
 /// whose centres are within delta of each other overlap when r_i + r_j > delta.
 std::vector<std::string> body_warnings(const SimulationSetup& s) {
@@ -1333,6 +1377,7 @@ YAML::Node resolve(const Scenario& sc, const std::vector<RobotBuild>& robots,
   root["events"] = events;
   if (s.realism.active()) root["realism"] = resolve_realism(s.realism);
   if (!(s.bodies == BodySettings{})) root["bodies"] = resolve_bodies(s.bodies);
+  if (s.safety.active()) root["safety"] = resolve_safety(s.safety);
   if (!(sc.limits == ScenarioLimits{})) {  // only raised or lowered limits are written
     YAML::Node lim(YAML::NodeType::Map);
     lim["steps"] = num(sc.limits.steps);
@@ -1581,6 +1626,7 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   if (root.has("events")) parse_events(root.get("events"), s, robots);
   if (root.has("realism")) parse_realism(root.get("realism"), s);
   if (root.has("bodies")) parse_bodies(root.get("bodies"), s);
+  if (root.has("safety")) parse_safety(root.get("safety"), s);
   build_laws(law, s, robots);
   for (const RobotBuild& b : robots) s.robots.push_back(b.setup);
   s.realism.seed = sc.seed;  // noise, bias and dropout streams

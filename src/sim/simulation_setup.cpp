@@ -135,6 +135,24 @@ void validate_bodies(const SimulationSetup& setup) {
           m_eff, " kg: c <= ", 0.5 * m_eff / h, " N s/m)");
 }
 
+/// The safety filter (docs/safety.md).
+void validate_safety(const SimulationSetup& setup) {
+  const SafetySettings& f = setup.safety;
+  if (!f.active()) return;
+  require(setup.realism.actuation.command == CommandPath::kVelocity,
+          "safety.filter: cbf filters the velocity command of Section V's path, which this "
+          "setup does not use; set realism.actuation.command: velocity");
+  require(std::isfinite(f.margin) && f.margin >= 0.0, "safety.margin: must be >= 0, got ", f.margin);
+  require(positive(f.alpha), "safety.alpha: must be > 0, got ", f.alpha);
+  require(f.sectors > 0, "safety.sectors: must be > 0, got ", f.sectors);
+  require(positive(f.lidar_rate_hz), "safety.lidar_rate_hz: must be > 0, got ", f.lidar_rate_hz);
+  require(f.beams > 0, "safety.beams: must be > 0, got ", f.beams);
+  require(std::isfinite(f.range_min) && f.range_min >= 0.0, "safety.range_min: must be >= 0, got ",
+          f.range_min);
+  require(std::isfinite(f.range_max) && f.range_max > f.range_min,
+          "safety.range_max: must be > range_min = ", f.range_min, ", got ", f.range_max);
+}
+
 }  // namespace
 
 void SimulationSetup::validate() const {
@@ -206,6 +224,7 @@ void SimulationSetup::validate() const {
           output.rate_hz);
   validate_realism(*this);
   validate_bodies(*this);
+  validate_safety(*this);
   double last = 0.0;
   for (std::size_t k = 0; k < events.size(); ++k) {
     const RelocateEvent& e = events[k];

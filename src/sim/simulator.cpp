@@ -10,6 +10,8 @@
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/safety/lidar.hpp"
+#include "rendezvous/safety/safety_filter.hpp"
 #include "rendezvous/sim/body_grid.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/contact_model.hpp"
@@ -97,8 +99,35 @@ class ClosedLoop {
         plant_.emplace_back(pp);
         eta_[i] = s.robots[i].initial_state.tail<2>();
       }
+      // The safety filter (docs/safety.md): per robot its own LiDAR and CBF-QP, fed by
+      // the scan of the other robots' footprints (ranges only) and its own pose.
+      safety_ = s.safety.active();
+      if (safety_) {
+        const SafetySettings& f = s.safety;
+        LidarModel::Parameters lp = LidarModel::lds01();
+        lp.num_beams = f.beams;
+        lp.range_min = f.range_min;
+        lp.range_max = f.range_max;
+        lp.scan_time = 1.0 / f.lidar_rate_hz;
+        lidar_.emplace(lp);
+        for (int i = 0; i < n; ++i) {
+          SafetyFilter::Parameters fp;
+          fp.body_radius = s.robots[i].footprint();
+          fp.head_offset = plant_[i].parameters().head_offset;
+          fp.margin = f.margin;
+          fp.alpha = f.alpha;
+          fp.limits = limits;
+          fp.num_sectors = f.sectors;
+          filters_.emplace_back(fp);
+        }
+        scans_.assign(n, lidar_->empty_scan());
+        scan_poses_.assign(n, Pose2d{});
+        command_ = eta_;
+      }
     }
   }
+
+
 
   bool velocity_path() const { return velocity_; }
   /// Measurements are written by a SensorPipeline instead of sense().
@@ -119,6 +148,37 @@ class ClosedLoop {
   auto x_mut(Eigen::VectorXd& y, int i) const {
     return y.segment(x_off_[i], s_.robots[i].model->num_states());
   }
+
+  bool safety() const { return safety_; }
+
+  /// Every robot's LiDAR scan of the other robots' bodies at state y (LDS-01 at
+  /// safety.lidar_rate_hz); each robot keeps its latest scan and the pose it was taken at.
+  void take_scans(const Eigen::VectorXd& y) {
+    const int n = num_robots();
+    std::vector<Disc> all(n);
+    for (int j = 0; j < n; ++j)
+      all[j] = Disc{s_.robots[j].model->body_centre(x(y, j)).head<2>(), s_.robots[j].footprint()};
+    std::vector<Disc> others;
+    for (int i = 0; i < n; ++i) {
+      others.clear();
+      for (int j = 0; j < n; ++j)
+        if (j != i) others.push_back(all[j]);
+      const auto xi = x(y, i);
+      scan_poses_[i] = Pose2d{xi[0], xi[1], xi[2]};
+      scans_[i] = lidar_->scan(scan_poses_[i], others);
+      ++safety_stats_.lidar_scans;
+    }
+  }
+
+  /// The command robot i's plant tracks: the law's (v, omega), or the filtered one.
+  const Eigen::Vector2d& command(int i) const { return safety_ ? command_[i] : eta_[i]; }
+
+  /// The safety filter's counters (RunSummary's safety_* fields).
+  struct SafetyStats {
+    long commands = 0, interventions = 0, infeasible = 0, lidar_scans = 0;
+    double max_correction = 0.0, sum_correction = 0.0, intervention_time = 0.0;
+  };
+  const SafetyStats& safety_stats() const { return safety_stats_; }
 
   Eigen::VectorXd initial_state() const {
     Eigen::VectorXd y(size_);
@@ -234,6 +294,21 @@ class ClosedLoop {
       } else {
         eta_[i] = virtual_[i].step(eta_[i], scratch_u_[i].head<2>(), dt);
       }
+      if (safety_) {  // between the law and the robot
+        const auto xi = x(y, i);
+        const SafetyFilter::Result f =
+            filters_[i].filter(scans_[i], scan_poses_[i], Pose2d{xi[0], xi[1], xi[2]}, eta_[i]);
+        command_[i] = f.command;
+        SafetyStats& st = safety_stats_;
+        ++st.commands;
+        if (f.report.intervened) {
+          ++st.interventions;
+          st.max_correction = std::max(st.max_correction, f.report.correction);
+          st.sum_correction += f.report.correction;
+          st.intervention_time += dt;
+        }
+        if (f.report.infeasible) ++st.infeasible;
+      }
       held_u_[i] = scratch_u_[i];
       held_theta_dot_[i] = scratch_out_[i].theta_hat_dot;
     }
@@ -243,7 +318,7 @@ class ClosedLoop {
   void apply_exact_velocity(Eigen::VectorXd& y) const {
     if (!velocity_ || s_.realism.actuation.time_constant > 0.0) return;
     for (int i = 0; i < num_robots(); ++i)
-      x_mut(y, i).tail<2>() = plant_[i].exact_velocity(eta_[i]);
+      x_mut(y, i).tail<2>() = plant_[i].exact_velocity(command(i));
   }
 
   /// After an accepted step: speed limits of the force path and theta_hat bounds.
@@ -314,7 +389,7 @@ class ClosedLoop {
       const Eigen::VectorXd& u = contact_ && !velocity_ ? contact_u_[i] : u_law;
       const Eigen::VectorXd& thd = sampled ? held_theta_dot_[i] : scratch_out_[i].theta_hat_dot;
       if (velocity_) {
-        dy.segment<5>(x_off_[i]) = plant_[i].derivative(x(y, i), eta_[i]);
+        dy.segment<5>(x_off_[i]) = plant_[i].derivative(x(y, i), command(i));
         // The velocity servo's plant is the robot's body (10): a contact force adds its
         // acceleration J_b^T F / Mbar on top of the servo's lag (docs/bodies.md).
         if (contact_) {
@@ -388,6 +463,13 @@ class ClosedLoop {
   std::vector<VirtualUnicycle> virtual_;
   std::vector<VelocityTrackingUnicycle> plant_;
   std::vector<Eigen::Vector2d> eta_;
+  bool safety_ = false;
+  std::optional<LidarModel> lidar_;
+  std::vector<SafetyFilter> filters_;
+  std::vector<LaserScan> scans_;
+  std::vector<Pose2d> scan_poses_;
+  std::vector<Eigen::Vector2d> command_;
+  SafetyStats safety_stats_;
 };
 
 /// Runs one simulation; all mutable run data lives here, not in the Simulator.
@@ -750,8 +832,11 @@ RunResult Run::execute() {
     os << "a value became non-finite at t = " << t << " s (" << e.what() << ")";
     finish_early(RunStatus::kDiverged, -1, t, os.str());
   };
+  const double scan_period = loop_.safety() ? 1.0 / s_.safety.lidar_rate_hz : kInf;
+  long next_scan = 1;
   try {
   apply_events();
+  if (loop_.safety()) loop_.take_scans(y);
   if (pipeline_) sense_sample(0.0, y, modes);
   if (sampled()) do_tick();
   // Velocity path with a continuous law: the first interval's command.
@@ -782,6 +867,7 @@ RunResult Run::execute() {
     if (sampled()) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
     if (next_event < s_.events.size()) boundary = std::min(boundary, s_.events[next_event].time);
     if (pipeline_) boundary = std::min(boundary, static_cast<double>(next_sense) * sense_period_);
+    if (loop_.safety()) boundary = std::min(boundary, static_cast<double>(next_scan) * scan_period);
 
     double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
     // While an edge chatters, adaptive steps are at most integrator.step (below).
@@ -906,6 +992,10 @@ RunResult Run::execute() {
         track(t, y, modes);
         last_all_active_ = false;
       }
+      if (loop_.safety() && t >= static_cast<double>(next_scan) * scan_period - 1e-12) {
+        loop_.take_scans(y);  // the next command update uses it
+        while (static_cast<double>(next_scan) * scan_period <= t + 1e-12) ++next_scan;
+      }
       if (pipeline_ && t >= static_cast<double>(next_sense) * sense_period_ - 1e-12) {
         sense_sample(t, y, modes);
         dp.invalidate();
@@ -957,6 +1047,16 @@ RunResult Run::execute() {
       sum.final_spread = std::max(sum.final_spread, (q[i] - q[j]).norm());
   sum.rendezvous_at_end = rendezvous_flag(modes);
   monitor_.write(sum);
+  if (loop_.safety()) {
+    const ClosedLoop::SafetyStats& st = loop_.safety_stats();
+    sum.safety_commands = st.commands;
+    sum.safety_interventions = st.interventions;
+    sum.safety_infeasible = st.infeasible;
+    sum.safety_max_correction = st.max_correction;
+    sum.safety_mean_correction = st.interventions > 0 ? st.sum_correction / static_cast<double>(st.interventions) : 0.0;
+    sum.safety_intervention_time = st.intervention_time;
+    sum.lidar_scans = st.lidar_scans;
+  }
   if (progress_) progress_(t, T);
   sum.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();

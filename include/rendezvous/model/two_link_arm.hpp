@@ -84,9 +84,9 @@ class TwoLinkArmModel final : public RobotModel {
   Eigen::VectorXd do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   /// Bodies: the arm rendezvous in joint space, so its "body" is a disc about q in joint
-  /// space, 0.05 rad by default (a convention: two arms whose configurations agree to
-  /// 0.1 rad count as touching; their links are not modelled as solids).
-  double do_default_footprint_radius() const override { return 0.05; }
+  /// space, 0.005 rad by default (a convention: two arms whose configurations agree to
+  /// 0.01 rad count as touching; their links are not modelled as solids).
+  double do_default_footprint_radius() const override { return 0.005; }
   Eigen::VectorXd do_rest_state(const Eigen::Ref<const Eigen::VectorXd>& pose) const override;
   Eigen::VectorXd do_pose(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
 

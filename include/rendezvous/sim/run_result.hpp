@@ -103,6 +103,15 @@ struct RunSummary {
   std::optional<double> min_clearance;        ///< smallest gap over the run [m]; null with one robot
   std::optional<double> min_clearance_time;   ///< when it occurred
   std::optional<std::pair<int, int>> min_clearance_pair;  ///< which pair
+  // The safety filter (docs/safety.md): one command = one robot's (v, omega) at one
+  // control update.
+  long safety_commands = 0;        ///< commands the filter saw
+  long safety_interventions = 0;   ///< of those, changed by it
+  long safety_infeasible = 0;      ///< of those, with no command meeting every constraint
+  double safety_max_correction = 0.0;   ///< largest |u - u_des| [m/s] (head-point velocity)
+  double safety_mean_correction = 0.0;  ///< mean |u - u_des| over the interventions [m/s]
+  double safety_intervention_time = 0.0;  ///< time over which an intervened command was applied, summed over robots [s]
+  long lidar_scans = 0;            ///< scans taken (robots x scan times)
   long edge_switches = 0;
   std::optional<double> first_switch_off_time;  ///< first time an edge came within delta
   long steps = 0;

@@ -13,6 +13,7 @@
 #include "rendezvous/model/robot_model.hpp"
 #include "rendezvous/sim/contact_model.hpp"
 #include "rendezvous/sim/realism.hpp"
+#include "rendezvous/sim/safety_settings.hpp"
 
 namespace rendezvous {
 
@@ -109,6 +110,7 @@ struct SimulationSetup {
   OutputSettings output;
   RealismSettings realism;  ///< real-world sensing, actuation and plant; all off by default
   BodySettings bodies;      ///< what collisions do (docs/bodies.md); ghost by default
+  SafetySettings safety;    ///< the safety filter (docs/safety.md); off by default
 
   void validate() const;
 };
