@@ -132,16 +132,36 @@ void BodyGrid::contacts(std::vector<BodyContact>& out) {
             [](const BodyContact& a, const BodyContact& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
 }
 
+ClosestBodies BodyGrid::closest_and_contacts(std::vector<BodyContact>& out) {
+  out.clear();
+  if (n_ > kDirect) {
+    const ClosestBodies best = closest();
+    contacts(out);
+    return best;
+  }
+  ClosestBodies best;
+  for_each_near_pair([&](int i, int j, double gap) {  // every pair, in (i, j) order
+    if (gap < best.gap) best = {i, j, gap};
+    if (gap < 0.0) out.push_back({i, j, gap});
+  });
+  return best;
+}
+
 ClosestBodies BodyGrid::closest() {
   ClosestBodies best;
   if (n_ < 2) return best;
+  if (n_ <= kDirect) {  // every pair directly, in (i, j) order: the first minimum is kept
+    for_each_near_pair([&](int i, int j, double gap) {
+      if (gap < best.gap) best = {i, j, gap};
+    });
+    return best;
+  }
   double cell = 2.0 * r_max_;
   const double per_axis = std::ceil(std::pow(static_cast<double>(n_), 1.0 / dim_));
   cell = std::max(cell, extent_ / per_axis);
   if (!(cell > 0.0)) cell = 1.0;  // every body at one point with... radii are > 0: unreachable
   for (;;) {
-    if (n_ <= kDirect) cell = std::numeric_limits<double>::infinity();  // one pass, every pair
-    else bin(cell);
+    bin(cell);
     best = ClosestBodies{};
     for_each_near_pair([&](int i, int j, double gap) {
       if (gap < best.gap || (gap == best.gap && (i < best.i || (i == best.i && j < best.j)))) {

@@ -13,6 +13,19 @@ CollisionMonitor::CollisionMonitor(const SimulationSetup& setup) : setup_(setup)
   }
   dim_ = setup.robots.empty() ? 2 : setup.robots.front().model->num_dofs();
   centres_.resize(radii_.size() * static_cast<std::size_t>(dim_));
+  for (const RobotSetup& r : setup.robots) {
+    const int n = r.model->num_states();
+    Eigen::VectorXd p1(n), p2(n);
+    for (int k = 0; k < n; ++k) {
+      p1[k] = 0.37 + 1.13 * k;
+      p2[k] = -2.1 + 0.71 * k * k;
+    }
+    const Eigen::VectorXd c1 = r.model->body_centre(p1), c2 = r.model->body_centre(p2);
+    int slice = -1;
+    for (int k = 0; k + dim_ <= n && slice < 0; ++k)
+      if (c1 == p1.segment(k, dim_) && c2 == p2.segment(k, dim_)) slice = k;
+    slice_.push_back(slice);
+  }
 }
 
 bool CollisionMonitor::load(const Eigen::Ref<const Eigen::VectorXd>& y) {
@@ -20,8 +33,13 @@ bool CollisionMonitor::load(const Eigen::Ref<const Eigen::VectorXd>& y) {
     const RobotModel& m = *setup_.robots[i].model;
     const auto x = y.segment(offset_[i], m.num_states());
     if (!x.allFinite()) return false;
-    const Eigen::VectorXd c = m.body_centre(x);
-    for (int d = 0; d < dim_; ++d) centres_[i * static_cast<std::size_t>(dim_) + static_cast<std::size_t>(d)] = c[d];
+    double* out = centres_.data() + i * static_cast<std::size_t>(dim_);
+    if (slice_[i] >= 0) {
+      for (int d = 0; d < dim_; ++d) out[d] = x[slice_[i] + d];
+    } else {
+      const Eigen::VectorXd c = m.body_centre(x);
+      for (int d = 0; d < dim_; ++d) out[d] = c[d];
+    }
   }
   grid_.build(centres_, dim_, radii_);
   return true;
@@ -34,35 +52,43 @@ ClosestBodies CollisionMonitor::closest(const Eigen::Ref<const Eigen::VectorXd>&
 
 void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return;
-  const ClosestBodies c = grid_.closest();
-  grid_.contacts(now_);
+  const ClosestBodies c = grid_.closest_and_contacts(now_);
   const double dt = seen_ ? t - t_last_ : 0.0;
   if (c.i >= 0 && (!seen_ || c.gap < min_.gap || min_.i < 0)) {
     min_ = c;
     min_time_ = t;
   }
-  std::vector<std::pair<int, int>> touching;
-  touching.reserve(now_.size());
+  // now_ and touching_ are both sorted by (i, j): one merge pass finds the onsets, and a
+  // pair still touching keeps its entry without a lookup.
+  touching_next_.clear();
+  record_next_.clear();
+  std::size_t before = 0;
   for (const BodyContact& k : now_) {
     const std::pair<int, int> key{k.i, k.j};
-    touching.push_back(key);
-    CollisionPair& p = pairs_[key];
-    if (!std::binary_search(touching_.begin(), touching_.end(), key)) {  // an onset
-      if (p.onsets == 0) {
-        p.a = k.i;
-        p.b = k.j;
-        p.first_time = t;
+    while (before < touching_.size() && touching_[before] < key) ++before;
+    CollisionPair* p = nullptr;
+    if (before < touching_.size() && touching_[before] == key) {
+      p = record_[before];
+    } else {  // an onset
+      p = &pairs_[key];
+      if (p->onsets == 0) {
+        p->a = k.i;
+        p->b = k.j;
+        p->first_time = t;
       }
-      ++p.onsets;
+      ++p->onsets;
       ++collisions_;
       if (!first_collision_) first_collision_ = t;
     }
-    p.contact_time += dt;
-    p.max_penetration = std::max(p.max_penetration, -k.gap);
+    touching_next_.push_back(key);
+    record_next_.push_back(p);
+    p->contact_time += dt;
+    p->max_penetration = std::max(p->max_penetration, -k.gap);
     max_penetration_ = std::max(max_penetration_, -k.gap);
   }
   if (!now_.empty()) contact_time_ += dt;
-  touching_.swap(touching);
+  touching_.swap(touching_next_);
+  record_.swap(record_next_);
   seen_ = true;
   t_last_ = t;
 }

@@ -71,6 +71,19 @@ void expect_same(const Team& t) {
   std::vector<BodyContact> again;
   fresh.contacts(again);
   EXPECT_EQ(again.size(), want.size());
+  // Both at once: the same answers.
+  BodyGrid both;
+  both.build(t.centres, t.dim, t.radii);
+  std::vector<BodyContact> together;
+  const ClosestBodies cb = both.closest_and_contacts(together);
+  EXPECT_EQ(cb.i, best.i);
+  EXPECT_EQ(cb.j, best.j);
+  EXPECT_EQ(cb.gap, best.gap);
+  ASSERT_EQ(together.size(), want.size());
+  for (std::size_t k = 0; k < want.size(); ++k) {
+    EXPECT_EQ(together[k].i, want[k].i);
+    EXPECT_EQ(together[k].j, want[k].j);
+  }
 }
 
 TEST(BodyGrid, MatchesBruteForceOnRandomPlanarTeams) {

@@ -47,6 +47,9 @@ class BodyGrid {
   void contacts(std::vector<BodyContact>& out);
   /// The smallest gap over all pairs (the first such pair in (i, j) order on a tie).
   ClosestBodies closest();
+  /// Both at once: closest() and then contacts(out) (one pass over the pairs for a
+  /// small team).
+  ClosestBodies closest_and_contacts(std::vector<BodyContact>& out);
 
  private:
   using Key = std::array<std::int64_t, 3>;

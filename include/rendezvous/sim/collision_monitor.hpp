@@ -39,11 +39,16 @@ class CollisionMonitor {
 
   const SimulationSetup& setup_;
   std::vector<int> offset_;  ///< of x_i in y
+  /// Per robot, k when the model's body_centre(x) is x.segment(k, d), found by asking
+  /// the model at two probe states (then the centre is read from y directly, with no
+  /// call and no allocation per step); -1: body_centre() is called.
+  std::vector<int> slice_;
   std::vector<double> radii_, centres_;
   int dim_ = 2;
   BodyGrid grid_;
   std::vector<BodyContact> now_;
-  std::vector<std::pair<int, int>> touching_;  ///< pairs overlapping at the last time seen
+  std::vector<std::pair<int, int>> touching_, touching_next_;  ///< pairs overlapping at the last time seen
+  std::vector<CollisionPair*> record_, record_next_;           ///< their entries of pairs_
   std::map<std::pair<int, int>, CollisionPair> pairs_;
   bool seen_ = false;
   double t_last_ = 0.0;
