@@ -91,6 +91,7 @@ class Result:
     V_kinetic: npt.NDArray[np.float64]       # (T,)
     V_estimation: npt.NDArray[np.float64]    # (T,)
     V_dot: npt.NDArray[np.float64]           # (T,)
+    min_clearance: npt.NDArray[np.float64]   # (T,) smallest gap between two bodies; NaN with one robot
     q: npt.NDArray[np.float64]               # (T, N, d)
     qd: npt.NDArray[np.float64]              # (T, N, d)
     tau: npt.NDArray[np.float64]             # (T, N, d)

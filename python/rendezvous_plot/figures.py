@@ -14,9 +14,9 @@ into a paper as it is. Artists carry a `gid` so tests can find them:
   limit:v:+ limit:v:-    the linear speed limit (scenario: model max_linear_speed, or
                          realism.actuation.max_speed), limit:omega:+/- the angular one
   event:<k>, event_label:<k>  vertical dashed line of summary.json events[k] and its label
-  collision:<k>          red cross at the top of a time plot at the first contact onset of
-                         summary.json collision_pairs[k] (docs/bodies.md)
-  collision_at:<k>       red cross on the trajectories where that pair first touched
+  collision:<k>          black triangle at the top of a time plot at the first contact onset
+                         of summary.json collision_pairs[k] (docs/bodies.md)
+  collision_at:<k>       black open star on the trajectories where that pair first touched
 """
 import math
 import warnings
@@ -261,23 +261,23 @@ def mark_events(ax, run, label=True):
             ann.set_in_layout(False)  # inside the axes; the layout need not make room
 
 
-COLLISION_COLOR = "#d62728"
+COLLISION_COLOR = "black"  # apart from every robot colour (the end markers are coloured x)
 
 
 def mark_collisions(ax, run):
-    """A red cross at the top edge of the axes at each colliding pair's first contact
+    """A black triangle at the top edge of the axes at each colliding pair's first contact
     onset (summary.json collision_pairs); not in the legend, which names the robots."""
     if not run.collisions:
         return
     trans = blended_transform_factory(ax.transData, ax.transAxes)
     for k, c in enumerate(run.collisions):
-        ax.plot([c.time], [0.97], transform=trans, ls="none", marker="x", ms=5, mew=1.2,
+        ax.plot([c.time], [0.97], transform=trans, ls="none", marker="v", ms=5, mew=0.8,
                 color=COLLISION_COLOR, clip_on=False, zorder=6, gid="collision:%d" % k,
                 label="_nolegend_")
 
 
 def _mark_collisions_on_paths(ax, run):
-    """A red cross midway between the two robots' positions at each pair's first onset
+    """A black open star midway between the two robots' positions at each pair's first onset
     (the recorded sample nearest to it)."""
     by_name = {r.name: r for r in run.robots}
     for k, c in enumerate(run.collisions):
@@ -288,7 +288,7 @@ def _mark_collisions_on_paths(ax, run):
         ib = int(np.argmin(np.abs(rb.t - c.time)))
         mid = 0.5 * (ra.q[ia, :2] + rb.q[ib, :2])
         if np.all(np.isfinite(mid)):
-            ax.plot([mid[0]], [mid[1]], ls="none", marker="x", ms=6, mew=1.4,
+            ax.plot([mid[0]], [mid[1]], ls="none", marker="*", ms=9, mew=0.6, mfc="none",
                     color=COLLISION_COLOR, zorder=5, gid="collision_at:%d" % k,
                     label="_nolegend_")
 
