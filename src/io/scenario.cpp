@@ -1239,23 +1239,18 @@ YAML::Node resolve_safety(const SafetySettings& f) {
 /// Footprints that make rendezvous at delta impossible without contact: two bodies
 /// whose centres are within delta of each other overlap when r_i + r_j > delta.
 std::vector<std::string> body_warnings(const SimulationSetup& s) {
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const double r = s.robots[i].footprint();
-    if (r > s.sensing.delta / 2.0) {
-      std::ostringstream os;
-      os << item("robots", i) << ".footprint: " << format_double(r) << " is larger than half of "
-         << "sensing.delta = " << format_double(s.sensing.delta)
-         << ": rendezvous with that delta needs the bodies to touch (bodies overlap in ghost mode, "
-            "push each other in contact mode)";
-      out.push_back(os.str());
-      if (out.size() == 3 && s.robots.size() > 3) {
-        out.push_back("(the same holds for further robots; warnings stop here)");
-        break;
-      }
-    }
-  }
-  return out;
+  std::vector<std::size_t> big;
+  for (std::size_t i = 0; i < s.robots.size(); ++i)
+    if (s.robots[i].footprint() > s.sensing.delta / 2.0) big.push_back(i);
+  if (big.empty()) return {};
+  std::ostringstream os;  // one line for the whole team
+  os << item("robots", big.front()) << ".footprint: "
+     << format_double(s.robots[big.front()].footprint());
+  if (big.size() > 1) os << " (and " << big.size() - 1 << " more robots' footprints)";
+  os << " is larger than half of sensing.delta = " << format_double(s.sensing.delta)
+     << ": rendezvous with that delta needs the bodies to touch (bodies overlap in ghost mode, "
+        "push each other in contact mode)";
+  return {os.str()};
 }
 
 void parse_events(const YAML::Node& node, SimulationSetup& s,

@@ -91,6 +91,13 @@ TEST(ScenarioBodies, BadInputIsOneLineWithTheKeyPath) {
 TEST(ScenarioBodies, AFootprintAboveHalfOfDeltaIsAWarning) {
   const Scenario sc = parse_scenario_text(kTwo + "sensing: {delta: 0.2}\n");
   ASSERT_EQ(sc.warnings.size(), 1u);  // the Burger's 0.113 m; the point mass's 0.1 m is not above 0.1
+  // A whole team over the bound: still one line.
+  const Scenario team = parse_scenario_text(
+      "team: {count: 4, model: {type: point_mass}, initial: {poses: [[0, 0], [1, 0], [2, 0], [3, 0]]}}\n"
+      "graph: {type: path}\nsensing: {delta: 0.1}\n");
+  ASSERT_EQ(team.warnings.size(), 1u);
+  EXPECT_EQ(team.warnings[0].substr(0, 71),
+            "robots[0].footprint: 0.1 (and 3 more robots' footprints) is larger than");
   EXPECT_EQ(sc.warnings[0],
             "robots[0].footprint: 0.113 is larger than half of sensing.delta = 0.2: rendezvous "
             "with that delta needs the bodies to touch (bodies overlap in ghost mode, push each "
