@@ -37,7 +37,8 @@ std::string seconds(double t) {
 }
 
 /// e.g. "rendezvous reached at t = 4.12 s; lost at 28.00 s (event: relocate tb3_5);
-/// regained at 33.90 s; final total distance 1.71 m, spread 0.58 m"
+/// regained at 33.90 s; final total distance 1.71 m, spread 0.58 m; 9 collisions, the
+/// first at t = 11.39 s"
 std::string describe_run(const Scenario& sc, const RunSummary& s) {
   std::string out;
   if (s.rendezvous_time) {
@@ -66,6 +67,11 @@ std::string describe_run(const Scenario& sc, const RunSummary& s) {
   const char* unit = joint_space ? " rad" : " m";
   out += "; final total distance " + seconds(s.final_total_distance) + unit + ", spread " +
          seconds(s.final_spread) + unit;
+  // Bodies (docs/bodies.md): robots that ran into each other, said on the same line.
+  if (s.collisions > 0) {
+    out += "; " + std::to_string(s.collisions) + (s.collisions == 1 ? " collision" : " collisions") +
+           ", the first at t = " + seconds(*s.first_collision_time) + " s";
+  }
   return out;
 }
 
