@@ -16,14 +16,9 @@
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/sim/engine.hpp"
+#include "rendezvous/sweep/sweep_files.hpp"
 
 namespace rendezvous {
-
-/// A sweep file or option is invalid; the message names the key or option.
-class SweepError : public InvalidArgument {
- public:
-  explicit SweepError(const std::string& what) : InvalidArgument(what) {}
-};
 
 /// One swept key and its values (YAML scalars as written, e.g. "0.05").
 struct SweepAxis {
@@ -59,15 +54,6 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
 SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::string>& overrides,
                            const std::string& origin);
 
-/// --shard K/N: this process runs the runs with run_id % N == K - 1.
-struct Shard {
-  int index = 1;  ///< K, 1-based
-  int count = 1;  ///< N
-  bool contains(long run_id) const { return run_id % count == index - 1; }
-};
-/// Parses "K/N" with 1 <= K <= N. Throws SweepError ("--shard: ...").
-Shard parse_shard(const std::string& text);
-
 /// One run of the sweep.
 struct RunSpec {
   long run_id = 0;
@@ -87,32 +73,6 @@ struct RunSpec {
 std::uint64_t replicate_seed(std::uint64_t base_seed, int replicate);
 
 std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard = {});
-
-/// One CSV row: what a run measured.
-struct RunRow {
-  long run_id = 0;
-  int point = 0;
-  int replicate = 0;
-  std::uint64_t seed = 0;
-  std::vector<std::string> values;
-  std::string status;  ///< ok, diverged, coincidence, error
-  bool success = false;  ///< status ok and Delta = 1 at the end
-  bool rendezvous_reached = false;
-  std::optional<double> rendezvous_time;
-  double final_spread = 0.0;
-  double final_total_distance = 0.0;
-  double peak_head_speed = 0.0;     ///< max over robots of max |qd|
-  double peak_linear_speed = 0.0;   ///< max |v|
-  double peak_angular_speed = 0.0;  ///< max |omega|
-  double max_theta_hat_norm = 0.0;
-  /// RunSummary::control_effort (sum over robots of the integral of |tau_i|^2); empty
-  /// on the optimised engine and for a velocity-commanding law.
-  std::optional<double> control_effort;
-  bool sensing_disconnected = false;
-  double end_time = 0.0;
-  double wall_time = 0.0;
-  std::string overrides;  ///< run_overrides() joined with ';'
-};
 
 /// Runs one sweep run (no time series kept) through rendezvous::run_simulations:
 /// with EngineKind::kAuto on the optimised engine when the run's scenario is in its
@@ -143,11 +103,6 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
                               std::string* engine_note = nullptr,
                               const std::function<void(const RunRow&)>& on_row = {},
                               const std::atomic<bool>* stop = nullptr);
-
-std::string csv_header(const std::vector<std::string>& grid_keys);
-std::string csv_row(const RunRow& row);
-/// Parses a data line of runs.csv. Throws SweepError on a malformed line.
-RunRow parse_csv_row(const std::string& line, std::size_t num_keys);
 
 /// Per grid point.
 struct PointSummary {
@@ -223,7 +178,5 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options);
 SweepOutcome merge_sweeps(const std::vector<std::string>& inputs, const std::string& out_dir,
                           bool allow_incomplete = false);
 
-/// Reads the journaled rows of one sweep directory.
-std::vector<RunRow> read_sweep_rows(const std::string& dir, std::vector<std::string>* grid_keys);
 
 }  // namespace rendezvous
