@@ -9,6 +9,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/wire.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -19,25 +20,6 @@ namespace dds = eprosima::fastdds::dds;
 namespace {
 /// AgentStatus.state values (documented in AgentStatus.msg).
 enum AgentMode : std::uint8_t { kWaiting = 0, kRunning = 1, kFaultInputTimeout = 2, kShutdown = 3 };
-
-ReceivedMeasurements decode(const rendezvous_msgs::msg::BearingMeasurements& m) {
-  ReceivedMeasurements r;
-  r.robot = m.robot();
-  r.stamp = stamp_seconds(m.header().stamp());
-  r.pose_valid = m.pose_valid();
-  r.heading = m.heading();
-  r.turn_rate = m.turn_rate();
-  for (const auto& nb : m.neighbours()) {
-    ReceivedBearing b;
-    b.neighbour = nb.neighbour();
-    b.valid = nb.valid();
-    b.active = nb.active();
-    b.g = {nb.g()[0], nb.g()[1]};
-    b.g_dot = {nb.g_dot()[0], nb.g_dot()[1]};
-    r.neighbours.push_back(b);
-  }
-  return r;
-}
 }  // namespace
 
 int run_agent(const FleetConfig& config, const std::string& robot, const ProcessOptions& options) {
@@ -83,8 +65,10 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   bool odom_seen = false;
   double odom_time = -1e300;
   Eigen::Vector2d odom_heading_rate = Eigen::Vector2d::Zero();
+  PoseStream odom_stream;  // the boundary rules' memory of the odometry poses
   AgentMode mode = kWaiting;
-  std::uint64_t rejected = 0;
+  RejectionCounter rejected;  // per reason (sample_guard.hpp)
+  std::uint64_t rejected_exceptions = 0;
   std::uint64_t accepted = 0;
 
   geometry_msgs::msg::Twist twist;
@@ -117,16 +101,16 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     }
     AgentStep step;
     try {
-      step = core.step(state, in, measured);
+      step = core.step(state, in, wall_seconds(), measured);
     } catch (const std::exception& e) {  // never expected: inputs are checked first
-      ++rejected;
+      ++rejected_exceptions;
       event(std::string("rejected_input reason=exception what=") + e.what());
       return;
     }
     if (step.verdict != InputVerdict::kAccepted) {
-      ++rejected;
-      if (rejected <= 20 || rejected % 100 == 0) {
-        event(std::string("rejected_input reason=") + to_string(step.verdict) + " count=" + std::to_string(rejected));
+      const auto count = rejected.add(step.verdict);
+      if (RejectionCounter::worth_logging(count)) {
+        event(std::string("rejected_input reason=") + to_string(step.verdict) + " count=" + std::to_string(count));
       }
       return;
     }
@@ -142,7 +126,7 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   ImpairedLink link(config.impairment, std::hash<std::string>{}(robot) ^ 0x5eedULL);
   CallbackListener<rendezvous_msgs::msg::BearingMeasurements> bearing_listener(
       [&](const rendezvous_msgs::msg::BearingMeasurements& m) {
-        auto in = decode(m);
+        auto in = received_measurements(m);
         auto stamp = m.header().stamp();
         link.deliver([&, in = std::move(in), stamp] { on_bearings(in, stamp); });
       });
@@ -153,9 +137,21 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
     odom_listener = std::make_unique<CallbackListener<nav_msgs::msg::Odometry>>([&](const nav_msgs::msg::Odometry& o) {
       std::lock_guard lock(mutex);
+      const PoseSample pose = pose_sample(o);
+      const double turn_rate = o.twist().twist().angular().z();
+      const bool fresh = odom_seen && steady_seconds() - odom_time <= ac.input_timeout;
+      auto v = std::isfinite(turn_rate) ? admit_pose(config.boundary, odom_stream, pose, fresh, wall_seconds()).verdict
+                                        : InputVerdict::kNonFinite;
+      if (v != InputVerdict::kAccepted) {
+        const auto count = rejected.add(v);
+        if (RejectionCounter::worth_logging(count)) {
+          event(std::string("rejected_odometry reason=") + to_string(v) + " count=" + std::to_string(count));
+        }
+        return;
+      }
       odom_seen = true;
       odom_time = steady_seconds();
-      odom_heading_rate = {yaw_of(o.pose().pose().orientation()), o.twist().twist().angular().z()};
+      odom_heading_rate = {pose.yaw(), turn_rate};
     });
     participant->reader(FleetConfig::topic_for(config.topics.odom, robot), odom_ts, QosProfile::kDefault,
                         odom_listener.get());
@@ -172,9 +168,10 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   auto fill_status = [&](const std::string& detail, double age) {
     status.header().stamp(now_stamp());
     status.state(mode);
-    status.detail(detail);
+    const std::string reasons = rejected.summary();
+    status.detail(reasons.empty() ? detail : detail + "; rejected " + reasons);
     status.theta_hat({state.theta_hat[0], state.theta_hat[1]});
-    status.rejected_messages(rejected + undecodable->load());
+    status.rejected_messages(rejected.total() + rejected_exceptions + undecodable->load());
     status.input_age(age);
   };
   auto publish_status = [&](const std::string& detail, double age) {
@@ -234,7 +231,8 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   }
   cmd_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
   event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
-        " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected + undecodable->load()) +
+        " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected.total() + rejected_exceptions + undecodable->load()) +
+        (rejected.total() > 0 ? " {" + rejected.summary() + "}" : std::string()) +
         " theta_hat=" + log_number(state.theta_hat[0]) + "," + log_number(state.theta_hat[1]));
   participant.reset();
   log.close();

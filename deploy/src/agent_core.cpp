@@ -8,20 +8,6 @@
 
 namespace rendezvous::deploy {
 
-const char* to_string(InputVerdict v) {
-  switch (v) {
-    case InputVerdict::kAccepted: return "accepted";
-    case InputVerdict::kWrongRobot: return "wrong_robot";
-    case InputVerdict::kWrongSize: return "wrong_size";
-    case InputVerdict::kUnknownNeighbour: return "unknown_neighbour";
-    case InputVerdict::kNonFinite: return "non_finite";
-    case InputVerdict::kDuplicate: return "duplicate";
-    case InputVerdict::kReordered: return "reordered";
-    case InputVerdict::kPoseInvalid: return "pose_invalid";
-  }
-  return "?";
-}
-
 std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& a) {
   auto p = UnicycleParameters::turtlebot3_burger();
   p.head_offset = a.head_offset;
@@ -44,7 +30,9 @@ int robot_index(const FleetConfig& c, const std::string& robot) {
 
 AgentCore::AgentCore(const FleetConfig& config, const std::string& robot)
     : robot_(robot),
+      robots_(config.robots),
       cfg_(config.agent),
+      limits_(config.boundary),
       structure_(agent_structure(config.agent)),
       controller_(structure_, config.agent.gains, config.agent.isolated),
       virtual_({config.agent.virtual_mass, config.agent.virtual_inertia, config.agent.limits}) {
@@ -62,7 +50,7 @@ AgentState AgentCore::initial_state() const {
   return s;
 }
 
-AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
+AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, double wall_now,
                           std::optional<Eigen::Vector2d> measured) const {
   AgentStep out;
   out.command = state.eta;
@@ -70,7 +58,10 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
     out.verdict = v;
     return out;
   };
-  if (in.robot != robot_) return reject(InputVerdict::kWrongRobot);
+  if (in.robot != robot_) {
+    const bool known = std::find(robots_.begin(), robots_.end(), in.robot) != robots_.end();
+    return reject(known ? InputVerdict::kWrongRobot : InputVerdict::kUnknownRobot);
+  }
   if (in.neighbours.size() != neighbour_names_.size()) return reject(InputVerdict::kWrongSize);
   std::vector<NeighbourMeasurement> nbs(neighbour_names_.size());
   std::vector<bool> filled(neighbour_names_.size(), false);
@@ -92,11 +83,10 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
     heading = (*measured)[0];
     turn_rate = (*measured)[1];
   }
-  if (!std::isfinite(in.stamp) || !std::isfinite(heading) || !std::isfinite(turn_rate)) {
-    return reject(InputVerdict::kNonFinite);
-  }
-  if (state.has_stamp && in.stamp == state.last_stamp) return reject(InputVerdict::kDuplicate);
-  if (state.has_stamp && in.stamp < state.last_stamp) return reject(InputVerdict::kReordered);
+  if (!std::isfinite(heading) || !std::isfinite(turn_rate)) return reject(InputVerdict::kNonFinite);
+  if (const auto v = check_stamp(limits_, in.stamp, wall_now); v != InputVerdict::kAccepted) return reject(v);
+  const auto last = state.has_stamp ? std::optional<double>(state.last_stamp) : std::nullopt;
+  if (const auto v = check_order(last, in.stamp); v != InputVerdict::kAccepted) return reject(v);
   if (!in.pose_valid) return reject(InputVerdict::kPoseInvalid);
 
   const double dt = state.has_stamp ? std::clamp(in.stamp - state.last_stamp, 0.0, cfg_.max_step) : 0.0;

@@ -10,6 +10,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/wire.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -47,7 +48,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   }
   auto* status_writer = participant->writer(config.topics.rendezvous_status, status_ts, QosProfile::kDefault);
 
-  std::vector<std::uint64_t> rejected(n, 0);
+  std::vector<RejectionCounter> rejected(n);  // per robot and reason (sample_guard.hpp)
   std::uint64_t rejected_total = 0;
   std::vector<std::uint64_t> sequence(n, 0);
   const double t0 = steady_seconds();
@@ -61,16 +62,14 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   rendezvous_msgs::msg::BearingMeasurements out;
   auto on_pose = [&](int i, const geometry_msgs::msg::PoseStamped& msg) {
     const double now = steady_seconds();
-    const auto& p = msg.pose().position();
-    const Eigen::Vector3d pose(p.x(), p.y(), yaw_of(msg.pose().orientation()));
     std::lock_guard lock(mutex);
-    const PoseVerdict v = core.on_pose(i, stamp_seconds(msg.header().stamp()), pose, now);
+    const PoseVerdict v = core.on_pose(i, pose_sample(msg), now, wall_seconds());
     if (v != PoseVerdict::kAccepted) {
-      ++rejected[i];
+      const auto count = rejected[i].add(v);
       ++rejected_total;
-      if (rejected[i] <= 20 || rejected[i] % 100 == 0) {
+      if (RejectionCounter::worth_logging(count)) {
         event(std::string("rejected_pose robot=") + config.robots[i] + " reason=" + to_string(v) +
-              " count=" + std::to_string(rejected[i]));
+              " count=" + std::to_string(count));
       }
       return;
     }
@@ -160,8 +159,11 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   const std::string reason = stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration";
   {
     std::lock_guard lock(mutex);
-    const std::string summary = "end reason=" + reason + " rows=" + std::to_string(rows) +
-                                " rejected_poses=" + std::to_string(rejected_total + pose_rejected->load());
+    std::string summary = "end reason=" + reason + " rows=" + std::to_string(rows) +
+                          " rejected_poses=" + std::to_string(rejected_total + pose_rejected->load());
+    for (int i = 0; i < n; ++i) {
+      if (rejected[i].total() > 0) summary += " " + config.robots[i] + ":{" + rejected[i].summary() + "}";
+    }
     event(summary);
   }
   csv.close();

@@ -7,33 +7,26 @@
 
 namespace rendezvous::deploy {
 
-const char* to_string(PoseVerdict v) {
-  switch (v) {
-    case PoseVerdict::kAccepted: return "accepted";
-    case PoseVerdict::kDuplicate: return "duplicate";
-    case PoseVerdict::kReordered: return "reordered";
-    case PoseVerdict::kNonFinite: return "non_finite";
-  }
-  return "?";
-}
-
 BearingServiceCore::BearingServiceCore(const FleetConfig& config)
     : graph_(config.graph()),
       delta_(config.sensing.delta),
       stale_timeout_(config.sensing.stale_timeout),
       filter_(config.sensing.velocity_filter),
       head_offset_(config.agent.head_offset),
+      limits_(config.boundary),
       tracks_(config.num_robots()) {}
 
-PoseVerdict BearingServiceCore::on_pose(int i, double stamp, const Eigen::Vector3d& pose, double now) {
-  if (!std::isfinite(stamp) || !pose.allFinite()) return PoseVerdict::kNonFinite;
+PoseVerdict BearingServiceCore::on_pose(int i, const PoseSample& pose, double now, double wall_now) {
   Track& t = tracks_.at(i);
-  if (t.seen && stamp == t.stamp) return PoseVerdict::kDuplicate;
-  if (t.seen && stamp < t.stamp) return PoseVerdict::kReordered;
-  const double yaw = pose[2];
+  const bool was_fresh = t.seen && now - t.received <= stale_timeout_;
+  const PoseAdmission a = admit_pose(limits_, t.stream, pose, was_fresh, wall_now);
+  if (a.verdict != PoseVerdict::kAccepted) return a.verdict;
+  const double stamp = pose.stamp;
+  const double yaw = pose.yaw();
   // (11): the head point, l ahead of the centroid along the heading.
-  const Eigen::Vector2d p(pose[0] + head_offset_ * std::cos(yaw), pose[1] + head_offset_ * std::sin(yaw));
-  if (t.seen && now - t.received <= stale_timeout_) {
+  const Eigen::Vector2d p(pose.position[0] + head_offset_ * std::cos(yaw),
+                          pose.position[1] + head_offset_ * std::sin(yaw));
+  if (!a.restarted) {
     const double dt = stamp - t.stamp;
     const Eigen::Vector2d pd = (p - t.p) / dt;
     double dyaw = std::remainder(yaw - t.yaw, 2.0 * std::numbers::pi);

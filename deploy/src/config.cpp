@@ -103,6 +103,17 @@ std::string topic_pattern(const Parser& p, const YAML::Node& n, const std::strin
   return t;
 }
 
+void parse_boundary(const Parser& p, const YAML::Node& b, BoundaryLimits& out) {
+  p.check_keys(b, "boundary", {"quaternion_tolerance", "max_future", "max_age", "max_speed", "jump_slack"});
+  const BoundaryLimits d;
+  out.quaternion_tolerance = p.number(b["quaternion_tolerance"], "boundary.quaternion_tolerance",
+                                      d.quaternion_tolerance, 0.0, 1.0, true);
+  out.max_future = p.number(b["max_future"], "boundary.max_future", d.max_future, 0.0, 1e6);
+  out.max_age = p.number(b["max_age"], "boundary.max_age", d.max_age, 0.0, 1e9, true);
+  out.max_speed = p.number(b["max_speed"], "boundary.max_speed", d.max_speed, 0.0, 1e3, true);
+  out.jump_slack = p.number(b["jump_slack"], "boundary.jump_slack", d.jump_slack, 0.0, 1e3);
+}
+
 }  // namespace
 
 int FleetConfig::index_of(const std::string& robot) const {
@@ -137,7 +148,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
   if (!root || !root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
   p.check_keys(root, "", {"name", "robots", "graph", "topics", "sensing", "agent", "simulator",
-                          "transport", "impairment", "realtime", "log_dir", "events"});
+                          "transport", "impairment", "realtime", "boundary", "log_dir", "events"});
   FleetConfig c;
   c.source = source;
   c.name = p.text(root["name"], "name", c.name);
@@ -306,6 +317,7 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     c.impairment.delay = p.number(im["delay"], "impairment.delay", 0.0, 0.0, 5.0);
   }
 
+  if (const auto b = root["boundary"]) parse_boundary(p, b, c.boundary);
   if (const auto rt = root["realtime"]) {
     p.check_keys(rt, "realtime", {"priority", "lock_memory"});
     const double prio = p.number(rt["priority"], "realtime.priority", 0.0, 0.0, 99.0);

@@ -1,4 +1,5 @@
 #include "rendezvous_deploy/dds.hpp"
+#include "rendezvous_deploy/sample_guard.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -38,9 +39,7 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-double yaw_of(const geometry_msgs::msg::Quaternion& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
+double yaw_of(const geometry_msgs::msg::Quaternion& q) { return yaw_of(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w())); }
 geometry_msgs::msg::Quaternion quaternion_of_yaw(double yaw) {
   geometry_msgs::msg::Quaternion q;
   q.x(0.0);

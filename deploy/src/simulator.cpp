@@ -3,11 +3,13 @@
 #include <memory>
 #include <mutex>
 
+#include "rendezvous/io/printable.hpp"
 #include "rendezvous_deploy/dds.hpp"
 #include "rendezvous_deploy/fleet_plant.hpp"
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_deploy/run_log.hpp"
 #include "rendezvous_deploy/runtime.hpp"
+#include "rendezvous_deploy/wire.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
 
@@ -55,8 +57,9 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
                                                QosProfile::kDefault));
   }
 
-  std::vector<double> last_cmd_stamp(n, -1e300);
-  std::vector<std::uint64_t> rejected_cmds(n, 0);
+  std::vector<std::optional<double>> last_cmd_stamp(n);
+  std::vector<RejectionCounter> rejected_cmds(n);  // per robot and reason (sample_guard.hpp)
+  RejectionCounter rejected_relocations;
   std::vector<bool> was_stopped(n, true);
   std::vector<std::unique_ptr<ImpairedLink>> links;
   for (int i = 0; i < n; ++i) links.push_back(std::make_unique<ImpairedLink>(config.impairment, 1000 + i));
@@ -64,11 +67,11 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   auto on_cmd = [&](int i, const Eigen::Vector2d& cmd, std::optional<double> stamp) {
     std::lock_guard lock(mutex);
     if (quitting) return;
-    if (!cmd.allFinite() || (stamp && *stamp <= last_cmd_stamp[i])) {
-      ++rejected_cmds[i];
-      if (rejected_cmds[i] <= 20 || rejected_cmds[i] % 100 == 0) {
-        event("rejected_cmd robot=" + config.robots[i] + " reason=" + (cmd.allFinite() ? "stale_stamp" : "non_finite") +
-              " count=" + std::to_string(rejected_cmds[i]));
+    const SampleVerdict v = check_command(config.boundary, cmd, stamp, last_cmd_stamp[i], wall_seconds());
+    if (v != SampleVerdict::kAccepted) {
+      const auto count = rejected_cmds[i].add(v);
+      if (RejectionCounter::worth_logging(count)) {
+        event("rejected_cmd robot=" + config.robots[i] + " reason=" + to_string(v) + " count=" + std::to_string(count));
       }
       return;
     }
@@ -81,7 +84,7 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
     if (stamped) {
       auto l = std::make_unique<CallbackListener<geometry_msgs::msg::TwistStamped>>(
           [&, i](const geometry_msgs::msg::TwistStamped& m) {
-            const Eigen::Vector2d c(m.twist().linear().x(), m.twist().angular().z());
+            const Eigen::Vector2d c = command_of(m.twist());
             const double s = stamp_seconds(m.header().stamp());
             links[i]->deliver([&, i, c, s] { on_cmd(i, c, s); });
           });
@@ -89,7 +92,7 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       listeners.push_back(std::move(l));
     } else {
       auto l = std::make_unique<CallbackListener<geometry_msgs::msg::Twist>>([&, i](const geometry_msgs::msg::Twist& m) {
-        const Eigen::Vector2d c(m.linear().x(), m.angular().z());
+        const Eigen::Vector2d c = command_of(m);
         links[i]->deliver([&, i, c] { on_cmd(i, c, std::nullopt); });
       });
       participant->reader(topic, twist_ts, QosProfile::kDefault, l.get());
@@ -99,12 +102,17 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   CallbackListener<rendezvous_msgs::msg::RelocateRobot> relocate_listener(
       [&](const rendezvous_msgs::msg::RelocateRobot& m) {
         std::lock_guard lock(mutex);
-        const int i = config.index_of(m.robot());
         const Eigen::Vector3d pose(m.x(), m.y(), m.yaw());
-        if (i < 0 || !pose.allFinite()) {
-          event("rejected_relocate robot=" + m.robot() + (i < 0 ? " reason=unknown_robot" : " reason=non_finite"));
+        const SampleVerdict v = check_relocate(config.robots, m.robot(), pose);
+        if (v != SampleVerdict::kAccepted) {
+          const auto count = rejected_relocations.add(v);
+          if (RejectionCounter::worth_logging(count)) {
+            event("rejected_relocate robot=" + printable(m.robot(), 64) + " reason=" + to_string(v) +
+                  " count=" + std::to_string(count));
+          }
           return;
         }
+        const int i = config.index_of(m.robot());
         plant.relocate(i, pose);
         event("relocate robot=" + m.robot() + " pose=" + log_number(pose[0]) + "," + log_number(pose[1]) + "," + log_number(pose[2]));
       });
@@ -175,9 +183,14 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   participant.reset();
   links.clear();
   std::uint64_t rej = undecodable_a->load() + undecodable_b->load();
-  for (auto r : rejected_cmds) rej += r;
+  std::string reasons;
+  for (int i = 0; i < n; ++i) {
+    rej += rejected_cmds[i].total();
+    if (rejected_cmds[i].total() > 0) reasons += " " + config.robots[i] + ":{" + rejected_cmds[i].summary() + "}";
+  }
+  if (rejected_relocations.total() > 0) reasons += " relocate:{" + rejected_relocations.summary() + "}";
   event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
-        " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej));
+        " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej) + reasons);
   csv.close();
   events.close();
   return 0;

@@ -6,7 +6,7 @@ include(GoogleTest)
 set(RENDEZVOUS_FLEET_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH
     "Python interpreter with numpy and pandas for the fleet tests")
 
-foreach(name cdr_encoding config cores dds_faults ros2_schemas)
+foreach(name cdr_encoding config cores dds_faults ros2_schemas sample_guard)
   add_executable(deploy_${name}_test ${name}_test.cpp)
   target_link_libraries(deploy_${name}_test PRIVATE rendezvous::deploy GTest::gtest_main)
   target_compile_definitions(deploy_${name}_test PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

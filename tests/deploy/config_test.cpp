@@ -109,3 +109,23 @@ TEST(FleetConfig, ParticipantsPerHost) {
                 .find("transport.participants_per_host"),
             std::string::npos);
 }
+
+TEST(FleetConfig, BoundaryLimitsAreParsedAndChecked) {
+  const rd::BoundaryLimits d;
+  const auto c0 = rd::parse_fleet_config(kBase, "test.yaml");
+  EXPECT_EQ(c0.boundary.max_future, d.max_future);
+  EXPECT_EQ(c0.boundary.quaternion_tolerance, d.quaternion_tolerance);
+  const auto c = rd::parse_fleet_config(
+      std::string(kBase) +
+          "boundary: {quaternion_tolerance: 0.05, max_future: 0.2, max_age: 1, max_speed: 0.5, jump_slack: 0.1}",
+      "test.yaml");
+  EXPECT_EQ(c.boundary.quaternion_tolerance, 0.05);
+  EXPECT_EQ(c.boundary.max_future, 0.2);
+  EXPECT_EQ(c.boundary.max_age, 1.0);
+  EXPECT_EQ(c.boundary.max_speed, 0.5);
+  EXPECT_EQ(c.boundary.jump_slack, 0.1);
+  EXPECT_EQ(error_of(std::string(kBase) + "boundary: {max_speed: 0}"),
+            "test.yaml: boundary.max_speed: expected a value in (0, 1000], got 0");
+  EXPECT_NE(error_of(std::string(kBase) + "boundary: {max_futur: 1}").find("boundary.max_futur: unknown key"),
+            std::string::npos);
+}

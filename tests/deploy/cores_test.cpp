@@ -25,20 +25,28 @@ rd::ReceivedMeasurements to_received(const rd::FleetConfig& c, int i, const rd::
   for (const auto& nb : m.neighbours) r.neighbours.push_back({c.robots[nb.j], nb.valid, nb.active, nb.g, nb.g_dot});
   return r;
 }
+/// A planar motion-capture pose [x, y, yaw] stamped `stamp`.
+rd::PoseSample pose_at(double stamp, const Eigen::Vector3d& xy_yaw) {
+  rd::PoseSample p;
+  p.stamp = stamp;
+  p.position = {xy_yaw[0], xy_yaw[1], 0.0};
+  p.orientation = {0.0, 0.0, std::sin(0.5 * xy_yaw[2]), std::cos(0.5 * xy_yaw[2])};
+  return p;
+}
 }  // namespace
 
 TEST(BearingServiceCore, DuplicateAndReorderedPosesAreRejectedByStamp) {
   const auto c = experiment2();
   rd::BearingServiceCore core(c);
-  EXPECT_EQ(core.on_pose(0, 10.00, {0, 0, 0}, 100.0), rd::PoseVerdict::kAccepted);
-  EXPECT_EQ(core.on_pose(0, 10.01, {0.001, 0, 0}, 100.01), rd::PoseVerdict::kAccepted);
-  EXPECT_EQ(core.on_pose(0, 10.01, {5, 5, 0}, 100.02), rd::PoseVerdict::kDuplicate);
-  EXPECT_EQ(core.on_pose(0, 10.00, {5, 5, 0}, 100.02), rd::PoseVerdict::kReordered);
-  EXPECT_EQ(core.on_pose(0, 10.02, {NAN, 0, 0}, 100.02), rd::PoseVerdict::kNonFinite);
+  EXPECT_EQ(core.on_pose(0, pose_at(10.00, {0, 0, 0}), 100.0, 10.00), rd::SampleVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, pose_at(10.01, {0.001, 0, 0}), 100.01, 10.01), rd::SampleVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, pose_at(10.01, {5, 5, 0}), 100.02, 10.01), rd::SampleVerdict::kDuplicate);
+  EXPECT_EQ(core.on_pose(0, pose_at(10.00, {5, 5, 0}), 100.02, 10.00), rd::SampleVerdict::kReordered);
+  EXPECT_EQ(core.on_pose(0, pose_at(10.02, {NAN, 0, 0}), 100.02, 10.02), rd::SampleVerdict::kNonFinite);
   // The rejected samples did not move the track: head point = centroid + l = 0.101.
   EXPECT_NEAR(core.head_point(0)[0], 0.101, 1e-12);
   // Velocity from the stamps: 0.001 m in 0.01 s.
-  core.on_pose(1, 10.01, {1, 0, 0}, 100.01);
+  core.on_pose(1, pose_at(10.01, {1, 0, 0}), 100.01, 10.01);
   const auto m = core.measurement(0, 100.02);
   ASSERT_FALSE(m.neighbours.empty());
 }
@@ -46,11 +54,12 @@ TEST(BearingServiceCore, DuplicateAndReorderedPosesAreRejectedByStamp) {
 TEST(BearingServiceCore, BearingsFlagAndStaleness) {
   const auto c = experiment2();
   rd::BearingServiceCore core(c);
-  for (int i = 0; i < c.num_robots(); ++i) core.on_pose(i, 1.0, {0.1 * i, 0, 0}, 5.0);
+  for (int i = 0; i < c.num_robots(); ++i) core.on_pose(i, pose_at(1.0, {0.1 * i, 0, 0}), 5.0, 1.0);
   auto s = core.status(5.1);
   EXPECT_EQ(s.stale_robots, 0);
   EXPECT_TRUE(s.rendezvous);  // all within delta = 0.6
-  core.on_pose(5, 1.01, {3.0, 0, 0}, 5.01);
+  // 2.5 m in 3 s (a jump would be refused: BoundaryLimits).
+  core.on_pose(5, pose_at(4.0, {3.0, 0, 0}), 5.01, 4.0);
   s = core.status(5.1);
   EXPECT_FALSE(s.rendezvous);
   EXPECT_EQ(s.active_edges, 2);  // tb3_5 - tb3_4 and tb3_5 - tb3_0
@@ -76,28 +85,28 @@ TEST(AgentCore, RejectsMessagesThatDoNotFitTheConfiguration) {
   m.stamp = 1.0;
   m.pose_valid = true;
   for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
-  EXPECT_EQ(agent.step(state, m).verdict, rd::InputVerdict::kAccepted);
+  EXPECT_EQ(agent.step(state, m, m.stamp).verdict, rd::SampleVerdict::kAccepted);
   m.stamp = 1.01;
   auto bad = m;
   bad.robot = "tb3_1";
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kWrongRobot);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kWrongRobot);
   bad = m;
   bad.neighbours.pop_back();
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kWrongSize);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kWrongSize);
   bad = m;
   bad.neighbours[2].neighbour = "tb3_4";
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kUnknownNeighbour);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kUnknownNeighbour);
   bad = m;
   bad.neighbours[0].g_dot[1] = INFINITY;
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kNonFinite);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kNonFinite);
   bad = m;
   bad.stamp = 1.0;
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kDuplicate);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kDuplicate);
   bad.stamp = 0.5;
-  EXPECT_EQ(agent.step(state, bad).verdict, rd::InputVerdict::kReordered);
+  EXPECT_EQ(agent.step(state, bad, bad.stamp).verdict, rd::SampleVerdict::kReordered);
   EXPECT_EQ(state.last_stamp, 1.0);
-  const auto ok = agent.step(state, m);
-  EXPECT_EQ(ok.verdict, rd::InputVerdict::kAccepted);
+  const auto ok = agent.step(state, m, m.stamp);
+  EXPECT_EQ(ok.verdict, rd::SampleVerdict::kAccepted);
   EXPECT_NEAR(ok.dt, 0.01, 1e-12);
 }
 
@@ -113,7 +122,7 @@ TEST(AgentCore, CommandsStayWithinTheBurgerLimits) {
   for (int k = 0; k < 2000; ++k) {
     m.stamp = 0.01 * k;
     m.heading = 0.3 * std::sin(0.01 * k);
-    const auto s = agent.step(state, m);
+    const auto s = agent.step(state, m, m.stamp);
     vmax = std::max(vmax, std::abs(s.command[0]));
     wmax = std::max(wmax, std::abs(s.command[1]));
   }
@@ -169,11 +178,11 @@ TEST(DeployedGains, SixBurgersReachRendezvousUnderSaturation) {
     t += 0.01;
     for (int i = 0; i < 6; ++i) {
       const auto& x = plant.state(i);
-      service.on_pose(i, t, {x[0], x[1], x[2]}, t);
+      service.on_pose(i, pose_at(t, {x[0], x[1], x[2]}), t, t);
     }
     for (int i = 0; i < 6; ++i) {
-      const auto step = agents[i].step(states[i], to_received(c, i, service.measurement(i, t)));
-      ASSERT_EQ(step.verdict, rd::InputVerdict::kAccepted);
+      const auto step = agents[i].step(states[i], to_received(c, i, service.measurement(i, t)), t);
+      ASSERT_EQ(step.verdict, rd::SampleVerdict::kAccepted);
       plant.set_command(i, step.command, t);
     }
     if (service.status(t).rendezvous) reached = t;

@@ -103,7 +103,9 @@ TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
   for (std::size_t k = 1; k < stamps.size(); ++k) EXPECT_GT(stamps[k], stamps[k - 1]);
   const auto events = slurp(dir + "/bearing_service.events.log");
   EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos) << events;
-  EXPECT_NE(events.find("reason=reordered count=3"), std::string::npos) << events;
+  // Counts are per reason: the second reordered pose (the stale replay) is reordered count=2.
+  EXPECT_NE(events.find("reason=reordered count=2"), std::string::npos) << events;
+  EXPECT_NE(events.find("tb3_0:{duplicate=1 reordered=2}"), std::string::npos) << events;
   EXPECT_NE(events.find("end reason=duration"), std::string::npos);
   // The end line with the counts is in the events log (the CSV is plain data).
   EXPECT_NE(events.find("rejected_poses=3"), std::string::npos) << events;
@@ -160,6 +162,9 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
       foreign.robot("tb3_9");  // unknown robot
       foreign.header().stamp(rd::now_stamp());
       w->write(&foreign);
+      auto old = b;
+      old.header().stamp(rd::to_stamp(std::chrono::system_clock::now() - std::chrono::seconds(60)));
+      w->write(&old);  // a minute old
       int dummy = 0;
       ws->write(&dummy);  // undecodable
     }
@@ -177,11 +182,79 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
   agent.join();
   const auto log = slurp(dir + "/agent_tb3_0.log");
   EXPECT_NE(log.find("rejected_input reason=wrong_size"), std::string::npos) << log;
-  EXPECT_NE(log.find("rejected_input reason=wrong_robot"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_input reason=unknown_robot"), std::string::npos) << log;
+  EXPECT_NE(log.find("rejected_input reason=old_stamp count=1"), std::string::npos) << log;
   EXPECT_NE(log.find("rejected_input reason=undecodable_payload count=1"), std::string::npos) << log;
   EXPECT_NE(log.find("fault input_timeout"), std::string::npos) << log;
   EXPECT_NE(log.find("end reason=duration"), std::string::npos) << log;
   EXPECT_TRUE(std::filesystem::exists(dir + "/state/tb3_0.theta_hat"));
+}
+
+TEST(DdsFaults, BearingServiceRefusesPosesNoRobotCanProduceAndKeepsServing) {
+  const auto dir = (std::filesystem::temp_directory_path() / "rdv_dds_faults_boundary").string();
+  std::filesystem::remove_all(dir);
+  const auto c = config(dir);
+  rd::ProcessOptions o;
+  o.domain = 133;
+  o.duration = 4.0;
+  std::thread service([&] { rd::run_bearing_service(c, o); });
+
+  rd::Participant p("test_injector", c.transport, 133);
+  fdds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
+  fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
+  auto* w = p.writer("/vrpn_mocap/tb3_0/pose", pose_ts, rd::QosProfile::kSensorData);
+  std::mutex m;
+  std::vector<double> xs;  // the bearing service's answers: one per accepted pose
+  rd::CallbackListener<rendezvous_msgs::msg::BearingMeasurements> l([&](const auto& b) {
+    std::lock_guard lock(m);
+    xs.push_back(rd::stamp_seconds(b.header().stamp()));
+  });
+  p.reader("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData, &l);
+  wait_matched(w, 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  auto at = [](double t) {
+    return rd::to_stamp(std::chrono::system_clock::time_point(
+        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(t))));
+  };
+  // A robot driving at 0.1 m/s, 50 Hz; after every good pose a faulty or malicious
+  // publisher's sample on the same topic, cycling through five kinds.
+  int good = 0;
+  for (int k = 0; k < 50; ++k) {
+    const double now = rd::wall_seconds();
+    geometry_msgs::msg::PoseStamped pose;
+    pose.header().stamp(at(now));
+    pose.pose().position().x(0.002 * k);
+    pose.pose().orientation(rd::quaternion_of_yaw(0.0));
+    w->write(&pose);
+    ++good;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    auto bad = pose;
+    bad.header().stamp(at(rd::wall_seconds()));
+    switch (k % 5) {
+      case 0: bad.pose().position().y(NAN); break;
+      case 1: bad.pose().orientation().w(0.5); break;                                    // |q| = 0.5
+      case 2: bad.header().stamp(at(now + 30.0)); break;                                 // 30 s ahead
+      case 3: bad.header().stamp(at(now - 60.0)); break;                                 // a minute old
+      case 4: bad.pose().position().x(25.0); break;                                      // 25 m in 10 ms
+    }
+    w->write(&bad);
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  service.join();
+  {
+    std::lock_guard lock(m);
+    EXPECT_EQ(static_cast<int>(xs.size()), good);  // the robot kept its bearings: every good pose, no bad one
+  }
+  const auto events = slurp(dir + "/bearing_service.events.log");
+  for (const char* reason : {"non_finite", "non_unit_quaternion", "future_stamp", "old_stamp", "impossible_jump"}) {
+    EXPECT_NE(events.find(std::string("rejected_pose robot=tb3_0 reason=") + reason + " count=10"), std::string::npos)
+        << reason << "\n" << events;
+  }
+  EXPECT_NE(events.find("rejected_poses=50 tb3_0:{non_finite=10 non_unit_quaternion=10 future_stamp=10 "
+                        "old_stamp=10 impossible_jump=10}"),
+            std::string::npos)
+      << events;
 }
 
 // RTPS 9.6.1.1: participant ID k of domain d listens for discovery on 7400 + 250 d + 10 + 2 k.

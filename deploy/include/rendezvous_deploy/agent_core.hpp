@@ -11,6 +11,7 @@
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/vehicle/virtual_unicycle.hpp"
 #include "rendezvous_deploy/config.hpp"
+#include "rendezvous_deploy/sample_guard.hpp"
 
 namespace rendezvous::deploy {
 
@@ -37,17 +38,8 @@ struct ReceivedMeasurements {
   std::vector<ReceivedBearing> neighbours;
 };
 
-enum class InputVerdict {
-  kAccepted,
-  kWrongRobot,         ///< addressed to another robot
-  kWrongSize,          ///< neighbour count differs from the configured N_i
-  kUnknownNeighbour,   ///< a neighbour name not in N_i
-  kNonFinite,
-  kDuplicate,          ///< stamp equal to the last accepted one
-  kReordered,          ///< stamp older than the last accepted one
-  kPoseInvalid,        ///< the motion-capture role marked our own pose stale
-};
-const char* to_string(InputVerdict v);
+/// What happened to one bearing message (the boundary checks' verdicts).
+using InputVerdict = SampleVerdict;
 
 /// The state an agent owns (drake-style Context): virtual velocity eta = (v, omega)
 /// of VirtualUnicycle, theta_hat of (21), and the newest accepted stamp.
@@ -80,10 +72,13 @@ class AgentCore {
 
   /// Validates `in` and, when accepted, advances `state` by dt = stamp - last
   /// stamp (clamped to [0, max_step]; the first accepted sample only sets the
-  /// stamp). `measured_heading`/`measured_turn_rate` override the message's when
-  /// the heading comes from odometry. Rejections leave `state` unchanged; an
-  /// accepted message with pose_valid false is a kPoseInvalid rejection.
-  AgentStep step(AgentState& state, const ReceivedMeasurements& in,
+  /// stamp). The checks: addressed to this robot, exactly its neighbours, finite
+  /// values, the stamp within the boundary window of the receiver's wall clock
+  /// `wall_now` (check_stamp) and newer than the last accepted one (check_order).
+  /// `measured_heading_rate` overrides the message's heading and turn rate when the
+  /// heading comes from odometry. Rejections leave `state` unchanged; an accepted
+  /// message with pose_valid false is a kPoseInvalid rejection.
+  AgentStep step(AgentState& state, const ReceivedMeasurements& in, double wall_now,
                  std::optional<Eigen::Vector2d> measured_heading_rate = std::nullopt) const;
 
   /// Resets the virtual velocity after a fault (the robot is stopped).
@@ -91,9 +86,11 @@ class AgentCore {
 
  private:
   std::string robot_;
+  std::vector<std::string> robots_;  ///< the fleet's, to tell a foreign robot from an unknown one
   std::vector<std::string> neighbour_names_;
   std::vector<double> a_ij_;
   AgentConfig cfg_;
+  BoundaryLimits limits_;
   std::shared_ptr<const UnicycleModel> structure_;
   AdaptiveRendezvousController controller_;
   VirtualUnicycle virtual_;

@@ -7,12 +7,12 @@
 
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous_deploy/config.hpp"
+#include "rendezvous_deploy/sample_guard.hpp"
 
 namespace rendezvous::deploy {
 
-/// What happened to one motion-capture pose.
-enum class PoseVerdict { kAccepted, kDuplicate, kReordered, kNonFinite };
-const char* to_string(PoseVerdict v);
+/// What happened to one motion-capture pose (the boundary checks' verdicts).
+using PoseVerdict = SampleVerdict;
 
 /// One neighbour entry of robot i's measurement set.
 struct NeighbourReading {
@@ -52,10 +52,12 @@ class BearingServiceCore {
   int num_robots() const { return static_cast<int>(tracks_.size()); }
   const SensingGraph& graph() const { return graph_; }
 
-  /// A centroid pose [x_o, y_o, yaw] of robot i stamped `stamp` (ROS time),
-  /// received at steady time `now`. Samples not newer than the last accepted one
-  /// (duplicated or reordered on the way) are rejected and leave the track alone.
-  PoseVerdict on_pose(int i, double stamp, const Eigen::Vector3d& pose, double now);
+  /// A centroid pose of robot i (stamp in ROS time), received at steady time `now`
+  /// and wall time `wall_now` (the clock its stamp is checked against). It must pass
+  /// admit_pose (sample_guard.hpp: finite, unit quaternion, stamp window, newer than
+  /// the last accepted one, no impossible jump); a rejected sample leaves the track
+  /// alone.
+  PoseVerdict on_pose(int i, const PoseSample& pose, double now, double wall_now);
 
   bool fresh(int i, double now) const;
   /// Head point (11) of robot i's newest pose (zero before the first pose).
@@ -68,6 +70,7 @@ class BearingServiceCore {
     bool seen = false;
     double stamp = 0.0;
     double received = -1e300;  // steady time
+    PoseStream stream;  // what the boundary rules keep (sample_guard.hpp)
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
     Eigen::Vector2d pd = Eigen::Vector2d::Zero();
     double yaw = 0.0;
@@ -78,6 +81,7 @@ class BearingServiceCore {
   double stale_timeout_;
   double filter_;
   double head_offset_;
+  BoundaryLimits limits_;
   std::vector<Track> tracks_;
 };
 

@@ -11,6 +11,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/vehicle/velocity_limits.hpp"
+#include "rendezvous_deploy/sample_guard.hpp"
 
 namespace rendezvous::deploy {
 
@@ -140,6 +141,7 @@ struct FleetConfig {
   TransportConfig transport;
   ImpairmentConfig impairment;
   RealtimeConfig realtime;
+  BoundaryLimits boundary;  ///< checks on every sample taken from DDS (sample_guard.hpp)
   std::string log_dir = "fleet_logs";
   std::vector<RelocateEvent> events;
 
