@@ -5,6 +5,20 @@ project(rendezvous VERSION 0.1.0 LANGUAGES CXX
 option(RENDEZVOUS_BUILD_TESTS "Build the unit and integration tests" ON)
 option(RENDEZVOUS_BUILD_APPS "Build the rendezvous command-line tools" ON)
 option(RENDEZVOUS_BUILD_BENCHMARKS "Build the Google Benchmark suite" OFF)
+# libFuzzer harnesses of the input parsers (fuzz/, docs/fuzzing.md). Clang only, in a
+# build folder of their own: every target of that folder is compiled with coverage
+# instrumentation, ASan and UBSan.
+option(RENDEZVOUS_BUILD_FUZZERS "Build the libFuzzer harnesses (clang; docs/fuzzing.md)" OFF)
+if(RENDEZVOUS_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "RENDEZVOUS_BUILD_FUZZERS needs clang (libFuzzer), got ${CMAKE_CXX_COMPILER_ID}: "
+                        "configure a separate build folder with -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+  enable_testing()
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -88,4 +102,8 @@ endif()
 
 if(RENDEZVOUS_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+
+if(RENDEZVOUS_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

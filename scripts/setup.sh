@@ -7,6 +7,9 @@ cd "$(dirname "$0")/.."
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
+  # the libFuzzer harnesses (fuzz/, docs/fuzzing.md): clang and its fuzzer, ASan and
+  # UBSan runtimes (libclang_rt.fuzzer-x86_64.a is in libclang-rt-14-dev)
+  clang-14 libclang-rt-14-dev
   # C++ libraries
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
@@ -46,6 +49,12 @@ $SUDO apt-get install -y --no-install-recommends "${packages[@]}"
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release -DRENDEZVOUS_BUILD_PYTHON=ON
 cmake --build build -j"$(nproc)"
+
+# The libFuzzer harnesses (docs/fuzzing.md): clang, in a build folder of their own
+# where everything is instrumented; only the parsers and checks they exercise.
+cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_COMPILER=clang++-14 \
+      -DRENDEZVOUS_BUILD_FUZZERS=ON -DRENDEZVOUS_BUILD_TESTS=OFF -DRENDEZVOUS_BUILD_APPS=OFF
+cmake --build build-fuzz -j"$(nproc)" --target fuzzers
 
 # The npm packages of the node test clients, at the versions package-lock.json pins.
 npm ci --prefix tests/node --no-audit --no-fund

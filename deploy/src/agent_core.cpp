@@ -70,11 +70,11 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
     if (it == neighbour_names_.end()) return reject(InputVerdict::kUnknownNeighbour);
     const auto k = static_cast<std::size_t>(it - neighbour_names_.begin());
     if (filled[k]) return reject(InputVerdict::kUnknownNeighbour);
-    if (!r.g.allFinite() || !r.g_dot.allFinite()) return reject(InputVerdict::kNonFinite);
-    filled[k] = true;
-    nbs[k].a_ij = a_ij_[k];
     // A neighbour whose pose is stale, or within delta, contributes no bearing (22).
     const bool use = r.valid && r.active;
+    if (const auto v = check_bearing(limits_, r.g, r.g_dot, use); v != InputVerdict::kAccepted) return reject(v);
+    filled[k] = true;
+    nbs[k].a_ij = a_ij_[k];
     nbs[k].g_ij = use ? Eigen::VectorXd(r.g) : Eigen::VectorXd::Zero(2);
     nbs[k].gd_ij = use ? Eigen::VectorXd(r.g_dot) : Eigen::VectorXd::Zero(2);
   }
@@ -84,16 +84,17 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
     turn_rate = (*measured)[1];
   }
   if (!std::isfinite(heading) || !std::isfinite(turn_rate)) return reject(InputVerdict::kNonFinite);
+  if (!(std::abs(turn_rate) <= limits_.max_rate)) return reject(InputVerdict::kOutOfRange);
   if (const auto v = check_stamp(limits_, in.stamp, wall_now); v != InputVerdict::kAccepted) return reject(v);
   const auto last = state.has_stamp ? std::optional<double>(state.last_stamp) : std::nullopt;
   if (const auto v = check_order(last, in.stamp); v != InputVerdict::kAccepted) return reject(v);
   if (!in.pose_valid) return reject(InputVerdict::kPoseInvalid);
 
   const double dt = state.has_stamp ? std::clamp(in.stamp - state.last_stamp, 0.0, cfg_.max_step) : 0.0;
-  state.has_stamp = true;
-  state.last_stamp = in.stamp;
   out.dt = dt;
   if (dt <= 0.0) {
+    state.has_stamp = true;
+    state.last_stamp = in.stamp;
     out.command = state.eta;
     return out;
   }
@@ -103,10 +104,15 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
   // (21) on the virtual unicycle; u = J^{-T} tau (NOTES item 5); (10) with saturation.
   const ControllerOutput law = controller_.compute(x, nbs, state.theta_hat);
   const Eigen::Vector2d u = structure_->input_from_force(x, law.tau);
-  state.eta = virtual_.step(state.eta, u, dt);
-  state.theta_hat += dt * Eigen::Vector2d(law.theta_hat_dot);
+  const Eigen::Vector2d eta = virtual_.step(state.eta, u, dt);
+  const Eigen::Vector2d theta_hat = state.theta_hat + dt * Eigen::Vector2d(law.theta_hat_dot);
+  // Always on: whatever passed the checks, a non-finite result never leaves the agent.
+  if (!eta.allFinite() || !theta_hat.allFinite()) return reject(InputVerdict::kNonFinite);
+  state.has_stamp = true;
+  state.last_stamp = in.stamp;
+  state.eta = eta;
+  state.theta_hat = theta_hat;
   out.command = state.eta;
-  out.dt = dt;
   out.active_bearings = law.active_bearings;
   return out;
 }

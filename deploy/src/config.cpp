@@ -23,6 +23,12 @@ class Parser {
                   const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(key, "expected a mapping");
     for (const auto& kv : node) {
+      // A YAML key may be a list or a map ("? [a]: 1", "{[a]: 1}"); a config key is text.
+      if (!kv.first.IsScalar()) {
+        fail(key.empty() ? "top level" : key,
+             std::string("expected keys that are text, got a ") + (kv.first.IsSequence() ? "list" : "map") +
+                 " as a key");
+      }
       const auto name = kv.first.as<std::string>();
       if (!allowed.count(name)) {
         std::string list;
@@ -104,10 +110,10 @@ std::string topic_pattern(const Parser& p, const YAML::Node& n, const std::strin
 }
 
 void parse_boundary(const Parser& p, const YAML::Node& b, BoundaryLimits& out) {
-  p.check_keys(b, "boundary", {"quaternion_tolerance", "max_future", "max_age", "max_speed", "jump_slack"});
+  p.check_keys(b, "boundary", {"unit_tolerance", "max_rate", "max_future", "max_age", "max_speed", "jump_slack"});
   const BoundaryLimits d;
-  out.quaternion_tolerance = p.number(b["quaternion_tolerance"], "boundary.quaternion_tolerance",
-                                      d.quaternion_tolerance, 0.0, 1.0, true);
+  out.unit_tolerance = p.number(b["unit_tolerance"], "boundary.unit_tolerance", d.unit_tolerance, 0.0, 1.0, true);
+  out.max_rate = p.number(b["max_rate"], "boundary.max_rate", d.max_rate, 0.0, 1e6, true);
   out.max_future = p.number(b["max_future"], "boundary.max_future", d.max_future, 0.0, 1e6);
   out.max_age = p.number(b["max_age"], "boundary.max_age", d.max_age, 0.0, 1e9, true);
   out.max_speed = p.number(b["max_speed"], "boundary.max_speed", d.max_speed, 0.0, 1e3, true);

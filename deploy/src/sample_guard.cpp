@@ -14,6 +14,7 @@ const char* to_string(SampleVerdict v) {
     case SampleVerdict::kUnknownNeighbour: return "unknown_neighbour";
     case SampleVerdict::kNonFinite: return "non_finite";
     case SampleVerdict::kNonUnitQuaternion: return "non_unit_quaternion";
+    case SampleVerdict::kOutOfRange: return "out_of_range";
     case SampleVerdict::kFutureStamp: return "future_stamp";
     case SampleVerdict::kOldStamp: return "old_stamp";
     case SampleVerdict::kDuplicate: return "duplicate";
@@ -39,7 +40,16 @@ SampleVerdict check_order(std::optional<double> last_stamp, double stamp) {
 
 SampleVerdict check_quaternion(const BoundaryLimits& limits, const Eigen::Vector4d& q) {
   if (!q.allFinite()) return SampleVerdict::kNonFinite;
-  if (!(std::abs(q.norm() - 1.0) <= limits.quaternion_tolerance)) return SampleVerdict::kNonUnitQuaternion;
+  if (!(std::abs(q.norm() - 1.0) <= limits.unit_tolerance)) return SampleVerdict::kNonUnitQuaternion;
+  return SampleVerdict::kAccepted;
+}
+
+SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g, const Eigen::Vector2d& g_dot,
+                            bool used) {
+  if (!g.allFinite() || !g_dot.allFinite()) return SampleVerdict::kNonFinite;
+  if (!used) return SampleVerdict::kAccepted;
+  if (!(std::abs(g.norm() - 1.0) <= limits.unit_tolerance)) return SampleVerdict::kOutOfRange;
+  if (!(g_dot.cwiseAbs().maxCoeff() <= limits.max_rate)) return SampleVerdict::kOutOfRange;
   return SampleVerdict::kAccepted;
 }
 

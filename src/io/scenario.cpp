@@ -20,6 +20,8 @@
 #include <system_error>
 #include <unordered_map>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "number_format.hpp"
 #include "rendezvous/io/did_you_mean.hpp"
 #include "rendezvous/io/printable.hpp"
@@ -1521,10 +1523,47 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   return sc;
 }
 
+namespace {
+/// Where each document of a YAML stream starts, without building it. yaml-cpp 0.7's
+/// LoadAll never returns on some malformed streams: a lone ',' is an endless run of
+/// empty documents, all starting at the ',' (found by fuzz/scenario.cpp).
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> starts;
+  void OnDocumentStart(const YAML::Mark& m) override { starts.push_back(m); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+std::string at_mark(const std::string& origin, const YAML::Mark& m) {
+  return m.is_null() ? origin : origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+}
+}  // namespace
+
 YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin) {
-  std::vector<YAML::Node> documents;
+  DocumentStarts documents;
+  YAML::Node first;
   try {
-    documents = YAML::LoadAll(text);
+    // Two documents are enough to tell; one that starts where the previous one did
+    // means the parser is stuck.
+    std::istringstream in(text);
+    YAML::Parser parser(in);
+    while (documents.starts.size() < 2 && parser.HandleNextDocument(documents)) {
+      const auto& s = documents.starts;
+      if (s.size() == 2 && s[1].pos == s[0].pos) {
+        const auto pos = static_cast<std::size_t>(std::max(s[1].pos, 0));
+        throw ScenarioError(printable(at_mark(origin, s[1]) + ": malformed YAML: unexpected '" +
+                                          text.substr(pos, 1) + "'",
+                                      1000));
+      }
+    }
+    if (documents.starts.size() == 1) first = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ScenarioError(printable(origin + ":" + std::to_string(e.mark.line + 1) + ":" +
                                       std::to_string(e.mark.column + 1) + ": malformed YAML: " + e.msg,
@@ -1532,14 +1571,11 @@ YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin
   } catch (const YAML::Exception& e) {
     throw ScenarioError(printable(origin + ": malformed YAML: " + e.msg, 1000));
   }
-  if (documents.size() > 1) {
-    const YAML::Mark at = documents[1].Mark();
-    const std::string where =
-        at.is_null() ? origin : origin + ":" + std::to_string(at.line + 1) + ":" + std::to_string(at.column + 1);
-    fail(where, "a second YAML document (a scenario file holds one; remove the '---' "
-                "separator or split the file)");
+  if (documents.starts.size() > 1) {
+    fail(at_mark(origin, documents.starts[1]), "a second YAML document (a scenario file holds one; remove the '---' "
+                                               "separator or split the file)");
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  return first;
 }
 
 Scenario parse_scenario_text(const std::string& text, const std::vector<std::string>& overrides,

@@ -114,12 +114,13 @@ TEST(FleetConfig, BoundaryLimitsAreParsedAndChecked) {
   const rd::BoundaryLimits d;
   const auto c0 = rd::parse_fleet_config(kBase, "test.yaml");
   EXPECT_EQ(c0.boundary.max_future, d.max_future);
-  EXPECT_EQ(c0.boundary.quaternion_tolerance, d.quaternion_tolerance);
+  EXPECT_EQ(c0.boundary.unit_tolerance, d.unit_tolerance);
   const auto c = rd::parse_fleet_config(
       std::string(kBase) +
-          "boundary: {quaternion_tolerance: 0.05, max_future: 0.2, max_age: 1, max_speed: 0.5, jump_slack: 0.1}",
+          "boundary: {unit_tolerance: 0.05, max_rate: 20, max_future: 0.2, max_age: 1, max_speed: 0.5, jump_slack: 0.1}",
       "test.yaml");
-  EXPECT_EQ(c.boundary.quaternion_tolerance, 0.05);
+  EXPECT_EQ(c.boundary.unit_tolerance, 0.05);
+  EXPECT_EQ(c.boundary.max_rate, 20.0);
   EXPECT_EQ(c.boundary.max_future, 0.2);
   EXPECT_EQ(c.boundary.max_age, 1.0);
   EXPECT_EQ(c.boundary.max_speed, 0.5);
@@ -128,4 +129,11 @@ TEST(FleetConfig, BoundaryLimitsAreParsedAndChecked) {
             "test.yaml: boundary.max_speed: expected a value in (0, 1000], got 0");
   EXPECT_NE(error_of(std::string(kBase) + "boundary: {max_futur: 1}").find("boundary.max_futur: unknown key"),
             std::string::npos);
+}
+
+// Found by fuzz/fleet_config.cpp: a list as a key escaped as yaml-cpp's "bad conversion".
+TEST(FleetConfig, AKeyThatIsNotTextIsAClearError) {
+  EXPECT_EQ(error_of("{[a]: 1}"), "test.yaml: top level: expected keys that are text, got a list as a key");
+  EXPECT_EQ(error_of(std::string(kBase) + "sensing: {? {a: 1} : 2}\n"),
+            "test.yaml: sensing: expected keys that are text, got a map as a key");
 }

@@ -47,7 +47,7 @@ TEST(SampleGuard, OrderAgainstTheLastAcceptedStamp) {
 
 TEST(SampleGuard, QuaternionNormWithinTheTolerance) {
   rd::BoundaryLimits l;
-  l.quaternion_tolerance = 0.01;
+  l.unit_tolerance = 0.01;
   const double s = std::sin(0.35), c = std::cos(0.35);
   EXPECT_EQ(rd::check_quaternion(l, {0, 0, s, c}), V::kAccepted);
   EXPECT_EQ(rd::check_quaternion(l, {0, 0, 1.009 * s, 1.009 * c}), V::kAccepted);  // |q| = 1.009
@@ -56,6 +56,20 @@ TEST(SampleGuard, QuaternionNormWithinTheTolerance) {
   EXPECT_EQ(rd::check_quaternion(l, {0, 0, 0, 0}), V::kNonUnitQuaternion);  // an unset orientation
   EXPECT_EQ(rd::check_quaternion(l, {0.5, 0.5, 0.5, 0.5}), V::kAccepted);   // unit, not planar
   EXPECT_EQ(rd::check_quaternion(l, {0, 0, NAN, 1}), V::kNonFinite);
+}
+
+TEST(SampleGuard, BearingsOfUnitLengthAndBoundedRates) {
+  rd::BoundaryLimits l;
+  l.unit_tolerance = 0.01;
+  l.max_rate = 50.0;
+  EXPECT_EQ(rd::check_bearing(l, {0.6, 0.8}, {0.8, -0.6}, true), V::kAccepted);
+  EXPECT_EQ(rd::check_bearing(l, {0.6 * 1.02, 0.8 * 1.02}, {0, 0}, true), V::kOutOfRange);  // |g| = 1.02
+  EXPECT_EQ(rd::check_bearing(l, {1e300, 0}, {0, 0}, true), V::kOutOfRange);
+  EXPECT_EQ(rd::check_bearing(l, {1, 0}, {0, 50.0}, true), V::kAccepted);
+  EXPECT_EQ(rd::check_bearing(l, {1, 0}, {0, 50.1}, true), V::kOutOfRange);
+  EXPECT_EQ(rd::check_bearing(l, {0, 0}, {0, 0}, false), V::kAccepted);  // unused: only finite
+  EXPECT_EQ(rd::check_bearing(l, {0, NAN}, {0, 0}, false), V::kNonFinite);
+  EXPECT_EQ(rd::check_bearing(l, {1, 0}, {INFINITY, 0}, true), V::kNonFinite);
 }
 
 TEST(SampleGuard, JumpAboveMaxSpeedTimesDtPlusSlack) {
@@ -181,6 +195,14 @@ TEST(SampleGuard, AgentRefusesStampsOutsideTheWindowAndUnknownRobots) {
   bad = m;
   bad.robot = "intruder";
   EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kUnknownRobot);
+  // Found by fuzz_dds_messages: a huge "bearing" made the law's command non-finite.
+  bad = m;
+  bad.stamp = 1000.005;
+  bad.neighbours[0].g = {1e300, 1e300};
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kOutOfRange);
+  bad.neighbours[0].g = {1, 0};
+  bad.turn_rate = 1e300;
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kOutOfRange);
   EXPECT_EQ(state.last_stamp, 1000.0);  // nothing refused moved the state
   m.stamp = 1000.01;
   EXPECT_EQ(agent.step(state, m, 1000.01).verdict, V::kAccepted);

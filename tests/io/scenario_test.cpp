@@ -630,9 +630,15 @@ TEST(ScenarioErrors, EchoedValuesAreCappedAndEscaped) {
 
 TEST(ScenarioErrors, ASecondYamlDocumentIsAnError) {
   EXPECT_EQ(error_of(kBase + "---\nname: other\n"),
-            "scenario.yaml:9:1: a second YAML document (a scenario file holds one; remove the "
-            "'---' separator or split the file)");
+            "scenario.yaml:8:1: a second YAML document (a scenario file holds one; remove the "
+            "'---' separator or split the file)");  // the separator's line
   EXPECT_NO_THROW(parse("---\n" + kBase));  // a document start marker alone is fine
+}
+
+// Found by fuzz/scenario.cpp: yaml-cpp's LoadAll never returned on a lone ',' (an
+// endless run of empty documents), so `validate` hung with its memory growing.
+TEST(ScenarioErrors, AStrayFlowIndicatorIsMalformedYamlNotAHang) {
+  EXPECT_EQ(error_of(","), "scenario.yaml:1:1: malformed YAML: unexpected ','");
 }
 
 TEST(ScenarioShipped, ExperimentsUseThePapersSettings) {

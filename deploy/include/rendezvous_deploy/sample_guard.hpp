@@ -24,7 +24,8 @@ enum class SampleVerdict : std::uint8_t {
   kWrongSize,          ///< neighbour count differs from the configured N_i
   kUnknownNeighbour,   ///< a neighbour name not in N_i (or one named twice)
   kNonFinite,          ///< NaN or infinity in a value or the stamp
-  kNonUnitQuaternion,  ///< | |q| - 1 | above boundary.quaternion_tolerance
+  kNonUnitQuaternion,  ///< | |q| - 1 | above boundary.unit_tolerance
+  kOutOfRange,         ///< a bearing not of unit length, a rate above boundary.max_rate
   kFutureStamp,        ///< stamp ahead of the receiver's clock by more than boundary.max_future
   kOldStamp,           ///< stamp behind the receiver's clock by more than boundary.max_age
   kDuplicate,          ///< stamp equal to the last accepted one
@@ -32,12 +33,13 @@ enum class SampleVerdict : std::uint8_t {
   kImpossibleJump,     ///< moved further than boundary.max_speed * dt + boundary.jump_slack
   kPoseInvalid,        ///< the motion-capture role marked our own pose stale
 };
-inline constexpr std::size_t kNumSampleVerdicts = 13;
+inline constexpr std::size_t kNumSampleVerdicts = 14;
 const char* to_string(SampleVerdict v);
 
 /// The thresholds (the fleet configuration's `boundary:` section).
 struct BoundaryLimits {
-  double quaternion_tolerance = 0.01;  ///< allowed | |q| - 1 | of a pose's orientation
+  double unit_tolerance = 0.01;  ///< allowed | |q| - 1 | of an orientation, | |g| - 1 | of a bearing
+  double max_rate = 100.0;      ///< [1/s] bound on a bearing rate's components and a turn rate
   double max_future = 0.5;             ///< [s] a stamp may be ahead of the receiver's wall clock
   double max_age = 5.0;                ///< [s] a stamp may be behind it
   double max_speed = 1.0;              ///< [m/s] no robot moves faster (a Burger: 0.22)
@@ -51,12 +53,17 @@ SampleVerdict check_stamp(const BoundaryLimits& limits, double stamp, double wal
 /// A stamp against the last accepted one of the same stream (duplicate or reordered).
 SampleVerdict check_order(std::optional<double> last_stamp, double stamp);
 
-/// An orientation quaternion (x, y, z, w): finite and | |q| - 1 | <= quaternion_tolerance.
+/// An orientation quaternion (x, y, z, w): finite and | |q| - 1 | <= unit_tolerance.
 SampleVerdict check_quaternion(const BoundaryLimits& limits, const Eigen::Vector4d& xyzw);
 
 /// A position p at `stamp` after `last` at `last_stamp`: |p - last| <= max_speed * dt + jump_slack.
 SampleVerdict check_jump(const BoundaryLimits& limits, const Eigen::Vector2d& last, double last_stamp,
                          const Eigen::Vector2d& p, double stamp);
+
+/// One received bearing and its rate (22): finite and, when the law uses it (`used`:
+/// valid and active), |g| within unit_tolerance of 1 and |g_dot| components within max_rate.
+SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g, const Eigen::Vector2d& g_dot,
+                            bool used);
 
 /// A pose as it arrives (geometry_msgs/PoseStamped, nav_msgs/Odometry's pose).
 struct PoseSample {
