@@ -25,6 +25,17 @@ rd::ReceivedMeasurements to_received(const rd::FleetConfig& c, int i, const rd::
   for (const auto& nb : m.neighbours) r.neighbours.push_back({c.robots[nb.j], nb.valid, nb.active, nb.g, nb.g_dot});
   return r;
 }
+/// A bearing message for tb3_0 of experiment2.yaml: its three neighbours, each active
+/// at bearing (1, 0), its own pose valid.
+rd::ReceivedMeasurements tb3_0_message(double stamp) {
+  rd::ReceivedMeasurements m;
+  m.robot = "tb3_0";
+  m.stamp = stamp;
+  m.pose_valid = true;
+  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  return m;
+}
+
 /// A planar motion-capture pose [x, y, yaw] stamped `stamp`.
 rd::PoseSample pose_at(double stamp, const Eigen::Vector3d& xy_yaw) {
   rd::PoseSample p;
@@ -80,11 +91,7 @@ TEST(AgentCore, RejectsMessagesThatDoNotFitTheConfiguration) {
   const rd::AgentCore agent(c, "tb3_0");
   EXPECT_EQ(agent.neighbour_names(), (std::vector<std::string>{"tb3_1", "tb3_3", "tb3_5"}));
   auto state = agent.initial_state();
-  rd::ReceivedMeasurements m;
-  m.robot = "tb3_0";
-  m.stamp = 1.0;
-  m.pose_valid = true;
-  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  auto m = tb3_0_message(1.0);
   EXPECT_EQ(agent.step(state, m, m.stamp).verdict, rd::SampleVerdict::kAccepted);
   m.stamp = 1.01;
   auto bad = m;
@@ -114,10 +121,7 @@ TEST(AgentCore, CommandsStayWithinTheBurgerLimits) {
   const auto c = experiment2();
   const rd::AgentCore agent(c, "tb3_0");
   auto state = agent.initial_state();
-  rd::ReceivedMeasurements m;
-  m.robot = "tb3_0";
-  m.pose_valid = true;
-  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  auto m = tb3_0_message(0.0);
   double vmax = 0, wmax = 0;
   for (int k = 0; k < 2000; ++k) {
     m.stamp = 0.01 * k;
@@ -190,4 +194,55 @@ TEST(DeployedGains, SixBurgersReachRendezvousUnderSaturation) {
   EXPECT_GT(reached, 0.0);
   EXPECT_LT(reached, 30.0);
   std::cout << "in-process rendezvous at t = " << reached << " s\n";
+}
+
+TEST(BearingServiceCore, KeepsItsTrackThroughBadPosesAndReacquiresARelocatedRobot) {
+  const auto c = experiment2();
+  rd::BearingServiceCore core(c);
+  ASSERT_EQ(core.on_pose(0, pose_at(100.0, {1.0, 2.0, 0.0}), 5.0, 100.0), rd::SampleVerdict::kAccepted);
+  const Eigen::Vector2d head = core.head_point(0);
+  auto tilted = pose_at(100.01, {1.0, 2.0, 0.0});
+  tilted.orientation = {0.0, 0.0, 0.0, 0.9};
+  EXPECT_EQ(core.on_pose(0, tilted, 5.01, 100.01), rd::SampleVerdict::kNonUnitQuaternion);
+  EXPECT_EQ(core.on_pose(0, pose_at(105.0, {1.0, 2.0, 0.0}), 5.01, 100.01), rd::SampleVerdict::kFutureStamp);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.01, {9.0, 2.0, 0.0}), 5.01, 100.01), rd::SampleVerdict::kImpossibleJump);
+  EXPECT_EQ(core.head_point(0), head);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.02, {1.002, 2.0, 0.0}), 5.02, 100.02), rd::SampleVerdict::kAccepted);
+  // Put down 8 m away: refused at the first pose there, re-acquired at the second,
+  // with no velocity from the jump (a restart: no finite difference).
+  EXPECT_EQ(core.on_pose(0, pose_at(100.03, {9.0, 2.0, 0.0}), 5.03, 100.03), rd::SampleVerdict::kImpossibleJump);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.04, {9.0, 2.0, 0.0}), 5.04, 100.04), rd::SampleVerdict::kAccepted);
+  EXPECT_NEAR(core.head_point(0)[0], 9.0 + c.agent.head_offset, 1e-12);
+  EXPECT_TRUE(core.fresh(0, 5.05));
+  EXPECT_EQ(core.on_pose(0, pose_at(100.05, {9.001, 2.0, 0.0}), 5.05, 100.05), rd::SampleVerdict::kAccepted);
+  core.on_pose(1, pose_at(100.05, {9.5, 2.0, 0.0}), 5.05, 100.05);
+  const auto m = core.measurement(0, 5.05);
+  for (const auto& nb : m.neighbours) EXPECT_TRUE(nb.g_dot.allFinite() && nb.g_dot.norm() < 1.0);
+}
+
+TEST(AgentCore, RefusesStampsOutsideTheWindowUnknownRobotsAndHugeBearings) {
+  const auto c = experiment2();
+  const rd::AgentCore agent(c, "tb3_0");
+  auto state = agent.initial_state();
+  auto m = tb3_0_message(1000.0);
+  EXPECT_EQ(agent.step(state, m, 1000.0).verdict, rd::SampleVerdict::kAccepted);
+  auto bad = m;
+  bad.stamp = 1000.0 + c.boundary.max_future + 1.0;
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, rd::SampleVerdict::kFutureStamp);
+  bad.stamp = 1000.0 - c.boundary.max_age - 1.0;
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, rd::SampleVerdict::kOldStamp);
+  bad = m;
+  bad.robot = "intruder";
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, rd::SampleVerdict::kUnknownRobot);
+  // Found by fuzz_dds_messages: a huge "bearing" made the law's command non-finite.
+  bad = m;
+  bad.stamp = 1000.005;
+  bad.neighbours[0].g = {1e300, 1e300};
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, rd::SampleVerdict::kOutOfRange);
+  bad.neighbours[0].g = {1, 0};
+  bad.turn_rate = 1e300;
+  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, rd::SampleVerdict::kOutOfRange);
+  EXPECT_EQ(state.last_stamp, 1000.0);  // nothing refused moved the state
+  m.stamp = 1000.01;
+  EXPECT_EQ(agent.step(state, m, 1000.01).verdict, rd::SampleVerdict::kAccepted);
 }

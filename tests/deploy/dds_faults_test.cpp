@@ -62,46 +62,80 @@ class ShortBearingType : public fdds::TopicDataType {
   void deleteData(void* d) override { delete static_cast<int*>(d); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
 };
+/// The bearing service on a thread of this process (4 s on `domain`, logs in a fresh
+/// temporary folder) and a participant that publishes tb3_0's motion-capture poses and
+/// collects the stamps of the bearing messages the service sends tb3_0.
+class BearingServiceRig {
+ public:
+  BearingServiceRig(const std::string& name, int domain)
+      : dir_(fresh_dir(name)),
+        config_(config(dir_)),
+        participant_("test_injector", config_.transport, domain),
+        listener_([this](const rendezvous_msgs::msg::BearingMeasurements& b) {
+          std::lock_guard lock(mutex_);
+          stamps_.push_back(rd::stamp_seconds(b.header().stamp()));
+        }) {
+    options_.domain = domain;
+    options_.duration = 4.0;
+    service_ = std::thread([this] { rd::run_bearing_service(config_, options_); });
+    fdds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
+    fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
+    writer_ = participant_.writer("/vrpn_mocap/tb3_0/pose", pose_ts, rd::QosProfile::kSensorData);
+    participant_.reader("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData, &listener_);
+    wait_matched(writer_, 1);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  ~BearingServiceRig() {
+    if (service_.joinable()) service_.join();
+  }
+  void write(geometry_msgs::msg::PoseStamped& pose) { writer_->write(&pose); }
+  /// Waits for the service's end; the stamps of the bearing messages it sent tb3_0.
+  std::vector<double> finish() {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    service_.join();
+    std::lock_guard lock(mutex_);
+    return stamps_;
+  }
+  std::string events() const { return slurp(dir_ + "/bearing_service.events.log"); }
+
+ private:
+  static std::string fresh_dir(const std::string& name) {
+    const auto dir = (std::filesystem::temp_directory_path() / name).string();
+    std::filesystem::remove_all(dir);
+    return dir;
+  }
+  std::string dir_;
+  rd::FleetConfig config_;
+  rd::ProcessOptions options_;
+  std::thread service_;
+  rd::Participant participant_;
+  fdds::DataWriter* writer_ = nullptr;
+  std::mutex mutex_;
+  std::vector<double> stamps_;
+  rd::CallbackListener<rendezvous_msgs::msg::BearingMeasurements> listener_;
+};
+
+builtin_interfaces::msg::Time stamp_at(double t) {
+  return rd::to_stamp(std::chrono::system_clock::time_point(
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(t))));
+}
 }  // namespace
 
 TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
-  const auto dir = (std::filesystem::temp_directory_path() / "rdv_dds_faults_bs").string();
-  std::filesystem::remove_all(dir);
-  const auto c = config(dir);
-  rd::ProcessOptions o;
-  o.domain = 131;
-  o.duration = 4.0;
-  std::thread service([&] { rd::run_bearing_service(c, o); });
-
-  rd::Participant p("test_injector", c.transport, 131);
-  fdds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
-  fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
-  auto* w = p.writer("/vrpn_mocap/tb3_0/pose", pose_ts, rd::QosProfile::kSensorData);
-  std::mutex m;
-  std::vector<double> stamps;
-  rd::CallbackListener<rendezvous_msgs::msg::BearingMeasurements> l([&](const auto& b) {
-    std::lock_guard lock(m);
-    stamps.push_back(rd::stamp_seconds(b.header().stamp()));
-  });
-  p.reader("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData, &l);
-  wait_matched(w, 1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  BearingServiceRig rig("rdv_dds_faults_bs", 131);
   geometry_msgs::msg::PoseStamped pose;
   pose.pose().orientation().w(1.0);
   const double base = rd::wall_seconds();
   // In order: 0, 1, 1 (duplicate), 3, 2 (reordered), 0 (stale replay), 4.
   for (int k : {0, 1, 1, 3, 2, 0, 4}) {
-    pose.header().stamp(rd::to_stamp(std::chrono::system_clock::time_point(
-        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(base + 0.01 * k)))));
-    w->write(&pose);
+    pose.header().stamp(stamp_at(base + 0.01 * k));
+    rig.write(pose);
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  service.join();
-  std::lock_guard lock(m);
+  const auto stamps = rig.finish();
   ASSERT_EQ(stamps.size(), 4u);  // 0, 1, 3, 4 only
   for (std::size_t k = 1; k < stamps.size(); ++k) EXPECT_GT(stamps[k], stamps[k - 1]);
-  const auto events = slurp(dir + "/bearing_service.events.log");
+  const auto events = rig.events();
   EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos) << events;
   // Counts are per reason: the second reordered pose (the stale replay) is reordered count=2.
   EXPECT_NE(events.find("reason=reordered count=2"), std::string::npos) << events;
@@ -191,62 +225,34 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
 }
 
 TEST(DdsFaults, BearingServiceRefusesPosesNoRobotCanProduceAndKeepsServing) {
-  const auto dir = (std::filesystem::temp_directory_path() / "rdv_dds_faults_boundary").string();
-  std::filesystem::remove_all(dir);
-  const auto c = config(dir);
-  rd::ProcessOptions o;
-  o.domain = 133;
-  o.duration = 4.0;
-  std::thread service([&] { rd::run_bearing_service(c, o); });
-
-  rd::Participant p("test_injector", c.transport, 133);
-  fdds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
-  fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
-  auto* w = p.writer("/vrpn_mocap/tb3_0/pose", pose_ts, rd::QosProfile::kSensorData);
-  std::mutex m;
-  std::vector<double> xs;  // the bearing service's answers: one per accepted pose
-  rd::CallbackListener<rendezvous_msgs::msg::BearingMeasurements> l([&](const auto& b) {
-    std::lock_guard lock(m);
-    xs.push_back(rd::stamp_seconds(b.header().stamp()));
-  });
-  p.reader("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData, &l);
-  wait_matched(w, 1);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  auto at = [](double t) {
-    return rd::to_stamp(std::chrono::system_clock::time_point(
-        std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(t))));
-  };
+  BearingServiceRig rig("rdv_dds_faults_boundary", 133);
   // A robot driving at 0.1 m/s, 50 Hz; after every good pose a faulty or malicious
   // publisher's sample on the same topic, cycling through five kinds.
   int good = 0;
   for (int k = 0; k < 50; ++k) {
     const double now = rd::wall_seconds();
     geometry_msgs::msg::PoseStamped pose;
-    pose.header().stamp(at(now));
+    pose.header().stamp(stamp_at(now));
     pose.pose().position().x(0.002 * k);
     pose.pose().orientation(rd::quaternion_of_yaw(0.0));
-    w->write(&pose);
+    rig.write(pose);
     ++good;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
     auto bad = pose;
-    bad.header().stamp(at(rd::wall_seconds()));
+    bad.header().stamp(stamp_at(rd::wall_seconds()));
     switch (k % 5) {
       case 0: bad.pose().position().y(NAN); break;
-      case 1: bad.pose().orientation().w(0.5); break;                                    // |q| = 0.5
-      case 2: bad.header().stamp(at(now + 30.0)); break;                                 // 30 s ahead
-      case 3: bad.header().stamp(at(now - 60.0)); break;                                 // a minute old
-      case 4: bad.pose().position().x(25.0); break;                                      // 25 m in 10 ms
+      case 1: bad.pose().orientation().w(0.5); break;           // |q| = 0.5
+      case 2: bad.header().stamp(stamp_at(now + 30.0)); break;  // 30 s ahead
+      case 3: bad.header().stamp(stamp_at(now - 60.0)); break;  // a minute old
+      case 4: bad.pose().position().x(25.0); break;             // 25 m in 10 ms
     }
-    w->write(&bad);
+    rig.write(bad);
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  service.join();
-  {
-    std::lock_guard lock(m);
-    EXPECT_EQ(static_cast<int>(xs.size()), good);  // the robot kept its bearings: every good pose, no bad one
-  }
-  const auto events = slurp(dir + "/bearing_service.events.log");
+  // The robot kept its bearings: one message for every good pose, none for a bad one.
+  EXPECT_EQ(static_cast<int>(rig.finish().size()), good);
+  const auto events = rig.events();
   for (const char* reason : {"non_finite", "non_unit_quaternion", "future_stamp", "old_stamp", "impossible_jump"}) {
     EXPECT_NE(events.find(std::string("rejected_pose robot=tb3_0 reason=") + reason + " count=10"), std::string::npos)
         << reason << "\n" << events;

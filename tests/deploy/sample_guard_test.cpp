@@ -1,20 +1,15 @@
-// The boundary checks (sample_guard.hpp), rule by rule, and in the cores that use them.
+// The boundary checks (sample_guard.hpp), rule by rule; cores_test.cpp has them in the cores.
 #include "rendezvous_deploy/sample_guard.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "rendezvous_deploy/agent_core.hpp"
-#include "rendezvous_deploy/bearing_service_core.hpp"
 
 namespace rd = rendezvous::deploy;
 using V = rd::SampleVerdict;
 
 namespace {
-rd::FleetConfig experiment2() {
-  return rd::load_fleet_config(std::string(RENDEZVOUS_SOURCE_DIR) + "/deploy/config/experiment2.yaml");
-}
 rd::PoseSample pose_at(double stamp, double x, double y, double yaw) {
   rd::PoseSample p;
   p.stamp = stamp;
@@ -151,59 +146,4 @@ TEST(SampleGuard, CounterPerReasonAndLogThrottle) {
   EXPECT_TRUE(rd::RejectionCounter::worth_logging(20));
   EXPECT_FALSE(rd::RejectionCounter::worth_logging(21));
   EXPECT_TRUE(rd::RejectionCounter::worth_logging(200));
-}
-
-TEST(SampleGuard, BearingServiceKeepsItsTrackThroughBadPoses) {
-  const auto c = experiment2();
-  rd::BearingServiceCore core(c);
-  ASSERT_EQ(core.on_pose(0, pose_at(100.0, 1.0, 2.0, 0.0), 5.0, 100.0), V::kAccepted);
-  const Eigen::Vector2d head = core.head_point(0);
-  auto tilted = pose_at(100.01, 1.0, 2.0, 0.0);
-  tilted.orientation = {0.0, 0.0, 0.0, 0.9};
-  EXPECT_EQ(core.on_pose(0, tilted, 5.01, 100.01), V::kNonUnitQuaternion);
-  EXPECT_EQ(core.on_pose(0, pose_at(105.0, 1.0, 2.0, 0.0), 5.01, 100.01), V::kFutureStamp);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.01, 9.0, 2.0, 0.0), 5.01, 100.01), V::kImpossibleJump);
-  EXPECT_EQ(core.head_point(0), head);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.02, 1.002, 2.0, 0.0), 5.02, 100.02), V::kAccepted);
-  // Put down 8 m away: refused at the first pose there, re-acquired at the second,
-  // with no velocity from the jump (a restart: no finite difference).
-  EXPECT_EQ(core.on_pose(0, pose_at(100.03, 9.0, 2.0, 0.0), 5.03, 100.03), V::kImpossibleJump);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.04, 9.0, 2.0, 0.0), 5.04, 100.04), V::kAccepted);
-  EXPECT_NEAR(core.head_point(0)[0], 9.0 + c.agent.head_offset, 1e-12);
-  EXPECT_TRUE(core.fresh(0, 5.05));
-  EXPECT_EQ(core.on_pose(0, pose_at(100.05, 9.001, 2.0, 0.0), 5.05, 100.05), V::kAccepted);
-  core.on_pose(1, pose_at(100.05, 9.5, 2.0, 0.0), 5.05, 100.05);
-  const auto m = core.measurement(0, 5.05);
-  for (const auto& nb : m.neighbours) EXPECT_TRUE(nb.g_dot.allFinite() && nb.g_dot.norm() < 1.0);
-}
-
-TEST(SampleGuard, AgentRefusesStampsOutsideTheWindowAndUnknownRobots) {
-  const auto c = experiment2();
-  const rd::AgentCore agent(c, "tb3_0");
-  auto state = agent.initial_state();
-  rd::ReceivedMeasurements m;
-  m.robot = "tb3_0";
-  m.stamp = 1000.0;
-  m.pose_valid = true;
-  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
-  EXPECT_EQ(agent.step(state, m, 1000.0).verdict, V::kAccepted);
-  auto bad = m;
-  bad.stamp = 1000.0 + c.boundary.max_future + 1.0;
-  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kFutureStamp);
-  bad.stamp = 1000.0 - c.boundary.max_age - 1.0;
-  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kOldStamp);
-  bad = m;
-  bad.robot = "intruder";
-  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kUnknownRobot);
-  // Found by fuzz_dds_messages: a huge "bearing" made the law's command non-finite.
-  bad = m;
-  bad.stamp = 1000.005;
-  bad.neighbours[0].g = {1e300, 1e300};
-  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kOutOfRange);
-  bad.neighbours[0].g = {1, 0};
-  bad.turn_rate = 1e300;
-  EXPECT_EQ(agent.step(state, bad, 1000.0).verdict, V::kOutOfRange);
-  EXPECT_EQ(state.last_stamp, 1000.0);  // nothing refused moved the state
-  m.stamp = 1000.01;
-  EXPECT_EQ(agent.step(state, m, 1000.01).verdict, V::kAccepted);
 }
