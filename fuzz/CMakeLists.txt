@@ -62,6 +62,7 @@ rendezvous_add_fuzzer(fleet_config rendezvous_fuzz_deploy ${PROJECT_SOURCE_DIR}/
 # The DDS seeds are encoded samples, written at build time by fuzz_dds_seeds.
 add_executable(fuzz_dds_seeds ${CMAKE_CURRENT_SOURCE_DIR}/dds_seeds.cpp)
 target_link_libraries(fuzz_dds_seeds PRIVATE rendezvous_fuzz_deploy)
+target_include_directories(fuzz_dds_seeds PRIVATE ${PROJECT_SOURCE_DIR}/tests/deploy)  # tb3_0_bearings.hpp
 set(RENDEZVOUS_DDS_SEEDS ${CMAKE_CURRENT_BINARY_DIR}/seeds/dds_messages)
 add_custom_command(OUTPUT ${RENDEZVOUS_DDS_SEEDS}/pose_stamped
                    COMMAND fuzz_dds_seeds ${RENDEZVOUS_DDS_SEEDS} DEPENDS fuzz_dds_seeds

@@ -12,6 +12,7 @@
 #include "rendezvous_deploy/dds.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
+#include "tb3_0_bearings.hpp"
 
 namespace fz = rendezvous::fuzz;
 namespace rd = rendezvous::deploy;
@@ -55,23 +56,14 @@ int main(int argc, char** argv) {
   odom.twist().twist().angular().z(0.2);
   save(dir, "odometry", fz::encode<nav_msgs::msg::OdometryPubSubType>(odom));
 
-  rendezvous_msgs::msg::BearingMeasurements b;
+  auto b = tb3_0_bearings({0.6, 0.8});
   b.header().stamp(stamp());
   b.header().frame_id("world");
-  b.robot("tb3_0");
   b.sequence_number(7);
   b.heading(0.3);
   b.turn_rate(0.1);
-  b.pose_valid(true);
-  b.neighbours().resize(3);
-  const char* names[] = {"tb3_1", "tb3_3", "tb3_5"};
-  for (int k = 0; k < 3; ++k) {
-    b.neighbours()[k].neighbour(names[k]);
-    b.neighbours()[k].valid(true);
-    b.neighbours()[k].active(k != 1);
-    b.neighbours()[k].g({0.6, 0.8});
-    b.neighbours()[k].g_dot({0.01, -0.0075});
-  }
+  b.neighbours()[1].active(false);
+  for (auto& nb : b.neighbours()) nb.g_dot({0.01, -0.0075});
   save(dir, "bearing_measurements", fz::encode<rendezvous_msgs::msg::BearingMeasurementsPubSubType>(b));
 
   Twist twist;

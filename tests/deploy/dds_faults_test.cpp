@@ -14,6 +14,7 @@
 #include "rendezvous_deploy/processes.hpp"
 #include "rendezvous_msgsPubSubTypes.h"
 #include "ros2_stdPubSubTypes.h"
+#include "tb3_0_bearings.hpp"
 
 namespace rd = rendezvous::deploy;
 namespace fdds = eprosima::fastdds::dds;
@@ -172,17 +173,7 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
   wait_matched(ws, 1);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
 
-  rendezvous_msgs::msg::BearingMeasurements b;
-  b.robot("tb3_0");
-  b.pose_valid(true);
-  b.neighbours().resize(3);
-  const char* names[] = {"tb3_1", "tb3_3", "tb3_5"};
-  for (int k = 0; k < 3; ++k) {
-    b.neighbours()[k].neighbour(names[k]);
-    b.neighbours()[k].valid(true);
-    b.neighbours()[k].active(true);
-    b.neighbours()[k].g({1.0, 0.0});
-  }
+  auto b = tb3_0_bearings({1.0, 0.0});
   // 50 good samples at 100 Hz drive the robot forward.
   for (int k = 0; k < 50; ++k) {
     b.header().stamp(rd::now_stamp());
