@@ -8,20 +8,6 @@
 
 namespace rendezvous::deploy {
 
-const char* to_string(InputVerdict v) {
-  switch (v) {
-    case InputVerdict::kAccepted: return "accepted";
-    case InputVerdict::kWrongRobot: return "wrong_robot";
-    case InputVerdict::kWrongSize: return "wrong_size";
-    case InputVerdict::kUnknownNeighbour: return "unknown_neighbour";
-    case InputVerdict::kNonFinite: return "non_finite";
-    case InputVerdict::kDuplicate: return "duplicate";
-    case InputVerdict::kReordered: return "reordered";
-    case InputVerdict::kPoseInvalid: return "pose_invalid";
-  }
-  return "?";
-}
-
 std::shared_ptr<const UnicycleModel> agent_structure(const AgentConfig& a) {
   auto p = UnicycleParameters::turtlebot3_burger();
   p.head_offset = a.head_offset;
@@ -56,7 +42,9 @@ int robot_index(const FleetConfig& c, const std::string& robot) {
 
 AgentCore::AgentCore(const FleetConfig& config, const std::string& robot)
     : robot_(robot),
+      robots_(config.robots),
       cfg_(config.agent),
+      limits_(config.boundary),
       structure_(agent_structure(config.agent)),
       controller_(structure_, config.agent.gains, config.agent.isolated),
       virtual_({config.agent.virtual_mass, config.agent.virtual_inertia, config.agent.limits}) {
@@ -74,7 +62,7 @@ AgentState AgentCore::initial_state() const {
   return s;
 }
 
-AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
+AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, double wall_now,
                           std::optional<Eigen::Vector2d> measured) const {
   AgentStep out;
   out.command = state.eta;
@@ -82,7 +70,10 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
     out.verdict = v;
     return out;
   };
-  if (in.robot != robot_) return reject(InputVerdict::kWrongRobot);
+  if (in.robot != robot_) {
+    const bool known = std::find(robots_.begin(), robots_.end(), in.robot) != robots_.end();
+    return reject(known ? InputVerdict::kWrongRobot : InputVerdict::kUnknownRobot);
+  }
   if (in.neighbours.size() != neighbour_names_.size()) return reject(InputVerdict::kWrongSize);
   std::vector<NeighbourMeasurement> nbs(neighbour_names_.size());
   std::vector<bool> filled(neighbour_names_.size(), false);
@@ -91,11 +82,11 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
     if (it == neighbour_names_.end()) return reject(InputVerdict::kUnknownNeighbour);
     const auto k = static_cast<std::size_t>(it - neighbour_names_.begin());
     if (filled[k]) return reject(InputVerdict::kUnknownNeighbour);
-    if (!r.g.allFinite() || !r.g_dot.allFinite()) return reject(InputVerdict::kNonFinite);
-    filled[k] = true;
-    nbs[k].a_ij = a_ij_[k];
     // A neighbour whose pose is stale, or within delta, contributes no bearing (22).
     const bool use = r.valid && r.active;
+    if (const auto v = check_bearing(limits_, r.g, r.g_dot, use); v != InputVerdict::kAccepted) return reject(v);
+    filled[k] = true;
+    nbs[k].a_ij = a_ij_[k];
     nbs[k].g_ij = use ? Eigen::VectorXd(r.g) : Eigen::VectorXd::Zero(2);
     nbs[k].gd_ij = use ? Eigen::VectorXd(r.g_dot) : Eigen::VectorXd::Zero(2);
   }
@@ -104,18 +95,18 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
     heading = (*measured)[0];
     turn_rate = (*measured)[1];
   }
-  if (!std::isfinite(in.stamp) || !std::isfinite(heading) || !std::isfinite(turn_rate)) {
-    return reject(InputVerdict::kNonFinite);
-  }
-  if (state.has_stamp && in.stamp == state.last_stamp) return reject(InputVerdict::kDuplicate);
-  if (state.has_stamp && in.stamp < state.last_stamp) return reject(InputVerdict::kReordered);
+  if (!std::isfinite(heading) || !std::isfinite(turn_rate)) return reject(InputVerdict::kNonFinite);
+  if (!(std::abs(turn_rate) <= limits_.max_rate)) return reject(InputVerdict::kOutOfRange);
+  if (const auto v = check_stamp(limits_, in.stamp, wall_now); v != InputVerdict::kAccepted) return reject(v);
+  const auto last = state.has_stamp ? std::optional<double>(state.last_stamp) : std::nullopt;
+  if (const auto v = check_order(last, in.stamp); v != InputVerdict::kAccepted) return reject(v);
   if (!in.pose_valid) return reject(InputVerdict::kPoseInvalid);
 
   const double dt = state.has_stamp ? std::clamp(in.stamp - state.last_stamp, 0.0, cfg_.max_step) : 0.0;
-  state.has_stamp = true;
-  state.last_stamp = in.stamp;
   out.dt = dt;
   if (dt <= 0.0) {
+    state.has_stamp = true;
+    state.last_stamp = in.stamp;
     out.command = state.eta;
     return out;
   }
@@ -125,10 +116,15 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in,
   // (21) on the virtual unicycle; u = J^{-T} tau (NOTES item 5); (10) with saturation.
   const ControllerOutput law = controller_.compute(x, nbs, state.theta_hat);
   const Eigen::Vector2d u = structure_->input_from_force(x, law.tau);
-  state.eta = virtual_.step(state.eta, u, dt);
-  state.theta_hat += dt * Eigen::Vector2d(law.theta_hat_dot);
+  const Eigen::Vector2d eta = virtual_.step(state.eta, u, dt);
+  const Eigen::Vector2d theta_hat = state.theta_hat + dt * Eigen::Vector2d(law.theta_hat_dot);
+  // Always on: whatever passed the checks, a non-finite result never leaves the agent.
+  if (!eta.allFinite() || !theta_hat.allFinite()) return reject(InputVerdict::kNonFinite);
+  state.has_stamp = true;
+  state.last_stamp = in.stamp;
+  state.eta = eta;
+  state.theta_hat = theta_hat;
   out.command = state.eta;
-  out.dt = dt;
   out.active_bearings = law.active_bearings;
   return out;
 }

@@ -11,6 +11,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/vehicle/velocity_limits.hpp"
+#include "rendezvous_deploy/sample_guard.hpp"
 
 namespace rendezvous::deploy {
 
@@ -181,6 +182,7 @@ struct FleetConfig {
   ImpairmentConfig impairment;
   RealtimeConfig realtime;
   SafetyConfig safety;
+  BoundaryLimits boundary;  ///< checks on every sample taken from DDS (sample_guard.hpp)
   std::string log_dir = "fleet_logs";
   std::vector<RelocateEvent> events;
 
