@@ -251,6 +251,13 @@ py::dict pack_rows(const std::vector<std::string>& keys, const std::vector<RunRo
       column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
   out["sensing_disconnected"] =
       column<bool>(B, [&](auto b) { return at(b).sensing_disconnected; });
+  out["collisions"] = column<std::int64_t>(B, [&](auto b) { return at(b).collisions; });
+  out["first_collision_time"] =
+      column<double>(B, [&](auto b) { return at(b).first_collision_time.value_or(kNaN); });
+  out["contact_time"] = column<double>(B, [&](auto b) { return at(b).contact_time; });
+  out["min_clearance"] = column<double>(B, [&](auto b) { return at(b).min_clearance.value_or(kNaN); });
+  out["safety_interventions"] =
+      column<std::int64_t>(B, [&](auto b) { return at(b).safety_interventions; });
   out["end_time"] = column<double>(B, [&](auto b) { return at(b).end_time; });
   out["wall_time"] = column<double>(B, [&](auto b) { return at(b).wall_time; });
   out["overrides"] = overrides;

@@ -247,6 +247,12 @@ RunRow row_of(const RunSpec& run, const RunSummary& s, double wall_time) {
     row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
   row.control_effort = s.control_effort;
   row.sensing_disconnected = s.sensing_disconnected;
+  row.collisions = s.collisions;
+  row.first_collision_time = s.first_collision_time;
+  row.contact_time = s.contact_time;
+  row.min_clearance = s.min_clearance;
+  row.safety_interventions = s.safety_interventions;
+  row.safety_infeasible = s.safety_infeasible;
   row.end_time = s.end_time;
   row.wall_time = wall_time;
   return row;

@@ -174,8 +174,9 @@ namespace {
 const char* const kColumnsAfterKeys =
     "status,success,rendezvous_reached,rendezvous_time_s,final_spread_m,final_total_distance_m,"
     "peak_head_speed_mps,peak_linear_speed_mps,peak_angular_speed_radps,max_theta_hat_norm,"
-    "control_effort_N2s,sensing_disconnected,end_time_s,wall_time_s,overrides";
-constexpr std::size_t kNumFixedColumns = 4 + 15;
+    "control_effort_N2s,sensing_disconnected,collisions,first_collision_time_s,contact_time_s,"
+    "min_clearance_m,safety_interventions,safety_infeasible,end_time_s,wall_time_s,overrides";
+constexpr std::size_t kNumFixedColumns = 4 + 21;
 }  // namespace
 
 std::string csv_header(const std::vector<std::string>& grid_keys) {
@@ -193,8 +194,10 @@ std::string csv_row(const RunRow& r) {
      << ',' << fmt(r.final_total_distance) << ',' << fmt(r.peak_head_speed) << ','
      << fmt(r.peak_linear_speed) << ',' << fmt(r.peak_angular_speed) << ','
      << fmt(r.max_theta_hat_norm) << ',' << (r.control_effort ? fmt(*r.control_effort) : "")
-     << ',' << (r.sensing_disconnected ? 1 : 0) << ','
-     << fmt(r.end_time) << ',' << fmt(r.wall_time) << ',' << csv_field(r.overrides);
+     << ',' << (r.sensing_disconnected ? 1 : 0) << ',' << r.collisions << ','
+     << (r.first_collision_time ? fmt(*r.first_collision_time) : "") << ',' << fmt(r.contact_time) << ','
+     << (r.min_clearance ? fmt(*r.min_clearance) : "") << ',' << r.safety_interventions << ','
+     << r.safety_infeasible << ',' << fmt(r.end_time) << ',' << fmt(r.wall_time) << ',' << csv_field(r.overrides);
   return os.str();
 }
 
@@ -225,6 +228,14 @@ RunRow parse_csv_row(const std::string& line, std::size_t num_keys) {
   if (!f[k].empty()) r.control_effort = to_double(f[k], "control_effort_N2s");
   ++k;
   r.sensing_disconnected = f[k++] == "1";
+  r.collisions = to_int<long>(f[k++], "collisions");
+  if (!f[k].empty()) r.first_collision_time = to_double(f[k], "first_collision_time_s");
+  ++k;
+  r.contact_time = to_double(f[k++], "contact_time_s");
+  if (!f[k].empty()) r.min_clearance = to_double(f[k], "min_clearance_m");
+  ++k;
+  r.safety_interventions = to_int<long>(f[k++], "safety_interventions");
+  r.safety_infeasible = to_int<long>(f[k++], "safety_infeasible");
   r.end_time = to_double(f[k++], "end_time_s");
   r.wall_time = to_double(f[k++], "wall_time_s");
   r.overrides = f[k++];

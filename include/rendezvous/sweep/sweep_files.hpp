@@ -52,6 +52,13 @@ struct RunRow {
   /// on the optimised engine and for a velocity-commanding law.
   std::optional<double> control_effort;
   bool sensing_disconnected = false;
+  // Bodies and the safety filter (docs/bodies.md, docs/safety.md), from RunSummary.
+  long collisions = 0;                          ///< contact onsets over all pairs
+  std::optional<double> first_collision_time;  ///< empty: no collision
+  double contact_time = 0.0;                   ///< time with some pair in contact [s]
+  std::optional<double> min_clearance;         ///< smallest gap between two bodies [m]; empty with one robot
+  long safety_interventions = 0;               ///< filtered commands the filter changed
+  long safety_infeasible = 0;                  ///< of those, with no command meeting every constraint
   double end_time = 0.0;
   double wall_time = 0.0;
   std::string overrides;  ///< run_overrides() joined with ';'
