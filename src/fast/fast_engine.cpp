@@ -1046,4 +1046,21 @@ void FastEngine::team_state(int team, double* y) const {
   for (int r = 0; r < m.n; ++r) m.robot_state(team * m.n + r, y + static_cast<std::size_t>(r) * w);
 }
 
+void FastEngine::team_components(int team, int first, int count, double* out) const {
+  const Impl& m = *impl_;
+  require(team >= 0 && team < m.T, "fast: team out of range");
+  require(first >= 0 && count >= 0 && first + count <= m.NS, "fast: components [", first, ", ",
+          first + count, ") out of the ", m.NS, " physical states");
+  for (int r = 0; r < m.n; ++r) {
+    const int i = m.internal(team * m.n + r);
+    double* o = out + static_cast<std::size_t>(r) * count;
+    if (m.lanes) {
+      const auto& x = m.lt[i / m.n].x[m.cur];
+      for (int c = 0; c < count; ++c) o[c] = x[first + c][i % m.n];
+    } else {
+      for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + i];
+    }
+  }
+}
+
 }  // namespace rendezvous::fast

@@ -23,15 +23,22 @@ Support no(const std::string& why) { return {false, why}; }
 
 /// engine.run() with the collision report of every team (docs/bodies.md): one step at a
 /// time, and CollisionMonitor (the reference's own reporting code) is shown each running
-/// team's state at t = 0 and after every step. setups[k] is team k.
+/// team's state at t = 0 and after every step (a running team's body centres only, read
+/// from the engine's arrays, when they are a slice of the state). setups[k] is team k.
 std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
                                              std::span<const SimulationSetup> setups) {
   const std::size_t teams = setups.size();
   std::vector<std::unique_ptr<CollisionMonitor>> monitors;
   std::vector<Eigen::VectorXd> y(teams);
   std::vector<char> running(teams, 1);
+  std::vector<int> slice(teams);
+  std::vector<std::size_t> centres_size(teams);
+  std::vector<double> centres;
   for (std::size_t k = 0; k < teams; ++k) {
     monitors.push_back(std::make_unique<CollisionMonitor>(setups[k]));
+    slice[k] = monitors[k]->centre_slice();
+    centres_size[k] = setups[k].robots.size() * static_cast<std::size_t>(monitors[k]->dim());
+    centres.resize(std::max(centres.size(), centres_size[k]));
     int size = 0;
     for (const RobotSetup& r : setups[k].robots) size += r.model->num_states() + r.model->num_params();
     y[k].resize(size);
@@ -49,7 +56,12 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
       const bool still = engine.team_running(static_cast<int>(k));
       // A team that stopped in this step (diverged, or held rendezvous) did not take it;
       // one that reached the end did.
-      if (still || t >= T) {
+      if (still && slice[k] >= 0) {
+        // A running team's state is finite (the engine stops a team the step its state
+        // turns non-finite), so the centres alone are read, straight from the engine.
+        engine.team_components(static_cast<int>(k), slice[k], monitors[k]->dim(), centres.data());
+        monitors[k]->observe_centres(t, std::span<const double>(centres.data(), centres_size[k]));
+      } else if (still || t >= T) {
         engine.team_state(static_cast<int>(k), y[k].data());
         monitors[k]->observe(t, y[k]);
       }

@@ -85,7 +85,7 @@ void BodyGrid::bin(double cell) {
 }
 
 template <typename Visit>
-void BodyGrid::for_each_near_pair(Visit&& visit) const {
+void BodyGrid::for_each_near_pair(Visit&& visit, double skip) const {
   if (n_ <= kDirect) {  // a small team: every pair directly (a superset of the near pairs)
     for (int b = 0; b < n_; ++b)
       for (int j = b + 1; j < n_; ++j) {
@@ -94,6 +94,12 @@ void BodyGrid::for_each_near_pair(Visit&& visit) const {
           const double e = c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
           d2 += e * e;
         }
+        // gap >= skip when |c_j - c_b| >= a = skip + r_b + r_j; asked of d2 against a^2
+        // with a relative margin of 1e-10 (the rounding of sqrt(d2) - r_b - r_j, the gap
+        // as computed below, is ~1e-16 relative), so no pair with gap < skip is skipped.
+        // skip = infinity: a^2 = infinity, nothing is skipped.
+        const double a = skip + r_[static_cast<std::size_t>(b)] + r_[static_cast<std::size_t>(j)];
+        if (d2 > a * a * (1.0 + 1e-10)) continue;
         visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
       }
     return;
@@ -145,6 +151,24 @@ ClosestBodies BodyGrid::closest_and_contacts(std::vector<BodyContact>& out) {
     if (gap < 0.0) out.push_back({i, j, gap});
   });
   return best;
+}
+
+ClosestBodies BodyGrid::closest_below_and_contacts(double below, std::vector<BodyContact>& out) {
+  out.clear();
+  ClosestBodies best;
+  if (n_ > kDirect) {
+    best = closest_and_contacts(out);
+    return best.gap < below ? best : ClosestBodies{};
+  }
+  // A skipped pair has gap >= max(below, 0): not a contact, and not below `below`; every
+  // pair with gap < below is visited, so the first minimum in (i, j) order is the same.
+  for_each_near_pair(
+      [&](int i, int j, double gap) {
+        if (gap < best.gap) best = {i, j, gap};
+        if (gap < 0.0) out.push_back({i, j, gap});
+      },
+      std::max(below, 0.0));
+  return best.gap < below ? best : ClosestBodies{};
 }
 
 ClosestBodies BodyGrid::closest() {

@@ -1,6 +1,9 @@
 #include "rendezvous/sim/collision_monitor.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "rendezvous/error.hpp"
 
 namespace rendezvous {
 
@@ -50,9 +53,32 @@ ClosestBodies CollisionMonitor::closest(const Eigen::Ref<const Eigen::VectorXd>&
   return grid_.closest();
 }
 
+int CollisionMonitor::centre_slice() const {
+  if (slice_.empty()) return -1;
+  for (const int k : slice_)
+    if (k != slice_.front()) return -1;
+  return slice_.front();
+}
+
+void CollisionMonitor::observe_centres(double t, std::span<const double> centres) {
+  require(centres.size() == centres_.size(), "CollisionMonitor: ", centres.size(),
+          " centre coordinates given for ", radii_.size(), " bodies of dimension ", dim_);
+  for (const double v : centres)
+    if (!std::isfinite(v)) return;
+  std::copy(centres.begin(), centres.end(), centres_.begin());
+  grid_.build(centres_, dim_, radii_);
+  observe_loaded(t);
+}
+
 void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return;
-  const ClosestBodies c = grid_.closest_and_contacts(now_);
+  observe_loaded(t);
+}
+
+void CollisionMonitor::observe_loaded(double t) {
+  // Only a pair closer than the minimum so far can change it (the earlier of equal
+  // minima is kept), so the grid need not take the square root of the others.
+  const ClosestBodies c = grid_.closest_below_and_contacts(min_.gap, now_);
   const double dt = seen_ ? t - t_last_ : 0.0;
   if (c.i >= 0 && (!seen_ || c.gap < min_.gap || min_.i < 0)) {
     min_ = c;

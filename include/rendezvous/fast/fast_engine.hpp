@@ -54,6 +54,11 @@ class FastEngine {
   /// (rendezvous::Simulator's layout [x_0; theta_hat_0; x_1; ...]), into y, which
   /// holds robots_per_team * (num_states + num_params) doubles. No allocation.
   void team_state(int team, double* y) const;
+  /// Components [first, first + count) of the physical state of every robot of team
+  /// `team`, robot by robot in original numbering, into out (robots_per_team * count
+  /// doubles): e.g. the body centres for CollisionMonitor::observe_centres(), read from
+  /// the engine's arrays. No allocation.
+  void team_components(int team, int first, int count, double* out) const;
 
  private:
   struct Impl;

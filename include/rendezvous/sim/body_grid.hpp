@@ -50,6 +50,13 @@ class BodyGrid {
   /// Both at once: closest() and then contacts(out) (one pass over the pairs for a
   /// small team).
   ClosestBodies closest_and_contacts(std::vector<BodyContact>& out);
+  /// As closest_and_contacts(), but the closest pair is only returned when its gap is
+  /// < below (else i = j = -1): what CollisionMonitor needs to keep the minimum
+  /// clearance. A small team then takes a square root only for the pairs whose squared
+  /// distance does not already show gap >= max(below, 0) (with a margin far above the
+  /// rounding error, so the pairs and gaps found are exactly those of
+  /// closest_and_contacts()); below = infinity is closest_and_contacts().
+  ClosestBodies closest_below_and_contacts(double below, std::vector<BodyContact>& out);
 
  private:
   using Key = std::array<std::int64_t, 3>;
@@ -57,8 +64,11 @@ class BodyGrid {
   std::size_t slot_of(const Key& k) const;
   Key key_of(int body) const;
   /// Calls visit(i, j, gap) for each pair of bodies in the same or adjacent cells, i < j.
+  /// A small team (every pair directly) skips the pairs that surely have gap >= skip
+  /// (skip >= 0; infinity: none is skipped).
   template <typename Visit>
-  void for_each_near_pair(Visit&& visit) const;
+  void for_each_near_pair(Visit&& visit,
+                          double skip = std::numeric_limits<double>::infinity()) const;
 
   std::span<const double> c_;
   std::span<const double> r_;

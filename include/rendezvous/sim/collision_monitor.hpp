@@ -2,6 +2,7 @@
 
 #include <map>
 #include <optional>
+#include <span>
 #include <utility>
 #include <vector>
 
@@ -29,6 +30,15 @@ class CollisionMonitor {
   /// The team at time t (>= the last time seen); y in the reference layout
   /// [x_0; theta_hat_0; x_1; theta_hat_1; ...]. A non-finite state is ignored.
   void observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// The same, given the body centres (robot after robot, num_dofs() coordinates each)
+  /// instead of the state; the caller vouches that the team's state is finite (a
+  /// non-finite centre is still ignored). For an engine that holds the state in its own
+  /// arrays (FastEngine::team_components with centre_slice()): no layout conversion.
+  void observe_centres(double t, std::span<const double> centres);
+  /// k when every robot's body_centre(x) is x.segment(k, num_dofs()) of its physical
+  /// state x; -1 when some robot's centre is computed otherwise.
+  int centre_slice() const;
+  int dim() const { return dim_; }
   /// The closest pair of bodies in state y (gap = the minimum clearance).
   ClosestBodies closest(const Eigen::Ref<const Eigen::VectorXd>& y);
   /// Writes the collision fields of summary (collisions ... min_clearance_pair).
@@ -36,6 +46,8 @@ class CollisionMonitor {
 
  private:
   bool load(const Eigen::Ref<const Eigen::VectorXd>& y);
+  /// observe() once centres_ holds the team's centres.
+  void observe_loaded(double t);
 
   const SimulationSetup& setup_;
   std::vector<int> offset_;  ///< of x_i in y
