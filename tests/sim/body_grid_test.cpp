@@ -1,6 +1,7 @@
 #include "rendezvous/sim/body_grid.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -84,6 +85,54 @@ void expect_same(const Team& t) {
     EXPECT_EQ(together[k].i, want[k].i);
     EXPECT_EQ(together[k].j, want[k].j);
   }
+}
+
+/// closest_below_and_contacts(below): every contact, and the closest pair exactly when
+/// its gap < below, at the thresholds where a skipped pair would show: just above and at
+/// the minimum, at another pair's gap, at 0 and at infinity.
+void expect_same_below(const Team& t) {
+  std::vector<BodyContact> want;
+  ClosestBodies best;
+  brute_force(t, want, best);
+  const int n = static_cast<int>(t.radii.size());
+  std::vector<double> belows{std::numeric_limits<double>::infinity(), 0.0, best.gap,
+                             std::nextafter(best.gap, std::numeric_limits<double>::infinity())};
+  if (n >= 2) belows.push_back(gap(t, 0, n - 1));
+  BodyGrid grid;
+  grid.build(t.centres, t.dim, t.radii);
+  for (const double below : belows) {
+    std::vector<BodyContact> got{{7, 9, 1.0}};  // cleared first
+    const ClosestBodies c = grid.closest_below_and_contacts(below, got);
+    if (best.gap < below) {
+      EXPECT_EQ(c.i, best.i) << below;
+      EXPECT_EQ(c.j, best.j) << below;
+      EXPECT_EQ(c.gap, best.gap) << below;
+    } else {
+      EXPECT_EQ(c.i, -1) << below;
+    }
+    ASSERT_EQ(got.size(), want.size()) << below;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].i, want[k].i);
+      EXPECT_EQ(got[k].j, want[k].j);
+      EXPECT_EQ(got[k].gap, want[k].gap);
+    }
+  }
+}
+
+TEST(BodyGrid, ClosestBelowMatchesBruteForce) {
+  for (std::uint64_t seed = 1; seed <= 60; ++seed) {
+    const int n = 2 + static_cast<int>(seed % 12);  // the direct path (<= 8) and the grid
+    const int dim = 1 + static_cast<int>(seed % 3);
+    expect_same_below(random_team(n, dim, 0.2 + 0.1 * static_cast<double>(seed % 7), 0.05, 0.2, 500 + seed));
+  }
+  // Two bodies a hair apart from touching, and from a given clearance.
+  Team t;
+  t.dim = 2;
+  t.radii = {0.1, 0.2};
+  t.centres = {0.0, 0.0, 0.3, 1e-9};
+  expect_same_below(t);
+  t.centres = {1.0, 2.0, 1.0, 2.3 - 1e-15};
+  expect_same_below(t);
 }
 
 TEST(BodyGrid, MatchesBruteForceOnRandomPlanarTeams) {

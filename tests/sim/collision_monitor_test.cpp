@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +99,54 @@ TEST(CollisionMonitor, CountsEveryOnsetOfEveryPair) {
   EXPECT_EQ(sum.min_clearance_pair->first, 0);
   EXPECT_EQ(sum.min_clearance_pair->second, 1);
   EXPECT_NEAR(sum.max_penetration, 0.1, 1e-12);
+}
+
+TEST(CollisionMonitor, CentresGivenDirectlyGiveTheSameReport) {
+  // A ghost run of three point masses on a line, shown as states (observe) and as body
+  // centres (observe_centres, the optimised engine's path): the same report, field by
+  // field, with contacts, a minimum reached twice (the first is kept) and re-approaches.
+  SimulationSetup s = crossing(0.1);
+  s.robots.push_back(s.robots[0]);
+  s.graph = std::make_shared<SensingGraph>(3, std::vector<Edge>{{0, 1}, {1, 2}});
+  CollisionMonitor by_state(s), by_centre(s);
+  ASSERT_EQ(by_centre.centre_slice(), 0);
+  ASSERT_EQ(by_centre.dim(), 2);
+  for (int k = 0; k <= 400; ++k) {
+    const double t = 0.01 * k;
+    const double x[3] = {std::cos(t), 0.3 * std::sin(2.0 * t), 0.5 - 0.2 * t};
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(15);
+    std::vector<double> c(6, 0.0);
+    for (int i = 0; i < 3; ++i) {
+      y[5 * i] = x[i];
+      y[5 * i + 1] = 0.01 * i;
+      c[2 * i] = x[i];
+      c[2 * i + 1] = 0.01 * i;
+    }
+    by_state.observe(t, y);
+    by_centre.observe_centres(t, c);
+  }
+  RunSummary a, b;
+  by_state.write(a);
+  by_centre.write(b);
+  EXPECT_GT(a.collisions, 3);
+  EXPECT_EQ(a.collisions, b.collisions);
+  EXPECT_EQ(a.first_collision_time, b.first_collision_time);
+  EXPECT_EQ(a.contact_time, b.contact_time);
+  EXPECT_EQ(a.max_penetration, b.max_penetration);
+  EXPECT_EQ(a.min_clearance, b.min_clearance);
+  EXPECT_EQ(a.min_clearance_time, b.min_clearance_time);
+  EXPECT_EQ(a.min_clearance_pair, b.min_clearance_pair);
+  ASSERT_EQ(a.collision_pairs.size(), b.collision_pairs.size());
+  for (std::size_t k = 0; k < a.collision_pairs.size(); ++k) {
+    EXPECT_EQ(a.collision_pairs[k].a, b.collision_pairs[k].a);
+    EXPECT_EQ(a.collision_pairs[k].b, b.collision_pairs[k].b);
+    EXPECT_EQ(a.collision_pairs[k].onsets, b.collision_pairs[k].onsets);
+    EXPECT_EQ(a.collision_pairs[k].first_time, b.collision_pairs[k].first_time);
+    EXPECT_EQ(a.collision_pairs[k].contact_time, b.collision_pairs[k].contact_time);
+    EXPECT_EQ(a.collision_pairs[k].max_penetration, b.collision_pairs[k].max_penetration);
+  }
+  // Wrong size: one clear error.
+  EXPECT_THROW(by_centre.observe_centres(5.0, std::vector<double>(4, 0.0)), std::exception);
 }
 
 TEST(CollisionMonitor, UnicycleBodiesAreCentredAtTheCentroid) {
