@@ -1051,14 +1051,16 @@ void FastEngine::team_components(int team, int first, int count, double* out) co
   require(team >= 0 && team < m.T, "fast: team out of range");
   require(first >= 0 && count >= 0 && first + count <= m.NS, "fast: components [", first, ", ",
           first + count, ") out of the ", m.NS, " physical states");
+  // internal(team * n + r) = team * n + inv_perm[r], without internal()'s divisions
+  // (this runs after every step for every team).
   for (int r = 0; r < m.n; ++r) {
-    const int i = m.internal(team * m.n + r);
+    const int p = m.inv_perm[static_cast<std::size_t>(r)];
     double* o = out + static_cast<std::size_t>(r) * count;
     if (m.lanes) {
-      const auto& x = m.lt[i / m.n].x[m.cur];
-      for (int c = 0; c < count; ++c) o[c] = x[first + c][i % m.n];
+      const auto& x = m.lt[static_cast<std::size_t>(team)].x[m.cur];
+      for (int c = 0; c < count; ++c) o[c] = x[first + c][p];
     } else {
-      for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + i];
+      for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + team * m.n + p];
     }
   }
 }

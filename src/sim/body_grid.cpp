@@ -23,6 +23,7 @@ void BodyGrid::build(std::span<const double> centres, int dim, std::span<const d
   r_max_ = 0.0;
   for (double r : radii) r_max_ = std::max(r_max_, r);
   extent_ = 0.0;
+  if (n_ <= kDirect) return;  // lo_ and extent_ serve the binning only
   for (int d = 0; d < dim_; ++d) {
     double lo = std::numeric_limits<double>::infinity(), hi = -lo;
     for (int b = 0; b < n_; ++b) {
@@ -84,24 +85,41 @@ void BodyGrid::bin(double cell) {
   // slot_count_ now holds each slot's end.
 }
 
+namespace {
+
+/// Every pair of a small team directly, in (i, j) order; Dim = 0: dim at run time (the
+/// compiler unrolls the coordinate loop of Dim = 1, 2, 3). The sums are the same in
+/// either case (coordinates in order), so are the gaps.
+template <int Dim, typename Visit>
+void for_each_pair(const double* c, const double* r, int n, int dim, double skip, Visit&& visit) {
+  const int D = Dim > 0 ? Dim : dim;
+  for (int b = 0; b < n; ++b)
+    for (int j = b + 1; j < n; ++j) {
+      double d2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double e = c[j * D + d] - c[b * D + d];
+        d2 += e * e;
+      }
+      // gap >= skip when |c_j - c_b| >= a = skip + r_b + r_j; asked of d2 against a^2
+      // with a relative margin of 1e-10 (the rounding of sqrt(d2) - r_b - r_j, the gap
+      // as computed below, is ~1e-16 relative), so no pair with gap < skip is skipped.
+      // skip = infinity: a^2 = infinity, nothing is skipped.
+      const double a = skip + r[b] + r[j];
+      if (d2 > a * a * (1.0 + 1e-10)) continue;
+      visit(b, j, std::sqrt(d2) - r[b] - r[j]);
+    }
+}
+
+}  // namespace
+
 template <typename Visit>
 void BodyGrid::for_each_near_pair(Visit&& visit, double skip) const {
   if (n_ <= kDirect) {  // a small team: every pair directly (a superset of the near pairs)
-    for (int b = 0; b < n_; ++b)
-      for (int j = b + 1; j < n_; ++j) {
-        double d2 = 0.0;
-        for (int d = 0; d < dim_; ++d) {
-          const double e = c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
-          d2 += e * e;
-        }
-        // gap >= skip when |c_j - c_b| >= a = skip + r_b + r_j; asked of d2 against a^2
-        // with a relative margin of 1e-10 (the rounding of sqrt(d2) - r_b - r_j, the gap
-        // as computed below, is ~1e-16 relative), so no pair with gap < skip is skipped.
-        // skip = infinity: a^2 = infinity, nothing is skipped.
-        const double a = skip + r_[static_cast<std::size_t>(b)] + r_[static_cast<std::size_t>(j)];
-        if (d2 > a * a * (1.0 + 1e-10)) continue;
-        visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
-      }
+    switch (dim_) {
+      case 2: for_each_pair<2>(c_.data(), r_.data(), n_, dim_, skip, visit); break;
+      case 3: for_each_pair<3>(c_.data(), r_.data(), n_, dim_, skip, visit); break;
+      default: for_each_pair<0>(c_.data(), r_.data(), n_, dim_, skip, visit); break;
+    }
     return;
   }
   int neighbours = 1;
