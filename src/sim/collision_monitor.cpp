@@ -76,6 +76,18 @@ void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>
 }
 
 void CollisionMonitor::observe_loaded(double t) {
+  if (seen_ && centres_ == last_) {
+    // The same centres as at the last time seen (a team at rest, e.g. after rendezvous,
+    // where the speeds are far below one ulp of the positions per step): the same
+    // contacts with the same gaps, so no onset and no new minimum or penetration, only
+    // each touching pair's contact time grows, exactly as the full pass below would.
+    const double dt = t - t_last_;
+    for (CollisionPair* p : record_) p->contact_time += dt;
+    if (!record_.empty()) contact_time_ += dt;
+    t_last_ = t;
+    return;
+  }
+  last_ = centres_;
   // Only a pair closer than the minimum so far can change it (the earlier of equal
   // minima is kept), so the grid need not take the square root of the others.
   const ClosestBodies c = grid_.closest_below_and_contacts(min_.gap, now_);

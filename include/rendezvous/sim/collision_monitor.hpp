@@ -56,6 +56,7 @@ class CollisionMonitor {
   /// call and no allocation per step); -1: body_centre() is called.
   std::vector<int> slice_;
   std::vector<double> radii_, centres_;
+  std::vector<double> last_;  ///< the centres at the last time seen
   int dim_ = 2;
   BodyGrid grid_;
   std::vector<BodyContact> now_;
