@@ -44,12 +44,12 @@ bool CollisionMonitor::load(const Eigen::Ref<const Eigen::VectorXd>& y) {
       for (int d = 0; d < dim_; ++d) out[d] = c[d];
     }
   }
-  grid_.build(centres_, dim_, radii_);
   return true;
 }
 
 ClosestBodies CollisionMonitor::closest(const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return {};
+  grid_.build(centres_, dim_, radii_);
   return grid_.closest();
 }
 
@@ -66,7 +66,6 @@ void CollisionMonitor::observe_centres(double t, std::span<const double> centres
   for (const double v : centres)
     if (!std::isfinite(v)) return;
   std::copy(centres.begin(), centres.end(), centres_.begin());
-  grid_.build(centres_, dim_, radii_);
   observe_loaded(t);
 }
 
@@ -88,6 +87,7 @@ void CollisionMonitor::observe_loaded(double t) {
     return;
   }
   last_ = centres_;
+  grid_.build(centres_, dim_, radii_);
   // Only a pair closer than the minimum so far can change it (the earlier of equal
   // minima is kept), so the grid need not take the square root of the others.
   const ClosestBodies c = grid_.closest_below_and_contacts(min_.gap, now_);
