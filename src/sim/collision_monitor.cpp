@@ -63,6 +63,8 @@ int CollisionMonitor::centre_slice() const {
 void CollisionMonitor::observe_centres(double t, std::span<const double> centres) {
   require(centres.size() == centres_.size(), "CollisionMonitor: ", centres.size(),
           " centre coordinates given for ", radii_.size(), " bodies of dimension ", dim_);
+  // The same centres as last time (finite then): the short path, without the copy.
+  if (seen_ && std::equal(centres.begin(), centres.end(), last_.begin())) return observe_unchanged(t);
   for (const double v : centres)
     if (!std::isfinite(v)) return;
   std::copy(centres.begin(), centres.end(), centres_.begin());
@@ -74,18 +76,19 @@ void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>
   observe_loaded(t);
 }
 
+void CollisionMonitor::observe_unchanged(double t) {
+  // The same centres as at the last time seen (a team at rest, e.g. after rendezvous,
+  // where the speeds are far below one ulp of the positions per step): the same
+  // contacts with the same gaps, so no onset and no new minimum or penetration, only
+  // each touching pair's contact time grows, exactly as observe_loaded()'s full pass.
+  const double dt = t - t_last_;
+  for (CollisionPair* p : record_) p->contact_time += dt;
+  if (!record_.empty()) contact_time_ += dt;
+  t_last_ = t;
+}
+
 void CollisionMonitor::observe_loaded(double t) {
-  if (seen_ && centres_ == last_) {
-    // The same centres as at the last time seen (a team at rest, e.g. after rendezvous,
-    // where the speeds are far below one ulp of the positions per step): the same
-    // contacts with the same gaps, so no onset and no new minimum or penetration, only
-    // each touching pair's contact time grows, exactly as the full pass below would.
-    const double dt = t - t_last_;
-    for (CollisionPair* p : record_) p->contact_time += dt;
-    if (!record_.empty()) contact_time_ += dt;
-    t_last_ = t;
-    return;
-  }
+  if (seen_ && centres_ == last_) return observe_unchanged(t);
   last_ = centres_;
   grid_.build(centres_, dim_, radii_);
   // Only a pair closer than the minimum so far can change it (the earlier of equal

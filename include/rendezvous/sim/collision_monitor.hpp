@@ -48,6 +48,8 @@ class CollisionMonitor {
   bool load(const Eigen::Ref<const Eigen::VectorXd>& y);
   /// observe() once centres_ holds the team's centres.
   void observe_loaded(double t);
+  /// observe() when the centres are those of the last time seen.
+  void observe_unchanged(double t);
 
   const SimulationSetup& setup_;
   std::vector<int> offset_;  ///< of x_i in y
