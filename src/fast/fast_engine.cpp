@@ -1046,4 +1046,23 @@ void FastEngine::team_state(int team, double* y) const {
   for (int r = 0; r < m.n; ++r) m.robot_state(team * m.n + r, y + static_cast<std::size_t>(r) * w);
 }
 
+void FastEngine::team_components(int team, int first, int count, double* out) const {
+  const Impl& m = *impl_;
+  require(team >= 0 && team < m.T, "fast: team out of range");
+  require(first >= 0 && count >= 0 && first + count <= m.NS, "fast: components [", first, ", ",
+          first + count, ") out of the ", m.NS, " physical states");
+  // internal(team * n + r) = team * n + inv_perm[r], without internal()'s divisions
+  // (this runs after every step for every team).
+  for (int r = 0; r < m.n; ++r) {
+    const int p = m.inv_perm[static_cast<std::size_t>(r)];
+    double* o = out + static_cast<std::size_t>(r) * count;
+    if (m.lanes) {
+      const auto& x = m.lt[static_cast<std::size_t>(team)].x[m.cur];
+      for (int c = 0; c < count; ++c) o[c] = x[first + c][p];
+    } else {
+      for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + team * m.n + p];
+    }
+  }
+}
+
 }  // namespace rendezvous::fast

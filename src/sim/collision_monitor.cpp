@@ -1,6 +1,9 @@
 #include "rendezvous/sim/collision_monitor.hpp"
 
 #include <algorithm>
+#include <cmath>
+
+#include "rendezvous/error.hpp"
 
 namespace rendezvous {
 
@@ -41,18 +44,56 @@ bool CollisionMonitor::load(const Eigen::Ref<const Eigen::VectorXd>& y) {
       for (int d = 0; d < dim_; ++d) out[d] = c[d];
     }
   }
-  grid_.build(centres_, dim_, radii_);
   return true;
 }
 
 ClosestBodies CollisionMonitor::closest(const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return {};
+  grid_.build(centres_, dim_, radii_);
   return grid_.closest();
+}
+
+int CollisionMonitor::centre_slice() const {
+  if (slice_.empty()) return -1;
+  for (const int k : slice_)
+    if (k != slice_.front()) return -1;
+  return slice_.front();
+}
+
+void CollisionMonitor::observe_centres(double t, std::span<const double> centres) {
+  require(centres.size() == centres_.size(), "CollisionMonitor: ", centres.size(),
+          " centre coordinates given for ", radii_.size(), " bodies of dimension ", dim_);
+  // The same centres as last time (finite then): the short path, without the copy.
+  if (seen_ && std::equal(centres.begin(), centres.end(), last_.begin())) return observe_unchanged(t);
+  for (const double v : centres)
+    if (!std::isfinite(v)) return;
+  std::copy(centres.begin(), centres.end(), centres_.begin());
+  observe_loaded(t);
 }
 
 void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return;
-  const ClosestBodies c = grid_.closest_and_contacts(now_);
+  observe_loaded(t);
+}
+
+void CollisionMonitor::observe_unchanged(double t) {
+  // The same centres as at the last time seen (a team at rest, e.g. after rendezvous,
+  // where the speeds are far below one ulp of the positions per step): the same
+  // contacts with the same gaps, so no onset and no new minimum or penetration, only
+  // each touching pair's contact time grows, exactly as observe_loaded()'s full pass.
+  const double dt = t - t_last_;
+  for (CollisionPair* p : record_) p->contact_time += dt;
+  if (!record_.empty()) contact_time_ += dt;
+  t_last_ = t;
+}
+
+void CollisionMonitor::observe_loaded(double t) {
+  if (seen_ && centres_ == last_) return observe_unchanged(t);
+  last_ = centres_;
+  grid_.build(centres_, dim_, radii_);
+  // Only a pair closer than the minimum so far can change it (the earlier of equal
+  // minima is kept), so the grid need not take the square root of the others.
+  const ClosestBodies c = grid_.closest_below_and_contacts(min_.gap, now_);
   const double dt = seen_ ? t - t_last_ : 0.0;
   if (c.i >= 0 && (!seen_ || c.gap < min_.gap || min_.i < 0)) {
     min_ = c;
