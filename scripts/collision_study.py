@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""The collision study of docs/safety.md, in one command.
+
+Experiments 1 and 2 as they ran on the robots (scenarios/collision_study.yaml: the
+Section V velocity path on a Burger's limits), on the Fig. 2 stand-in graph and on the
+complete graph, with bodies that only overlap (ghost) or push each other (contact),
+without and with the LiDAR-fed CBF safety filter. Each configuration is one
+`rendezvous sweep`; the filter's runs are slower (the filter runs at every control
+update), so they get their own, smaller, seed count.
+
+    scripts/collision_study.py [--cli build/apps/rendezvous] [--out out/collision_study]
+                               [--seeds 200] [--filter-seeds 200] [--threads N]
+                               [--only E1-ring,...]
+
+Writes OUT/<config>/ (each sweep's folder: runs.csv, summary.csv) and
+OUT/collision_study.md (the tables), and prints the tables.
+"""
+import argparse
+import csv
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+SCENARIO = os.path.join(ROOT, "scenarios", "collision_study.yaml")
+EVENT = "events=[{time: 28.0, relocate: {robot: tb3_5, pose: [4.0, 4.0, 0.0]}}]"
+COMPLETE = "graph={type: complete, weight: 1.0}"
+CONFIGS = [  # name, experiment, graph, overrides
+    ("E1-standin", "1", "Fig. 2 stand-in (8 edges)", []),
+    ("E1-complete", "1", "complete (15 edges)", [COMPLETE]),
+    ("E2-standin", "2", "Fig. 2 stand-in (8 edges)", [EVENT]),
+    ("E2-complete", "2", "complete (15 edges)", [EVENT, COMPLETE]),
+]
+
+
+def run_sweep(a, name, overrides, safety, seeds):
+    out = os.path.join(a.out, "%s-%s" % (name, safety))
+    cmd = [a.cli, "sweep", SCENARIO, "--out", out, "--force", "--no-plots", "-q", "--threads", str(a.threads),
+           "--set", "safety.filter=" + safety, "--set", "sweep.seeds=%d" % seeds,
+           "--set", "sweep.grid={bodies.collision: [ghost, contact]}"]
+    for o in overrides:
+        cmd += ["--set", o]
+    t0 = time.time()
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit("collision_study: %s failed (exit %d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
+    with open(os.path.join(out, "runs.csv")) as f:
+        rows = list(csv.DictReader(f))
+    print("%s %s: %d runs in %.0f s" % (name, safety, len(rows), time.time() - t0), file=sys.stderr)
+    return rows
+
+
+def fmt(v, digits=2):
+    return "-" if v is None else ("%.*f" % (digits, v))
+
+
+def table_rows(experiment, graph, safety, rows):
+    out = []
+    for mode in ("ghost", "contact"):
+        runs = [r for r in rows if r["bodies.collision"] == mode]
+        n = len(runs)
+        collided = [r for r in runs if int(r["collisions"]) > 0]
+        ok = [r for r in runs if r["success"] == "1"]
+        times = [float(r["rendezvous_time_s"]) for r in ok if r["rendezvous_time_s"]]
+        clear = [float(r["min_clearance_m"]) for r in runs if r["min_clearance_m"]]
+        failed = [r["seed"] for r in runs if r["success"] != "1"]
+        diverged = sum(r["status"] == "diverged" for r in runs)
+        interventions = [int(r["safety_interventions"]) for r in runs]
+        out.append("| %s | %s | %s | %s | %d | %d (%.0f%%) | %.2f | %d (%.0f%%) | %s | %s | %s | %d | %s | %s |" % (
+            experiment, graph, mode, safety, n, len(collided), 100.0 * len(collided) / max(n, 1),
+            statistics.mean(int(r["collisions"]) for r in runs) if runs else 0.0,
+            len(ok), 100.0 * len(ok) / max(n, 1), fmt(statistics.median(times) if times else None),
+            fmt(statistics.median(clear) if clear else None, 3), fmt(min(clear) if clear else None, 3), diverged,
+            "%.0f" % statistics.mean(interventions) if safety != "none" and interventions else "-",
+            ", ".join(failed[:6]) + (" ..." if len(failed) > 6 else "") if failed else "-"))
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--cli", default=os.path.join(ROOT, "build", "apps", "rendezvous"))
+    p.add_argument("--out", default=os.path.join("out", "collision_study"))
+    p.add_argument("--seeds", type=int, default=200, help="seeds per point without the filter")
+    p.add_argument("--filter-seeds", type=int, default=200, help="seeds per point with the filter")
+    p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--only", default="", help="comma-separated configurations (default: all of %s)"
+                   % ", ".join(c[0] for c in CONFIGS))
+    a = p.parse_args()
+    if a.seeds < 1 or a.filter_seeds < 1:
+        sys.exit("collision_study: --seeds and --filter-seeds must be >= 1")
+    only = [x for x in a.only.split(",") if x]
+    unknown = [x for x in only if x not in [c[0] for c in CONFIGS]]
+    if unknown:
+        sys.exit("collision_study: unknown configuration %s (choose from %s)"
+                 % (unknown, ", ".join(c[0] for c in CONFIGS)))
+    os.makedirs(a.out, exist_ok=True)
+    lines = ["| experiment | graph | bodies | filter | runs | runs with a collision | collisions per run | "
+             "rendezvous (success) | median t [s] | median min clearance [m] | lowest min clearance [m] | "
+             "diverged | filter interventions per run | seeds without rendezvous |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, experiment, graph, overrides in CONFIGS:
+        if only and name not in only:
+            continue
+        for safety, seeds in (("none", a.seeds), ("cbf", a.filter_seeds)):
+            lines += table_rows(experiment, graph, safety, run_sweep(a, name, overrides, safety, seeds))
+    text = "\n".join(lines) + "\n"
+    with open(os.path.join(a.out, "collision_study.md"), "w") as f:
+        f.write(text)
+    print(text)
+
+
+if __name__ == "__main__":
+    main()
