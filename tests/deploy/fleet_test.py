@@ -994,11 +994,16 @@ def main():
     ap.add_argument("--source", required=True)
     ap.add_argument("--workdir", required=True)
     ap.add_argument("--domain", type=int, required=True)
-    args = ap.parse_args()
+    return run_case(globals(), ap.parse_args())
+
+
+def run_case(cases, args):
+    """Runs case_<args.case> of `cases` (a module's globals()) in a fresh workdir:
+    0 pass, 1 fail (a Fail raised), or the case's own status (SKIP)."""
     shutil.rmtree(args.workdir, ignore_errors=True)
     os.makedirs(args.workdir)
     try:
-        rc = globals()["case_" + args.case](args)
+        rc = cases["case_" + args.case](args)
     except Fail as e:
         print("FAIL:", e)
         return 1

@@ -267,14 +267,7 @@ def main():
     ap.add_argument("--domain", type=int, required=True)
     args = ap.parse_args()
     args.transport = ""
-    shutil.rmtree(args.workdir, ignore_errors=True)
-    os.makedirs(args.workdir)
-    try:
-        rc = globals()["case_" + args.case](args)
-    except Fail as e:
-        print("FAIL:", e)
-        return 1
-    return rc or 0
+    return ft.run_case(globals(), args)
 
 
 if __name__ == "__main__":
