@@ -14,9 +14,10 @@ set(src ${PROJECT_SOURCE_DIR}/src)
 # and the setup's checks (src/sim/simulation_setup.cpp), no simulator or engine.
 file(GLOB RENDEZVOUS_FUZZ_CORE_SOURCES CONFIGURE_DEPENDS
      ${src}/model/*.cpp ${src}/graph/*.cpp ${src}/sensing/*.cpp ${src}/control/*.cpp
-     ${src}/vehicle/*.cpp)
+     ${src}/vehicle/*.cpp ${src}/safety/*.cpp)
 add_library(rendezvous_fuzz_scenario STATIC ${RENDEZVOUS_FUZZ_CORE_SOURCES}
   ${src}/sim/simulation_setup.cpp ${src}/sim/realism.cpp ${src}/sim/integrators.cpp
+  ${src}/sim/contact_model.cpp ${src}/sim/safety_settings.cpp
   ${src}/io/scenario.cpp ${src}/io/did_you_mean.cpp ${src}/io/printable.cpp
   ${src}/sweep/sweep_files.cpp)
 target_include_directories(rendezvous_fuzz_scenario PUBLIC ${PROJECT_SOURCE_DIR}/include)

@@ -10,7 +10,7 @@ update), so they get their own, smaller, seed count.
 
     scripts/collision_study.py [--cli build/apps/rendezvous] [--out out/collision_study]
                                [--seeds 200] [--filter-seeds 200] [--threads N]
-                               [--only E1-ring,...]
+                               [--only E1-standin,...] [--table-only]
 
 Writes OUT/<config>/ (each sweep's folder: runs.csv, summary.csv) and
 OUT/collision_study.md (the tables), and prints the tables.
@@ -35,8 +35,17 @@ CONFIGS = [  # name, experiment, graph, overrides
 ]
 
 
+def read_rows(out):
+    with open(os.path.join(out, "runs.csv")) as f:
+        return list(csv.DictReader(f))
+
+
 def run_sweep(a, name, overrides, safety, seeds):
     out = os.path.join(a.out, "%s-%s" % (name, safety))
+    if a.table_only:
+        if not os.path.isfile(os.path.join(out, "summary.csv")):
+            return None  # not run (or not finished): no row
+        return read_rows(out)
     cmd = [a.cli, "sweep", SCENARIO, "--out", out, "--force", "--no-plots", "-q", "--threads", str(a.threads),
            "--set", "safety.filter=" + safety, "--set", "sweep.seeds=%d" % seeds,
            "--set", "sweep.grid={bodies.collision: [ghost, contact]}"]
@@ -46,8 +55,7 @@ def run_sweep(a, name, overrides, safety, seeds):
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit("collision_study: %s failed (exit %d): %s" % (" ".join(cmd), r.returncode, r.stderr.strip()))
-    with open(os.path.join(out, "runs.csv")) as f:
-        rows = list(csv.DictReader(f))
+    rows = read_rows(out)
     print("%s %s: %d runs in %.0f s" % (name, safety, len(rows), time.time() - t0), file=sys.stderr)
     return rows
 
@@ -85,6 +93,8 @@ def main():
     p.add_argument("--seeds", type=int, default=200, help="seeds per point without the filter")
     p.add_argument("--filter-seeds", type=int, default=200, help="seeds per point with the filter")
     p.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    p.add_argument("--table-only", action="store_true",
+                   help="run nothing: the tables of the finished sweeps already in --out")
     p.add_argument("--only", default="", help="comma-separated configurations (default: all of %s)"
                    % ", ".join(c[0] for c in CONFIGS))
     a = p.parse_args()
@@ -104,7 +114,9 @@ def main():
         if only and name not in only:
             continue
         for safety, seeds in (("none", a.seeds), ("cbf", a.filter_seeds)):
-            lines += table_rows(experiment, graph, safety, run_sweep(a, name, overrides, safety, seeds))
+            rows = run_sweep(a, name, overrides, safety, seeds)
+            if rows is not None:
+                lines += table_rows(experiment, graph, safety, rows)
     text = "\n".join(lines) + "\n"
     with open(os.path.join(a.out, "collision_study.md"), "w") as f:
         f.write(text)
