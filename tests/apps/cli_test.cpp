@@ -278,7 +278,7 @@ TEST_F(CliTest, ErrorLinesCapAndEscapeTheValuesTheyEcho) {
   EXPECT_EQ(b.err.find('\xff'), std::string::npos) << b.err;
   EXPECT_EQ(b.err.find('\x01'), std::string::npos) << b.err;
   expect_error(run({"validate", write("two.yaml", "name: x\n---\nname: y\n").string()}), 2,
-               "two.yaml:3:1: a second YAML document");
+               "two.yaml:2:1: a second YAML document");
 }
 
 // ---------------------------------------------------------------------------

@@ -15,7 +15,8 @@ Cases:
   permissions  an agent with a valid certificate but another robot's permissions
                (ROS_SECURITY_ENCLAVE_OVERRIDE) cannot publish tb3_0's cmd_vel, and an
                enclave whose permissions were swapped for another's is refused.
-  capture      a raw capture of the loopback traffic of the secure fleet holds none of
+  capture      a raw capture of the loopback traffic to the case's DDS domain (its UDP
+               ports) of the secure fleet holds none of
                the initial pose values, and topic names only inside the permissions
                documents of the handshake; the plain fleet's capture holds both (the
                control).
@@ -185,9 +186,12 @@ def case_permissions(args):
 
 
 class Capture:
-    """Every frame on the loopback interface (AF_PACKET), while it runs."""
+    """Every UDP payload on the loopback interface (AF_PACKET) sent to a port of DDS
+    domain `domain` (RTPS 9.6.1.1: 7400 + 250 * domain + offsets below 250), while it
+    runs: the other tests of the suite use loopback too, on other domains."""
 
-    def __init__(self):
+    def __init__(self, domain):
+        self.ports = range(7400 + 250 * domain, 7400 + 250 * (domain + 1))
         self.sock = socket.socket(socket.AF_PACKET, socket.SOCK_RAW, socket.ntohs(0x0003))
         # Room for a burst: the kernel drops frames when the buffer is full (counted below).
         self.sock.setsockopt(socket.SOL_SOCKET, 33, 256 << 20)  # SO_RCVBUFFORCE (root)
@@ -213,11 +217,20 @@ class Capture:
         self.sock.close()
         check(drops <= 0.01 * max(packets, 1), "the capture kept its frames (%d received, %d dropped)"
               % (packets, drops))
-        return b"".join(self.frames)
+        return b"".join(p for p in (self.payload(f) for f in self.frames) if p)
+
+    def payload(self, frame):
+        """The UDP payload of an Ethernet/IPv4 frame to one of the domain's ports, else None."""
+        if len(frame) < 34 or frame[12:14] != b"\x08\x00" or frame[23] != 17:
+            return None
+        udp = 14 + (frame[14] & 0x0F) * 4
+        if len(frame) < udp + 8 or struct.unpack("!H", frame[udp + 2:udp + 4])[0] not in self.ports:
+            return None
+        return frame[udp + 8:]
 
 
 def capture_fleet(args, config, seconds):
-    cap = Capture()
+    cap = Capture(args.domain)
     try:
         r = subprocess.run([args.exe, "up", config, "--duration", str(seconds), "--quiet"], env=ft.env_for(args),
                            capture_output=True, text=True, timeout=90)
