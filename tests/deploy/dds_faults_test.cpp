@@ -123,7 +123,7 @@ builtin_interfaces::msg::Time stamp_at(double t) {
 }  // namespace
 
 TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
-  BearingServiceRig rig("rdv_dds_faults_bs", 131);
+  BearingServiceRig rig("rdv_dds_faults_bs", 111);
   geometry_msgs::msg::PoseStamped pose;
   pose.pose().orientation().w(1.0);
   const double base = rd::wall_seconds();
@@ -151,15 +151,15 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
   std::filesystem::remove_all(dir);
   const auto c = config(dir);
   rd::ProcessOptions o;
-  o.domain = 132;
+  o.domain = 112;
   o.duration = 4.0;
   std::thread agent([&] { rd::run_agent(c, "tb3_0", o); });
 
-  rd::Participant p("test_injector", c.transport, 132);
+  rd::Participant p("test_injector", c.transport, 112);
   fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
   fdds::TypeSupport cmd_ts(new geometry_msgs::msg::TwistPubSubType());
   auto* w = p.writer("/tb3_0/bearings", bearing_ts, rd::QosProfile::kSensorData);
-  rd::Participant p2("test_injector_short", c.transport, 132);
+  rd::Participant p2("test_injector_short", c.transport, 112);
   fdds::TypeSupport short_ts(new ShortBearingType());
   auto* ws = p2.writer("/tb3_0/bearings", short_ts, rd::QosProfile::kSensorData);
   std::mutex m;
@@ -216,7 +216,7 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
 }
 
 TEST(DdsFaults, BearingServiceRefusesPosesNoRobotCanProduceAndKeepsServing) {
-  BearingServiceRig rig("rdv_dds_faults_boundary", 133);
+  BearingServiceRig rig("rdv_dds_faults_boundary", 113);
   // A robot driving at 0.1 m/s, 50 Hz; after every good pose a faulty or malicious
   // publisher's sample on the same topic, cycling through five kinds.
   int good = 0;
