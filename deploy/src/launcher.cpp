@@ -122,7 +122,7 @@ std::vector<std::string> common_args(const std::string& config_path, const Proce
 }  // namespace
 
 int send_relocate(const FleetConfig& config, const std::string& robot, const Eigen::Vector3d& pose,
-                  const ProcessOptions& options, double wait) {
+                  const ProcessOptions& options, double wait, double* acknowledged_at) {
   if (config.index_of(robot) < 0) throw ConfigError(config.source + ": unknown robot '" + robot + "'");
   Participant participant(participant_names::kRelocate, config.transport, options.domain_id());
   dds::TypeSupport ts(new rendezvous_msgs::msg::RelocateRobotPubSubType());
@@ -146,10 +146,11 @@ int send_relocate(const FleetConfig& config, const std::string& robot, const Eig
   m.y(pose[1]);
   m.yaw(pose[2]);
   w->write(&m);
-  return w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait), 0)) ==
-                 ReturnCode_t::RETCODE_OK
-             ? 0
-             : 1;
+  const bool acked =
+      w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(static_cast<int32_t>(wait), 0)) ==
+      ReturnCode_t::RETCODE_OK;
+  if (acked && acknowledged_at != nullptr) *acknowledged_at = steady_seconds();
+  return acked ? 0 : 1;
 }
 
 namespace {
@@ -252,10 +253,16 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
     progress.tick(t);
     if (next_event < events.size() && t >= events[next_event].time) {
       const auto& e = events[next_event++];
-      const int r = send_relocate(config, e.robot, e.pose, options);
-      if (r == 0) sent.push_back({t, e.robot});
+      // The event happened when the simulator had it (acknowledged), not when sending
+      // began: a new participant's discovery can take a second or more on a loaded
+      // machine, and summary.json's lost/regained are judged from the event's time.
+      double acked = steady_seconds();
+      const int r = send_relocate(config, e.robot, e.pose, options, 5.0, &acked);
+      const double delivered = acked - t0;
+      if (r == 0) sent.push_back({delivered, e.robot});
       progress.finish_line();
-      std::cerr << "fleet up: t=" << t << " relocate " << e.robot << (r == 0 ? " delivered" : " FAILED") << "\n";
+      std::cerr << "fleet up: t=" << (r == 0 ? delivered : t) << " relocate " << e.robot
+                << (r == 0 ? " delivered" : " FAILED") << "\n";
       if (r != 0) rc = 1;
     }
     reap(children, false, 0.0);

@@ -46,9 +46,10 @@ struct RecorderOptions {
 int run_recorder(const FleetConfig& config, const ProcessOptions& options, const RecorderOptions& recorder);
 
 /// Publishes one RelocateRobot command (reliable) and waits for the simulator to
-/// acknowledge it (up to `wait` seconds). Returns 0 when delivered.
+/// acknowledge it (up to `wait` seconds). Returns 0 when delivered, and then sets
+/// `acknowledged_at` (when given) to the steady_seconds() of the acknowledgement.
 int send_relocate(const FleetConfig& config, const std::string& robot, const Eigen::Vector3d& pose,
-                  const ProcessOptions& options, double wait = 5.0);
+                  const ProcessOptions& options, double wait = 5.0, double* acknowledged_at = nullptr);
 
 /// `rendezvous-fleet up CONFIG`: starts the simulator (when enabled), the bearing
 /// service and one agent per robot as child processes of `self_exe`, runs the
