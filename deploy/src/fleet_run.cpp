@@ -119,12 +119,14 @@ RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std
     EventOutcome o;
     o.time = e.time;
     o.robot = config.index_of(e.robot);
-    // Lost: Delta = 1 at the last sample before the event and 0 at some sample in the
-    // second after it (the fleet sees the jump one mocap frame and one status later).
-    auto before = std::find_if(samples.rbegin(), samples.rend(), [&](const TeamSample& t) { return t.t < e.time; });
+    // Lost: Delta = 1 at the last sample before sending began and 0 at some sample from
+    // then to a second after the acknowledgement (the fleet sees the jump one mocap
+    // frame and one status after the simulator applies it, somewhere in between).
+    const double started = e.started >= 0.0 ? e.started : e.time;
+    auto before = std::find_if(samples.rbegin(), samples.rend(), [&](const TeamSample& t) { return t.t < started; });
     const bool was = before != samples.rend() && before->rendezvous;
     auto lost_at = std::find_if(samples.begin(), samples.end(),
-                                [&](const TeamSample& t) { return t.t >= e.time && t.t <= e.time + 1.0 && !t.rendezvous; });
+                                [&](const TeamSample& t) { return t.t >= started && t.t <= e.time + 1.0 && !t.rendezvous; });
     o.lost = was && lost_at != samples.end();
     auto from = o.lost ? lost_at : std::find_if(samples.begin(), samples.end(), [&](const TeamSample& t) { return t.t >= e.time; });
     auto regained = std::find_if(from, samples.end(), [](const TeamSample& t) { return t.rendezvous; });

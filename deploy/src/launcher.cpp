@@ -259,7 +259,7 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
       double acked = steady_seconds();
       const int r = send_relocate(config, e.robot, e.pose, options, 5.0, &acked);
       const double delivered = acked - t0;
-      if (r == 0) sent.push_back({delivered, e.robot});
+      if (r == 0) sent.push_back({delivered, e.robot, t});
       progress.finish_line();
       std::cerr << "fleet up: t=" << (r == 0 ? delivered : t) << " relocate " << e.robot
                 << (r == 0 ? " delivered" : " FAILED") << "\n";

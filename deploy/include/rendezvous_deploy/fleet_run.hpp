@@ -10,8 +10,11 @@ namespace rendezvous::deploy {
 
 /// A relocation the launcher sent, on the launcher's clock.
 struct SentRelocation {
-  double time = 0.0;  ///< seconds since `fleet up` started
+  double time = 0.0;  ///< seconds since `fleet up` started, when the simulator acknowledged it
   std::string robot;
+  /// When sending began (before the relocation's participant was discovered); the
+  /// simulator applied it between `started` and `time`. Negative: the same as `time`.
+  double started = -1.0;
 };
 
 /// A fleet run as the library's RunResult: one TeamSample per row of
