@@ -1,5 +1,5 @@
-# Type hints (a .pyi stub file) of the rendezvous package, docs/python.md. tests/python/test_install.py
-# checks that it declares every public name with the module's parameter names.
+# Type hints for editors and help() (the .pyi file of the rendezvous package; docs/python.md).
+# tests/python/test_install.py checks that it declares every public name with the module's parameter names.
 import os
 from typing import Any, Callable, Dict, Iterable, KeysView, List, Optional, Sequence, Union
 
