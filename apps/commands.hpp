@@ -16,13 +16,13 @@ namespace rendezvous::cli {
 /// Process exit codes (docs/cli.md).
 enum ExitCode : int {
   kExitOk = 0,
-  kExitInternal = 1,      ///< unexpected internal error
-  kExitInvalidInput = 2,  ///< bad YAML, scenario, --set value or command-line usage
-  kExitDiverged = 3,      ///< the run diverged (non-finite or above the divergence bound)
-  kExitCoincidence = 4,   ///< delta = 0 with coincidence: stop, and two robots met
-  kExitOutput = 5,        ///< the output directory is not writable
+  kExitInternal = 1,        ///< unexpected internal error
+  kExitInvalidInput = 2,    ///< bad YAML, scenario, --set value or command-line usage
+  kExitDiverged = 3,        ///< the run diverged (non-finite or above the divergence bound)
+  kExitCoincidence = 4,     ///< delta = 0 with coincidence: stop, and two robots met
+  kExitOutput = 5,          ///< the output directory is not writable
   kExitPlotDependency = 6,  ///< `plot`: numpy/matplotlib (or Python) missing
-  kExitInterrupted = 130,   ///< `sweep`: stopped by Ctrl-C / SIGTERM; finished runs saved (docs/sweep.md)
+  kExitInterrupted = 130,  ///< `sweep`: stopped by Ctrl-C / SIGTERM; finished runs saved (docs/sweep.md)
 };
 
 struct Subcommand {

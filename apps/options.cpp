@@ -15,12 +15,12 @@ CLI::Option* add_scenario_argument(CLI::App& app, std::string& path, const std::
   return app.add_option("scenario", path, what)->required()->type_name("SCENARIO");
 }
 
-CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& sets,
-                            const std::string& extra) {
+CLI::Option* add_set_option(CLI::App& app, std::vector<std::string>& sets, const std::string& extra) {
   return app
       .add_option("--set", sets,
                   "Override a scenario value, key.path=value (repeatable), e.g. "
-                  "--set controller.k_c=2 --set robots[2].model.mass=1.5" + extra)
+                  "--set controller.k_c=2 --set robots[2].model.mass=1.5" +
+                      extra)
       ->allow_extra_args(false)
       ->type_name("KEY=VALUE");
 }
@@ -52,8 +52,9 @@ void add_no_plots_flag(CLI::App& app, bool& no_plots, const std::string& what, b
 void check_scenario_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) {
-    throw InvalidArgument(path + ": is a directory, expected a scenario file (YAML, "
-                                 "docs/scenario-format.md; examples in scenarios/)");
+    throw InvalidArgument(path +
+                          ": is a directory, expected a scenario file (YAML, "
+                          "docs/scenario-format.md; examples in scenarios/)");
   }
 }
 

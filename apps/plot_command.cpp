@@ -28,8 +28,9 @@ Subcommand add_plot_command(CLI::App& parent) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
-      "plot", "Make the paper's figures, an animation and DIR/report.html from a run output "
-              "directory (docs/figures.md)");
+      "plot",
+      "Make the paper's figures, an animation and DIR/report.html from a run output "
+      "directory (docs/figures.md)");
   app->add_option("dir", o->dir, "Output directory of `rendezvous run`")->required();
   app->add_option("--formats", o->formats,
                   "Comma-separated figure formats from png, svg, pdf; the report embeds PNG")
@@ -57,11 +58,16 @@ Subcommand add_plot_command(CLI::App& parent) {
   app->add_flag("--timing", o->timing, "Print the time spent on each step");
   app->add_flag("--quiet,-q", o->quiet, "Print nothing on success (no progress either)");
   return {app, [o]() {
-            std::vector<std::string> args{"--formats", o->formats,
-                                          "--dpi", std::to_string(o->dpi),
-                                          "--style", o->style,
-                                          "--lyapunov-scale", o->lyapunov_scale,
-                                          "--video", o->video};
+            std::vector<std::string> args{"--formats",
+                                          o->formats,
+                                          "--dpi",
+                                          std::to_string(o->dpi),
+                                          "--style",
+                                          o->style,
+                                          "--lyapunov-scale",
+                                          o->lyapunov_scale,
+                                          "--video",
+                                          o->video};
             if (o->titles) args.emplace_back("--titles");
             if (o->no_animation) args.emplace_back("--no-animation");
             if (o->no_report) args.emplace_back("--no-report");

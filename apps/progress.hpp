@@ -52,8 +52,8 @@ class ProgressReporter {
   bool tty_;
   double interval_s_;
   bool started_ = false;
-  bool drawn_ = false;     ///< a terminal line is on screen
-  long logged_ = 0;        ///< log lines written
+  bool drawn_ = false;         ///< a terminal line is on screen
+  long logged_ = 0;            ///< log lines written
   double logged_done_ = -1.0;  ///< `done` of the last log line
   bool finished_ = false;
   Clock::time_point start_{}, last_{};

@@ -50,23 +50,20 @@ void add_engine_option(CLI::App& app, std::string& value) {
 namespace {
 
 int run_main(int argc, char** argv) {
-  CLI::App app{"Bearing-only adaptive rendezvous of networked Euler-Lagrange robots.\n"
-               "Exit codes: 0 ok, 1 internal error, 2 invalid input, 3 diverged,\n"
-               "4 coincidence stop, 5 output not writable, 6 plotting dependency missing\n"
-               "(docs/cli.md).",
-               "rendezvous"};
+  CLI::App app{
+      "Bearing-only adaptive rendezvous of networked Euler-Lagrange robots.\n"
+      "Exit codes: 0 ok, 1 internal error, 2 invalid input, 3 diverged,\n"
+      "4 coincidence stop, 5 output not writable, 6 plotting dependency missing\n"
+      "(docs/cli.md).",
+      "rendezvous"};
   app.set_version_flag("--version", std::string("rendezvous ") + RENDEZVOUS_VERSION);
   app.require_subcommand(1);
   app.fallthrough(false);
 
   // One entry per subcommand; a new one (plot, sweep) is one more function.
   const std::vector<Subcommand> commands = {
-      add_run_command(app),
-      add_validate_command(app),
-      add_plot_command(app),
-      add_sweep_command(app),
-      add_sweep_merge_command(app),
-      add_sweep_submit_command(app),
+      add_run_command(app),          add_validate_command(app),    add_plot_command(app),
+      add_sweep_command(app),        add_sweep_merge_command(app), add_sweep_submit_command(app),
       add_sweep_status_command(app),
   };
 
@@ -119,8 +116,9 @@ int main(int argc, char** argv) {
     print_error(e.what());
     return kExitInvalidInput;
   } catch (const std::bad_alloc&) {
-    print_error("out of memory (a scenario whose limits were raised may ask for more than this "
-                "machine has; see limits in docs/scenario-format.md)");
+    print_error(
+        "out of memory (a scenario whose limits were raised may ask for more than this "
+        "machine has; see limits in docs/scenario-format.md)");
     return kExitInternal;
   } catch (const std::exception& e) {
     print_error(std::string("internal error: ") + e.what());

@@ -69,8 +69,9 @@ std::string describe_run(const Scenario& sc, const RunSummary& s) {
   // Joint-space teams (arms) measure distances in radians: the unit of q when every robot
   // shares it, metres otherwise (as before for mixed teams).
   const std::string first_unit = sc.setup.robots.front().model->position_unit();
-  const bool one_unit = std::all_of(sc.setup.robots.begin(), sc.setup.robots.end(),
-                                    [&](const RobotSetup& r) { return r.model->position_unit() == first_unit; });
+  const bool one_unit =
+      std::all_of(sc.setup.robots.begin(), sc.setup.robots.end(),
+                  [&](const RobotSetup& r) { return r.model->position_unit() == first_unit; });
   const std::string unit = " " + (one_unit ? first_unit : std::string("m"));
   out += "; final total distance " + seconds(s.final_total_distance) + unit + ", spread " +
          seconds(s.final_spread) + unit;
@@ -112,8 +113,7 @@ void stop_if_signalled(OutputFolder& folder) {
   if (g_signal == 0) return;
   const int sig = g_signal;
   folder.discard();
-  print_error("interrupted by signal " + std::to_string(sig) + "; " + folder.target() +
-              " is unchanged");
+  print_error("interrupted by signal " + std::to_string(sig) + "; " + folder.target() + " is unchanged");
   ::signal(sig, SIG_DFL);
   ::raise(sig);
 }
@@ -135,9 +135,10 @@ Subcommand add_run_command(CLI::App& parent) {
     std::string live_address = "127.0.0.1";
   };
   auto options = std::make_shared<Options>();
-  CLI::App* app = parent.add_subcommand(
-      "run", "Simulate a scenario and write timeseries.csv, robots.csv, summary.json and "
-             "scenario.yaml (docs/file-formats.md)");
+  CLI::App* app =
+      parent.add_subcommand("run",
+                            "Simulate a scenario and write timeseries.csv, robots.csv, summary.json and "
+                            "scenario.yaml (docs/file-formats.md)");
   add_scenario_argument(*app, options->scenario, "Scenario file (docs/scenario-format.md)");
   add_out_option(*app, options->out, "out/<scenario name>");
   add_set_option(*app, options->sets);
@@ -190,9 +191,10 @@ Subcommand add_run_command(CLI::App& parent) {
               std::vector<deploy::FoxgloveServer::Channel> channels;
               for (const auto& t : live_messages->topics())
                 channels.push_back({t.topic, t.type, deploy::ros2msg_schema(t.type)});
-              live.emplace(options->live_address, options->live_port, std::move(channels), "rendezvous run");
-              std::cerr << "rendezvous run: live view (foxglove.websocket.v1) on ws://" << options->live_address
-                        << ":" << live->port() << std::endl;
+              live.emplace(options->live_address, options->live_port, std::move(channels),
+                           "rendezvous run");
+              std::cerr << "rendezvous run: live view (foxglove.websocket.v1) on ws://"
+                        << options->live_address << ":" << live->port() << std::endl;
               engine.on_sample = [&](const TeamSample& sample) {
                 live_messages->encode(sample, [&](std::size_t topic, std::uint64_t t_ns,
                                                   std::span<const std::uint8_t> cdr) {
@@ -228,7 +230,8 @@ Subcommand add_run_command(CLI::App& parent) {
             if (const auto* mj = dynamic_cast<const MujocoPlant*>(sc.setup.plant.get());
                 mj && !options->no_plots && !result.samples.empty()) {
               if (!options->quiet)
-                std::cerr << "rendezvous run: rendering the MuJoCo robots (figures/mujoco.mp4)" << std::endl;
+                std::cerr << "rendezvous run: rendering the MuJoCo robots (figures/mujoco.mp4)"
+                          << std::endl;
               try {
                 std::filesystem::create_directories(folder.staging() + "/figures");
                 render_run_video(*mj, result, folder.staging() + "/figures/mujoco.mp4");
@@ -263,8 +266,8 @@ Subcommand add_run_command(CLI::App& parent) {
             if (why.empty()) {
               why = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
               if (s.failed_robot) {
-                why += " (robot " +
-                       sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
+                why +=
+                    " (robot " + sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
               }
             }
             switch (s.status) {

@@ -40,7 +40,8 @@ extern "C" void on_sigint(int) {
 /// (with a warning) when plotting is not possible; the sweep itself succeeded.
 void plot(const std::string& dir, bool quiet) {
   const char* py_env = std::getenv("RENDEZVOUS_PYTHON");
-  std::string python = py_env ? py_env : (access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
+  std::string python =
+      py_env ? py_env : (access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
   const char* pp_env = std::getenv("RENDEZVOUS_PYTHONPATH");
   std::string pythonpath = pp_env ? pp_env : std::string(RENDEZVOUS_SOURCE_PYTHON_DIR);
   if (const char* old = std::getenv("PYTHONPATH")) pythonpath += std::string(":") + old;
@@ -58,9 +59,8 @@ void plot(const std::string& dir, bool quiet) {
   }
   int status = 0;
   if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::cerr << "rendezvous sweep: warning: plotting failed (" << python
-              << " -m rendezvous_plot.sweep " << dir << "); runs.csv and summary.csv are written"
-              << std::endl;
+    std::cerr << "rendezvous sweep: warning: plotting failed (" << python << " -m rendezvous_plot.sweep "
+              << dir << "); runs.csv and summary.csv are written" << std::endl;
   }
 }
 
@@ -80,8 +80,8 @@ bool peaks_of_v_omega_apply(const SweepSpec* spec, const SweepOutcome& o) {
   });
 }
 
-void print_summary(const SweepSpec* spec, const std::vector<std::string>& keys,
-                   const SweepOutcome& o, const std::string& dir, bool quiet) {
+void print_summary(const SweepSpec* spec, const std::vector<std::string>& keys, const SweepOutcome& o,
+                   const std::string& dir, bool quiet) {
   if (quiet) return;
   std::cout << summary_table(keys, o.summary, peaks_of_v_omega_apply(spec, o));
   std::cout << "rendezvous sweep: " << o.done << " of " << o.total << " runs";
@@ -108,8 +108,8 @@ Subcommand add_sweep_command(CLI::App& parent) {
     std::string engine;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* app = parent.add_subcommand(
-      "sweep", "Monte Carlo sweep of a scenario's sweep: block (docs/sweep.md)");
+  CLI::App* app =
+      parent.add_subcommand("sweep", "Monte Carlo sweep of a scenario's sweep: block (docs/sweep.md)");
   add_scenario_argument(*app, o->scenario, "Scenario file with a sweep: block (docs/sweep.md)");
   add_set_option(*app, o->overrides, "; sweep.* keys too");
   add_out_option(*app, o->out, "out/<scenario file stem>-sweep");
@@ -121,8 +121,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
   app->add_flag("--force", o->force,
                 "Replace --out even if it holds files that are not an earlier sweep's output "
                 "(they are deleted)");
-  app->add_flag("--reference", o->reference,
-                "The same as --engine reference (kept for old scripts)");
+  app->add_flag("--reference", o->reference, "The same as --engine reference (kept for old scripts)");
   add_no_plots_flag(*app, o->no_plots, "Do not call rendezvous_plot.sweep at the end", true);
   add_quiet_flag(*app, o->quiet, "No progress, no table");
   return {app, [o]() {
@@ -146,8 +145,7 @@ Subcommand add_sweep_command(CLI::App& parent) {
               if (opt.shard.count > 1) opt.out_dir += "-shard" + o->shard.substr(0, o->shard.find('/'));
             }
             opt.stop = &g_stop;
-            ProgressReporter progress("rendezvous sweep:", ProgressReporter::Unit::kRuns,
-                                      o->quiet);
+            ProgressReporter progress("rendezvous sweep:", ProgressReporter::Unit::kRuns, o->quiet);
             opt.progress = [&progress](long done, long total) {
               progress.update(static_cast<double>(done), static_cast<double>(total));
             };
@@ -161,8 +159,8 @@ Subcommand add_sweep_command(CLI::App& parent) {
             progress.finish();
             if (!out.complete) {
               print_error("interrupted: " + std::to_string(out.done) + " of " +
-                          std::to_string(out.total) + " runs finished and saved in " +
-                          out.saved_in + "; continue with --resume --out " + opt.out_dir);
+                          std::to_string(out.total) + " runs finished and saved in " + out.saved_in +
+                          "; continue with --resume --out " + opt.out_dir);
               return static_cast<int>(kExitInterrupted);
             }
             print_summary(&spec, keys, out, opt.out_dir, o->quiet);
@@ -178,8 +176,8 @@ Subcommand add_sweep_merge_command(CLI::App& parent) {
     bool allow_incomplete = false, no_plots = false, quiet = false;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* app = parent.add_subcommand(
-      "sweep-merge", "combine the --out directories of the shards of one sweep");
+  CLI::App* app =
+      parent.add_subcommand("sweep-merge", "combine the --out directories of the shards of one sweep");
   app->add_option("out", o->out, "merged output directory")->required();
   app->add_option("inputs", o->inputs, "shard output directories")->required();
   app->add_flag("--allow-incomplete", o->allow_incomplete, "merge even if runs are missing");

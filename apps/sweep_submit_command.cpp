@@ -127,7 +127,8 @@ void write_text(const std::string& path, const std::string& text, bool executabl
     out << text;
     if (!out) throw OutputError(path + ": cannot write");
   }
-  if (executable) fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
+  if (executable)
+    fs::permissions(path, fs::perms::owner_exec | fs::perms::group_exec, fs::perm_options::add);
 }
 
 /// Every job of the record as the scheduler sees it: squeue (live, and finished
@@ -140,11 +141,11 @@ std::map<std::string, std::pair<std::string, std::string>> query_jobs(const Subm
   for (const SubmissionRecord::Job& j : r.jobs) ids += (ids.empty() ? "" : ",") + j.job_id;
   if (ids.empty()) return states;
   if (on_path("sacct")) {
-    const Captured c = run_captured({"sacct", "-n", "-P", "-X", "-j", ids, "-o", "JobID,State,ExitCode"});
+    const Captured c =
+        run_captured({"sacct", "-n", "-P", "-X", "-j", ids, "-o", "JobID,State,ExitCode"});
     if (c.status == 0 && (c.out + c.err).find("accounting storage is disabled") == std::string::npos)
       states = parse_job_states(c.out);
-    else if (note)
-      *note = "sacct: " + one_line(c.out + c.err);
+    else if (note) *note = "sacct: " + one_line(c.out + c.err);
   }
   if (!on_path("squeue")) {
     if (note) *note = "squeue not on PATH: states from the journals only";
@@ -198,7 +199,8 @@ SweepView view_of(const std::string& dir) {
   }
   if (auto it = states.find(v.merge_job); it != states.end()) v.merge_state = it->second.first;
   if (auto it = states.find(v.report_job); it != states.end()) v.report_state = it->second.first;
-  if (fs::exists(dir + "/journal.txt")) v.merged = static_cast<long>(read_sweep_rows(dir, nullptr).size());
+  if (fs::exists(dir + "/journal.txt"))
+    v.merged = static_cast<long>(read_sweep_rows(dir, nullptr).size());
   return v;
 }
 
@@ -223,11 +225,13 @@ void print_view(const std::string& dir, const SweepView& v) {
     std::cout << "\n";
   }
   std::cout << "merge: "
-            << (v.merge_job.empty() ? "not submitted" : "job " + v.merge_job + " " +
-                                                           (v.merge_state.empty() ? "(state unknown)" : v.merge_state))
+            << (v.merge_job.empty() ? "not submitted"
+                                    : "job " + v.merge_job + " " +
+                                          (v.merge_state.empty() ? "(state unknown)" : v.merge_state))
             << "; merged: "
-            << (v.merged < 0 ? "no" : std::to_string(v.merged) + " of " + std::to_string(v.record.runs) +
-                                          " runs in " + dir + "/runs.csv")
+            << (v.merged < 0 ? "no"
+                             : std::to_string(v.merged) + " of " + std::to_string(v.record.runs) +
+                                   " runs in " + dir + "/runs.csv")
             << "\n";
   std::cout << v.record.shards << " shards: " << count["done"] << " done, " << count["running"]
             << " running, " << count["pending"] << " pending, " << count["failed"] << " failed, "
@@ -270,10 +274,12 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
   };
   auto o = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
-      "sweep-submit", "run a sweep as a Slurm job array: one task per shard, then merge (docs/sweep.md)");
+      "sweep-submit",
+      "run a sweep as a Slurm job array: one task per shard, then merge (docs/sweep.md)");
   app->add_option("scenario", o->scenario, "scenario YAML with a sweep: block")->required();
   app->add_option("--set", o->overrides, "override key=value (repeatable; sweep.* too)");
-  app->add_option("--out", o->out, "sweep directory, on a filesystem the nodes share (default out/<name>-sweep)");
+  app->add_option("--out", o->out,
+                  "sweep directory, on a filesystem the nodes share (default out/<name>-sweep)");
   app->add_option("--shards", o->shards, "array tasks (default: about one hour of measured work each)");
   app->add_option("--job-name", o->job_name, "job name (default rv-<name>; -merge, -report appended)");
   app->add_option("--partition", o->partition, "partition (default: the cluster's default)");
@@ -282,16 +288,21 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
   app->add_option("--mem", o->mem, "memory per shard, e.g. 2G (default: from the probe)");
   app->add_option("--cpus-per-task", o->cpus, "CPUs (sweep threads) per shard (default 1)");
   app->add_option("--probe-runs", o->probe_runs, "runs measured here to size the shards (default 3)");
-  app->add_flag("--resume", o->resume, "resubmit only the shards whose journals are missing or incomplete");
-  app->add_flag("--dry-run", o->dry_run, "write the batch scripts, print the sbatch commands, submit nothing");
+  app->add_flag("--resume", o->resume,
+                "resubmit only the shards whose journals are missing or incomplete");
+  app->add_flag("--dry-run", o->dry_run,
+                "write the batch scripts, print the sbatch commands, submit nothing");
   app->add_flag("--reference", o->reference, "every run on the reference Simulator");
   app->add_flag("--no-plot", o->no_plot, "the merge job does not plot");
   app->add_flag("-q,--quiet", o->quiet, "print only the job ids");
   return {app, [o]() {
             if (!o->dry_run && !on_path("sbatch"))
-              fail("sbatch not found on PATH (install slurm-client, or pass --dry-run to write the scripts only)");
+              fail(
+                  "sbatch not found on PATH (install slurm-client, or pass --dry-run to write the "
+                  "scripts only)");
             if (o->cpus < 1) fail("--cpus-per-task: expected >= 1, got " + std::to_string(o->cpus));
-            if (o->probe_runs < 0) fail("--probe-runs: expected >= 0, got " + std::to_string(o->probe_runs));
+            if (o->probe_runs < 0)
+              fail("--probe-runs: expected >= 0, got " + std::to_string(o->probe_runs));
             const SweepSpec spec = load_sweep(o->scenario, o->overrides);
             const long runs = spec.num_runs();
             if (o->shards < 0 || o->shards > runs)
@@ -307,7 +318,9 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             if (o->resume) {
               record = read_submission(dir);
               if (record.fingerprint != fp)
-                fail(dir + ": submitted for another sweep (scenario, --set, grid and seeds must be the same to resume)");
+                fail(dir +
+                     ": submitted for another sweep (scenario, --set, grid and seeds must be the same "
+                     "to resume)");
               if (o->shards != 0 && o->shards != record.shards)
                 fail("--shards: the sweep in " + dir + " has " + std::to_string(record.shards) +
                      " shards; --resume keeps them (got " + std::to_string(o->shards) + ")");
@@ -315,7 +328,8 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
               std::string active;
               for (const ShardState& s : v.shards)
                 if (slurm_state_active(s.slurm_state)) active += (active.empty() ? "" : ", ") + s.job;
-              if (slurm_state_active(v.merge_state)) active += (active.empty() ? "" : ", ") + v.merge_job;
+              if (slurm_state_active(v.merge_state))
+                active += (active.empty() ? "" : ", ") + v.merge_job;
               if (!active.empty())
                 fail("--resume: jobs of this sweep are still queued or running (" + active +
                      "); wait for them (rendezvous sweep-status " + dir + " --wait) or scancel them");
@@ -325,13 +339,16 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
                 runs_per_shard = std::max(runs_per_shard, s.runs - s.done);
               }
               if (shards_to_submit.empty() && v.merged == runs) {
-                if (!o->quiet) std::cout << "rendezvous sweep-submit: all " << record.shards
-                                         << " shards are done and merged in " << dir << "; nothing to submit\n";
+                if (!o->quiet)
+                  std::cout << "rendezvous sweep-submit: all " << record.shards
+                            << " shards are done and merged in " << dir << "; nothing to submit\n";
                 return static_cast<int>(kExitOk);
               }
             } else {
               if (fs::exists(submission_path(dir)))
-                fail(dir + " already holds a submitted sweep (slurm/submission.txt); pass --resume to continue it or choose another --out");
+                fail(dir +
+                     " already holds a submitted sweep (slurm/submission.txt); pass --resume to "
+                     "continue it or choose another --out");
               if (fs::exists(dir + "/journal.txt"))
                 fail(dir + " already holds a sweep (journal.txt); choose another --out");
             }
@@ -369,7 +386,8 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
             if (ec || !fs::is_directory(dir + "/slurm/logs"))
               throw OutputError(dir + "/slurm: cannot create the directory");
             write_text(slurm_scenario_path(dir), spec.base_text, false);
-            const std::string array_sh = dir + "/slurm/shards.sbatch", merge_sh = dir + "/slurm/merge.sbatch",
+            const std::string array_sh = dir + "/slurm/shards.sbatch",
+                              merge_sh = dir + "/slurm/merge.sbatch",
                               report_sh = dir + "/slurm/report.sbatch";
             if (!shards_to_submit.empty()) write_text(array_sh, array_script(plan), true);
             write_text(merge_sh, merge_script(plan), true);
@@ -382,16 +400,20 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
                               probe.runs, probe.mean_run_s, probe.max_run_s, probe.peak_rss_mb);
                 std::cout << buf;
               }
-              std::cout << "shards: " << record.shards << " (up to " << runs_per_shard << " runs each), --cpus-per-task "
-                        << plan.resources.cpus << " --time " << plan.resources.time << " --mem "
-                        << plan.resources.mem << "\n";
+              std::cout << "shards: " << record.shards << " (up to " << runs_per_shard
+                        << " runs each), --cpus-per-task " << plan.resources.cpus << " --time "
+                        << plan.resources.time << " --mem " << plan.resources.mem << "\n";
             }
 
             if (o->dry_run) {
               if (!shards_to_submit.empty()) std::cout << "sbatch --parsable " << array_sh << "\n";
-              const std::string dep = shards_to_submit.empty() ? "" : "--dependency=afterok:<array job> --kill-on-invalid-dep=yes ";
+              const std::string dep =
+                  shards_to_submit.empty()
+                      ? ""
+                      : "--dependency=afterok:<array job> --kill-on-invalid-dep=yes ";
               std::cout << "sbatch --parsable " << dep << merge_sh << "\n";
-              if (!shards_to_submit.empty()) std::cout << "sbatch --parsable --dependency=afterany:<array job> " << report_sh << "\n";
+              if (!shards_to_submit.empty())
+                std::cout << "sbatch --parsable --dependency=afterany:<array job> " << report_sh << "\n";
               std::cout << "dry run: scripts in " << dir << "/slurm; nothing submitted\n";
               return static_cast<int>(kExitOk);
             }
@@ -401,8 +423,9 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
               if (array_id.empty()) {
                 merge_id = sbatch({merge_sh}, "merge job");
               } else {
-                merge_id = sbatch({"--dependency=afterok:" + array_id, "--kill-on-invalid-dep=yes", merge_sh},
-                                  "merge job");
+                merge_id =
+                    sbatch({"--dependency=afterok:" + array_id, "--kill-on-invalid-dep=yes", merge_sh},
+                           "merge job");
                 report_id = sbatch({"--dependency=afterany:" + array_id, report_sh}, "report job");
               }
             } catch (const SweepError&) {
@@ -419,11 +442,10 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
               std::cout << (array_id.empty() ? merge_id : array_id) << "\n";
             } else {
               if (!array_id.empty())
-                std::cout << "submitted shards " << array_ranges(shards_to_submit) << " of " << record.shards
-                          << " as job array " << array_id << "; merge job " << merge_id
+                std::cout << "submitted shards " << array_ranges(shards_to_submit) << " of "
+                          << record.shards << " as job array " << array_id << "; merge job " << merge_id
                           << " runs after all succeed, report job " << report_id << " after all end\n";
-              else
-                std::cout << "all shards done; submitted the merge job " << merge_id << "\n";
+              else std::cout << "all shards done; submitted the merge job " << merge_id << "\n";
               std::cout << "watch: rendezvous sweep-status " << dir << "\n";
             }
             return static_cast<int>(kExitOk);
@@ -437,8 +459,9 @@ Subcommand add_sweep_status_command(CLI::App& parent) {
     double poll = 10.0;
   };
   auto o = std::make_shared<Options>();
-  CLI::App* app = parent.add_subcommand(
-      "sweep-status", "done / running / failed shards of a sweep submitted with sweep-submit");
+  CLI::App* app =
+      parent.add_subcommand("sweep-status",
+                            "done / running / failed shards of a sweep submitted with sweep-submit");
   app->add_option("dir", o->dir, "the sweep directory (sweep-submit --out)")->required();
   app->add_flag("--wait", o->wait, "wait until no job of the sweep is queued or running, then print");
   app->add_option("--poll", o->poll, "seconds between checks with --wait (default 10)");

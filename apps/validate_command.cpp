@@ -24,8 +24,8 @@ std::string number(double v) {
 /// docs/scenario-format.md), or "" when realism is off.
 /// "key value" for each listed field of `x` that differs from its default.
 template <typename Settings>
-std::vector<std::string> changed(const Settings& x,
-                                 std::initializer_list<std::pair<const char*, double Settings::*>> fields) {
+std::vector<std::string> changed(
+    const Settings& x, std::initializer_list<std::pair<const char*, double Settings::*>> fields) {
   const Settings defaults{};
   std::vector<std::string> out;
   for (const auto& [key, member] : fields) {
@@ -46,9 +46,12 @@ std::string describe_realism(const RealismSettings& re) {
   if (re.sensing.active()) {
     using S = SensingRealism;
     std::vector<std::string> items =
-        changed(re.sensing, {{"noise_std_deg", &S::noise_std_deg}, {"bias_std_deg", &S::bias_std_deg},
-                             {"sample_rate_hz", &S::sample_rate_hz}, {"latency_s", &S::latency_s},
-                             {"dropout_probability", &S::dropout_probability}, {"range", &S::range},
+        changed(re.sensing, {{"noise_std_deg", &S::noise_std_deg},
+                             {"bias_std_deg", &S::bias_std_deg},
+                             {"sample_rate_hz", &S::sample_rate_hz},
+                             {"latency_s", &S::latency_s},
+                             {"dropout_probability", &S::dropout_probability},
+                             {"range", &S::range},
                              {"fov_deg", &S::fov_deg}});
     if (re.sensing.rate == BearingRateSource::kEstimated) items.push_back("rate estimated");
     group("sensing", items);
@@ -57,9 +60,10 @@ std::string describe_realism(const RealismSettings& re) {
     using A = ActuationRealism;
     std::vector<std::string> items = {re.actuation.command == CommandPath::kVelocity ? "velocity"
                                                                                      : "force"};
-    for (const std::string& i :
-         changed(re.actuation, {{"max_force", &A::max_force}, {"max_torque", &A::max_torque},
-                                {"max_speed", &A::max_speed}, {"max_turn_rate", &A::max_turn_rate}})) {
+    for (const std::string& i : changed(re.actuation, {{"max_force", &A::max_force},
+                                                       {"max_torque", &A::max_torque},
+                                                       {"max_speed", &A::max_speed},
+                                                       {"max_turn_rate", &A::max_turn_rate}})) {
       items.push_back(i);
     }
     group("actuation", items);
@@ -87,8 +91,8 @@ Subcommand add_validate_command(CLI::App& parent) {
     bool resolved = false;
   };
   auto options = std::make_shared<Options>();
-  CLI::App* app = parent.add_subcommand(
-      "validate", "Parse and validate a scenario; print a one-line description");
+  CLI::App* app =
+      parent.add_subcommand("validate", "Parse and validate a scenario; print a one-line description");
   add_scenario_argument(*app, options->scenario, "Scenario file (docs/scenario-format.md)");
   add_set_option(*app, options->sets);
   app->add_flag("--resolved", options->resolved,

@@ -127,8 +127,12 @@ void BM_Sweep_Experiment1(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(runs) * state.iterations(), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Sweep_Experiment1)
-    ->Args({256, 1})->Args({256, 2})->Args({10000, 2})
-    ->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+    ->Args({256, 1})
+    ->Args({256, 2})
+    ->Args({10000, 2})
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 // Swarm on a random geometric graph (mean degree 6): time per RK4 step against N.
 // range(0) = N, range(1) = threads, range(2) = 0 unicycle / 1 point mass.
@@ -168,9 +172,13 @@ void BM_Swarm(benchmark::State& state) {
 }
 BENCHMARK(BM_Swarm)
     ->ArgsProduct({{10, 100, 1000, 10000, 100000, 1000000}, {1}, {0}})
-    ->Args({1000000, 2, 0})->Args({1000000, 2, 1})->Args({1000000, 1, 1})
+    ->Args({1000000, 2, 0})
+    ->Args({1000000, 2, 1})
+    ->Args({1000000, 1, 1})
     ->Args({100000, 2, 0})
-    ->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->MinTime(1.0);
 
 // Swarm graph generators: the symmetric k-nearest-neighbour graph (k = 6) and the
 // disc graph (mean degree 6) of N uniform planar points, core library.
@@ -183,7 +191,8 @@ void BM_Generator(benchmark::State& state) {
   const SensingGraph::Options loose{.allow_disconnected = true};
   long edges = 0;
   for (auto _ : state) {
-    const SensingGraph g = knn ? k_nearest(p, 6, 1.0, loose) : random_geometric(p, sw.radius, 1.0, loose);
+    const SensingGraph g =
+        knn ? k_nearest(p, 6, 1.0, loose) : random_geometric(p, sw.radius, 1.0, loose);
     edges = g.num_edges();
   }
   state.counters["edges"] = static_cast<double>(edges);
@@ -191,7 +200,8 @@ void BM_Generator(benchmark::State& state) {
 }
 BENCHMARK(BM_Generator)
     ->ArgsProduct({{1000, 100000, 1000000}, {0, 1}})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 

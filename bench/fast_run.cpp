@@ -70,16 +70,23 @@ int main(int argc, char** argv) {
   double duration = 60.0, rtol = 1e-6, step = 1e-3, output_rate = 0.0;
   int repeat = 5;
   std::vector<double> times;
-  CLI::App app{"Runs Experiment 1 (bench/experiment1.hpp) on one engine and prints JSON for "
-               "bench/compare.py: initial and final states, samples at --times, wall time.",
-               "rendezvous_fast_run"};
+  CLI::App app{
+      "Runs Experiment 1 (bench/experiment1.hpp) on one engine and prints JSON for "
+      "bench/compare.py: initial and final states, samples at --times, wall time.",
+      "rendezvous_fast_run"};
   app.add_option("--engine", engine, "fast | reference | reference-dp54")
       ->check(CLI::IsMember({"fast", "reference", "reference-dp54"}))
       ->capture_default_str();
   app.add_option("--seed", seed, "initial-pose seed")->capture_default_str();
-  app.add_option("--duration", duration, "simulated time [s]")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--repeat", repeat, "timed repetitions, best reported; 0 = run once untimed")->check(CLI::NonNegativeNumber)->capture_default_str();
-  app.add_option("--rtol", rtol, "Dormand-Prince relative tolerance")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--duration", duration, "simulated time [s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--repeat", repeat, "timed repetitions, best reported; 0 = run once untimed")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--rtol", rtol, "Dormand-Prince relative tolerance")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--step", step, "RK4 step [s]")->check(CLI::PositiveNumber)->capture_default_str();
   app.add_option("--times", times, "sample times [s], comma separated")->delimiter(',');
   app.add_option("--output-rate", output_rate,
@@ -130,12 +137,12 @@ int main(int argc, char** argv) {
     if (timed.summary.steps != full.summary.steps) return 3;
   }
   const RunSummary& m = full.summary;
-  std::printf(",\"wall_s\":%.9g,\"steps\":%ld,\"rejected\":%ld,\"rendezvous_time\":%.17g,"
-              "\"final_spread\":%.17g,\"first_switch_off\":%.17g,\"switches\":%ld,"
-              "\"status\":\"%s\",\"final\":",
-              best, m.steps, m.rejected_steps, m.rendezvous_time ? *m.rendezvous_time : -1.0,
-              m.final_spread, m.first_switch_off_time ? *m.first_switch_off_time : -1.0,
-              m.edge_switches, to_string(m.status));
+  std::printf(
+      ",\"wall_s\":%.9g,\"steps\":%ld,\"rejected\":%ld,\"rendezvous_time\":%.17g,"
+      "\"final_spread\":%.17g,\"first_switch_off\":%.17g,\"switches\":%ld,"
+      "\"status\":\"%s\",\"final\":",
+      best, m.steps, m.rejected_steps, m.rendezvous_time ? *m.rendezvous_time : -1.0, m.final_spread,
+      m.first_switch_off_time ? *m.first_switch_off_time : -1.0, m.edge_switches, to_string(m.status));
   print_state(full.state);
   std::printf("}\n");
   return 0;

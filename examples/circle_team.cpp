@@ -29,8 +29,8 @@ namespace {
 YAML::Node circle_scenario(int n, double radius) {
   YAML::Node root;
   root["name"] = "circle_team";
-  root["description"] = std::to_string(n) + " Burgers on a circle of radius " +
-                        std::to_string(radius) + " m, built in C++ (examples/circle_team.cpp)";
+  root["description"] = std::to_string(n) + " Burgers on a circle of radius " + std::to_string(radius) +
+                        " m, built in C++ (examples/circle_team.cpp)";
   YAML::Node robots;
   for (int i = 0; i < n; ++i) {
     const double a = 2.0 * std::numbers::pi * i / n;
@@ -60,9 +60,9 @@ YAML::Node circle_scenario(int n, double radius) {
   }
   root["graph"]["type"] = "edges";
   root["graph"]["edges"] = edges;
-  root["controller"]["k_c"] = 5.0;     // the paper's gains
+  root["controller"]["k_c"] = 5.0;  // the paper's gains
   root["controller"]["gamma"] = 0.5;
-  root["sensing"]["delta"] = 0.6;      // proximity threshold of (22) [m]
+  root["sensing"]["delta"] = 0.6;  // proximity threshold of (22) [m]
   root["simulation"]["duration"] = 20.0;
   root["simulation"]["output_rate_hz"] = 20.0;
   return root;

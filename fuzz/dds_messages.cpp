@@ -47,7 +47,8 @@ std::optional<T> decode_and_round_trip(const std::uint8_t* data, std::size_t siz
   fz::check(!bytes.empty(), std::string(type) + ": a decoded sample does not encode");
   const auto again = fz::decode<PubSub, T>(bytes.data(), bytes.size());
   fz::check(again.has_value(), std::string(type) + ": an encoded sample does not decode");
-  fz::check(fz::encode<PubSub, T>(*again) == bytes, std::string(type) + ": encode(decode(encode(x))) != encode(x)");
+  fz::check(fz::encode<PubSub, T>(*again) == bytes,
+            std::string(type) + ": encode(decode(encode(x))) != encode(x)");
   return sample;
 }
 }  // namespace
@@ -70,23 +71,28 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const rd::PoseSample pose = rd::pose_sample(*m);
     const auto v = service.on_pose(0, pose, 10.0, kWallNow);
     rd::PoseStream stream;
-    fz::check(v == rd::admit_pose(limits, stream, pose, false, kWallNow).verdict, "the service and admit_pose disagree");
+    fz::check(v == rd::admit_pose(limits, stream, pose, false, kWallNow).verdict,
+              "the service and admit_pose disagree");
     if (v == rd::SampleVerdict::kAccepted) {
       fz::check(service.head_point(0).allFinite(), "an accepted pose left a non-finite track");
       const auto ms = service.measurement(0, 10.0);
-      fz::check(std::isfinite(ms.heading) && std::isfinite(ms.turn_rate), "non-finite heading from an accepted pose");
+      fz::check(std::isfinite(ms.heading) && std::isfinite(ms.turn_rate),
+                "non-finite heading from an accepted pose");
       // The same pose again, then one step later 1 km away: a duplicate and a jump.
-      fz::check(service.on_pose(0, pose, 10.01, kWallNow) == rd::SampleVerdict::kDuplicate, "a duplicate was taken");
+      fz::check(service.on_pose(0, pose, 10.01, kWallNow) == rd::SampleVerdict::kDuplicate,
+                "a duplicate was taken");
       rd::PoseSample far = pose;
       far.stamp += 0.01;
       far.position[0] += 1000.0;
       if (far.position[0] - pose.position[0] > 999.0 && far.stamp - kWallNow <= limits.max_future)
-        fz::check(service.on_pose(0, far, 10.01, kWallNow) == rd::SampleVerdict::kImpossibleJump, "a jump was taken");
+        fz::check(service.on_pose(0, far, 10.01, kWallNow) == rd::SampleVerdict::kImpossibleJump,
+                  "a jump was taken");
     }
   }
   // An agent: its bearing message, and odometry (heading source kOdometry).
   if (auto m = decode_and_round_trip<rendezvous_msgs::msg::BearingMeasurementsPubSubType,
-                                     rendezvous_msgs::msg::BearingMeasurements>(data, size, "BearingMeasurements")) {
+                                     rendezvous_msgs::msg::BearingMeasurements>(data, size,
+                                                                                "BearingMeasurements")) {
     const rd::ReceivedMeasurements in = rd::received_measurements(*m);
     auto state = agent->initial_state();
     // Twice: the first accepted sample only sets the stamp, the second (10 ms later) runs the law.
@@ -95,13 +101,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       msg.stamp += 0.01 * k;
       const auto step = agent->step(state, msg, kWallNow);
       if (step.verdict != rd::InputVerdict::kAccepted) break;
-      fz::check(step.command.allFinite() && state.theta_hat.allFinite(), "an accepted bearing message gave a non-finite command");
+      fz::check(step.command.allFinite() && state.theta_hat.allFinite(),
+                "an accepted bearing message gave a non-finite command");
       fz::check(std::abs(step.command[0]) <= config->agent.limits.max_linear + 1e-12 &&
                     std::abs(step.command[1]) <= config->agent.limits.max_angular + 1e-12,
                 "a command beyond the robot's limits");
     }
   }
-  if (auto m = decode_and_round_trip<nav_msgs::msg::OdometryPubSubType, nav_msgs::msg::Odometry>(data, size, "Odometry")) {
+  if (auto m = decode_and_round_trip<nav_msgs::msg::OdometryPubSubType, nav_msgs::msg::Odometry>(
+          data, size, "Odometry")) {
     const rd::PoseSample pose = rd::pose_sample(*m);
     rd::PoseStream stream;
     if (rd::admit_pose(limits, stream, pose, false, kWallNow).verdict == rd::SampleVerdict::kAccepted)
@@ -116,11 +124,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       const rendezvous::LaserScan scan = rd::from_message(*m);
       const auto& box = safety->parameters().limits;
       const Eigen::Vector2d desired(box.max_linear, 0.5 * box.max_angular);
-      const auto r = safety->filter(scan, rendezvous::Pose2d{0.0, 0.0, 0.0}, rendezvous::Pose2d{0.02, 0.0, 0.01}, desired);
+      const auto r = safety->filter(scan, rendezvous::Pose2d{0.0, 0.0, 0.0},
+                                    rendezvous::Pose2d{0.02, 0.0, 0.01}, desired);
       fz::check(r.command.allFinite() && box.contains(r.command, 1e-12),
                 "an accepted scan gave a filtered command that is non-finite or beyond the limits");
       if (rendezvous::scan_points(scan).empty())
-        fz::check(!r.report.intervened && r.command == desired, "a scan that shows nothing changed the command");
+        fz::check(!r.report.intervened && r.command == desired,
+                  "a scan that shows nothing changed the command");
     }
   }
   // The fleet simulator: cmd_vel (Twist or TwistStamped) and relocations.
@@ -132,15 +142,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   };
   if (auto m = decode_and_round_trip<TwistPubSubType, Twist>(data, size, "Twist")) {
     const Eigen::Vector2d cmd = rd::command_of(*m);
-    if (rd::check_command(limits, cmd, std::nullopt, std::nullopt, kWallNow) == rd::SampleVerdict::kAccepted) drive(cmd);
+    if (rd::check_command(limits, cmd, std::nullopt, std::nullopt, kWallNow) ==
+        rd::SampleVerdict::kAccepted)
+      drive(cmd);
   }
   if (auto m = decode_and_round_trip<TwistStampedPubSubType, TwistStamped>(data, size, "TwistStamped")) {
     const Eigen::Vector2d cmd = rd::command_of(m->twist());
     const double stamp = rd::stamp_seconds(m->header().stamp());
-    if (rd::check_command(limits, cmd, stamp, std::nullopt, kWallNow) == rd::SampleVerdict::kAccepted) drive(cmd);
+    if (rd::check_command(limits, cmd, stamp, std::nullopt, kWallNow) == rd::SampleVerdict::kAccepted)
+      drive(cmd);
   }
-  if (auto m = decode_and_round_trip<rendezvous_msgs::msg::RelocateRobotPubSubType, rendezvous_msgs::msg::RelocateRobot>(
-          data, size, "RelocateRobot")) {
+  if (auto m = decode_and_round_trip<rendezvous_msgs::msg::RelocateRobotPubSubType,
+                                     rendezvous_msgs::msg::RelocateRobot>(data, size, "RelocateRobot")) {
     const Eigen::Vector3d pose(m->x(), m->y(), m->yaw());
     if (rd::check_relocate(config->robots, m->robot(), pose) == rd::SampleVerdict::kAccepted) {
       const int i = config->index_of(m->robot());
@@ -150,9 +163,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     }
   }
   // Read by the recorder and the live view (deploy/src/recorder.cpp): decoded only.
-  decode_and_round_trip<rendezvous_msgs::msg::AgentStatusPubSubType, rendezvous_msgs::msg::AgentStatus>(data, size,
-                                                                                                       "AgentStatus");
-  decode_and_round_trip<rendezvous_msgs::msg::RendezvousStatusPubSubType, rendezvous_msgs::msg::RendezvousStatus>(
-      data, size, "RendezvousStatus");
+  decode_and_round_trip<rendezvous_msgs::msg::AgentStatusPubSubType, rendezvous_msgs::msg::AgentStatus>(
+      data, size, "AgentStatus");
+  decode_and_round_trip<rendezvous_msgs::msg::RendezvousStatusPubSubType,
+                        rendezvous_msgs::msg::RendezvousStatus>(data, size, "RendezvousStatus");
   return 0;
 }

@@ -21,7 +21,8 @@ namespace rd = rendezvous::deploy;
 using namespace geometry_msgs::msg;
 
 namespace {
-void save(const std::filesystem::path& dir, const std::string& name, const std::vector<std::uint8_t>& bytes) {
+void save(const std::filesystem::path& dir, const std::string& name,
+          const std::vector<std::uint8_t>& bytes) {
   std::ofstream out(dir / name, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
 }
@@ -90,10 +91,12 @@ int main(int argc, char** argv) {
   // LDS-01 seeing one robot 0.4 m ahead, and seeing nothing within its range.
   const rendezvous::LidarModel lidar(rendezvous::LidarModel::lds01());
   const std::vector<rendezvous::Disc> ahead{{Eigen::Vector2d(0.4, 0.0), 0.113}};
-  save(dir, "laser_scan", fz::encode<sensor_msgs::msg::LaserScanPubSubType>(
-                              rd::to_message(lidar.scan({0.0, 0.0, 0.0}, ahead), stamp(), "tb3_0/base_scan")));
-  save(dir, "laser_scan_empty", fz::encode<sensor_msgs::msg::LaserScanPubSubType>(
-                                    rd::to_message(lidar.empty_scan(), stamp(), "tb3_0/base_scan")));
+  save(dir, "laser_scan",
+       fz::encode<sensor_msgs::msg::LaserScanPubSubType>(
+           rd::to_message(lidar.scan({0.0, 0.0, 0.0}, ahead), stamp(), "tb3_0/base_scan")));
+  save(dir, "laser_scan_empty",
+       fz::encode<sensor_msgs::msg::LaserScanPubSubType>(
+           rd::to_message(lidar.empty_scan(), stamp(), "tb3_0/base_scan")));
 
   rendezvous_msgs::msg::AgentStatus st;
   st.header().stamp(stamp());

@@ -25,13 +25,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     const auto graph = config.graph();
-    rendezvous::fuzz::check(graph.num_nodes() == config.num_robots() && graph.num_components() == 1, "an accepted graph is not one connected graph of the robots");
+    rendezvous::fuzz::check(graph.num_nodes() == config.num_robots() && graph.num_components() == 1,
+                            "an accepted graph is not one connected graph of the robots");
     const int n = std::min(config.num_robots(), 4);
     for (int i = 0; i < n; ++i) AgentCore core(config, config.robots[i]);
     BearingServiceCore service(config);
     FleetPlant plant(config);
   } catch (const std::exception& e) {
-    rendezvous::fuzz::finding(std::string("an accepted configuration cannot build the fleet: ") + e.what());
+    rendezvous::fuzz::finding(std::string("an accepted configuration cannot build the fleet: ") +
+                              e.what());
   }
   return 0;
 }

@@ -24,9 +24,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     again = parse_scenario_text(resolved, {}, "resolved.yaml");
   } catch (const ScenarioError& e) {
-    fuzz::finding(std::string("the resolved scenario does not parse again: ") + e.what() + "\n" + resolved);
+    fuzz::finding(std::string("the resolved scenario does not parse again: ") + e.what() + "\n" +
+                  resolved);
   }
-  fuzz::check(emit_resolved(again) == resolved, "the resolved scenario changes when parsed again:\n" + resolved);
-  fuzz::check(summarize_scenario(again) == summarize_scenario(scenario), "the summary changes on the round trip");
+  fuzz::check(emit_resolved(again) == resolved,
+              "the resolved scenario changes when parsed again:\n" + resolved);
+  fuzz::check(summarize_scenario(again) == summarize_scenario(scenario),
+              "the summary changes on the round trip");
   return 0;
 }

@@ -63,13 +63,16 @@ int on_packet(nfq_q_handle*, nfgenmsg*, nfq_data* nfa, void* data) {
 int main(int argc, char** argv) {
   int queue = 0;
   double delay = 0.05;
-  CLI::App app{"Delays every packet of one netfilter queue (iptables -j NFQUEUE) by a fixed time, "
-               "then accepts it: the delay half of tc netem, for kernels without sch_netem.",
-               "rendezvous-netdelay"};
+  CLI::App app{
+      "Delays every packet of one netfilter queue (iptables -j NFQUEUE) by a fixed time, "
+      "then accepts it: the delay half of tc netem, for kernels without sch_netem.",
+      "rendezvous-netdelay"};
   app.add_option("--queue", queue, "netfilter queue number (iptables --queue-num)")
       ->required()
       ->check(CLI::Range(0, 65535));
-  app.add_option("--delay", delay, "added delay [s]")->check(CLI::Range(0.0, 10.0))->capture_default_str();
+  app.add_option("--delay", delay, "added delay [s]")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

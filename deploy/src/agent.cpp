@@ -45,17 +45,20 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     std::string why;
     if (auto th = load_theta_hat(state_path, robot, why)) {
       state.theta_hat = *th;
-      event("theta_hat_restored " + log_number((*th)[0]) + " " + log_number((*th)[1]) + " from " + state_path);
+      event("theta_hat_restored " + log_number((*th)[0]) + " " + log_number((*th)[1]) + " from " +
+            state_path);
     } else {
-      event("theta_hat_initial " + log_number(state.theta_hat[0]) + " " + log_number(state.theta_hat[1]) + " (" + why + ")");
+      event("theta_hat_initial " + log_number(state.theta_hat[0]) + " " +
+            log_number(state.theta_hat[1]) + " (" + why + ")");
     }
   }
 
   auto participant = std::make_unique<Participant>(participant_names::agent(robot), config.transport,
                                                    options.domain_id());
   const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
-  dds::TypeSupport cmd_ts(stamped ? static_cast<dds::TopicDataType*>(new geometry_msgs::msg::TwistStampedPubSubType())
-                                  : new geometry_msgs::msg::TwistPubSubType());
+  dds::TypeSupport cmd_ts(
+      stamped ? static_cast<dds::TopicDataType*>(new geometry_msgs::msg::TwistStampedPubSubType())
+              : new geometry_msgs::msg::TwistPubSubType());
   auto bearing_type = new CountingType<rendezvous_msgs::msg::BearingMeasurementsPubSubType>();
   auto undecodable = bearing_type->rejected_;
   dds::TypeSupport bearing_ts(bearing_type);
@@ -113,8 +116,8 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     if (!held_scan || now - scan_time > config.safety.scan_timeout) {
       ++safety_no_scan;
       if (safety_no_scan <= 20 || safety_no_scan % 100 == 0) {
-        event("safety_no_scan age=" + log_number(std::min(now - scan_time, 1e9)) + " count=" +
-              std::to_string(safety_no_scan) + " -> zero velocity");
+        event("safety_no_scan age=" + log_number(std::min(now - scan_time, 1e9)) +
+              " count=" + std::to_string(safety_no_scan) + " -> zero velocity");
       }
       safety_min_barrier = std::numeric_limits<double>::infinity();
       return Eigen::Vector2d::Zero();
@@ -127,11 +130,11 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
       safety_infeasible += r.infeasible;
       safety_max_correction = std::max(safety_max_correction, r.correction);
       if (safety_interventions <= 20 || safety_interventions % 100 == 0 || r.infeasible) {
-        event("safety_intervened count=" + std::to_string(safety_interventions) + " correction=" +
-              log_number(r.correction) + " active=" + std::to_string(r.num_active) + " min_barrier=" +
-              log_number(r.min_barrier) + " infeasible=" + (r.infeasible ? "1" : "0") + " cmd=" +
-              log_number(command[0]) + "," + log_number(command[1]) + " -> " + log_number(result.command[0]) + "," +
-              log_number(result.command[1]));
+        event("safety_intervened count=" + std::to_string(safety_interventions) +
+              " correction=" + log_number(r.correction) + " active=" + std::to_string(r.num_active) +
+              " min_barrier=" + log_number(r.min_barrier) + " infeasible=" + (r.infeasible ? "1" : "0") +
+              " cmd=" + log_number(command[0]) + "," + log_number(command[1]) + " -> " +
+              log_number(result.command[0]) + "," + log_number(result.command[1]));
       }
     }
     return result.command;
@@ -157,7 +160,8 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     if (step.verdict != InputVerdict::kAccepted) {
       const auto count = rejected.add(step.verdict);
       if (RejectionCounter::worth_logging(count)) {
-        event(std::string("rejected_input reason=") + to_string(step.verdict) + " count=" + std::to_string(count));
+        event(std::string("rejected_input reason=") + to_string(step.verdict) +
+              " count=" + std::to_string(count));
       }
       return;
     }
@@ -182,33 +186,36 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
   std::unique_ptr<CallbackListener<nav_msgs::msg::Odometry>> odom_listener;
   if (ac.heading_source == HeadingSource::kOdometry || safety) {
     dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
-    odom_listener = std::make_unique<CallbackListener<nav_msgs::msg::Odometry>>([&](const nav_msgs::msg::Odometry& o) {
-      std::lock_guard lock(mutex);
-      const PoseSample pose = pose_sample(o);
-      const double turn_rate = o.twist().twist().angular().z();
-      const bool fresh = odom_seen && steady_seconds() - odom_time <= ac.input_timeout;
-      auto v = std::isfinite(turn_rate) ? admit_pose(config.boundary, odom_stream, pose, fresh, wall_seconds()).verdict
-                                        : InputVerdict::kNonFinite;
-      if (v != InputVerdict::kAccepted) {
-        const auto count = rejected.add(v);
-        if (RejectionCounter::worth_logging(count)) {
-          event(std::string("rejected_odometry reason=") + to_string(v) + " count=" + std::to_string(count));
-        }
-        return;
-      }
-      odom_seen = true;
-      odom_time = steady_seconds();
-      odom_heading_rate = {pose.yaw(), turn_rate};
-      odom_pose = {pose.position.x(), pose.position.y(), pose.yaw()};
-    });
+    odom_listener = std::make_unique<CallbackListener<nav_msgs::msg::Odometry>>(
+        [&](const nav_msgs::msg::Odometry& o) {
+          std::lock_guard lock(mutex);
+          const PoseSample pose = pose_sample(o);
+          const double turn_rate = o.twist().twist().angular().z();
+          const bool fresh = odom_seen && steady_seconds() - odom_time <= ac.input_timeout;
+          auto v = std::isfinite(turn_rate)
+                       ? admit_pose(config.boundary, odom_stream, pose, fresh, wall_seconds()).verdict
+                       : InputVerdict::kNonFinite;
+          if (v != InputVerdict::kAccepted) {
+            const auto count = rejected.add(v);
+            if (RejectionCounter::worth_logging(count)) {
+              event(std::string("rejected_odometry reason=") + to_string(v) +
+                    " count=" + std::to_string(count));
+            }
+            return;
+          }
+          odom_seen = true;
+          odom_time = steady_seconds();
+          odom_heading_rate = {pose.yaw(), turn_rate};
+          odom_pose = {pose.position.x(), pose.position.y(), pose.yaw()};
+        });
     participant->reader(FleetConfig::topic_for(config.topics.odom, robot), odom_ts, QosProfile::kDefault,
                         odom_listener.get());
   }
   std::unique_ptr<CallbackListener<sensor_msgs::msg::LaserScan>> scan_listener;
   if (safety) {
     dds::TypeSupport scan_ts(new sensor_msgs::msg::LaserScanPubSubType());
-    scan_listener =
-        std::make_unique<CallbackListener<sensor_msgs::msg::LaserScan>>([&](const sensor_msgs::msg::LaserScan& m) {
+    scan_listener = std::make_unique<CallbackListener<sensor_msgs::msg::LaserScan>>(
+        [&](const sensor_msgs::msg::LaserScan& m) {
           std::lock_guard lock(mutex);
           if (!usable(m)) {
             if (++bad_scans <= 20 || bad_scans % 100 == 0)
@@ -219,15 +226,15 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
           held_scan = safety->obstacles(from_message(m), odom_pose);
           scan_time = steady_seconds();
         });
-    participant->reader(FleetConfig::topic_for(config.topics.scan, robot), scan_ts, QosProfile::kSensorData,
-                        scan_listener.get());
+    participant->reader(FleetConfig::topic_for(config.topics.scan, robot), scan_ts,
+                        QosProfile::kSensorData, scan_listener.get());
     event("safety filter=cbf margin=" + log_number(config.safety.margin) + " alpha=" +
           log_number(config.safety.alpha) + " body_radius=" + log_number(config.safety.body_radius) +
           " scan=" + FleetConfig::topic_for(config.topics.scan, robot));
   }
   event("start domain=" + std::to_string(participant->domain_id()) + " neighbours=" +
-        std::to_string(core.neighbour_names().size()) + " a_ij=" + log_number(config.weight) + " k_c=" +
-        log_number(ac.gains.k_c) + " gamma=" + log_number(ac.gains.gamma));
+        std::to_string(core.neighbour_names().size()) + " a_ij=" + log_number(config.weight) +
+        " k_c=" + log_number(ac.gains.k_c) + " gamma=" + log_number(ac.gains.gamma));
 
   // The watchdog thread's status message. Filled under `mutex`, written to DDS and to
   // the theta_hat file after it is released, so that a bearing callback never waits
@@ -280,7 +287,8 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
         undecodable_reported = u;
       }
       if (now >= next_status) {
-        fill_status(mode == kRunning ? "ok" : (mode == kWaiting ? "waiting_for_inputs" : "input_timeout"),
+        fill_status(mode == kRunning ? "ok"
+                                     : (mode == kWaiting ? "waiting_for_inputs" : "input_timeout"),
                     std::min(age, 1e9));
         send_status = true;
         next_status = now + 0.2;
@@ -303,12 +311,15 @@ int run_agent(const FleetConfig& config, const std::string& robot, const Process
     if (ac.persist_theta_hat) save_theta_hat(state_path, robot, state.theta_hat);
   }
   cmd_writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(0, 500000000));
-  event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
-        " accepted=" + std::to_string(accepted) + " rejected=" + std::to_string(rejected.total() + rejected_exceptions + undecodable->load()) +
+  event("end reason=" +
+        std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
+        " accepted=" + std::to_string(accepted) +
+        " rejected=" + std::to_string(rejected.total() + rejected_exceptions + undecodable->load()) +
         (rejected.total() > 0 ? " {" + rejected.summary() + "}" : std::string()) +
         " theta_hat=" + log_number(state.theta_hat[0]) + "," + log_number(state.theta_hat[1]) +
-        (safety ? " safety_interventions=" + std::to_string(safety_interventions) + " safety_infeasible=" +
-                      std::to_string(safety_infeasible) + " safety_no_scan=" + std::to_string(safety_no_scan) +
+        (safety ? " safety_interventions=" + std::to_string(safety_interventions) +
+                      " safety_infeasible=" + std::to_string(safety_infeasible) +
+                      " safety_no_scan=" + std::to_string(safety_no_scan) +
                       " safety_max_correction=" + log_number(safety_max_correction)
                 : std::string()));
   participant.reset();

@@ -47,7 +47,8 @@ VirtualController agent_controller(const AgentConfig& a) {
   VirtualController::Parameters p;
   p.dynamics = {a.virtual_mass, a.virtual_inertia, a.limits};
   p.head_offset = a.head_offset;
-  return VirtualController(std::make_shared<const AdaptiveLaw>(structure, a.gains, a.isolated), structure, p);
+  return VirtualController(std::make_shared<const AdaptiveLaw>(structure, a.gains, a.isolated),
+                           structure, p);
 }
 }  // namespace
 
@@ -93,7 +94,8 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
     if (filled[k]) return reject(InputVerdict::kUnknownNeighbour);
     // A neighbour whose pose is stale, or within delta, contributes no bearing (22).
     const bool use = r.valid && r.active;
-    if (const auto v = check_bearing(limits_, r.g, r.g_dot, use); v != InputVerdict::kAccepted) return reject(v);
+    if (const auto v = check_bearing(limits_, r.g, r.g_dot, use); v != InputVerdict::kAccepted)
+      return reject(v);
     filled[k] = true;
     nbs[k].a_ij = a_ij_[k];
     nbs[k].g_ij = use ? Eigen::VectorXd(r.g) : Eigen::VectorXd::Zero(2);
@@ -106,7 +108,8 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
   }
   if (!std::isfinite(heading) || !std::isfinite(turn_rate)) return reject(InputVerdict::kNonFinite);
   if (!(std::abs(turn_rate) <= limits_.max_rate)) return reject(InputVerdict::kOutOfRange);
-  if (const auto v = check_stamp(limits_, in.stamp, wall_now); v != InputVerdict::kAccepted) return reject(v);
+  if (const auto v = check_stamp(limits_, in.stamp, wall_now); v != InputVerdict::kAccepted)
+    return reject(v);
   const auto last = state.has_stamp ? std::optional<double>(state.last_stamp) : std::nullopt;
   if (const auto v = check_order(last, in.stamp); v != InputVerdict::kAccepted) return reject(v);
   if (!in.pose_valid) return reject(InputVerdict::kPoseInvalid);
@@ -121,10 +124,11 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
   }
   // Section V's command path on the virtual unicycle (VirtualController): (21), u = J^{-T} tau
   // (NOTES item 5), (10) with saturation; then explicit Euler of theta_hat_dot.
-  const std::optional<double> measured_rate =
-      cfg_.velocity_source == VelocitySource::kMeasured ? std::optional<double>(turn_rate) : std::nullopt;
-  const VirtualController::Step next =
-      controller_.step(Eigen::Vector3d(0.0, 0.0, heading), state.eta, nbs, state.theta_hat, dt, measured_rate);
+  const std::optional<double> measured_rate = cfg_.velocity_source == VelocitySource::kMeasured
+                                                  ? std::optional<double>(turn_rate)
+                                                  : std::nullopt;
+  const VirtualController::Step next = controller_.step(Eigen::Vector3d(0.0, 0.0, heading), state.eta,
+                                                        nbs, state.theta_hat, dt, measured_rate);
   const Eigen::Vector2d eta = next.eta;
   const Eigen::Vector2d theta_hat = VirtualController::euler_theta_hat(state.theta_hat, next, dt);
   // Always on: whatever passed the checks, a non-finite result never leaves the agent.
@@ -138,7 +142,8 @@ AgentStep AgentCore::step(AgentState& state, const ReceivedMeasurements& in, dou
   return out;
 }
 
-void save_theta_hat(const std::string& path, const std::string& robot, const Eigen::Vector2d& theta_hat) {
+void save_theta_hat(const std::string& path, const std::string& robot,
+                    const Eigen::Vector2d& theta_hat) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp, std::ios::trunc);

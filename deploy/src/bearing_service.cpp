@@ -21,7 +21,6 @@ namespace dds = eprosima::fastdds::dds;
 
 int ProcessOptions::domain_id() const { return domain ? *domain : ros_domain_id(); }
 
-
 int run_bearing_service(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
   apply_realtime(config.realtime, "bearing-service");
@@ -35,7 +34,8 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   for (const auto& r : config.robots) header += "," + r + "_x," + r + "_y";
   csv.line(header);  // a plain CSV (pandas.read_csv): what would be a banner goes to the events log
 
-  auto participant = std::make_unique<Participant>(participant_names::kBearingService, config.transport, options.domain_id());
+  auto participant = std::make_unique<Participant>(participant_names::kBearingService, config.transport,
+                                                   options.domain_id());
   auto pose_type = new CountingType<geometry_msgs::msg::PoseStampedPubSubType>();
   auto pose_rejected = pose_type->rejected_;
   dds::TypeSupport pose_ts(pose_type);
@@ -45,9 +45,10 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
   std::vector<dds::DataWriter*> bearing_writers;
   for (const auto& r : config.robots) {
     bearing_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.bearings, r),
-                                                 bearing_ts, QosProfile::kSensorData));
+                                                  bearing_ts, QosProfile::kSensorData));
   }
-  auto* status_writer = participant->writer(config.topics.rendezvous_status, status_ts, QosProfile::kDefault);
+  auto* status_writer =
+      participant->writer(config.topics.rendezvous_status, status_ts, QosProfile::kDefault);
 
   std::vector<RejectionCounter> rejected(n);  // per robot and reason (sample_guard.hpp)
   std::uint64_t rejected_total = 0;
@@ -100,7 +101,7 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
     listeners.push_back(std::make_unique<CallbackListener<geometry_msgs::msg::PoseStamped>>(
         [&, i](const geometry_msgs::msg::PoseStamped& m) { on_pose(i, m); }));
     participant->reader(FleetConfig::topic_for(config.topics.mocap_pose, config.robots[i]), pose_ts,
-                       QosProfile::kSensorData, listeners.back().get());
+                        QosProfile::kSensorData, listeners.back().get());
   }
 
   std::vector<bool> was_fresh(n, false);
@@ -131,9 +132,10 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
         event("rejected_pose reason=undecodable_payload count=" + std::to_string(decode));
         decode_reported = decode;
       }
-      row = log_wall_time(wall_seconds()) + "," + log_number(now - t0) + "," + (s.rendezvous ? "1" : "0") + "," +
-            log_number(s.total_distance) + "," + std::to_string(s.active_edges) + "," +
-            std::to_string(s.stale_robots) + "," + std::to_string(rejected_total + decode);
+      row = log_wall_time(wall_seconds()) + "," + log_number(now - t0) + "," +
+            (s.rendezvous ? "1" : "0") + "," + log_number(s.total_distance) + "," +
+            std::to_string(s.active_edges) + "," + std::to_string(s.stale_robots) + "," +
+            std::to_string(rejected_total + decode);
       for (int i = 0; i < n; ++i) {
         const auto p = core.head_point(i);
         row += "," + log_number(p[0]) + "," + log_number(p[1]);
@@ -163,7 +165,8 @@ int run_bearing_service(const FleetConfig& config, const ProcessOptions& options
     std::string summary = "end reason=" + reason + " rows=" + std::to_string(rows) +
                           " rejected_poses=" + std::to_string(rejected_total + pose_rejected->load());
     for (int i = 0; i < n; ++i) {
-      if (rejected[i].total() > 0) summary += " " + config.robots[i] + ":{" + rejected[i].summary() + "}";
+      if (rejected[i].total() > 0)
+        summary += " " + config.robots[i] + ":{" + rejected[i].summary() + "}";
     }
     event(summary);
   }

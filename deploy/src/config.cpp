@@ -26,9 +26,9 @@ class Parser {
     for (const auto& kv : node) {
       // A YAML key may be a list or a map ("? [a]: 1", "{[a]: 1}"); a config key is text.
       if (!kv.first.IsScalar()) {
-        fail(key.empty() ? "top level" : key,
-             std::string("expected keys that are text, got a ") + (kv.first.IsSequence() ? "list" : "map") +
-                 " as a key");
+        fail(key.empty() ? "top level" : key, std::string("expected keys that are text, got a ") +
+                                                  (kv.first.IsSequence() ? "list" : "map") +
+                                                  " as a key");
       }
       const auto name = kv.first.as<std::string>();
       if (!allowed.count(name)) {
@@ -39,8 +39,8 @@ class Parser {
     }
   }
 
-  double number(const YAML::Node& node, const std::string& key, double fallback, double lo,
-                double hi, bool lo_open = false) const {
+  double number(const YAML::Node& node, const std::string& key, double fallback, double lo, double hi,
+                bool lo_open = false) const {
     if (!node) return fallback;
     double v = 0.0;
     try {
@@ -111,9 +111,11 @@ std::string topic_pattern(const Parser& p, const YAML::Node& n, const std::strin
 }
 
 void parse_boundary(const Parser& p, const YAML::Node& b, BoundaryLimits& out) {
-  p.check_keys(b, "boundary", {"unit_tolerance", "max_rate", "max_future", "max_age", "max_speed", "jump_slack"});
+  p.check_keys(b, "boundary",
+               {"unit_tolerance", "max_rate", "max_future", "max_age", "max_speed", "jump_slack"});
   const BoundaryLimits d;
-  out.unit_tolerance = p.number(b["unit_tolerance"], "boundary.unit_tolerance", d.unit_tolerance, 0.0, 1.0, true);
+  out.unit_tolerance =
+      p.number(b["unit_tolerance"], "boundary.unit_tolerance", d.unit_tolerance, 0.0, 1.0, true);
   out.max_rate = p.number(b["max_rate"], "boundary.max_rate", d.max_rate, 0.0, 1e6, true);
   out.max_future = p.number(b["max_future"], "boundary.max_future", d.max_future, 0.0, 1e6);
   out.max_age = p.number(b["max_age"], "boundary.max_age", d.max_age, 0.0, 1e9, true);
@@ -154,16 +156,17 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     throw ConfigError(source + ": malformed YAML: " + e.what());
   }
   if (!root || !root.IsMap()) throw ConfigError(source + ": expected a YAML mapping at the top level");
-  p.check_keys(root, "", {"name", "robots", "graph", "topics", "sensing", "agent", "simulator",
-                          "transport", "impairment", "realtime", "safety", "boundary", "log_dir", "events",
-                          "security"});
+  p.check_keys(root, "",
+               {"name", "robots", "graph", "topics", "sensing", "agent", "simulator", "transport",
+                "impairment", "realtime", "safety", "boundary", "log_dir", "events", "security"});
   FleetConfig c;
   c.source = source;
   c.name = p.text(root["name"], "name", c.name);
 
   // robots: names, unique, ROS-name safe.
   const auto robots = root["robots"];
-  if (!robots || !robots.IsSequence() || robots.size() == 0) p.fail("robots", "expected a non-empty list of robot names");
+  if (!robots || !robots.IsSequence() || robots.size() == 0)
+    p.fail("robots", "expected a non-empty list of robot names");
   for (std::size_t i = 0; i < robots.size(); ++i) {
     const auto key = "robots[" + std::to_string(i) + "]";
     const auto name = p.text(robots[i], key, "");
@@ -202,8 +205,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   }
 
   if (const auto t = root["topics"]) {
-    p.check_keys(t, "topics", {"cmd_vel", "cmd_vel_type", "mocap_pose", "odom", "bearings",
-                               "agent_status", "rendezvous_status", "relocate", "scan"});
+    p.check_keys(t, "topics",
+                 {"cmd_vel", "cmd_vel_type", "mocap_pose", "odom", "bearings", "agent_status",
+                  "rendezvous_status", "relocate", "scan"});
     auto& o = c.topics;
     o.cmd_vel = topic_pattern(p, t["cmd_vel"], "topics.cmd_vel", o.cmd_vel, true);
     o.mocap_pose = topic_pattern(p, t["mocap_pose"], "topics.mocap_pose", o.mocap_pose, true);
@@ -224,16 +228,19 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     p.check_keys(s, "sensing", {"delta", "stale_timeout", "velocity_filter", "status_rate_hz"});
     auto& o = c.sensing;
     o.delta = p.number(s["delta"], "sensing.delta", o.delta, 0.0, 100.0, true);
-    o.stale_timeout = p.number(s["stale_timeout"], "sensing.stale_timeout", o.stale_timeout, 0, 60, true);
-    o.velocity_filter = p.number(s["velocity_filter"], "sensing.velocity_filter", o.velocity_filter, 0, 1, true);
-    o.status_rate_hz = p.number(s["status_rate_hz"], "sensing.status_rate_hz", o.status_rate_hz, 0, 1000, true);
+    o.stale_timeout =
+        p.number(s["stale_timeout"], "sensing.stale_timeout", o.stale_timeout, 0, 60, true);
+    o.velocity_filter =
+        p.number(s["velocity_filter"], "sensing.velocity_filter", o.velocity_filter, 0, 1, true);
+    o.status_rate_hz =
+        p.number(s["status_rate_hz"], "sensing.status_rate_hz", o.status_rate_hz, 0, 1000, true);
   }
 
   if (const auto a = root["agent"]) {
-    p.check_keys(a, "agent", {"k_c", "gamma", "isolated", "head_offset", "virtual_mass",
-                              "virtual_inertia", "limits", "input_timeout", "watchdog_rate_hz",
-                              "max_step", "heading_source", "velocity_source", "theta_hat0",
-                              "persist_theta_hat", "state_dir"});
+    p.check_keys(a, "agent",
+                 {"k_c", "gamma", "isolated", "head_offset", "virtual_mass", "virtual_inertia", "limits",
+                  "input_timeout", "watchdog_rate_hz", "max_step", "heading_source", "velocity_source",
+                  "theta_hat0", "persist_theta_hat", "state_dir"});
     auto& o = c.agent;
     o.gains.k_c = p.number(a["k_c"], "agent.k_c", o.gains.k_c, 0, 1e4, true);
     o.gains.gamma = p.number(a["gamma"], "agent.gamma", o.gains.gamma, 0, 1e4, true);
@@ -243,10 +250,12 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
     else p.fail("agent.isolated", "expected 'damp_to_rest' or 'zero_force', got '" + iso + "'");
     o.head_offset = p.number(a["head_offset"], "agent.head_offset", o.head_offset, 0, 10, true);
     o.virtual_mass = p.number(a["virtual_mass"], "agent.virtual_mass", o.virtual_mass, 0, 1e4, true);
-    o.virtual_inertia = p.number(a["virtual_inertia"], "agent.virtual_inertia", o.virtual_inertia, 0, 1e4, true);
+    o.virtual_inertia =
+        p.number(a["virtual_inertia"], "agent.virtual_inertia", o.virtual_inertia, 0, 1e4, true);
     o.limits = parse_limits(p, a["limits"], "agent.limits", o.limits);
     o.input_timeout = p.number(a["input_timeout"], "agent.input_timeout", o.input_timeout, 0, 60, true);
-    o.watchdog_rate_hz = p.number(a["watchdog_rate_hz"], "agent.watchdog_rate_hz", o.watchdog_rate_hz, 0, 1000, true);
+    o.watchdog_rate_hz =
+        p.number(a["watchdog_rate_hz"], "agent.watchdog_rate_hz", o.watchdog_rate_hz, 0, 1000, true);
     o.max_step = p.number(a["max_step"], "agent.max_step", o.max_step, 0, 1, true);
     const auto hs = p.text(a["heading_source"], "agent.heading_source", "bearings");
     if (hs == "bearings") o.heading_source = HeadingSource::kBearings;
@@ -260,21 +269,26 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       const auto v = p.numbers(a["theta_hat0"], "agent.theta_hat0", 2);
       o.theta_hat0 = {v[0], v[1]};
     }
-    o.persist_theta_hat = p.boolean(a["persist_theta_hat"], "agent.persist_theta_hat", o.persist_theta_hat);
+    o.persist_theta_hat =
+        p.boolean(a["persist_theta_hat"], "agent.persist_theta_hat", o.persist_theta_hat);
     o.state_dir = p.text(a["state_dir"], "agent.state_dir", o.state_dir);
   }
 
   if (const auto s = root["simulator"]) {
-    p.check_keys(s, "simulator", {"enabled", "rate_hz", "mocap_rate_hz", "odom_rate_hz",
-                                  "time_constant", "command_timeout", "head_offset", "limits",
-                                  "initial", "footprint_radius", "lidar", "plant", "plant_model"});
+    p.check_keys(s, "simulator",
+                 {"enabled", "rate_hz", "mocap_rate_hz", "odom_rate_hz", "time_constant",
+                  "command_timeout", "head_offset", "limits", "initial", "footprint_radius", "lidar",
+                  "plant", "plant_model"});
     auto& o = c.simulator;
     o.enabled = p.boolean(s["enabled"], "simulator.enabled", o.enabled);
     o.rate_hz = p.number(s["rate_hz"], "simulator.rate_hz", o.rate_hz, 0, 10000, true);
-    o.mocap_rate_hz = p.number(s["mocap_rate_hz"], "simulator.mocap_rate_hz", o.mocap_rate_hz, 0, 1000, true);
-    o.odom_rate_hz = p.number(s["odom_rate_hz"], "simulator.odom_rate_hz", o.odom_rate_hz, 0, 1000, true);
+    o.mocap_rate_hz =
+        p.number(s["mocap_rate_hz"], "simulator.mocap_rate_hz", o.mocap_rate_hz, 0, 1000, true);
+    o.odom_rate_hz =
+        p.number(s["odom_rate_hz"], "simulator.odom_rate_hz", o.odom_rate_hz, 0, 1000, true);
     o.time_constant = p.number(s["time_constant"], "simulator.time_constant", o.time_constant, 0, 10);
-    o.command_timeout = p.number(s["command_timeout"], "simulator.command_timeout", o.command_timeout, 0, 60, true);
+    o.command_timeout =
+        p.number(s["command_timeout"], "simulator.command_timeout", o.command_timeout, 0, 60, true);
     o.head_offset = p.number(s["head_offset"], "simulator.head_offset", o.head_offset, 0, 10, true);
     o.limits = parse_limits(p, s["limits"], "simulator.limits", o.limits);
     o.footprint_radius =
@@ -294,11 +308,14 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       auto& lo = o.lidar;
       lo.enabled = p.boolean(l["enabled"], "simulator.lidar.enabled", lo.enabled);
       lo.rate_hz = p.number(l["rate_hz"], "simulator.lidar.rate_hz", lo.rate_hz, 0, 1000, true);
-      const double beams = p.number(l["num_beams"], "simulator.lidar.num_beams", lo.num_beams, 1, 100000);
-      if (beams != std::floor(beams)) p.fail("simulator.lidar.num_beams", "expected an integer in [1, 100000]");
+      const double beams =
+          p.number(l["num_beams"], "simulator.lidar.num_beams", lo.num_beams, 1, 100000);
+      if (beams != std::floor(beams))
+        p.fail("simulator.lidar.num_beams", "expected an integer in [1, 100000]");
       lo.num_beams = static_cast<int>(beams);
       lo.range_min = p.number(l["range_min"], "simulator.lidar.range_min", lo.range_min, 0, 1000);
-      lo.range_max = p.number(l["range_max"], "simulator.lidar.range_max", lo.range_max, lo.range_min, 1000, true);
+      lo.range_max =
+          p.number(l["range_max"], "simulator.lidar.range_max", lo.range_max, lo.range_min, 1000, true);
       if (lo.range_max <= lo.range_min) {
         std::ostringstream os;
         os << "expected a value above range_min (" << lo.range_min << "), got " << lo.range_max;
@@ -338,8 +355,10 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
       auto& out = std::string(list) == "interfaces" ? c.transport.interfaces : c.transport.initial_peers;
       for (const auto& e : n) out.push_back(e.as<std::string>());
     }
-    const double per_host = p.number(t["participants_per_host"], "transport.participants_per_host", 0.0, 0.0, 1000.0);
-    if (per_host != std::floor(per_host)) p.fail("transport.participants_per_host", "expected an integer in [0, 1000]");
+    const double per_host =
+        p.number(t["participants_per_host"], "transport.participants_per_host", 0.0, 0.0, 1000.0);
+    if (per_host != std::floor(per_host))
+      p.fail("transport.participants_per_host", "expected an integer in [0, 1000]");
     c.transport.participants_per_host = static_cast<int>(per_host);
   }
   if (c.transport.kind == TransportKind::kUdp && c.transport.participants_per_host == 0) {
@@ -365,8 +384,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
 
   c.safety.body_radius = c.simulator.footprint_radius;
   if (const auto sf = root["safety"]) {
-    p.check_keys(sf, "safety", {"filter", "margin", "alpha", "body_radius", "num_sectors", "scan_timeout",
-                                "sensor_offset"});
+    p.check_keys(sf, "safety",
+                 {"filter", "margin", "alpha", "body_radius", "num_sectors", "scan_timeout",
+                  "sensor_offset"});
     auto& o = c.safety;
     const auto kind = p.text(sf["filter"], "safety.filter", "none");
     if (kind == "none") o.filter = SafetyFilterKind::kNone;
@@ -390,7 +410,9 @@ FleetConfig parse_fleet_config(const std::string& yaml_text, const std::string& 
   if (const auto sec = root["security"]) {
     p.check_keys(sec, "security", {"keystore"});
     c.transport.keystore = p.text(sec["keystore"], "security.keystore", "");
-    if (c.transport.keystore.empty()) p.fail("security.keystore", "expected the keystore directory (rendezvous-fleet keystore create DIR)");
+    if (c.transport.keystore.empty())
+      p.fail("security.keystore",
+             "expected the keystore directory (rendezvous-fleet keystore create DIR)");
   }
 
   if (const auto ev = root["events"]) {

@@ -22,8 +22,8 @@ namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastdds::rtps;
 
 std::string dds_topic_name(const std::string& ros_name) {
-  require(!ros_name.empty() && ros_name[0] == '/', "dds_topic_name: expected a ROS name starting with '/', got '",
-          ros_name, "'");
+  require(!ros_name.empty() && ros_name[0] == '/',
+          "dds_topic_name: expected a ROS name starting with '/', got '", ros_name, "'");
   return "rt" + ros_name;
 }
 
@@ -43,7 +43,6 @@ double steady_seconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-
 int peer_range(const TransportConfig& transport, int domain_id) {
   if (transport.participants_per_host > 0) return transport.participants_per_host;
   // Fast DDS gives a participant the metatraffic unicast port of its participant ID,
@@ -54,8 +53,8 @@ int peer_range(const TransportConfig& transport, int domain_id) {
   // sent to IDs 0 .. maxInitialPeersRange - 1 only, 4 by default: two participants
   // with IDs >= 4 never met (docs/deployment.md). Cover every ID, within the valid ports.
   const auto& wire = dds::PARTICIPANT_QOS_DEFAULT.wire_protocol();
-  const long first = static_cast<long>(wire.port.portBase) + static_cast<long>(wire.port.domainIDGain) * domain_id +
-                     wire.port.offsetd1;
+  const long first = static_cast<long>(wire.port.portBase) +
+                     static_cast<long>(wire.port.domainIDGain) * domain_id + wire.port.offsetd1;
   const long by_port = (65535 - first) / wire.port.participantIDGain + 1;
   const long ids = static_cast<long>(wire.builtin.mutation_tries) + 1 + rtps::s_maximumInitialPeersRange;
   return static_cast<int>(std::max(1L, std::min(ids, by_port)));
@@ -65,7 +64,8 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
     : domain_id_(domain_id) {
   // Fast DDS logs errors only; RENDEZVOUS_DDS_LOG=warning shows its warnings too
   // (why a secure participant was refused, docs/deployment.md).
-  if (const char* level = std::getenv("RENDEZVOUS_DDS_LOG"); level != nullptr && std::string(level) == "warning") {
+  if (const char* level = std::getenv("RENDEZVOUS_DDS_LOG");
+      level != nullptr && std::string(level) == "warning") {
     dds::Log::SetVerbosity(dds::Log::Kind::Warning);
   }
   dds::DomainParticipantQos pqos = dds::PARTICIPANT_QOS_DEFAULT;
@@ -108,12 +108,14 @@ Participant::Participant(const std::string& name, const TransportConfig& transpo
   if (!transport.keystore.empty()) enable_security(pqos, transport.keystore, enclave_of(name));
   participant_ = dds::DomainParticipantFactory::get_instance()->create_participant(domain_id, pqos);
   require(participant_ != nullptr, "Participant: cannot create a DDS participant on domain ", domain_id,
-          transport.keystore.empty() ? std::string()
-                                     : " with DDS Security as enclave " + enclave_of(name) + " of keystore " +
-                                           transport.keystore + " (Fast DDS logs why above)");
+          transport.keystore.empty()
+              ? std::string()
+              : " with DDS Security as enclave " + enclave_of(name) + " of keystore " +
+                    transport.keystore + " (Fast DDS logs why above)");
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  require(publisher_ != nullptr && subscriber_ != nullptr, "Participant: cannot create publisher/subscriber");
+  require(publisher_ != nullptr && subscriber_ != nullptr,
+          "Participant: cannot create publisher/subscriber");
 }
 
 Participant::~Participant() {
@@ -156,7 +158,8 @@ void apply(Qos& q, QosProfile p) {
 }
 }  // namespace
 
-dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSupport type, QosProfile qos) {
+dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSupport type,
+                                     QosProfile qos) {
   auto* t = topic(ros_name, type);
   dds::DataWriterQos wq = dds::DATAWRITER_QOS_DEFAULT;
   apply(wq, qos);
@@ -169,7 +172,9 @@ dds::DataWriter* Participant::writer(const std::string& ros_name, dds::TypeSuppo
   wq.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
   auto* w = publisher_->create_datawriter(t, wq);
   require(w != nullptr, "Participant: cannot create a writer on ", ros_name,
-          participant_->get_qos().properties().properties().empty() ? "" : " (not granted by the enclave's permissions?)");
+          participant_->get_qos().properties().properties().empty()
+              ? ""
+              : " (not granted by the enclave's permissions?)");
   return w;
 }
 
@@ -180,7 +185,9 @@ dds::DataReader* Participant::reader(const std::string& ros_name, dds::TypeSuppo
   apply(rq, qos);
   auto* r = subscriber_->create_datareader(t, rq, listener, dds::StatusMask::data_available());
   require(r != nullptr, "Participant: cannot create a reader on ", ros_name,
-          participant_->get_qos().properties().properties().empty() ? "" : " (not granted by the enclave's permissions?)");
+          participant_->get_qos().properties().properties().empty()
+              ? ""
+              : " (not granted by the enclave's permissions?)");
   return r;
 }
 

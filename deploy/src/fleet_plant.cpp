@@ -23,7 +23,7 @@ std::shared_ptr<const Plant> physics_plant(const FleetConfig& config) {
   if (config.simulator.plant == "mujoco") {
     MujocoPlantSettings s;
     s.model_file = config.simulator.plant_model == "default" ? MujocoPlant::default_model_file()
-                                                              : config.simulator.plant_model;
+                                                             : config.simulator.plant_model;
     return std::make_shared<const MujocoPlant>(s, config.num_robots());
   }
 #endif
@@ -64,8 +64,8 @@ void FleetPlant::relocate(int i, const Eigen::Vector3d& pose) {
 void FleetPlant::step(double dt, double now) {
   if (physics_) {
     for (int i = 0; i < num_robots(); ++i)
-      physics_cmd_[i] = stopped(i, now) ? Eigen::Vector2d::Zero()
-                                        : robot_.parameters().limits.clamp(cmd_[i]);
+      physics_cmd_[i] =
+          stopped(i, now) ? Eigen::Vector2d::Zero() : robot_.parameters().limits.clamp(cmd_[i]);
     physics_->step(*physics_state_, now, dt, physics_cmd_);
     for (int i = 0; i < num_robots(); ++i) x_[i] = physics_->robot_state(*physics_state_, i);
     return;

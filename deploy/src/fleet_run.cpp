@@ -49,7 +49,8 @@ Table read_table(const std::string& path) {
 
 }  // namespace
 
-RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std::vector<SentRelocation>& events) {
+RunResult read_fleet_run(const FleetConfig& config, double wall_start,
+                         const std::vector<SentRelocation>& events) {
   const Table service = read_table(config.log_dir + "/bearing_service.csv");
   require(!service.rows.empty(), "fleet run: ", config.log_dir, "/bearing_service.csv has no rows");
   const std::string sim_path = config.log_dir + "/simulator.csv";
@@ -72,7 +73,8 @@ RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std
     ts.active_edges = static_cast<int>(service.at(k, "active_edges"));
     ts.V = {nan, nan, nan, nan};
     ts.V_dot = nan;
-    while (have_sim && sim_row + 1 < sim.rows.size() && sim.at(sim_row + 1, "wall_time") <= wall) ++sim_row;
+    while (have_sim && sim_row + 1 < sim.rows.size() && sim.at(sim_row + 1, "wall_time") <= wall)
+      ++sim_row;
     const bool sim_here = have_sim && !sim.rows.empty() && sim.at(sim_row, "wall_time") <= wall;
     for (int i = 0; i < n; ++i) {
       const std::string& r = config.robots[i];
@@ -98,7 +100,8 @@ RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std
       ts.robots.push_back(std::move(rs));
     }
     for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) ts.spread = std::max(ts.spread, (ts.robots[i].q - ts.robots[j].q).norm());
+      for (int j = i + 1; j < n; ++j)
+        ts.spread = std::max(ts.spread, (ts.robots[i].q - ts.robots[j].q).norm());
     }
     result.samples.push_back(std::move(ts));
   }
@@ -123,12 +126,16 @@ RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std
     // then to a second after the acknowledgement (the fleet sees the jump one mocap
     // frame and one status after the simulator applies it, somewhere in between).
     const double started = e.started >= 0.0 ? e.started : e.time;
-    auto before = std::find_if(samples.rbegin(), samples.rend(), [&](const TeamSample& t) { return t.t < started; });
+    auto before = std::find_if(samples.rbegin(), samples.rend(),
+                               [&](const TeamSample& t) { return t.t < started; });
     const bool was = before != samples.rend() && before->rendezvous;
-    auto lost_at = std::find_if(samples.begin(), samples.end(),
-                                [&](const TeamSample& t) { return t.t >= started && t.t <= e.time + 1.0 && !t.rendezvous; });
+    auto lost_at = std::find_if(samples.begin(), samples.end(), [&](const TeamSample& t) {
+      return t.t >= started && t.t <= e.time + 1.0 && !t.rendezvous;
+    });
     o.lost = was && lost_at != samples.end();
-    auto from = o.lost ? lost_at : std::find_if(samples.begin(), samples.end(), [&](const TeamSample& t) { return t.t >= e.time; });
+    auto from = o.lost ? lost_at
+                       : std::find_if(samples.begin(), samples.end(),
+                                      [&](const TeamSample& t) { return t.t >= e.time; });
     auto regained = std::find_if(from, samples.end(), [](const TeamSample& t) { return t.rendezvous; });
     if (regained != samples.end()) o.regained_time = regained->t;
     s.events.push_back(o);
@@ -166,11 +173,13 @@ void write_fleet_run(const FleetConfig& config, const RunResult& run) {
 std::string describe_fleet_outcome(const RunSummary& s) {
   char buf[256];
   if (s.rendezvous_reached) {
-    std::snprintf(buf, sizeof buf, "rendezvous reached at t = %.2f s; %s at the end (t = %.2f s, total distance %.3f m)",
-                  *s.rendezvous_time, s.rendezvous_at_end ? "held" : "NOT held", s.end_time, s.final_total_distance);
-  } else {
-    std::snprintf(buf, sizeof buf, "rendezvous NOT reached in %.2f s (final total distance %.3f m)", s.end_time,
+    std::snprintf(buf, sizeof buf,
+                  "rendezvous reached at t = %.2f s; %s at the end (t = %.2f s, total distance %.3f m)",
+                  *s.rendezvous_time, s.rendezvous_at_end ? "held" : "NOT held", s.end_time,
                   s.final_total_distance);
+  } else {
+    std::snprintf(buf, sizeof buf, "rendezvous NOT reached in %.2f s (final total distance %.3f m)",
+                  s.end_time, s.final_total_distance);
   }
   return buf;
 }

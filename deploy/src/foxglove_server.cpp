@@ -64,7 +64,9 @@ struct FoxgloveServer::Impl {
 
     void start() {
       http::async_read(ws_.next_layer(), buffer_, request_,
-                       [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_request(ec); });
+                       [self = shared_from_this()](beast::error_code ec, std::size_t) {
+                         self->on_request(ec);
+                       });
     }
 
     void send(Frame f) {
@@ -77,7 +79,8 @@ struct FoxgloveServer::Impl {
     }
 
     /// The Message Data frames for a message on `channel`, one per subscription to it.
-    void message(std::uint32_t channel, std::uint64_t ts, const std::shared_ptr<const std::vector<std::uint8_t>>& data) {
+    void message(std::uint32_t channel, std::uint64_t ts,
+                 const std::shared_ptr<const std::vector<std::uint8_t>>& data) {
       for (const auto& [sub, ch] : subscriptions_) {
         if (ch != channel) continue;
         auto frame = std::make_shared<std::string>();
@@ -93,21 +96,27 @@ struct FoxgloveServer::Impl {
    private:
     void on_request(beast::error_code ec) {
       if (ec) return;
-      if (!websocket::is_upgrade(request_) || !offers(request_[http::field::sec_websocket_protocol], kSubprotocol)) {
+      if (!websocket::is_upgrade(request_) ||
+          !offers(request_[http::field::sec_websocket_protocol], kSubprotocol)) {
         // Not a foxglove.websocket.v1 client: refused with 400, as the protocol asks.
-        auto res = std::make_shared<http::response<http::string_body>>(http::status::bad_request, request_.version());
+        auto res = std::make_shared<http::response<http::string_body>>(http::status::bad_request,
+                                                                       request_.version());
         res->set(http::field::content_type, "text/plain");
-        res->body() = std::string("this server speaks only the ") + kSubprotocol + " WebSocket subprotocol\n";
+        res->body() =
+            std::string("this server speaks only the ") + kSubprotocol + " WebSocket subprotocol\n";
         res->prepare_payload();
-        http::async_write(ws_.next_layer(), *res, [self = shared_from_this(), res](beast::error_code, std::size_t) {
-          beast::error_code ignored;
-          self->ws_.next_layer().shutdown(tcp::socket::shutdown_both, ignored);
-        });
+        http::async_write(ws_.next_layer(), *res,
+                          [self = shared_from_this(), res](beast::error_code, std::size_t) {
+                            beast::error_code ignored;
+                            self->ws_.next_layer().shutdown(tcp::socket::shutdown_both, ignored);
+                          });
         return;
       }
-      ws_.set_option(websocket::stream_base::decorator(
-          [](websocket::response_type& res) { res.set(http::field::sec_websocket_protocol, kSubprotocol); }));
-      ws_.async_accept(request_, [self = shared_from_this()](beast::error_code e) { self->on_accept(e); });
+      ws_.set_option(websocket::stream_base::decorator([](websocket::response_type& res) {
+        res.set(http::field::sec_websocket_protocol, kSubprotocol);
+      }));
+      ws_.async_accept(request_,
+                       [self = shared_from_this()](beast::error_code e) { self->on_accept(e); });
     }
 
     void on_accept(beast::error_code ec) {
@@ -134,14 +143,18 @@ struct FoxgloveServer::Impl {
       std::deque<Frame> pending;
       pending.swap(queue_);
       queue_.push_back({std::make_shared<std::string>(info.dump()), true});
-      queue_.push_back({std::make_shared<std::string>(nlohmann::json{{"op", "advertise"}, {"channels", channels}}.dump()), true});
+      queue_.push_back({std::make_shared<std::string>(
+                            nlohmann::json{{"op", "advertise"}, {"channels", channels}}.dump()),
+                        true});
       for (auto& f : pending) queue_.push_back(std::move(f));
       write_next();
       read_next();
     }
 
     void read_next() {
-      ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) { self->on_read(ec); });
+      ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+        self->on_read(ec);
+      });
     }
 
     void on_read(beast::error_code ec) {
@@ -160,7 +173,8 @@ struct FoxgloveServer::Impl {
       std::string error;
       if (!j.is_object() || !j.contains("op") || !j["op"].is_string()) {
         error = "not a JSON object with an op";
-      } else if (j["op"] == "subscribe" && j.contains("subscriptions") && j["subscriptions"].is_array()) {
+      } else if (j["op"] == "subscribe" && j.contains("subscriptions") &&
+                 j["subscriptions"].is_array()) {
         for (const auto& s : j["subscriptions"]) {
           if (!s.contains("id") || !s.contains("channelId") || !s["id"].is_number_unsigned() ||
               !s["channelId"].is_number_unsigned() || s["channelId"].get<std::uint64_t>() == 0 ||
@@ -170,14 +184,16 @@ struct FoxgloveServer::Impl {
           }
           subscriptions_[s["id"].get<std::uint32_t>()] = s["channelId"].get<std::uint32_t>();
         }
-      } else if (j["op"] == "unsubscribe" && j.contains("subscriptionIds") && j["subscriptionIds"].is_array()) {
+      } else if (j["op"] == "unsubscribe" && j.contains("subscriptionIds") &&
+                 j["subscriptionIds"].is_array()) {
         for (const auto& id : j["subscriptionIds"])
           if (id.is_number_unsigned()) subscriptions_.erase(id.get<std::uint32_t>());
       } else {
         error = "unsupported operation";
       }
       if (!error.empty()) {
-        send({std::make_shared<std::string>(nlohmann::json{{"op", "status"}, {"level", 2}, {"message", error}}.dump()),
+        send({std::make_shared<std::string>(
+                  nlohmann::json{{"op", "status"}, {"level", 2}, {"message", error}}.dump()),
               true});
       }
     }
@@ -221,7 +237,9 @@ struct FoxgloveServer::Impl {
     if (!ec) acceptor.set_option(asio::socket_base::reuse_address(true), ec);
     if (!ec) acceptor.bind(ep, ec);
     if (!ec) acceptor.listen(asio::socket_base::max_listen_connections, ec);
-    if (ec) throw std::runtime_error("live view: cannot listen on " + address + ":" + std::to_string(port) + ": " + ec.message());
+    if (ec)
+      throw std::runtime_error("live view: cannot listen on " + address + ":" + std::to_string(port) +
+                               ": " + ec.message());
     bound_port = acceptor.local_endpoint().port();
     session_id = static_cast<std::uint64_t>(std::chrono::system_clock::now().time_since_epoch().count());
     accept();
@@ -250,7 +268,8 @@ struct FoxgloveServer::Impl {
   std::vector<Channel> channels;
   std::string name;
   asio::io_context ioc;
-  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work{asio::make_work_guard(ioc)};
+  std::optional<asio::executor_work_guard<asio::io_context::executor_type>> work{
+      asio::make_work_guard(ioc)};
   tcp::acceptor acceptor;
   std::set<std::shared_ptr<Session>> sessions;  // io thread only
   std::atomic<std::uint64_t> dropped{0};
@@ -259,7 +278,8 @@ struct FoxgloveServer::Impl {
   std::thread thread;
 };
 
-FoxgloveServer::FoxgloveServer(const std::string& address, int port, std::vector<Channel> channels, std::string name)
+FoxgloveServer::FoxgloveServer(const std::string& address, int port, std::vector<Channel> channels,
+                               std::string name)
     : impl_(std::make_unique<Impl>(address, port, std::move(channels), std::move(name))) {}
 
 FoxgloveServer::~FoxgloveServer() = default;
@@ -268,12 +288,14 @@ int FoxgloveServer::port() const { return impl_->bound_port; }
 
 std::uint64_t FoxgloveServer::dropped() const { return impl_->dropped.load(); }
 
-void FoxgloveServer::publish(std::size_t channel, std::uint64_t timestamp_ns, std::span<const std::uint8_t> data) {
+void FoxgloveServer::publish(std::size_t channel, std::uint64_t timestamp_ns,
+                             std::span<const std::uint8_t> data) {
   if (channel >= impl_->channels.size()) return;
   auto bytes = std::make_shared<const std::vector<std::uint8_t>>(data.begin(), data.end());
   Impl* impl = impl_.get();
   asio::post(impl->ioc, [impl, channel, timestamp_ns, bytes] {
-    for (const auto& s : impl->sessions) s->message(static_cast<std::uint32_t>(channel + 1), timestamp_ns, bytes);
+    for (const auto& s : impl->sessions)
+      s->message(static_cast<std::uint32_t>(channel + 1), timestamp_ns, bytes);
   });
 }
 

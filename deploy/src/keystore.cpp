@@ -21,8 +21,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // The OMG DDS Security schemas (omg_shared_ca_governance.xsd, omg_shared_ca_permissions.xsd).
-constexpr const char* kGovernanceSchema = "http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd";
-constexpr const char* kPermissionsSchema = "http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd";
+constexpr const char* kGovernanceSchema =
+    "http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd";
+constexpr const char* kPermissionsSchema =
+    "http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd";
 // Every domain a ROS 2 fleet can use (ROS_DOMAIN_ID is 0-232).
 constexpr const char* kDomains = "<domains><id_range><min>0</min><max>232</max></id_range></domains>";
 
@@ -132,7 +134,8 @@ std::string governance_xml() {
   return x.str();
 }
 
-std::string permissions_xml(const Grant& grant, const std::string& not_before, const std::string& not_after) {
+std::string permissions_xml(const Grant& grant, const std::string& not_before,
+                            const std::string& not_after) {
   auto topics = [](const char* what, const std::vector<std::string>& names) {
     if (names.empty()) return std::string();
     std::string s = std::string("        <") + what + ">\n          <topics>\n";
@@ -162,15 +165,19 @@ std::string permissions_xml(const Grant& grant, const std::string& not_before, c
 }
 
 void create_keystore(const std::string& dir, const FleetConfig& config, const KeystoreOptions& o) {
-  if (o.validity_days < 1) throw ConfigError("keystore: --days must be >= 1, got " + std::to_string(o.validity_days));
+  if (o.validity_days < 1)
+    throw ConfigError("keystore: --days must be >= 1, got " + std::to_string(o.validity_days));
   const fs::path target = fs::absolute(dir).lexically_normal();
   const bool exists = fs::exists(target);
-  if (exists && !fs::is_directory(target)) throw ConfigError("keystore: " + dir + " exists and is not a directory");
+  if (exists && !fs::is_directory(target))
+    throw ConfigError("keystore: " + dir + " exists and is not a directory");
   if (exists && !fs::is_empty(target) && !o.force) {
-    throw ConfigError("keystore: " + dir + " is not empty; choose another directory, or pass --force to replace it "
+    throw ConfigError("keystore: " + dir +
+                      " is not empty; choose another directory, or pass --force to replace it "
                       "and everything in it");
   }
-  const fs::path staging = target.parent_path() / ("." + target.filename().string() + ".partial-keystore");
+  const fs::path staging =
+      target.parent_path() / ("." + target.filename().string() + ".partial-keystore");
   fs::remove_all(staging);
   fs::create_directories(staging);
   const fs::path log = staging / "openssl.log";
@@ -181,23 +188,28 @@ void create_keystore(const std::string& dir, const FleetConfig& config, const Ke
   fs::create_directories(enclaves);
   const std::string days = std::to_string(o.validity_days);
   auto new_key = [&](const fs::path& key) {
-    openssl(o, {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()}, log);
+    openssl(o,
+            {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:P-256", "-out", key.string()},
+            log);
     fs::permissions(key, fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
   };
   // The two certificate authorities.
   for (const char* ca : {"identity_ca", "permissions_ca"}) {
     const fs::path key = priv / (std::string(ca) + ".key.pem");
     new_key(key);
-    openssl(o, {"req", "-x509", "-new", "-key", key.string(), "-sha256", "-days", days, "-subj",
-                subject_for(std::string("rendezvous ") + ca + " " + config.name), "-addext",
-                "basicConstraints=critical,CA:TRUE", "-addext", "keyUsage=critical,digitalSignature,keyCertSign,cRLSign", "-out",
-                (pub / (std::string(ca) + ".cert.pem")).string()},
+    openssl(o,
+            {"req", "-x509", "-new", "-key", key.string(), "-sha256", "-days", days, "-subj",
+             subject_for(std::string("rendezvous ") + ca + " " + config.name), "-addext",
+             "basicConstraints=critical,CA:TRUE", "-addext",
+             "keyUsage=critical,digitalSignature,keyCertSign,cRLSign", "-out",
+             (pub / (std::string(ca) + ".cert.pem")).string()},
             log);
   }
   const fs::path perm_cert = pub / "permissions_ca.cert.pem", perm_key = priv / "permissions_ca.key.pem";
   auto sign = [&](const fs::path& xml, const fs::path& p7s) {
-    openssl(o, {"smime", "-sign", "-text", "-in", xml.string(), "-out", p7s.string(), "-signer", perm_cert.string(),
-                "-inkey", perm_key.string()},
+    openssl(o,
+            {"smime", "-sign", "-text", "-in", xml.string(), "-out", p7s.string(), "-signer",
+             perm_cert.string(), "-inkey", perm_key.string()},
             log);
   };
   write_file(enclaves / "governance.xml", governance_xml());
@@ -211,12 +223,15 @@ void create_keystore(const std::string& dir, const FleetConfig& config, const Ke
     const fs::path e = enclaves / fs::path(g.enclave).relative_path();
     fs::create_directories(e);
     new_key(e / "key.pem");
-    openssl(o, {"req", "-new", "-key", (e / "key.pem").string(), "-subj", subject_for(g.enclave), "-out",
-                (e / "request.csr").string()},
+    openssl(o,
+            {"req", "-new", "-key", (e / "key.pem").string(), "-subj", subject_for(g.enclave), "-out",
+             (e / "request.csr").string()},
             log);
-    openssl(o, {"x509", "-req", "-in", (e / "request.csr").string(), "-CA", (pub / "identity_ca.cert.pem").string(),
-                "-CAkey", (priv / "identity_ca.key.pem").string(), "-set_serial", std::to_string(++serial), "-days",
-                days, "-sha256", "-out", (e / "cert.pem").string()},
+    openssl(o,
+            {"x509", "-req", "-in", (e / "request.csr").string(), "-CA",
+             (pub / "identity_ca.cert.pem").string(), "-CAkey", (priv / "identity_ca.key.pem").string(),
+             "-set_serial", std::to_string(++serial), "-days", days, "-sha256", "-out",
+             (e / "cert.pem").string()},
             log);
     fs::remove(e / "request.csr");
     fs::copy_file(pub / "identity_ca.cert.pem", e / "identity_ca.cert.pem");

@@ -34,9 +34,9 @@ LaserScan from_message(const sensor_msgs::msg::LaserScan& m) {
 }
 
 bool usable(const sensor_msgs::msg::LaserScan& m) {
-  return std::isfinite(m.angle_min()) && std::isfinite(m.angle_increment()) && m.angle_increment() > 0.0f &&
-         std::isfinite(m.range_min()) && std::isfinite(m.range_max()) && m.range_min() >= 0.0f &&
-         m.range_min() < m.range_max() && !m.ranges().empty();
+  return std::isfinite(m.angle_min()) && std::isfinite(m.angle_increment()) &&
+         m.angle_increment() > 0.0f && std::isfinite(m.range_min()) && std::isfinite(m.range_max()) &&
+         m.range_min() >= 0.0f && m.range_min() < m.range_max() && !m.ranges().empty();
 }
 
 }  // namespace rendezvous::deploy

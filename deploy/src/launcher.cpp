@@ -159,7 +159,8 @@ namespace {
 /// terminal (one line rewritten in place), one every few seconds otherwise.
 class Progress {
  public:
-  Progress(bool quiet, double t0_wall) : quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1), t0_wall_(t0_wall) {}
+  Progress(bool quiet, double t0_wall)
+      : quiet_(quiet), tty_(::isatty(STDERR_FILENO) == 1), t0_wall_(t0_wall) {}
   void on_status(const rendezvous_msgs::msg::RendezvousStatus& m) {
     std::lock_guard lock(mutex_);
     have_ = true;
@@ -174,10 +175,11 @@ class Progress {
     {
       std::lock_guard lock(mutex_);
       if (have_) {
-        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  total distance %7.3f m  rendezvous %d", t_, distance_,
-                      flag_ ? 1 : 0);
+        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  total distance %7.3f m  rendezvous %d", t_,
+                      distance_, flag_ ? 1 : 0);
       } else {
-        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  waiting for the bearing service's status", t);
+        std::snprintf(buf, sizeof buf, "fleet up: t=%6.1f s  waiting for the bearing service's status",
+                      t);
       }
     }
     std::fprintf(stderr, tty_ ? "\r%-70s" : "%s\n", buf);
@@ -200,8 +202,8 @@ class Progress {
 
 }  // namespace
 
-int run_fleet_up(const std::string& config_path, const FleetConfig& config, const ProcessOptions& options,
-                 const std::string& self_exe) {
+int run_fleet_up(const std::string& config_path, const FleetConfig& config,
+                 const ProcessOptions& options, const std::string& self_exe) {
   install_stop_handlers();
   std::filesystem::create_directories(config.log_dir);
   // An earlier run's result must not pass for this one's while it runs.
@@ -218,17 +220,21 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   const double t0 = steady_seconds();
   if (!options.record.empty() || options.live_port >= 0) {  // first: stopped last (stop_children)
     std::vector<std::string> a{"record"};
-    if (!options.record.empty()) a.insert(a.end(), {"--output", std::filesystem::absolute(options.record).string()});
+    if (!options.record.empty())
+      a.insert(a.end(), {"--output", std::filesystem::absolute(options.record).string()});
     if (options.live_port >= 0)
-      a.insert(a.end(), {"--foxglove", std::to_string(options.live_port), "--foxglove-address", options.live_address});
+      a.insert(a.end(), {"--foxglove", std::to_string(options.live_port), "--foxglove-address",
+                         options.live_address});
     spawn_into(children, "recorder", self_exe, with(a), config.log_dir + "/recorder.out");
   }
   if (config.simulator.enabled) {
     spawn_into(children, "simulator", self_exe, with({"sim"}), config.log_dir + "/simulator.out");
   }
-  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}), config.log_dir + "/bearing_service.out");
+  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}),
+             config.log_dir + "/bearing_service.out");
   for (const auto& r : config.robots) {
-    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out");
+    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}),
+               config.log_dir + "/agent_" + r + ".out");
   }
   if (!options.quiet) {
     std::cerr << "fleet up: " << children.size() << " processes (process group " << children.front().pid
@@ -238,7 +244,8 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   Progress progress(options.quiet, t0_wall);
   CallbackListener<rendezvous_msgs::msg::RendezvousStatus> status_listener(
       [&](const rendezvous_msgs::msg::RendezvousStatus& m) { progress.on_status(m); });
-  Participant participant(participant_names::kFleetUp, config.transport, options.domain_id());  // destroyed first
+  Participant participant(participant_names::kFleetUp, config.transport,
+                          options.domain_id());  // destroyed first
   dds::TypeSupport status_ts(new rendezvous_msgs::msg::RendezvousStatusPubSubType());
   participant.reader(config.topics.rendezvous_status, status_ts, QosProfile::kDefault, &status_listener);
 
@@ -266,7 +273,8 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
       if (r != 0) rc = 1;
     }
     reap(children, false, 0.0);
-    const auto dead = std::find_if(children.begin(), children.end(), [](const Child& c) { return c.exited; });
+    const auto dead =
+        std::find_if(children.begin(), children.end(), [](const Child& c) { return c.exited; });
     if (dead != children.end()) {
       progress.finish_line();
       std::cerr << "fleet up: " << describe(*dead) << " unexpectedly; stopping the fleet\n";
@@ -286,7 +294,8 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   try {
     const RunResult run = read_fleet_run(config, t0_wall, sent);
     write_fleet_run(config, run);
-    std::cerr << "fleet up: " << describe_fleet_outcome(run.summary) << "; run output in " << config.log_dir << "\n";
+    std::cerr << "fleet up: " << describe_fleet_outcome(run.summary) << "; run output in "
+              << config.log_dir << "\n";
   } catch (const std::exception& e) {
     std::cerr << "fleet up: no run output: " << e.what() << "\n";
     rc = 1;
@@ -294,12 +303,13 @@ int run_fleet_up(const std::string& config_path, const FleetConfig& config, cons
   return rc;
 }
 
-int run_latency_bench(const std::string& config_path, const FleetConfig& config, const ProcessOptions& options,
-                      const std::string& self_exe, double rate_hz) {
+int run_latency_bench(const std::string& config_path, const FleetConfig& config,
+                      const ProcessOptions& options, const std::string& self_exe, double rate_hz) {
   install_stop_handlers();
   require(config.topics.cmd_vel_type == CmdVelType::kTwistStamped, config.source,
           ": bench-latency needs topics.cmd_vel_type: twist_stamped (the stamp carries the pose time)");
-  require(!config.simulator.enabled, config.source, ": bench-latency publishes the poses itself; disable the simulator");
+  require(!config.simulator.enabled, config.source,
+          ": bench-latency publishes the poses itself; disable the simulator");
   std::filesystem::create_directories(config.log_dir);
   apply_realtime(config.realtime, "bench-latency");
   const int n = config.num_robots();
@@ -309,16 +319,19 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
     a.insert(a.end(), args.begin(), args.end());
     return a;
   };
-  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}), config.log_dir + "/bearing_service.out");
+  spawn_into(children, "bearing_service", self_exe, with({"bearing-service"}),
+             config.log_dir + "/bearing_service.out");
   for (const auto& r : config.robots) {
-    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}), config.log_dir + "/agent_" + r + ".out");
+    spawn_into(children, "agent_" + r, self_exe, with({"agent", "--robot", r}),
+               config.log_dir + "/agent_" + r + ".out");
   }
   Participant participant(participant_names::kBench, config.transport, options.domain_id());
   dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
   dds::TypeSupport cmd_ts(new geometry_msgs::msg::TwistStampedPubSubType());
   std::vector<dds::DataWriter*> writers;
   for (const auto& r : config.robots) {
-    writers.push_back(participant.writer(FleetConfig::topic_for(config.topics.mocap_pose, r), pose_ts, QosProfile::kSensorData));
+    writers.push_back(participant.writer(FleetConfig::topic_for(config.topics.mocap_pose, r), pose_ts,
+                                         QosProfile::kSensorData));
   }
   std::mutex mutex;
   std::vector<double> latencies;
@@ -387,20 +400,23 @@ int run_latency_bench(const std::string& config_path, const FleetConfig& config,
     return v[std::min(v.size() - 1, static_cast<std::size_t>(q * (v.size() - 1) + 0.5))];
   };
   auto pct = [&](double q) { return pct_of(lat, q); };
-  std::printf("bench-latency: robots=%d rate=%.0f Hz duration=%.1f s transport=%s\n", n, rate_hz, duration,
-              config.transport.kind == TransportKind::kSharedMemory ? "shm"
-              : config.transport.kind == TransportKind::kUdpLoopback ? "udp_loopback" : "udp");
-  std::printf("poses sent=%llu commands measured=%zu\n", static_cast<unsigned long long>(sent), lat.size());
+  std::printf("bench-latency: robots=%d rate=%.0f Hz duration=%.1f s transport=%s\n", n, rate_hz,
+              duration,
+              config.transport.kind == TransportKind::kSharedMemory  ? "shm"
+              : config.transport.kind == TransportKind::kUdpLoopback ? "udp_loopback"
+                                                                     : "udp");
+  std::printf("poses sent=%llu commands measured=%zu\n", static_cast<unsigned long long>(sent),
+              lat.size());
   for (int i = 0; i < n; ++i) {
     std::lock_guard lock(mutex);
     auto& v = per_robot[i];
     if (v.empty()) continue;
     std::sort(v.begin(), v.end());
-    std::printf("  %s (pose published %d of %d): n=%zu p50=%.3f p99=%.3f ms\n", config.robots[i].c_str(), i + 1, n,
-                v.size(), 1e3 * pct_of(v, 0.5), 1e3 * pct_of(v, 0.99));
+    std::printf("  %s (pose published %d of %d): n=%zu p50=%.3f p99=%.3f ms\n", config.robots[i].c_str(),
+                i + 1, n, v.size(), 1e3 * pct_of(v, 0.5), 1e3 * pct_of(v, 0.99));
   }
-  std::printf("mocap pose -> cmd_vel latency [ms]: p50=%.3f p99=%.3f max=%.3f\n", 1e3 * pct(0.5), 1e3 * pct(0.99),
-              1e3 * lat.back());
+  std::printf("mocap pose -> cmd_vel latency [ms]: p50=%.3f p99=%.3f max=%.3f\n", 1e3 * pct(0.5),
+              1e3 * pct(0.99), 1e3 * lat.back());
   return 0;
 }
 

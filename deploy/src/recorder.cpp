@@ -50,12 +50,16 @@ class Sink {
       std::map<std::string, std::uint16_t> schemas;
       for (const Topic& t : topics) {
         auto it = schemas.find(t.type);
-        if (it == schemas.end()) it = schemas.emplace(t.type, mcap_->add_schema(t.type, "ros2msg", ros2msg_schema(t.type))).first;
+        if (it == schemas.end())
+          it = schemas.emplace(t.type, mcap_->add_schema(t.type, "ros2msg", ros2msg_schema(t.type)))
+                   .first;
         // As ros2 bag: the publishers' QoS, here the profile the project's writers use.
-        const std::string profile = t.qos == QosProfile::kDefault
-                                        ? "reliability: reliable, durability: volatile, history: keep_last, depth: 10"
-                                        : "reliability: best_effort, durability: volatile, history: keep_last, depth: 5";
-        mcap_channels_.push_back(mcap_->add_channel(it->second, t.topic, "cdr", {{"offered_qos_profiles", profile}}));
+        const std::string profile =
+            t.qos == QosProfile::kDefault
+                ? "reliability: reliable, durability: volatile, history: keep_last, depth: 10"
+                : "reliability: best_effort, durability: volatile, history: keep_last, depth: 5";
+        mcap_channels_.push_back(
+            mcap_->add_channel(it->second, t.topic, "cdr", {{"offered_qos_profiles", profile}}));
       }
       sequence_.assign(topics.size(), 0);
     }
@@ -68,7 +72,8 @@ class Sink {
 
   int live_port() const { return live_ ? live_->port() : -1; }
 
-  void write(std::size_t topic, std::uint64_t publish_ns, const eprosima::fastrtps::rtps::SerializedPayload_t& p) {
+  void write(std::size_t topic, std::uint64_t publish_ns,
+             const eprosima::fastrtps::rtps::SerializedPayload_t& p) {
     const std::uint64_t now = wall_ns();
     if (live_) live_->publish(topic, now, {p.data, p.length});
     if (!mcap_) return;
@@ -121,14 +126,19 @@ class RecordingListener : public dds::DataReaderListener {
 
 }  // namespace
 
-int run_recorder(const FleetConfig& config, const ProcessOptions& options, const RecorderOptions& recorder) {
+int run_recorder(const FleetConfig& config, const ProcessOptions& options,
+                 const RecorderOptions& recorder) {
   install_stop_handlers();
-  require(!recorder.mcap.empty() || recorder.live_port >= 0, "record: give --output FILE.mcap, --foxglove PORT, or both");
+  require(!recorder.mcap.empty() || recorder.live_port >= 0,
+          "record: give --output FILE.mcap, --foxglove PORT, or both");
   // Every topic of docs/deployment.md's table: its ROS name, type and QoS, and a
   // reader that hands each sample to the sink (one listener per topic).
   std::vector<Sink::Topic> topics;
-  std::vector<std::function<void(Sink&, Participant&, std::vector<std::unique_ptr<dds::DataReaderListener>>&)>> readers;
-  auto add = [&]<typename T, typename PubSubType>(const std::string& topic, const std::string& type, QosProfile qos) {
+  std::vector<
+      std::function<void(Sink&, Participant&, std::vector<std::unique_ptr<dds::DataReaderListener>>&)>>
+      readers;
+  auto add = [&]<typename T, typename PubSubType>(const std::string& topic, const std::string& type,
+                                                  QosProfile qos) {
     const std::size_t index = topics.size();
     topics.push_back({topic, type, qos});
     readers.push_back([index, topic, qos](Sink& sink, Participant& p, auto& listeners) {
@@ -141,27 +151,32 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
   const auto& t = config.topics;
   for (const auto& r : config.robots) {
     add.template operator()<PoseStamped, PoseStampedPubSubType>(FleetConfig::topic_for(t.mocap_pose, r),
-                                                                 "geometry_msgs/msg/PoseStamped", QosProfile::kSensorData);
+                                                                "geometry_msgs/msg/PoseStamped",
+                                                                QosProfile::kSensorData);
     add.template operator()<BearingMeasurements, BearingMeasurementsPubSubType>(
-        FleetConfig::topic_for(t.bearings, r), "rendezvous_msgs/msg/BearingMeasurements", QosProfile::kSensorData);
+        FleetConfig::topic_for(t.bearings, r), "rendezvous_msgs/msg/BearingMeasurements",
+        QosProfile::kSensorData);
     if (t.cmd_vel_type == CmdVelType::kTwist) {
-      add.template operator()<Twist, TwistPubSubType>(FleetConfig::topic_for(t.cmd_vel, r), "geometry_msgs/msg/Twist",
-                                                      QosProfile::kDefault);
+      add.template operator()<Twist, TwistPubSubType>(FleetConfig::topic_for(t.cmd_vel, r),
+                                                      "geometry_msgs/msg/Twist", QosProfile::kDefault);
     } else {
       add.template operator()<TwistStamped, TwistStampedPubSubType>(FleetConfig::topic_for(t.cmd_vel, r),
-                                                                    "geometry_msgs/msg/TwistStamped", QosProfile::kDefault);
+                                                                    "geometry_msgs/msg/TwistStamped",
+                                                                    QosProfile::kDefault);
     }
     add.template operator()<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>(
         FleetConfig::topic_for(t.odom, r), "nav_msgs/msg/Odometry", QosProfile::kDefault);
-    add.template operator()<AgentStatus, AgentStatusPubSubType>(FleetConfig::topic_for(t.agent_status, r),
-                                                                "rendezvous_msgs/msg/AgentStatus", QosProfile::kDefault);
+    add.template operator()<AgentStatus, AgentStatusPubSubType>(FleetConfig::topic_for(t.agent_status,
+                                                                                       r),
+                                                                "rendezvous_msgs/msg/AgentStatus",
+                                                                QosProfile::kDefault);
     add.template operator()<sensor_msgs::msg::LaserScan, sensor_msgs::msg::LaserScanPubSubType>(
         FleetConfig::topic_for(t.scan, r), "sensor_msgs/msg/LaserScan", QosProfile::kSensorData);
   }
-  add.template operator()<RendezvousStatus, RendezvousStatusPubSubType>(t.rendezvous_status,
-                                                                        "rendezvous_msgs/msg/RendezvousStatus",
-                                                                        QosProfile::kDefault);
-  add.template operator()<RelocateRobot, RelocateRobotPubSubType>(t.relocate, "rendezvous_msgs/msg/RelocateRobot",
+  add.template operator()<RendezvousStatus, RendezvousStatusPubSubType>(
+      t.rendezvous_status, "rendezvous_msgs/msg/RendezvousStatus", QosProfile::kDefault);
+  add.template operator()<RelocateRobot, RelocateRobotPubSubType>(t.relocate,
+                                                                  "rendezvous_msgs/msg/RelocateRobot",
                                                                   QosProfile::kDefault);
   Sink sink(topics, recorder);
   if (sink.live_port() >= 0) {
@@ -169,7 +184,8 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
               << sink.live_port() << std::endl;
   }
   std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
-  auto participant = std::make_unique<Participant>(participant_names::kRecorder, config.transport, options.domain_id());
+  auto participant =
+      std::make_unique<Participant>(participant_names::kRecorder, config.transport, options.domain_id());
   for (auto& make : readers) make(sink, *participant, listeners);
   const double t0 = steady_seconds();
   while (!stop_requested() && (options.duration <= 0.0 || steady_seconds() - t0 < options.duration)) {
@@ -178,7 +194,8 @@ int run_recorder(const FleetConfig& config, const ProcessOptions& options, const
   participant.reset();  // no listener runs past this point
   const std::uint64_t n = sink.close();
   if (!recorder.mcap.empty())
-    std::cerr << "record: " << n << " messages on " << topics.size() << " topics in " << recorder.mcap << "\n";
+    std::cerr << "record: " << n << " messages on " << topics.size() << " topics in " << recorder.mcap
+              << "\n";
   return 0;
 }
 

@@ -6,7 +6,9 @@
 
 namespace rendezvous::deploy {
 
-double yaw_of(const geometry_msgs::msg::Quaternion& q) { return yaw_of(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w())); }
+double yaw_of(const geometry_msgs::msg::Quaternion& q) {
+  return yaw_of(Eigen::Vector4d(q.x(), q.y(), q.z(), q.w()));
+}
 
 geometry_msgs::msg::Quaternion quaternion_of_yaw(double yaw) {
   geometry_msgs::msg::Quaternion q;

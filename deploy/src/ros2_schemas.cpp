@@ -14,9 +14,9 @@ const std::map<std::string, std::string>& ros2_msg_definitions();  // generated
 namespace {
 
 bool primitive(const std::string& t) {
-  static const std::set<std::string> kPrimitives{
-      "bool",  "byte",   "char",  "float32", "float64", "int8",   "uint8",  "int16",
-      "uint16", "int32", "uint32", "int64",  "uint64",  "string", "wstring"};
+  static const std::set<std::string> kPrimitives{"bool",   "byte",  "char",   "float32", "float64",
+                                                 "int8",   "uint8", "int16",  "uint16",  "int32",
+                                                 "uint32", "int64", "uint64", "string",  "wstring"};
   return kPrimitives.count(t) > 0;
 }
 
@@ -29,7 +29,7 @@ std::vector<std::string> dependencies(const std::string& package, const std::str
     std::istringstream words(line);
     std::string type, name;
     if (!(words >> type >> name) || name.find('=') != std::string::npos) continue;  // blank, constant
-    type = type.substr(0, type.find('['));  // arrays and sequences
+    type = type.substr(0, type.find('['));   // arrays and sequences
     type = type.substr(0, type.find("<="));  // bounded strings
     if (primitive(type)) continue;
     const auto slash = type.find('/');

@@ -27,10 +27,12 @@ template <typename T>
 void emit_cdr(const RunMessages::Emit& emit, std::size_t topic, std::uint64_t t_ns, const T& message) {
   std::vector<char> bytes(T::getCdrSerializedSize(message) + 4u /*encapsulation*/, 0);
   eprosima::fastcdr::FastBuffer buffer(bytes.data(), bytes.size());
-  eprosima::fastcdr::Cdr ser(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
+  eprosima::fastcdr::Cdr ser(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
+                             eprosima::fastcdr::Cdr::DDS_CDR);
   ser.serialize_encapsulation();
   message.serialize(ser);
-  emit(topic, t_ns, {reinterpret_cast<const std::uint8_t*>(bytes.data()), ser.getSerializedDataLength()});
+  emit(topic, t_ns,
+       {reinterpret_cast<const std::uint8_t*>(bytes.data()), ser.getSerializedDataLength()});
 }
 
 builtin_interfaces::msg::Time stamp_of(std::uint64_t t_ns) {
@@ -129,7 +131,8 @@ void write_run_mcap(const std::string& path, const SimulationSetup& setup, const
   std::vector<std::uint16_t> channels;
   for (const auto& t : messages.topics()) {
     auto it = schemas.find(t.type);
-    if (it == schemas.end()) it = schemas.emplace(t.type, mcap.add_schema(t.type, "ros2msg", ros2msg_schema(t.type))).first;
+    if (it == schemas.end())
+      it = schemas.emplace(t.type, mcap.add_schema(t.type, "ros2msg", ros2msg_schema(t.type))).first;
     channels.push_back(mcap.add_channel(it->second, t.topic, "cdr"));
   }
   std::vector<std::uint32_t> sequence(channels.size(), 0);

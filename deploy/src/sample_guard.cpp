@@ -44,8 +44,8 @@ SampleVerdict check_quaternion(const BoundaryLimits& limits, const Eigen::Vector
   return SampleVerdict::kAccepted;
 }
 
-SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g, const Eigen::Vector2d& g_dot,
-                            bool used) {
+SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g,
+                            const Eigen::Vector2d& g_dot, bool used) {
   if (!g.allFinite() || !g_dot.allFinite()) return SampleVerdict::kNonFinite;
   if (!used) return SampleVerdict::kAccepted;
   if (!(std::abs(g.norm() - 1.0) <= limits.unit_tolerance)) return SampleVerdict::kOutOfRange;
@@ -66,20 +66,24 @@ double yaw_of(const Eigen::Vector4d& q) {
 
 double PoseSample::yaw() const { return yaw_of(orientation); }
 
-PoseAdmission admit_pose(const BoundaryLimits& limits, PoseStream& stream, const PoseSample& pose, bool fresh,
-                         double wall_now) {
+PoseAdmission admit_pose(const BoundaryLimits& limits, PoseStream& stream, const PoseSample& pose,
+                         bool fresh, double wall_now) {
   auto refuse = [](SampleVerdict v) { return PoseAdmission{v, false}; };
   if (!pose.position.allFinite() || !std::isfinite(pose.stamp)) return refuse(SampleVerdict::kNonFinite);
-  if (const auto v = check_quaternion(limits, pose.orientation); v != SampleVerdict::kAccepted) return refuse(v);
-  if (const auto v = check_stamp(limits, pose.stamp, wall_now); v != SampleVerdict::kAccepted) return refuse(v);
+  if (const auto v = check_quaternion(limits, pose.orientation); v != SampleVerdict::kAccepted)
+    return refuse(v);
+  if (const auto v = check_stamp(limits, pose.stamp, wall_now); v != SampleVerdict::kAccepted)
+    return refuse(v);
   const Eigen::Vector2d p = pose.position.head<2>();
   bool restart = !stream.seen || !fresh;
   if (stream.seen) {
-    if (const auto v = check_order(stream.stamp, pose.stamp); v != SampleVerdict::kAccepted) return refuse(v);
-    if (fresh && check_jump(limits, stream.position, stream.stamp, p, pose.stamp) != SampleVerdict::kAccepted) {
+    if (const auto v = check_order(stream.stamp, pose.stamp); v != SampleVerdict::kAccepted)
+      return refuse(v);
+    if (fresh &&
+        check_jump(limits, stream.position, stream.stamp, p, pose.stamp) != SampleVerdict::kAccepted) {
       const bool agrees = stream.has_candidate && pose.stamp > stream.candidate_stamp &&
-                          check_jump(limits, stream.candidate_position, stream.candidate_stamp, p, pose.stamp) ==
-                              SampleVerdict::kAccepted;
+                          check_jump(limits, stream.candidate_position, stream.candidate_stamp, p,
+                                     pose.stamp) == SampleVerdict::kAccepted;
       if (!agrees) {
         stream.has_candidate = true;
         stream.candidate_stamp = pose.stamp;
@@ -97,7 +101,8 @@ PoseAdmission admit_pose(const BoundaryLimits& limits, PoseStream& stream, const
 }
 
 SampleVerdict check_command(const BoundaryLimits& limits, const Eigen::Vector2d& command,
-                            std::optional<double> stamp, std::optional<double> last_stamp, double wall_now) {
+                            std::optional<double> stamp, std::optional<double> last_stamp,
+                            double wall_now) {
   if (!command.allFinite()) return SampleVerdict::kNonFinite;
   if (!stamp) return SampleVerdict::kAccepted;
   if (const auto v = check_stamp(limits, *stamp, wall_now); v != SampleVerdict::kAccepted) return v;
@@ -106,7 +111,8 @@ SampleVerdict check_command(const BoundaryLimits& limits, const Eigen::Vector2d&
 
 SampleVerdict check_relocate(const std::vector<std::string>& robots, const std::string& robot,
                              const Eigen::Vector3d& pose) {
-  if (std::find(robots.begin(), robots.end(), robot) == robots.end()) return SampleVerdict::kUnknownRobot;
+  if (std::find(robots.begin(), robots.end(), robot) == robots.end())
+    return SampleVerdict::kUnknownRobot;
   return pose.allFinite() ? SampleVerdict::kAccepted : SampleVerdict::kNonFinite;
 }
 

@@ -22,11 +22,11 @@ namespace rendezvous::deploy {
 
 namespace dds = eprosima::fastdds::dds;
 
-
 int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   install_stop_handlers();
   apply_realtime(config.realtime, "sim");
-  require(config.simulator.enabled, config.source, ": simulator.enabled is false (or no simulator section)");
+  require(config.simulator.enabled, config.source,
+          ": simulator.enabled is false (or no simulator section)");
   const int n = config.num_robots();
   const auto& sc = config.simulator;
   FleetPlant plant(config);
@@ -44,7 +44,8 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   csv.line(header);
   event(std::string("plant ") + (plant.physics() ? plant.physics()->name() : "kinematic"));
 
-  auto participant = std::make_unique<Participant>(participant_names::kSimulator, config.transport, options.domain_id());
+  auto participant = std::make_unique<Participant>(participant_names::kSimulator, config.transport,
+                                                   options.domain_id());
   const bool stamped = config.topics.cmd_vel_type == CmdVelType::kTwistStamped;
   dds::TypeSupport pose_ts(new geometry_msgs::msg::PoseStampedPubSubType());
   dds::TypeSupport odom_ts(new nav_msgs::msg::OdometryPubSubType());
@@ -63,8 +64,8 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       scan_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.scan, r), scan_ts,
                                                  QosProfile::kSensorData));
     }
-    pose_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.mocap_pose, r), pose_ts,
-                                               QosProfile::kSensorData));
+    pose_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.mocap_pose, r),
+                                               pose_ts, QosProfile::kSensorData));
     odom_writers.push_back(participant->writer(FleetConfig::topic_for(config.topics.odom, r), odom_ts,
                                                QosProfile::kDefault));
   }
@@ -74,16 +75,19 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   RejectionCounter rejected_relocations;
   std::vector<bool> was_stopped(n, true);
   std::vector<std::unique_ptr<ImpairedLink>> links;
-  for (int i = 0; i < n; ++i) links.push_back(std::make_unique<ImpairedLink>(config.impairment, 1000 + i));
+  for (int i = 0; i < n; ++i)
+    links.push_back(std::make_unique<ImpairedLink>(config.impairment, 1000 + i));
   bool quitting = false;
   auto on_cmd = [&](int i, const Eigen::Vector2d& cmd, std::optional<double> stamp) {
     std::lock_guard lock(mutex);
     if (quitting) return;
-    const SampleVerdict v = check_command(config.boundary, cmd, stamp, last_cmd_stamp[i], wall_seconds());
+    const SampleVerdict v =
+        check_command(config.boundary, cmd, stamp, last_cmd_stamp[i], wall_seconds());
     if (v != SampleVerdict::kAccepted) {
       const auto count = rejected_cmds[i].add(v);
       if (RejectionCounter::worth_logging(count)) {
-        event("rejected_cmd robot=" + config.robots[i] + " reason=" + to_string(v) + " count=" + std::to_string(count));
+        event("rejected_cmd robot=" + config.robots[i] + " reason=" + to_string(v) +
+              " count=" + std::to_string(count));
       }
       return;
     }
@@ -103,10 +107,11 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
       participant->reader(topic, twist_stamped_ts, QosProfile::kDefault, l.get());
       listeners.push_back(std::move(l));
     } else {
-      auto l = std::make_unique<CallbackListener<geometry_msgs::msg::Twist>>([&, i](const geometry_msgs::msg::Twist& m) {
-        const Eigen::Vector2d c = command_of(m);
-        links[i]->deliver([&, i, c] { on_cmd(i, c, std::nullopt); });
-      });
+      auto l = std::make_unique<CallbackListener<geometry_msgs::msg::Twist>>(
+          [&, i](const geometry_msgs::msg::Twist& m) {
+            const Eigen::Vector2d c = command_of(m);
+            links[i]->deliver([&, i, c] { on_cmd(i, c, std::nullopt); });
+          });
       participant->reader(topic, twist_ts, QosProfile::kDefault, l.get());
       listeners.push_back(std::move(l));
     }
@@ -126,13 +131,15 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
         }
         const int i = config.index_of(m.robot());
         plant.relocate(i, pose);
-        event("relocate robot=" + m.robot() + " pose=" + log_number(pose[0]) + "," + log_number(pose[1]) + "," + log_number(pose[2]));
+        event("relocate robot=" + m.robot() + " pose=" + log_number(pose[0]) + "," +
+              log_number(pose[1]) + "," + log_number(pose[2]));
       });
   participant->reader(config.topics.relocate, relocate_ts, QosProfile::kDefault, &relocate_listener);
   event("start robots=" + std::to_string(n) + " domain=" + std::to_string(participant->domain_id()) +
-        " rate_hz=" + log_number(sc.rate_hz) + " lag=" + log_number(sc.time_constant) + " command_timeout=" + log_number(sc.command_timeout) +
-        " footprint_radius=" + log_number(sc.footprint_radius) + " scan_hz=" +
-        log_number(sc.lidar.enabled ? sc.lidar.rate_hz : 0.0));
+        " rate_hz=" + log_number(sc.rate_hz) + " lag=" + log_number(sc.time_constant) +
+        " command_timeout=" + log_number(sc.command_timeout) +
+        " footprint_radius=" + log_number(sc.footprint_radius) +
+        " scan_hz=" + log_number(sc.lidar.enabled ? sc.lidar.rate_hz : 0.0));
 
   const double dt = 1.0 / sc.rate_hz;
   const int mocap_every = std::max(1, static_cast<int>(std::lround(sc.rate_hz / sc.mocap_rate_hz)));
@@ -163,7 +170,8 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
     plant.step(dt, now);
     for (int i = 0; i < n; ++i) {
       for (int j = i + 1; j < n; ++j) {
-        const double c = (plant.state(i).head<2>() - plant.state(j).head<2>()).norm() - 2.0 * sc.footprint_radius;
+        const double c =
+            (plant.state(i).head<2>() - plant.state(j).head<2>()).norm() - 2.0 * sc.footprint_radius;
         if (c < min_clearance) {
           min_clearance = c;
           min_clearance_t = now - t0;
@@ -235,12 +243,15 @@ int run_simulator(const FleetConfig& config, const ProcessOptions& options) {
   std::string reasons;
   for (int i = 0; i < n; ++i) {
     rej += rejected_cmds[i].total();
-    if (rejected_cmds[i].total() > 0) reasons += " " + config.robots[i] + ":{" + rejected_cmds[i].summary() + "}";
+    if (rejected_cmds[i].total() > 0)
+      reasons += " " + config.robots[i] + ":{" + rejected_cmds[i].summary() + "}";
   }
   if (rejected_relocations.total() > 0) reasons += " relocate:{" + rejected_relocations.summary() + "}";
-  event("end reason=" + std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
+  event("end reason=" +
+        std::string(stop_requested() ? "signal=" + std::to_string(stop_signal()) : "duration") +
         " steps=" + std::to_string(k) + " rejected_cmds=" + std::to_string(rej) + reasons +
-        " min_clearance=" + log_number(min_clearance) + " pair=" + min_clearance_pair + " at_t=" + log_number(min_clearance_t));
+        " min_clearance=" + log_number(min_clearance) + " pair=" + min_clearance_pair +
+        " at_t=" + log_number(min_clearance_t));
   csv.close();
   events.close();
   return 0;

@@ -15,9 +15,13 @@ PoseSample pose_of(const builtin_interfaces::msg::Time& stamp, const geometry_ms
 }
 }  // namespace
 
-PoseSample pose_sample(const geometry_msgs::msg::PoseStamped& m) { return pose_of(m.header().stamp(), m.pose()); }
+PoseSample pose_sample(const geometry_msgs::msg::PoseStamped& m) {
+  return pose_of(m.header().stamp(), m.pose());
+}
 
-PoseSample pose_sample(const nav_msgs::msg::Odometry& m) { return pose_of(m.header().stamp(), m.pose().pose()); }
+PoseSample pose_sample(const nav_msgs::msg::Odometry& m) {
+  return pose_of(m.header().stamp(), m.pose().pose());
+}
 
 ReceivedMeasurements received_measurements(const rendezvous_msgs::msg::BearingMeasurements& m) {
   ReceivedMeasurements r;
@@ -38,6 +42,8 @@ ReceivedMeasurements received_measurements(const rendezvous_msgs::msg::BearingMe
   return r;
 }
 
-Eigen::Vector2d command_of(const geometry_msgs::msg::Twist& m) { return {m.linear().x(), m.angular().z()}; }
+Eigen::Vector2d command_of(const geometry_msgs::msg::Twist& m) {
+  return {m.linear().x(), m.angular().z()};
+}
 
 }  // namespace rendezvous::deploy

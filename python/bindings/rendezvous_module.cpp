@@ -163,13 +163,18 @@ py::dict pack_samples(const Scenario& sc, const RunResult& r) {
   out["V_estimation"] = column<double>(T, [&](auto k) { return at(k).V.estimation; });
   out["V_dot"] = column<double>(T, [&](auto k) { return at(k).V_dot; });
   out["min_clearance"] = column<double>(T, [&](auto k) { return at(k).min_clearance.value_or(kNaN); });
-  out["q"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).q; });
-  out["qd"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).qd; });
-  out["tau"] = vectors(T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).tau; });
-  out["u"] = vectors(T, N, U, [&](auto k, auto i) -> const auto& { return robot(k, i).u; });
-  out["theta_hat"] =
-      vectors(T, N, P, [&](auto k, auto i) -> const auto& { return robot(k, i).theta_hat; });
-  out["x"] = vectors(T, N, S, [&](auto k, auto i) -> const auto& { return robot(k, i).x; });
+  out["q"] = vectors(
+      T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).q; });
+  out["qd"] = vectors(
+      T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).qd; });
+  out["tau"] = vectors(
+      T, N, d, [&](auto k, auto i) -> const auto& { return robot(k, i).tau; });
+  out["u"] = vectors(
+      T, N, U, [&](auto k, auto i) -> const auto& { return robot(k, i).u; });
+  out["theta_hat"] = vectors(
+      T, N, P, [&](auto k, auto i) -> const auto& { return robot(k, i).theta_hat; });
+  out["x"] = vectors(
+      T, N, S, [&](auto k, auto i) -> const auto& { return robot(k, i).x; });
   out["speed"] = matrix(T, N, [&](auto k, auto i) { return robot(k, i).speed; });
   out["heading"] = matrix(T, N, [&](auto k, auto i) { return robot(k, i).heading.value_or(kNaN); });
   out["v"] = matrix(T, N, [&](auto k, auto i) { return robot(k, i).v.value_or(kNaN); });
@@ -184,9 +189,7 @@ py::dict pack_summaries(const std::vector<RunSummary>& sums) {
   py::ssize_t N = 0;
   for (const RunSummary& s : sums)
     N = std::max<py::ssize_t>(N, static_cast<py::ssize_t>(s.peak_speed.size()));
-  const auto at = [&](py::ssize_t b) -> const RunSummary& {
-    return sums[static_cast<std::size_t>(b)];
-  };
+  const auto at = [&](py::ssize_t b) -> const RunSummary& { return sums[static_cast<std::size_t>(b)]; };
   const auto per_robot = [&](const std::vector<double>& v, py::ssize_t i) {
     return static_cast<std::size_t>(i) < v.size() ? v[static_cast<std::size_t>(i)] : kNaN;
   };
@@ -203,16 +206,14 @@ py::dict pack_summaries(const std::vector<RunSummary>& sums) {
   out["rendezvous_time"] =
       column<double>(B, [&](auto b) { return at(b).rendezvous_time.value_or(kNaN); });
   out["end_time"] = column<double>(B, [&](auto b) { return at(b).end_time; });
-  out["final_total_distance"] =
-      column<double>(B, [&](auto b) { return at(b).final_total_distance; });
+  out["final_total_distance"] = column<double>(B, [&](auto b) { return at(b).final_total_distance; });
   out["final_spread"] = column<double>(B, [&](auto b) { return at(b).final_spread; });
   out["steps"] = column<std::int64_t>(B, [&](auto b) { return at(b).steps; });
   out["wall_time"] = column<double>(B, [&](auto b) { return at(b).wall_time_s; });
   out["peak_speed"] = matrix(B, N, [&](auto b, auto i) { return per_robot(at(b).peak_speed, i); });
   out["max_theta_hat_norm"] =
       matrix(B, N, [&](auto b, auto i) { return per_robot(at(b).max_theta_hat_norm, i); });
-  out["control_effort"] =
-      column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
+  out["control_effort"] = column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
   return out;
 }
 
@@ -241,16 +242,13 @@ py::dict pack_rows(const std::vector<std::string>& keys, const std::vector<RunRo
   out["rendezvous_time"] =
       column<double>(B, [&](auto b) { return at(b).rendezvous_time.value_or(kNaN); });
   out["final_spread"] = column<double>(B, [&](auto b) { return at(b).final_spread; });
-  out["final_total_distance"] =
-      column<double>(B, [&](auto b) { return at(b).final_total_distance; });
+  out["final_total_distance"] = column<double>(B, [&](auto b) { return at(b).final_total_distance; });
   out["peak_head_speed"] = column<double>(B, [&](auto b) { return at(b).peak_head_speed; });
   out["peak_linear_speed"] = column<double>(B, [&](auto b) { return at(b).peak_linear_speed; });
   out["peak_angular_speed"] = column<double>(B, [&](auto b) { return at(b).peak_angular_speed; });
   out["max_theta_hat_norm"] = column<double>(B, [&](auto b) { return at(b).max_theta_hat_norm; });
-  out["control_effort"] =
-      column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
-  out["sensing_disconnected"] =
-      column<bool>(B, [&](auto b) { return at(b).sensing_disconnected; });
+  out["control_effort"] = column<double>(B, [&](auto b) { return at(b).control_effort.value_or(kNaN); });
+  out["sensing_disconnected"] = column<bool>(B, [&](auto b) { return at(b).sensing_disconnected; });
   out["collisions"] = column<std::int64_t>(B, [&](auto b) { return at(b).collisions; });
   out["first_collision_time"] =
       column<double>(B, [&](auto b) { return at(b).first_collision_time.value_or(kNaN); });
@@ -291,8 +289,7 @@ Eigen::VectorXd from_numpy(const py::handle& h, const char* what, const std::str
     a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
   } catch (const py::error_already_set&) {
   }
-  require(a && a.ndim() == 1, "control law '", law, "': ", what,
-          " must be a 1-D sequence of numbers");
+  require(a && a.ndim() == 1, "control law '", law, "': ", what, " must be a 1-D sequence of numbers");
   return Eigen::Map<const Eigen::VectorXd>(a.data(), a.size());
 }
 
@@ -308,10 +305,12 @@ struct Observation {
 
 class PythonLaw final : public ControlLaw {
  public:
-  PythonLaw(std::shared_ptr<const RobotStructure> structure, py::object fn, std::string name,
-            int robot)
-      : ControlLaw(structure), structure_(std::move(structure)), fn_(std::move(fn)),
-        name_(std::move(name)), robot_(robot) {}
+  PythonLaw(std::shared_ptr<const RobotStructure> structure, py::object fn, std::string name, int robot)
+      : ControlLaw(structure),
+        structure_(std::move(structure)),
+        fn_(std::move(fn)),
+        name_(std::move(name)),
+        robot_(robot) {}
   ~PythonLaw() override {
     py::gil_scoped_acquire gil;
     fn_ = py::object();
@@ -321,8 +320,8 @@ class PythonLaw final : public ControlLaw {
   ControllerOutput do_compute(const Eigen::Ref<const Eigen::VectorXd>& x,
                               std::span<const NeighbourMeasurement> nbs,
                               const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const override {
-    BearingReferences r = bearing_references(*structure_, x, nbs, theta_hat,
-                                             "control law '" + name_ + "'");
+    BearingReferences r =
+        bearing_references(*structure_, x, nbs, theta_hat, "control law '" + name_ + "'");
     ControllerOutput out;
     {
       py::gil_scoped_acquire gil;
@@ -338,8 +337,8 @@ class PythonLaw final : public ControlLaw {
       obs->neighbours.assign(nbs.begin(), nbs.end());
       const py::object ret = fn_(obs);
       const py::tuple t = py::isinstance<py::tuple>(ret) ? ret.cast<py::tuple>() : py::tuple();
-      require(t.size() == 2, "control law '", name_,
-              "': must return (tau, theta_hat_dot), got ", std::string(py::str(ret.get_type())));
+      require(t.size() == 2, "control law '", name_, "': must return (tau, theta_hat_dot), got ",
+              std::string(py::str(ret.get_type())));
       out.tau = from_numpy(t[0], "tau", name_);
       out.theta_hat_dot = from_numpy(t[1], "theta_hat_dot", name_);
     }
@@ -379,8 +378,9 @@ std::shared_ptr<RunHandle> run(std::shared_ptr<Scenario> scenario, const std::st
     for (std::size_t i = 0; i < setup.robots.size(); ++i) {
       if (list[i].is_none()) continue;
       const py::tuple entry = list[i].cast<py::tuple>();
-      setup.robots[i].law = std::make_shared<PythonLaw>(
-          setup.robots[i].model, entry[0], entry[1].cast<std::string>(), static_cast<int>(i));
+      setup.robots[i].law =
+          std::make_shared<PythonLaw>(setup.robots[i].model, entry[0], entry[1].cast<std::string>(),
+                                      static_cast<int>(i));
     }
   }
   ProgressRelay relay(std::move(progress));
@@ -402,8 +402,8 @@ std::shared_ptr<RunHandle> run(std::shared_ptr<Scenario> scenario, const std::st
 /// run_simulations over `scenarios` in chunks: `threads` workers take the next
 /// chunk in turn (each chunk one run_simulations call on one thread), and progress
 /// is reported after every chunk. The summaries do not depend on threads or chunk.
-py::dict run_batch(const py::list& scenarios,
-                   const std::string& engine, int threads, int chunk, py::object progress) {
+py::dict run_batch(const py::list& scenarios, const std::string& engine, int threads, int chunk,
+                   py::object progress) {
   EngineOptions options = engine_options(engine, 1);
   require(chunk >= 1, "chunk: must be >= 1, got ", chunk);
   require(threads >= 1, "threads: must be >= 1, got ", threads);
@@ -430,8 +430,9 @@ py::dict run_batch(const py::list& scenarios,
         }
         const std::size_t begin = k * c, end = std::min(n, begin + c);
         try {
-          const std::vector<RunSummary> part = run_simulations(
-              std::span<const SimulationSetup>(setups.data() + begin, end - begin), options);
+          const std::vector<RunSummary> part =
+              run_simulations(std::span<const SimulationSetup>(setups.data() + begin, end - begin),
+                              options);
           std::copy(part.begin(), part.end(), sums.begin() + static_cast<std::ptrdiff_t>(begin));
         } catch (...) {
           std::lock_guard<std::mutex> lock(error_mutex);
@@ -442,8 +443,8 @@ py::dict run_batch(const py::list& scenarios,
         relay.report(static_cast<double>(d), static_cast<double>(n), d == n);
       }
     };
-    const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads),
-                                                               std::max<std::size_t>(num_chunks, 1)));
+    const int workers = static_cast<int>(
+        std::min<std::size_t>(static_cast<std::size_t>(threads), std::max<std::size_t>(num_chunks, 1)));
     std::vector<std::thread> pool;
     for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
     worker();
@@ -551,8 +552,8 @@ py::dict sweep_shard(const std::string& origin, const std::string& text,
   const SweepSpec spec = parse_sweep_text(text, overrides, origin);
   const Shard shard = parse_shard(std::to_string(index) + "/" + std::to_string(count));
   const std::string out_dir = shard_dir(dir, index);
-  const SweepOutcome o = run_sweep_relayed(spec, out_dir, shard, threads, true, -1, reference_only,
-                                           py::none());
+  const SweepOutcome o =
+      run_sweep_relayed(spec, out_dir, shard, threads, true, -1, reference_only, py::none());
   py::dict out = outcome_counts(o);
   out["dir"] = out_dir;
   return out;
@@ -561,8 +562,8 @@ py::dict sweep_shard(const std::string& origin, const std::string& text,
 /// (index, runs, done) of every shard of dir from its journal (read_shard_states:
 /// a journal of another sweep or shard count is a SweepError).
 std::vector<std::tuple<int, long, long>> sweep_shard_states(const std::string& dir,
-                                                            const std::string& fingerprint,
-                                                            int shards, long runs) {
+                                                            const std::string& fingerprint, int shards,
+                                                            long runs) {
   SubmissionRecord record;
   record.fingerprint = fingerprint;
   record.shards = shards;
@@ -626,31 +627,32 @@ PYBIND11_MODULE(_rendezvous, m) {
 
   py::class_<rp::RunHandle, std::shared_ptr<rp::RunHandle>>(m, "RunHandle")
       .def("arrays", [](const rp::RunHandle& h) { return rp::pack_samples(*h.scenario, h.result); })
-      .def("summary_json",
-           [](const rp::RunHandle& h, bool timing) {
-             return summary_to_json(*h.scenario, h.result.summary, timing).dump();
-           },
-           py::arg("timing"))
-      .def("save",
-           [](const rp::RunHandle& h, const std::string& dir, bool timing) {
-             WriteOptions w;
-             w.timing = timing;
-             py::gil_scoped_release nogil;
-             write_run_output(dir, *h.scenario, h.result, w);
-           },
-           py::arg("dir"), py::arg("timing"))
+      .def(
+          "summary_json",
+          [](const rp::RunHandle& h, bool timing) {
+            return summary_to_json(*h.scenario, h.result.summary, timing).dump();
+          },
+          py::arg("timing"))
+      .def(
+          "save",
+          [](const rp::RunHandle& h, const std::string& dir, bool timing) {
+            WriteOptions w;
+            w.timing = timing;
+            py::gil_scoped_release nogil;
+            write_run_output(dir, *h.scenario, h.result, w);
+          },
+          py::arg("dir"), py::arg("timing"))
       .def_property_readonly("engine", [](const rp::RunHandle& h) { return h.result.engine; })
       .def_readonly("laws", &rp::RunHandle::laws)
-      .def_property_readonly("engine_note",
-                             [](const rp::RunHandle& h) { return h.result.engine_note; })
+      .def_property_readonly("engine_note", [](const rp::RunHandle& h) { return h.result.engine_note; })
       .def_property_readonly("status",
                              [](const rp::RunHandle& h) { return to_string(h.result.summary.status); })
       .def_property_readonly("scenario", [](const rp::RunHandle& h) {
         return std::const_pointer_cast<Scenario>(h.scenario);
       });
 
-  m.def("run", &rp::run, py::arg("scenario"), py::arg("engine"), py::arg("threads"),
-        py::arg("record"), py::arg("progress"), py::arg("laws"));
+  m.def("run", &rp::run, py::arg("scenario"), py::arg("engine"), py::arg("threads"), py::arg("record"),
+        py::arg("progress"), py::arg("laws"));
   m.def("law_names", &law_names,
         "The built-in control laws, the values of the scenario key controller.law.");
 
@@ -687,8 +689,7 @@ PYBIND11_MODULE(_rendezvous, m) {
           "sum_j a_ij gd_ij (NOTES item 3)")
       .def_property_readonly(
           "s", [](const rp::Observation& o) { return rp::to_numpy(o.s); }, "(5): qd - qd_r")
-      .def_readonly("active_bearings", &rp::Observation::active_bearings,
-                    "number of non-zero bearings")
+      .def_readonly("active_bearings", &rp::Observation::active_bearings, "number of non-zero bearings")
       .def_property_readonly("num_dofs",
                              [](const rp::Observation& o) { return o.structure->num_dofs(); })
       .def_property_readonly("num_params",
@@ -704,9 +705,9 @@ PYBIND11_MODULE(_rendezvous, m) {
           "Y(x_i; acc, vel) of Property 3 for this robot's own state: M acc + C vel + G = Y theta");
   m.def("run_batch", &rp::run_batch, py::arg("scenarios"), py::arg("engine"), py::arg("threads"),
         py::arg("chunk"), py::arg("progress"));
-  m.def("sweep", &rp::sweep, py::arg("path"), py::arg("text"), py::arg("overrides"),
-        py::arg("out_dir"), py::arg("threads"), py::arg("resume"), py::arg("max_runs"),
-        py::arg("reference_only"), py::arg("progress"));
+  m.def("sweep", &rp::sweep, py::arg("path"), py::arg("text"), py::arg("overrides"), py::arg("out_dir"),
+        py::arg("threads"), py::arg("resume"), py::arg("max_runs"), py::arg("reference_only"),
+        py::arg("progress"));
   m.def("sweep_spec", &rp::sweep_spec, py::arg("path"), py::arg("text"), py::arg("overrides"));
   m.def("sweep_shard", &rp::sweep_shard, py::arg("origin"), py::arg("text"), py::arg("overrides"),
         py::arg("dir"), py::arg("index"), py::arg("count"), py::arg("threads"),

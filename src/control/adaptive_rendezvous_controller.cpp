@@ -18,11 +18,10 @@ AdaptiveRendezvousController::AdaptiveRendezvousController(
 }
 
 ControllerOutput AdaptiveRendezvousController::compute(
-    const Eigen::Ref<const Eigen::VectorXd>& own_state,
-    std::span<const NeighbourMeasurement> neighbours,
+    const Eigen::Ref<const Eigen::VectorXd>& own_state, std::span<const NeighbourMeasurement> neighbours,
     const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const {
-  BearingReferences ref = bearing_references(*structure_, own_state, neighbours, theta_hat,
-                                             "AdaptiveRendezvousController");
+  BearingReferences ref =
+      bearing_references(*structure_, own_state, neighbours, theta_hat, "AdaptiveRendezvousController");
   ControllerOutput out;
   out.qd_r = std::move(ref.qd_r);
   out.qdd_r = std::move(ref.qdd_r);

@@ -43,8 +43,8 @@ std::shared_ptr<const ControlLaw> make_law(std::string_view name, const LawConte
     if (r.name == name) return r.make(context);
   std::string known;
   for (const std::string& n : law_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InvalidArgument("unknown control law '" + std::string(name) + "' (expected one of: " +
-                        known + ")");
+  throw InvalidArgument("unknown control law '" + std::string(name) + "' (expected one of: " + known +
+                        ")");
 }
 
 }  // namespace rendezvous

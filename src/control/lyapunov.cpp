@@ -4,14 +4,13 @@
 
 namespace rendezvous {
 
-LyapunovValue lyapunov_function(const SensingGraph& graph,
-                                std::span<const LyapunovRobotTerms> robots) {
+LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots) {
   require(static_cast<int>(robots.size()) == graph.num_nodes(), "lyapunov_function: expected ",
           graph.num_nodes(), " robots, got ", robots.size());
   LyapunovValue v;
   for (const Edge& e : graph.edges()) {
-    require(robots[e.i].q.size() == robots[e.j].q.size(),
-            "lyapunov_function: robots ", e.i, " and ", e.j, " have different dimensions");
+    require(robots[e.i].q.size() == robots[e.j].q.size(), "lyapunov_function: robots ", e.i, " and ",
+            e.j, " have different dimensions");
     v.distance += e.weight * (robots[e.i].q - robots[e.j].q).norm();
   }
   for (const LyapunovRobotTerms& r : robots) {

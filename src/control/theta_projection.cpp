@@ -9,13 +9,12 @@ namespace rendezvous {
 
 void ThetaBounds::validate(int num_params) const {
   require(lower.size() == num_params && upper.size() == num_params,
-          "theta_projection: lower and upper must have ", num_params, " entries, got ",
-          lower.size(), " and ", upper.size());
+          "theta_projection: lower and upper must have ", num_params, " entries, got ", lower.size(),
+          " and ", upper.size());
   for (int k = 0; k < num_params; ++k) {
-    require(!std::isnan(lower[k]) && !std::isnan(upper[k]), "theta_projection: bound ", k,
-            " is NaN");
-    require(lower[k] <= upper[k], "theta_projection: lower[", k, "] = ", lower[k],
-            " exceeds upper[", k, "] = ", upper[k]);
+    require(!std::isnan(lower[k]) && !std::isnan(upper[k]), "theta_projection: bound ", k, " is NaN");
+    require(lower[k] <= upper[k], "theta_projection: lower[", k, "] = ", lower[k], " exceeds upper[", k,
+            "] = ", upper[k]);
   }
 }
 

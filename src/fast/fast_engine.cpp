@@ -49,15 +49,13 @@ void FastProblem::validate() const {
     require(mass[r] > 0 && std::isfinite(mass[r]), "fast: mass[", r, "] must be > 0");
     require(k_c[r] > 0 && gamma[r] > 0, "fast: gains of robot ", r, " must be > 0");
     if (model == ModelKind::kUnicycle)
-      require(inertia[r] > 0 && head_offset[r] != 0, "fast: robot ", r,
-              " needs I > 0 and l != 0");
+      require(inertia[r] > 0 && head_offset[r] != 0, "fast: robot ", r, " needs I > 0 and l != 0");
   }
   require(static_cast<int>(initial_state.size()) == num_states(model), "fast: initial_state needs ",
           num_states(model), " components, got ", initial_state.size());
   for (const auto& c : initial_state) sized(c, "initial_state[c]");
-  require(static_cast<int>(initial_theta_hat.size()) == num_params,
-          "fast: initial_theta_hat needs ", num_params, " components, got ",
-          initial_theta_hat.size());
+  require(static_cast<int>(initial_theta_hat.size()) == num_params, "fast: initial_theta_hat needs ",
+          num_params, " components, got ", initial_theta_hat.size());
   for (const auto& c : initial_theta_hat) sized(c, "initial_theta_hat[p]");
   for (const TeamEdge& e : edges) {
     require(e.i >= 0 && e.j >= 0 && e.i < robots_per_team && e.j < robots_per_team && e.i != e.j,
@@ -75,8 +73,7 @@ void FastProblem::validate() const {
     last = e.time;
     require(e.robot >= 0 && e.robot < robots_per_team, "fast: event robot out of range");
     require(e.team < num_teams, "fast: event team out of range");
-    require(static_cast<int>(e.pose.size()) ==
-                (model == ModelKind::kUnicycle ? 3 : num_dofs(model)),
+    require(static_cast<int>(e.pose.size()) == (model == ModelKind::kUnicycle ? 3 : num_dofs(model)),
             "fast: event pose has the wrong size");
   }
   require(names.empty() || static_cast<int>(names.size()) == robots_per_team,
@@ -165,14 +162,14 @@ struct FastEngine::Impl {
   FastProblem P;
   FastOptions O;
   int n = 0, T = 0, S = 0, NS = 0, NP = 0, D = 0;
-  int nreal = 0;  // robots of all teams
-  int R = 0;      // array stride: nreal padded to whole SIMD groups with robots at rest
-  std::vector<int> perm;      // internal position within a team -> original index
-  std::vector<int> inv_perm;  // original -> internal
-  Soa st;                     // arrays (kernels)
-  std::vector<int> blk;       // node blocks per thread
-  std::vector<int> eown_off;  // size R + 1
-  std::vector<int> cross_off; // size threads + 1
+  int nreal = 0;               // robots of all teams
+  int R = 0;                   // array stride: nreal padded to whole SIMD groups with robots at rest
+  std::vector<int> perm;       // internal position within a team -> original index
+  std::vector<int> inv_perm;   // original -> internal
+  Soa st;                      // arrays (kernels)
+  std::vector<int> blk;        // node blocks per thread
+  std::vector<int> eown_off;   // size R + 1
+  std::vector<int> cross_off;  // size threads + 1
   /// Per thread: the cross-edge terms of its robots that come before all others (lower
   /// neighbour in an earlier block) and after all others, each sorted by robot, then
   /// by neighbour.
@@ -206,7 +203,7 @@ struct FastEngine::Impl {
   LaneGraph lg;
   LaneParams lp;
   std::vector<LaneTeam> lt;
-  int cur = 0;  // lt[k].x[cur] is y, x[1 - cur] is yn
+  int cur = 0;                 // lt[k].x[cur] is y, x[1 - cur] is yn
   std::vector<int> lane_edge;  // [team * E_team + edge lane] -> edge id in st
   // watch_centres(): lp.watch_dim > 0; the times of the steps before the last one of
   // the last pass (advance_pass), when the running teams' centres did not move.
@@ -1005,8 +1002,7 @@ void FastEngine::Impl::finalise_team(int k) {
     }
     sum.max_theta_hat_norm[r] = std::sqrt(st.thmax[i]);
   }
-  sum.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ts.finalised = true;
 }
 
@@ -1124,7 +1120,8 @@ bool FastEngine::advance(double t_stop) {
 }
 bool FastEngine::advance_pass() {
   if (velocity_)
-    return velocity_->advance(std::nextafter(velocity_->time(), std::numeric_limits<double>::infinity()));
+    return velocity_->advance(
+        std::nextafter(velocity_->time(), std::numeric_limits<double>::infinity()));
   return impl_->loop(std::numeric_limits<double>::infinity(), true);
 }
 void FastEngine::watch_centres(int first, int dim) {

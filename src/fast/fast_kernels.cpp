@@ -61,14 +61,13 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
   b += node.capacity() * sizeof(double);
-  for (const auto* v : {&y, &yn, &ys0, &ys1, &acc, &trig, &base, &m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w,
-                        &w, &eg})
+  for (const auto* v : {&y,  &yn,  &ys0,   &ys1,   &acc,  &trig,  &base,   &m,      &I, &l,
+                        &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w, &w, &eg})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + nact.capacity()) * sizeof(int);
   b += mode.capacity();
   return b;
 }
-
 
 bool state_ok(const Soa& s, int S, int i) {
   for (int c = 0; c < S; ++c)
@@ -143,9 +142,8 @@ double team_spread(const std::vector<double>& q, int n, int d) {
     // The diameter is attained between convex-hull vertices (Andrew's monotone chain).
     std::vector<int> idx(n);
     for (int i = 0; i < n; ++i) idx[i] = i;
-    std::sort(idx.begin(), idx.end(), [&](int a, int b) {
-      return q[a] != q[b] ? q[a] < q[b] : q[n + a] < q[n + b];
-    });
+    std::sort(idx.begin(), idx.end(),
+              [&](int a, int b) { return q[a] != q[b] ? q[a] < q[b] : q[n + a] < q[n + b]; });
     auto cross = [&](int o, int a, int b) {
       return (q[a] - q[o]) * (q[n + b] - q[n + o]) - (q[n + a] - q[n + o]) * (q[b] - q[o]);
     };
@@ -176,7 +174,8 @@ double team_spread(const std::vector<double>& q, int n, int d) {
     }
     std::vector<int> order(n);
     for (int i = 0; i < n; ++i) order[i] = i;
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return r[a] != r[b] ? r[a] > r[b] : a < b; });
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return r[a] != r[b] ? r[a] > r[b] : a < b; });
     double best = 0.0;
     for (int a = 0; a < n && r[order[a]] + r[order[0]] > best; ++a)
       for (int b = a + 1; b < n && r[order[a]] + r[order[b]] > best; ++b)

@@ -34,7 +34,9 @@ struct LineAllocator {
   T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
   void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
   template <class U>
-  bool operator==(const LineAllocator<U>&) const { return true; }
+  bool operator==(const LineAllocator<U>&) const {
+    return true;
+  }
 };
 
 /// All run data, structure-of-arrays: component c of robot i lives at [c * R + i].
@@ -55,31 +57,36 @@ struct Soa {
   double* kin_at(int i) { return node.data() + static_cast<std::size_t>(i) * 4 * D; }
   const double* kin_at(int i) const { return node.data() + static_cast<std::size_t>(i) * 4 * D; }
   double* sum_at(int i) { return kin_at(i) + 2 * D; }
-  std::vector<double> trig;                  // 2 * R: sin, cos of the unicycle's stage heading
-  std::vector<double> base;                  // 2 * R: sin, cos of its heading in y
-  std::vector<double> m, I, l, kc, gam;      // R (I holds b for a point mass)
-  std::vector<double> inv_m, inv_I;          // R: 1 / m, 1 / I
-  std::vector<double> peak, thmax;           // R: max |qd|^2, max |theta_hat|^2
-  std::vector<double> peak_v, peak_w;        // R: max |v|, max |omega| (unicycle)
-  std::vector<int> ei, ej;                   // E: edge ends, ei < ej
-  std::vector<double> w;                     // E: a_ij
+  std::vector<double> trig;              // 2 * R: sin, cos of the unicycle's stage heading
+  std::vector<double> base;              // 2 * R: sin, cos of its heading in y
+  std::vector<double> m, I, l, kc, gam;  // R (I holds b for a point mass)
+  std::vector<double> inv_m, inv_I;      // R: 1 / m, 1 / I
+  std::vector<double> peak, thmax;       // R: max |qd|^2, max |theta_hat|^2
+  std::vector<double> peak_v, peak_w;    // R: max |v|, max |omega| (unicycle)
+  std::vector<int> ei, ej;               // E: edge ends, ei < ej
+  std::vector<double> w;                 // E: a_ij
   /// Cross edges only (ids >= cross0): eg[(e - cross0) * 2D + c] holds a_ij g_ij
   /// (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
   std::vector<double> eg;
   int cross0 = 0;
-  std::vector<int> nact;                     // R: active edges at i (kZeroForce only)
-  std::vector<std::uint8_t> mode;            // E: bit 0 active now, bit 1 active last step
+  std::vector<int> nact;           // R: active edges at i (kZeroForce only)
+  std::vector<std::uint8_t> mode;  // E: bit 0 active now, bit 1 active last step
 
   /// Every array but eg, which is sized once the cross edges are known.
   void allocate(int r, int e, int s, int d) {
-    R = r; E = e; S = s; D = d;
+    R = r;
+    E = e;
+    S = s;
+    D = d;
     for (auto* v : {&y, &yn, &ys0, &ys1, &acc}) v->assign(static_cast<std::size_t>(S) * R, 0.0);
     node.assign(static_cast<std::size_t>(4 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
     base.assign(static_cast<std::size_t>(2) * R, 0.0);
     for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
       v->assign(R, 0.0);
-    ei.assign(E, 0); ej.assign(E, 0); w.assign(E, 0.0);
+    ei.assign(E, 0);
+    ej.assign(E, 0);
+    w.assign(E, 0.0);
     nact.assign(R, 0);
     mode.assign(E, 0);
   }
@@ -90,9 +97,7 @@ struct StageCoef {
   double h = 0.0;
   double c_next = 0.0;  // stage 0, 1: h/2; stage 2: h; stage 3: h/6
 };
-inline StageCoef stage_coef(int s, double h) {
-  return {h, s < 2 ? 0.5 * h : s == 2 ? h : h / 6.0};
-}
+inline StageCoef stage_coef(int s, double h) { return {h, s < 2 ? 0.5 * h : s == 2 ? h : h / 6.0}; }
 
 /// Bearings of edges [e0, e1). With `decide`, the mode is re-evaluated
 /// (|q_j - q_i| > delta) and the previous one kept in bit 1. Owned edges (both ends

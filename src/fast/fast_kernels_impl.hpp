@@ -31,9 +31,14 @@ constexpr int kW = 4;
 
 #define RDV_INLINE [[gnu::always_inline]] inline
 
-template <class V> RDV_INLINE V load(const double* p);
-template <> RDV_INLINE double load<double>(const double* p) { return *p; }
-template <> RDV_INLINE V4 load<V4>(const double* p) {
+template <class V>
+RDV_INLINE V load(const double* p);
+template <>
+RDV_INLINE double load<double>(const double* p) {
+  return *p;
+}
+template <>
+RDV_INLINE V4 load<V4>(const double* p) {
   V4 v;
   __builtin_memcpy(&v, p, sizeof v);
   return v;
@@ -53,7 +58,8 @@ RDV_INLINE V4 vabs(V4 x) {
   const M4 sign = {~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)};
   return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & sign);
 }
-template <class V> RDV_INLINE V splat(double x) {
+template <class V>
+RDV_INLINE V splat(double x) {
   if constexpr (sizeof(V) == sizeof(double)) return x;
   else return V{x, x, x, x};
 }
@@ -65,7 +71,8 @@ RDV_INLINE V4 within(V4 x, double bound) {
   return vabs(x) <= splat<V4>(bound) ? splat<V4>(0.0) : splat<V4>(1.0);
 }
 /// base[idx[0]], ..., base[idx[W-1]]
-template <class V> RDV_INLINE V pick(const double* base, const int* idx) {
+template <class V>
+RDV_INLINE V pick(const double* base, const int* idx) {
   if constexpr (sizeof(V) == sizeof(double)) return base[idx[0]];
   else return V{base[idx[0]], base[idx[1]], base[idx[2]], base[idx[3]]};
 }
@@ -83,7 +90,8 @@ RDV_INLINE void transpose4(V4& a, V4& b, V4& c, V4& d) {
 }
 
 /// Transposed store of K values for W robots into their records (stride 2K).
-template <class V, int K> RDV_INLINE void store_kin(double* dst, const V* v) {
+template <class V, int K>
+RDV_INLINE void store_kin(double* dst, const V* v) {
   if constexpr (sizeof(V) == sizeof(double)) {
     for (int c = 0; c < K; ++c) dst[c] = v[c];
   } else if constexpr (K == 4) {
@@ -130,8 +138,8 @@ RDV_INLINE void push_terms(double* __restrict sum, int si, int sj, const double*
 template <class V, int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
   constexpr int W = sizeof(V) / sizeof(double);
-  constexpr int KS = 2 * D;   // terms per edge
-  constexpr int NR = 4 * D;   // record stride
+  constexpr int KS = 2 * D;  // terms per edge
+  constexpr int NR = 4 * D;  // record stride
   // Planar robots, 4 edges: a robot's kin entry and its sums are one V4 each, so the
   // ends are read and the terms pushed a vector per edge, through 4 x 4 transposes.
   constexpr bool kQuad = W == 4 && D == 2;
@@ -177,7 +185,8 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       // all-ones lanes where bit 0 is set, masked to the bits of 1.0
       const long long one = 0x3FF0000000000000LL;
       const M4 m = {-static_cast<long long>(s.mode[e] & 1), -static_cast<long long>(s.mode[e + 1] & 1),
-                    -static_cast<long long>(s.mode[e + 2] & 1), -static_cast<long long>(s.mode[e + 3] & 1)};
+                    -static_cast<long long>(s.mode[e + 2] & 1),
+                    -static_cast<long long>(s.mode[e + 3] & 1)};
       on = reinterpret_cast<V>(m & M4{one, one, one, one});
     }
   }
@@ -223,8 +232,8 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
 
 template <int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
-  const EPtrs s{soa.node.data(), soa.ei.data(),  soa.ej.data(),   soa.w.data(),  soa.eg.data(),
-                soa.node.data() + 2 * D, soa.nact.data(), soa.mode.data(), soa.delta, soa.cross0};
+  const EPtrs s{soa.node.data(),         soa.ei.data(),   soa.ej.data(),   soa.w.data(), soa.eg.data(),
+                soa.node.data() + 2 * D, soa.nact.data(), soa.mode.data(), soa.delta,    soa.cross0};
   int e = e0;
   // The upper ends' kinematics (and sums) are the irregular accesses of the edge pass:
   // prefetch them kPrefetchEdges edges ahead (the lower ends advance in order).
@@ -313,10 +322,12 @@ struct Ptrs {
 };
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
-  return {b.src,         b.dst,        s.y.data(),    s.acc.data(), s.node.data(),
-          s.trig.data(), s.base.data(), s.m.data(),    s.I.data(),   s.l.data(),    s.kc.data(),  s.gam.data(),
-          s.inv_m.data(), s.inv_I.data(), s.peak.data(), s.thmax.data(), s.peak_v.data(), s.peak_w.data(), s.R,          s.uniform_params ? 0 : -1, s.bound,      s.gravity,
-          s.estimate_b};
+  return {b.src,           b.dst,           s.y.data(),    s.acc.data(),
+          s.node.data(),   s.trig.data(),   s.base.data(), s.m.data(),
+          s.I.data(),      s.l.data(),      s.kc.data(),   s.gam.data(),
+          s.inv_m.data(),  s.inv_I.data(),  s.peak.data(), s.thmax.data(),
+          s.peak_v.data(), s.peak_w.data(), s.R,           s.uniform_params ? 0 : -1,
+          s.bound,         s.gravity,       s.estimate_b};
 }
 
 /// The RK4 stage update (law::rk4_stage) for the W lanes at robot i and each of the N
@@ -324,8 +335,7 @@ inline Ptrs ptrs(Soa& s, int stage) {
 /// Components below Read of a stage state (the configuration) are not stored: the next
 /// stage reads them through kin and trig only; the step's end (Stage 3) is stored whole.
 template <class V, int Stage, int N, int Read>
-RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst,
-                         V* out) {
+RDV_INLINE void rk_lanes(const Ptrs& s, int i, const V* kx, double c, double* __restrict dst, V* out) {
   const int R = s.R;
   for (int cc = 0; cc < N; ++cc) {
     V acc = Stage == 0 ? V{} : load<V>(&s.acc[cc * R + i]);
@@ -361,8 +371,8 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
   V kx[7];
   law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
-                    load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]), load<V>(&s.inv_m[i & s.pmask]),
-                    load<V>(&s.inv_I[i & s.pmask]), kx);
+                    load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]),
+                    load<V>(&s.inv_m[i & s.pmask]), load<V>(&s.inv_I[i & s.pmask]), kx);
   const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : load<V>(&s.acc[2 * R + i]), kx[2], c);
   V out[7];
   rk_lanes<V, Stage, 7, 3>(s, i, kx, c, dst, out);
@@ -408,8 +418,8 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
   }
   V kx[S];
   law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
-                            load<V>(&s.gam[i & s.pmask]), load<V>(&s.m[i & s.pmask]), load<V>(&s.I[i & s.pmask]), s.gravity,
-                            s.eb, kx);
+                            load<V>(&s.gam[i & s.pmask]), load<V>(&s.m[i & s.pmask]),
+                            load<V>(&s.I[i & s.pmask]), s.gravity, s.eb, kx);
   V out[S];
   rk_lanes<V, Stage, S, D>(s, i, kx, c, dst, out);
   store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 4 * D, out);
@@ -444,7 +454,7 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
 
 template <int Stage>
 RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
-           const double (*qdr)[kChunk], const double* keep, double c) {
+                      const double (*qdr)[kChunk], const double* keep, double c) {
   switch (kind) {
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
@@ -490,6 +500,5 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
     default: return local<3>(kind, s, a, b, qr, qdr, keep, c.c_next);
   }
 }
-
 
 }  // namespace rendezvous::fast::RDV_KERNEL_NS

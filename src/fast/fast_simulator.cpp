@@ -36,8 +36,7 @@ std::string velocity_path_refusal(const SimulationSetup& s) {
            "Simulator";
   if (re.projection.enabled)
     return "realism.projection (theta_hat bounds) runs on the reference Simulator";
-  if (s.safety.active())
-    return "the safety filter (safety.filter: cbf) runs on the reference Simulator";
+  if (s.safety.active()) return "the safety filter (safety.filter: cbf) runs on the reference Simulator";
   return {};
 }
 
@@ -152,8 +151,7 @@ Support FastSimulator::supports(const SimulationSetup& s) {
       const auto* p = dynamic_cast<const PointMassModel*>(m);
       if (!p) return no("mixed team: robots[" + std::to_string(i) + "] is not a point mass");
       if (p->parameters().dim != p0->parameters().dim ||
-          p->parameters().gravity != p0->parameters().gravity ||
-          p->num_params() != p0->num_params())
+          p->parameters().gravity != p0->parameters().gravity || p->num_params() != p0->num_params())
         return no("point masses differ in dimension, gravity or parameter layout");
     }
   }
@@ -167,8 +165,9 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   FastProblem p;
   const int n = static_cast<int>(s.robots.size());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
-  p.model = !p0 ? ModelKind::kUnicycle
-                : p0->parameters().dim == 2 ? ModelKind::kPointMass2 : ModelKind::kPointMass3;
+  p.model = !p0                         ? ModelKind::kUnicycle
+            : p0->parameters().dim == 2 ? ModelKind::kPointMass2
+                                        : ModelKind::kPointMass3;
   p.robots_per_team = n;
   for (const Edge& e : s.graph->edges()) p.edges.push_back({e.i, e.j, e.weight});
   const int ns = num_states(p.model);
@@ -211,14 +210,16 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
     v.time_constant = a.time_constant;
     for (int i = 0; i < n; ++i) {
       const UnicycleParameters& up = dynamic_cast<const UnicycleModel&>(*s.robots[i].model).parameters();
-      v.virtual_mass.push_back(a.virtual_mass > 0.0 ? a.virtual_mass : up.mass / s.realism.plant.mass_scale);
+      v.virtual_mass.push_back(a.virtual_mass > 0.0 ? a.virtual_mass
+                                                    : up.mass / s.realism.plant.mass_scale);
       v.virtual_inertia.push_back(a.virtual_inertia > 0.0 ? a.virtual_inertia : up.inertia);
     }
     const SensingRealism& sr = s.realism.sensing;
     if (sr.active()) {
       v.sensor = true;
       // The reference's sensor period (Run in src/sim/simulator.cpp).
-      v.sensing = to_fast_sensor(sr, sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step);
+      v.sensing =
+          to_fast_sensor(sr, sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step);
       v.seed.push_back(s.realism.seed);
     }
   }
@@ -292,8 +293,7 @@ std::string batch_mismatch(const FastProblem& batch, const FastProblem& p) {
     return "a setup differs from the first in its velocity path (actuation or sensing realism)";
   if (p.events.size() != batch.events.size()) return "a setup has other events";
   for (std::size_t e = 0; e < p.events.size(); ++e)
-    if (p.events[e].time != batch.events[e].time)
-      return "a setup has other event times than the first";
+    if (p.events[e].time != batch.events[e].time) return "a setup has other event times than the first";
   return {};
 }
 

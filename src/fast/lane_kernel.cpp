@@ -57,16 +57,18 @@ int lane_isa_resolve(int isa) {
   if (isa < 0) return isa_supported();
   require(isa <= 2, "fast: lane_isa must be -1, 0, 1 or 2, got ", isa);
   require(isa != 1 || v3,
-          "fast: lane_isa = 1 needs AVX2 and FMA, which this processor lacks (or RENDEZVOUS_MAX_ISA excludes, "
+          "fast: lane_isa = 1 needs AVX2 and FMA, which this processor lacks (or RENDEZVOUS_MAX_ISA "
+          "excludes, "
           "or this build has no x86-64-v3 kernel)");
-  require(isa != 2 || avx512,
-          "fast: lane_isa = 2 needs AVX-512F, which this processor lacks (or RENDEZVOUS_MAX_ISA excludes, "
-          "or this build has no AVX-512 kernel)");
+  require(
+      isa != 2 || avx512,
+      "fast: lane_isa = 2 needs AVX-512F, which this processor lacks (or RENDEZVOUS_MAX_ISA excludes, "
+      "or this build has no AVX-512 kernel)");
   return isa;
 }
 
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps, int isa) {
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps, int isa) {
   switch (isa < 0 ? lane_isa_resolve(isa) : isa) {
 #if defined(RENDEZVOUS_FAST_AVX512)
     case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps);

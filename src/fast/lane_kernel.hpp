@@ -34,9 +34,9 @@ constexpr int kLaneWidth[3] = {2, 4, 8};
 
 /// The team graph in lane form, shared by every team of a run.
 struct alignas(64) LaneGraph {
-  int n = 0;   ///< robots
-  int E = 0;   ///< edges (<= kLaneMaxEdges)
-  int K = 0;   ///< neighbour slots: the largest degree
+  int n = 0;  ///< robots
+  int E = 0;  ///< edges (<= kLaneMaxEdges)
+  int K = 0;  ///< neighbour slots: the largest degree
   /// Edge lanes 0 .. E-1 (in an order the engine picks: fast_engine.cpp, TeamLanes):
   /// lower end ei < upper end ej (lanes of robots); padding lanes are an edge (z, z) of
   /// weight 0, whose bearing terms are exactly zero.
@@ -77,21 +77,21 @@ struct alignas(64) LaneTeam {
   /// x[cur]: state at the start of the step, x[1 - cur]: at its end (the engine flips
   /// cur instead of copying).
   double x[2][kLaneStates][kLanes];
-  double ys[kLaneStates][kLanes];  ///< RK4 stage state
-  double acc[kLaneStates][kLanes]; ///< RK4 sum of the stage derivatives
-  double kin[6][kLanes];           ///< q (D components) then qd of the current stage state
-  double trig[2][kLanes];          ///< sin, cos of the unicycle's stage heading
-  double base[2][kLanes];          ///< sin, cos of the unicycle's heading in x[cur]
-  double eg[6][kLaneMaxEdges];  ///< a_ij g_ij (D) then a_ij gd_ij (D) per edge
-  double on[kLaneMaxEdges];     ///< 1 for an active edge (22), else 0
+  double ys[kLaneStates][kLanes];   ///< RK4 stage state
+  double acc[kLaneStates][kLanes];  ///< RK4 sum of the stage derivatives
+  double kin[6][kLanes];            ///< q (D components) then qd of the current stage state
+  double trig[2][kLanes];           ///< sin, cos of the unicycle's stage heading
+  double base[2][kLanes];           ///< sin, cos of the unicycle's heading in x[cur]
+  double eg[6][kLaneMaxEdges];      ///< a_ij g_ij (D) then a_ij gd_ij (D) per edge
+  double on[kLaneMaxEdges];         ///< 1 for an active edge (22), else 0
   double m[kLanes], I[kLanes], l[kLanes], kc[kLanes], gam[kLanes];  ///< I holds b for a point mass
-  double inv_m[kLanes], inv_I[kLanes];  ///< 1 / m, 1 / I (unicycle)
+  double inv_m[kLanes], inv_I[kLanes];                              ///< 1 / m, 1 / I (unicycle)
   double peak[kLanes], thmax[kLanes];     ///< max |qd|^2, max |theta_hat|^2 seen at step starts
   double peak_v[kLanes], peak_w[kLanes];  ///< max |v|, max |omega| (unicycle), likewise
-  std::uint32_t mode = 0;       ///< bit e: edge e active in this step
-  std::uint32_t last_mode = 0;  ///< the same, previous step
-  bool bad = false;             ///< the step's end state is non-finite or out of bound
-  bool watch = false;           ///< LaneParams::watch_dim applies to this team
+  std::uint32_t mode = 0;                 ///< bit e: edge e active in this step
+  std::uint32_t last_mode = 0;            ///< the same, previous step
+  bool bad = false;                       ///< the step's end state is non-finite or out of bound
+  bool watch = false;                     ///< LaneParams::watch_dim applies to this team
 };
 
 /// Whether a team of this shape fits the lane kernel.
@@ -105,8 +105,8 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 /// one. Returns the number of steps done (>= 1); the last one is left uncommitted
 /// (its end state in x[1 - cur] for the cur after the flips).
 /// `isa` picks the build as FastOptions::lane_isa (-1: the best available).
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps, int isa = -1);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps, int isa = -1);
 
 /// Doubles per vector of the build `isa` (0, 1 or 2, as lane_isa_resolve returns).
 inline int lane_width(int isa) { return kLaneWidth[isa]; }
@@ -117,16 +117,16 @@ inline int lane_width(int isa) { return kLaneWidth[isa]; }
 int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps);
 }
 namespace lane_isa_v3 {
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps);
 }
 namespace lane_isa_avx512 {
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps);
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps);
 }
 
 }  // namespace rendezvous::fast

@@ -92,7 +92,7 @@ constexpr int kMaxEG = kLaneMaxEdges / W;  ///< edge vectors at most
 struct Run {
   const LaneGraph& g;
   const LaneParams& p;
-  Lookup ei[kMaxEG], ej[kMaxEG];      ///< edge e's ends, W edges per entry
+  Lookup ei[kMaxEG], ej[kMaxEG];    ///< edge e's ends, W edges per entry
   Lookup slot[kLanes - 1][kMaxRG];  ///< slot k of robot vector r
   Run(const LaneGraph& graph, const LaneParams& params) : g(graph), p(params) {
     const bool known = g.width == W;  // `one` is for this width
@@ -101,7 +101,8 @@ struct Run {
       ej[e] = lookup(g.ej + e * W, known ? g.ej_one[e] : -1);
     }
     for (int k = 0; k < g.K; ++k)
-      for (int r = 0; r < kMaxRG; ++r) slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
+      for (int r = 0; r < kMaxRG; ++r)
+        slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
   }
 };
 
@@ -111,7 +112,8 @@ RDV_INLINE V pick(const double* table, const Lookup& l) {
   if constexpr (W == 4) {
     using I32 = int __attribute__((vector_size(32)));
     auto within = [&](V x) {
-      return reinterpret_cast<V>(__builtin_shuffle(reinterpret_cast<I32>(x), reinterpret_cast<I32>(l.in)));
+      return reinterpret_cast<V>(
+          __builtin_shuffle(reinterpret_cast<I32>(x), reinterpret_cast<I32>(l.in)));
     };
     if constexpr (T > 1)
       if (l.one >= 0) return within(ld(table + l.one * W));
@@ -122,10 +124,11 @@ RDV_INLINE V pick(const double* table, const Lookup& l) {
     return __builtin_shuffle(ld(table), l.idx);
   } else {
     if (l.one >= 0) return __builtin_shuffle(ld(table + l.one * W), l.idx);  // idx modulo W
-    V r = __builtin_shuffle(ld(table), ld(table + W), l.idx);  // idx modulo 2 W
+    V r = __builtin_shuffle(ld(table), ld(table + W), l.idx);                // idx modulo 2 W
     for (int p = 1; 2 * p < T; ++p)
-      r = l.idx >= 2 * W * p ? __builtin_shuffle(ld(table + 2 * p * W), ld(table + (2 * p + 1) * W), l.idx)
-                             : r;
+      r = l.idx >= 2 * W * p
+              ? __builtin_shuffle(ld(table + 2 * p * W), ld(table + (2 * p + 1) * W), l.idx)
+              : r;
     return r;
   }
 }
@@ -262,8 +265,8 @@ RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c,
   V r[D], a[D], kp;
   sums<D, EG>(x, t, rv, r, a, kp);
   V kx[S];
-  law::point_mass_rhs<V, D>(v, t0, t1, r, a, kp, ld(t.kc + o), ld(t.gam + o), ld(t.m + o),
-                            ld(t.I + o), p.gravity, p.estimate_b, kx);
+  law::point_mass_rhs<V, D>(v, t0, t1, r, a, kp, ld(t.kc + o), ld(t.gam + o), ld(t.m + o), ld(t.I + o),
+                            p.gravity, p.estimate_b, kx);
   V out[S];
   rk<Stage, S>(t, o, cur, kx, c, out);
   for (int cc = 0; cc < 2 * D; ++cc) st(t.kin[cc] + o, out[cc]);
@@ -291,8 +294,7 @@ RDV_INLINE void nodes(const Run& x, LaneTeam& t, int cur, double c) {
 /// stores and the next one loads in registers (G = 1 is a lone run, whose step is one
 /// dependency chain from end to end).
 template <int RG, int EG, int Stage, int G, ModelKind Kind>
-RDV_INLINE void stage(const Run& x, LaneTeam* teams, int count,
-                      int cur, double c) {
+RDV_INLINE void stage(const Run& x, LaneTeam* teams, int count, int cur, double c) {
   if constexpr (G > 0) count = G;
   constexpr int D = Kind == ModelKind::kPointMass3 ? 3 : 2;
   // Edges of every team, then the robots of every team: the teams' dependency chains
@@ -303,8 +305,7 @@ RDV_INLINE void stage(const Run& x, LaneTeam* teams, int count,
 
 /// One RK4 step of the teams of one group, in flight together (their data stays in L1).
 template <int RG, int EG, int G, ModelKind Kind>
-RDV_INLINE void group(const Run& x, LaneTeam* grp, int cnt, int cur,
-                      double h) {
+RDV_INLINE void group(const Run& x, LaneTeam* grp, int cnt, int cur, double h) {
   if constexpr (G > 0) cnt = G;
   stage<RG, EG, 0, G, Kind>(x, grp, cnt, cur, 0.5 * h);
   stage<RG, EG, 1, G, Kind>(x, grp, cnt, cur, 0.5 * h);
@@ -323,8 +324,7 @@ template <int RG, int EG, ModelKind Kind>
 void step(const Run& x, LaneTeam* teams, int count, int cur, double h) {
   constexpr int kGroup = 4;  // teams in flight together
   int k0 = 0;
-  for (; k0 + kGroup <= count; k0 += kGroup)
-    group<RG, EG, kGroup, Kind>(x, teams + k0, kGroup, cur, h);
+  for (; k0 + kGroup <= count; k0 += kGroup) group<RG, EG, kGroup, Kind>(x, teams + k0, kGroup, cur, h);
   const int rest = count - k0;
   if (rest == 1) group<RG, EG, 1, Kind>(x, teams + k0, 1, cur, h);
   else if (rest > 1) group<RG, EG, 0, Kind>(x, teams + k0, rest, cur, h);
@@ -345,8 +345,7 @@ inline bool centres_moved(const LaneParams& p, const LaneTeam& t, int from, int 
 /// lane_step(): steps back to back until `steps`, a mode change, a bad team or (with
 /// LaneParams::watch_dim) a watched team whose centres moved.
 template <int RG, int EG, ModelKind Kind>
-int steps_run(const Run& x, LaneTeam* teams, int count, int cur,
-              double h, int steps) {
+int steps_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
   for (int done = 1;; ++done) {
     step<RG, EG, Kind>(x, teams, count, cur, h);
     bool stop = done >= steps;
@@ -361,8 +360,7 @@ int steps_run(const Run& x, LaneTeam* teams, int count, int cur,
 /// The smallest power of two EG of edge vectors that holds the team's edges (lanes
 /// past g.E are zero edges, see LaneGraph), up to kLaneMaxEdges / W.
 template <int RG, int EG, ModelKind Kind>
-int by_edges(const Run& x, LaneTeam* teams, int count, int cur,
-             double h, int steps) {
+int by_edges(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
   if constexpr (EG * W < kLaneMaxEdges)
     if (x.g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(x, teams, count, cur, h, steps);
   return steps_run<RG, EG, Kind>(x, teams, count, cur, h, steps);
@@ -370,8 +368,7 @@ int by_edges(const Run& x, LaneTeam* teams, int count, int cur,
 
 /// Likewise RG robot vectors, up to kLanes / W (lanes past g.n are robots at rest).
 template <int RG, ModelKind Kind>
-int by_robots(const Run& x, LaneTeam* teams, int count, int cur,
-              double h, int steps) {
+int by_robots(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
   if constexpr (RG * W < kLanes)
     if (x.g.n > RG * W) return by_robots<2 * RG, Kind>(x, teams, count, cur, h, steps);
   return by_edges<RG, 1, Kind>(x, teams, count, cur, h, steps);
@@ -379,12 +376,13 @@ int by_robots(const Run& x, LaneTeam* teams, int count, int cur,
 
 }  // namespace
 
-int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur,
-              double h, int steps) {
+int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps) {
   const Run x(g, p);
   switch (p.kind) {
     case ModelKind::kUnicycle: return by_robots<1, ModelKind::kUnicycle>(x, teams, count, cur, h, steps);
-    case ModelKind::kPointMass2: return by_robots<1, ModelKind::kPointMass2>(x, teams, count, cur, h, steps);
+    case ModelKind::kPointMass2:
+      return by_robots<1, ModelKind::kPointMass2>(x, teams, count, cur, h, steps);
     default: return by_robots<1, ModelKind::kPointMass3>(x, teams, count, cur, h, steps);
   }
 }

@@ -16,7 +16,6 @@ namespace rendezvous::fast::law {
 // Internal linkage, for the reason given in sincos_poly.hpp.
 namespace {
 
-
 #define RDV_LAW_INLINE [[gnu::always_inline]] inline
 
 /// Practical bearing (22) and bearing rate of an edge from its lower end i to its
@@ -28,8 +27,7 @@ namespace {
 /// An inactive edge divides by 1 and is multiplied by 0, so coincident robots give
 /// zeros, not NaN.
 template <class V, int D>
-RDV_LAW_INLINE void edge_terms(const V* dx, const V* rel, V d2, V dist, V on, V weight, V* ag,
-                               V* agd) {
+RDV_LAW_INLINE void edge_terms(const V* dx, const V* rel, V d2, V dist, V on, V weight, V* ag, V* agd) {
   const V one = V{} + 1.0;
   const V inv = 1.0 / (on != 0.0 ? dist : one);
   const V inv2 = 1.0 / (on != 0.0 ? d2 : one);
@@ -63,9 +61,8 @@ RDV_LAW_INLINE void unicycle_qd(V sn, V cs, V v, V w, V l, V& qd0, V& qd1) {
 ///   theta_hat' = -gamma keep diag(alpha, beta) R^T s,  s = qd - qd_r              (4)-(5)
 /// which is (4) term by term, with fewer operations on the path from qd_r to u.
 template <class V>
-RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V qd1,
-                                 const V* r, const V* a, V keep, V k_c, V gamma, V inv_m,
-                                 V inv_I, V* kx) {
+RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V qd1, const V* r,
+                                 const V* a, V keep, V k_c, V gamma, V inv_m, V inv_I, V* kx) {
   const V s0 = qd0 - r[0], s1 = qd1 - r[1];  // (5)
   const V e1 = mul_add(r[1], w, a[0]), e2 = mul_add(-r[0], w, a[1]);
   const V al = mul_add(e1, cs, e2 * sn), be = mul_add(e2, cs, -(e1 * sn));
@@ -138,14 +135,14 @@ RDV_LAW_INLINE void stage_trig(V bs, V bc, V delta, V phi, V& sn, V& cs) {
 /// A point mass in R^D (M = m I, C = 0, G = m g e_D + b qd) under law (4)-(5):
 /// kx = [qd, qdd, theta_hat'] with theta = [m, b]; eb = 1 when b is estimated, else 0.
 template <class V, int D>
-RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* a, V keep,
-                                   V k_c, V gamma, V m, V b, double gravity, double eb, V* kx) {
+RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* a, V keep, V k_c,
+                                   V gamma, V m, V b, double gravity, double eb, V* kx) {
   const V nk = -k_c, ng = -gamma;
   V dot0 = V{}, dot1 = V{};
   for (int c = 0; c < D; ++c) {
-    const V sc = v[c] - r[c];                                             // (5)
-    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                     // Y column of m
-    const V y1 = eb * v[c];                                               // Y column of b
+    const V sc = v[c] - r[c];                                                 // (5)
+    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                         // Y column of m
+    const V y1 = eb * v[c];                                                   // Y column of b
     const V tau = keep * (mul_add(nk, sc, r[c]) + mul_add(y0, t0, y1 * t1));  // (4)
     dot0 = mul_add(y0, sc, dot0);
     dot1 = mul_add(y1, sc, dot1);

@@ -57,14 +57,14 @@ template <class V>
 template <class V>
 [[gnu::always_inline]] inline void sincos_add(V s, V c, V d, V& s_out, V& c_out) {
   const V z = d * d;
-  const V sd = mul_add(d * z, mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 362880.0,
-                                                            V{} - 1.0 / 5040.0),
-                                                 V{} + 1.0 / 120.0),
-                                      V{} - 1.0 / 6.0),
-                       d);  // sin d
-  const V cm = z * mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 40320.0, V{} - 1.0 / 720.0),
-                                      V{} + 1.0 / 24.0),
-                           V{} - 0.5);  // cos d - 1
+  const V sd = mul_add(
+      d * z,
+      mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 362880.0, V{} - 1.0 / 5040.0), V{} + 1.0 / 120.0),
+              V{} - 1.0 / 6.0),
+      d);  // sin d
+  const V cm =
+      z * mul_add(z, mul_add(z, mul_add(z, V{} + 1.0 / 40320.0, V{} - 1.0 / 720.0), V{} + 1.0 / 24.0),
+                  V{} - 0.5);  // cos d - 1
   s_out = s + mul_add(s, cm, c * sd);
   c_out = c + mul_add(c, cm, -(s * sd));
 }

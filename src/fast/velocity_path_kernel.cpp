@@ -5,12 +5,12 @@
 namespace rendezvous::fast {
 
 // Both builds' entry points (velocity_path_kernel_base.cpp, _v3.cpp).
-#define RDV_DECLARE_VELOCITY_KERNELS(NS)                                        \
-  namespace NS {                                                                \
-  void velocity_kinematics(const VelocityArrays& s, int b, int e);              \
-  void velocity_command(const VelocityArrays& s, int b, int e, double dt);      \
-  void velocity_apply_exact(const VelocityArrays& s, int b, int e);             \
-  void velocity_plant_step(const VelocityArrays& s, int b, int e, double h);    \
+#define RDV_DECLARE_VELOCITY_KERNELS(NS)                                     \
+  namespace NS {                                                             \
+  void velocity_kinematics(const VelocityArrays& s, int b, int e);           \
+  void velocity_command(const VelocityArrays& s, int b, int e, double dt);   \
+  void velocity_apply_exact(const VelocityArrays& s, int b, int e);          \
+  void velocity_plant_step(const VelocityArrays& s, int b, int e, double h); \
   }
 RDV_DECLARE_VELOCITY_KERNELS(velocity_isa_base)
 #if defined(RENDEZVOUS_FAST_V3)
@@ -37,11 +37,15 @@ bool use_v3() {
 #define RDV_PICK(fn, ...) velocity_isa_base::fn(__VA_ARGS__)
 #endif
 
-void velocity_kinematics(const VelocityArrays& s, int b, int e) { RDV_PICK(velocity_kinematics, s, b, e); }
+void velocity_kinematics(const VelocityArrays& s, int b, int e) {
+  RDV_PICK(velocity_kinematics, s, b, e);
+}
 void velocity_command(const VelocityArrays& s, int b, int e, double dt) {
   RDV_PICK(velocity_command, s, b, e, dt);
 }
-void velocity_apply_exact(const VelocityArrays& s, int b, int e) { RDV_PICK(velocity_apply_exact, s, b, e); }
+void velocity_apply_exact(const VelocityArrays& s, int b, int e) {
+  RDV_PICK(velocity_apply_exact, s, b, e);
+}
 void velocity_plant_step(const VelocityArrays& s, int b, int e, double h) {
   RDV_PICK(velocity_plant_step, s, b, e, h);
 }

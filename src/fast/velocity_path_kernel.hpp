@@ -12,23 +12,23 @@ namespace rendezvous::fast {
 /// Pointers into the velocity path's arrays, robot r at index r; ranges [b, e) with
 /// e - b a multiple of 4 (the arrays are padded with robots at rest).
 struct VelocityArrays {
-  double* x[5];      ///< x_o, y_o, phi, v, omega: the robot's state (9)
-  double* th[2];     ///< theta_hat = [m, I / l^2] estimates (21)
-  double* eta[2];    ///< the virtual unicycle's (v, omega) of (10): the command
-  double* u[2];      ///< the virtual unicycle's input u = J^{-T} tau of the last update
-  double* thd[2];    ///< theta_hat' of the last update, held over the interval
-  const double* l;   ///< head offset (11)
-  const double* kc;  ///< k_c of (21)
-  const double* gam; ///< gamma of (21)
-  const double* mv;  ///< virtual mass m_v
-  const double* Iv;  ///< virtual inertia I_v
-  double* sn;        ///< sin, cos of phi at the current state (kinematics())
+  double* x[5];       ///< x_o, y_o, phi, v, omega: the robot's state (9)
+  double* th[2];      ///< theta_hat = [m, I / l^2] estimates (21)
+  double* eta[2];     ///< the virtual unicycle's (v, omega) of (10): the command
+  double* u[2];       ///< the virtual unicycle's input u = J^{-T} tau of the last update
+  double* thd[2];     ///< theta_hat' of the last update, held over the interval
+  const double* l;    ///< head offset (11)
+  const double* kc;   ///< k_c of (21)
+  const double* gam;  ///< gamma of (21)
+  const double* mv;   ///< virtual mass m_v
+  const double* Iv;   ///< virtual inertia I_v
+  double* sn;         ///< sin, cos of phi at the current state (kinematics())
   double* cs;
-  double* q[2];      ///< head point (11)
-  double* qd[2];     ///< its velocity (12)
-  const double* r[2];  ///< (5): qd_r = sum_j a_ij g_ij, per robot
-  const double* a[2];  ///< qdd_r = sum_j a_ij gd_ij (NOTES item 3)
-  const double* keep;  ///< 0: IsolatedPolicy::kZeroForce and no bearing; else 1
+  double* q[2];                                 ///< head point (11)
+  double* qd[2];                                ///< its velocity (12)
+  const double* r[2];                           ///< (5): qd_r = sum_j a_ij g_ij, per robot
+  const double* a[2];                           ///< qdd_r = sum_j a_ij gd_ij (NOTES item 3)
+  const double* keep;                           ///< 0: IsolatedPolicy::kZeroForce and no bearing; else 1
   double max_speed = 0.0, max_turn_rate = 0.0;  ///< the hardware limits
   double time_constant = 0.0;                   ///< the robot's lag; 0 = exact
 };

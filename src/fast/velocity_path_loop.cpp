@@ -161,7 +161,8 @@ void VelocityPathLoop::sums() {
       // The exact bearings of (22) and their rates at the update (ClosedLoop::sense),
       // each edge once from its lower end, by the shared arithmetic.
       for (int e = 0; e < E_; ++e) {
-        const int lo = std::min(P_.edges[e].i, P_.edges[e].j), hi = std::max(P_.edges[e].i, P_.edges[e].j);
+        const int lo = std::min(P_.edges[e].i, P_.edges[e].j),
+                  hi = std::max(P_.edges[e].i, P_.edges[e].j);
         const double dx[2] = {col(q_, 0)[base + hi] - col(q_, 0)[base + lo],
                               col(q_, 1)[base + hi] - col(q_, 1)[base + lo]};
         const double rel[2] = {col(qd_, 0)[base + hi] - col(qd_, 0)[base + lo],
@@ -333,8 +334,8 @@ bool VelocityPathLoop::check(int k, double t_new) {
     if (!why) continue;
     Team& tm = teams_[k];
     std::ostringstream os;
-    os << "robot " << (P_.names.empty() ? std::to_string(i) : P_.names[i]) << " diverged at t = "
-       << t_new << " s: " << why;
+    os << "robot " << (P_.names.empty() ? std::to_string(i) : P_.names[i])
+       << " diverged at t = " << t_new << " s: " << why;
     tm.status = RunStatus::kDiverged;
     tm.message = os.str();
     tm.failed_robot = i;
@@ -373,8 +374,8 @@ void VelocityPathLoop::step_once() {
     velocity_plant_step(arr_, 0, R_, step);
     restore_stopped();
     // Times count k h from the last boundary, as the reference's.
-    const double t_new = to_boundary ? boundary
-                                     : segment_start_ + static_cast<double>(segment_steps_ + 1) * h_;
+    const double t_new =
+        to_boundary ? boundary : segment_start_ + static_cast<double>(segment_steps_ + 1) * h_;
     for (int k = 0; k < T_; ++k)
       if (!teams_[k].done) check(k, t_ + step);
     kinematics();

@@ -20,10 +20,10 @@ namespace rendezvous::fast {
 /// update (law (21) on the virtual unicycle (10), ClosedLoop::velocity_update) over the
 /// coming step, held during it; the robot tracks the saturated command with its lag
 /// (or moves with it, time_constant = 0); the bearings are exact at the update, or the
-/// sampled sensor's (SampledBearings, with range and field of view), held between samples. Edge modes of (22) are
-/// decided after every step. Every team of a batch steps on one time grid; a team that
-/// stops (divergence, rendezvous hold) is left as it is. Structure-of-arrays over the
-/// robots of every team, no allocation per step.
+/// sampled sensor's (SampledBearings, with range and field of view), held between samples. Edge modes of
+/// (22) are decided after every step. Every team of a batch steps on one time grid; a team that stops
+/// (divergence, rendezvous hold) is left as it is. Structure-of-arrays over the robots of every team, no
+/// allocation per step.
 class VelocityPathLoop {
  public:
   explicit VelocityPathLoop(FastProblem problem);
@@ -99,12 +99,12 @@ class VelocityPathLoop {
   VelocityArrays arr_{};
   // Graph: the team's edges and every robot's neighbour list (channels).
   SampledBearings::TeamGraph graph_;
-  std::vector<double> sign_;       // per channel: +1 when the robot is the edge's lower end
+  std::vector<double> sign_;           // per channel: +1 when the robot is the edge's lower end
   std::vector<char> mode_, new_mode_;  // [team * E + e]
-  std::vector<double> ag_, agd_;   // exact bearings: a_ij g, a_ij gd per team edge, 2 each
+  std::vector<double> ag_, agd_;       // exact bearings: a_ij g, a_ij gd per team edge, 2 each
   SampledBearings sensor_;
   std::vector<Team> teams_;
-  std::vector<char> touched_;  // per team, by apply_events()
+  std::vector<char> touched_;                                         // per team, by apply_events()
   std::map<const std::vector<double>*, std::vector<double>> frozen_;  // stopped teams' values
   int running_ = 0;
   double t_ = 0.0, h_ = 0.0, out_period_ = 0.0, sense_period_ = 0.0;

@@ -46,8 +46,7 @@ SampledBearings::SampledBearings(const TeamGraph& graph, int n, const Settings& 
       for (int c = graph.offset[i]; c < graph.offset[i + 1]; ++c) {
         const auto ui = static_cast<std::uint64_t>(i), uj = static_cast<std::uint64_t>(graph.j[c]);
         if (sigma_rad_ != 0.0) noise_.emplace_back(derive_seed(seeds[k], kNoiseStream, ui, uj));
-        if (s_.dropout_probability > 0.0)
-          drop_.emplace_back(derive_seed(seeds[k], kDropStream, ui, uj));
+        if (s_.dropout_probability > 0.0) drop_.emplace_back(derive_seed(seeds[k], kDropStream, ui, uj));
       }
     }
   for (int comp = 0; comp < 2; ++comp) {

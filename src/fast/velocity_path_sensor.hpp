@@ -61,7 +61,7 @@ class SampledBearings {
   int n_ = 0, C_ = 0, L_ = 0;
   double sigma_rad_ = 0.0, a_ = 1.0;
   std::vector<double> bias_, bias_c_, bias_s_;  // per global robot: b_i, cos b_i, sin b_i
-  std::vector<NoiseStream> noise_, drop_;      // per global channel (empty when unused)
+  std::vector<NoiseStream> noise_, drop_;       // per global channel (empty when unused)
   // Held (delivered) measurement and the rate estimator's state, per global channel.
   std::vector<double> g_[2], gd_[2], est_prev_[2], est_gd_[2];
   std::vector<char> has_prev_;

@@ -27,10 +27,10 @@ void check_positions(const char* generator, const Eigen::Ref<const Eigen::Matrix
                      int min_points) {
   require(positions.rows() >= 1, generator,
           ": positions must be d x n with d >= 1, got d = ", positions.rows());
-  require(positions.cols() >= min_points, generator, ": positions must have at least ",
-          min_points, " columns (points), got ", positions.cols());
-  require(positions.cols() <= std::numeric_limits<int>::max(), generator,
-          ": too many points, got ", positions.cols());
+  require(positions.cols() >= min_points, generator, ": positions must have at least ", min_points,
+          " columns (points), got ", positions.cols());
+  require(positions.cols() <= std::numeric_limits<int>::max(), generator, ": too many points, got ",
+          positions.cols());
   for (Eigen::Index c = 0; c < positions.cols(); ++c) {
     for (Eigen::Index r = 0; r < positions.rows(); ++r) {
       require(std::isfinite(positions(r, c)), generator, ": position of point ", c,
@@ -59,9 +59,7 @@ std::uint64_t draw_index(std::mt19937_64& rng, std::uint64_t m) {
 }
 
 // Uniform real in [0, 1) with 53 random bits.
-double draw_unit(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
+double draw_unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
 }  // namespace
 
@@ -107,12 +105,10 @@ SensingGraph complete(int n, double weight) {
   return SensingGraph(n, std::move(edges));
 }
 
-SensingGraph random_connected(int n, double extra_edge_probability, std::uint64_t seed,
-                              double weight) {
+SensingGraph random_connected(int n, double extra_edge_probability, std::uint64_t seed, double weight) {
   require(n >= 1, "random_connected: n must be >= 1, got ", n);
   require(extra_edge_probability >= 0.0 && extra_edge_probability <= 1.0,
-          "random_connected: extra_edge_probability must be in [0, 1], got ",
-          extra_edge_probability);
+          "random_connected: extra_edge_probability must be in [0, 1], got ", extra_edge_probability);
   check_weight("random_connected", weight);
 
   std::mt19937_64 rng(seed);
@@ -159,8 +155,7 @@ SensingGraph random_connected(int n, double extra_edge_probability, std::uint64_
       }
       for (const int j : tree[i]) in_tree[j] = 0;
     }
-    require(pairs.size() - tree_edges <=
-                static_cast<std::size_t>(std::numeric_limits<int>::max() / 4),
+    require(pairs.size() - tree_edges <= static_cast<std::size_t>(std::numeric_limits<int>::max() / 4),
             "random_connected: too many edges for n = ", n);
   }
   return SensingGraph(n, to_edges(pairs, weight));
@@ -170,8 +165,7 @@ SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k
                        SensingGraph::Options options) {
   check_positions("k_nearest", positions, 2);
   const int n = static_cast<int>(positions.cols());
-  require(k >= 1 && k <= n - 1, "k_nearest: k must be in [1, ", n - 1, "] for ", n,
-          " points, got ", k);
+  require(k >= 1 && k <= n - 1, "k_nearest: k must be in [1, ", n - 1, "] for ", n, " points, got ", k);
   check_weight("k_nearest", weight);
 
   // Cell grid on the first min(d, 3) coordinates with about max(2, k/2) points per
@@ -200,7 +194,7 @@ SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k
   std::array<bool, 3> active{false, false, false};
   for (int d = 0; d < gd; ++d) active[d] = extent[d] > 0.0;
   for (int pass = 0; pass < 3; ++pass) {  // dimensions thinner than a cell do not count
-    double log_volume = 0.0;  // in logs: a product of three spans near 1e150 overflows
+    double log_volume = 0.0;              // in logs: a product of three spans near 1e150 overflows
     int dims = 0;
     for (int d = 0; d < gd; ++d)
       if (active[d]) {
@@ -268,7 +262,8 @@ SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k
             const std::size_t c = flat(x, y, z);
             for (int t = start[c]; t < start[c + 1]; ++t) {
               const int j = items[t];
-              if (j != i) candidates.emplace_back((positions.col(i) - positions.col(j)).squaredNorm(), j);
+              if (j != i)
+                candidates.emplace_back((positions.col(i) - positions.col(j)).squaredNorm(), j);
             }
           }
       if (static_cast<int>(candidates.size()) >= k) {
@@ -316,9 +311,8 @@ SensingGraph random_geometric(const Eigen::Ref<const Eigen::MatrixXd>& positions
   }
   std::vector<int> order(static_cast<std::size_t>(n));
   for (int p = 0; p < n; ++p) order[p] = p;
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return keys[a] != keys[b] ? keys[a] < keys[b] : a < b;
-  });
+  std::sort(order.begin(), order.end(),
+            [&](int a, int b) { return keys[a] != keys[b] ? keys[a] < keys[b] : a < b; });
   // Unique cells and where their points start in `order`.
   std::vector<Key> cells;
   std::vector<int> starts;
@@ -360,8 +354,8 @@ SensingGraph random_geometric(const Eigen::Ref<const Eigen::MatrixXd>& positions
     }
     for (const Key& off : offsets) {
       const Key target{cells[c][0] + off[0], cells[c][1] + off[1], cells[c][2] + off[2]};
-      const auto it = std::lower_bound(cells.begin() + static_cast<std::ptrdiff_t>(c) + 1,
-                                       cells.end(), target);
+      const auto it =
+          std::lower_bound(cells.begin() + static_cast<std::ptrdiff_t>(c) + 1, cells.end(), target);
       if (it == cells.end() || *it != target) continue;
       const std::size_t t = static_cast<std::size_t>(it - cells.begin());
       for (int r = begin; r < end; ++r) {

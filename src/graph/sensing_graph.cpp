@@ -52,11 +52,10 @@ SensingGraph::SensingGraph(int num_nodes, std::vector<Edge> edges, Options optio
   for (std::size_t e = 0; e < edges.size(); ++e) {
     const Edge& edge = edges[e];
     for (const int node : {edge.i, edge.j}) {
-      require(node >= 0 && node < num_nodes, "SensingGraph: edge ", e, " (", edge.i, ", ",
-              edge.j, "): node ", node, " out of range [0, ", num_nodes, ")");
+      require(node >= 0 && node < num_nodes, "SensingGraph: edge ", e, " (", edge.i, ", ", edge.j,
+              "): node ", node, " out of range [0, ", num_nodes, ")");
     }
-    require(edge.i != edge.j, "SensingGraph: edge ", e, " (", edge.i, ", ", edge.j,
-            ") is a self-loop");
+    require(edge.i != edge.j, "SensingGraph: edge ", e, " (", edge.i, ", ", edge.j, ") is a self-loop");
     require(valid_weight(edge.weight), "SensingGraph: edge ", e, " (", edge.i, ", ", edge.j,
             "): weight a_ij must be positive and finite, got ", edge.weight);
   }
@@ -104,8 +103,8 @@ SensingGraph::SensingGraph(int num_nodes, std::vector<Edge> edges, Options optio
   if (dup >= 0) {
     const Edge& d = edges[dup];
     const Edge& o = edges[original];
-    require(false, "SensingGraph: edge ", dup, " (", d.i, ", ", d.j, ") duplicates edge ",
-            original, " (", o.i, ", ", o.j, ")");
+    require(false, "SensingGraph: edge ", dup, " (", d.i, ", ", d.j, ") duplicates edge ", original,
+            " (", o.i, ", ", o.j, ")");
   }
 
   num_components_ = count_components(num_nodes, offsets_, neighbours_);
@@ -127,8 +126,7 @@ void SensingGraph::check_node(int i, const char* what) const {
 
 std::span<const Neighbour> SensingGraph::neighbours(int i) const {
   check_node(i, "neighbours");
-  return {neighbours_.data() + offsets_[i],
-          static_cast<std::size_t>(offsets_[i + 1] - offsets_[i])};
+  return {neighbours_.data() + offsets_[i], static_cast<std::size_t>(offsets_[i + 1] - offsets_[i])};
 }
 
 int SensingGraph::degree(int i) const {
@@ -166,8 +164,10 @@ Eigen::MatrixXd SensingGraph::laplacian() const {
 }
 
 SensingGraph SensingGraph::with_uniform_weight(double w) const {
-  require(valid_weight(w), "SensingGraph::with_uniform_weight: weight a_ij must be positive and "
-          "finite, got ", w);
+  require(valid_weight(w),
+          "SensingGraph::with_uniform_weight: weight a_ij must be positive and "
+          "finite, got ",
+          w);
   SensingGraph copy = *this;
   for (Edge& edge : copy.edges_) edge.weight = w;
   for (Neighbour& n : copy.neighbours_) n.a_ij = w;

@@ -11,9 +11,9 @@ namespace rendezvous {
 namespace {
 
 // Opcodes of the records written (MCAP spec, "Records").
-constexpr std::uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04,
-                       kMessage = 0x05, kChunk = 0x06, kMessageIndex = 0x07, kChunkIndex = 0x08,
-                       kStatistics = 0x0B, kSummaryOffset = 0x0E, kDataEnd = 0x0F;
+constexpr std::uint8_t kHeader = 0x01, kFooter = 0x02, kSchema = 0x03, kChannel = 0x04, kMessage = 0x05,
+                       kChunk = 0x06, kMessageIndex = 0x07, kChunkIndex = 0x08, kStatistics = 0x0B,
+                       kSummaryOffset = 0x0E, kDataEnd = 0x0F;
 constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
 // A chunk is closed once its records reach this size (ros2 bag's default is 768 KiB).
 constexpr std::size_t kChunkSize = 768 * 1024;
@@ -240,8 +240,8 @@ void McapWriter::close() {
   file_ = nullptr;
   if (rc != 0) throw OutputError(partial_path() + ": close failed: " + std::strerror(errno));
   if (std::rename(partial_path().c_str(), path_.c_str()) != 0)
-    throw OutputError(path_ + ": cannot rename the finished recording into place: " +
-                      std::strerror(errno));
+    throw OutputError(path_ +
+                      ": cannot rename the finished recording into place: " + std::strerror(errno));
 }
 
 }  // namespace rendezvous

@@ -5,9 +5,9 @@
 
 namespace rendezvous::io_detail {
 
-const ModelScenario& unicycle_scenario();      // models/unicycle.cpp
-const ModelScenario& point_mass_scenario();    // models/point_mass.cpp
-const ModelScenario& two_link_arm_scenario();  // models/two_link_arm.cpp
+const ModelScenario& unicycle_scenario();            // models/unicycle.cpp
+const ModelScenario& point_mass_scenario();          // models/point_mass.cpp
+const ModelScenario& two_link_arm_scenario();        // models/two_link_arm.cpp
 const ModelScenario& underwater_vehicle_scenario();  // models/underwater_vehicle.cpp
 
 const std::vector<const ModelScenario*>& model_scenarios() {

@@ -25,12 +25,11 @@ namespace fs = std::filesystem;
 /// The names a run or a sweep writes (docs/file-formats.md, docs/sweep.md), and
 /// the one of them that marks the folder as such an output.
 const std::set<std::string>& names_of(OutputKind kind) {
-  static const std::set<std::string> run = {"timeseries.csv", "robots.csv", "summary.json",
-                                            "scenario.yaml",  "report.html", "report.html.tmp",
-                                            "figures",
-                                            ".partial"};  // the staging folder of older versions
-  static const std::set<std::string> sweep = {"runs.csv",     "journal.txt",     "summary.csv",
-                                              "figures",      "runs.csv.tmp",    "journal.txt.tmp",
+  static const std::set<std::string> run = {
+      "timeseries.csv",  "robots.csv", "summary.json", "scenario.yaml", "report.html",
+      "report.html.tmp", "figures",    ".partial"};  // the staging folder of older versions
+  static const std::set<std::string> sweep = {"runs.csv",       "journal.txt",  "summary.csv",
+                                              "figures",        "runs.csv.tmp", "journal.txt.tmp",
                                               "summary.csv.tmp"};
   return kind == OutputKind::kRun ? run : sweep;
 }
@@ -76,8 +75,8 @@ void remove_stale_stagings(const fs::path& target) {
     const std::string digits = name.substr(prefix.size());
     if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) continue;
     const long pid = std::strtol(digits.c_str(), nullptr, 10);
-    if (pid > 0 && pid != static_cast<long>(::getpid()) &&
-        ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+    if (pid > 0 && pid != static_cast<long>(::getpid()) && ::kill(static_cast<pid_t>(pid), 0) != 0 &&
+        errno == ESRCH) {
       std::error_code rm;
       fs::remove_all(it->path(), rm);
     }
@@ -106,22 +105,21 @@ std::string output_folder_refusal(const std::string& target, OutputKind kind, bo
   if (ec || !fs::exists(st)) return "";  // missing (creating it reports any other problem)
   if (!fs::is_directory(st)) return "cannot write to '" + target + "': not a directory";
   if (contains(root, fs::current_path(ec))) {
-    return "'" + target + "' contains the working directory, so it is never replaced; choose "
+    return "'" + target +
+           "' contains the working directory, so it is never replaced; choose "
            "another --out";
   }
   const std::string first = first_entry(root, ec);
   if (ec) return "cannot read output directory '" + target + "': " + ec.message();
   if (first.empty()) return "";
   if (is_output_of(target, kind) || force) return "";
-  const std::string other = is_output_of(target, kind == OutputKind::kRun ? OutputKind::kSweep
-                                                                           : OutputKind::kRun)
-                                ? std::string(" (it holds a ") +
-                                      noun_of(kind == OutputKind::kRun ? OutputKind::kSweep
-                                                                       : OutputKind::kRun) +
-                                      "'s output)"
-                                : " (it holds '" + first + "')";
-  return "'" + target + "' is not empty and is not an earlier " + noun_of(kind) + "'s output" +
-         other + "; choose another --out, or pass --force to replace it and everything in it";
+  const std::string other =
+      is_output_of(target, kind == OutputKind::kRun ? OutputKind::kSweep : OutputKind::kRun)
+          ? std::string(" (it holds a ") +
+                noun_of(kind == OutputKind::kRun ? OutputKind::kSweep : OutputKind::kRun) + "'s output)"
+          : " (it holds '" + first + "')";
+  return "'" + target + "' is not empty and is not an earlier " + noun_of(kind) + "'s output" + other +
+         "; choose another --out, or pass --force to replace it and everything in it";
 }
 
 std::string staging_path(const std::string& target, const std::string& suffix) {

@@ -247,9 +247,7 @@ struct RobotsLayout {
   std::size_t row_bound = 0;
 
   /// The number cells after t: q, qd; speed, heading, v, omega; tau, u, theta_hat, x.
-  std::size_t number_cells() const {
-    return 3 * static_cast<std::size_t>(w.D) + 4 + w.U + w.P + w.S;
-  }
+  std::size_t number_cells() const { return 3 * static_cast<std::size_t>(w.D) + 4 + w.U + w.P + w.S; }
 
   explicit RobotsLayout(const SimulationSetup& setup) : w(widths(setup)) {
     const std::size_t n = setup.robots.size();
@@ -329,9 +327,8 @@ nlohmann::ordered_json optional_json(const std::optional<double>& v) {
 }  // namespace
 
 std::vector<std::string> timeseries_columns() {
-  return {"t",  "total_distance_m", "rendezvous_flag", "active_edges", "spread_m",
-          "V",  "V_distance",       "V_kinetic",       "V_estimation", "V_dot",
-          "min_clearance_m"};
+  return {"t",          "total_distance_m", "rendezvous_flag", "active_edges", "spread_m",       "V",
+          "V_distance", "V_kinetic",        "V_estimation",    "V_dot",        "min_clearance_m"};
 }
 
 std::vector<std::string> robots_columns(const SimulationSetup& setup) {
@@ -430,10 +427,10 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   j["max_penetration_m"] = summary.max_penetration;
   j["min_clearance_m"] = optional_json(summary.min_clearance);
   j["min_clearance_time_s"] = optional_json(summary.min_clearance_time);
-  j["min_clearance_robots"] =
-      summary.min_clearance_pair
-          ? json::array({robot_name(summary.min_clearance_pair->first), robot_name(summary.min_clearance_pair->second)})
-          : json(nullptr);
+  j["min_clearance_robots"] = summary.min_clearance_pair
+                                  ? json::array({robot_name(summary.min_clearance_pair->first),
+                                                 robot_name(summary.min_clearance_pair->second)})
+                                  : json(nullptr);
   json footprints = json::array();
   for (const RobotSetup& r : setup.robots) footprints.push_back(r.footprint());
   j["footprint_m"] = std::move(footprints);
@@ -441,10 +438,10 @@ nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummar
   j["safety_filter"] = to_string(setup.safety.filter);
   j["safety_commands"] = summary.safety_commands;
   j["safety_interventions"] = summary.safety_interventions;
-  j["safety_intervention_fraction"] =
-      summary.safety_commands > 0
-          ? json(static_cast<double>(summary.safety_interventions) / static_cast<double>(summary.safety_commands))
-          : json(nullptr);
+  j["safety_intervention_fraction"] = summary.safety_commands > 0
+                                          ? json(static_cast<double>(summary.safety_interventions) /
+                                                 static_cast<double>(summary.safety_commands))
+                                          : json(nullptr);
   j["safety_intervention_time_s"] = summary.safety_intervention_time;
   j["safety_infeasible"] = summary.safety_infeasible;
   j["safety_max_correction_mps"] = summary.safety_max_correction;
@@ -478,8 +475,8 @@ void write_run_files(const std::string& dir, const Scenario& scenario, const Run
   const fs::path root(dir);
   // summary.json first as "incomplete", then the data, then the final summary.
   nlohmann::ordered_json summary = summary_to_json(scenario, result.summary, options.timing);
-  summary["engine"] = result.engine.empty() ? nlohmann::ordered_json(nullptr)
-                                            : nlohmann::ordered_json(result.engine);
+  summary["engine"] =
+      result.engine.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(result.engine);
   summary["engine_note"] = result.engine_note;
   for (const auto& [key, value] : options.summary_overrides.items()) summary[key] = value;
   summary["complete"] = false;

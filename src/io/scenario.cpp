@@ -65,8 +65,7 @@ void check_limit(const std::string& path, const std::string& what, double implie
                  const std::string& noun, const char* key, double limit) {
   if (implied <= limit) return;
   fail(path, what + " implies " + amount(implied) + " " + noun + ", above limits." + key + " = " +
-                 amount(limit) + "; raise limits." + key +
-                 " (docs/scenario-format.md) if you mean it");
+                 amount(limit) + "; raise limits." + key + " (docs/scenario-format.md) if you mean it");
 }
 
 // ---------------------------------------------------------------------------
@@ -74,44 +73,50 @@ void check_limit(const std::string& path, const std::string& what, double implie
 // against, and what scenario_key_sets() reports (docs/scenario-format.md).
 // ---------------------------------------------------------------------------
 
-const std::vector<std::string> kGraphTypes = {"ring", "path", "star", "complete",
-                                              "random", "knn", "edges"};
+const std::vector<std::string> kGraphTypes = {"ring",   "path", "star", "complete",
+                                              "random", "knn",  "edges"};
 
 std::vector<ScenarioKeySet> make_key_sets() {
   std::vector<ScenarioKeySet> k = {
-      {"", "",
-       {"name", "description", "seed", "team", "robots", "graph", "controller", "sensing",
-        "integrator", "simulation", "events", "realism", "bodies", "safety", "plant", "limits",
+      {"",
+       "",
+       {"name", "description", "seed", "team", "robots", "graph", "controller", "sensing", "integrator",
+        "simulation", "events", "realism", "bodies", "safety", "plant", "limits",
         "sweep"}},  // sweep: read by rendezvous sweep (docs/sweep.md), ignored here
       {"gains", "", {"k_c", "gamma"}},
-      {"robots[]", "",
+      {"robots[]",
+       "",
        {"name", "model", "initial_pose", "initial_state", "theta_hat", "gains", "footprint"}},
       {"team", "", {"count", "name_prefix", "model", "initial", "theta_hat", "gains", "footprint"}},
       {"team.initial", "", {"random", "poses"}},
       {"controller", "", {"k_c", "gamma", "timing", "rate_hz", "isolated", "law"}},
       {"sensing", "", {"delta", "coincidence", "coincidence_radius"}},
       {"integrator", "", {"type", "step", "rtol", "atol", "min_step", "max_step"}},
-      {"simulation", "",
-       {"duration", "output_rate_hz", "stop_after_rendezvous_s", "divergence_bound"}},
+      {"simulation", "", {"duration", "output_rate_hz", "stop_after_rendezvous_s", "divergence_bound"}},
       {"events[]", "", {"time", "relocate"}},
       {"events[].relocate", "", {"robot", "pose"}},
       {"realism", "", {"sensing", "actuation", "plant", "theta_projection"}},
-      {"realism.sensing", "",
+      {"realism.sensing",
+       "",
        {"noise_std_deg", "bias_std_deg", "rate", "rate_cutoff_hz", "sample_rate_hz", "latency_s",
         "dropout_probability", "dropout", "range", "fov_deg"}},
-      {"realism.actuation", "",
+      {"realism.actuation",
+       "",
        {"command", "max_force", "max_torque", "max_speed", "max_turn_rate", "time_constant",
         "virtual_mass", "virtual_inertia"}},
-      {"realism.plant", "",
+      {"realism.plant",
+       "",
        {"linear_friction", "angular_friction", "linear_offset", "angular_offset", "mass_scale"}},
       {"realism.theta_projection", "", {"enabled", "lower", "upper"}},
       {"bodies", "", {"collision", "stiffness", "damping", "friction", "slip_speed"}},
-      {"safety", "",
+      {"safety",
+       "",
        {"filter", "margin", "alpha", "sectors", "lidar_rate_hz", "beams", "range_min", "range_max"}},
       {"limits", "", {"steps", "output_rows", "robots", "edges"}},
-      {"plant", "",
-       {"type", "model", "timestep", "motor_gain", "motor_gain_std", "motor_bias",
-        "motor_bias_std", "wheel_radius_scale", "wheel_radius_std", "floor_friction", "payload"}},
+      {"plant",
+       "",
+       {"type", "model", "timestep", "motor_gain", "motor_gain_std", "motor_bias", "motor_bias_std",
+        "wheel_radius_scale", "wheel_radius_std", "floor_friction", "payload"}},
       {"plant.payload[]", "", {"time", "robot", "mass"}},
   };
   // Each model's keys (model_scenario.hpp), and team.initial.random's for it: the box,
@@ -187,9 +192,7 @@ ModelBuild parse_model(const YAML::Node& node, const std::string& path) {
 
 std::string pose_meaning(const RobotModel& m) { return model_scenario_of(m).pose_meaning; }
 
-std::string list_meaning(const std::vector<std::string>& names) {
-  return "[" + join(names) + "]";
-}
+std::string list_meaning(const std::vector<std::string>& names) { return "[" + join(names) + "]"; }
 
 // ---------------------------------------------------------------------------
 // Robots
@@ -208,8 +211,8 @@ Eigen::VectorXd read_theta_hat(const MapReader& r, const RobotModel& m) {
     fail(r.at("theta_hat"), "expected 'zeros' or a list of " + std::to_string(p) + " numbers " +
                                 list_meaning(m.param_names()) + ", got " + kind(n));
   }
-  return to_vector(read_numbers(n, r.at("theta_hat"), static_cast<std::size_t>(p),
-                                list_meaning(m.param_names())));
+  return to_vector(
+      read_numbers(n, r.at("theta_hat"), static_cast<std::size_t>(p), list_meaning(m.param_names())));
 }
 
 ControllerGains read_gains(const MapReader& r, const ControllerGains& defaults) {
@@ -246,8 +249,8 @@ RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, s
   RobotBuild b;
   b.setup.name = r.text("name", "robot_" + std::to_string(index));
   check_name(b.setup.name, r.at("name"));
-  ModelBuild mb = parse_model(r.required("model", "a map with a type: " + join(model_types())),
-                              r.at("model"));
+  ModelBuild mb =
+      parse_model(r.required("model", "a map with a type: " + join(model_types())), r.at("model"));
   const RobotModel& m = *mb.model;
   if (r.has("initial_pose") && r.has("initial_state")) {
     fail(r.at("initial_state"), "give either initial_pose or initial_state, not both");
@@ -255,12 +258,11 @@ RobotBuild parse_listed_robot(const YAML::Node& node, const std::string& path, s
   if (r.has("initial_state")) {
     b.setup.initial_state =
         to_vector(read_numbers(r.get("initial_state"), r.at("initial_state"),
-                               static_cast<std::size_t>(m.num_states()),
-                               list_meaning(m.state_names())));
+                               static_cast<std::size_t>(m.num_states()), list_meaning(m.state_names())));
   } else if (r.has("initial_pose")) {
     const std::vector<double> pose =
-        read_numbers(r.get("initial_pose"), r.at("initial_pose"),
-                     static_cast<std::size_t>(m.num_pose()), pose_meaning(m));
+        read_numbers(r.get("initial_pose"), r.at("initial_pose"), static_cast<std::size_t>(m.num_pose()),
+                     pose_meaning(m));
     b.setup.initial_state = state_from_pose(m, pose, r.at("initial_pose"));
   } else {
     fail(path, "missing initial_pose " + pose_meaning(m) + " or initial_state " +
@@ -334,17 +336,15 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
                                                    const ModelBuild& mb, std::size_t count,
                                                    std::uint64_t seed) {
   const RobotModel& m = *mb.model;
-  const std::size_t box_dims =
-      static_cast<std::size_t>(mb.type->random_heading ? 2 : m.num_pose());
-  const MapReader r(node, path, keys_at("team.initial.random", m.name()),
-                    "for model type " + m.name());
+  const std::size_t box_dims = static_cast<std::size_t>(mb.type->random_heading ? 2 : m.num_pose());
+  const MapReader r(node, path, keys_at("team.initial.random", m.name()), "for model type " + m.name());
   const std::string box_meaning = mb.type->random_heading ? "[x_o, y_o]" : pose_meaning(m);
   const std::vector<double> lo = read_numbers(r.required("min"), r.at("min"), box_dims, box_meaning);
   const std::vector<double> hi = read_numbers(r.required("max"), r.at("max"), box_dims, box_meaning);
   for (std::size_t k = 0; k < box_dims; ++k) {
     if (!(hi[k] >= lo[k])) {
-      fail(item(r.at("max"), k), "must be >= min[" + std::to_string(k) + "] = " +
-                                     format_double(lo[k]) + ", got " + format_double(hi[k]));
+      fail(item(r.at("max"), k), "must be >= min[" + std::to_string(k) + "] = " + format_double(lo[k]) +
+                                     ", got " + format_double(hi[k]));
     }
   }
   std::vector<double> heading = {-std::numbers::pi, std::numbers::pi};
@@ -384,10 +384,10 @@ std::vector<std::vector<double>> draw_random_poses(const YAML::Node& node, const
       if (placed) poses.push_back(pose);
     }
     if (!placed) {
-      fail(r.at("min_separation"),
-           "could not place robot " + std::to_string(i) + " within " +
-               std::to_string(max_attempts) + " draws at separation " + format_double(min_sep) +
-               "; enlarge the box or lower min_separation");
+      fail(r.at("min_separation"), "could not place robot " + std::to_string(i) + " within " +
+                                       std::to_string(max_attempts) + " draws at separation " +
+                                       format_double(min_sep) +
+                                       "; enlarge the box or lower min_separation");
     }
   }
   return poses;
@@ -412,8 +412,8 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
   const ControllerGains gains = read_gains(r, defaults);
   const std::optional<double> footprint = read_footprint(r);
 
-  const MapReader init(r.required("initial", "random: {min, max, ...} or poses: [...]"),
-                       r.at("initial"), keys_at("team.initial"));
+  const MapReader init(r.required("initial", "random: {min, max, ...} or poses: [...]"), r.at("initial"),
+                       keys_at("team.initial"));
   std::vector<std::vector<double>> poses;
   const auto n = static_cast<std::size_t>(count);
   if (init.has("random") == init.has("poses")) {
@@ -424,10 +424,10 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
   } else {
     const YAML::Node list = init.get("poses");
     if (!list.IsSequence() || list.size() != n) {
-      fail(init.at("poses"), "expected a list of " + std::to_string(n) + " poses " +
-                                 pose_meaning(m) + " (team.count), got " +
-                                 (list.IsSequence() ? std::to_string(list.size()) + " entries"
-                                                    : kind(list)));
+      fail(init.at("poses"),
+           "expected a list of " + std::to_string(n) + " poses " + pose_meaning(m) +
+               " (team.count), got " +
+               (list.IsSequence() ? std::to_string(list.size()) + " entries" : kind(list)));
     }
     for (std::size_t i = 0; i < n; ++i) {
       poses.push_back(read_numbers(list[i], item(init.at("poses"), i),
@@ -451,8 +451,7 @@ std::vector<RobotBuild> parse_team(const YAML::Node& node, const std::string& pa
 }
 
 /// Robot index from an index or a name.
-int read_robot_ref(const YAML::Node& n, const std::string& path,
-                   const std::vector<RobotBuild>& robots) {
+int read_robot_ref(const YAML::Node& n, const std::string& path, const std::vector<RobotBuild>& robots) {
   if (!n.IsScalar()) fail(path, "expected a robot index or name, got " + kind(n));
   const int count = static_cast<int>(robots.size());
   if (const auto idx = parse_integer<long long>(n.Scalar())) {
@@ -478,7 +477,6 @@ std::uint64_t splitmix64(std::uint64_t z) {
   return z ^ (z >> 31);
 }
 
-
 std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const std::string& where,
                                                 const std::vector<RobotBuild>& robots,
                                                 std::uint64_t seed, const ScenarioLimits& limits) {
@@ -486,8 +484,7 @@ std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const st
   if (!present(node["type"])) {
     fail(child(where, "type"), "missing (expected one of: " + join(kGraphTypes) + ")");
   }
-  const std::size_t type =
-      read_enum(node["type"], child(where, "type"), kGraphTypes, "graph type");
+  const std::size_t type = read_enum(node["type"], child(where, "type"), kGraphTypes, "graph type");
   const MapReader r(node, where, keys_at("graph", kGraphTypes[type]),
                     "for graph type " + kGraphTypes[type]);
   const double w = r.positive("weight", 1.0);
@@ -540,8 +537,8 @@ std::shared_ptr<const SensingGraph> parse_graph(const YAML::Node& node, const st
       case 5: {
         const long long k = read_int(r.required("k", "neighbours per robot"), r.at("k"));
         if (k < 1 || k > n - 1) {
-          fail(r.at("k"), "must be in [1, " + std::to_string(n - 1) + "] (robots - 1), got " +
-                              std::to_string(k));
+          fail(r.at("k"),
+               "must be in [1, " + std::to_string(n - 1) + "] (robots - 1), got " + std::to_string(k));
         }
         const int d = robots.front().setup.model->num_dofs();
         Eigen::MatrixXd positions(d, n);
@@ -608,11 +605,11 @@ void parse_controller(const YAML::Node& node, SimulationSetup& s, ControllerGain
   law = laws[r.choice("law", laws, 0, "control law")];
   gains.k_c = r.positive("k_c", gains.k_c);
   gains.gamma = r.positive("gamma", gains.gamma);
-  s.controller.mode = r.choice("timing", kTimings, 0) == 0 ? ControllerTiming::kContinuous
-                                                           : ControllerTiming::kSampled;
+  s.controller.mode =
+      r.choice("timing", kTimings, 0) == 0 ? ControllerTiming::kContinuous : ControllerTiming::kSampled;
   s.controller.rate_hz = r.positive("rate_hz", s.controller.rate_hz);
-  s.isolated = r.choice("isolated", kIsolated, 0) == 0 ? IsolatedPolicy::kDampToRest
-                                                       : IsolatedPolicy::kZeroForce;
+  s.isolated =
+      r.choice("isolated", kIsolated, 0) == 0 ? IsolatedPolicy::kDampToRest : IsolatedPolicy::kZeroForce;
 }
 
 void parse_sensing(const YAML::Node& node, SimulationSetup& s) {
@@ -630,17 +627,16 @@ void parse_sensing(const YAML::Node& node, SimulationSetup& s) {
 void parse_integrator(const YAML::Node& node, SimulationSetup& s) {
   const MapReader r(node, "integrator", keys_at("integrator"));
   IntegratorSettings& i = s.integrator;
-  i.kind = r.choice("type", kIntegrators, 0, "integrator type") == 0
-               ? IntegratorKind::kRk4
-               : IntegratorKind::kDormandPrince54;
+  i.kind = r.choice("type", kIntegrators, 0, "integrator type") == 0 ? IntegratorKind::kRk4
+                                                                     : IntegratorKind::kDormandPrince54;
   i.step = r.positive("step", i.step);
   i.rtol = r.positive("rtol", i.rtol);
   i.atol = r.positive("atol", i.atol);
   i.min_step = r.positive("min_step", i.min_step);
   i.max_step = r.positive("max_step", i.max_step);
   if (i.min_step > i.max_step) {
-    fail(r.at("min_step"), "must be <= max_step = " + format_double(i.max_step) + ", got " +
-                               format_double(i.min_step));
+    fail(r.at("min_step"),
+         "must be <= max_step = " + format_double(i.max_step) + ", got " + format_double(i.min_step));
   }
 }
 
@@ -692,8 +688,9 @@ void check_work(const SimulationSetup& s, const ScenarioLimits& limits) {
   if (s.realism.sensing.active() && s.realism.sensing.sample_rate_hz > 0.0) {
     rate("realism.sensing.sample_rate_hz", s.realism.sensing.sample_rate_hz);
   }
-  const Source& finest = *std::max_element(
-      sources.begin(), sources.end(), [](const Source& a, const Source& b) { return a.steps < b.steps; });
+  const Source& finest =
+      *std::max_element(sources.begin(), sources.end(),
+                        [](const Source& a, const Source& b) { return a.steps < b.steps; });
   check_limit(finest.path, finest.what, finest.steps, "integrator steps", "steps", limits.steps);
   const double rows = (std::floor(T * s.output.rate_hz) + 2) * static_cast<double>(s.robots.size());
   check_limit("simulation.output_rate_hz",
@@ -718,21 +715,19 @@ void parse_realism(const YAML::Node& node, SimulationSetup& s) {
     x.noise_std_deg = n.number("noise_std_deg", x.noise_std_deg);
     x.bias_std_deg = n.number("bias_std_deg", x.bias_std_deg);
     x.rate = n.choice("rate", kRateSources, 0) == 0 ? BearingRateSource::kExact
-                                                   : BearingRateSource::kEstimated;
+                                                    : BearingRateSource::kEstimated;
     x.rate_cutoff_hz = n.number("rate_cutoff_hz", x.rate_cutoff_hz);
     x.sample_rate_hz = n.number("sample_rate_hz", x.sample_rate_hz);
     x.latency_s = n.number("latency_s", x.latency_s);
     x.dropout_probability = n.number("dropout_probability", x.dropout_probability);
-    x.dropout = n.choice("dropout", kDropouts, 0) == 0 ? DropoutPolicy::kHold
-                                                      : DropoutPolicy::kAbsent;
+    x.dropout = n.choice("dropout", kDropouts, 0) == 0 ? DropoutPolicy::kHold : DropoutPolicy::kAbsent;
     x.range = n.number("range", x.range);
     x.fov_deg = n.number("fov_deg", x.fov_deg);
   }
   if (r.has("actuation")) {
     const MapReader n(r.get("actuation"), "realism.actuation", keys_at("realism.actuation"));
     ActuationRealism& x = re.actuation;
-    x.command = n.choice("command", kCommands, 0) == 0 ? CommandPath::kForce
-                                                      : CommandPath::kVelocity;
+    x.command = n.choice("command", kCommands, 0) == 0 ? CommandPath::kForce : CommandPath::kVelocity;
     x.max_force = n.number("max_force", x.max_force);
     x.max_torque = n.number("max_torque", x.max_torque);
     x.max_speed = n.number("max_speed", x.max_speed);
@@ -754,10 +749,10 @@ void parse_realism(const YAML::Node& node, SimulationSetup& s) {
     const MapReader n(r.get("theta_projection"), "realism.theta_projection",
                       keys_at("realism.theta_projection"));
     re.projection.enabled = n.flag("enabled", true);
-    re.projection.bounds.lower =
-        to_vector(read_numbers(n.required("lower", "one bound per parameter"), n.at("lower"), std::nullopt));
-    re.projection.bounds.upper =
-        to_vector(read_numbers(n.required("upper", "one bound per parameter"), n.at("upper"), std::nullopt));
+    re.projection.bounds.lower = to_vector(
+        read_numbers(n.required("lower", "one bound per parameter"), n.at("lower"), std::nullopt));
+    re.projection.bounds.upper = to_vector(
+        read_numbers(n.required("upper", "one bound per parameter"), n.at("upper"), std::nullopt));
   }
 }
 
@@ -830,10 +825,12 @@ void parse_bodies(const YAML::Node& node, SimulationSetup& s) {
   k.damping = r.nonnegative("damping", k.damping);
   k.friction = r.nonnegative("friction", k.friction);
   k.slip_speed = r.positive("slip_speed", k.slip_speed);
-  const bool contact_keys = r.has("stiffness") || r.has("damping") || r.has("friction") || r.has("slip_speed");
+  const bool contact_keys =
+      r.has("stiffness") || r.has("damping") || r.has("friction") || r.has("slip_speed");
   if (contact_keys && b.collision != CollisionMode::kContact) {
-    fail(r.at("collision"), "the contact parameters (stiffness, damping, friction, slip_speed) "
-                            "need collision: contact");
+    fail(r.at("collision"),
+         "the contact parameters (stiffness, damping, friction, slip_speed) "
+         "need collision: contact");
   }
 }
 
@@ -873,8 +870,8 @@ void parse_safety(const YAML::Node& node, SimulationSetup& s) {
   f.range_min = r.nonnegative("range_min", f.range_min);
   f.range_max = r.positive("range_max", f.range_max);
   if (!(f.range_max > f.range_min)) {
-    fail(r.at("range_max"), "must be > range_min = " + format_double(f.range_min) + ", got " +
-                                format_double(f.range_max));
+    fail(r.at("range_max"),
+         "must be > range_min = " + format_double(f.range_min) + ", got " + format_double(f.range_max));
   }
 }
 
@@ -900,8 +897,8 @@ std::vector<std::string> body_warnings(const SimulationSetup& s) {
     if (s.robots[i].footprint() > s.sensing.delta / 2.0) big.push_back(i);
   if (big.empty()) return {};
   std::ostringstream os;  // one line for the whole team
-  os << item("robots", big.front()) << ".footprint: "
-     << format_double(s.robots[big.front()].footprint());
+  os << item("robots", big.front())
+     << ".footprint: " << format_double(s.robots[big.front()].footprint());
   if (big.size() > 1) os << " (and " << big.size() - 1 << " more robots' footprints)";
   os << " is larger than half of sensing.delta = " << format_double(s.sensing.delta)
      << ": rendezvous with that delta needs the bodies to touch (bodies overlap in ghost mode, "
@@ -909,8 +906,7 @@ std::vector<std::string> body_warnings(const SimulationSetup& s) {
   return {os.str()};
 }
 
-void parse_events(const YAML::Node& node, SimulationSetup& s,
-                  const std::vector<RobotBuild>& robots) {
+void parse_events(const YAML::Node& node, SimulationSetup& s, const std::vector<RobotBuild>& robots) {
   if (!node.IsSequence()) fail("events", "expected a list of events, got " + kind(node));
   double last = 0.0;
   for (std::size_t k = 0; k < node.size(); ++k) {
@@ -923,12 +919,12 @@ void parse_events(const YAML::Node& node, SimulationSetup& s,
                              "] (simulation.duration), got " + format_double(e.time));
     }
     if (e.time < last) {
-      fail(r.at("time"), "events must be sorted by time, got " + format_double(e.time) +
-                             " after " + format_double(last));
+      fail(r.at("time"), "events must be sorted by time, got " + format_double(e.time) + " after " +
+                             format_double(last));
     }
     last = e.time;
-    const MapReader rel(r.required("relocate", "the only event type: {robot, pose}"),
-                        r.at("relocate"), keys_at("events[].relocate"));
+    const MapReader rel(r.required("relocate", "the only event type: {robot, pose}"), r.at("relocate"),
+                        keys_at("events[].relocate"));
     e.robot = read_robot_ref(rel.required("robot", "index or name"), rel.at("robot"), robots);
     const RobotModel& m = *robots[static_cast<std::size_t>(e.robot)].setup.model;
     e.pose = to_vector(read_numbers(rel.required("pose", pose_meaning(m)), rel.at("pose"),
@@ -972,7 +968,8 @@ void parse_plant(const YAML::Node& node, SimulationSetup& s, const std::vector<R
   p.floor_friction = r.positive("floor_friction", p.floor_friction);
   if (r.has("payload")) {
     const YAML::Node list = r.get("payload");
-    if (!list.IsSequence()) fail(r.at("payload"), "expected a list of {time, robot, mass}, got " + kind(list));
+    if (!list.IsSequence())
+      fail(r.at("payload"), "expected a list of {time, robot, mass}, got " + kind(list));
     for (std::size_t k = 0; k < list.size(); ++k) {
       const std::string at = item(r.at("payload"), k);
       const MapReader e(list[k], at, keys_at("plant.payload[]"));
@@ -985,8 +982,9 @@ void parse_plant(const YAML::Node& node, SimulationSetup& s, const std::vector<R
   }
   p.seed = seed;
   const auto* uni = dynamic_cast<const UnicycleModel*>(robots.front().setup.model.get());
-  if (!uni) fail("plant", "mujoco drives unicycle robots only, robots[0] is " +
-                              robots.front().setup.model->name());
+  if (!uni)
+    fail("plant",
+         "mujoco drives unicycle robots only, robots[0] is " + robots.front().setup.model->name());
   p.drive.wheel_radius = uni->parameters().wheel_radius;
   p.drive.wheel_separation = uni->parameters().wheel_separation;
   try {
@@ -1004,8 +1002,9 @@ void parse_plant(const YAML::Node& node, SimulationSetup& s, const std::vector<R
   (void)robots;
   (void)seed;
   (void)origin;
-  fail(r.at("type"), "mujoco: this build has no MuJoCo plant (install libmujoco-dev and "
-                     "configure with -DRENDEZVOUS_WITH_MUJOCO=ON)");
+  fail(r.at("type"),
+       "mujoco: this build has no MuJoCo plant (install libmujoco-dev and "
+       "configure with -DRENDEZVOUS_WITH_MUJOCO=ON)");
 #endif
 }
 
@@ -1136,7 +1135,8 @@ YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::
   if (!(s.bodies == BodySettings{})) root["bodies"] = resolve_bodies(s.bodies);
   if (s.safety.active()) root["safety"] = resolve_safety(s.safety);
 #ifdef RENDEZVOUS_WITH_MUJOCO
-  if (const auto* mj = dynamic_cast<const MujocoPlant*>(s.plant.get())) root["plant"] = resolve_plant(*mj);
+  if (const auto* mj = dynamic_cast<const MujocoPlant*>(s.plant.get()))
+    root["plant"] = resolve_plant(*mj);
 #endif
   if (!(sc.limits == ScenarioLimits{})) {  // only raised or lowered limits are written
     YAML::Node lim(YAML::NodeType::Map);
@@ -1185,7 +1185,7 @@ void emit_node(YAML::Emitter& out, const YAML::Node& n) {
 // ---------------------------------------------------------------------------
 
 struct PathStep {
-  std::string key;                  // empty for a pure index step
+  std::string key;  // empty for a pure index step
   std::optional<std::size_t> index;
 };
 
@@ -1213,8 +1213,7 @@ std::vector<PathStep> parse_override_path(const std::string& path, const std::st
     }
     if (pos == path.size()) break;
     if (path[pos] != '.') {
-      fail(where, std::string("unexpected '") + path[pos] + "' at position " +
-                      std::to_string(pos + 1));
+      fail(where, std::string("unexpected '") + path[pos] + "' at position " + std::to_string(pos + 1));
     }
     ++pos;
   }
@@ -1246,8 +1245,8 @@ void apply_override(YAML::Node& root, const std::string& text) {
     if (!step.index) {
       if (!present(cur)) cur = YAML::Node(YAML::NodeType::Map);
       if (!cur.IsMap()) {
-        fail(where, (walked.empty() ? std::string("the scenario") : walked) +
-                        " is " + kind(cur) + ", not a map");
+        fail(where, (walked.empty() ? std::string("the scenario") : walked) + " is " + kind(cur) +
+                        ", not a map");
       }
       walked = child(walked, step.key);
       if (last) {
@@ -1262,8 +1261,8 @@ void apply_override(YAML::Node& root, const std::string& text) {
         fail(where, walked + " does not exist, so it has no entry [" + std::to_string(i) + "]");
       }
       if (!cur.IsSequence()) {
-        fail(where, walked + " is " + kind(cur) + ", not a list; cannot take [" +
-                        std::to_string(i) + "]");
+        fail(where,
+             walked + " is " + kind(cur) + ", not a list; cannot take [" + std::to_string(i) + "]");
       }
       if (i > cur.size()) {
         fail(where, "index " + std::to_string(i) + " out of range (" + walked + " has " +
@@ -1315,8 +1314,9 @@ void build_laws(const std::string& law, const SimulationSetup& s, std::vector<Ro
   if (law == "adaptive") return;
   if (law == "kinematic") {
     if (s.realism.actuation.command != CommandPath::kVelocity)
-      fail("controller.law", "'kinematic' commands a velocity, which only Section V's velocity "
-                             "path sends to a robot; set realism.actuation.command: velocity");
+      fail("controller.law",
+           "'kinematic' commands a velocity, which only Section V's velocity "
+           "path sends to a robot; set realism.actuation.command: velocity");
   }
   for (RobotBuild& b : robots) {
     const LawContext context{b.setup.model, b.setup.gains, s.isolated, b.setup.model->theta()};
@@ -1378,8 +1378,8 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
     }
   }
 
-  s.graph = parse_graph(root.required("graph", "a map with type: " + join(kGraphTypes)), "graph",
-                        robots, sc.seed, sc.limits);
+  s.graph = parse_graph(root.required("graph", "a map with type: " + join(kGraphTypes)), "graph", robots,
+                        sc.seed, sc.limits);
   parse_sensing(section(root, "sensing"), s);
   parse_integrator(section(root, "integrator"), s);
   parse_simulation(section(root, "simulation"), s);
@@ -1476,14 +1476,17 @@ class DocumentStarts : public YAML::EventHandler {
   void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
   void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
   void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
-  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                       YAML::EmitterStyle::value) override {}
   void OnSequenceEnd() override {}
-  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t,
+                  YAML::EmitterStyle::value) override {}
   void OnMapEnd() override {}
 };
 
 std::string at_mark(const std::string& origin, const YAML::Mark& m) {
-  return m.is_null() ? origin : origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
+  return m.is_null() ? origin
+                     : origin + ":" + std::to_string(m.line + 1) + ":" + std::to_string(m.column + 1);
 }
 }  // namespace
 
@@ -1513,8 +1516,9 @@ YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin
     throw ScenarioError(printable(origin + ": malformed YAML: " + e.msg, 1000));
   }
   if (documents.starts.size() > 1) {
-    fail(at_mark(origin, documents.starts[1]), "a second YAML document (a scenario file holds one; remove the '---' "
-                                               "separator or split the file)");
+    fail(at_mark(origin, documents.starts[1]),
+         "a second YAML document (a scenario file holds one; remove the '---' "
+         "separator or split the file)");
   }
   return first;
 }
@@ -1565,8 +1569,8 @@ std::string summarize_scenario(const Scenario& scenario) {
     }
   }
   std::ostringstream os;
-  os << s.robots.size() << (s.robots.size() == 1 ? " robot (" : " robots (") << models << "), d = "
-     << s.robots.front().model->num_dofs() << ", " << describe(*s.graph) << ", delta "
+  os << s.robots.size() << (s.robots.size() == 1 ? " robot (" : " robots (") << models
+     << "), d = " << s.robots.front().model->num_dofs() << ", " << describe(*s.graph) << ", delta "
      << format_double(s.sensing.delta) << ", ";
   bool uniform = true;
   for (const RobotSetup& r : s.robots) {

@@ -27,9 +27,7 @@ std::string child(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
 }
 
-std::string item(const std::string& path, std::size_t i) {
-  return path + "[" + std::to_string(i) + "]";
-}
+std::string item(const std::string& path, std::size_t i) { return path + "[" + std::to_string(i) + "]"; }
 
 std::string join(const std::vector<std::string>& words) {
   std::string out;
@@ -62,7 +60,6 @@ std::optional<double> parse_double(std::string s) {
   if (r.ec != std::errc() || r.ptr != s.data() + s.size()) return std::nullopt;
   return v;
 }
-
 
 double read_double(const YAML::Node& n, const std::string& path) {
   if (!n.IsScalar()) fail(path, "expected a number, got " + kind(n));
@@ -113,8 +110,7 @@ std::size_t read_enum(const YAML::Node& n, const std::string& path,
 }
 
 std::vector<double> read_numbers(const YAML::Node& n, const std::string& path,
-                                 std::optional<std::size_t> expected,
-                                 const std::string& meaning) {
+                                 std::optional<std::size_t> expected, const std::string& meaning) {
   const std::string what = expected ? "a list of " + std::to_string(*expected) + " numbers" +
                                           (meaning.empty() ? "" : " " + meaning)
                                     : "a list of numbers";
@@ -146,8 +142,6 @@ const std::vector<std::string>& keys_at(std::string_view path, std::string_view 
   throw std::logic_error("scenario parser: no key set for '" + std::string(path) + "' (" +
                          std::string(variant) + ")");
 }
-
-
 
 YAML::Node num(double v) { return YAML::Node(format_double(v)); }
 YAML::Node integer(long long v) { return YAML::Node(std::to_string(v)); }

@@ -59,8 +59,7 @@ std::string read_string(const YAML::Node& n, const std::string& path);
 std::size_t read_enum(const YAML::Node& n, const std::string& path,
                       const std::vector<std::string>& options, const std::string& noun = "value");
 std::vector<double> read_numbers(const YAML::Node& n, const std::string& path,
-                                 std::optional<std::size_t> expected,
-                                 const std::string& meaning = "");
+                                 std::optional<std::size_t> expected, const std::string& meaning = "");
 Eigen::VectorXd to_vector(const std::vector<double>& v);
 void require_map(const YAML::Node& n, const std::string& path);
 
@@ -81,8 +80,8 @@ class MapReader {
       const std::string key = it->first.Scalar();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
         fail(child(path_, printable(key, 40)), "unknown key" + (context.empty() ? "" : " " + context) +
-                                    did_you_mean(key, allowed) + " (expected one of: " +
-                                    join(allowed) + ")");
+                                                   did_you_mean(key, allowed) +
+                                                   " (expected one of: " + join(allowed) + ")");
       }
       if (!seen.insert(key).second) fail(child(path_, key), "duplicate key");
     }

@@ -53,15 +53,13 @@ Eigen::MatrixXd PointMassModel::do_regressor(const Eigen::Ref<const Eigen::Vecto
   return Y;
 }
 
-Eigen::VectorXd PointMassModel::do_input_from_force(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+Eigen::VectorXd PointMassModel::do_input_from_force(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   return tau;  // fully actuated: u = tau
 }
 
-Eigen::VectorXd PointMassModel::do_force_from_input(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& u) const {
+Eigen::VectorXd PointMassModel::do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& u) const {
   return u;
 }
 
@@ -93,8 +91,8 @@ Eigen::VectorXd PointMassModel::do_G(const Eigen::Ref<const Eigen::VectorXd>& x)
   return G;
 }
 
-Eigen::VectorXd PointMassModel::do_state_derivative(
-    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u) const {
+Eigen::VectorXd PointMassModel::do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                    const Eigen::Ref<const Eigen::VectorXd>& u) const {
   // (1) with M = m I, C = 0: qdd = (u - G) / m.
   const int d = parameters_.dim;
   Eigen::VectorXd xdot(2 * d);

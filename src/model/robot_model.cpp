@@ -27,8 +27,7 @@ Eigen::VectorXd RobotModel::state_derivative(const Eigen::Ref<const Eigen::Vecto
 }
 
 Eigen::VectorXd RobotModel::generalized_acceleration(
-    const Eigen::Ref<const Eigen::VectorXd>& x,
-    const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   check_size("state", x, num_states());
   check_size("generalized force", tau, num_dofs());
   // (1): M qdd + C qd + G = tau
@@ -68,8 +67,8 @@ Eigen::VectorXd RobotModel::do_body_velocity(const Eigen::Ref<const Eigen::Vecto
   return qd(x);
 }
 
-Eigen::VectorXd RobotModel::do_input_from_body_force(const Eigen::Ref<const Eigen::VectorXd>&,
-                                                     const Eigen::Ref<const Eigen::VectorXd>& force) const {
+Eigen::VectorXd RobotModel::do_input_from_body_force(
+    const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>& force) const {
   return force;
 }
 

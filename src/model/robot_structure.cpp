@@ -8,8 +8,7 @@ void RobotStructure::check_size(const char* what, const Eigen::Ref<const Eigen::
                                 int expected) const {
   // Tested first: name() builds a string, and this runs on every evaluation.
   if (v.size() == expected && v.allFinite()) return;
-  require(v.size() == expected, name(), ": ", what, " must have ", expected, " entries, got ",
-          v.size());
+  require(v.size() == expected, name(), ": ", what, " must have ", expected, " entries, got ", v.size());
   require_finite(false, name(), ": ", what, " must be finite");
 }
 

@@ -40,9 +40,9 @@ void check_theta(const Eigen::Ref<const Eigen::VectorXd>& theta) {
 Eigen::VectorXd theta_from(const TwoLinkArmParameters& p) {
   Eigen::VectorXd theta(5);
   theta << p.m1 * p.lc1 * p.lc1 + p.m2 * p.l1 * p.l1 + p.I1,  //
-      p.m2 * p.lc2 * p.lc2 + p.I2,                             //
-      p.m2 * p.l1 * p.lc2,                                     //
-      p.m1 * p.lc1 + p.m2 * p.l1,                              //
+      p.m2 * p.lc2 * p.lc2 + p.I2,                            //
+      p.m2 * p.l1 * p.lc2,                                    //
+      p.m1 * p.lc1 + p.m2 * p.l1,                             //
       p.m2 * p.lc2;
   return theta;
 }
@@ -74,8 +74,8 @@ TwoLinkArmModel::TwoLinkArmModel(const Eigen::Ref<const Eigen::VectorXd>& theta,
   require_gravity(gravity);
 }
 
-TwoLinkArmModel TwoLinkArmModel::from_theta(const Eigen::Ref<const Eigen::VectorXd>& theta,
-                                            double l1, double gravity) {
+TwoLinkArmModel TwoLinkArmModel::from_theta(const Eigen::Ref<const Eigen::VectorXd>& theta, double l1,
+                                            double gravity) {
   return TwoLinkArmModel(theta, l1, gravity);
 }
 
@@ -106,21 +106,19 @@ Eigen::MatrixXd TwoLinkArmModel::do_regressor(const Eigen::Ref<const Eigen::Vect
   const double qd2 = x(3);
   const double g = gravity_;
   Eigen::MatrixXd Y(2, 5);
-  Y << a(0), a(0) + a(1), c2 * (2.0 * a(0) + a(1)) - s2 * (qd2 * b(0) + (qd1 + qd2) * b(1)),
-      g * c1, g * c12,  //
+  Y << a(0), a(0) + a(1), c2 * (2.0 * a(0) + a(1)) - s2 * (qd2 * b(0) + (qd1 + qd2) * b(1)), g * c1,
+      g * c12,  //
       0.0, a(0) + a(1), c2 * a(0) + s2 * qd1 * b(0), 0.0, g * c12;
   return Y;
 }
 
 Eigen::VectorXd TwoLinkArmModel::do_input_from_force(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+    const Eigen::Ref<const Eigen::VectorXd>& /*x*/, const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   return tau;  // fully actuated: u = tau
 }
 
-Eigen::VectorXd TwoLinkArmModel::do_force_from_input(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& u) const {
+Eigen::VectorXd TwoLinkArmModel::do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
+                                                     const Eigen::Ref<const Eigen::VectorXd>& u) const {
   return u;
 }
 
@@ -162,8 +160,8 @@ Eigen::VectorXd TwoLinkArmModel::do_G(const Eigen::Ref<const Eigen::VectorXd>& x
   return Eigen::Vector2d(theta_(3) * gravity_ * c1 + g5, g5);
 }
 
-Eigen::VectorXd TwoLinkArmModel::do_state_derivative(
-    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u) const {
+Eigen::VectorXd TwoLinkArmModel::do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                     const Eigen::Ref<const Eigen::VectorXd>& u) const {
   // (1): qdd = M^{-1}(u - C qd - G)
   const Eigen::Vector2d qd = x.tail<2>();
   const Eigen::Matrix2d M = do_M(x);

@@ -25,8 +25,7 @@ bool finite_nonnegative(const Eigen::Vector3d& v) { return v.allFinite() && (v.a
 
 }  // namespace
 
-UnderwaterVehicleModel::UnderwaterVehicleModel(const UnderwaterVehicleParameters& p)
-    : parameters_(p) {
+UnderwaterVehicleModel::UnderwaterVehicleModel(const UnderwaterVehicleParameters& p) : parameters_(p) {
   require(std::isfinite(p.mass) && p.mass > 0.0,
           "UnderwaterVehicleModel: mass (m) must be positive and finite, got ", p.mass);
   require(finite_nonnegative(p.added_mass),
@@ -72,14 +71,12 @@ Eigen::MatrixXd UnderwaterVehicleModel::do_regressor(
 }
 
 Eigen::VectorXd UnderwaterVehicleModel::do_input_from_force(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+    const Eigen::Ref<const Eigen::VectorXd>& /*x*/, const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   return tau;  // fully actuated in translation: u = tau
 }
 
 Eigen::VectorXd UnderwaterVehicleModel::do_force_from_input(
-    const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
-    const Eigen::Ref<const Eigen::VectorXd>& u) const {
+    const Eigen::Ref<const Eigen::VectorXd>& /*x*/, const Eigen::Ref<const Eigen::VectorXd>& u) const {
   return u;
 }
 
@@ -117,8 +114,8 @@ Eigen::VectorXd UnderwaterVehicleModel::do_state_derivative(
   // (1) with M diagonal and C = 0: qdd = M^{-1} (u - G).
   Eigen::VectorXd xdot(6);
   xdot.head<3>() = x.tail<3>();
-  xdot.tail<3>() = (u - do_G(x)).cwiseQuotient(
-      (parameters_.mass + parameters_.added_mass.array()).matrix());
+  xdot.tail<3>() =
+      (u - do_G(x)).cwiseQuotient((parameters_.mass + parameters_.added_mass.array()).matrix());
   return xdot;
 }
 
@@ -127,8 +124,8 @@ std::unique_ptr<RobotModel> UnderwaterVehicleModel::do_with_theta(
   // theta fixes m + a per axis, not m and a apart: the same mass keeps m, the rest is
   // added mass. A theta[k] below m becomes a smaller m with zero added mass on that axis.
   for (int k = 0; k < 3; ++k) {
-    require(theta(k) > 0.0, "UnderwaterVehicleModel: theta[", k, "] (m + added mass) must be positive, got ",
-            theta(k));
+    require(theta(k) > 0.0, "UnderwaterVehicleModel: theta[", k,
+            "] (m + added mass) must be positive, got ", theta(k));
   }
   for (int k = 3; k < 9; ++k) {
     require(theta(k) >= 0.0, "UnderwaterVehicleModel: theta[", k, "] (damping) must be >= 0, got ",

@@ -43,8 +43,8 @@ UnicycleModel::UnicycleModel(const UnicycleParameters& parameters) : parameters_
   require_positive("max_angular_speed", parameters.max_angular_speed);
   const double l = parameters.head_offset;
   const double inertia_over_l2 = parameters.inertia / (l * l);
-  require(std::isfinite(inertia_over_l2), "UnicycleModel: I/l^2 must be finite, got ",
-          inertia_over_l2, " (I = ", parameters.inertia, ", l = ", l, ")");
+  require(std::isfinite(inertia_over_l2), "UnicycleModel: I/l^2 must be finite, got ", inertia_over_l2,
+          " (I = ", parameters.inertia, ", l = ", l, ")");
   theta_ = Eigen::Vector2d(parameters.mass, inertia_over_l2);
 }
 
@@ -96,8 +96,8 @@ Eigen::MatrixXd UnicycleModel::do_regressor(const Eigen::Ref<const Eigen::Vector
   return Y;
 }
 
-Eigen::VectorXd UnicycleModel::do_input_from_force(
-    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& tau) const {
+Eigen::VectorXd UnicycleModel::do_input_from_force(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& tau) const {
   // u = J^{-T} tau with J from (17) (NOTES item 5).
   const double l = parameters_.head_offset;
   const double c = std::cos(x(2));
@@ -105,8 +105,8 @@ Eigen::VectorXd UnicycleModel::do_input_from_force(
   return Eigen::Vector2d(c * tau(0) + s * tau(1), l * (-s * tau(0) + c * tau(1)));
 }
 
-Eigen::VectorXd UnicycleModel::do_force_from_input(
-    const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& u) const {
+Eigen::VectorXd UnicycleModel::do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& u) const {
   // (18): tau = J^T u, J = [cos phi, sin phi; -sin phi / l, cos phi / l] (17).
   const double l = parameters_.head_offset;
   const double c = std::cos(x(2));

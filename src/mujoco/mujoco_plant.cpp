@@ -61,7 +61,6 @@ std::string read_text(const std::string& file) {
   return os.str();
 }
 
-
 /// mj_loadXML of `file`, or of `text` under the name `file` through a virtual file.
 ModelPtr load(const std::string& file, const std::string* text) {
   char error[1024] = "";
@@ -123,8 +122,9 @@ std::size_t element_end(const std::string& xml, std::size_t start, const std::st
 
 /// The copy of robot k: every name and every joint reference gets the suffix _k.
 std::string renamed(const std::string& xml, int k) {
-  static const std::regex attr("\\b(name|joint|jointinparent|body1|body2|site|geom1|geom2)"
-                               "(\\s*=\\s*\")([^\"]*)\"");
+  static const std::regex attr(
+      "\\b(name|joint|jointinparent|body1|body2|site|geom1|geom2)"
+      "(\\s*=\\s*\")([^\"]*)\"");
   return std::regex_replace(xml, attr, "$1$2$3_" + std::to_string(k) + "\"");
 }
 
@@ -154,7 +154,6 @@ std::string team_xml(const std::string& file, std::string xml, int n) {
                      " section (the plant copies the robot body and its actuators only)");
   return xml;
 }
-
 
 /// Finds robot `suffix`'s ids; the suffix is "" in the single-robot model. Throws with
 /// one line naming what is missing.
@@ -197,8 +196,8 @@ constexpr std::uint64_t kGainStream = 0x6d6a676169ULL;    // "mjgai"
 constexpr std::uint64_t kBiasStream = 0x6d6a626961ULL;    // "mjbia"
 constexpr std::uint64_t kRadiusStream = 0x6d6a726164ULL;  // "mjrad"
 
-Eigen::Vector2d drawn(const Eigen::Vector2d& mean, double std, std::uint64_t seed,
-                      std::uint64_t stream, int robot) {
+Eigen::Vector2d drawn(const Eigen::Vector2d& mean, double std, std::uint64_t seed, std::uint64_t stream,
+                      int robot) {
   NoiseStream s(derive_seed(seed, stream, static_cast<std::uint64_t>(robot)));
   const double a = s.normal(), b = s.normal();
   return mean + std * Eigen::Vector2d(a, b);
@@ -223,8 +222,8 @@ void MujocoPlantSettings::validate(int num_robots) const {
   for (std::size_t k = 0; k < payload.size(); ++k) {
     const PayloadChange& p = payload[k];
     require(std::isfinite(p.time) && p.time >= 0.0, "payload[", k, "].time must be >= 0, got ", p.time);
-    require(p.robot >= 0 && p.robot < num_robots, "payload[", k, "].robot must be in [0, ",
-            num_robots, "), got ", p.robot);
+    require(p.robot >= 0 && p.robot < num_robots, "payload[", k, "].robot must be in [0, ", num_robots,
+            "), got ", p.robot);
     require(std::isfinite(p.mass), "payload[", k, "].mass must be finite");
     require(k == 0 || payload[k - 1].time <= p.time, "payload[", k,
             "].time: changes must be sorted by time");
@@ -257,8 +256,8 @@ MujocoPlant::MujocoPlant(const MujocoPlantSettings& settings, int num_robots)
     WheelImpairments w;
     w.gain = drawn(settings_.motor_gain, settings_.motor_gain_std, settings_.seed, kGainStream, i);
     w.bias = drawn(settings_.motor_bias, settings_.motor_bias_std, settings_.seed, kBiasStream, i);
-    w.radius_scale = drawn(settings_.wheel_radius_scale, settings_.wheel_radius_std,
-                           settings_.seed, kRadiusStream, i);
+    w.radius_scale = drawn(settings_.wheel_radius_scale, settings_.wheel_radius_std, settings_.seed,
+                           kRadiusStream, i);
     require((w.radius_scale.array() > 0.0).all(), "wheel_radius_std: robot ", i,
             " drew a wheel radius scale <= 0; use a smaller spread");
     impairments_.push_back(w);
@@ -274,8 +273,8 @@ MujocoPlant::MujocoPlant(const MujocoPlantSettings& settings, int num_robots)
   for (std::size_t k = 0; k < settings_.payload.size(); ++k) {
     const PayloadChange& p = settings_.payload[k];
     mass[p.robot] += p.mass;
-    require(mass[p.robot] > 0.0, "payload[", k, "]: robot ", p.robot,
-            "'s chassis mass would become ", mass[p.robot], " kg (<= 0)");
+    require(mass[p.robot] > 0.0, "payload[", k, "]: robot ", p.robot, "'s chassis mass would become ",
+            mass[p.robot], " kg (<= 0)");
   }
 }
 
@@ -366,7 +365,8 @@ UnicycleState MujocoPlant::do_robot_state(const PlantState& state, int i) const 
   const mjtNum* q = s.data->qpos + r.qpos;
   const mjtNum* qv = s.data->qvel + r.qvel;
   // Heading: the yaw of the body's quaternion (w, x, y, z).
-  const double phi = std::atan2(2.0 * (q[3] * q[6] + q[4] * q[5]), 1.0 - 2.0 * (q[5] * q[5] + q[6] * q[6]));
+  const double phi =
+      std::atan2(2.0 * (q[3] * q[6] + q[4] * q[5]), 1.0 - 2.0 * (q[5] * q[5] + q[6] * q[6]));
   mjtNum omega_world[3];
   mju_rotVecQuat(omega_world, qv + 3, q + 3);
   UnicycleState x;

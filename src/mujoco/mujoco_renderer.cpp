@@ -50,19 +50,36 @@ EGLDisplay headless_display() {
 
 MujocoRenderer::MujocoRenderer(const MujocoPlant& plant, int width, int height)
     : plant_(plant), width_(width), height_(height), impl_(std::make_unique<Impl>()) {
-  require(width > 0 && height > 0, "MuJoCo rendering: frame size must be positive, got ", width,
-          " x ", height);
+  require(width > 0 && height > 0, "MuJoCo rendering: frame size must be positive, got ", width, " x ",
+          height);
   Impl& r = *impl_;
   r.display = headless_display();
   EGLint major = 0, minor = 0;
-  if (r.display == EGL_NO_DISPLAY || !eglInitialize(r.display, &major, &minor)) egl_fail("eglInitialize");
-  const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
-                               EGL_DEPTH_SIZE, 24, EGL_STENCIL_SIZE, 8, EGL_COLOR_BUFFER_TYPE,
-                               EGL_RGB_BUFFER, EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
-                               EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
+  if (r.display == EGL_NO_DISPLAY || !eglInitialize(r.display, &major, &minor))
+    egl_fail("eglInitialize");
+  const EGLint attributes[] = {EGL_RED_SIZE,
+                               8,
+                               EGL_GREEN_SIZE,
+                               8,
+                               EGL_BLUE_SIZE,
+                               8,
+                               EGL_ALPHA_SIZE,
+                               8,
+                               EGL_DEPTH_SIZE,
+                               24,
+                               EGL_STENCIL_SIZE,
+                               8,
+                               EGL_COLOR_BUFFER_TYPE,
+                               EGL_RGB_BUFFER,
+                               EGL_SURFACE_TYPE,
+                               EGL_PBUFFER_BIT,
+                               EGL_RENDERABLE_TYPE,
+                               EGL_OPENGL_BIT,
+                               EGL_NONE};
   EGLConfig config;
   EGLint count = 0;
-  if (!eglChooseConfig(r.display, attributes, &config, 1, &count) || count < 1) egl_fail("eglChooseConfig");
+  if (!eglChooseConfig(r.display, attributes, &config, 1, &count) || count < 1)
+    egl_fail("eglChooseConfig");
   if (!eglBindAPI(EGL_OPENGL_API)) egl_fail("eglBindAPI");
   r.context = eglCreateContext(r.display, config, EGL_NO_CONTEXT, nullptr);
   if (r.context == EGL_NO_CONTEXT) egl_fail("eglCreateContext");
@@ -123,8 +140,10 @@ std::vector<std::uint8_t> MujocoRenderer::render(const PlantState& state, const 
 void render_run_video(const MujocoPlant& plant, std::span<const double> times,
                       std::span<const std::vector<Eigen::Vector3d>> poses, const std::string& mp4,
                       double fps, int width, int height) {
-  require(!times.empty() && times.size() == poses.size(), "MuJoCo rendering: expected one pose set "
-          "per sample time, got ", poses.size(), " for ", times.size());
+  require(!times.empty() && times.size() == poses.size(),
+          "MuJoCo rendering: expected one pose set "
+          "per sample time, got ",
+          poses.size(), " for ", times.size());
   require(fps > 0.0, "MuJoCo rendering: fps must be > 0, got ", fps);
   const MujocoRenderer renderer(plant, width, height);
   const int n = plant.num_robots();
@@ -157,8 +176,8 @@ void render_run_video(const MujocoPlant& plant, std::span<const double> times,
     ok = std::fwrite(frame.data(), 1, frame.size(), pipe) == frame.size();
   }
   const int status = ::pclose(pipe);
-  require(ok && status == 0, "MuJoCo rendering: ffmpeg failed writing ", mp4, " (exit status ",
-          status, ")");
+  require(ok && status == 0, "MuJoCo rendering: ffmpeg failed writing ", mp4, " (exit status ", status,
+          ")");
 }
 
 void render_run_video(const MujocoPlant& plant, const RunResult& run, const std::string& mp4) {

@@ -12,12 +12,12 @@ LidarModel::LidarModel(const Parameters& parameters) : parameters_(parameters) {
   const Parameters& p = parameters_;
   require(p.num_beams > 0, "LidarModel: num_beams must be > 0, got ", p.num_beams);
   require(std::isfinite(p.angle_min), "LidarModel: angle_min must be finite, got ", p.angle_min);
-  require(std::isfinite(p.range_min) && p.range_min >= 0.0,
-          "LidarModel: range_min must be >= 0, got ", p.range_min);
+  require(std::isfinite(p.range_min) && p.range_min >= 0.0, "LidarModel: range_min must be >= 0, got ",
+          p.range_min);
   require(std::isfinite(p.range_max) && p.range_max > p.range_min,
           "LidarModel: range_max must be finite and > range_min (", p.range_min, "), got ", p.range_max);
-  require(std::isfinite(p.scan_time) && p.scan_time > 0.0,
-          "LidarModel: scan_time must be > 0, got ", p.scan_time);
+  require(std::isfinite(p.scan_time) && p.scan_time > 0.0, "LidarModel: scan_time must be > 0, got ",
+          p.scan_time);
 }
 
 double LidarModel::angle_increment() const {
@@ -51,7 +51,7 @@ LaserScan LidarModel::scan(const Pose2d& pose, std::span<const Disc> discs) cons
     const Eigen::Vector2d d = disc.centre - Eigen::Vector2d(pose.x, pose.y);
     const double distance = d.norm();
     if (distance - disc.radius > p.range_max) continue;  // culled: out of range
-    if (distance <= disc.radius) {                        // the sensor is inside the body
+    if (distance <= disc.radius) {                       // the sensor is inside the body
       for (double& r : nearest) r = 0.0;
       continue;
     }
@@ -70,7 +70,8 @@ LaserScan LidarModel::scan(const Pose2d& pose, std::span<const Disc> discs) cons
       const double discriminant = disc.radius * disc.radius - distance * distance + along * along;
       if (along <= 0.0 || discriminant < 0.0) continue;
       // Near root in the cancellation-free form t = (|d|^2 - r^2) / (d.u + sqrt(disc)).
-      const double t = (distance * distance - disc.radius * disc.radius) / (along + std::sqrt(discriminant));
+      const double t =
+          (distance * distance - disc.radius * disc.radius) / (along + std::sqrt(discriminant));
       if (t < nearest[static_cast<std::size_t>(i)]) nearest[static_cast<std::size_t>(i)] = t;
     }
   }
@@ -81,7 +82,8 @@ LaserScan LidarModel::scan(const Pose2d& pose, std::span<const Disc> discs) cons
     // from empty_scan()), -inf for closer than range_min.
     const float t = static_cast<float>(nearest[static_cast<std::size_t>(i)]);
     if (t > out.range_max) continue;
-    out.ranges[static_cast<std::size_t>(i)] = t < out.range_min ? -std::numeric_limits<float>::infinity() : t;
+    out.ranges[static_cast<std::size_t>(i)] =
+        t < out.range_min ? -std::numeric_limits<float>::infinity() : t;
   }
   return out;
 }

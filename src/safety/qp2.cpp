@@ -19,8 +19,10 @@ Qp2Solution solve_qp2(const Eigen::Vector2d& target, std::span<const HalfPlane> 
                       const Eigen::Vector2d& box, double tolerance) {
   // The box as four half-planes first, then the caller's constraints that can bind
   // somewhere on the box (max over the box of a^T u is |a_0| box_0 + |a_1| box_1).
-  std::vector<HalfPlane> planes = {{{1.0, 0.0}, box[0]}, {{-1.0, 0.0}, box[0]},
-                                   {{0.0, 1.0}, box[1]}, {{0.0, -1.0}, box[1]}};
+  std::vector<HalfPlane> planes = {{{1.0, 0.0}, box[0]},
+                                   {{-1.0, 0.0}, box[0]},
+                                   {{0.0, 1.0}, box[1]},
+                                   {{0.0, -1.0}, box[1]}};
   for (std::size_t k = 0; k < constraints.size(); ++k) {
     const HalfPlane& h = constraints[k];
     if (std::abs(h.a[0]) * box[0] + std::abs(h.a[1]) * box[1] <= h.b) continue;

@@ -17,7 +17,8 @@ SafetyFilter::SafetyFilter(const Parameters& parameters) : parameters_(parameter
           "SafetyFilter: body_radius must be > 0, got ", p.body_radius);
   require(std::isfinite(p.head_offset) && p.head_offset != 0.0,
           "SafetyFilter: head_offset must be non-zero, got ", p.head_offset);
-  require(std::isfinite(p.margin) && p.margin >= 0.0, "SafetyFilter: margin must be >= 0, got ", p.margin);
+  require(std::isfinite(p.margin) && p.margin >= 0.0, "SafetyFilter: margin must be >= 0, got ",
+          p.margin);
   require(std::isfinite(p.alpha) && p.alpha > 0.0, "SafetyFilter: alpha must be > 0, got ", p.alpha);
   p.limits.validate();
   require(std::isfinite(p.limits.max_linear) && std::isfinite(p.limits.max_angular),
@@ -40,8 +41,8 @@ SafetyFilter::Obstacles SafetyFilter::obstacles(const LaserScan& scan, const Pos
   return out;
 }
 
-SafetyFilter::Result SafetyFilter::filter(const LaserScan& scan, const Pose2d& scan_pose, const Pose2d& pose,
-                                          const Eigen::Vector2d& command) const {
+SafetyFilter::Result SafetyFilter::filter(const LaserScan& scan, const Pose2d& scan_pose,
+                                          const Pose2d& pose, const Eigen::Vector2d& command) const {
   return filter(obstacles(scan, scan_pose), pose, command);
 }
 
@@ -61,7 +62,8 @@ SafetyFilter::Result SafetyFilter::filter(const Obstacles& obstacles, const Pose
 
   // Nearest obstacle point per sector of directions seen from the head point.
   const int sectors = p.num_sectors;
-  std::vector<double> nearest(static_cast<std::size_t>(sectors), std::numeric_limits<double>::infinity());
+  std::vector<double> nearest(static_cast<std::size_t>(sectors),
+                              std::numeric_limits<double>::infinity());
   std::vector<Eigen::Vector2d> offset(static_cast<std::size_t>(sectors));
   double min_distance = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector2d& w : obstacles.points) {

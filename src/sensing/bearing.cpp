@@ -7,11 +7,11 @@
 namespace rendezvous {
 namespace {
 
-void check_pair(const Eigen::Ref<const Eigen::VectorXd>& a,
-                const Eigen::Ref<const Eigen::VectorXd>& b, const char* what) {
+void check_pair(const Eigen::Ref<const Eigen::VectorXd>& a, const Eigen::Ref<const Eigen::VectorXd>& b,
+                const char* what) {
   require(a.size() >= 2, "bearing: dimension must be >= 2, got ", a.size());
-  require(a.size() == b.size(), "bearing: ", what, " have different dimensions (", a.size(),
-          " and ", b.size(), ")");
+  require(a.size() == b.size(), "bearing: ", what, " have different dimensions (", a.size(), " and ",
+          b.size(), ")");
   require_finite(a.allFinite() && b.allFinite(), "bearing: ", what, " must be finite");
 }
 
@@ -46,8 +46,8 @@ BearingReading sense_bearing(const Eigen::Ref<const Eigen::VectorXd>& q_i,
                              const Eigen::Ref<const Eigen::VectorXd>& qd_j, double delta) {
   check_pair(q_i, q_j, "positions");
   check_pair(qd_i, qd_j, "velocities");
-  require(q_i.size() == qd_i.size(), "bearing: position and velocity dimensions differ (",
-          q_i.size(), " and ", qd_i.size(), ")");
+  require(q_i.size() == qd_i.size(), "bearing: position and velocity dimensions differ (", q_i.size(),
+          " and ", qd_i.size(), ")");
   require(std::isfinite(delta) && delta >= 0.0, "bearing: delta must be >= 0, got ", delta);
   const int d = static_cast<int>(q_i.size());
   BearingReading r{Eigen::VectorXd::Zero(d), Eigen::VectorXd::Zero(d), false};

@@ -42,7 +42,8 @@ BodyGrid::Key BodyGrid::key_of(int body) const {
   Key k{0, 0, 0};
   for (int d = 0; d < dim_; ++d) {
     const double x = c_[static_cast<std::size_t>(body * dim_ + d)] - lo_[static_cast<std::size_t>(d)];
-    k[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -kMax, kMax));
+    k[static_cast<std::size_t>(d)] =
+        static_cast<std::int64_t>(std::clamp(std::floor(x / cell_), -kMax, kMax));
   }
   return k;
 }
@@ -81,7 +82,9 @@ void BodyGrid::bin(double cell) {
   }
   std::vector<int>& fill = slot_count_;  // reused as the fill position
   for (std::size_t s = 0; s < size; ++s) fill[s] = slot_start_[s];
-  for (int b = 0; b < n_; ++b) order_[static_cast<std::size_t>(fill[static_cast<std::size_t>(body_slot_[static_cast<std::size_t>(b)])]++)] = b;
+  for (int b = 0; b < n_; ++b)
+    order_[static_cast<std::size_t>(
+        fill[static_cast<std::size_t>(body_slot_[static_cast<std::size_t>(b)])]++)] = b;
   // slot_count_ now holds each slot's end.
 }
 
@@ -125,7 +128,8 @@ void BodyGrid::for_each_near_pair(Visit&& visit, double skip) const {
     const Key home = keys_[static_cast<std::size_t>(b)];
     for (int code = 0; code < neighbours; ++code) {
       Key k = home;
-      for (int d = 0, rest = code; d < dim_; ++d, rest /= 3) k[static_cast<std::size_t>(d)] += rest % 3 - 1;
+      for (int d = 0, rest = code; d < dim_; ++d, rest /= 3)
+        k[static_cast<std::size_t>(d)] += rest % 3 - 1;
       const std::size_t s = slot_of(k);
       if (!slot_used_[s]) continue;
       for (int m = slot_start_[s]; m < slot_count_[s]; ++m) {
@@ -133,7 +137,8 @@ void BodyGrid::for_each_near_pair(Visit&& visit, double skip) const {
         if (j <= b) continue;
         double d2 = 0.0;
         for (int d = 0; d < dim_; ++d) {
-          const double e = c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
+          const double e =
+              c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
           d2 += e * e;
         }
         visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
@@ -149,8 +154,9 @@ void BodyGrid::contacts(std::vector<BodyContact>& out) {
   for_each_near_pair([&](int i, int j, double gap) {
     if (gap < 0.0) out.push_back({i, j, gap});
   });
-  std::sort(out.begin(), out.end(),
-            [](const BodyContact& a, const BodyContact& b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
+  std::sort(out.begin(), out.end(), [](const BodyContact& a, const BodyContact& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
 }
 
 ClosestBodies BodyGrid::closest_and_contacts(std::vector<BodyContact>& out) {

@@ -83,7 +83,8 @@ double CollisionMonitor::quiet_above() const {
 }
 
 void CollisionMonitor::observe_quiet(double t) {
-  require(quiet_above() >= 0.0, "CollisionMonitor::observe_quiet: the last time seen had a "
+  require(quiet_above() >= 0.0,
+          "CollisionMonitor::observe_quiet: the last time seen had a "
           "contact or no closest pair, so the step needs observe()");
   // observe_loaded()'s full pass would find no contact (now_ empty, touching_ stays
   // empty) and no pair below the minimum: it would only move t_last_ (and last_).

@@ -5,12 +5,9 @@
 
 namespace rendezvous {
 
-const char* to_string(CollisionMode mode) {
-  return mode == CollisionMode::kGhost ? "ghost" : "contact";
-}
+const char* to_string(CollisionMode mode) { return mode == CollisionMode::kGhost ? "ghost" : "contact"; }
 
-Eigen::VectorXd contact_force(const ContactParameters& k,
-                              const Eigen::Ref<const Eigen::VectorXd>& c_i,
+Eigen::VectorXd contact_force(const ContactParameters& k, const Eigen::Ref<const Eigen::VectorXd>& c_i,
                               const Eigen::Ref<const Eigen::VectorXd>& c_j,
                               const Eigen::Ref<const Eigen::VectorXd>& cd_i,
                               const Eigen::Ref<const Eigen::VectorXd>& cd_j, double r_i, double r_j) {

@@ -68,8 +68,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   Eigen::VectorXd y(recorder.state_size()), y_prev(recorder.state_size());
   // Velocity path: the command state and measurements the law ran with.
   const std::size_t nr = setup.robots.size();
-  std::vector<double> eta(2 * nr), u(2 * nr), g(4 * static_cast<std::size_t>(num_edges)),
-      gd(g.size());
+  std::vector<double> eta(2 * nr), u(2 * nr), g(4 * static_cast<std::size_t>(num_edges)), gd(g.size());
   auto push_sample = [&](TeamSample&& sample) {
     r.samples.push_back(std::move(sample));
     if (on_sample) on_sample(r.samples.back());
@@ -87,7 +86,9 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   engine.team_state(0, y.data());
   take_sample(0.0);
   bodies.observe(0.0, y);
-  auto check_prev = [&] { recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov); };
+  auto check_prev = [&] {
+    recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov);
+  };
 
   const double T = setup.stop.duration;
   const double out_period = 1.0 / setup.output.rate_hz;
@@ -111,7 +112,8 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     // later, so it is skipped; when the step ended at an event or at the end, the
     // engine has decided newer modes since, so the reference's own decide them.
     if (after_event) recorder.restart_lyapunov();
-    else if (event_now || ended) recorder.check_lyapunov(y_prev, recorder.all_edges_active(y_prev), lyapunov);
+    else if (event_now || ended)
+      recorder.check_lyapunov(y_prev, recorder.all_edges_active(y_prev), lyapunov);
     else check_prev();
     after_event = event_now;
     engine.team_state(0, y.data());
@@ -157,7 +159,8 @@ RunResult run_simulation(const SimulationSetup& setup, const EngineOptions& opti
                          const Simulator::Progress& progress) {
   require(options.threads >= 1, "engine: threads must be >= 1, got ", options.threads);
   setup.validate();
-  if (options.kind == EngineKind::kReference) return run_reference(setup, progress, options.on_sample, {});
+  if (options.kind == EngineKind::kReference)
+    return run_reference(setup, progress, options.on_sample, {});
   const std::string refusal = optimised_refusal(setup);
   if (!refusal.empty()) {
     require(options.kind != EngineKind::kOptimised, "engine optimised: ", refusal);

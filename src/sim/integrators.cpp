@@ -9,7 +9,11 @@ namespace rendezvous {
 void Rk4Stepper::step(const OdeRhs& f, double t, const Eigen::VectorXd& y, double h,
                       Eigen::VectorXd& y_out) {
   const auto n = y.size();
-  k1_.resize(n); k2_.resize(n); k3_.resize(n); k4_.resize(n); tmp_.resize(n);
+  k1_.resize(n);
+  k2_.resize(n);
+  k3_.resize(n);
+  k4_.resize(n);
+  tmp_.resize(n);
   f(t, y, k1_);
   tmp_ = y + 0.5 * h * k1_;
   f(t + 0.5 * h, tmp_, k2_);
@@ -26,24 +30,29 @@ constexpr double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
 constexpr double a21 = 1.0 / 5;
 constexpr double a31 = 3.0 / 40, a32 = 9.0 / 40;
 constexpr double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
-constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561,
-                 a54 = -212.0 / 729;
-constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247,
-                 a64 = 49.0 / 176, a65 = -5103.0 / 18656;
+constexpr double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+constexpr double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                 a65 = -5103.0 / 18656;
 constexpr double b1 = 35.0 / 384, b3 = 500.0 / 1113, b4 = 125.0 / 192, b5 = -2187.0 / 6784,
                  b6 = 11.0 / 84;
 // e = b(5th) - b(4th)
-constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920,
-                 e5 = -17253.0 / 339200, e6 = 22.0 / 525, e7 = -1.0 / 40;
+constexpr double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                 e6 = 22.0 / 525, e7 = -1.0 / 40;
 }  // namespace
 
 double DormandPrince54Stepper::step(const OdeRhs& f, double t, const Eigen::VectorXd& y, double h,
                                     Eigen::VectorXd& y_out, double rtol, double atol) {
   const auto n = y.size();
   if (k1_.size() != n) {
-    k1_.resize(n); fsal_valid_ = false;
+    k1_.resize(n);
+    fsal_valid_ = false;
   }
-  k2_.resize(n); k3_.resize(n); k4_.resize(n); k5_.resize(n); k6_.resize(n); k7_.resize(n);
+  k2_.resize(n);
+  k3_.resize(n);
+  k4_.resize(n);
+  k5_.resize(n);
+  k6_.resize(n);
+  k7_.resize(n);
   tmp_.resize(n);
   if (!fsal_valid_) f(t, y, k1_);
   tmp_ = y + h * a21 * k1_;

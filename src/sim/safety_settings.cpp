@@ -2,8 +2,6 @@
 
 namespace rendezvous {
 
-const char* to_string(SafetyFilterKind kind) {
-  return kind == SafetyFilterKind::kNone ? "none" : "cbf";
-}
+const char* to_string(SafetyFilterKind kind) { return kind == SafetyFilterKind::kNone ? "none" : "cbf"; }
 
 }  // namespace rendezvous

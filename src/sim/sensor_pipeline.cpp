@@ -15,8 +15,8 @@ double wrap_angle(double a) { return std::remainder(a, 2.0 * std::numbers::pi); 
 
 }  // namespace
 
-SensorPipeline::SensorPipeline(const SensingGraph& graph, const SensingRealism& settings,
-                               double period, std::uint64_t seed, int dim)
+SensorPipeline::SensorPipeline(const SensingGraph& graph, const SensingRealism& settings, double period,
+                               std::uint64_t seed, int dim)
     : graph_(graph),
       settings_(settings),
       period_(period),
@@ -81,8 +81,8 @@ SensorSampleReport SensorPipeline::sample(double t, const SensorWorld& world,
       }
       // 2. Latency, then 3. dropout on delivery.
       std::optional<BearingSample> got = c.buffer.push(std::move(s));
-      const bool dropped = settings_.dropout_probability > 0.0 &&
-                           c.drop.uniform() < settings_.dropout_probability;
+      const bool dropped =
+          settings_.dropout_probability > 0.0 && c.drop.uniform() < settings_.dropout_probability;
       NeighbourMeasurement& m = meas[i][k];
       m.a_ij = c.a_ij;
       if (dropped && settings_.dropout == DropoutPolicy::kHold) {

@@ -39,8 +39,8 @@ void validate_realism(const SimulationSetup& setup) {
   require(sn.dropout_probability >= 0.0 && sn.dropout_probability <= 1.0,
           "realism.sensing.dropout_probability: must be in [0, 1], got ", sn.dropout_probability);
   require(positive_limit(sn.range), "realism.sensing.range: must be > 0, got ", sn.range);
-  require(sn.fov_deg > 0.0 && sn.fov_deg <= 360.0,
-          "realism.sensing.fov_deg: must be in (0, 360], got ", sn.fov_deg);
+  require(sn.fov_deg > 0.0 && sn.fov_deg <= 360.0, "realism.sensing.fov_deg: must be in (0, 360], got ",
+          sn.fov_deg);
   const bool rk4 = setup.integrator.kind == IntegratorKind::kRk4;
   if (sn.active()) {
     require(sn.sample_rate_hz > 0.0 || rk4,
@@ -49,12 +49,9 @@ void validate_realism(const SimulationSetup& setup) {
     const double period = sn.sample_rate_hz > 0.0 ? 1.0 / sn.sample_rate_hz : setup.integrator.step;
     latency_in_samples(sn.latency_s, period);  // throws with the rounding advice
   }
-  require(positive_limit(a.max_force), "realism.actuation.max_force: must be > 0, got ",
-          a.max_force);
-  require(positive_limit(a.max_torque), "realism.actuation.max_torque: must be > 0, got ",
-          a.max_torque);
-  require(positive_limit(a.max_speed), "realism.actuation.max_speed: must be > 0, got ",
-          a.max_speed);
+  require(positive_limit(a.max_force), "realism.actuation.max_force: must be > 0, got ", a.max_force);
+  require(positive_limit(a.max_torque), "realism.actuation.max_torque: must be > 0, got ", a.max_torque);
+  require(positive_limit(a.max_speed), "realism.actuation.max_speed: must be > 0, got ", a.max_speed);
   require(positive_limit(a.max_turn_rate), "realism.actuation.max_turn_rate: must be > 0, got ",
           a.max_turn_rate);
   require(std::isfinite(a.time_constant) && a.time_constant >= 0.0,
@@ -62,8 +59,7 @@ void validate_realism(const SimulationSetup& setup) {
   require(std::isfinite(a.virtual_mass) && a.virtual_mass >= 0.0,
           "realism.actuation.virtual_mass: must be >= 0 (0 = nominal), got ", a.virtual_mass);
   require(std::isfinite(a.virtual_inertia) && a.virtual_inertia >= 0.0,
-          "realism.actuation.virtual_inertia: must be >= 0 (0 = nominal), got ",
-          a.virtual_inertia);
+          "realism.actuation.virtual_inertia: must be >= 0 (0 = nominal), got ", a.virtual_inertia);
   require(std::isfinite(p.linear_friction) && p.linear_friction >= 0.0,
           "realism.plant.linear_friction: must be >= 0, got ", p.linear_friction);
   require(std::isfinite(p.angular_friction) && p.angular_friction >= 0.0,
@@ -75,8 +71,10 @@ void validate_realism(const SimulationSetup& setup) {
   for (std::size_t i = 0; i < setup.robots.size(); ++i) {
     const RobotModel& m = *setup.robots[i].model;
     if (needs_unicycle) {
-      require(m.name() == "unicycle", "realism.actuation / realism.plant: supported for unicycle "
-              "robots only, robots[", i, "] is ", m.name());
+      require(m.name() == "unicycle",
+              "realism.actuation / realism.plant: supported for unicycle "
+              "robots only, robots[",
+              i, "] is ", m.name());
     }
     if (sn.fov_deg < 360.0) {
       require(has_state(m, "phi"), "realism.sensing.fov_deg: needs a heading, robots[", i, "] (",
@@ -108,8 +106,7 @@ void validate_bodies(const SimulationSetup& setup) {
   if (b.collision != CollisionMode::kContact) return;
   const ContactParameters& k = b.contact;
   require(positive(k.stiffness), "bodies.stiffness: must be > 0, got ", k.stiffness);
-  require(std::isfinite(k.damping) && k.damping >= 0.0, "bodies.damping: must be >= 0, got ",
-          k.damping);
+  require(std::isfinite(k.damping) && k.damping >= 0.0, "bodies.damping: must be >= 0, got ", k.damping);
   require(std::isfinite(k.friction) && k.friction >= 0.0, "bodies.friction: must be >= 0, got ",
           k.friction);
   require(positive(k.slip_speed), "bodies.slip_speed: must be > 0, got ", k.slip_speed);
@@ -131,8 +128,8 @@ void validate_bodies(const SimulationSetup& setup) {
           " kg (needs sqrt(k / m_eff) h <= 0.5, m_eff = ", m_eff, " kg: k <= ", k_max,
           " N/m); lower it or the step");
   require(k.damping * h / m_eff <= 0.5, "bodies.damping: ", k.damping,
-          " N s/m is too large for integrator.step = ", h, " s (needs c h / m_eff <= 0.5, m_eff = ",
-          m_eff, " kg: c <= ", 0.5 * m_eff / h, " N s/m)");
+          " N s/m is too large for integrator.step = ", h,
+          " s (needs c h / m_eff <= 0.5, m_eff = ", m_eff, " kg: c <= ", 0.5 * m_eff / h, " N s/m)");
 }
 
 /// The safety filter (docs/safety.md).
@@ -164,10 +161,15 @@ void validate_plant(const SimulationSetup& setup) {
           " is driven by Section V's velocity commands; set realism.actuation.command: velocity");
   require(setup.integrator.kind == IntegratorKind::kRk4, "plant: ", name,
           " steps in lockstep with the controller's fixed steps; set integrator.type: rk4");
-  require(!setup.realism.plant.active(), "realism.plant: describes the EL model's mismatch; with "
-          "plant ", name, " set the plant's own impairments (docs/physics.md)");
-  require(setup.bodies.collision != CollisionMode::kContact, "bodies.collision: contact is the EL "
-          "model's contact force; with plant ", name, " contacts are the physics engine's (use "
+  require(!setup.realism.plant.active(),
+          "realism.plant: describes the EL model's mismatch; with "
+          "plant ",
+          name, " set the plant's own impairments (docs/physics.md)");
+  require(setup.bodies.collision != CollisionMode::kContact,
+          "bodies.collision: contact is the EL "
+          "model's contact force; with plant ",
+          name,
+          " contacts are the physics engine's (use "
           "ghost)");
   for (std::size_t i = 0; i < setup.robots.size(); ++i)
     require(setup.robots[i].model->name() == "unicycle", "plant: ", name,
@@ -187,27 +189,21 @@ void SimulationSetup::validate() const {
     require(r.model != nullptr, "robots[", i, "]: no model");
     if (d < 0) d = r.model->num_dofs();
     require(r.model->num_dofs() == d, "robots[", i, "]: has ", r.model->num_dofs(),
-            " generalized coordinates but robots[0] has ", d,
-            "; bearings of one team live in one R^d");
-    require(r.initial_state.size() == r.model->num_states(), "robots[", i,
-            "].initial_state: expected ", r.model->num_states(), " entries, got ",
-            r.initial_state.size());
+            " generalized coordinates but robots[0] has ", d, "; bearings of one team live in one R^d");
+    require(r.initial_state.size() == r.model->num_states(), "robots[", i, "].initial_state: expected ",
+            r.model->num_states(), " entries, got ", r.initial_state.size());
     require(r.initial_state.allFinite(), "robots[", i, "].initial_state: must be finite");
-    require(r.initial_theta_hat.size() == r.model->num_params(), "robots[", i,
-            "].theta_hat: expected ", r.model->num_params(), " entries, got ",
-            r.initial_theta_hat.size());
+    require(r.initial_theta_hat.size() == r.model->num_params(), "robots[", i, "].theta_hat: expected ",
+            r.model->num_params(), " entries, got ", r.initial_theta_hat.size());
     require(r.initial_theta_hat.allFinite(), "robots[", i, "].theta_hat: must be finite");
     require(positive(r.gains.k_c), "robots[", i, "].gains.k_c: must be > 0, got ", r.gains.k_c);
-    require(positive(r.gains.gamma), "robots[", i, "].gains.gamma: must be > 0, got ",
-            r.gains.gamma);
+    require(positive(r.gains.gamma), "robots[", i, "].gains.gamma: must be > 0, got ", r.gains.gamma);
     if (r.law) {
-      require(r.law->num_dofs() == r.model->num_dofs() &&
-                  r.law->num_params() == r.model->num_params() &&
+      require(r.law->num_dofs() == r.model->num_dofs() && r.law->num_params() == r.model->num_params() &&
                   r.law->structure().num_states() == r.model->num_states(),
-              "robots[", i, "].law: control law '", r.law->name(), "' is built for ",
-              r.law->num_dofs(), " coordinates and ", r.law->num_params(),
-              " parameters, the robot's model has ", r.model->num_dofs(), " and ",
-              r.model->num_params());
+              "robots[", i, "].law: control law '", r.law->name(), "' is built for ", r.law->num_dofs(),
+              " coordinates and ", r.law->num_params(), " parameters, the robot's model has ",
+              r.model->num_dofs(), " and ", r.model->num_params());
       require(r.law->output() == LawOutput::kForce ||
                   realism.actuation.command == CommandPath::kVelocity,
               "robots[", i, "].law: control law '", r.law->name(),
@@ -215,8 +211,8 @@ void SimulationSetup::validate() const {
               "(realism.actuation.command: velocity)");
     }
   }
-  require(std::isfinite(sensing.delta) && sensing.delta >= 0.0,
-          "sensing.delta: must be >= 0, got ", sensing.delta);
+  require(std::isfinite(sensing.delta) && sensing.delta >= 0.0, "sensing.delta: must be >= 0, got ",
+          sensing.delta);
   require(sensing.delta > 0.0 || sensing.coincidence != CoincidencePolicy::kRefuse,
           "sensing.delta: 0 selects the ideal bearing (2), which is singular where robots meet; "
           "set delta > 0 or choose sensing.coincidence: stop or merge");
@@ -232,17 +228,15 @@ void SimulationSetup::validate() const {
             "integrator.max_step: must be >= min_step, got ", integrator.max_step);
   }
   if (controller.mode == ControllerTiming::kSampled) {
-    require(positive(controller.rate_hz), "controller.rate_hz: must be > 0, got ",
-            controller.rate_hz);
+    require(positive(controller.rate_hz), "controller.rate_hz: must be > 0, got ", controller.rate_hz);
   }
   require(positive(stop.duration), "simulation.duration: must be > 0, got ", stop.duration);
-  require(!stop.rendezvous_hold_s || (std::isfinite(*stop.rendezvous_hold_s) &&
-                                      *stop.rendezvous_hold_s >= 0.0),
+  require(!stop.rendezvous_hold_s ||
+              (std::isfinite(*stop.rendezvous_hold_s) && *stop.rendezvous_hold_s >= 0.0),
           "simulation.stop_after_rendezvous_s: must be >= 0");
   require(positive(stop.divergence_bound), "simulation.divergence_bound: must be > 0, got ",
           stop.divergence_bound);
-  require(positive(output.rate_hz), "simulation.output_rate_hz: must be > 0, got ",
-          output.rate_hz);
+  require(positive(output.rate_hz), "simulation.output_rate_hz: must be > 0, got ", output.rate_hz);
   validate_realism(*this);
   validate_bodies(*this);
   validate_safety(*this);

@@ -44,8 +44,7 @@ class ClosedLoop {
       offset += r.model->num_states();
       th_off_.push_back(offset);
       offset += r.model->num_params();
-      laws_.push_back(r.law ? r.law
-                            : std::make_shared<const AdaptiveLaw>(r.model, r.gains, s.isolated));
+      laws_.push_back(r.law ? r.law : std::make_shared<const AdaptiveLaw>(r.model, r.gains, s.isolated));
     }
     size_ = offset;
     const int n = num_robots();
@@ -59,8 +58,8 @@ class ClosedLoop {
     const RealismSettings& re = s.realism;
     velocity_ = re.actuation.command == CommandPath::kVelocity;
     saturate_u_ = std::isfinite(re.actuation.max_force) || std::isfinite(re.actuation.max_torque);
-    speed_limit_ = !velocity_ && (std::isfinite(re.actuation.max_speed) ||
-                                  std::isfinite(re.actuation.max_turn_rate));
+    speed_limit_ = !velocity_ &&
+                   (std::isfinite(re.actuation.max_speed) || std::isfinite(re.actuation.max_turn_rate));
     friction_ = re.plant.linear_friction != 0.0 || re.plant.angular_friction != 0.0;
     offsets_ = !velocity_ && (re.plant.linear_offset != 0.0 || re.plant.angular_offset != 0.0);
     project_ = re.projection.enabled;
@@ -88,8 +87,8 @@ class ClosedLoop {
         // The virtual inertia is the controller's design (VirtualUnicycle); the
         // default is the nominal robot, i.e. the mass before mass_scale.
         VirtualUnicycle::Parameters vp;
-        vp.mass = re.actuation.virtual_mass > 0.0 ? re.actuation.virtual_mass
-                                                  : up.mass / re.plant.mass_scale;
+        vp.mass =
+            re.actuation.virtual_mass > 0.0 ? re.actuation.virtual_mass : up.mass / re.plant.mass_scale;
         vp.inertia = re.actuation.virtual_inertia > 0.0 ? re.actuation.virtual_inertia : up.inertia;
         vp.limits = limits;
         virtual_.emplace_back(vp);
@@ -137,8 +136,6 @@ class ClosedLoop {
     }
   }
 
-
-
   bool velocity_path() const { return velocity_; }
   /// The velocity path's command state of robot i, computed elsewhere (ReferenceRecorder).
   void set_velocity_inputs(int i, const Eigen::Vector2d& eta, const Eigen::Vector2d& u) {
@@ -181,9 +178,7 @@ class ClosedLoop {
     }
   }
   /// External plant: robot i is put where y says (a relocation event).
-  void place_in_plant(int i, const Eigen::VectorXd& y) {
-    s_.plant->place(*plant_state_, i, x(y, i));
-  }
+  void place_in_plant(int i, const Eigen::VectorXd& y) { s_.plant->place(*plant_state_, i, x(y, i)); }
 
   /// Every robot's LiDAR scan of the other robots' bodies at state y (LDS-01 at
   /// safety.lidar_rate_hz); each robot keeps its latest scan and the pose it was taken at.
@@ -293,8 +288,8 @@ class ClosedLoop {
   }
 
   /// Evaluates every robot's law (4) at y with the given modes.
-  void control(const Eigen::VectorXd& y, const EdgeModes& modes,
-               std::vector<ControllerOutput>& out, std::vector<Eigen::VectorXd>& u) const {
+  void control(const Eigen::VectorXd& y, const EdgeModes& modes, std::vector<ControllerOutput>& out,
+               std::vector<Eigen::VectorXd>& u) const {
     kinematics(y);
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
@@ -365,8 +360,7 @@ class ClosedLoop {
   /// A zero time constant: the robot moves with the command at once.
   void apply_exact_velocity(Eigen::VectorXd& y) const {
     if (!velocity_ || s_.realism.actuation.time_constant > 0.0 || external_plant()) return;
-    for (int i = 0; i < num_robots(); ++i)
-      x_mut(y, i).tail<2>() = plant_[i].exact_velocity(command(i));
+    for (int i = 0; i < num_robots(); ++i) x_mut(y, i).tail<2>() = plant_[i].exact_velocity(command(i));
   }
 
   /// After an accepted step: speed limits of the force path and theta_hat bounds.
@@ -417,17 +411,16 @@ class ClosedLoop {
                                                static_cast<Eigen::Index>(d));
     };
     for (const BodyContact& k : contacts_) {
-      const Eigen::VectorXd f = contact_force(s_.bodies.contact, at(centres_, k.i), at(centres_, k.j),
-                                              at(body_vel_, k.i), at(body_vel_, k.j),
-                                              radii_[k.i], radii_[k.j]);  // on j
+      const Eigen::VectorXd f =
+          contact_force(s_.bodies.contact, at(centres_, k.i), at(centres_, k.j), at(body_vel_, k.i),
+                        at(body_vel_, k.j), radii_[k.i], radii_[k.j]);  // on j
       contact_u_[k.j] += s_.robots[k.j].model->input_from_body_force(x(y, k.j), f);
       contact_u_[k.i] += s_.robots[k.i].model->input_from_body_force(x(y, k.i), -f);
     }
   }
 
   /// y' for the continuous controller (sampled = false) or with the held inputs.
-  void rhs(const Eigen::VectorXd& y, const EdgeModes& modes, bool sampled,
-           Eigen::VectorXd& dy) const {
+  void rhs(const Eigen::VectorXd& y, const EdgeModes& modes, bool sampled, Eigen::VectorXd& dy) const {
     if (!sampled) control(y, modes, scratch_out_, scratch_u_);
     if (contact_) contact_inputs(y);
     for (int i = 0; i < num_robots(); ++i) {
@@ -463,7 +456,7 @@ class ClosedLoop {
     const PlantMismatch& p = s_.realism.plant;
     const ActuationRealism& a = s_.realism.actuation;
     Eigen::VectorXd ua = u;
-    ua[0] -= p.linear_friction * xi[3];   // unmodelled viscous friction
+    ua[0] -= p.linear_friction * xi[3];  // unmodelled viscous friction
     ua[1] -= p.angular_friction * xi[4];
     Eigen::VectorXd dx = s_.robots[i].model->state_derivative(xi, ua);
     if (offsets_) {  // wheel-speed offsets: the robot moves with v + b_v, omega + b_w
@@ -533,8 +526,7 @@ class Run {
     const SensingRealism& sr = s.realism.sensing;
     if (sr.active()) {
       sense_period_ = sr.sample_rate_hz > 0.0 ? 1.0 / sr.sample_rate_hz : s.integrator.step;
-      pipeline_.emplace(*s.graph, sr, sense_period_, s.realism.seed,
-                        s.robots.front().model->num_dofs());
+      pipeline_.emplace(*s.graph, sr, sense_period_, s.realism.seed, s.robots.front().model->num_dofs());
       loop_.use_external_measurements();
     }
     // The states named phi, v and omega of each robot (recorded and tracked).
@@ -550,10 +542,9 @@ class Run {
         if (names[k] == "omega") w_idx_[i] = static_cast<int>(k);
       }
     }
-    bounded_ = s.realism.projection.enabled ||
-               (s.realism.actuation.command == CommandPath::kForce &&
-                (std::isfinite(s.realism.actuation.max_speed) ||
-                 std::isfinite(s.realism.actuation.max_turn_rate)));
+    bounded_ = s.realism.projection.enabled || (s.realism.actuation.command == CommandPath::kForce &&
+                                                (std::isfinite(s.realism.actuation.max_speed) ||
+                                                 std::isfinite(s.realism.actuation.max_turn_rate)));
   }
 
   RunResult execute();
@@ -601,8 +592,7 @@ class Run {
   /// V of (7) (and its rate (8) into *v_dot) at y with the law's outputs `out`, whose
   /// s and qd_r are moved into V's terms; the kinematics of y are the loop's current
   /// ones (control() at y just ran).
-  LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>&& out,
-                         double* v_dot) {
+  LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>&& out, double* v_dot) {
     std::vector<LyapunovRobotTerms> terms(loop_.num_robots());
     for (int i = 0; i < loop_.num_robots(); ++i) {
       const RobotSetup& r = s_.robots[i];
@@ -893,196 +883,198 @@ RunResult Run::execute() {
   const double scan_period = loop_.safety() ? 1.0 / s_.safety.lidar_rate_hz : kInf;
   long next_scan = 1;
   try {
-  apply_events();
-  if (loop_.safety()) loop_.take_scans(y);
-  if (pipeline_) sense_sample(0.0, y, modes);
-  if (sampled()) do_tick();
-  // Velocity path with a continuous law: the first interval's command.
-  const bool velocity_per_step = loop_.velocity_path() && !sampled();
-  bool velocity_fresh = false;  // the command for the coming step is already computed
-  if (velocity_per_step) {
-    loop_.velocity_update(y, modes, s_.integrator.step);
-    loop_.apply_exact_velocity(y);
-    velocity_fresh = true;
-  }
-  record(0.0, y, modes);
-  track(0.0, y, modes);
-  if (rendezvous_flag(modes)) flag_since = 0.0;
-  if (coincidence_check()) {
-    sum.end_time = t;
-  }
-
-  double h = s_.integrator.step;
-  double segment_start = 0.0;  // last boundary reached
-  long segment_steps = 0;      // fixed steps taken since it
-  const bool adaptive = s_.integrator.kind == IntegratorKind::kDormandPrince54;
-  double chatter_until = -kInf;  // an edge switched twice within integrator.step
-  double progress_next = 0.0;
-
-  while (sum.status == RunStatus::kOk && t < T) {
-    // Next boundary: output sample, controller tick, event or the end.
-    double boundary = std::min(T, static_cast<double>(next_out) * out_period);
-    if (sampled()) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
-    if (next_event < s_.events.size()) boundary = std::min(boundary, s_.events[next_event].time);
-    if (pipeline_) boundary = std::min(boundary, static_cast<double>(next_sense) * sense_period_);
-    if (loop_.safety()) boundary = std::min(boundary, static_cast<double>(next_scan) * scan_period);
-
-    double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
-    // While an edge chatters, adaptive steps are at most integrator.step (below).
-    if (adaptive && t < chatter_until) step = std::min(step, s_.integrator.step);
-    bool to_boundary = false;
-    if (t + step >= boundary - 1e-12 * std::max(1.0, std::abs(boundary))) {
-      step = boundary - t;
-      to_boundary = true;
+    apply_events();
+    if (loop_.safety()) loop_.take_scans(y);
+    if (pipeline_) sense_sample(0.0, y, modes);
+    if (sampled()) do_tick();
+    // Velocity path with a continuous law: the first interval's command.
+    const bool velocity_per_step = loop_.velocity_path() && !sampled();
+    bool velocity_fresh = false;  // the command for the coming step is already computed
+    if (velocity_per_step) {
+      loop_.velocity_update(y, modes, s_.integrator.step);
+      loop_.apply_exact_velocity(y);
+      velocity_fresh = true;
     }
-    if (step <= 0.0) {  // already at the boundary
-      to_boundary = true;
-      step = 0.0;
+    record(0.0, y, modes);
+    track(0.0, y, modes);
+    if (rendezvous_flag(modes)) flag_since = 0.0;
+    if (coincidence_check()) {
+      sum.end_time = t;
     }
 
-    if (step > 0.0) {
-      if (velocity_per_step) {
-        if (!velocity_fresh) {
-          loop_.velocity_update(y, modes, step);
-          loop_.apply_exact_velocity(y);
-        }
-        velocity_fresh = false;
+    double h = s_.integrator.step;
+    double segment_start = 0.0;  // last boundary reached
+    long segment_steps = 0;      // fixed steps taken since it
+    const bool adaptive = s_.integrator.kind == IntegratorKind::kDormandPrince54;
+    double chatter_until = -kInf;  // an edge switched twice within integrator.step
+    double progress_next = 0.0;
+
+    while (sum.status == RunStatus::kOk && t < T) {
+      // Next boundary: output sample, controller tick, event or the end.
+      double boundary = std::min(T, static_cast<double>(next_out) * out_period);
+      if (sampled()) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
+      if (next_event < s_.events.size()) boundary = std::min(boundary, s_.events[next_event].time);
+      if (pipeline_) boundary = std::min(boundary, static_cast<double>(next_sense) * sense_period_);
+      if (loop_.safety()) boundary = std::min(boundary, static_cast<double>(next_scan) * scan_period);
+
+      double step = adaptive ? std::min(h, s_.integrator.max_step) : s_.integrator.step;
+      // While an edge chatters, adaptive steps are at most integrator.step (below).
+      if (adaptive && t < chatter_until) step = std::min(step, s_.integrator.step);
+      bool to_boundary = false;
+      if (t + step >= boundary - 1e-12 * std::max(1.0, std::abs(boundary))) {
+        step = boundary - t;
+        to_boundary = true;
       }
-      if (adaptive) {
-        const double err = dp.step(f, t, y, step, y_new, s_.integrator.rtol, s_.integrator.atol);
-        if (err > 1.0 && step > s_.integrator.min_step) {
-          ++sum.rejected_steps;
-          h = std::max(s_.integrator.min_step, step * DormandPrince54Stepper::step_factor(err));
-          dp.invalidate();  // k1 is still valid, but keep the logic simple and safe
-          continue;
+      if (step <= 0.0) {  // already at the boundary
+        to_boundary = true;
+        step = 0.0;
+      }
+
+      if (step > 0.0) {
+        if (velocity_per_step) {
+          if (!velocity_fresh) {
+            loop_.velocity_update(y, modes, step);
+            loop_.apply_exact_velocity(y);
+          }
+          velocity_fresh = false;
         }
-        h = std::clamp(step * DormandPrince54Stepper::step_factor(err), s_.integrator.min_step,
-                       s_.integrator.max_step);
-        if (to_boundary) h = std::max(h, s_.integrator.step);
+        if (adaptive) {
+          const double err = dp.step(f, t, y, step, y_new, s_.integrator.rtol, s_.integrator.atol);
+          if (err > 1.0 && step > s_.integrator.min_step) {
+            ++sum.rejected_steps;
+            h = std::max(s_.integrator.min_step, step * DormandPrince54Stepper::step_factor(err));
+            dp.invalidate();  // k1 is still valid, but keep the logic simple and safe
+            continue;
+          }
+          h = std::clamp(step * DormandPrince54Stepper::step_factor(err), s_.integrator.min_step,
+                         s_.integrator.max_step);
+          if (to_boundary) h = std::max(h, s_.integrator.step);
+        } else {
+          rk4.step(f, t, y, step, y_new);
+          if (loop_.external_plant()) loop_.advance_plant(t, step, y_new);
+        }
+
+        if (bounded_) loop_.enforce_bounds(y_new);
+        std::string why;
+        const int bad = check_divergence(y_new, why);
+        if (bad >= 0) {
+          std::ostringstream os;
+          os << "robot " << s_.robots[bad].name << " diverged at t = " << (t + step) << " s: " << why;
+          finish_early(RunStatus::kDiverged, bad, t + step, os.str());
+          break;
+        }
+
+        // Discontinuities of (22): the modes were frozen during the step. If an edge
+        // crossed delta inside an adaptive step, shorten the step to end just past the
+        // crossing (secant location) so the switch is not stepped over blindly.
+        const std::vector<char> merged_before = merged_;
+        modes_for(y_new, new_modes);
+        //
+        // An edge that switched less than integrator.step ago is chattering: the law
+        // pushes its distance back across delta at once (sliding along |q_i - q_j| =
+        // delta), and locating every crossing shrinks the steps geometrically towards
+        // min_step (scenarios/arms.yaml with dopri5: 1.26 million steps to t = 1 s).
+        // Such a switch is not located; it happens at the step's end as with RK4, and
+        // for integrator.step after it steps are at most integrator.step long, so the
+        // sliding is resolved as RK4 at that step resolves it (docs/simulator.md).
+        if (adaptive && new_modes != modes && step > s_.integrator.min_step * 2) {
+          std::vector<double> d_end = dist_;
+          loop_.edge_distances(y, dist_);
+          double frac = 1.0;
+          const double thr = ideal() ? s_.sensing.coincidence_radius : delta();
+          for (std::size_t e = 0; e < modes.size(); ++e) {
+            if (new_modes[e] == modes[e] || t - last_switch_[e] < s_.integrator.step) continue;
+            const double d0 = dist_[e] - thr, d1 = d_end[e] - thr;
+            if (d0 != d1) frac = std::min(frac, std::clamp(d0 / (d0 - d1), 0.0, 1.0));
+          }
+          const double located = step * frac * (1.0 + 1e-3) + s_.integrator.min_step;
+          if (located < step * 0.999 && step - located > 1e-9) {
+            merged_ = merged_before;  // the probe must not latch merges
+            h = located;
+            dp.invalidate();
+            ++sum.rejected_steps;
+            continue;
+          }
+        }
+        if (adaptive) {
+          if (new_modes != modes) dp.invalidate();
+          else dp.accept();
+        }
+        // Fixed steps count from the last boundary so that times are k * h exactly
+        // (no drift from repeated addition).
+        const double t_new =
+            to_boundary ? boundary
+            : adaptive  ? t + step
+                        : segment_start + static_cast<double>(segment_steps + 1) * s_.integrator.step;
+        if (new_modes != modes) {
+          for (std::size_t e = 0; e < modes.size(); ++e) {
+            sum.edge_switches += new_modes[e] != modes[e];
+            if (new_modes[e] == modes[e]) continue;
+            if (t - last_switch_[e] < s_.integrator.step) chatter_until = t_new + s_.integrator.step;
+            last_switch_[e] = t_new;
+            if (modes[e] && !new_modes[e] && !sum.first_switch_off_time)
+              sum.first_switch_off_time = t_new;
+          }
+          last_all_active_ = false;
+        }
+        y.swap(y_new);
+        modes.swap(new_modes);
+        t = t_new;
+        if (to_boundary) {
+          segment_start = t;
+          segment_steps = 0;
+        } else {
+          ++segment_steps;
+        }
+        ++sum.steps;
+        track(t, y, modes);
+        if (coincidence_check()) break;
       } else {
-        rk4.step(f, t, y, step, y_new);
-        if (loop_.external_plant()) loop_.advance_plant(t, step, y_new);
-      }
-
-      if (bounded_) loop_.enforce_bounds(y_new);
-      std::string why;
-      const int bad = check_divergence(y_new, why);
-      if (bad >= 0) {
-        std::ostringstream os;
-        os << "robot " << s_.robots[bad].name << " diverged at t = " << (t + step) << " s: " << why;
-        finish_early(RunStatus::kDiverged, bad, t + step, os.str());
-        break;
-      }
-
-      // Discontinuities of (22): the modes were frozen during the step. If an edge
-      // crossed delta inside an adaptive step, shorten the step to end just past the
-      // crossing (secant location) so the switch is not stepped over blindly.
-      const std::vector<char> merged_before = merged_;
-      modes_for(y_new, new_modes);
-      //
-      // An edge that switched less than integrator.step ago is chattering: the law
-      // pushes its distance back across delta at once (sliding along |q_i - q_j| =
-      // delta), and locating every crossing shrinks the steps geometrically towards
-      // min_step (scenarios/arms.yaml with dopri5: 1.26 million steps to t = 1 s).
-      // Such a switch is not located; it happens at the step's end as with RK4, and
-      // for integrator.step after it steps are at most integrator.step long, so the
-      // sliding is resolved as RK4 at that step resolves it (docs/simulator.md).
-      if (adaptive && new_modes != modes && step > s_.integrator.min_step * 2) {
-        std::vector<double> d_end = dist_;
-        loop_.edge_distances(y, dist_);
-        double frac = 1.0;
-        const double thr = ideal() ? s_.sensing.coincidence_radius : delta();
-        for (std::size_t e = 0; e < modes.size(); ++e) {
-          if (new_modes[e] == modes[e] || t - last_switch_[e] < s_.integrator.step) continue;
-          const double d0 = dist_[e] - thr, d1 = d_end[e] - thr;
-          if (d0 != d1) frac = std::min(frac, std::clamp(d0 / (d0 - d1), 0.0, 1.0));
-        }
-        const double located = step * frac * (1.0 + 1e-3) + s_.integrator.min_step;
-        if (located < step * 0.999 && step - located > 1e-9) {
-          merged_ = merged_before;  // the probe must not latch merges
-          h = located;
-          dp.invalidate();
-          ++sum.rejected_steps;
-          continue;
-        }
-      }
-      if (adaptive) {
-        if (new_modes != modes) dp.invalidate(); else dp.accept();
-      }
-      // Fixed steps count from the last boundary so that times are k * h exactly
-      // (no drift from repeated addition).
-      const double t_new = to_boundary ? boundary
-                           : adaptive  ? t + step
-                                       : segment_start + static_cast<double>(segment_steps + 1) *
-                                                             s_.integrator.step;
-      if (new_modes != modes) {
-        for (std::size_t e = 0; e < modes.size(); ++e) {
-          sum.edge_switches += new_modes[e] != modes[e];
-          if (new_modes[e] == modes[e]) continue;
-          if (t - last_switch_[e] < s_.integrator.step) chatter_until = t_new + s_.integrator.step;
-          last_switch_[e] = t_new;
-          if (modes[e] && !new_modes[e] && !sum.first_switch_off_time) sum.first_switch_off_time = t_new;
-        }
-        last_all_active_ = false;
-      }
-      y.swap(y_new);
-      modes.swap(new_modes);
-      t = t_new;
-      if (to_boundary) {
+        t = boundary;
         segment_start = t;
         segment_steps = 0;
-      } else {
-        ++segment_steps;
       }
-      ++sum.steps;
-      track(t, y, modes);
-      if (coincidence_check()) break;
-    } else {
-      t = boundary;
-      segment_start = t;
-      segment_steps = 0;
-    }
 
-    if (to_boundary) {
-      // Event first (its effect is recorded at its time), then ticks and outputs.
-      if (next_event < s_.events.size() && s_.events[next_event].time <= t) {
-        apply_events();
-        dp.invalidate();
-        track(t, y, modes);
-        last_all_active_ = false;
+      if (to_boundary) {
+        // Event first (its effect is recorded at its time), then ticks and outputs.
+        if (next_event < s_.events.size() && s_.events[next_event].time <= t) {
+          apply_events();
+          dp.invalidate();
+          track(t, y, modes);
+          last_all_active_ = false;
+        }
+        if (loop_.safety() && t >= static_cast<double>(next_scan) * scan_period - 1e-12) {
+          loop_.take_scans(y);  // the next command update uses it
+          while (static_cast<double>(next_scan) * scan_period <= t + 1e-12) ++next_scan;
+        }
+        if (pipeline_ && t >= static_cast<double>(next_sense) * sense_period_ - 1e-12) {
+          sense_sample(t, y, modes);
+          dp.invalidate();
+          while (static_cast<double>(next_sense) * sense_period_ <= t + 1e-12) ++next_sense;
+        }
+        if (sampled() && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
+          do_tick();
+          dp.invalidate();
+          while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
+        }
+        if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
+          record(t, y, modes);
+          while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
+        }
       }
-      if (loop_.safety() && t >= static_cast<double>(next_scan) * scan_period - 1e-12) {
-        loop_.take_scans(y);  // the next command update uses it
-        while (static_cast<double>(next_scan) * scan_period <= t + 1e-12) ++next_scan;
-      }
-      if (pipeline_ && t >= static_cast<double>(next_sense) * sense_period_ - 1e-12) {
-        sense_sample(t, y, modes);
-        dp.invalidate();
-        while (static_cast<double>(next_sense) * sense_period_ <= t + 1e-12) ++next_sense;
-      }
-      if (sampled() && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
-        do_tick();
-        dp.invalidate();
-        while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
-      }
-      if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
-        record(t, y, modes);
-        while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
-      }
-    }
 
-    const bool flag = rendezvous_flag(modes);
-    if (flag && flag_since < 0.0) flag_since = t;
-    if (!flag) flag_since = -1.0;
-    if (s_.stop.rendezvous_hold_s && flag && next_event >= s_.events.size() &&
-        t - flag_since >= *s_.stop.rendezvous_hold_s && t >= last_event_time) {
-      break;
+      const bool flag = rendezvous_flag(modes);
+      if (flag && flag_since < 0.0) flag_since = t;
+      if (!flag) flag_since = -1.0;
+      if (s_.stop.rendezvous_hold_s && flag && next_event >= s_.events.size() &&
+          t - flag_since >= *s_.stop.rendezvous_hold_s && t >= last_event_time) {
+        break;
+      }
+      if (progress_ && t >= progress_next) {
+        progress_(t, T);
+        progress_next = t + T / 100.0;
+      }
     }
-    if (progress_ && t >= progress_next) {
-      progress_(t, T);
-      progress_next = t + T / 100.0;
-    }
-  }
   } catch (const NonFiniteValue& e) {
     diverged_inside(e);
   }
@@ -1112,13 +1104,13 @@ RunResult Run::execute() {
     sum.safety_interventions = st.interventions;
     sum.safety_infeasible = st.infeasible;
     sum.safety_max_correction = st.max_correction;
-    sum.safety_mean_correction = st.interventions > 0 ? st.sum_correction / static_cast<double>(st.interventions) : 0.0;
+    sum.safety_mean_correction =
+        st.interventions > 0 ? st.sum_correction / static_cast<double>(st.interventions) : 0.0;
     sum.safety_intervention_time = st.intervention_time;
     sum.lidar_scans = st.lidar_scans;
   }
   if (progress_) progress_(t, T);
-  sum.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return std::move(result_);
 }
 
@@ -1158,8 +1150,7 @@ struct ReferenceRecorder::Impl {
 
 ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup) {
   require(setup.controller.mode == ControllerTiming::kContinuous &&
-              (!setup.realism.active() ||
-               setup.realism.actuation.command == CommandPath::kVelocity) &&
+              (!setup.realism.active() || setup.realism.actuation.command == CommandPath::kVelocity) &&
               setup.sensing.delta > 0.0,
           "ReferenceRecorder: needs continuous control, no realism or the velocity path, and "
           "delta > 0");
@@ -1203,8 +1194,7 @@ void ReferenceRecorder::set_velocity_inputs(std::span<const double> eta, std::sp
   for (int i = 0; i < n; ++i) {
     const auto nbs = impl_->setup.graph->neighbours(i);
     for (std::size_t k = 0; k < nbs.size(); ++k, ++c) {
-      require(2 * c + 1 < g.size() && 2 * c + 1 < gd.size(),
-              "ReferenceRecorder: too few measurements");
+      require(2 * c + 1 < g.size() && 2 * c + 1 < gd.size(), "ReferenceRecorder: too few measurements");
       NeighbourMeasurement& m = meas[i][k];
       m.a_ij = nbs[k].a_ij;
       m.g_ij = Eigen::Vector2d(g[2 * c], g[2 * c + 1]);

@@ -49,7 +49,8 @@ CostProbe probe_cost(const SweepSpec& spec, int runs, bool reference_only) {
   const int k = static_cast<int>(std::min<long>(std::max(runs, 0), n));
   double total = 0.0;
   for (int i = 0; i < k; ++i) {
-    const long id = k == 1 ? 0 : static_cast<long>(std::llround(static_cast<double>(i) * (n - 1) / (k - 1)));
+    const long id =
+        k == 1 ? 0 : static_cast<long>(std::llround(static_cast<double>(i) * (n - 1) / (k - 1)));
     const auto t0 = std::chrono::steady_clock::now();
     run_one(spec, all[static_cast<std::size_t>(id)],
             reference_only ? EngineKind::kReference : EngineKind::kAuto);
@@ -162,8 +163,8 @@ std::string array_script(const SlurmPlan& p) {
 
 std::string merge_script(const SlurmPlan& p) {
   std::string s = common_header(p, p.job_name + "-merge", "0:15:00", "merge-%j.out");
-  s += "# Written by rendezvous sweep-submit (docs/sweep.md): merges the " +
-       std::to_string(p.shards) + " shards into " + p.dir + " once all succeeded (afterok).\n";
+  s += "# Written by rendezvous sweep-submit (docs/sweep.md): merges the " + std::to_string(p.shards) +
+       " shards into " + p.dir + " once all succeeded (afterok).\n";
   s += "set -eu\nexec " + shell_quote(p.exe) + " sweep-merge " + shell_quote(p.dir);
   for (const std::string& d : shard_dirs(p.dir, p.shards)) s += " " + shell_quote(d);
   s += p.plot ? " -q" : " --no-plot -q";
@@ -175,14 +176,15 @@ std::string report_script(const SlurmPlan& p) {
   s += "# Written by rendezvous sweep-submit (docs/sweep.md): after every shard ended\n"
        "# (afterany), the state of each shard, failed ones with their last log line.\n";
   s += "set -eu\n" + shell_quote(p.exe) + " sweep-status " + shell_quote(p.dir) + " > " +
-       shell_quote(p.dir + "/slurm/report.txt") + "\ncat " +
-       shell_quote(p.dir + "/slurm/report.txt") + "\n";
+       shell_quote(p.dir + "/slurm/report.txt") + "\ncat " + shell_quote(p.dir + "/slurm/report.txt") +
+       "\n";
   return s;
 }
 
 std::string SubmissionRecord::array_job_of(int shard) const {
   for (auto it = jobs.rbegin(); it != jobs.rend(); ++it) {
-    if (it->kind == "array" && std::find(it->shards.begin(), it->shards.end(), shard) != it->shards.end())
+    if (it->kind == "array" &&
+        std::find(it->shards.begin(), it->shards.end(), shard) != it->shards.end())
       return it->job_id;
   }
   return "";
@@ -228,9 +230,8 @@ SubmissionRecord read_submission(const std::string& dir) {
 }
 
 void write_submission(const std::string& dir, const SubmissionRecord& r) {
-  std::string text = std::string(kSubmissionMagic) + " fingerprint " + r.fingerprint +
-                     " shards " + std::to_string(r.shards) + " runs " + std::to_string(r.runs) +
-                     "\n";
+  std::string text = std::string(kSubmissionMagic) + " fingerprint " + r.fingerprint + " shards " +
+                     std::to_string(r.shards) + " runs " + std::to_string(r.runs) + "\n";
   for (const SubmissionRecord::Job& j : r.jobs) {
     text += j.kind + " " + j.job_id;
     if (j.kind == "array") text += " " + array_ranges(j.shards);
@@ -278,8 +279,7 @@ std::vector<ShardState> read_shard_states(const std::string& dir, const Submissi
   return out;
 }
 
-std::map<std::string, std::pair<std::string, std::string>> parse_job_states(
-    const std::string& text) {
+std::map<std::string, std::pair<std::string, std::string>> parse_job_states(const std::string& text) {
   std::map<std::string, std::pair<std::string, std::string>> out;
   std::istringstream in(text);
   std::string line;
@@ -290,16 +290,16 @@ std::map<std::string, std::pair<std::string, std::string>> parse_job_states(
     while (std::getline(ls, field, '|')) f.push_back(field);
     if (f.size() < 2 || f[0].empty() || f[1].empty()) continue;
     if (f[0].find_first_not_of("0123456789_") != std::string::npos) continue;  // 12_[3-4], 12.batch
-    std::string state = f[1].substr(0, f[1].find(' '));  // "CANCELLED by 0"
+    std::string state = f[1].substr(0, f[1].find(' '));                        // "CANCELLED by 0"
     out[f[0]] = {state, f.size() > 2 ? f[2] : ""};
   }
   return out;
 }
 
 bool slurm_state_active(const std::string& s) {
-  static const char* const kActive[] = {"PENDING", "RUNNING", "CONFIGURING", "COMPLETING",
-                                        "REQUEUED", "REQUEUE_FED", "REQUEUE_HOLD", "RESIZING",
-                                        "SUSPENDED", "SIGNALING", "STAGE_OUT", "STOPPED",
+  static const char* const kActive[] = {"PENDING",      "RUNNING",     "CONFIGURING",  "COMPLETING",
+                                        "REQUEUED",     "REQUEUE_FED", "REQUEUE_HOLD", "RESIZING",
+                                        "SUSPENDED",    "SIGNALING",   "STAGE_OUT",    "STOPPED",
                                         "RESV_DEL_HOLD"};
   return std::find(std::begin(kActive), std::end(kActive), s) != std::end(kActive);
 }

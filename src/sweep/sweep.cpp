@@ -33,7 +33,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-
 std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
   for (unsigned char c : s) h = (h ^ c) * 0x100000001b3ULL;
   return (h ^ 0xff) * 0x100000001b3ULL;  // separator
@@ -49,7 +48,8 @@ std::string read_text(const std::string& path) {
 
 std::string journal_header(const SweepSpec& spec, const Shard& shard) {
   std::ostringstream os;
-  os << kJournalMagic << " fingerprint " << spec.fingerprint_hex() << " shard " << shard.index << "/" << shard.count << " runs " << spec.num_runs();
+  os << kJournalMagic << " fingerprint " << spec.fingerprint_hex() << " shard " << shard.index << "/"
+     << shard.count << " runs " << spec.num_runs();
   return os.str();
 }
 
@@ -84,8 +84,7 @@ std::uint64_t SweepSpec::fingerprint() const {
     for (const std::string& v : a.values) h = fnv1a(h, v);
   }
   h = fnv1a(h, std::to_string(seeds));
-  h = fnv1a(h, random_graph_extra_edge_probability ? fmt(*random_graph_extra_edge_probability)
-                                                   : "-");
+  h = fnv1a(h, random_graph_extra_edge_probability ? fmt(*random_graph_extra_edge_probability) : "-");
   return h;
 }
 
@@ -127,8 +126,9 @@ SweepSpec parse_sweep_text(const std::string& text, const std::vector<std::strin
   if (sweep["grid"]) {
     const YAML::Node g = sweep["grid"];
     if (!g.IsMap() || g.size() == 0)
-      fail("sweep.grid: empty (give at least one key with a list of values, e.g. "
-           "realism.sensing.noise_std_deg: [0, 5, 10], or leave grid out to sweep seeds only)");
+      fail(
+          "sweep.grid: empty (give at least one key with a list of values, e.g. "
+          "realism.sensing.noise_std_deg: [0, 5, 10], or leave grid out to sweep seeds only)");
     for (auto it = g.begin(); it != g.end(); ++it) {
       SweepAxis axis;
       axis.key = it->first.as<std::string>();
@@ -172,7 +172,6 @@ SweepSpec load_sweep(const std::string& path, const std::vector<std::string>& ov
   return parse_sweep_text(read_text(path), overrides, path);
 }
 
-
 std::uint64_t replicate_seed(std::uint64_t base_seed, int replicate) {
   return derive_seed(base_seed, 0x5eedULL, static_cast<std::uint64_t>(replicate));
 }
@@ -181,8 +180,7 @@ std::vector<std::string> RunSpec::run_overrides() const {
   std::vector<std::string> o = fixed;
   o.push_back("seed=" + std::to_string(seed));
   if (random_graph)
-    o.push_back("graph={type: random, extra_edge_probability: " + fmt(*random_graph) +
-                "}");
+    o.push_back("graph={type: random, extra_edge_probability: " + fmt(*random_graph) + "}");
   for (std::size_t a = 0; a < grid_keys.size(); ++a) o.push_back(grid_keys[a] + "=" + values[a]);
   return o;
 }
@@ -241,10 +239,8 @@ RunRow row_of(const RunSpec& run, const RunSummary& s, double wall_time) {
   row.final_total_distance = s.final_total_distance;
   for (double v : s.peak_speed) row.peak_head_speed = std::max(row.peak_head_speed, v);
   for (double v : s.peak_linear_speed) row.peak_linear_speed = std::max(row.peak_linear_speed, v);
-  for (double v : s.peak_angular_speed)
-    row.peak_angular_speed = std::max(row.peak_angular_speed, v);
-  for (double v : s.max_theta_hat_norm)
-    row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
+  for (double v : s.peak_angular_speed) row.peak_angular_speed = std::max(row.peak_angular_speed, v);
+  for (double v : s.max_theta_hat_norm) row.max_theta_hat_norm = std::max(row.max_theta_hat_norm, v);
   row.control_effort = s.control_effort;
   row.sensing_disconnected = s.sensing_disconnected;
   row.collisions = s.collisions;
@@ -268,9 +264,8 @@ RunRow run_one(const SweepSpec& spec, const RunSpec& run, EngineKind engine) {
   return run_chunk(spec, std::span<const RunSpec>(&run, 1), engine).front();
 }
 
-std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              EngineKind engine, std::string* engine_note,
-                              const std::function<void(const RunRow&)>& on_row,
+std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs, EngineKind engine,
+                              std::string* engine_note, const std::function<void(const RunRow&)>& on_row,
                               const std::atomic<bool>* stop) {
   // Every scenario is parsed once, whichever engine then runs it.
   std::vector<SimulationSetup> setups;
@@ -286,8 +281,7 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
   EngineOptions options;
   options.kind = engine;
   bool whole_batch = engine != EngineKind::kReference;
-  for (const SimulationSetup& s : setups)
-    whole_batch = whole_batch && optimised_refusal(s).empty();
+  for (const SimulationSetup& s : setups) whole_batch = whole_batch && optimised_refusal(s).empty();
   std::vector<RunRow> rows;
   if (whole_batch) {
     const auto t0 = std::chrono::steady_clock::now();
@@ -315,7 +309,6 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
 // ---------------------------------------------------------------------------
 // CSV
 // ---------------------------------------------------------------------------
-
 
 // ---------------------------------------------------------------------------
 // Summary
@@ -379,11 +372,10 @@ std::string summary_csv(const std::vector<std::string>& grid_keys,
     os << p.point;
     for (const std::string& v : p.values) os << ',' << csv_field(v);
     os << ',' << p.runs << ',' << p.successes << ',' << fmt(p.success_rate) << ','
-       << (p.median_time ? fmt(*p.median_time) : "") << ','
-       << (p.p90_time ? fmt(*p.p90_time) : "") << ',' << fmt(p.median_final_spread) << ','
-       << p.diverged << ',' << p.disconnected << ',' << fmt(p.max_peak_linear_speed) << ','
-       << fmt(p.max_peak_angular_speed) << ',' << fmt(p.median_final_total_distance) << ','
-       << fmt(p.median_peak_head_speed) << ','
+       << (p.median_time ? fmt(*p.median_time) : "") << ',' << (p.p90_time ? fmt(*p.p90_time) : "")
+       << ',' << fmt(p.median_final_spread) << ',' << p.diverged << ',' << p.disconnected << ','
+       << fmt(p.max_peak_linear_speed) << ',' << fmt(p.max_peak_angular_speed) << ','
+       << fmt(p.median_final_total_distance) << ',' << fmt(p.median_peak_head_speed) << ','
        << (p.median_control_effort ? fmt(*p.median_control_effort) : "") << '\n';
   }
   return os.str();
@@ -444,7 +436,8 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   } else if (fs::is_directory(options.out_dir, ec) && !fs::is_empty(options.out_dir, ec)) {
     if (!options.force && is_output_of(options.out_dir, OutputKind::kSweep) &&
         !fs::exists(fs::path(options.out_dir) / "summary.csv", ec)) {
-      fail(options.out_dir + " holds an unfinished sweep (journal.txt, no summary.csv); pass "
+      fail(options.out_dir +
+           " holds an unfinished sweep (journal.txt, no summary.csv); pass "
            "--resume to continue it, or --force to replace it");
     }
     const std::string why = output_folder_refusal(options.out_dir, OutputKind::kSweep, options.force);
@@ -500,9 +493,10 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
   std::atomic<std::size_t> next{0};
   long finished = outcome.resumed;
   std::string error;
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
+  threads =
+      std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(1, pending.size()))));
   // kSweepChunk runs per worker at a time: a batch on the optimised engine, or run by
   // run on the reference, each run journaled as it finishes and a stop taking effect
   // between runs (run_chunk).
@@ -573,11 +567,9 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options) {
     if (replace) replace_folder(dir.string(), options.out_dir);
   }
   outcome.saved_in = outcome.complete ? options.out_dir : dir.string();
-  outcome.wall_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  outcome.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return outcome;
 }
-
 
 SweepOutcome merge_sweeps(const std::vector<std::string>& inputs, const std::string& out_dir,
                           bool allow_incomplete) {

@@ -109,8 +109,7 @@ SweepJournal read_journal(const std::filesystem::path& path) {
   std::string magic1, magic2, w1, w2, w3, shard;
   SweepJournal j;
   head >> magic1 >> magic2 >> w1 >> j.fingerprint >> w2 >> shard >> w3 >> j.runs;
-  if (magic1 + " " + magic2 != kJournalMagic || w1 != "fingerprint" || w2 != "shard" ||
-      w3 != "runs") {
+  if (magic1 + " " + magic2 != kJournalMagic || w1 != "fingerprint" || w2 != "shard" || w3 != "runs") {
     fail(path.string() + ": not a rendezvous sweep journal");
   }
   j.shard = parse_shard(shard);
@@ -129,8 +128,8 @@ SweepJournal read_journal(const std::filesystem::path& path) {
 
 /// Rows of runs.csv whose run_id is journaled (first occurrence); torn or
 /// unjournaled lines are dropped.
-std::vector<RunRow> journaled_rows(const fs::path& csv, const std::set<long>& done,
-                                   std::size_t num_keys, std::string* header) {
+std::vector<RunRow> journaled_rows(const fs::path& csv, const std::set<long>& done, std::size_t num_keys,
+                                   std::string* header) {
   std::vector<RunRow> rows;
   std::ifstream in(csv);
   if (!in) return rows;
@@ -151,7 +150,6 @@ std::vector<RunRow> journaled_rows(const fs::path& csv, const std::set<long>& do
   }
   return rows;
 }
-
 
 Shard parse_shard(const std::string& text) {
   const auto slash = text.find('/');
@@ -189,15 +187,15 @@ std::string csv_row(const RunRow& r) {
   std::ostringstream os;
   os << r.run_id << ',' << r.point << ',' << r.replicate << ',' << r.seed;
   for (const std::string& v : r.values) os << ',' << csv_field(v);
-  os << ',' << r.status << ',' << (r.success ? 1 : 0) << ',' << (r.rendezvous_reached ? 1 : 0)
-     << ',' << (r.rendezvous_time ? fmt(*r.rendezvous_time) : "") << ',' << fmt(r.final_spread)
-     << ',' << fmt(r.final_total_distance) << ',' << fmt(r.peak_head_speed) << ','
-     << fmt(r.peak_linear_speed) << ',' << fmt(r.peak_angular_speed) << ','
-     << fmt(r.max_theta_hat_norm) << ',' << (r.control_effort ? fmt(*r.control_effort) : "")
-     << ',' << (r.sensing_disconnected ? 1 : 0) << ',' << r.collisions << ','
-     << (r.first_collision_time ? fmt(*r.first_collision_time) : "") << ',' << fmt(r.contact_time) << ','
-     << (r.min_clearance ? fmt(*r.min_clearance) : "") << ',' << r.safety_interventions << ','
-     << r.safety_infeasible << ',' << fmt(r.end_time) << ',' << fmt(r.wall_time) << ',' << csv_field(r.overrides);
+  os << ',' << r.status << ',' << (r.success ? 1 : 0) << ',' << (r.rendezvous_reached ? 1 : 0) << ','
+     << (r.rendezvous_time ? fmt(*r.rendezvous_time) : "") << ',' << fmt(r.final_spread) << ','
+     << fmt(r.final_total_distance) << ',' << fmt(r.peak_head_speed) << ',' << fmt(r.peak_linear_speed)
+     << ',' << fmt(r.peak_angular_speed) << ',' << fmt(r.max_theta_hat_norm) << ','
+     << (r.control_effort ? fmt(*r.control_effort) : "") << ',' << (r.sensing_disconnected ? 1 : 0)
+     << ',' << r.collisions << ',' << (r.first_collision_time ? fmt(*r.first_collision_time) : "") << ','
+     << fmt(r.contact_time) << ',' << (r.min_clearance ? fmt(*r.min_clearance) : "") << ','
+     << r.safety_interventions << ',' << r.safety_infeasible << ',' << fmt(r.end_time) << ','
+     << fmt(r.wall_time) << ',' << csv_field(r.overrides);
   return os.str();
 }
 

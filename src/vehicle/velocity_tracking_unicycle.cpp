@@ -11,8 +11,7 @@ VelocityTrackingUnicycle::VelocityTrackingUnicycle(const Parameters& parameters)
   require(std::isfinite(parameters_.time_constant) && parameters_.time_constant >= 0.0,
           "VelocityTrackingUnicycle: time_constant must be >= 0, got ", parameters_.time_constant);
   require(std::isfinite(parameters_.head_offset) && parameters_.head_offset != 0.0,
-          "VelocityTrackingUnicycle: head_offset (l) must be non-zero, got ",
-          parameters_.head_offset);
+          "VelocityTrackingUnicycle: head_offset (l) must be non-zero, got ", parameters_.head_offset);
   require(std::isfinite(parameters_.linear_offset) && std::isfinite(parameters_.angular_offset),
           "VelocityTrackingUnicycle: offsets must be finite");
   parameters_.limits.validate();
@@ -23,8 +22,8 @@ Eigen::Vector2d VelocityTrackingUnicycle::exact_velocity(const Eigen::Vector2d& 
          Eigen::Vector2d(parameters_.linear_offset, parameters_.angular_offset);
 }
 
-Eigen::Matrix<double, 5, 1> VelocityTrackingUnicycle::derivative(
-    const Eigen::Matrix<double, 5, 1>& x, const Eigen::Vector2d& command) const {
+Eigen::Matrix<double, 5, 1> VelocityTrackingUnicycle::derivative(const Eigen::Matrix<double, 5, 1>& x,
+                                                                 const Eigen::Vector2d& command) const {
   Eigen::Matrix<double, 5, 1> dx;
   const double phi = x[2], v = x[3], omega = x[4];
   dx[0] = v * std::cos(phi);  // (9)

@@ -52,9 +52,8 @@ struct Outcome {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    tmp_ = fs::temp_directory_path() /
-           ("rendezvous_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    tmp_ = fs::temp_directory_path() / ("rendezvous_cli_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(tmp_);
     fs::create_directories(tmp_);
   }
@@ -62,8 +61,7 @@ class CliTest : public ::testing::Test {
 
   /// The shell command that runs the CLI. `run` gets --no-plots unless `plots` is
   /// set: the plotting package has its own tests (tests/plots) and takes seconds per run.
-  std::string command(const std::vector<std::string>& args, bool plots,
-                      const std::string& env) const {
+  std::string command(const std::vector<std::string>& args, bool plots, const std::string& env) const {
     std::string cmd = env.empty() ? quote(kCli) : env + " " + quote(kCli);
     for (const std::string& a : args) cmd += " " + quote(a);
     if (!plots && !args.empty() && args[0] == "run") cmd += " --no-plots";
@@ -89,8 +87,7 @@ class CliTest : public ::testing::Test {
   /// a batch system collects a job's log (stdout to a file).
   Outcome run_stderr_piped(const std::vector<std::string>& args, const std::string& env = "") const {
     const fs::path out = tmp_ / "stdout.txt";
-    const std::string cmd =
-        command(args, false, env) + " 2>&1 >" + quote(out.string()) + " </dev/null";
+    const std::string cmd = command(args, false, env) + " 2>&1 >" + quote(out.string()) + " </dev/null";
     Outcome o;
     FILE* pipe = ::popen(cmd.c_str(), "r");
     if (!pipe) return o;

@@ -33,9 +33,10 @@ std::vector<std::string> shipped() {
 }
 
 TEST_F(CliTest, HelpForTheProgramAndEverySubcommand) {
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"--help"}, {"run", "--help"}, {"validate", "--help"},
-        {"plot", "--help"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"--help"},
+                                               {"run", "--help"},
+                                               {"validate", "--help"},
+                                               {"plot", "--help"}}) {
     const Outcome o = run(args);
     EXPECT_EQ(o.code, 0) << args.front();
     EXPECT_NE(o.out.find("Usage:"), std::string::npos) << o.out;
@@ -117,9 +118,9 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   expect_error(run({"run", arms, "--set", shorter, "--engine", "optimised", "--out",
                     (tmp_ / "arms2").string()}),
                2, "engine optimised: model 'two_link_arm' has no fast kernel");
-  for (const std::vector<std::string>& args :
-       {std::vector<std::string>{"run", e1, "--engine", "fast"},
-        {"sweep", e1, "--engine", "fast"}, {"run", e1, "--engine"}}) {
+  for (const std::vector<std::string>& args : {std::vector<std::string>{"run", e1, "--engine", "fast"},
+                                               {"sweep", e1, "--engine", "fast"},
+                                               {"run", e1, "--engine"}}) {
     expect_error(run(args), 2, "--engine");
   }
   // sweep: the same values; a fallback is one line, not one per run.
@@ -153,8 +154,8 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
                  "--quiet"})
                 .code,
             0);
-  const Outcome o = run({"run", (a / "scenario.yaml").string(), "--out", b.string(),
-                         "--no-timing", "--quiet"});
+  const Outcome o =
+      run({"run", (a / "scenario.yaml").string(), "--out", b.string(), "--no-timing", "--quiet"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(o.out, "");  // --quiet
   for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
@@ -165,8 +166,8 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
 TEST_F(CliTest, OverridesAndDefaultOutputDirectory) {
   const fs::path cwd = fs::current_path();
   fs::current_path(tmp_);
-  const Outcome o = run({"run", "--set", "simulation.duration=3", kScenarios + "/arms.yaml",
-                         "--set", "controller.k_c=4", "--quiet"});
+  const Outcome o = run({"run", "--set", "simulation.duration=3", kScenarios + "/arms.yaml", "--set",
+                         "controller.k_c=4", "--quiet"});
   fs::current_path(cwd);
   ASSERT_EQ(o.code, 0) << o.err;
   const std::string resolved = read(tmp_ / "out" / "arms" / "scenario.yaml");
@@ -220,9 +221,8 @@ TEST_F(CliTest, DivergenceIsExitCode3AndStillWritesTheRun) {
 
 TEST_F(CliTest, CoincidenceStopIsExitCode4) {
   const fs::path out = tmp_ / "coin";
-  const Outcome o =
-      run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
-           "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
+  const Outcome o = run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
+                         "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
   EXPECT_EQ(o.code, 4) << o.err;
   // delta = 0 runs on the reference engine: its one note line, then the error line.
   EXPECT_NE(o.err.find("rendezvous: reference engine: "), std::string::npos) << o.err;
@@ -242,9 +242,9 @@ TEST_F(CliTest, ValuesThatOverflowDuringTheRunExitWith3AndCompleteOutputs) {
   for (const std::string& k_c : {"5", "1e200"}) {
     SCOPED_TRACE(k_c);
     const fs::path out = tmp_ / ("o" + k_c);
-    const Outcome o = run({"run", file.string(), "--out", out.string(), "--set",
-                           "controller.k_c=" + k_c, "--set",
-                           k_c == "5" ? "robots[0].model.mass=1e-300" : "robots[0].model.mass=1"});
+    const Outcome o =
+        run({"run", file.string(), "--out", out.string(), "--set", "controller.k_c=" + k_c, "--set",
+             k_c == "5" ? "robots[0].model.mass=1e-300" : "robots[0].model.mass=1"});
     EXPECT_EQ(o.code, 3) << o.err;
     EXPECT_EQ(o.err.rfind("rendezvous: error: run diverged: ", 0), 0u) << o.err;
     const auto summary = nlohmann::json::parse(read(out / "summary.json"));
@@ -305,8 +305,8 @@ TEST_F(CliTest, RunReplacesAnEarlierRunsFolderAsAWhole) {
   std::ofstream(out / "figures" / "trajectories.png") << "old";
   const Outcome o = run({"run", e1, "--out", out.string(), "--set", "simulation.duration=3"});
   ASSERT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(entries(out), (std::vector<std::string>{"robots.csv", "scenario.yaml", "summary.json",
-                                                    "timeseries.csv"}));
+  EXPECT_EQ(entries(out),
+            (std::vector<std::string>{"robots.csv", "scenario.yaml", "summary.json", "timeseries.csv"}));
   EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["end_time_s"], 3.0);
   EXPECT_EQ(entries(tmp_), (std::vector<std::string>{"e1", "stderr.txt", "stdout.txt"}));
 }
@@ -317,9 +317,10 @@ TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
   std::ofstream(out / "notes.txt") << "keep me";
   const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
   expect_error(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}), 5,
-               "'" + out.string() + "' is not empty and is not an earlier run's output (it holds "
-               "'notes.txt'); choose another --out, or pass --force to replace it and everything "
-               "in it");
+               "'" + out.string() +
+                   "' is not empty and is not an earlier run's output (it holds "
+                   "'notes.txt'); choose another --out, or pass --force to replace it and everything "
+                   "in it");
   EXPECT_EQ(read(out / "notes.txt"), "keep me");
   const Outcome forced =
       run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1", "--force"});
@@ -330,8 +331,7 @@ TEST_F(CliTest, RunRefusesAFolderThatIsNotAnEarlierRunUnlessForced) {
   const fs::path sw = tmp_ / "sweep_mine";
   fs::create_directories(sw);
   std::ofstream(sw / "notes.txt") << "keep me";
-  expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", sw.string(), "-q",
-                    "--no-plots"}),
+  expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", sw.string(), "-q", "--no-plots"}),
                5, "is not empty and is not an earlier sweep's output (it holds 'notes.txt')");
   expect_error(run({"sweep", kScenarios + "/robustness.yaml", "--out", out.string(), "-q",
                     "--no-plots"}),
@@ -344,8 +344,8 @@ TEST_F(CliTest, AFullDiskLeavesTheEarlierRunIntactAndNoStagingFolder) {
   ASSERT_EQ(run({"run", e1, "--out", out.string(), "--set", "simulation.duration=1"}).code, 0);
   const std::string before = read(out / "summary.json");
   // Files may grow to 64 KiB only (EFBIG, as on a full disk; SIGXFSZ ignored).
-  const Outcome o = run({"run", e1, "--out", out.string(), "--set", "simulation.duration=20"},
-                        false, "trap '' XFSZ; ulimit -f 64;");
+  const Outcome o = run({"run", e1, "--out", out.string(), "--set", "simulation.duration=20"}, false,
+                        "trap '' XFSZ; ulimit -f 64;");
   expect_error(o, 5, "File too large");
   EXPECT_EQ(read(out / "summary.json"), before);
   EXPECT_EQ(entries(tmp_), (std::vector<std::string>{"e1", "stderr.txt", "stdout.txt"}));
@@ -361,9 +361,8 @@ TEST_F(CliTest, ASigtermDuringTheRunLeavesTheEarlierRunIntactAndNoStagingFolder)
   if (pid == 0) {
     std::freopen("/dev/null", "w", stdout);
     std::freopen("/dev/null", "w", stderr);
-    execl(kCli.c_str(), kCli.c_str(), "run", e1.c_str(), "--out", out.c_str(), "--no-plots",
-          "--set", "simulation.duration=10000",
-          static_cast<char*>(nullptr));
+    execl(kCli.c_str(), kCli.c_str(), "run", e1.c_str(), "--out", out.c_str(), "--no-plots", "--set",
+          "simulation.duration=10000", static_cast<char*>(nullptr));
     _exit(127);
   }
   // The staging folder exists from before the simulation starts.
@@ -421,7 +420,8 @@ TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
 TEST_F(CliTest, PlotRemakesFiguresAndRejectsADirectoryThatIsNotARun) {
   const fs::path out = tmp_ / "e1";
   ASSERT_EQ(run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
-                 "simulation.duration=3"}).code,
+                 "simulation.duration=3"})
+                .code,
             0);
   EXPECT_FALSE(fs::exists(out / "report.html"));
   const Outcome p = run({"plot", out.string(), "--no-animation"});

@@ -85,8 +85,8 @@ TEST(ReadmeDocs, ListsEveryBuildOption) {
     if (name != "CMakeLists.txt") continue;
     const std::string text = read(e.path());
     for (const std::regex* r : {&option, &cache}) {
-      for (auto m = std::sregex_iterator(text.begin(), text.end(), *r);
-           m != std::sregex_iterator(); ++m) {
+      for (auto m = std::sregex_iterator(text.begin(), text.end(), *r); m != std::sregex_iterator();
+           ++m) {
         options.insert((*m)[1]);
       }
     }
@@ -105,8 +105,7 @@ TEST(ReadmeDocs, LibrarySnippetLinksWhatItsExampleUses) {
   const std::size_t end = readme.find("## ", snippet);
   const std::string section = readme.substr(snippet, end - snippet);
   EXPECT_NE(section.find("load_scenario"), std::string::npos) << section;
-  EXPECT_NE(section.find("target_link_libraries(my_target PRIVATE rendezvous::io)"),
-            std::string::npos)
+  EXPECT_NE(section.find("target_link_libraries(my_target PRIVATE rendezvous::io)"), std::string::npos)
       << section;
   EXPECT_NE(section.find("examples/"), std::string::npos) << section;
 }

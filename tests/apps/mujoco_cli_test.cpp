@@ -35,24 +35,28 @@ integrator: {type: rk4, step: 0.001}
 simulation: {duration: 30, output_rate_hz: 20, stop_after_rendezvous_s: 1}
 realism:
   actuation: {command: velocity, max_speed: 0.22, max_turn_rate: 2.84}
-plant: )" + plant + "\n";
+plant: )" +
+         plant + "\n";
 }
 
 TEST_F(CliTest, MujocoRunOfThreeBurgersReachesRendezvous) {
-  const fs::path file = write("three.yaml", three_burgers("{type: mujoco, payload: [{time: 1, robot: b, mass: 0.5}]}"));
+  const fs::path file =
+      write("three.yaml", three_burgers("{type: mujoco, payload: [{time: 1, robot: b, mass: 0.5}]}"));
   const fs::path out = tmp_ / "out";
   const Outcome o = run({"run", file.string(), "--out", out.string(), "--no-timing"});
   ASSERT_EQ(o.code, 0) << o.err;
   EXPECT_EQ(o.out.rfind("rendezvous reached at t = ", 0), 0u) << o.out;
-  EXPECT_EQ(o.err, "rendezvous: reference engine: plant 'mujoco' is stepped in lockstep by the "
-                   "reference Simulator\n");
+  EXPECT_EQ(o.err,
+            "rendezvous: reference engine: plant 'mujoco' is stepped in lockstep by the "
+            "reference Simulator\n");
   const auto summary = nlohmann::json::parse(read(out / "summary.json"));
   EXPECT_EQ(summary["status"], "ok");
   EXPECT_EQ(summary["rendezvous_reached"], true);
   EXPECT_EQ(summary["engine"], "reference");
   // The resolved scenario names the plant, its impairments and the payload change.
   const std::string resolved = read(out / "scenario.yaml");
-  EXPECT_NE(resolved.find("plant:\n  type: mujoco\n  model: \"default\""), std::string::npos) << resolved;
+  EXPECT_NE(resolved.find("plant:\n  type: mujoco\n  model: \"default\""), std::string::npos)
+      << resolved;
   EXPECT_NE(resolved.find("robot: 1\n      mass: 0.5"), std::string::npos) << resolved;
 }
 
@@ -62,14 +66,18 @@ TEST_F(CliTest, MujocoRerunIsByteIdentical) {
   for (const fs::path& out : {a, b})
     ASSERT_EQ(run({"run", file.string(), "--out", out.string(), "--no-timing", "--quiet"}).code, 0);
   // The resolved scenario reproduces the run too.
-  ASSERT_EQ(run({"run", (a / "scenario.yaml").string(), "--out", c.string(), "--no-timing", "--quiet"}).code, 0);
+  ASSERT_EQ(
+      run({"run", (a / "scenario.yaml").string(), "--out", c.string(), "--no-timing", "--quiet"}).code,
+      0);
   for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
     EXPECT_EQ(read(a / f), read(b / f)) << f;
     EXPECT_EQ(read(a / f), read(c / f)) << f;
   }
   // Another seed draws other motor gains: another run.
   const fs::path d = tmp_ / "d";
-  ASSERT_EQ(run({"run", file.string(), "--set", "seed=4", "--out", d.string(), "--no-timing", "--quiet"}).code, 0);
+  ASSERT_EQ(
+      run({"run", file.string(), "--set", "seed=4", "--out", d.string(), "--no-timing", "--quiet"}).code,
+      0);
   EXPECT_NE(read(a / "robots.csv"), read(d / "robots.csv"));
 }
 
@@ -81,19 +89,23 @@ TEST_F(CliTest, MujocoOnTheOptimisedEngineIsOneErrorLine) {
 
 TEST_F(CliTest, BadPlantInputIsOneErrorLine) {
   const auto run_with = [&](const std::string& plant) {
-    return run({"run", write("bad.yaml", three_burgers(plant)).string(), "--out", (tmp_ / "bad").string()});
+    return run(
+        {"run", write("bad.yaml", three_burgers(plant)).string(), "--out", (tmp_ / "bad").string()});
   };
-  expect_error(run_with("{type: mujoco, model: /nonexistent/burger.xml}"), 2,
-               "plant.model: /nonexistent/burger.xml: cannot read the MJCF model file (missing or unreadable)");
+  expect_error(
+      run_with("{type: mujoco, model: /nonexistent/burger.xml}"), 2,
+      "plant.model: /nonexistent/burger.xml: cannot read the MJCF model file (missing or unreadable)");
   // A model whose wheels are not named left_wheel / right_wheel.
   std::ifstream in(kModel);
   std::stringstream ss;
   ss << in.rdbuf();
-  const fs::path renamed = write("renamed.xml", std::regex_replace(ss.str(), std::regex("\"left_wheel\""),
-                                                                   "\"front_wheel\""));
+  const fs::path renamed =
+      write("renamed.xml",
+            std::regex_replace(ss.str(), std::regex("\"left_wheel\""), "\"front_wheel\""));
   expect_error(run_with("{type: mujoco, model: renamed.xml}"), 2,
-               "plant.model: " + renamed.string() + ": no joint \"left_wheel\" (the plant drives hinge "
-               "joints left_wheel and right_wheel)");
+               "plant.model: " + renamed.string() +
+                   ": no joint \"left_wheel\" (the plant drives hinge "
+                   "joints left_wheel and right_wheel)");
   // Not MJCF at all: MuJoCo's own parse error, on one line.
   write("junk.xml", "<mujoco><worldbody><body name=\"burger\">\n</mujoco>\n");
   expect_error(run_with("{type: mujoco, model: junk.xml}"), 2, "junk.xml: MuJoCo cannot load it: ");
@@ -101,7 +113,8 @@ TEST_F(CliTest, BadPlantInputIsOneErrorLine) {
   expect_error(run_with("{type: mujoco, motor_gain: [1]}"), 2,
                "plant.motor_gain: expected a list of 2 numbers [left, right], got 1 entry");
   expect_error(run_with("{type: bullet}"), 2, "plant.type: unknown plant type 'bullet'");
-  expect_error(run_with("{type: mujoco, payload: [{time: 1, robot: z, mass: 1}]}"), 2, "plant.payload[0].robot");
+  expect_error(run_with("{type: mujoco, payload: [{time: 1, robot: z, mass: 1}]}"), 2,
+               "plant.payload[0].robot");
   expect_error(run_with("{type: mujoco, frction: 1}"), 2, "plant.frction: unknown key");
 }
 
@@ -109,7 +122,8 @@ TEST_F(CliTest, MujocoNeedsTheVelocityPath) {
   std::string text = three_burgers("{type: mujoco}");
   text = std::regex_replace(text, std::regex("command: velocity, "), "");
   expect_error(run({"run", write("force.yaml", text).string(), "--out", (tmp_ / "f").string()}), 2,
-               "plant: mujoco is driven by Section V's velocity commands; set realism.actuation.command: velocity");
+               "plant: mujoco is driven by Section V's velocity commands; set "
+               "realism.actuation.command: velocity");
 }
 
 }  // namespace

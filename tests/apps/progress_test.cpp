@@ -49,8 +49,9 @@ TEST(ProgressLine, NoRateOrEtaBeforeASecondOfWorkIsMeasured) {
 // A log line at every update (interval 0), so the count does not depend on how fast
 // the machine runs: a 0.05 s period once gave only the last line on a machine that
 // ran the 10 s in 0.11 s. The plant mismatch (realism) keeps it on the reference Simulator.
-const std::vector<std::string> kLongRun = {"experiment1_ideal.yaml", "--set", "realism.plant.mass_scale=1.2",
-                                           "--set", "simulation.duration=10", "--no-timing"};
+const std::vector<std::string> kLongRun = {"experiment1_ideal.yaml",       "--set",
+                                           "realism.plant.mass_scale=1.2", "--set",
+                                           "simulation.duration=10",       "--no-timing"};
 
 std::vector<std::string> long_run(const std::string& out) {
   std::vector<std::string> args = {"run", kScenarios + "/" + kLongRun[0]};
@@ -60,8 +61,8 @@ std::vector<std::string> long_run(const std::string& out) {
 }
 
 TEST_F(CliTest, RunWritesPeriodicProgressLinesWhenStderrIsAPipe) {
-  const Outcome o = run_stderr_piped(long_run((tmp_ / "a").string()),
-                                     "RENDEZVOUS_PROGRESS_INTERVAL_S=0");
+  const Outcome o =
+      run_stderr_piped(long_run((tmp_ / "a").string()), "RENDEZVOUS_PROGRESS_INTERVAL_S=0");
   ASSERT_EQ(o.code, 0) << o.err;
   static const std::regex progress(
       R"(^rendezvous run: simulating +\d+%  t = \d+\.\d\d / 10\.00 s  .*(sim s/s  ETA|done).*$)");

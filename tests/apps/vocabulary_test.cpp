@@ -48,21 +48,23 @@ TEST_F(CliTest, RunAndSweepSpellTheSharedOptionsAlike) {
 TEST_F(CliTest, OldNoPlotStillWorksInSweepAndSaysOnceThatItIsDeprecated) {
   const auto scenario = write("pm.yaml", kPointMassSweep);
   const auto out = tmp_ / "sweep";
-  const Outcome o = run({"sweep", scenario.string(), "--out", out.string(), "--threads", "1",
-                         "--no-plot", "--no-plot"});
+  const Outcome o = run(
+      {"sweep", scenario.string(), "--out", out.string(), "--threads", "1", "--no-plot", "--no-plot"});
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_EQ(count(o.err, "rendezvous: warning: --no-plot is deprecated; use --no-plots"), 1u)
-      << o.err;
+  EXPECT_EQ(count(o.err, "rendezvous: warning: --no-plot is deprecated; use --no-plots"), 1u) << o.err;
   EXPECT_TRUE(fs::exists(out / "summary.csv"));
   EXPECT_FALSE(fs::exists(out / "figures"));  // no plotting, as --no-plots
 }
 
 TEST_F(CliTest, SweepTablePrintsThePeaksThatApplyToTheModel) {
   const auto pm = write("pm.yaml", kPointMassSweep);
-  const Outcome o = run({"sweep", pm.string(), "--out", (tmp_ / "pm2").string(), "--threads", "1",
-                         "--no-plots"});
+  const Outcome o =
+      run({"sweep", pm.string(), "--out", (tmp_ / "pm2").string(), "--threads", "1", "--no-plots"});
   EXPECT_EQ(o.code, 0) << o.err;
-  EXPECT_NE(o.out.find("| runs | success | diverged | median t [s] | p90 t [s] | median final dist [m] |"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find(
+                "| runs | success | diverged | median t [s] | p90 t [s] | median final dist [m] |"),
+            std::string::npos)
+      << o.out;
   EXPECT_EQ(o.out.find("peak v"), std::string::npos) << o.out;  // point masses have no v, omega
   // Unicycles have them.
   const auto uni = write("uni.yaml", R"(
@@ -74,8 +76,8 @@ graph: {type: path}
 simulation: {duration: 2, output_rate_hz: 10}
 sweep: {seeds: 2}
 )");
-  const Outcome u = run({"sweep", uni.string(), "--out", (tmp_ / "uni").string(), "--threads", "1",
-                         "--no-plots"});
+  const Outcome u =
+      run({"sweep", uni.string(), "--out", (tmp_ / "uni").string(), "--threads", "1", "--no-plots"});
   EXPECT_EQ(u.code, 0) << u.err;
   EXPECT_NE(u.out.find("| peak v [m/s] | peak w [rad/s] |"), std::string::npos) << u.out;
 }
@@ -96,9 +98,10 @@ TEST_F(CliTest, UnknownFlagsGetADidYouMean) {
 }
 
 TEST_F(CliTest, UnknownScenarioKeysGetADidYouMean) {
-  const auto bad = write("bad.yaml", "name: bad\nteam: {count: 2, model: {type: point_mass}, "
-                                     "initial: {poses: [[0, 0], [1, 0]]}}\ngraph: {type: path}\n"
-                                     "controller: {kc: 2}\n");
+  const auto bad = write("bad.yaml",
+                         "name: bad\nteam: {count: 2, model: {type: point_mass}, "
+                         "initial: {poses: [[0, 0], [1, 0]]}}\ngraph: {type: path}\n"
+                         "controller: {kc: 2}\n");
   expect_error(run({"validate", bad.string()}), 2,
                "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma,");
   expect_error(run({"validate", kScenarios + "/experiment1_ideal.yaml", "--set", "sensing.detla=1"}), 2,
@@ -117,8 +120,8 @@ TEST_F(CliTest, ValidateNamesTheRealismSettingsWhenOn) {
   const Outcome off = run({"validate", scenario});
   EXPECT_EQ(off.code, 0) << off.err;
   EXPECT_EQ(off.out.find("realism"), std::string::npos) << off.out;
-  const Outcome on = run({"validate", scenario, "--set", "realism.sensing.noise_std_deg=2",
-                          "--set", "realism.sensing.range=3", "--set",
+  const Outcome on = run({"validate", scenario, "--set", "realism.sensing.noise_std_deg=2", "--set",
+                          "realism.sensing.range=3", "--set",
                           "realism.actuation={command: velocity, max_speed: 0.22}"});
   EXPECT_EQ(on.code, 0) << on.err;
   EXPECT_NE(on.out.find("; realism: sensing noise_std_deg 2, range 3; actuation velocity, "

@@ -24,7 +24,9 @@ using rendezvous::testing::throws_with;
 // The controller is written against RobotStructure, which has no accessor for the
 // true parameters. If someone added one, this would stop compiling.
 template <typename T>
-concept ExposesTrueParameters = requires(const T& t) { t.theta(); };
+concept ExposesTrueParameters = requires(const T& t) {
+  t.theta();
+};
 static_assert(!ExposesTrueParameters<RobotStructure>);
 static_assert(ExposesTrueParameters<RobotModel>);  // the concept itself works
 
@@ -36,14 +38,17 @@ TEST(AdaptiveRendezvousController, MeasurementHoldsOnlyWeightBearingAndRate) {
   EXPECT_EQ(g_ij.size() + gd_ij.size(), 0);
 }
 template <typename T>
-concept HasNeighbourPosition = requires(const T& t) { t.q_j; } || requires(const T& t) { t.p_j; };
+concept HasNeighbourPosition = requires(const T& t) {
+  t.q_j;
+}
+|| requires(const T& t) { t.p_j; };
 static_assert(!HasNeighbourPosition<NeighbourMeasurement>);
 
 // compute() takes the own state, the measurement list and theta_hat; it cannot be
 // handed neighbour positions as a matrix.
 static_assert(!std::is_invocable_v<decltype(&AdaptiveRendezvousController::compute),
-                                   const AdaptiveRendezvousController&, Eigen::VectorXd,
-                                   Eigen::MatrixXd, Eigen::VectorXd>);
+                                   const AdaptiveRendezvousController&, Eigen::VectorXd, Eigen::MatrixXd,
+                                   Eigen::VectorXd>);
 
 TEST(AdaptiveRendezvousController, OutputDoesNotDependOnTheTrueParameters) {
   const auto a = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
@@ -51,9 +56,10 @@ TEST(AdaptiveRendezvousController, OutputDoesNotDependOnTheTrueParameters) {
   const AdaptiveRendezvousController ca(a, {5.0, 0.5}), cb(b, {5.0, 0.5});
   Eigen::VectorXd x(5);
   x << 0.1, -0.2, 0.7, 0.15, -0.4;
-  const std::vector<NeighbourMeasurement> meas{
-      {1.0, Eigen::Vector2d(0.6, 0.8), Eigen::Vector2d(0.08, -0.06)},
-      {0.5, Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(0.0, 0.2)}};
+  const std::vector<NeighbourMeasurement> meas{{1.0, Eigen::Vector2d(0.6, 0.8),
+                                                Eigen::Vector2d(0.08, -0.06)},
+                                               {0.5, Eigen::Vector2d(-1.0, 0.0),
+                                                Eigen::Vector2d(0.0, 0.2)}};
   const Eigen::Vector2d theta_hat(0.9, 0.4);
   const auto oa = ca.compute(x, meas, theta_hat);
   const auto ob = cb.compute(x, meas, theta_hat);
@@ -132,8 +138,7 @@ Eigen::Matrix2d paper_regressor_20(const Eigen::Vector3d& a, const Eigen::Vector
   const double c = std::cos(a[2]), s = std::sin(a[2]);
   const double A = a[0] + b[1] * b[2], B = a[1] - b[0] * b[2];
   Eigen::Matrix2d Y;
-  Y << A * c * c + B * s * c, A * s * s - B * s * c,
-       A * s * c + B * s * s, -A * s * c + B * c * c;
+  Y << A * c * c + B * s * c, A * s * s - B * s * c, A * s * c + B * s * s, -A * s * c + B * c * c;
   return Y;
 }
 
@@ -182,8 +187,7 @@ TEST(AdaptiveRendezvousController, IsolatedRobotPolicies) {
   const auto model = std::make_shared<PointMassModel>(PointMassParameters{});
   Eigen::VectorXd x(4);
   x << 0.0, 0.0, 0.3, -0.2;
-  const std::vector<NeighbourMeasurement> none{
-      {1.0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}};
+  const std::vector<NeighbourMeasurement> none{{1.0, Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()}};
   const Eigen::VectorXd theta_hat = Eigen::VectorXd::Constant(1, 1.0);
   // Default: law (4) as written damps the robot: tau = -k_c qd.
   const AdaptiveRendezvousController damp(model, {5.0, 0.5});
@@ -199,11 +203,20 @@ TEST(AdaptiveRendezvousController, IsolatedRobotPolicies) {
 TEST(AdaptiveRendezvousController, RejectsBadInputWithAClearMessage) {
   const auto model = std::make_shared<PointMassModel>(PointMassParameters{});
   EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { AdaptiveRendezvousController(model, {-1.0, 0.5}); }, "k_c must be > 0, got -1"));
+      [&] {
+        AdaptiveRendezvousController(model, {-1.0, 0.5});
+      },
+      "k_c must be > 0, got -1"));
   EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { AdaptiveRendezvousController(model, {1.0, 0.0}); }, "gamma must be > 0, got 0"));
+      [&] {
+        AdaptiveRendezvousController(model, {1.0, 0.0});
+      },
+      "gamma must be > 0, got 0"));
   EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { AdaptiveRendezvousController(nullptr, {1.0, 1.0}); }, "robot structure is null"));
+      [&] {
+        AdaptiveRendezvousController(nullptr, {1.0, 1.0});
+      },
+      "robot structure is null"));
   const AdaptiveRendezvousController ctrl(model, {1.0, 1.0});
   const Eigen::VectorXd x = Eigen::VectorXd::Zero(4);
   const Eigen::VectorXd th = Eigen::VectorXd::Zero(1);
@@ -214,8 +227,8 @@ TEST(AdaptiveRendezvousController, RejectsBadInputWithAClearMessage) {
       {1.0, Eigen::Vector2d(std::nan(""), 0.0), Eigen::Vector2d::Zero()}};
   EXPECT_TRUE(throws_with<InvalidArgument>([&] { ctrl.compute(x, nan, th); },
                                            "neighbour 0 measurement must be finite"));
-  EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { ctrl.compute(x, {}, Eigen::VectorXd::Zero(3)); }, "theta_hat must have 1 entries, got 3"));
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { ctrl.compute(x, {}, Eigen::VectorXd::Zero(3)); },
+                                           "theta_hat must have 1 entries, got 3"));
 }
 
 }  // namespace

@@ -71,9 +71,10 @@ TEST(ControlLaw, AdaptiveLawIsTheAdaptiveControllerBitForBit) {
   x[3] = 0.3;
   x[4] = -0.7;
   const Eigen::VectorXd th = Eigen::Vector2d(1.1, 0.4);
-  const std::vector<NeighbourMeasurement> nbs{
-      {1.0, Eigen::Vector2d(0.6, 0.8), Eigen::Vector2d(0.1, -0.2)},
-      {0.5, Eigen::Vector2d(-1.0, 0.0), Eigen::Vector2d(0.0, 0.3)}};
+  const std::vector<NeighbourMeasurement> nbs{{1.0, Eigen::Vector2d(0.6, 0.8),
+                                               Eigen::Vector2d(0.1, -0.2)},
+                                              {0.5, Eigen::Vector2d(-1.0, 0.0),
+                                               Eigen::Vector2d(0.0, 0.3)}};
   const ControllerOutput a = ctrl.compute(x, nbs, th), b = law.compute(x, nbs, th);
   EXPECT_EQ(a.tau, b.tau);
   EXPECT_EQ(a.theta_hat_dot, b.theta_hat_dot);
@@ -141,8 +142,9 @@ TEST(ControlLaw, OnlyTheReferenceEngineRunsAUserLaw) {
   s.robots[2].law = std::make_shared<DampingLaw>(s.robots[2].model, 2.0);
   const fast::Support sup = fast::FastSimulator::supports(s);
   EXPECT_FALSE(sup.supported);
-  EXPECT_EQ(sup.reason, "robots[2] has its own control law ('damping'), which only the "
-                        "reference engine runs");
+  EXPECT_EQ(sup.reason,
+            "robots[2] has its own control law ('damping'), which only the "
+            "reference engine runs");
   const RunResult r = run_simulation(s);
   EXPECT_EQ(r.engine, "reference");
   EXPECT_NE(r.engine_note.find("own control law"), std::string::npos);
@@ -154,8 +156,9 @@ TEST(ControlLaw, OnlyTheReferenceEngineRunsAUserLaw) {
 
 TEST(ControlLaw, ValidateRejectsALawBuiltForAnotherModel) {
   SimulationSetup s = testing::point_masses(3, 2, 0.3, 0.5);
-  s.robots[1].law = std::make_shared<AdaptiveLaw>(
-      std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()), ControllerGains{});
+  s.robots[1].law = std::make_shared<AdaptiveLaw>(std::make_shared<UnicycleModel>(
+                                                      UnicycleParameters::turtlebot3_burger()),
+                                                  ControllerGains{});
   EXPECT_TRUE(throws_with<InvalidArgument>(
       [&] { s.validate(); },
       "robots[1].law: control law 'adaptive' is built for 2 coordinates and 2 parameters, the "

@@ -23,9 +23,10 @@ TEST(FrozenAdaptationLaw, TauIsLawFourWithTheGivenThetaHatAndTheRateIsZero) {
   Eigen::VectorXd x(5);
   x << 0.2, -0.4, 0.7, 0.15, -0.3;  // [x_o, y_o, phi, v, omega]
   const Eigen::VectorXd th = Eigen::Vector2d(0.9, 0.35);
-  const std::vector<NeighbourMeasurement> nbs{
-      {1.0, Eigen::Vector2d(0.6, 0.8), Eigen::Vector2d(0.1, -0.2)},
-      {0.5, Eigen::Vector2d(0.0, -1.0), Eigen::Vector2d(0.3, 0.0)}};
+  const std::vector<NeighbourMeasurement> nbs{{1.0, Eigen::Vector2d(0.6, 0.8),
+                                               Eigen::Vector2d(0.1, -0.2)},
+                                              {0.5, Eigen::Vector2d(0.0, -1.0),
+                                               Eigen::Vector2d(0.3, 0.0)}};
   const ControllerOutput out = law.compute(x, nbs, th);
   // Independent: qd_r, qdd_r by hand; Y theta_hat = M_th qdd_r + C_th qd_r (Property 3,
   // G = 0) with M and C of a unicycle whose parameters are theta_hat.

@@ -52,22 +52,22 @@ TEST(CdrEncoding, PoseStampedMatchesHandWrittenBytesWithAlignmentFromAfterHeader
   p.header().stamp().sec(7);
   p.header().stamp().nanosec(500);
   p.header().frame_id("world");
-  p.pose().position().x(1.0);        // 0x3FF0000000000000
-  p.pose().position().y(2.0);        // 0x4000000000000000
+  p.pose().position().x(1.0);  // 0x3FF0000000000000
+  p.pose().position().y(2.0);  // 0x4000000000000000
   p.pose().orientation().w(1.0);
   Bytes expected{0x00, 0x01, 0x00, 0x00};
-  expected.insert(expected.end(), {0x07, 0x00, 0x00, 0x00});  // stamp.sec  int32  @0
-  expected.insert(expected.end(), {0xF4, 0x01, 0x00, 0x00});  // stamp.nanosec uint32 @4
-  expected.insert(expected.end(), {0x06, 0x00, 0x00, 0x00});  // frame_id length incl. NUL @8
+  expected.insert(expected.end(), {0x07, 0x00, 0x00, 0x00});         // stamp.sec  int32  @0
+  expected.insert(expected.end(), {0xF4, 0x01, 0x00, 0x00});         // stamp.nanosec uint32 @4
+  expected.insert(expected.end(), {0x06, 0x00, 0x00, 0x00});         // frame_id length incl. NUL @8
   expected.insert(expected.end(), {'w', 'o', 'r', 'l', 'd', 0x00});  // @12..17
-  expected.insert(expected.end(), {0, 0, 0, 0, 0, 0});        // pad 18 -> 24 (8-byte alignment)
-  f64(expected, 0x3FF0000000000000ULL);  // position.x @24
-  f64(expected, 0x4000000000000000ULL);  // position.y
-  f64(expected, 0);                      // position.z
-  f64(expected, 0);                      // orientation.x
-  f64(expected, 0);                      // orientation.y
-  f64(expected, 0);                      // orientation.z
-  f64(expected, 0x3FF0000000000000ULL);  // orientation.w
+  expected.insert(expected.end(), {0, 0, 0, 0, 0, 0});               // pad 18 -> 24 (8-byte alignment)
+  f64(expected, 0x3FF0000000000000ULL);                              // position.x @24
+  f64(expected, 0x4000000000000000ULL);                              // position.y
+  f64(expected, 0);                                                  // position.z
+  f64(expected, 0);                                                  // orientation.x
+  f64(expected, 0);                                                  // orientation.y
+  f64(expected, 0);                                                  // orientation.z
+  f64(expected, 0x3FF0000000000000ULL);                              // orientation.w
   EXPECT_EQ(encode<geometry_msgs::msg::PoseStampedPubSubType>(p), expected);
   EXPECT_EQ(expected.size(), 4u + 24u + 56u);
 }
@@ -80,9 +80,9 @@ TEST(CdrEncoding, LaserScanMatchesHandWrittenBytes) {
   scan.angle_max = 1.5f;        // 0x3FC00000
   scan.angle_increment = 0.5f;  // 0x3F000000
   scan.time_increment = 0.0f;
-  scan.scan_time = 0.25f;  // 0x3E800000
-  scan.range_min = 0.125f;  // 0x3E000000
-  scan.range_max = 4.0f;    // 0x40800000
+  scan.scan_time = 0.25f;                                        // 0x3E800000
+  scan.range_min = 0.125f;                                       // 0x3E000000
+  scan.range_max = 4.0f;                                         // 0x40800000
   scan.ranges = {2.0f, std::numeric_limits<float>::infinity()};  // 0x40000000, 0x7F800000
   builtin_interfaces::msg::Time stamp;
   stamp.sec(1);
@@ -92,9 +92,10 @@ TEST(CdrEncoding, LaserScanMatchesHandWrittenBytes) {
   expected.insert(expected.end(), {0x01, 0x00, 0x00, 0x00});  // stamp.sec @0
   expected.insert(expected.end(), {0x02, 0x00, 0x00, 0x00});  // stamp.nanosec @4
   expected.insert(expected.end(), {0x0C, 0x00, 0x00, 0x00});  // frame_id length incl. NUL @8
-  expected.insert(expected.end(), {'a', '/', 'b', 'a', 's', 'e', '_', 's', 'c', 'a', 'n', 0x00});  // @12..23
-  for (std::uint32_t bits : {0x00000000u, 0x3FC00000u, 0x3F000000u, 0x00000000u, 0x3E800000u, 0x3E000000u,
-                             0x40800000u, 2u, 0x40000000u, 0x7F800000u, 0u}) {
+  expected.insert(expected.end(),
+                  {'a', '/', 'b', 'a', 's', 'e', '_', 's', 'c', 'a', 'n', 0x00});  // @12..23
+  for (std::uint32_t bits : {0x00000000u, 0x3FC00000u, 0x3F000000u, 0x00000000u, 0x3E800000u,
+                             0x3E000000u, 0x40800000u, 2u, 0x40000000u, 0x7F800000u, 0u}) {
     for (int k = 0; k < 4; ++k) expected.push_back(static_cast<std::uint8_t>(bits >> (8 * k)));
   }  // angle_min @24 .. range_max @48, ranges length @52 and its two floats, intensities length @64
   sensor_msgs::msg::LaserScanPubSubType type;
@@ -114,7 +115,8 @@ TEST(CdrEncoding, LaserScanMatchesHandWrittenBytes) {
 
 TEST(CdrEncoding, TypeNamesAreRos2Names) {
   EXPECT_STREQ(geometry_msgs::msg::TwistPubSubType().getName(), "geometry_msgs::msg::dds_::Twist_");
-  EXPECT_STREQ(geometry_msgs::msg::PoseStampedPubSubType().getName(), "geometry_msgs::msg::dds_::PoseStamped_");
+  EXPECT_STREQ(geometry_msgs::msg::PoseStampedPubSubType().getName(),
+               "geometry_msgs::msg::dds_::PoseStamped_");
   EXPECT_STREQ(nav_msgs::msg::OdometryPubSubType().getName(), "nav_msgs::msg::dds_::Odometry_");
   EXPECT_EQ(rd::dds_topic_name("/tb3_0/cmd_vel"), "rt/tb3_0/cmd_vel");
 }

@@ -50,18 +50,21 @@ TEST(FleetConfig, GraphNamingMissingRobotIsRejected) {
 }
 
 TEST(FleetConfig, DisconnectedGraphIsRejected) {
-  EXPECT_NE(error_of("robots: [a, b, c]\ngraph: {edges: [[a, b]]}").find("test.yaml: graph:"), std::string::npos);
+  EXPECT_NE(error_of("robots: [a, b, c]\ngraph: {edges: [[a, b]]}").find("test.yaml: graph:"),
+            std::string::npos);
 }
 
 TEST(FleetConfig, UnknownKeyAndBadValuesAreRejected) {
-  EXPECT_NE(error_of(std::string(kBase) + "sensing: {delt: 0.6}").find("sensing.delt: unknown key"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kBase) + "sensing: {delt: 0.6}").find("sensing.delt: unknown key"),
+            std::string::npos);
   EXPECT_EQ(error_of(std::string(kBase) + "sensing: {delta: -1}"),
             "test.yaml: sensing.delta: expected a value in (0, 100], got -1");
   EXPECT_EQ(error_of(std::string(kBase) + "topics: {cmd_vel_type: stamped}"),
             "test.yaml: topics.cmd_vel_type: expected 'twist' or 'twist_stamped', got 'stamped'");
   EXPECT_EQ(error_of(std::string(kBase) + "topics: {cmd_vel: /cmd_vel}"),
             "test.yaml: topics.cmd_vel: expected a template containing {robot}, got '/cmd_vel'");
-  EXPECT_EQ(error_of("robots: [a, a]\ngraph: {edges: [[a, a]]}"), "test.yaml: robots[1]: duplicate robot name 'a'");
+  EXPECT_EQ(error_of("robots: [a, a]\ngraph: {edges: [[a, a]]}"),
+            "test.yaml: robots[1]: duplicate robot name 'a'");
 }
 
 TEST(FleetConfig, SimulatorNeedsEveryInitialPoseAndKnownRobots) {
@@ -84,8 +87,9 @@ TEST(FleetConfig, RosDomainIdFromEnvironment) {
 
 TEST(FleetConfig, RealtimeSchedulingIsParsedAndChecked) {
   EXPECT_EQ(rd::parse_fleet_config(kBase, "test.yaml").realtime.priority, 0);  // off by default
-  const auto c = rd::parse_fleet_config(std::string(kBase) + "realtime: {priority: 20, lock_memory: true}",
-                                        "test.yaml");
+  const auto c =
+      rd::parse_fleet_config(std::string(kBase) + "realtime: {priority: 20, lock_memory: true}",
+                             "test.yaml");
   EXPECT_EQ(c.realtime.priority, 20);
   EXPECT_TRUE(c.realtime.lock_memory);
   EXPECT_EQ(error_of(std::string(kBase) + "realtime: {priority: 120}"),
@@ -97,10 +101,12 @@ TEST(FleetConfig, RealtimeSchedulingIsParsedAndChecked) {
 }
 
 TEST(FleetConfig, ParticipantsPerHost) {
-  const auto udp = rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp, initial_peers: [10.0.0.2]}\n",
-                                          "test.yaml");
+  const auto udp =
+      rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp, initial_peers: [10.0.0.2]}\n",
+                             "test.yaml");
   EXPECT_EQ(udp.transport.participants_per_host, 3 + 4);  // robots + service, sim, relocate, a ROS tool
-  const auto loop = rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp_loopback}\n", "test.yaml");
+  const auto loop =
+      rd::parse_fleet_config(std::string(kBase) + "transport: {kind: udp_loopback}\n", "test.yaml");
   EXPECT_EQ(loop.transport.participants_per_host, 0);  // every ID Fast DDS can assign (rd::peer_range)
   const auto set = rd::parse_fleet_config(
       std::string(kBase) + "transport: {kind: udp_loopback, participants_per_host: 12}\n", "test.yaml");
@@ -118,11 +124,12 @@ TEST(FleetConfig, LidarAndSafetyFilterAreParsedWithBurgerDefaults) {
   EXPECT_DOUBLE_EQ(d.simulator.lidar.rate_hz, 5.0);
   EXPECT_DOUBLE_EQ(d.simulator.footprint_radius, 0.11);
   EXPECT_EQ(d.safety.filter, rd::SafetyFilterKind::kNone);  // off by default
-  const auto c = rd::parse_fleet_config(
-      std::string(kBase) +
-          "simulator: {footprint_radius: 0.13, lidar: {rate_hz: 10, range_max: 8}, initial: {a: [0, 0, 0], "
-          "b: [1, 0, 0], c: [2, 0, 0]}}\nsafety: {filter: cbf, margin: 0.1, sensor_offset: [-0.032, 0]}\n",
-      "test.yaml");
+  const auto c = rd::parse_fleet_config(std::string(kBase) +
+                                            "simulator: {footprint_radius: 0.13, lidar: {rate_hz: 10, "
+                                            "range_max: 8}, initial: {a: [0, 0, 0], "
+                                            "b: [1, 0, 0], c: [2, 0, 0]}}\nsafety: {filter: cbf, "
+                                            "margin: 0.1, sensor_offset: [-0.032, 0]}\n",
+                                        "test.yaml");
   EXPECT_EQ(c.safety.filter, rd::SafetyFilterKind::kCbf);
   EXPECT_DOUBLE_EQ(c.safety.margin, 0.1);
   EXPECT_DOUBLE_EQ(c.safety.body_radius, 0.13);  // the simulator's footprint unless given
@@ -133,8 +140,9 @@ TEST(FleetConfig, LidarAndSafetyFilterAreParsedWithBurgerDefaults) {
             "test.yaml: safety.margin: expected a value in [0, 10], got -0.01");
   EXPECT_EQ(error_of(std::string(kBase) + "safety: {filter: qp}"),
             "test.yaml: safety.filter: expected 'none' or 'cbf', got 'qp'");
-  EXPECT_EQ(error_of(std::string(kBase) + "simulator: {footprint_radius: 0, initial: {a: [0, 0, 0], b: [1, 0, 0], "
-                                          "c: [2, 0, 0]}}"),
+  EXPECT_EQ(error_of(std::string(kBase) +
+                     "simulator: {footprint_radius: 0, initial: {a: [0, 0, 0], b: [1, 0, 0], "
+                     "c: [2, 0, 0]}}"),
             "test.yaml: simulator.footprint_radius: expected a value in (0, 10], got 0");
   EXPECT_EQ(error_of(std::string(kBase) + "simulator: {lidar: {range_min: 4}, initial: {a: [0, 0, 0], "
                                           "b: [1, 0, 0], c: [2, 0, 0]}}"),
@@ -148,10 +156,10 @@ TEST(FleetConfig, BoundaryLimitsAreParsedAndChecked) {
   const auto c0 = rd::parse_fleet_config(kBase, "test.yaml");
   EXPECT_EQ(c0.boundary.max_future, d.max_future);
   EXPECT_EQ(c0.boundary.unit_tolerance, d.unit_tolerance);
-  const auto c = rd::parse_fleet_config(
-      std::string(kBase) +
-          "boundary: {unit_tolerance: 0.05, max_rate: 20, max_future: 0.2, max_age: 1, max_speed: 0.5, jump_slack: 0.1}",
-      "test.yaml");
+  const auto c = rd::parse_fleet_config(std::string(kBase) +
+                                            "boundary: {unit_tolerance: 0.05, max_rate: 20, max_future: "
+                                            "0.2, max_age: 1, max_speed: 0.5, jump_slack: 0.1}",
+                                        "test.yaml");
   EXPECT_EQ(c.boundary.unit_tolerance, 0.05);
   EXPECT_EQ(c.boundary.max_rate, 20.0);
   EXPECT_EQ(c.boundary.max_future, 0.2);
@@ -160,13 +168,15 @@ TEST(FleetConfig, BoundaryLimitsAreParsedAndChecked) {
   EXPECT_EQ(c.boundary.jump_slack, 0.1);
   EXPECT_EQ(error_of(std::string(kBase) + "boundary: {max_speed: 0}"),
             "test.yaml: boundary.max_speed: expected a value in (0, 1000], got 0");
-  EXPECT_NE(error_of(std::string(kBase) + "boundary: {max_futur: 1}").find("boundary.max_futur: unknown key"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(std::string(kBase) + "boundary: {max_futur: 1}").find("boundary.max_futur: unknown key"),
+      std::string::npos);
 }
 
 // Found by fuzz/fleet_config.cpp: a list as a key escaped as yaml-cpp's "bad conversion".
 TEST(FleetConfig, AKeyThatIsNotTextIsAClearError) {
-  EXPECT_EQ(error_of("{[a]: 1}"), "test.yaml: top level: expected keys that are text, got a list as a key");
+  EXPECT_EQ(error_of("{[a]: 1}"),
+            "test.yaml: top level: expected keys that are text, got a list as a key");
   EXPECT_EQ(error_of(std::string(kBase) + "sensing: {? {a: 1} : 2}\n"),
             "test.yaml: sensing: expected keys that are text, got a map as a key");
 }

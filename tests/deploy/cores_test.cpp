@@ -22,7 +22,8 @@ rd::ReceivedMeasurements to_received(const rd::FleetConfig& c, int i, const rd::
   r.pose_valid = m.pose_valid;
   r.heading = m.heading;
   r.turn_rate = m.turn_rate;
-  for (const auto& nb : m.neighbours) r.neighbours.push_back({c.robots[nb.j], nb.valid, nb.active, nb.g, nb.g_dot});
+  for (const auto& nb : m.neighbours)
+    r.neighbours.push_back({c.robots[nb.j], nb.valid, nb.active, nb.g, nb.g_dot});
   return r;
 }
 /// A bearing message for tb3_0 of experiment2.yaml: its three neighbours, each active
@@ -32,7 +33,8 @@ rd::ReceivedMeasurements tb3_0_message(double stamp) {
   m.robot = "tb3_0";
   m.stamp = stamp;
   m.pose_valid = true;
-  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"}) m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
+  for (const char* n : {"tb3_1", "tb3_3", "tb3_5"})
+    m.neighbours.push_back({n, true, true, {1, 0}, {0, 0}});
   return m;
 }
 
@@ -222,17 +224,23 @@ TEST(BearingServiceCore, KeepsItsTrackThroughBadPosesAndReacquiresARelocatedRobo
   auto tilted = pose_at(100.01, {1.0, 2.0, 0.0});
   tilted.orientation = {0.0, 0.0, 0.0, 0.9};
   EXPECT_EQ(core.on_pose(0, tilted, 5.01, 100.01), rd::SampleVerdict::kNonUnitQuaternion);
-  EXPECT_EQ(core.on_pose(0, pose_at(105.0, {1.0, 2.0, 0.0}), 5.01, 100.01), rd::SampleVerdict::kFutureStamp);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.01, {9.0, 2.0, 0.0}), 5.01, 100.01), rd::SampleVerdict::kImpossibleJump);
+  EXPECT_EQ(core.on_pose(0, pose_at(105.0, {1.0, 2.0, 0.0}), 5.01, 100.01),
+            rd::SampleVerdict::kFutureStamp);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.01, {9.0, 2.0, 0.0}), 5.01, 100.01),
+            rd::SampleVerdict::kImpossibleJump);
   EXPECT_EQ(core.head_point(0), head);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.02, {1.002, 2.0, 0.0}), 5.02, 100.02), rd::SampleVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.02, {1.002, 2.0, 0.0}), 5.02, 100.02),
+            rd::SampleVerdict::kAccepted);
   // Put down 8 m away: refused at the first pose there, re-acquired at the second,
   // with no velocity from the jump (a restart: no finite difference).
-  EXPECT_EQ(core.on_pose(0, pose_at(100.03, {9.0, 2.0, 0.0}), 5.03, 100.03), rd::SampleVerdict::kImpossibleJump);
-  EXPECT_EQ(core.on_pose(0, pose_at(100.04, {9.0, 2.0, 0.0}), 5.04, 100.04), rd::SampleVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.03, {9.0, 2.0, 0.0}), 5.03, 100.03),
+            rd::SampleVerdict::kImpossibleJump);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.04, {9.0, 2.0, 0.0}), 5.04, 100.04),
+            rd::SampleVerdict::kAccepted);
   EXPECT_NEAR(core.head_point(0)[0], 9.0 + c.agent.head_offset, 1e-12);
   EXPECT_TRUE(core.fresh(0, 5.05));
-  EXPECT_EQ(core.on_pose(0, pose_at(100.05, {9.001, 2.0, 0.0}), 5.05, 100.05), rd::SampleVerdict::kAccepted);
+  EXPECT_EQ(core.on_pose(0, pose_at(100.05, {9.001, 2.0, 0.0}), 5.05, 100.05),
+            rd::SampleVerdict::kAccepted);
   core.on_pose(1, pose_at(100.05, {9.5, 2.0, 0.0}), 5.05, 100.05);
   const auto m = core.measurement(0, 5.05);
   for (const auto& nb : m.neighbours) EXPECT_TRUE(nb.g_dot.allFinite() && nb.g_dot.norm() < 1.0);

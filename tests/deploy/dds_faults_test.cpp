@@ -87,7 +87,9 @@ class ShortBearingType : public fdds::TopicDataType {
     return true;
   }
   bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t*, void*) override { return false; }
-  std::function<uint32_t()> getSerializedSizeProvider(void*) override { return [] { return 8u; }; }
+  std::function<uint32_t()> getSerializedSizeProvider(void*) override {
+    return [] { return 8u; };
+  }
   void* createData() override { return new int(0); }
   void deleteData(void* d) override { delete static_cast<int*>(d); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
@@ -147,7 +149,8 @@ class BearingServiceRig {
 
 builtin_interfaces::msg::Time stamp_at(double t) {
   return rd::to_stamp(std::chrono::system_clock::time_point(
-      std::chrono::duration_cast<std::chrono::system_clock::duration>(std::chrono::duration<double>(t))));
+      std::chrono::duration_cast<std::chrono::system_clock::duration>(
+          std::chrono::duration<double>(t))));
 }
 }  // namespace
 
@@ -167,7 +170,8 @@ TEST(DdsFaults, BearingServiceDropsDuplicatedAndReorderedPosesByStamp) {
   ASSERT_EQ(stamps.size(), 4u);  // 0, 1, 3, 4 only
   for (std::size_t k = 1; k < stamps.size(); ++k) EXPECT_GT(stamps[k], stamps[k - 1]);
   const auto events = rig.events();
-  EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos) << events;
+  EXPECT_NE(events.find("rejected_pose robot=tb3_0 reason=duplicate count=1"), std::string::npos)
+      << events;
   // Counts are per reason: the second reordered pose (the stale replay) is reordered count=2.
   EXPECT_NE(events.find("reason=reordered count=2"), std::string::npos) << events;
   EXPECT_NE(events.find("tb3_0:{duplicate=1 reordered=2}"), std::string::npos) << events;
@@ -279,9 +283,12 @@ TEST(DdsFaults, BearingServiceRefusesPosesNoRobotCanProduceAndKeepsServing) {
   // The robot kept its bearings: one message for every good pose, none for a bad one.
   EXPECT_EQ(static_cast<int>(rig.finish().size()), good);
   const auto events = rig.events();
-  for (const char* reason : {"non_finite", "non_unit_quaternion", "future_stamp", "old_stamp", "impossible_jump"}) {
-    EXPECT_NE(events.find(std::string("rejected_pose robot=tb3_0 reason=") + reason + " count=10"), std::string::npos)
-        << reason << "\n" << events;
+  for (const char* reason :
+       {"non_finite", "non_unit_quaternion", "future_stamp", "old_stamp", "impossible_jump"}) {
+    EXPECT_NE(events.find(std::string("rejected_pose robot=tb3_0 reason=") + reason + " count=10"),
+              std::string::npos)
+        << reason << "\n"
+        << events;
   }
   EXPECT_NE(events.find("rejected_poses=50 tb3_0:{non_finite=10 non_unit_quaternion=10 future_stamp=10 "
                         "old_stamp=10 impossible_jump=10}"),
@@ -297,8 +304,9 @@ TEST(DdsFaults, PeerRangeCoversEveryAssignableId) {
   rd::TransportConfig loop;
   loop.kind = rd::TransportKind::kUdpLoopback;
   EXPECT_EQ(rd::peer_range(loop, 0), 105);
-  EXPECT_EQ(rd::peer_range(loop, 120), 105);                          // 7400 + 30000 + 10 + 2 * 104 < 65536
-  EXPECT_EQ(rd::peer_range(loop, 232), (65535 - (7400 + 250 * 232 + 10)) / 2 + 1);  // 63: the last valid port
+  EXPECT_EQ(rd::peer_range(loop, 120), 105);  // 7400 + 30000 + 10 + 2 * 104 < 65536
+  EXPECT_EQ(rd::peer_range(loop, 232),
+            (65535 - (7400 + 250 * 232 + 10)) / 2 + 1);  // 63: the last valid port
   loop.participants_per_host = 9;
   EXPECT_EQ(rd::peer_range(loop, 0), 9);
 }

@@ -60,7 +60,8 @@ int main(int argc, char** argv) {
             std::fflush(stdout);
           }
         }));
-    participant.reader("/probe/p" + std::to_string(j), ts, rd::QosProfile::kDefault, listeners.back().get());
+    participant.reader("/probe/p" + std::to_string(j), ts, rd::QosProfile::kDefault,
+                       listeners.back().get());
   }
   rendezvous_msgs::msg::RendezvousStatus msg;
   msg.active_edges(static_cast<uint32_t>(index));

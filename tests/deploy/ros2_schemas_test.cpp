@@ -43,8 +43,8 @@ TEST(Ros2Schemas, LaserScanIsSensorMsgsDefinition) {
   const std::string expected =
       "std_msgs/Header header\nfloat32 angle_min\nfloat32 angle_max\nfloat32 angle_increment\n"
       "float32 time_increment\nfloat32 scan_time\nfloat32 range_min\nfloat32 range_max\n"
-      "float32[] ranges\nfloat32[] intensities\n" + kRule +
-      "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" + kRule +
+      "float32[] ranges\nfloat32[] intensities\n" +
+      kRule + "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" + kRule +
       "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n";
   EXPECT_EQ(ros2msg_schema("sensor_msgs/msg/LaserScan"), expected);
 }

@@ -5,7 +5,6 @@
 
 #include <cmath>
 
-
 namespace rd = rendezvous::deploy;
 using V = rd::SampleVerdict;
 
@@ -24,11 +23,11 @@ TEST(SampleGuard, StampWindowAroundTheReceiversClock) {
   l.max_future = 0.5;
   l.max_age = 2.0;
   EXPECT_EQ(rd::check_stamp(l, 100.0, 100.0), V::kAccepted);
-  EXPECT_EQ(rd::check_stamp(l, 100.5, 100.0), V::kAccepted);   // exactly max_future ahead
+  EXPECT_EQ(rd::check_stamp(l, 100.5, 100.0), V::kAccepted);  // exactly max_future ahead
   EXPECT_EQ(rd::check_stamp(l, 100.51, 100.0), V::kFutureStamp);
-  EXPECT_EQ(rd::check_stamp(l, 98.0, 100.0), V::kAccepted);    // exactly max_age behind
+  EXPECT_EQ(rd::check_stamp(l, 98.0, 100.0), V::kAccepted);  // exactly max_age behind
   EXPECT_EQ(rd::check_stamp(l, 97.99, 100.0), V::kOldStamp);
-  EXPECT_EQ(rd::check_stamp(l, 0.0, 1.7e9), V::kOldStamp);     // an unset stamp (sec 0)
+  EXPECT_EQ(rd::check_stamp(l, 0.0, 1.7e9), V::kOldStamp);  // an unset stamp (sec 0)
   EXPECT_EQ(rd::check_stamp(l, NAN, 100.0), V::kNonFinite);
   EXPECT_EQ(rd::check_stamp(l, INFINITY, 100.0), V::kNonFinite);
 }
@@ -76,7 +75,7 @@ TEST(SampleGuard, JumpAboveMaxSpeedTimesDtPlusSlack) {
   EXPECT_EQ(rd::check_jump(l, {1, 1}, 10.0, {1.061, 1.081}, 10.1), V::kImpossibleJump);  // |d| = 0.1014
   EXPECT_EQ(rd::check_jump(l, {1, 1}, 10.0, {1.0, 1.0999}, 10.1), V::kAccepted);
   EXPECT_EQ(rd::check_jump(l, {1, 1}, 10.0, {1.0, 1.1001}, 10.1), V::kImpossibleJump);
-  EXPECT_EQ(rd::check_jump(l, {0, 0}, 10.0, {2.0, 0.0}, 14.0), V::kAccepted);    // 2 m in 4 s
+  EXPECT_EQ(rd::check_jump(l, {0, 0}, 10.0, {2.0, 0.0}, 14.0), V::kAccepted);  // 2 m in 4 s
 }
 
 TEST(SampleGuard, YawOfAQuaternion) {
@@ -88,7 +87,9 @@ TEST(SampleGuard, YawOfAQuaternion) {
 TEST(SampleGuard, PoseRulesInOrderAndARelocatedRobotIsReacquired) {
   const rd::BoundaryLimits l;  // max_speed 1 m/s, slack 0.05 m: 0.06 m in 10 ms
   rd::PoseStream st;
-  auto admit = [&](const rd::PoseSample& p, bool fresh = true) { return rd::admit_pose(l, st, p, fresh, 10.0); };
+  auto admit = [&](const rd::PoseSample& p, bool fresh = true) {
+    return rd::admit_pose(l, st, p, fresh, 10.0);
+  };
   auto a = admit(pose_at(10.0, 0, 0, 0));
   EXPECT_EQ(a.verdict, V::kAccepted);
   EXPECT_TRUE(a.restarted);  // the first pose

@@ -20,7 +20,8 @@ rd::FleetConfig shipped() {
 }
 
 const rd::Grant& grant(const std::vector<rd::Grant>& grants, const std::string& enclave) {
-  const auto it = std::find_if(grants.begin(), grants.end(), [&](const rd::Grant& g) { return g.enclave == enclave; });
+  const auto it = std::find_if(grants.begin(), grants.end(),
+                               [&](const rd::Grant& g) { return g.enclave == enclave; });
   if (it == grants.end()) throw std::runtime_error("no grant " + enclave);
   return *it;
 }
@@ -29,7 +30,8 @@ TEST(Security, AnAgentMayPublishOnlyItsOwnCommandsAndStatusAndReadOnlyItsOwnInpu
   const auto grants = rd::fleet_grants(shipped());
   const rd::Grant& a = grant(grants, "/rendezvous/agent_tb3_2");
   EXPECT_EQ(a.publish, (std::vector<std::string>{"rt/tb3_2/cmd_vel", "rt/tb3_2/agent_status"}));
-  EXPECT_EQ(a.subscribe, (std::vector<std::string>{"rt/tb3_2/bearings", "rt/tb3_2/odom", "rt/tb3_2/scan"}));
+  EXPECT_EQ(a.subscribe,
+            (std::vector<std::string>{"rt/tb3_2/bearings", "rt/tb3_2/odom", "rt/tb3_2/scan"}));
 }
 
 TEST(Security, EveryCommandTopicHasExactlyOneAgentAndOnlyTheRobotsReadIt) {
@@ -44,7 +46,8 @@ TEST(Security, EveryCommandTopicHasExactlyOneAgentAndOnlyTheRobotsReadIt) {
       if (std::count(g.subscribe.begin(), g.subscribe.end(), cmd)) readers.insert(g.enclave);
     }
     EXPECT_EQ(writers, (std::set<std::string>{"/rendezvous/agent_" + r})) << r;
-    EXPECT_EQ(readers, (std::set<std::string>{"/rendezvous/fleet_sim", "/rendezvous/recorder", "/rendezvous/bench"}))
+    EXPECT_EQ(readers, (std::set<std::string>{"/rendezvous/fleet_sim", "/rendezvous/recorder",
+                                              "/rendezvous/bench"}))
         << r;
   }
   // Only the simulator reads relocations, only `relocate` writes them.
@@ -93,7 +96,9 @@ TEST(Security, AMissingEnclaveFileIsOneLineNamingIt) {
     FAIL() << "no error";
   } catch (const rd::ConfigError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("enclaves/rendezvous/agent_tb3_0/identity_ca.cert.pem does not exist"), std::string::npos) << m;
+    EXPECT_NE(m.find("enclaves/rendezvous/agent_tb3_0/identity_ca.cert.pem does not exist"),
+              std::string::npos)
+        << m;
     EXPECT_EQ(m.find('\n'), std::string::npos);
   }
 }
@@ -125,7 +130,8 @@ TEST(Security, KeystoreCreateWritesEveryFileAndSecurityUsesThem) {
 TEST(Security, TheSecurityBlockNamesTheKeystoreOrIsOneClearError) {
   const std::string base = "robots: [a, b]\ngraph: {edges: [[a, b]]}\n";
   EXPECT_EQ(rd::parse_fleet_config(base, "f.yaml").transport.keystore, "");
-  EXPECT_EQ(rd::parse_fleet_config(base + "security: {keystore: ks}\n", "f.yaml").transport.keystore, "ks");
+  EXPECT_EQ(rd::parse_fleet_config(base + "security: {keystore: ks}\n", "f.yaml").transport.keystore,
+            "ks");
   auto error_of = [&](const std::string& extra) {
     try {
       rd::parse_fleet_config(base + extra, "f.yaml");

@@ -35,8 +35,7 @@ void expect_bit_identical(const std::vector<std::vector<double>>& a,
   ASSERT_EQ(a.size(), b.size());
   for (std::size_t i = 0; i < a.size(); ++i) {
     ASSERT_EQ(a[i].size(), b[i].size());
-    ASSERT_EQ(std::memcmp(a[i].data(), b[i].data(), a[i].size() * sizeof(double)), 0)
-        << "robot " << i;
+    ASSERT_EQ(std::memcmp(a[i].data(), b[i].data(), a[i].size() * sizeof(double)), 0) << "robot " << i;
   }
 }
 
@@ -116,7 +115,7 @@ TEST(FastEngine, StepLoopDoesNotAllocate) {
     e.advance(0.01);  // warm-up
     const long before = g_allocations.load();
     ASSERT_GT(before, 0) << "the counting operator new is not in use";
-    e.advance(0.5);   // 490 steps, crossing 10 output-grid boundaries
+    e.advance(0.5);  // 490 steps, crossing 10 output-grid boundaries
     const long after = g_allocations.load();
     EXPECT_EQ(after - before, 0) << "threads " << threads;
     EXPECT_GT(e.steps(), 400);

@@ -151,8 +151,8 @@ bool build_runs(int isa) {
 /// or not (3, 5, 9, 12, 13); batches of 1, 3 and 6 teams (a group of 4 and a rest).
 std::vector<FastProblem> width_cases() {
   std::vector<FastProblem> out;
-  const std::vector<std::pair<int, int>> shapes{{3, 3}, {4, 4}, {5, 5}, {5, 9}, {7, 12},
-                                                {7, 13}, {8, 8}};
+  const std::vector<std::pair<int, int>> shapes{{3, 3},  {4, 4},  {5, 5}, {5, 9},
+                                                {7, 12}, {7, 13}, {8, 8}};
   int seed = 40;
   for (const auto& [n, E] : shapes)
     for (const int teams : {1, 3, 6}) {

@@ -152,39 +152,53 @@ std::vector<Feature> features() {
   const std::string d6 = "simulation.duration=6";
   return {
       // The shipped velocity-path scenarios, shortened.
-      {"experiment1", "experiment1", {"simulation.duration=12"}, 1e-10},  // 1.3e-13
+      {"experiment1", "experiment1", {"simulation.duration=12"}, 1e-10},             // 1.3e-13
       {"experiment2_relocation", "experiment2", {"simulation.duration=34"}, 1e-10},  // 2.2e-13
       // A relocation while the robots still move (at 28 s they are at rest already).
-      {"relocation_while_moving", "experiment2", {"simulation.duration=10", "events[0].time=3"}, 1e-10},  // 5.4e-14
-      {"robustness_noise10_latency02", "robustness",
+      {"relocation_while_moving",
+       "experiment2",
+       {"simulation.duration=10", "events[0].time=3"},
+       1e-10},  // 5.4e-14
+      {"robustness_noise10_latency02",
+       "robustness",
        {"simulation.duration=12", "realism.sensing.noise_std_deg=10", "realism.sensing.latency_s=0.2"},
-       1e-10},  // 9.8e-14
-      {"collision_study", "collision_study", {"simulation.duration=12"}, 1e-10},  // 1.3e-13
+       1e-10},                                                                       // 9.8e-14
+      {"collision_study", "collision_study", {"simulation.duration=12"}, 1e-10},     // 1.3e-13
       {"compare_laws_adaptive", "compare_laws", {"simulation.duration=12"}, 1e-10},  // 8.4e-14
       // One feature each on Experiment 1 (lag 0.1 s, limits 0.22 m/s and 2.84 rad/s,
       // 100 Hz sensor, estimated rate with a 5 Hz cut-off).
-      {"lag_zero", "experiment1", {d6, "realism.actuation.time_constant=0"}, 1e-10},  // 2.7e-14
+      {"lag_zero", "experiment1", {d6, "realism.actuation.time_constant=0"}, 1e-10},        // 2.7e-14
       {"lag_one_second", "experiment1", {d6, "realism.actuation.time_constant=1"}, 1e-10},  // 1.2e-13
-      {"no_saturation", "experiment1",
-       {d6, "realism.actuation.max_speed=50", "realism.actuation.max_turn_rate=50"}, 1e-9},  // 6.9e-13
-      {"virtual_inertia", "experiment1",
-       {d6, "realism.actuation.virtual_mass=2", "realism.actuation.virtual_inertia=0.01"}, 1e-9},  // 2.6e-12
-      {"exact_bearings_no_sensor", "experiment1",
-       {d6, "realism.sensing.rate=exact", "realism.sensing.sample_rate_hz=0"}, 1e-10},  // 8.3e-14
-      {"exact_rate_sampled", "experiment1", {d6, "realism.sensing.rate=exact"}, 1e-10},  // 2.6e-13
-      {"sensor_every_step", "experiment1", {d6, "realism.sensing.sample_rate_hz=0"}, 1e-9},  // 3.5e-13
-      {"unfiltered_rate", "experiment1", {d6, "realism.sensing.rate_cutoff_hz=0"}, 1e-10},  // 8.3e-14
-      {"latency", "experiment1", {d6, "realism.sensing.latency_s=0.05"}, 1e-10},  // 2.5e-13
-      {"noise", "experiment1", {d6, "realism.sensing.noise_std_deg=5"}, 1e-10},  // 3.9e-14
-      {"bias", "experiment1", {d6, "realism.sensing.bias_std_deg=3"}, 1e-9},  // 9.3e-13
+      {"no_saturation",
+       "experiment1",
+       {d6, "realism.actuation.max_speed=50", "realism.actuation.max_turn_rate=50"},
+       1e-9},  // 6.9e-13
+      {"virtual_inertia",
+       "experiment1",
+       {d6, "realism.actuation.virtual_mass=2", "realism.actuation.virtual_inertia=0.01"},
+       1e-9},  // 2.6e-12
+      {"exact_bearings_no_sensor",
+       "experiment1",
+       {d6, "realism.sensing.rate=exact", "realism.sensing.sample_rate_hz=0"},
+       1e-10},                                                                                 // 8.3e-14
+      {"exact_rate_sampled", "experiment1", {d6, "realism.sensing.rate=exact"}, 1e-10},        // 2.6e-13
+      {"sensor_every_step", "experiment1", {d6, "realism.sensing.sample_rate_hz=0"}, 1e-9},    // 3.5e-13
+      {"unfiltered_rate", "experiment1", {d6, "realism.sensing.rate_cutoff_hz=0"}, 1e-10},     // 8.3e-14
+      {"latency", "experiment1", {d6, "realism.sensing.latency_s=0.05"}, 1e-10},               // 2.5e-13
+      {"noise", "experiment1", {d6, "realism.sensing.noise_std_deg=5"}, 1e-10},                // 3.9e-14
+      {"bias", "experiment1", {d6, "realism.sensing.bias_std_deg=3"}, 1e-9},                   // 9.3e-13
       {"dropout_hold", "experiment1", {d6, "realism.sensing.dropout_probability=0.3"}, 1e-9},  // 5.3e-13
-      {"dropout_absent", "experiment1",
-       {d6, "realism.sensing.dropout_probability=0.3", "realism.sensing.dropout=absent"}, 1e-10},  // 2.9e-13
+      {"dropout_absent",
+       "experiment1",
+       {d6, "realism.sensing.dropout_probability=0.3", "realism.sensing.dropout=absent"},
+       1e-10},                                                             // 2.9e-13
       {"range", "experiment1", {d6, "realism.sensing.range=2.5"}, 1e-10},  // 1.4e-13 (2 components)
       {"field_of_view", "experiment1", {d6, "realism.sensing.fov_deg=120"}, 1e-10},  // 1.9e-15 (3)
       {"zero_force_isolated", "experiment1", {d6, "controller.isolated=zero_force"}, 1e-10},  // 1.3e-13
-      {"rendezvous_hold_stop", "experiment1",
-       {"simulation.duration=30", "simulation.stop_after_rendezvous_s=1"}, 1e-10},  // 1.3e-13
+      {"rendezvous_hold_stop",
+       "experiment1",
+       {"simulation.duration=30", "simulation.stop_after_rendezvous_s=1"},
+       1e-10},  // 1.3e-13
   };
 }
 
@@ -195,8 +209,8 @@ TEST_P(VelocityPathFeature, AgreesWithTheReference) {
   const SimulationSetup s = scenario(f.scenario, f.sets);
   ASSERT_EQ(optimised_refusal(s), "");
   const Worst w = compare_recorded(s);
-  std::printf("[ measured ] %s: largest relative difference %.3g (%s), tolerance %.0e\n",
-              f.name.c_str(), w.value, w.where.c_str(), f.tolerance);
+  std::printf("[ measured ] %s: largest relative difference %.3g (%s), tolerance %.0e\n", f.name.c_str(),
+              w.value, w.where.c_str(), f.tolerance);
   EXPECT_LE(w.value, f.tolerance) << "at " << w.where;
 }
 
@@ -206,8 +220,8 @@ INSTANTIATE_TEST_SUITE_P(VelocityPath, VelocityPathFeature, ::testing::ValuesIn(
 TEST(VelocityPath, ShippedScenariosSaturateAndTheEngineReportsIt) {
   // The limits are active in Experiment 1 (the law asks far more than 0.22 m/s): the
   // robots reach the limit, and with lag 0 they move with it exactly.
-  const SimulationSetup s = scenario("experiment1", {"simulation.duration=6",
-                                                     "realism.actuation.time_constant=0"});
+  const SimulationSetup s =
+      scenario("experiment1", {"simulation.duration=6", "realism.actuation.time_constant=0"});
   const RunResult opt = run_simulation(s, {EngineKind::kOptimised, 1});
   double vmax = 0.0;
   for (double v : opt.summary.peak_linear_speed) vmax = std::max(vmax, v);
@@ -220,8 +234,8 @@ TEST(VelocityPath, ShippedScenariosSaturateAndTheEngineReportsIt) {
 TEST(VelocityPath, BatchAndThreadsGiveEachRunsOwnBits) {
   std::vector<SimulationSetup> setups;
   for (const char* seed : {"seed=1", "seed=2", "seed=3"})
-    setups.push_back(scenario("robustness", {"simulation.duration=8", seed,
-                                             "realism.sensing.noise_std_deg=6"}));
+    setups.push_back(
+        scenario("robustness", {"simulation.duration=8", seed, "realism.sensing.noise_std_deg=6"}));
   setups.push_back(scenario("robustness", {"simulation.duration=8", "realism.sensing.latency_s=0.1"}));
   setups.push_back(setups[0]);  // the same input twice
   for (SimulationSetup& s : setups) s.output.record = false;
@@ -292,10 +306,10 @@ TEST(VelocityPath, RefusesWhatItDoesNotRunByName) {
 }
 
 TEST(VelocityPath, StepLoopDoesNotAllocate) {
-  const SimulationSetup s = scenario("experiment2", {"simulation.duration=40",
-                                                     "realism.sensing.noise_std_deg=4",
-                                                     "realism.sensing.latency_s=0.05",
-                                                     "realism.sensing.dropout_probability=0.1"});
+  const SimulationSetup s =
+      scenario("experiment2",
+               {"simulation.duration=40", "realism.sensing.noise_std_deg=4",
+                "realism.sensing.latency_s=0.05", "realism.sensing.dropout_probability=0.1"});
   fast::FastEngine engine(fast::to_fast_problem(s));
   ASSERT_TRUE(engine.velocity_path());
   engine.advance(1.0);

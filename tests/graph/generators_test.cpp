@@ -92,8 +92,7 @@ TEST(Generators, RingHasNEdgesAndDegreeTwo) {
     }
   }
   expect_invalid([] { (void)ring(2); }, "ring: n must be >= 3, got 2");
-  expect_invalid([] { (void)ring(5, -1.0); },
-                 "ring: weight a_ij must be positive and finite, got -1");
+  expect_invalid([] { (void)ring(5, -1.0); }, "ring: weight a_ij must be positive and finite, got -1");
 }
 
 TEST(Generators, PathHasNMinusOneEdges) {
@@ -186,8 +185,7 @@ TEST(Generators, RandomConnectedSpanningTreeIsUniform) {
 }
 
 TEST(Generators, RandomConnectedRejectsBadArguments) {
-  expect_invalid([] { (void)random_connected(0, 0.1, 1); },
-                 "random_connected: n must be >= 1, got 0");
+  expect_invalid([] { (void)random_connected(0, 0.1, 1); }, "random_connected: n must be >= 1, got 0");
   expect_invalid([] { (void)random_connected(5, 1.5, 1); },
                  "random_connected: extra_edge_probability must be in [0, 1], got 1.5");
   expect_invalid([] { (void)random_connected(5, std::nan(""), 1); },
@@ -202,8 +200,7 @@ TEST(Generators, KNearestMatchesBruteForce) {
       const Eigen::MatrixXd p = random_points(d, 60, seed);
       for (int k : {1, 2, 4, 59}) {
         const SensingGraph g = k_nearest(p, k, 1.0, kAllowDisconnected);
-        EXPECT_EQ(sorted_pairs(g), brute_k_nearest(p, k)) << "seed " << seed << " d " << d
-                                                            << " k " << k;
+        EXPECT_EQ(sorted_pairs(g), brute_k_nearest(p, k)) << "seed " << seed << " d " << d << " k " << k;
         for (int i = 0; i < g.num_nodes(); ++i) EXPECT_GE(g.degree(i), k);
       }
     }
@@ -257,8 +254,7 @@ TEST(Generators, KNearestBreaksTiesByIndex) {
 TEST(Generators, KNearestThrowsWhenDisconnectedUnlessAllowed) {
   // Two far-apart clusters of three: 2-nearest stays inside each cluster.
   Eigen::MatrixXd p(2, 6);
-  p << 0, 0.1, 0.2, 100, 100.1, 100.2,
-       0, 0.1, 0.0, 0, 0.1, 0.0;
+  p << 0, 0.1, 0.2, 100, 100.1, 100.2, 0, 0.1, 0.0, 0, 0.1, 0.0;
   expect_invalid([&] { (void)k_nearest(p, 2); }, "graph is disconnected: 2 components");
   EXPECT_EQ(k_nearest(p, 2, 1.0, kAllowDisconnected).num_components(), 2);
   EXPECT_TRUE(k_nearest(p, 3).is_connected());
@@ -285,8 +281,7 @@ TEST(Generators, KNearestIsExactForHugeSpans) {
 
 TEST(Generators, KNearestRefusesSpansWhoseSquaresOverflow) {
   Eigen::MatrixXd p(2, 3);
-  p << -1e308, 0, 1,
-       0, 10, 0;
+  p << -1e308, 0, 1, 0, 10, 0;
   expect_invalid([&] { (void)k_nearest(p, 1, 1.0, kAllowDisconnected); },
                  "k_nearest: positions span 1e+308 in coordinate 0, so squared distances "
                  "overflow (spans up to about 1e150 are supported)");
@@ -294,10 +289,8 @@ TEST(Generators, KNearestRefusesSpansWhoseSquaresOverflow) {
 
 TEST(Generators, KNearestRejectsBadArguments) {
   const Eigen::MatrixXd p = random_points(2, 5, 3);
-  expect_invalid([&] { (void)k_nearest(p, 0); },
-                 "k_nearest: k must be in [1, 4] for 5 points, got 0");
-  expect_invalid([&] { (void)k_nearest(p, 5); },
-                 "k_nearest: k must be in [1, 4] for 5 points, got 5");
+  expect_invalid([&] { (void)k_nearest(p, 0); }, "k_nearest: k must be in [1, 4] for 5 points, got 0");
+  expect_invalid([&] { (void)k_nearest(p, 5); }, "k_nearest: k must be in [1, 4] for 5 points, got 5");
   expect_invalid([] { (void)k_nearest(Eigen::MatrixXd::Zero(2, 1), 1); },
                  "k_nearest: positions must have at least 2 columns (points), got 1");
   expect_invalid([] { (void)k_nearest(Eigen::MatrixXd::Zero(0, 4), 1); },
@@ -355,8 +348,7 @@ TEST(Generators, RandomGeometricOfHundredThousandPointsMatchesBruteForceDegrees)
 
 TEST(Generators, RandomGeometricThrowsWhenDisconnectedUnlessAllowed) {
   Eigen::MatrixXd p(2, 4);
-  p << 0, 0.5, 10, 10.5,
-       0, 0, 0, 0;
+  p << 0, 0.5, 10, 10.5, 0, 0, 0, 0;
   expect_invalid([&] { (void)random_geometric(p, 1.0); },
                  "graph is disconnected: 2 components; Assumption 1");
   EXPECT_TRUE(random_geometric(p, 11.0).is_connected());

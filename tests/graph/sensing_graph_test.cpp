@@ -115,42 +115,64 @@ TEST(SensingGraph, RejectsBadNodeCount) {
 }
 
 TEST(SensingGraph, RejectsSelfLoop) {
-  expect_invalid([] { SensingGraph(4, {{0, 1}, {1, 2}, {2, 3}, {2, 2}}); },
-                 "edge 3 (2, 2) is a self-loop");
+  expect_invalid(
+      [] {
+        SensingGraph(4, {{0, 1}, {1, 2}, {2, 3}, {2, 2}});
+      },
+      "edge 3 (2, 2) is a self-loop");
 }
 
 TEST(SensingGraph, RejectsOutOfRangeNode) {
-  expect_invalid([] { SensingGraph(6, {{0, 1}, {0, 7}}); },
-                 "edge 1 (0, 7): node 7 out of range [0, 6)");
-  expect_invalid([] { SensingGraph(6, {{-1, 2}}); },
-                 "edge 0 (-1, 2): node -1 out of range [0, 6)");
+  expect_invalid([] { SensingGraph(6, {{0, 1}, {0, 7}}); }, "edge 1 (0, 7): node 7 out of range [0, 6)");
+  expect_invalid([] { SensingGraph(6, {{-1, 2}}); }, "edge 0 (-1, 2): node -1 out of range [0, 6)");
 }
 
 TEST(SensingGraph, RejectsDuplicateEdgeInEitherOrientation) {
-  expect_invalid([] { SensingGraph(3, {{0, 1}, {1, 2}, {0, 1}}); },
-                 "edge 2 (0, 1) duplicates edge 0 (0, 1)");
-  expect_invalid([] { SensingGraph(4, {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {1, 0}}); },
-                 "edge 4 (1, 0) duplicates edge 0 (0, 1)");
+  expect_invalid(
+      [] {
+        SensingGraph(3, {{0, 1}, {1, 2}, {0, 1}});
+      },
+      "edge 2 (0, 1) duplicates edge 0 (0, 1)");
+  expect_invalid(
+      [] {
+        SensingGraph(4, {{0, 1}, {1, 2}, {2, 3}, {0, 3}, {1, 0}});
+      },
+      "edge 4 (1, 0) duplicates edge 0 (0, 1)");
   // The earliest duplicating edge is reported, as a sequential scan would.
-  expect_invalid([] { SensingGraph(4, {{2, 3}, {0, 1}, {1, 2}, {1, 0}, {3, 2}}); },
-                 "edge 3 (1, 0) duplicates edge 1 (0, 1)");
-  expect_invalid([] { SensingGraph(3, {{0, 1}, {1, 2}, {1, 0}, {0, 1}}); },
-                 "edge 2 (1, 0) duplicates edge 0 (0, 1)");
+  expect_invalid(
+      [] {
+        SensingGraph(4, {{2, 3}, {0, 1}, {1, 2}, {1, 0}, {3, 2}});
+      },
+      "edge 3 (1, 0) duplicates edge 1 (0, 1)");
+  expect_invalid(
+      [] {
+        SensingGraph(3, {{0, 1}, {1, 2}, {1, 0}, {0, 1}});
+      },
+      "edge 2 (1, 0) duplicates edge 0 (0, 1)");
 }
 
 TEST(SensingGraph, RejectsNonPositiveOrNonFiniteWeight) {
-  expect_invalid([] { SensingGraph(3, {{0, 1}, {1, 2, 0.0}}); },
-                 "edge 1 (1, 2): weight a_ij must be positive and finite, got 0");
-  expect_invalid([] { SensingGraph(3, {{0, 1, -1.5}, {1, 2}}); },
-                 "edge 0 (0, 1): weight a_ij must be positive and finite, got -1.5");
+  expect_invalid(
+      [] {
+        SensingGraph(3, {{0, 1}, {1, 2, 0.0}});
+      },
+      "edge 1 (1, 2): weight a_ij must be positive and finite, got 0");
+  expect_invalid(
+      [] {
+        SensingGraph(3, {{0, 1, -1.5}, {1, 2}});
+      },
+      "edge 0 (0, 1): weight a_ij must be positive and finite, got -1.5");
   expect_invalid([] { SensingGraph(3, {{0, 1}, {1, 2, kInf}}); }, "got inf");
   expect_invalid([] { SensingGraph(3, {{0, 1}, {1, 2, kNaN}}); }, "got nan");
 }
 
 TEST(SensingGraph, RejectsDisconnectedGraphUnlessAllowed) {
-  expect_invalid([] { SensingGraph(4, {{0, 1}, {2, 3}}); },
-                 "graph is disconnected: 2 components; Assumption 1 requires a connected graph "
-                 "(set allow_disconnected to opt in)");
+  expect_invalid(
+      [] {
+        SensingGraph(4, {{0, 1}, {2, 3}});
+      },
+      "graph is disconnected: 2 components; Assumption 1 requires a connected graph "
+      "(set allow_disconnected to opt in)");
   expect_invalid([] { SensingGraph(3, {}); }, "graph is disconnected: 3 components");
 
   const SensingGraph g(5, {{0, 1}, {2, 3}}, {.allow_disconnected = true});
@@ -204,8 +226,8 @@ void expect_laplacian_properties(const SensingGraph& g) {
 }
 
 TEST(SensingGraph, LaplacianIsSymmetricPsdWithOneZeroEigenvalueWhenConnected) {
-  expect_laplacian_properties(SensingGraph(5, {{0, 1, 0.5}, {1, 2, 2.0}, {2, 3}, {3, 4, 4.0},
-                                               {4, 0}, {1, 3, 0.25}}));
+  expect_laplacian_properties(
+      SensingGraph(5, {{0, 1, 0.5}, {1, 2, 2.0}, {2, 3}, {3, 4, 4.0}, {4, 0}, {1, 3, 0.25}}));
   expect_laplacian_properties(SensingGraph(2, {{1, 0, 3.0}}));
   expect_laplacian_properties(SensingGraph(1, {}));
 }

@@ -13,12 +13,10 @@ namespace {
 
 // The optimal string alignment distance by its recursive definition (no table),
 // the independent computation edit_distance() is held to.
-std::size_t osa_by_recursion(const std::string& a, const std::string& b, std::size_t i,
-                             std::size_t j) {
+std::size_t osa_by_recursion(const std::string& a, const std::string& b, std::size_t i, std::size_t j) {
   if (i == 0) return j;
   if (j == 0) return i;
-  std::size_t d = std::min({osa_by_recursion(a, b, i - 1, j) + 1,
-                            osa_by_recursion(a, b, i, j - 1) + 1,
+  std::size_t d = std::min({osa_by_recursion(a, b, i - 1, j) + 1, osa_by_recursion(a, b, i, j - 1) + 1,
                             osa_by_recursion(a, b, i - 1, j - 1) + (a[i - 1] == b[j - 1] ? 0 : 1)});
   if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) {
     d = std::min(d, osa_by_recursion(a, b, i - 2, j - 2) + 1);

@@ -20,9 +20,9 @@ class ExperimentSeeds : public ::testing::TestWithParam<int> {};
 
 TEST_P(ExperimentSeeds, Experiment1ReachesRendezvous) {
   const int seed = GetParam();
-  const Scenario sc = load_scenario(scenario_path("experiment1_ideal.yaml"),
-                                    {"seed=" + std::to_string(seed),
-                                     "simulation.stop_after_rendezvous_s=2"});
+  const Scenario sc =
+      load_scenario(scenario_path("experiment1_ideal.yaml"),
+                    {"seed=" + std::to_string(seed), "simulation.stop_after_rendezvous_s=2"});
   const RunSummary s = Simulator(sc.setup).run().summary;
   EXPECT_EQ(s.status, RunStatus::kOk) << s.message;
   EXPECT_TRUE(s.rendezvous_reached) << "seed " << seed;
@@ -31,9 +31,9 @@ TEST_P(ExperimentSeeds, Experiment1ReachesRendezvous) {
 
 TEST_P(ExperimentSeeds, Experiment2LosesRendezvousAtTheEventAndRegainsIt) {
   const int seed = GetParam();
-  const Scenario sc = load_scenario(scenario_path("experiment2_ideal.yaml"),
-                                    {"seed=" + std::to_string(seed),
-                                     "simulation.stop_after_rendezvous_s=2"});
+  const Scenario sc =
+      load_scenario(scenario_path("experiment2_ideal.yaml"),
+                    {"seed=" + std::to_string(seed), "simulation.stop_after_rendezvous_s=2"});
   ASSERT_EQ(sc.setup.events.size(), 1u);
   const double t_event = sc.setup.events[0].time;
   EXPECT_EQ(t_event, 28.0);

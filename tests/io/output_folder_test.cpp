@@ -19,9 +19,9 @@ namespace fs = std::filesystem;
 class OutputFolderTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("rendezvous_output_folder_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    root_ =
+        fs::temp_directory_path() / ("rendezvous_output_folder_" + std::to_string(::getpid()) + "_" +
+                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(root_);
     fs::create_directories(root_);
     target_ = (root_ / "out").string();
@@ -79,9 +79,10 @@ TEST_F(OutputFolderTest, RefusesAFolderThatIsNotAnEarlierOutputUnlessForced) {
   fs::create_directories(target_);
   EXPECT_EQ(refusal(), "");  // empty
   touch(fs::path(target_) / "notes.txt");
-  EXPECT_EQ(refusal(), "'" + target_ + "' is not empty and is not an earlier run's output (it "
-                       "holds 'notes.txt'); choose another --out, or pass --force to replace it "
-                       "and everything in it");
+  EXPECT_EQ(refusal(), "'" + target_ +
+                           "' is not empty and is not an earlier run's output (it "
+                           "holds 'notes.txt'); choose another --out, or pass --force to replace it "
+                           "and everything in it");
   EXPECT_EQ(refusal(true), "");
   EXPECT_THROW(OutputFolder(target_, OutputKind::kRun, false), OutputError);
   // A run's files without its summary.json are not a run's output either.
@@ -93,9 +94,10 @@ TEST_F(OutputFolderTest, RefusesAFolderThatIsNotAnEarlierOutputUnlessForced) {
   EXPECT_TRUE(is_output_of(target_, OutputKind::kRun));
   EXPECT_FALSE(is_output_of(target_, OutputKind::kSweep));
   EXPECT_EQ(output_folder_refusal(target_, OutputKind::kSweep, false),
-            "'" + target_ + "' is not empty and is not an earlier sweep's output (it holds a "
-            "run's output); choose another --out, or pass --force to replace it and everything "
-            "in it");
+            "'" + target_ +
+                "' is not empty and is not an earlier sweep's output (it holds a "
+                "run's output); choose another --out, or pass --force to replace it and everything "
+                "in it");
 }
 
 TEST_F(OutputFolderTest, NeverReplacesAFolderThatContainsTheWorkingDirectory) {
@@ -104,8 +106,9 @@ TEST_F(OutputFolderTest, NeverReplacesAFolderThatContainsTheWorkingDirectory) {
   fs::current_path(fs::path(target_) / "sub");
   const std::string why = refusal(true);
   fs::current_path(cwd);
-  EXPECT_EQ(why, "'" + target_ + "' contains the working directory, so it is never replaced; "
-                 "choose another --out");
+  EXPECT_EQ(why, "'" + target_ +
+                     "' contains the working directory, so it is never replaced; "
+                     "choose another --out");
 }
 
 TEST_F(OutputFolderTest, AStagingFolderOfADeadProcessIsDeleted) {

@@ -17,8 +17,8 @@ TEST(Printable, EscapesControlCharactersAndBytesThatAreNotUtf8) {
   EXPECT_EQ(printable(std::string("a\nb\tc\rd\0e", 9)), "a\\nb\\tc\\rd\\x00e");
   EXPECT_EQ(printable("\x7f"), "\\x7F");
   EXPECT_EQ(printable("\xff\xfe"), "\\xFF\\xFE");
-  EXPECT_EQ(printable("\xc3"), "\\xC3");              // a lead byte without its continuation
-  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");      // overlong '/'
+  EXPECT_EQ(printable("\xc3"), "\\xC3");                    // a lead byte without its continuation
+  EXPECT_EQ(printable("\xc0\xaf"), "\\xC0\\xAF");           // overlong '/'
   EXPECT_EQ(printable("\xed\xa0\x80"), "\\xED\\xA0\\x80");  // a UTF-16 surrogate
   EXPECT_EQ(printable("\xf4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");  // above U+10FFFF
 }

@@ -62,9 +62,8 @@ std::vector<std::string> split(const std::string& line) {
 class RunOutputTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("rendezvous_io_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() / ("rendezvous_io_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     scenario_ = parse_scenario_text(kScenario);
     result_ = Simulator(scenario_.setup).run();
@@ -113,8 +112,8 @@ TEST_F(RunOutputTest, RobotsHasPaddedColumnsAndOneRowPerRobotPerSample) {
   EXPECT_FALSE(u0[col("heading_rad")].empty());
   EXPECT_TRUE(p2[col("heading_rad")].empty());  // not applicable to a point mass
   EXPECT_TRUE(p2[col("v_mps")].empty());
-  EXPECT_TRUE(p2[col("theta_1")].empty());      // a point mass has one parameter
-  EXPECT_TRUE(p2[col("x_4")].empty());          // and four states
+  EXPECT_TRUE(p2[col("theta_1")].empty());  // a point mass has one parameter
+  EXPECT_TRUE(p2[col("x_4")].empty());      // and four states
   EXPECT_EQ(p2[col("theta_0")], "1");
   EXPECT_EQ(p2[col("x_0")], "1");
   EXPECT_EQ(u0[col("theta_1")], "0.245");  // I / l^2 of the Burger
@@ -247,7 +246,9 @@ std::string oracle_number(double v) {
   char buffer[64];
   return std::string(buffer, std::to_chars(buffer, buffer + sizeof buffer, v).ptr);
 }
-std::string oracle_optional(const std::optional<double>& v) { return "," + (v ? oracle_number(*v) : ""); }
+std::string oracle_optional(const std::optional<double>& v) {
+  return "," + (v ? oracle_number(*v) : "");
+}
 std::string oracle_cells(const Eigen::VectorXd& v, Eigen::Index width) {
   std::string out;
   for (Eigen::Index k = 0; k < width; ++k) out += "," + (k < v.size() ? oracle_number(v[k]) : "");
@@ -292,19 +293,29 @@ TEST_F(RunOutputTest, CsvCellsAreTheShortestRoundTripTextOfEverySampleValue) {
   // values that test the writer's shortcuts: a state bit-equal to heading, v or
   // omega, or a cell bit-equal to the robot's previous row, copies that text, so -0
   // next to 0, NaN, infinities, subnormals and the longest texts must each stay their own.
-  const Scenario sc = parse_scenario_text(kScenario, {"simulation.duration=20", "simulation.output_rate_hz=100"});
+  const Scenario sc =
+      parse_scenario_text(kScenario, {"simulation.duration=20", "simulation.output_rate_hz=100"});
   RunResult r = Simulator(sc.setup).run();
   ASSERT_GT(r.samples.size(), 2000u);
-  const double odd[] = {-0.0, 0.0, std::numeric_limits<double>::quiet_NaN(),
-                        std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(),
-                        std::numeric_limits<double>::denorm_min(), -2.2250738585072014e-308,
-                        -1.7976931348623157e308, 1e22, 1e21, 123456789012345680.0, 1e-7, 0.1};
+  const double odd[] = {-0.0,
+                        0.0,
+                        std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity(),
+                        std::numeric_limits<double>::denorm_min(),
+                        -2.2250738585072014e-308,
+                        -1.7976931348623157e308,
+                        1e22,
+                        1e21,
+                        123456789012345680.0,
+                        1e-7,
+                        0.1};
   std::size_t k = 0;
   for (TeamSample& s : r.samples) {
     RobotSample& u0 = s.robots[0];
     u0.x[2] = odd[k % std::size(odd)];
     u0.heading = odd[(k + 1) % std::size(odd)];  // equal to x[2] for no odd value
-    u0.x[3] = *u0.v;                              // bit-equal: the text is copied
+    u0.x[3] = *u0.v;                             // bit-equal: the text is copied
     u0.x[4] = -*u0.omega;
     s.robots[1].q[0] = odd[(k + 3) % std::size(odd)];
     // A cell equal to the robot's previous row copies its text: -0 after 0 must not.
@@ -323,9 +334,9 @@ TEST_F(RunOutputTest, UnwritableDirectoryThrowsOneLineNamingPathAndReason) {
   fs::create_directories(dir_);
   std::ofstream(dir_ / "plain_file") << "x";
   const std::string bad = (dir_ / "plain_file" / "out").string();
-  EXPECT_TRUE(testing::throws_with<OutputError>(
-      [&] { write_run_output(bad, scenario_, result_); },
-      "cannot create output directory '" + bad + "': Not a directory"));
+  EXPECT_TRUE(testing::throws_with<OutputError>([&] { write_run_output(bad, scenario_, result_); },
+                                                "cannot create output directory '" + bad +
+                                                    "': Not a directory"));
 }
 
 TEST_F(RunOutputTest, AFailedWriteLeavesThePreviousRunIntact) {

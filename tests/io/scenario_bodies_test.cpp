@@ -57,15 +57,18 @@ TEST(ScenarioBodies, FootprintAndContactRoundTripThroughTheResolvedScenario) {
   EXPECT_EQ(emit_resolved(again), emit_resolved(sc));
   // A team's footprint applies to every robot.
   const Scenario team = parse_scenario_text(
-      "team: {count: 3, footprint: 0.2, model: {type: point_mass}, initial: {poses: [[0, 0], [1, 0], [2, 0]]}}\n"
+      "team: {count: 3, footprint: 0.2, model: {type: point_mass}, initial: {poses: [[0, 0], [1, 0], "
+      "[2, 0]]}}\n"
       "graph: {type: path}\n");
   for (const RobotSetup& r : team.setup.robots) EXPECT_EQ(r.footprint(), 0.2);
 }
 
 TEST(ScenarioBodies, BadInputIsOneLineWithTheKeyPath) {
-  const std::string robots_a = "  - {name: a, model: {type: point_mass}, initial_pose: [0, 0], footprint: ";
+  const std::string robots_a =
+      "  - {name: a, model: {type: point_mass}, initial_pose: [0, 0], footprint: ";
   const auto with_footprint = [&](const std::string& v) {
-    return "robots:\n" + robots_a + v + "}\n  - {name: b, model: {type: point_mass}, initial_pose: [1, 0]}\n"
+    return "robots:\n" + robots_a + v +
+           "}\n  - {name: b, model: {type: point_mass}, initial_pose: [1, 0]}\n"
            "graph: {type: path}\n";
   };
   EXPECT_EQ(error_of(with_footprint("0")),
@@ -78,7 +81,8 @@ TEST(ScenarioBodies, BadInputIsOneLineWithTheKeyPath) {
   EXPECT_NE(error_of(kTwo + "bodies: {collision: solid}\n")
                 .find("bodies.collision: unknown collision mode 'solid'"),
             std::string::npos);
-  EXPECT_NE(error_of(kTwo + "bodies: {colision: contact}\n").find("bodies.colision: unknown key; did you mean"),
+  EXPECT_NE(error_of(kTwo + "bodies: {colision: contact}\n")
+                .find("bodies.colision: unknown key; did you mean"),
             std::string::npos)
       << error_of(kTwo + "bodies: {colision: contact}\n");
   EXPECT_EQ(error_of(kTwo + "bodies: {stiffness: 100}\n"),

@@ -25,8 +25,8 @@ using Key = std::tuple<std::string, std::string, std::string>;  // path, type, k
 
 std::string describe(const Key& k) {
   const auto& [path, variant, key] = k;
-  return (path.empty() ? "(top level)" : path) + (variant.empty() ? "" : " [" + variant + "]") +
-         ": " + key;
+  return (path.empty() ? "(top level)" : path) + (variant.empty() ? "" : " [" + variant + "]") + ": " +
+         key;
 }
 
 std::vector<std::string> split_cells(const std::string& row) {
@@ -97,8 +97,8 @@ DocKeys documented_keys(const std::string& file) {
     const std::vector<std::string> known = variants_of(path);
     for (const std::string& v : variants) {
       if (!by_type && std::find(known.begin(), known.end(), v) == known.end()) {
-        doc.problems.push_back("line " + std::to_string(n + 1) + ": the parser has no map '" +
-                               path + "' [" + v + "]");
+        doc.problems.push_back("line " + std::to_string(n + 1) + ": the parser has no map '" + path +
+                               "' [" + v + "]");
       }
     }
     // The table: the header row, the separator row, then the rows up to a non-table line.

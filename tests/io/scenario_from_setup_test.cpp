@@ -142,13 +142,15 @@ std::string error_of(const SimulationSetup& s) {
 TEST(ScenarioFromSetup, WhatNoScenarioFileCanHoldIsOneErrorLineNamingTheRobot) {
   SimulationSetup s = testing::experiment1(1, 1.0);
   s.robots[2].law = std::make_shared<Impostor>(s.robots[2].model);
-  EXPECT_EQ(error_of(s), "robots[2]: runs the law 'adaptive', which is not a registered law "
-                         "(adaptive, frozen, known, kinematic): no scenario file can name it");
+  EXPECT_EQ(error_of(s),
+            "robots[2]: runs the law 'adaptive', which is not a registered law "
+            "(adaptive, frozen, known, kinematic): no scenario file can name it");
 
-  s.robots[2].law = make_law("frozen", LawContext{s.robots[2].model, s.robots[2].gains,
-                                                  s.isolated, s.robots[2].model->theta()});
-  EXPECT_EQ(error_of(s), "robots[2]: runs the law 'frozen' and robots[0] 'adaptive': a scenario "
-                         "file gives every robot one controller.law");
+  s.robots[2].law = make_law("frozen", LawContext{s.robots[2].model, s.robots[2].gains, s.isolated,
+                                                  s.robots[2].model->theta()});
+  EXPECT_EQ(error_of(s),
+            "robots[2]: runs the law 'frozen' and robots[0] 'adaptive': a scenario "
+            "file gives every robot one controller.law");
 }
 
 TEST(ScenarioFromSetup, AnArmMadeFromThetaAloneCannotBeWrittenAndSaysSo) {
@@ -182,7 +184,8 @@ TEST(ModelRegistry, EveryModelReadsWhatItWritesWithEveryParameterOffItsDefault) 
       "{type: underwater_vehicle, mass: 9, added_mass: [1, 2, 3], linear_damping: [4, 5, 6], "
       "quadratic_damping: [7, 8, 9.5], weight: 88.3, buoyancy: 90.1}"};
   for (const std::string& m : models) {
-    const bool three_d = m.find("dim: 3") != std::string::npos || m.find("underwater") != std::string::npos;
+    const bool three_d =
+        m.find("dim: 3") != std::string::npos || m.find("underwater") != std::string::npos;
     const bool arm = m.find("two_link_arm") != std::string::npos;
     const std::string pose = arm ? "[0.1, 0.2]" : three_d ? "[0, 0, 1]" : "[0, 0, 0]";
     const std::string pose2 = arm ? "[0.5, -0.2]" : three_d ? "[1, 1, 1]" : "[1, 1, 0]";

@@ -103,8 +103,14 @@ void expect_same_model(const RobotModel& a, const RobotModel& b, const std::stri
     ASSERT_TRUE(aa.parameters() && ab.parameters());
     const auto& pa = *aa.parameters();
     const auto& pb = *ab.parameters();
-    for (auto [x, y] : {std::pair{pa.m1, pb.m1}, {pa.m2, pb.m2}, {pa.l1, pb.l1}, {pa.l2, pb.l2},
-                        {pa.lc1, pb.lc1}, {pa.lc2, pb.lc2}, {pa.I1, pb.I1}, {pa.I2, pb.I2},
+    for (auto [x, y] : {std::pair{pa.m1, pb.m1},
+                        {pa.m2, pb.m2},
+                        {pa.l1, pb.l1},
+                        {pa.l2, pb.l2},
+                        {pa.lc1, pb.lc1},
+                        {pa.lc2, pb.lc2},
+                        {pa.I1, pb.I1},
+                        {pa.I2, pb.I2},
                         {pa.gravity, pb.gravity}}) {
       EXPECT_EQ(x, y);
     }
@@ -174,8 +180,7 @@ void expect_round_trip(const Scenario& sc) {
 
 TEST(ScenarioErrors, MalformedYamlNamesFileLineAndColumn) {
   const std::string msg = error_of("name: x\nrobots:\n  - {name: a, model: [\n");
-  EXPECT_TRUE(std::regex_match(msg, std::regex(R"(scenario\.yaml:\d+:\d+: malformed YAML: .+)")))
-      << msg;
+  EXPECT_TRUE(std::regex_match(msg, std::regex(R"(scenario\.yaml:\d+:\d+: malformed YAML: .+)"))) << msg;
   EXPECT_EQ(msg.find('\n'), std::string::npos);
 }
 
@@ -204,8 +209,8 @@ TEST(ScenarioErrors, NearMissesOfKeysAndValuesGetASuggestion) {
   EXPECT_EQ(error_of(kBase + "simulation: {durration: 5}\n"),
             "simulation.durration: unknown key; did you mean duration? (expected one of: "
             "duration, output_rate_hz, stop_after_rendezvous_s, divergence_bound)");
-  EXPECT_EQ(error_of(kBase + "sensnig: {delta: 1}\n").rfind(
-                "sensnig: unknown key; did you mean sensing? (expected one of: name,", 0),
+  EXPECT_EQ(error_of(kBase + "sensnig: {delta: 1}\n")
+                .rfind("sensnig: unknown key; did you mean sensing? (expected one of: name,", 0),
             0u);
   EXPECT_EQ(error_of(kBase, {"integrator.type=rk5"}),
             "integrator.type: unknown integrator type 'rk5'; did you mean rk4? (expected one of: "
@@ -246,8 +251,7 @@ TEST(ScenarioErrors, NonPositiveGains) {
   EXPECT_EQ(error_of(kBase, {"controller.gamma=0"}), "controller.gamma: must be > 0, got 0");
   EXPECT_EQ(error_of(kBase, {"robots[1].gains={gamma: -0.5}"}),
             "robots[1].gains.gamma: must be > 0, got -0.5");
-  EXPECT_EQ(error_of(kBase, {"controller.k_c=fast"}),
-            "controller.k_c: expected a number, got 'fast'");
+  EXPECT_EQ(error_of(kBase, {"controller.k_c=fast"}), "controller.k_c: expected a number, got 'fast'");
 }
 
 TEST(ScenarioErrors, ZeroHeadOffset) {
@@ -257,8 +261,7 @@ TEST(ScenarioErrors, ZeroHeadOffset) {
 
 TEST(ScenarioErrors, ModelParameterBounds) {
   EXPECT_EQ(error_of(kBase, {"robots[0].model.dim=4"}), "robots[0].model.dim: must be 2 or 3, got 4");
-  EXPECT_EQ(error_of(kBase, {"robots[0].model.mass=-1"}),
-            "robots[0].model.mass: must be > 0, got -1");
+  EXPECT_EQ(error_of(kBase, {"robots[0].model.mass=-1"}), "robots[0].model.mass: must be > 0, got -1");
   EXPECT_EQ(error_of(kBase, {"robots[0].model={type: two_link_arm, l1: 0.4}"}),
             "robots[0].model.lc1: must be in (0, l1 = 0.4], got 0.5");
 }
@@ -298,8 +301,8 @@ TEST(ScenarioErrors, BadOverrides) {
   EXPECT_EQ(error_of(kBase, {"name.first=q"}), "--set name.first: name is 'base', not a map");
   EXPECT_EQ(error_of(kTeam, {"robots[2].model.mass=1.5"}),
             "--set robots[2].model.mass: robots does not exist, so it has no entry [2]");
-  EXPECT_TRUE(error_of(kBase, {"controller.k_c=[1,"}).starts_with(
-      "--set controller.k_c: malformed value '[1,': "));
+  EXPECT_TRUE(error_of(kBase, {"controller.k_c=[1,"})
+                  .starts_with("--set controller.k_c: malformed value '[1,': "));
   // A created leaf goes through the validator like any other key.
   EXPECT_EQ(error_of(kBase, {"controller.kc=2"}),
             "controller.kc: unknown key; did you mean k_c? (expected one of: k_c, gamma, timing, "
@@ -428,8 +431,8 @@ TEST(Scenario, UnicyclePresetFillsDefaultsAndKeysOverride) {
 
 TEST(Scenario, OverridesChangeValuesAndLeaveTheInputTreeAlone) {
   const YAML::Node root = YAML::Load(kBase);
-  const Scenario sc = parse_scenario(root, {"controller.k_c=2", "robots[1].model.mass=1.5",
-                                            "simulation.duration=12.5"});
+  const Scenario sc =
+      parse_scenario(root, {"controller.k_c=2", "robots[1].model.mass=1.5", "simulation.duration=12.5"});
   EXPECT_EQ(sc.setup.robots[0].gains.k_c, 2.0);
   EXPECT_EQ(sc.setup.robots[1].model->theta()[0], 1.5);
   EXPECT_EQ(sc.setup.stop.duration, 12.5);
@@ -440,8 +443,7 @@ TEST(Scenario, OverridesChangeValuesAndLeaveTheInputTreeAlone) {
   EXPECT_EQ(four.setup.robots.size(), 4u);
   EXPECT_EQ(four.setup.robots[3].name, "robot_3");
   // An empty value resets a key to its default.
-  EXPECT_EQ(parse(kBase + "controller: {k_c: 9}\n", {"controller.k_c="}).setup.robots[0].gains.k_c,
-            5.0);
+  EXPECT_EQ(parse(kBase + "controller: {k_c: 9}\n", {"controller.k_c="}).setup.robots[0].gains.k_c, 5.0);
 }
 
 TEST(Scenario, TeamCountOverrideRegeneratesTheTeam) {
@@ -518,9 +520,8 @@ TEST(ScenarioResolved, RoundTripsToAnIdenticalSetup) {
   expect_round_trip(parse(kTeam));
   expect_round_trip(parse(kTeam, {"graph={type: random, extra_edge_probability: 0.5}",
                                   "team.theta_hat=[0.1, 0.3333333333333333]",
-                                  "simulation.stop_after_rendezvous_s=2",
-                                  "integrator.type=dopri5", "controller.timing=sampled",
-                                  "sensing={delta: 0, coincidence: merge}",
+                                  "simulation.stop_after_rendezvous_s=2", "integrator.type=dopri5",
+                                  "controller.timing=sampled", "sensing={delta: 0, coincidence: merge}",
                                   "events=[{time: 3, relocate: {robot: tb3_5, pose: [1, 2, 3]}}]"}));
   for (const std::string& file : scenario_files()) {
     SCOPED_TRACE(file);
@@ -567,14 +568,17 @@ TEST(ScenarioLimits, RefuseStepsSamplesRobotsAndEdgesWithTheNumberImplied) {
   EXPECT_EQ(error_of(kBase, {"simulation.duration=1e308"}),
             "integrator.step: a step of 0.001 s over 1e+308 s (simulation.duration) implies "
             "more than 1.8e308 integrator steps, above limits.steps = 100000000; raise "
-            "limits.steps" + raise);
+            "limits.steps" +
+                raise);
   EXPECT_EQ(error_of(kBase, {"controller.timing=sampled", "controller.rate_hz=1e308"}),
             "controller.rate_hz: 1e+308 Hz over 60 s (simulation.duration) implies more than "
-            "1.8e308 integrator steps, above limits.steps = 100000000; raise limits.steps" + raise);
+            "1.8e308 integrator steps, above limits.steps = 100000000; raise limits.steps" +
+                raise);
   EXPECT_EQ(error_of(kBase, {"integrator={type: dopri5, min_step: 5e-324, max_step: 5e-324}"}),
             "integrator.max_step: a largest step of 5e-324 s over 60 s (simulation.duration) "
             "implies more than 1.8e308 integrator steps, above limits.steps = 100000000; raise "
-            "limits.steps" + raise);
+            "limits.steps" +
+                raise);
   EXPECT_EQ(error_of(kBase, {"simulation.output_rate_hz=1e9"}),
             "simulation.output_rate_hz: 1e+09 Hz over 60 s (simulation.duration) implies "
             "60000000000 integrator steps, above limits.steps = 100000000; raise limits.steps" +
@@ -582,17 +586,21 @@ TEST(ScenarioLimits, RefuseStepsSamplesRobotsAndEdgesWithTheNumberImplied) {
   EXPECT_EQ(error_of(kBase, {"simulation.output_rate_hz=1e5", "limits.steps=1e12"}),
             "simulation.output_rate_hz: 1e+05 Hz over 60 s (simulation.duration) for 3 robots "
             "implies 18000006 rows of robots.csv, above limits.output_rows = 5000000; raise "
-            "limits.output_rows" + raise);
+            "limits.output_rows" +
+                raise);
   EXPECT_EQ(error_of(kTeam, {"team.count=100000", "graph.type=path"}),
             "team.count: a team of 100000 robots implies 100000 robots, above limits.robots = "
-            "10000; raise limits.robots" + raise);
+            "10000; raise limits.robots" +
+                raise);
   EXPECT_EQ(error_of(kTeam, {"team.count=30000", "graph.type=complete", "limits.robots=1e5",
                              "team.initial.random.min_separation=0"}),
             "graph: a complete graph on 30000 robots implies 449985000 edges, above limits.edges "
-            "= 1000000; raise limits.edges" + raise);
+            "= 1000000; raise limits.edges" +
+                raise);
   EXPECT_EQ(error_of(kBase, {"limits.robots=2"}),
             "robots: a list of 3 robots implies 3 robots, above limits.robots = 2; raise "
-            "limits.robots" + raise);
+            "limits.robots" +
+                raise);
   EXPECT_EQ(error_of(kBase, {"limits.stepz=1"}),
             "limits.stepz: unknown key; did you mean steps? (expected one of: steps, output_rows, "
             "robots, edges)");
@@ -660,7 +668,7 @@ TEST(ScenarioErrors, ASecondYamlDocumentIsAnError) {
   EXPECT_EQ(error_of(kBase + "---\nname: other\n"),
             "scenario.yaml:8:1: a second YAML document (a scenario file holds one; remove the "
             "'---' separator or split the file)");  // the separator's line
-  EXPECT_NO_THROW(parse("---\n" + kBase));  // a document start marker alone is fine
+  EXPECT_NO_THROW(parse("---\n" + kBase));          // a document start marker alone is fine
 }
 
 // Found by fuzz/scenario.cpp: yaml-cpp's LoadAll never returned on a lone ',' (an
@@ -730,8 +738,7 @@ TEST(ScenarioLaw, BadLawValuesNameTheKeyPath) {
   EXPECT_EQ(error_of(kTeam, {"controller.law=kinematic"}),
             "controller.law: 'kinematic' commands a velocity, which only Section V's velocity "
             "path sends to a robot; set realism.actuation.command: velocity");
-  const Scenario k =
-      parse(kTeam, {"controller.law=kinematic", "realism.actuation.command=velocity"});
+  const Scenario k = parse(kTeam, {"controller.law=kinematic", "realism.actuation.command=velocity"});
   EXPECT_EQ(k.setup.robots[0].law->name(), "kinematic");
 }
 

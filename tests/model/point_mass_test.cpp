@@ -111,8 +111,7 @@ TEST(PointMassModel, GravityActsAlongTheLastAxis) {
                 .norm(),
             1e-14);
   // the force m g e_z holds it up
-  EXPECT_LE(m3.generalized_acceleration(rest, Eigen::Vector3d(0.0, 0.0, 2.0 * 9.81)).norm(),
-            1e-14);
+  EXPECT_LE(m3.generalized_acceleration(rest, Eigen::Vector3d(0.0, 0.0, 2.0 * 9.81)).norm(), 1e-14);
   const Eigen::MatrixXd Y = m3.regressor(rest, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero());
   EXPECT_EQ(Y, Eigen::Vector3d(0.0, 0.0, 9.81));
 

@@ -62,12 +62,10 @@ TwoLinkArmParameters random_arm(std::mt19937_64& rng) {
 
 std::vector<ModelCase> model_cases() {
   std::vector<ModelCase> cases;
-  cases.push_back({"UnicycleBurger",
-                   [] {
-                     return std::make_unique<UnicycleModel>(
-                         UnicycleParameters::turtlebot3_burger());
-                   },
-                   [](std::mt19937_64& rng) { return uniform(rng, 2, 0.2, 3.0); }});
+  cases.push_back(
+      {"UnicycleBurger",
+       [] { return std::make_unique<UnicycleModel>(UnicycleParameters::turtlebot3_burger()); },
+       [](std::mt19937_64& rng) { return uniform(rng, 2, 0.2, 3.0); }});
   cases.push_back({"UnicycleHeterogeneous",
                    [] {
                      std::mt19937_64 rng(7);
@@ -78,8 +76,7 @@ std::vector<ModelCase> model_cases() {
                      return std::make_unique<UnicycleModel>(p);
                    },
                    [](std::mt19937_64& rng) { return uniform(rng, 2, 0.2, 3.0); }});
-  cases.push_back({"PointMass2d",
-                   [] { return std::make_unique<PointMassModel>(PointMassParameters{}); },
+  cases.push_back({"PointMass2d", [] { return std::make_unique<PointMassModel>(PointMassParameters{}); },
                    [](std::mt19937_64& rng) { return uniform(rng, 1, 0.2, 3.0); }});
   cases.push_back({"PointMass3dGravityDrag",
                    [] {
@@ -122,8 +119,8 @@ std::vector<ModelCase> model_cases() {
 }
 
 // One classical Runge-Kutta step of xdot = f(x, u) with constant u; h may be negative.
-Eigen::VectorXd rk4_step(const RobotModel& model, const Eigen::VectorXd& x,
-                         const Eigen::VectorXd& u, double h) {
+Eigen::VectorXd rk4_step(const RobotModel& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                         double h) {
   const Eigen::VectorXd k1 = model.state_derivative(x, u);
   const Eigen::VectorXd k2 = model.state_derivative(x + 0.5 * h * k1, u);
   const Eigen::VectorXd k3 = model.state_derivative(x + 0.5 * h * k2, u);
@@ -143,8 +140,7 @@ constexpr double kFdTol = 1e-6;
 
 // d/dt f(x(t)) at t = 0 along xdot = state_derivative(x, u), by the stencil above.
 template <typename F>
-auto time_derivative(const RobotModel& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                     F f) {
+auto time_derivative(const RobotModel& model, const Eigen::VectorXd& x, const Eigen::VectorXd& u, F f) {
   const double h = kFdStep;
   auto at = [&](double t) { return f(rk4_step(model, x, u, t)); };
   return ((8.0 * (at(h) - at(-h)) - (at(2.0 * h) - at(-2.0 * h))) / (12.0 * h)).eval();
@@ -187,8 +183,8 @@ TEST_P(RobotModelProperties, RegressorMatchesClosedFormDynamics) {
     const Eigen::VectorXd b = random_dofs();
     const Eigen::VectorXd expected = dynamics(*model_, x, a, b);
     const Eigen::VectorXd actual = model_->regressor(x, a, b) * model_->theta();
-    const double scale = (model_->M(x) * a).norm() + (model_->C(x) * b).norm() +
-                         model_->G(x).norm() + 1.0;
+    const double scale =
+        (model_->M(x) * a).norm() + (model_->C(x) * b).norm() + model_->G(x).norm() + 1.0;
     EXPECT_LE((actual - expected).norm(), 1e-12 * scale) << "sample " << k;
   }
 }
@@ -243,8 +239,7 @@ TEST_P(RobotModelProperties, GeneralizedAccelerationMatchesStateDerivative) {
     const Eigen::VectorXd u = random_input();
     const Eigen::VectorXd qdd_fd =
         time_derivative(*model_, x, u, [&](const Eigen::VectorXd& y) { return model_->qd(y); });
-    const Eigen::VectorXd qdd =
-        model_->generalized_acceleration(x, model_->force_from_input(x, u));
+    const Eigen::VectorXd qdd = model_->generalized_acceleration(x, model_->force_from_input(x, u));
     EXPECT_LE((qdd - qdd_fd).norm(), kFdTol * (qdd.norm() + 1.0)) << "sample " << k;
     // and qd is the time derivative of q along the same trajectory
     const Eigen::VectorXd qd_fd =
@@ -278,8 +273,7 @@ TEST_P(RobotModelProperties, RestStateIsAtRestAtPose) {
 TEST_P(RobotModelProperties, WrongSizesAreRejected) {
   const Eigen::VectorXd bad = Eigen::VectorXd::Zero(model_->num_states() + 1);
   EXPECT_THROW(model_->M(bad), InvalidArgument);
-  EXPECT_THROW(model_->with_theta(Eigen::VectorXd::Ones(model_->num_params() + 1)),
-               InvalidArgument);
+  EXPECT_THROW(model_->with_theta(Eigen::VectorXd::Ones(model_->num_params() + 1)), InvalidArgument);
   Eigen::VectorXd nan_state = random_state();
   nan_state(0) = std::nan("");
   EXPECT_THROW(model_->state_derivative(nan_state, random_input()), InvalidArgument);

@@ -35,8 +35,8 @@ TEST(UnderwaterVehicleModel, ThetaIsTheBlueRov2TableWithMassAndAddedMassSummed) 
   EXPECT_EQ(m.num_dofs(), 3);
   ASSERT_EQ(m.num_params(), 10);
   // von Benzon et al. 2022, Table A1: 13.5 kg plus 6.36, 7.12, 18.68 kg added.
-  const double expected[10] = {19.86, 20.62, 32.18, 13.7, 0.0, 33.0, 141.0, 217.0, 190.0,
-                               13.5 * 9.82 - 1000.0 * 9.82 * 0.0134};
+  const double expected[10] = {19.86, 20.62, 32.18, 13.7,  0.0,
+                               33.0,  141.0, 217.0, 190.0, 13.5 * 9.82 - 1000.0 * 9.82 * 0.0134};
   for (int k = 0; k < 10; ++k) EXPECT_DOUBLE_EQ(m.theta()(k), expected[k]) << k;
   EXPECT_NEAR(m.theta()(9), 0.982, 1e-12);  // 0.7 % heavy
   EXPECT_EQ(m.param_names().back(), "W-B");

@@ -43,14 +43,22 @@ TEST(UnicycleModel, BadParametersAreRejectedWithTheValue) {
     const char* expected;
   };
   const Case cases[] = {
-      {[](UnicycleParameters& p, double v) { p.mass = v; }, 0.0, "mass (m) must be positive and finite, got 0"},
-      {[](UnicycleParameters& p, double v) { p.mass = v; }, nan, "mass (m) must be positive and finite, got nan"},
-      {[](UnicycleParameters& p, double v) { p.inertia = v; }, -0.5, "inertia (I) must be positive and finite, got -0.5"},
-      {[](UnicycleParameters& p, double v) { p.head_offset = v; }, inf, "head_offset (l) must be finite, got inf"},
-      {[](UnicycleParameters& p, double v) { p.wheel_radius = v; }, 0.0, "wheel_radius must be positive and finite, got 0"},
-      {[](UnicycleParameters& p, double v) { p.wheel_separation = v; }, -1.0, "wheel_separation must be positive and finite, got -1"},
-      {[](UnicycleParameters& p, double v) { p.max_linear_speed = v; }, 0.0, "max_linear_speed must be positive and finite, got 0"},
-      {[](UnicycleParameters& p, double v) { p.max_angular_speed = v; }, -2.0, "max_angular_speed must be positive and finite, got -2"},
+      {[](UnicycleParameters& p, double v) { p.mass = v; }, 0.0,
+       "mass (m) must be positive and finite, got 0"},
+      {[](UnicycleParameters& p, double v) { p.mass = v; }, nan,
+       "mass (m) must be positive and finite, got nan"},
+      {[](UnicycleParameters& p, double v) { p.inertia = v; }, -0.5,
+       "inertia (I) must be positive and finite, got -0.5"},
+      {[](UnicycleParameters& p, double v) { p.head_offset = v; }, inf,
+       "head_offset (l) must be finite, got inf"},
+      {[](UnicycleParameters& p, double v) { p.wheel_radius = v; }, 0.0,
+       "wheel_radius must be positive and finite, got 0"},
+      {[](UnicycleParameters& p, double v) { p.wheel_separation = v; }, -1.0,
+       "wheel_separation must be positive and finite, got -1"},
+      {[](UnicycleParameters& p, double v) { p.max_linear_speed = v; }, 0.0,
+       "max_linear_speed must be positive and finite, got 0"},
+      {[](UnicycleParameters& p, double v) { p.max_angular_speed = v; }, -2.0,
+       "max_angular_speed must be positive and finite, got -2"},
   };
   for (const Case& c : cases) {
     UnicycleParameters p = UnicycleParameters::turtlebot3_burger();
@@ -121,14 +129,14 @@ TEST(UnicycleModel, RegressorIsEquation20) {
     const double b1 = dist(rng), b2 = dist(rng), b3 = x(4);
     // (20), typed literally from the paper.
     Eigen::Matrix2d Y20;
-    Y20(0, 0) = (a1 + b2 * b3) * std::cos(a3) * std::cos(a3) +
-                (a2 - b1 * b3) * std::sin(a3) * std::cos(a3);
-    Y20(0, 1) = (a1 + b2 * b3) * std::sin(a3) * std::sin(a3) +
-                (-a2 + b1 * b3) * std::sin(a3) * std::cos(a3);
-    Y20(1, 0) = (a1 + b2 * b3) * std::sin(a3) * std::cos(a3) +
-                (a2 - b1 * b3) * std::sin(a3) * std::sin(a3);
-    Y20(1, 1) = -(a1 + b2 * b3) * std::sin(a3) * std::cos(a3) +
-                (a2 - b1 * b3) * std::cos(a3) * std::cos(a3);
+    Y20(0, 0) =
+        (a1 + b2 * b3) * std::cos(a3) * std::cos(a3) + (a2 - b1 * b3) * std::sin(a3) * std::cos(a3);
+    Y20(0, 1) =
+        (a1 + b2 * b3) * std::sin(a3) * std::sin(a3) + (-a2 + b1 * b3) * std::sin(a3) * std::cos(a3);
+    Y20(1, 0) =
+        (a1 + b2 * b3) * std::sin(a3) * std::cos(a3) + (a2 - b1 * b3) * std::sin(a3) * std::sin(a3);
+    Y20(1, 1) =
+        -(a1 + b2 * b3) * std::sin(a3) * std::cos(a3) + (a2 - b1 * b3) * std::cos(a3) * std::cos(a3);
     const Eigen::MatrixXd Y = m.regressor(x, Eigen::Vector2d(a1, a2), Eigen::Vector2d(b1, b2));
     EXPECT_LE((Y - Y20).norm(), 1e-13 * (Y20.norm() + 1.0)) << "sample " << k;
   }

@@ -127,8 +127,8 @@ double acceleration(const MujocoPlant& plant) {
 MujocoPlantSettings weak_motor(double torque) {
   MujocoPlantSettings s = burger();
   const std::string t = std::to_string(torque);
-  s.model_file = variant("weak_motor_" + t, "forcerange=\"-1\\.4 1\\.4\"",
-                         "forcerange=\"-" + t + " " + t + "\"");
+  s.model_file =
+      variant("weak_motor_" + t, "forcerange=\"-1\\.4 1\\.4\"", "forcerange=\"-" + t + " " + t + "\"");
   return s;
 }
 

@@ -43,13 +43,17 @@ TEST(MujocoRenderer, RunVideoHasOneFramePerPeriod) {
     t.push_back(0.05 * k);
     poses.push_back({Eigen::Vector3d(0.1 * k * 0.05, 0, 0), Eigen::Vector3d(1, 0.5, 0.3 * k)});
   }
-  const std::string mp4 = (std::filesystem::temp_directory_path() / "rendezvous_mujoco_video_test.mp4").string();
+  const std::string mp4 =
+      (std::filesystem::temp_directory_path() / "rendezvous_mujoco_video_test.mp4").string();
   std::filesystem::remove(mp4);
   render_run_video(plant, t, poses, mp4, 10.0, 160, 120);
   ASSERT_TRUE(std::filesystem::exists(mp4));
   // 10 frames per second over [0, 1] s: 11 frames.
   FILE* p = ::popen(("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                     "stream=nb_read_frames -of csv=p=0 '" + mp4 + "'").c_str(), "r");
+                     "stream=nb_read_frames -of csv=p=0 '" +
+                     mp4 + "'")
+                        .c_str(),
+                    "r");
   ASSERT_NE(p, nullptr);
   char buf[64] = "";
   ASSERT_NE(std::fgets(buf, sizeof buf, p), nullptr);

@@ -28,7 +28,7 @@ TEST(LaserScan, MeasurementsFollowRep117) {
   EXPECT_FALSE(scan.is_measurement(3));  // NaN
   scan.ranges[0] = 0.1f;                 // below range_min
   EXPECT_FALSE(scan.is_measurement(0));
-  scan.ranges[0] = 3.6f;                 // above range_max
+  scan.ranges[0] = 3.6f;  // above range_max
   EXPECT_FALSE(scan.is_measurement(0));
   EXPECT_NEAR(scan.beam_angle(3), 3.0 * M_PI / 2.0, 1e-6);
 }

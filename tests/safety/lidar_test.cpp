@@ -24,8 +24,10 @@ double axial_range(double d, double r, double theta) {
 }
 
 /// Independent oracle: march along the ray until inside some disc, then bisect.
-double marched_range(const Pose2d& pose, double angle, const std::vector<Disc>& discs, double range_max) {
-  const Eigen::Vector2d s(pose.x, pose.y), u(std::cos(pose.heading + angle), std::sin(pose.heading + angle));
+double marched_range(const Pose2d& pose, double angle, const std::vector<Disc>& discs,
+                     double range_max) {
+  const Eigen::Vector2d s(pose.x, pose.y),
+      u(std::cos(pose.heading + angle), std::sin(pose.heading + angle));
   const auto inside = [&](double t) {
     for (const Disc& d : discs)
       if ((s + t * u - d.centre).norm() < d.radius) return true;
@@ -81,7 +83,7 @@ TEST(LidarModel, ANearDiscOccludesAFarOne) {
   const LidarModel lidar(LidarModel::lds01());
   const std::vector<Disc> discs = {{{1.5, 0.0}, 0.5}, {{0.5, 0.0}, 0.1}};
   const LaserScan scan = lidar.scan({}, discs);
-  EXPECT_NEAR(scan.ranges[0], 0.4, 1e-6);                                // near disc
+  EXPECT_NEAR(scan.ranges[0], 0.4, 1e-6);                                   // near disc
   EXPECT_NEAR(scan.ranges[11], axial_range(0.5, 0.1, 11 * kDegree), 1e-6);  // still the near one
   EXPECT_NEAR(scan.ranges[15], axial_range(1.5, 0.5, 15 * kDegree), 1e-6);  // past it: the far one
   EXPECT_NEAR(scan.ranges[345], axial_range(1.5, 0.5, 15 * kDegree), 1e-6);
@@ -117,7 +119,8 @@ TEST(LidarModel, RandomScenesMatchARayMarchingOracle) {
     for (int k = 0; k < 6; ++k) discs.push_back({{xy(rng), xy(rng)}, radius(rng)});
     const Pose2d pose{0.3 * xy(rng), 0.3 * xy(rng), angle(rng)};
     bool inside = false;
-    for (const Disc& d : discs) inside |= (d.centre - Eigen::Vector2d(pose.x, pose.y)).norm() <= d.radius;
+    for (const Disc& d : discs)
+      inside |= (d.centre - Eigen::Vector2d(pose.x, pose.y)).norm() <= d.radius;
     if (inside) continue;
     const LaserScan scan = lidar.scan(pose, discs);
     for (int i = 0; i < 360; ++i) {
@@ -137,13 +140,15 @@ TEST(LidarModel, RandomScenesMatchARayMarchingOracle) {
 TEST(LidarModel, BadParametersAndDiscsAreNamed) {
   LidarModel::Parameters p = LidarModel::lds01();
   p.range_max = 0.1;
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { LidarModel{p}; }, "range_max must be finite and > range_min"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { LidarModel{p}; }, "range_max must be finite and > range_min"));
   p = LidarModel::lds01();
   p.num_beams = 0;
   EXPECT_TRUE(throws_with<InvalidArgument>([&] { LidarModel{p}; }, "num_beams must be > 0, got 0"));
   const LidarModel lidar(LidarModel::lds01());
   const std::vector<Disc> bad = {{{1.0, 0.0}, 0.0}};
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { lidar.scan({}, bad); }, "disc radius must be > 0, got 0"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { lidar.scan({}, bad); }, "disc radius must be > 0, got 0"));
 }
 
 }  // namespace

@@ -74,7 +74,8 @@ TEST(SolveQp2, RandomInstancesMatchAGridOracle) {
     Eigen::Vector2d grid_best;
     for (int i = 0; i < n; ++i) {
       for (int j = 0; j < n; ++j) {
-        const Eigen::Vector2d u(kBox[0] * (2.0 * i / (n - 1) - 1.0), kBox[1] * (2.0 * j / (n - 1) - 1.0));
+        const Eigen::Vector2d u(kBox[0] * (2.0 * i / (n - 1) - 1.0),
+                                kBox[1] * (2.0 * j / (n - 1) - 1.0));
         if (!feasible(u, planes, 0.0)) continue;
         const double c = (u - target).squaredNorm();
         if (c < grid_cost) grid_cost = c, grid_best = u;

@@ -40,7 +40,8 @@ TEST(SafetyFilter, LeavesTheCommandAloneFarFromEverything) {
   // the nearest point still gives min_barrier: the disc at (-1, 2), seen from the head
   // point (0.1, 0), less rho (within 1 cm: the points lie on beams from the sensor).
   EXPECT_EQ(result.report.num_constraints, 0);
-  const double rho = filter.parameters().body_radius + filter.parameters().head_offset + filter.parameters().margin;
+  const double rho =
+      filter.parameters().body_radius + filter.parameters().head_offset + filter.parameters().margin;
   EXPECT_NEAR(result.report.min_barrier, std::hypot(-1.1, 2.0) - 0.11 - rho, 0.01);
   EXPECT_EQ(result.report.num_active, 0);
   EXPECT_FALSE(result.report.infeasible);
@@ -131,13 +132,16 @@ TEST(SafetyFilter, RandomScansMatchAGridSearchOverCommands) {
       // The sector is seen from the head point; put the return on the sector's
       // bisector from the head point to keep one return per sector.
       const double bisector = -kPi + (s + 0.5) * (2.0 * kPi / 36.0);
-      const Eigen::Vector2d o = Eigen::Vector2d(l, 0.0) + range(rng) * Eigen::Vector2d(std::cos(bisector), std::sin(bisector));
+      const Eigen::Vector2d o =
+          Eigen::Vector2d(l, 0.0) + range(rng) * Eigen::Vector2d(std::cos(bisector), std::sin(bisector));
       if (o.norm() < 0.13) continue;  // a reading below range_min is no measurement
-      const int beam = static_cast<int>(std::lround(std::atan2(o.y(), o.x()) / (kPi / 180.0)) + 360) % 360;
+      const int beam =
+          static_cast<int>(std::lround(std::atan2(o.y(), o.x()) / (kPi / 180.0)) + 360) % 360;
       bool taken = false;
       for (const auto& r : returns) taken |= r.first == beam;
       if (taken) continue;
-      const Eigen::Vector2d on_beam = o.norm() * Eigen::Vector2d(std::cos(beam * kPi / 180.0), std::sin(beam * kPi / 180.0));
+      const Eigen::Vector2d on_beam =
+          o.norm() * Eigen::Vector2d(std::cos(beam * kPi / 180.0), std::sin(beam * kPi / 180.0));
       returns.push_back({beam, static_cast<float>(o.norm())});
       points.push_back(on_beam);
     }
@@ -158,7 +162,8 @@ TEST(SafetyFilter, RandomScansMatchAGridSearchOverCommands) {
     };
     EXPECT_TRUE(ok(result.command, 1e-5)) << "instance " << instance;
     const auto cost = [&](const Eigen::Vector2d& c) {
-      return (c[0] - command[0]) * (c[0] - command[0]) + l * l * (c[1] - command[1]) * (c[1] - command[1]);
+      return (c[0] - command[0]) * (c[0] - command[0]) +
+             l * l * (c[1] - command[1]) * (c[1] - command[1]);
     };
     double best = std::numeric_limits<double>::infinity();
     const int n = 161;
@@ -191,11 +196,13 @@ TEST(SafetyFilter, OdometryMovesAHeldScanIntoTheCurrentFrame) {
 
 /// The filter's QP with every sector's barrier, however far (docs/safety.md, steps 2-6),
 /// built here from the held points: the oracle of the reach cut-off below.
-Eigen::Vector2d every_barrier_command(const SafetyFilter::Parameters& p, const std::vector<Eigen::Vector2d>& world,
-                                      const Pose2d& pose, const Eigen::Vector2d& command, double* min_barrier,
+Eigen::Vector2d every_barrier_command(const SafetyFilter::Parameters& p,
+                                      const std::vector<Eigen::Vector2d>& world, const Pose2d& pose,
+                                      const Eigen::Vector2d& command, double* min_barrier,
                                       int* barriers) {
   const double l = p.head_offset, rho = p.body_radius + l + p.margin;
-  const Eigen::Vector2d head = Eigen::Vector2d(pose.x, pose.y) + l * Eigen::Vector2d(std::cos(pose.heading), std::sin(pose.heading));
+  const Eigen::Vector2d head = Eigen::Vector2d(pose.x, pose.y) +
+                               l * Eigen::Vector2d(std::cos(pose.heading), std::sin(pose.heading));
   const Eigen::Matrix2d to_body = Eigen::Rotation2Dd(pose.heading).toRotationMatrix().transpose();
   std::vector<double> nearest(36, std::numeric_limits<double>::infinity());
   std::vector<Eigen::Vector2d> offset(36);
@@ -208,7 +215,8 @@ Eigen::Vector2d every_barrier_command(const SafetyFilter::Parameters& p, const s
   }
   std::vector<HalfPlane> planes;
   for (int k = 0; k < 36; ++k)
-    if (std::isfinite(nearest[k])) planes.push_back({offset[k] / nearest[k], p.alpha * (nearest[k] - rho)});
+    if (std::isfinite(nearest[k]))
+      planes.push_back({offset[k] / nearest[k], p.alpha * (nearest[k] - rho)});
   *barriers = static_cast<int>(planes.size());
   const Eigen::Vector2d desired(command[0], l * command[1]);
   const Eigen::Vector2d box(p.limits.max_linear, l * p.limits.max_angular);
@@ -237,13 +245,15 @@ TEST(SafetyFilter, HeldObstaclesMatchTheQpWithEveryBarrierFromAnyLaterPose) {
       const double angle = kPi * unit(rng), r = spread(rng);
       discs.push_back({{then.x + r * std::cos(angle), then.y + r * std::sin(angle)}, 0.113});
     }
-    const Pose2d now{then.x + 0.05 * unit(rng), then.y + 0.05 * unit(rng), then.heading + 0.3 * unit(rng)};
+    const Pose2d now{then.x + 0.05 * unit(rng), then.y + 0.05 * unit(rng),
+                     then.heading + 0.3 * unit(rng)};
     const Eigen::Vector2d command(0.22 * unit(rng), 2.84 * unit(rng));
     const SafetyFilter::Obstacles held = filter.obstacles(lidar.scan(then, discs), then);
     const auto result = filter.filter(held, now, command);
     double oracle_min_barrier = 0.0;
     int barriers = 0;
-    const Eigen::Vector2d oracle = every_barrier_command(p, held.points, now, command, &oracle_min_barrier, &barriers);
+    const Eigen::Vector2d oracle =
+        every_barrier_command(p, held.points, now, command, &oracle_min_barrier, &barriers);
     EXPECT_NEAR(result.command[0], oracle[0], 1e-9) << "instance " << instance;
     EXPECT_NEAR(result.command[1], oracle[1], 1e-8) << "instance " << instance;
     EXPECT_NEAR(result.report.min_barrier, oracle_min_barrier, 1e-12) << "instance " << instance;
@@ -276,10 +286,12 @@ TEST(SafetyFilter, BadParametersAreNamed) {
   EXPECT_TRUE(throws_with<InvalidArgument>([&] { SafetyFilter{p}; }, "margin must be >= 0, got -0.01"));
   p = {};
   p.head_offset = 0.0;
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { SafetyFilter{p}; }, "head_offset must be non-zero, got 0"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { SafetyFilter{p}; }, "head_offset must be non-zero, got 0"));
   p = {};
   p.body_radius = -0.1;
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { SafetyFilter{p}; }, "body_radius must be > 0, got -0.1"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { SafetyFilter{p}; }, "body_radius must be > 0, got -0.1"));
 }
 
 /// Closed loop: robots on a circle driven straight at its centre, at the Burger's top
@@ -331,7 +343,8 @@ double head_on_clearance(int robots, bool filtered, bool reverse, double margin,
     pose = next;
     for (int i = 0; i < robots; ++i)
       for (int j = i + 1; j < robots; ++j)
-        clearance = std::min(clearance, std::hypot(pose[i].x - pose[j].x, pose[i].y - pose[j].y) - 2.0 * radius);
+        clearance =
+            std::min(clearance, std::hypot(pose[i].x - pose[j].x, pose[i].y - pose[j].y) - 2.0 * radius);
   }
   return clearance;
 }
@@ -343,8 +356,9 @@ TEST(SafetyFilter, HeadOnRobotsKeepTheMarginInClosedLoop) {
       EXPECT_LT(head_on_clearance(robots, false, reverse, 0.05, &interventions), 0.0)
           << robots << " robots collide unfiltered";
       const double clearance = head_on_clearance(robots, true, reverse, 0.05, &interventions);
-      std::printf("%d robots %s: minimum clearance %.6f m with the filter (margin 0.05), %d interventions\n",
-                  robots, reverse ? "reversing" : "head-on", clearance, interventions);
+      std::printf(
+          "%d robots %s: minimum clearance %.6f m with the filter (margin 0.05), %d interventions\n",
+          robots, reverse ? "reversing" : "head-on", clearance, interventions);
       EXPECT_GE(clearance, 0.05 - 1e-6) << robots << " robots";  // float ranges: ~1e-8 m
       EXPECT_GT(interventions, 0);
     }

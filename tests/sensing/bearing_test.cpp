@@ -43,8 +43,8 @@ TEST(IdealBearing, IsZeroAtCoincidence) {
 TEST(PracticalBearing, SwitchesOffWithinDeltaAndKeepsCorrectedSign) {
   const Eigen::Vector2d pi(0.0, 0.0);
   // (22) with the sign of NOTES item 6: the bearing points towards the neighbour.
-  EXPECT_TRUE((practical_bearing(pi, Eigen::Vector2d(2.0, 0.0), 0.6) -
-               Eigen::Vector2d(1.0, 0.0)).norm() == 0.0);
+  EXPECT_TRUE(
+      (practical_bearing(pi, Eigen::Vector2d(2.0, 0.0), 0.6) - Eigen::Vector2d(1.0, 0.0)).norm() == 0.0);
   EXPECT_EQ(practical_bearing(pi, Eigen::Vector2d(0.6, 0.0), 0.6), Eigen::VectorXd::Zero(2));
   EXPECT_EQ(practical_bearing(pi, Eigen::Vector2d(0.3, 0.4), 0.6), Eigen::VectorXd::Zero(2));
   EXPECT_NEAR(practical_bearing(pi, Eigen::Vector2d(0.61, 0.0), 0.6).norm(), 1.0, 1e-15);
@@ -58,8 +58,7 @@ TEST(BearingRate, MatchesFiniteDifferenceOfTheBearing) {
       const Eigen::VectorXd vi = random_vector(rng, d), vj = random_vector(rng, d);
       const double h = 1e-6;
       const Eigen::VectorXd fd =
-          (ideal_bearing(qi + h * vi, qj + h * vj) - ideal_bearing(qi - h * vi, qj - h * vj)) /
-          (2 * h);
+          (ideal_bearing(qi + h * vi, qj + h * vj) - ideal_bearing(qi - h * vi, qj - h * vj)) / (2 * h);
       const Eigen::VectorXd gd = bearing_rate(qi, qj, vi, vj);
       EXPECT_LT((fd - gd).norm(), 1e-7 * (1.0 + gd.norm())) << "d = " << d;
       EXPECT_NEAR(gd.dot(ideal_bearing(qi, qj)), 0.0, 1e-12);  // g^T gd = 0 on the sphere
@@ -81,15 +80,15 @@ TEST(SenseBearing, ReportsZeroRateWhileSwitchedOff) {
 TEST(Bearing, RejectsBadInputWithAClearMessage) {
   const Eigen::Vector2d a(0, 0);
   const Eigen::Vector3d b(1, 0, 0);
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { ideal_bearing(a, b); },
-                                           "different dimensions (2 and 3)"));
-  EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { practical_bearing(a, Eigen::Vector2d(1, 1), -0.1); }, "delta must be >= 0, got -0.1"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { ideal_bearing(a, b); }, "different dimensions (2 and 3)"));
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { practical_bearing(a, Eigen::Vector2d(1, 1), -0.1); },
+                                           "delta must be >= 0, got -0.1"));
   EXPECT_TRUE(throws_with<InvalidArgument>(
       [&] { ideal_bearing(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1)); },
       "dimension must be >= 2, got 1"));
-  EXPECT_TRUE(throws_with<InvalidArgument>(
-      [&] { ideal_bearing(a, Eigen::Vector2d(std::nan(""), 0)); }, "must be finite"));
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { ideal_bearing(a, Eigen::Vector2d(std::nan(""), 0)); },
+                                           "must be finite"));
 }
 
 }  // namespace

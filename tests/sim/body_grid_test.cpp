@@ -123,7 +123,8 @@ TEST(BodyGrid, ClosestBelowMatchesBruteForce) {
   for (std::uint64_t seed = 1; seed <= 60; ++seed) {
     const int n = 2 + static_cast<int>(seed % 12);  // the direct path (<= 8) and the grid
     const int dim = 1 + static_cast<int>(seed % 3);
-    expect_same_below(random_team(n, dim, 0.2 + 0.1 * static_cast<double>(seed % 7), 0.05, 0.2, 500 + seed));
+    expect_same_below(
+        random_team(n, dim, 0.2 + 0.1 * static_cast<double>(seed % 7), 0.05, 0.2, 500 + seed));
   }
   // Two bodies a hair apart from touching, and from a given clearance.
   Team t;
@@ -145,8 +146,8 @@ TEST(BodyGrid, MatchesBruteForceOnRandomPlanarTeams) {
 
 TEST(BodyGrid, MatchesBruteForceInThreeDimensionsAndOne) {
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    expect_same(random_team(50 + 20 * static_cast<int>(seed), 3, 1.0 + static_cast<double>(seed),
-                            0.05, 0.3, 100 + seed));
+    expect_same(random_team(50 + 20 * static_cast<int>(seed), 3, 1.0 + static_cast<double>(seed), 0.05,
+                            0.3, 100 + seed));
     expect_same(random_team(40, 1, 3.0, 0.01, 0.05, 200 + seed));
   }
 }

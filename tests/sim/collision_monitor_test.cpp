@@ -76,11 +76,11 @@ TEST(CollisionMonitor, CountsEveryOnsetOfEveryPair) {
     y[10] = x2;
     return y;
   };
-  m.observe(0.0, state(0.0, 1.0, 2.0));   // apart
-  m.observe(0.5, state(0.0, 0.15, 2.0));  // 0-1 touch (onset)
-  m.observe(1.0, state(0.0, 0.15, 0.3));  // 0-1 still, 1-2 onset
+  m.observe(0.0, state(0.0, 1.0, 2.0));    // apart
+  m.observe(0.5, state(0.0, 0.15, 2.0));   // 0-1 touch (onset)
+  m.observe(1.0, state(0.0, 0.15, 0.3));   // 0-1 still, 1-2 onset
   m.observe(1.5, state(0.0, 1.0, 1.125));  // 0-1 apart, 1-2 still
-  m.observe(2.0, state(0.0, 0.1, 3.0));   // 0-1 again
+  m.observe(2.0, state(0.0, 0.1, 3.0));    // 0-1 again
   m.observe(2.5, state(0.0, 0.1, 3.0));
   RunSummary sum;
   m.write(sum);

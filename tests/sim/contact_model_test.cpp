@@ -26,7 +26,7 @@ TEST(ContactForce, MatchesTheFormulaComputedByHand) {
   // v = cd_j - cd_i = (-0.2, 0.3): v_n = -0.2, v_t = (0, 0.3).
   const Eigen::Vector2d ci(0.0, 0.0), cj(0.15, 0.0), vi(0.1, -0.1), vj(-0.1, 0.2);
   const Eigen::VectorXd f = contact_force(k, ci, cj, vi, vj, 0.1, 0.1);
-  const double f_n = 1000.0 * 0.05 + 10.0 * 0.2;           // 52
+  const double f_n = 1000.0 * 0.05 + 10.0 * 0.2;                 // 52
   const double f_t = -0.4 * f_n * 0.3 / std::sqrt(0.09 + 0.01);  // along +y
   EXPECT_NEAR(f[0], f_n, 1e-12);
   EXPECT_NEAR(f[1], f_t, 1e-12);
@@ -35,7 +35,8 @@ TEST(ContactForce, MatchesTheFormulaComputedByHand) {
   EXPECT_EQ(contact_force(k, ci, Eigen::Vector2d(0.2, 0), vi, vj, 0.1, 0.1).norm(), 0.0);
   EXPECT_EQ(contact_force(k, ci, ci, vi, vj, 0.1, 0.1).norm(), 0.0);
   // Separating fast: the damper would pull, the clamp makes it zero.
-  EXPECT_EQ(contact_force(k, ci, cj, Eigen::Vector2d(-10, 0), Eigen::Vector2d(10, 0), 0.1, 0.1).norm(), 0.0);
+  EXPECT_EQ(contact_force(k, ci, cj, Eigen::Vector2d(-10, 0), Eigen::Vector2d(10, 0), 0.1, 0.1).norm(),
+            0.0);
 }
 
 /// tau_i = F sum_j g_ij: every robot pushes towards its neighbours with force F.
@@ -113,7 +114,7 @@ TEST(Contact, HeadOnCollisionConservesMomentumWithTheAnalyticRestitution) {
     EXPECT_NEAR(v0[0] + m1 * v1[0], p_before, 1e-13);
     EXPECT_NEAR(v0[1] + m1 * v1[1], 0.0, 1e-15);
     if (m1 == 1.0) EXPECT_EQ(v0[0] + v1[0], 0.0);  // symmetric: exactly
-    const double e = (v1[0] - v0[0]) / 2.0;  // separation speed / approach speed
+    const double e = (v1[0] - v0[0]) / 2.0;        // separation speed / approach speed
     const double e_expected = clamped_restitution(k.stiffness, k.damping, m1 / (1.0 + m1));
     EXPECT_NEAR(e, e_expected, 2e-3 * e_expected) << "m1 = " << m1;
     EXPECT_EQ(r.summary.collisions, 1);
@@ -176,7 +177,8 @@ TEST(Contact, CrowdedTeamsStayFinite) {
         "name: crowd\nseed: 3\nteam: {count: 20, model: {type: unicycle, preset: turtlebot3_burger},\n"
         "  initial: {random: {min: [-1.2, -1.2], max: [1.2, 1.2], min_separation: 0.45}}}\n"
         "graph: {type: knn, k: 4}\nsensing: {delta: 0.3}\nsimulation: {duration: 6}\n"
-        "bodies: {collision: contact}\n" + realism);
+        "bodies: {collision: contact}\n" +
+        realism);
     const RunResult r = run_simulation(sc.setup);
     EXPECT_EQ(r.engine, "reference");
     ASSERT_EQ(r.summary.status, RunStatus::kOk) << r.summary.message;

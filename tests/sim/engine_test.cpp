@@ -34,13 +34,15 @@ constexpr double kRel = 1e-9;
 // last bits (output samples and events sit on boundaries, where both are exact).
 constexpr double kTime = 1e-12;
 
-void near_time(const std::optional<double>& a, const std::optional<double>& ref, const std::string& what) {
+void near_time(const std::optional<double>& a, const std::optional<double>& ref,
+               const std::string& what) {
   ASSERT_EQ(a.has_value(), ref.has_value()) << what;
   if (a) EXPECT_NEAR(*a, *ref, kTime) << what;
 }
 
 void near(double a, double ref, const std::string& what) {
-  EXPECT_LE(std::abs(a - ref), kRel * std::max(1.0, std::abs(ref))) << what << ": " << a << " vs " << ref;
+  EXPECT_LE(std::abs(a - ref), kRel * std::max(1.0, std::abs(ref)))
+      << what << ": " << a << " vs " << ref;
 }
 
 void near(const Eigen::VectorXd& a, const Eigen::VectorXd& ref, const std::string& what) {
@@ -196,7 +198,8 @@ TEST_P(ShippedScenario, EverySampleIsTheModelsViewOfItsRecordedState) {
         }
         ASSERT_EQ(rs.speed, rs.qd.norm());
         if (rs.u.size() > 0) {
-          ASSERT_EQ(rs.tau, m.force_from_input(rs.x, rs.u)) << r.engine << " t=" << s.t << " robot " << i;
+          ASSERT_EQ(rs.tau, m.force_from_input(rs.x, rs.u))
+              << r.engine << " t=" << s.t << " robot " << i;
         }
       }
       double total = 0.0, weighted = 0.0;

@@ -314,9 +314,10 @@ TEST(Realism, BadSettingsGiveOneClearError) {
   expect_message(b, "realism.sensing.noise_std_deg: must be >= 0, got -1");
   b = s;
   b.realism.sensing.latency_s = 0.0015;
-  expect_message(b, "realism.sensing.latency_s: 0.0015 s is not a whole number of sensor "
-                    "periods (0.001 s, i.e. 1 / sample_rate_hz or the integrator step); use a "
-                    "multiple such as 0.002 s");
+  expect_message(b,
+                 "realism.sensing.latency_s: 0.0015 s is not a whole number of sensor "
+                 "periods (0.001 s, i.e. 1 / sample_rate_hz or the integrator step); use a "
+                 "multiple such as 0.002 s");
   b = s;
   b.realism.sensing.dropout_probability = 1.5;
   expect_message(b, "realism.sensing.dropout_probability: must be in [0, 1], got 1.5");
@@ -325,8 +326,9 @@ TEST(Realism, BadSettingsGiveOneClearError) {
   expect_message(b, "realism.actuation.max_speed: must be > 0, got 0");
   b = testing::point_masses(3, 1, 0.1, 1.0);
   b.realism.actuation.command = CommandPath::kVelocity;
-  expect_message(b, "realism.actuation / realism.plant: supported for unicycle robots only, "
-                    "robots[0] is point_mass");
+  expect_message(b,
+                 "realism.actuation / realism.plant: supported for unicycle robots only, "
+                 "robots[0] is point_mass");
 }
 
 }  // namespace

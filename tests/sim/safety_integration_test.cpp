@@ -21,12 +21,14 @@ std::string crowd(const std::string& extra) {
          "  initial: {random: {min: [-0.8, -0.8], max: [0.8, 0.8], min_separation: 0.45}}}\n"
          "graph: {type: knn, k: 3}\nsensing: {delta: 0.3}\nsimulation: {duration: 12}\n"
          "realism: {actuation: {command: velocity, max_speed: 0.22, max_turn_rate: 2.84, "
-         "time_constant: 0.1}}\n" + extra;
+         "time_constant: 0.1}}\n" +
+         extra;
 }
 
 TEST(SafetyFilterInTheLoop, KeepsTheMarginOnEveryStepOfACrowd) {
   const RunResult off = run_simulation(parse_scenario_text(crowd("")).setup);
-  const RunResult on = run_simulation(parse_scenario_text(crowd("safety: {filter: cbf, margin: 0.05}\n")).setup);
+  const RunResult on =
+      run_simulation(parse_scenario_text(crowd("safety: {filter: cbf, margin: 0.05}\n")).setup);
   ASSERT_EQ(on.summary.status, RunStatus::kOk) << on.summary.message;
   // Without the filter the crowd collides; with it, the clearance between every pair of
   // bodies stays at or above the margin at the end of every integrator step
@@ -34,7 +36,8 @@ TEST(SafetyFilterInTheLoop, KeepsTheMarginOnEveryStepOfACrowd) {
   EXPECT_GT(off.summary.collisions, 0);
   EXPECT_LT(off.summary.min_clearance.value(), 0.0);
   EXPECT_EQ(on.summary.collisions, 0);
-  EXPECT_GE(on.summary.min_clearance.value(), 0.05) << "at t = " << on.summary.min_clearance_time.value();
+  EXPECT_GE(on.summary.min_clearance.value(), 0.05)
+      << "at t = " << on.summary.min_clearance_time.value();
   EXPECT_GT(on.summary.safety_interventions, 0);
   EXPECT_GT(on.summary.safety_commands, on.summary.safety_interventions);
   EXPECT_GT(on.summary.safety_max_correction, 0.0);
@@ -42,10 +45,11 @@ TEST(SafetyFilterInTheLoop, KeepsTheMarginOnEveryStepOfACrowd) {
   EXPECT_EQ(on.summary.lidar_scans, 8 * 61);
   std::cout << "without the filter: " << off.summary.collisions << " collisions, min clearance "
             << *off.summary.min_clearance << " m; with it: min clearance " << *on.summary.min_clearance
-            << " m at t = " << *on.summary.min_clearance_time << " s, " << on.summary.safety_interventions
-            << " of " << on.summary.safety_commands << " commands changed (max "
-            << on.summary.safety_max_correction << " m/s), " << on.summary.safety_infeasible
-            << " infeasible; rendezvous " << (on.summary.rendezvous_reached ? "reached" : "not reached")
+            << " m at t = " << *on.summary.min_clearance_time << " s, "
+            << on.summary.safety_interventions << " of " << on.summary.safety_commands
+            << " commands changed (max " << on.summary.safety_max_correction << " m/s), "
+            << on.summary.safety_infeasible << " infeasible; rendezvous "
+            << (on.summary.rendezvous_reached ? "reached" : "not reached")
             << " (without: " << (off.summary.rendezvous_reached ? "reached" : "not reached") << ")\n";
 }
 
@@ -70,7 +74,8 @@ TEST(SafetyFilterInTheLoop, BadInputIsOneLineNamingTheKey) {
     }
     return std::string("no error");
   };
-  EXPECT_EQ(error(crowd("safety: {filter: cbf, margin: -0.1}\n")), "safety.margin: must be >= 0, got -0.1");
+  EXPECT_EQ(error(crowd("safety: {filter: cbf, margin: -0.1}\n")),
+            "safety.margin: must be >= 0, got -0.1");
   EXPECT_NE(error(crowd("safety: {filter: bcf}\n")).find("safety.filter: unknown safety filter 'bcf'"),
             std::string::npos);
   // On the force path there is no velocity command to filter.

@@ -24,7 +24,8 @@ inline std::vector<std::pair<std::string, std::string>> overflowing_scenarios() 
   const auto two = [](const std::string& model_a, const std::string& rest) {
     return "name: overflow\nrobots:\n  - {name: a, model: {type: point_mass" + model_a +
            "}, initial_pose: [0, 0]}\n  - {name: b, model: {type: point_mass}, initial_pose: [1, "
-           "0.5]}\nsimulation: {duration: 2}\n" + rest;
+           "0.5]}\nsimulation: {duration: 2}\n" +
+           rest;
   };
   const std::string path = "graph: {type: path}\n";
   return {

@@ -57,7 +57,8 @@ void expect_lyapunov_rate_matches(SimulationSetup s) {
     if (!all_active) break;
     const double h = r.samples[k + 1].t - r.samples[k].t;
     const double fd = (-r.samples[k + 2].V.total + 8.0 * r.samples[k + 1].V.total -
-                       8.0 * r.samples[k - 1].V.total + r.samples[k - 2].V.total) / (12.0 * h);
+                       8.0 * r.samples[k - 1].V.total + r.samples[k - 2].V.total) /
+                      (12.0 * h);
     const double v_dot = r.samples[k].V_dot;
     EXPECT_NEAR(fd, v_dot, 1e-5 * (1.0 + std::abs(v_dot))) << "t = " << r.samples[k].t;
     EXPECT_LE(v_dot, 0.0);
@@ -83,7 +84,10 @@ TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
   const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
   const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
   for (int i = 0; i < 4; ++i) {
-    s.robots.push_back({"arm" + std::to_string(i), arm, {3.0, 0.2}, arm->rest_state(poses[i]),
+    s.robots.push_back({"arm" + std::to_string(i),
+                        arm,
+                        {3.0, 0.2},
+                        arm->rest_state(poses[i]),
                         Eigen::VectorXd::Zero(arm->num_params())});
   }
   s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
@@ -95,11 +99,16 @@ TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
 TEST(Simulator, LyapunovRateMatchesEquation8ForUnderwaterVehicles) {
   // Damping and trim enter (1) through G and are estimated like the masses: (8) holds.
   SimulationSetup s;
-  const auto rov = std::make_shared<UnderwaterVehicleModel>(UnderwaterVehicleParameters::bluerov2_heavy());
-  const Eigen::Vector3d poses[] = {{0.0, 0.0, -1.0}, {3.0, 1.0, -2.0}, {1.0, 4.0, -0.5}, {-2.0, 2.0, -3.0}};
+  const auto rov =
+      std::make_shared<UnderwaterVehicleModel>(UnderwaterVehicleParameters::bluerov2_heavy());
+  const Eigen::Vector3d poses[] = {{0.0, 0.0, -1.0},
+                                   {3.0, 1.0, -2.0},
+                                   {1.0, 4.0, -0.5},
+                                   {-2.0, 2.0, -3.0}};
   for (int i = 0; i < 4; ++i) {
     Eigen::VectorXd theta_hat = Eigen::VectorXd::Constant(rov->num_params(), 5.0);
-    s.robots.push_back({"rov" + std::to_string(i), rov, {20.0, 10.0}, rov->rest_state(poses[i]), theta_hat});
+    s.robots.push_back(
+        {"rov" + std::to_string(i), rov, {20.0, 10.0}, rov->rest_state(poses[i]), theta_hat});
   }
   s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
   s.sensing.delta = 1e-3;
@@ -125,7 +134,8 @@ TEST(Simulator, PointMassesWithTinyDeltaKeepVNonIncreasingUntilTheFirstSwitch) {
     int checked = 0;
     for (const TeamSample& sample : r.samples) {
       if (sample.t >= *r.summary.first_switch_off_time) break;
-      EXPECT_LE(sample.V.total, previous + 1e-9 * std::abs(previous)) << "seed " << seed << " t " << sample.t;
+      EXPECT_LE(sample.V.total, previous + 1e-9 * std::abs(previous))
+          << "seed " << seed << " t " << sample.t;
       previous = sample.V.total;
       ++checked;
     }
@@ -158,7 +168,8 @@ TEST(Simulator, SameSetupGivesBitIdenticalResults) {
   ASSERT_EQ(a.samples.size(), b.samples.size());
   for (std::size_t k = 0; k < a.samples.size(); ++k) {
     EXPECT_EQ(a.samples[k].V.total, b.samples[k].V.total);
-    for (std::size_t i = 0; i < s.robots.size(); ++i) EXPECT_EQ(a.samples[k].robots[i].x, b.samples[k].robots[i].x);
+    for (std::size_t i = 0; i < s.robots.size(); ++i)
+      EXPECT_EQ(a.samples[k].robots[i].x, b.samples[k].robots[i].x);
   }
   EXPECT_EQ(a.summary.steps, b.summary.steps);
 }
@@ -216,8 +227,7 @@ TEST(Simulator, SampledControllerHoldsTheInputBetweenTicks) {
 TEST(Simulator, IdealLawIsRefusedByDefault) {
   SimulationSetup s = testing::experiment1(1, 5.0);
   s.sensing.delta = 0.0;
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; },
-                                           "singular where robots meet"));
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "singular where robots meet"));
 }
 
 TEST(Simulator, IdealLawWithStopPolicyStopsAtCoincidenceWithoutNaN) {
@@ -282,13 +292,15 @@ TEST(Simulator, ValuesThatOverflowDuringTheRunEndItAsDivergedWithItsOutputs) {
 TEST(Simulator, RejectsBadSetupsNamingTheField) {
   SimulationSetup s = testing::experiment1(1, 5.0);
   s.robots[3].gains.k_c = -1.0;
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "robots[3].gains.k_c: must be > 0, got -1"));
+  EXPECT_TRUE(
+      throws_with<InvalidArgument>([&] { Simulator{s}; }, "robots[3].gains.k_c: must be > 0, got -1"));
   s = testing::experiment1(1, 5.0);
   s.events.push_back({1.0, 9, Eigen::Vector3d::Zero()});
   EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "events[0].robot: out of range"));
   s = testing::experiment1(1, 5.0);
   s.robots[0].initial_theta_hat = Eigen::VectorXd::Zero(3);
-  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; }, "robots[0].theta_hat: expected 2 entries, got 3"));
+  EXPECT_TRUE(throws_with<InvalidArgument>([&] { Simulator{s}; },
+                                           "robots[0].theta_hat: expected 2 entries, got 3"));
 }
 
 }  // namespace

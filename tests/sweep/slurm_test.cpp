@@ -88,7 +88,7 @@ TEST(SlurmPlan, ResourcesFollowTheProbe) {
   p.max_run_s = 0.01;
   EXPECT_EQ(estimate_resources(p, 3, 1).time, "0:05:00");  // the 5-minute floor
   // Shards: one hour of mean work each, within [1, min(runs, 1000)].
-  EXPECT_EQ(default_shard_count(p, 900, 1), 2);     // 7200 s
+  EXPECT_EQ(default_shard_count(p, 900, 1), 2);  // 7200 s
   EXPECT_EQ(default_shard_count(p, 901, 1), 3);
   EXPECT_EQ(default_shard_count(p, 900, 2), 1);
   p.mean_run_s = 1000.0;
@@ -123,7 +123,8 @@ TEST(SlurmPlan, ScriptsRunEveryShardIntoItsOwnDirectory) {
 
   // The exec line, run by /bin/sh with echo in place of the program, gives the
   // words back exactly (quoting of ', spaces, braces).
-  const std::string exec_line = a.substr(a.find("exec ") + 5, a.find('\n', a.find("exec ")) - a.find("exec ") - 5);
+  const std::string exec_line =
+      a.substr(a.find("exec ") + 5, a.find('\n', a.find("exec ")) - a.find("exec ") - 5);
   const fs::path dir = scratch("quote");
   const std::string cmd = "SLURM_ARRAY_TASK_ID=3 SLURM_CPUS_PER_TASK=2; printf '%s\\n' " +
                           exec_line.substr(exec_line.find(' ') + 1) + " > " + (dir / "words").string();
@@ -131,10 +132,14 @@ TEST(SlurmPlan, ScriptsRunEveryShardIntoItsOwnDirectory) {
   std::ifstream in(dir / "words");
   std::vector<std::string> words;
   for (std::string w; std::getline(in, w);) words.push_back(w);
-  const std::vector<std::string> want = {"sweep", "/scratch/it's/sweep/slurm/scenario.yaml", "--set",
-                                         "sweep.seeds=4", "--set", "sweep.grid={controller.k_c: [2, 5]}",
-                                         "--shard", "3/4", "--out", "/scratch/it's/sweep/shards/3",
-                                         "--threads", "2", "--resume", "--no-plot", "-q"};
+  const std::vector<std::string> want = {"sweep",     "/scratch/it's/sweep/slurm/scenario.yaml",
+                                         "--set",     "sweep.seeds=4",
+                                         "--set",     "sweep.grid={controller.k_c: [2, 5]}",
+                                         "--shard",   "3/4",
+                                         "--out",     "/scratch/it's/sweep/shards/3",
+                                         "--threads", "2",
+                                         "--resume",  "--no-plot",
+                                         "-q"};
   EXPECT_EQ(words, want);
 }
 
@@ -205,8 +210,11 @@ TEST(SlurmPlan, SubmissionRecordRoundTrips) {
   r.fingerprint = "abc123";
   r.shards = 5;
   r.runs = 17;
-  r.jobs = {{"array", "40", {1, 2, 3, 4, 5}}, {"merge", "41", {}}, {"report", "42", {}},
-            {"array", "50", {2, 5}}, {"merge", "51", {}}};
+  r.jobs = {{"array", "40", {1, 2, 3, 4, 5}},
+            {"merge", "41", {}},
+            {"report", "42", {}},
+            {"array", "50", {2, 5}},
+            {"merge", "51", {}}};
   write_submission(dir.string(), r);
   const SubmissionRecord back = read_submission(dir.string());
   EXPECT_EQ(back.fingerprint, "abc123");

@@ -115,14 +115,12 @@ TEST(Sweep, BadInputGivesOneClearError) {
             }),
             "sweep.grid.realism.sensing.latency_s: expected a non-empty list of values");
   EXPECT_EQ(error_of([] {
-              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.noise_std_deg: [1, -2]}"},
-                               "t.yaml");
+              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.noise_std_deg: [1, -2]}"}, "t.yaml");
             }),
             "sweep grid point 1 (realism.sensing.noise_std_deg=-2): "
             "realism.sensing.noise_std_deg: must be >= 0, got -2");
   EXPECT_EQ(error_of([] {
-              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.latency_s: [0.03]}"},
-                               "t.yaml");
+              parse_sweep_text(kBase, {"sweep.grid={realism.sensing.latency_s: [0.03]}"}, "t.yaml");
             }),
             "sweep grid point 0 (realism.sensing.latency_s=0.03): realism.sensing.latency_s: "
             "0.03 s is not a whole number of sensor periods (0.02 s, i.e. 1 / sample_rate_hz "
@@ -162,13 +160,11 @@ TEST(Sweep, InterruptedSweepResumesToTheSameRows) {
   EXPECT_TRUE(c.complete);
   EXPECT_EQ(c.resumed, 5);
   EXPECT_EQ(c.ran, 7);
-  EXPECT_EQ(rows_without_wall_time(full / "runs.csv", 2),
-            rows_without_wall_time(part / "runs.csv", 2));
+  EXPECT_EQ(rows_without_wall_time(full / "runs.csv", 2), rows_without_wall_time(part / "runs.csv", 2));
   EXPECT_EQ(slurp(full / "summary.csv"), slurp(part / "summary.csv"));
   // A journal of another sweep is refused.
   const SweepSpec other = parse_sweep_text(kBase, {"sweep.seeds=2"}, "tiny.yaml");
-  EXPECT_NE(error_of([&] { run_sweep(other, o); }).find("belongs to another sweep"),
-            std::string::npos);
+  EXPECT_NE(error_of([&] { run_sweep(other, o); }).find("belongs to another sweep"), std::string::npos);
 }
 
 TEST(Sweep, EachRunIsJournaledAsItFinishes) {
@@ -198,8 +194,8 @@ TEST(Sweep, EachRunIsJournaledAsItFinishes) {
 }
 
 TEST(Sweep, ReplacesAnEarlierSweepAsAWholeAndRefusesOtherFolders) {
-  const SweepSpec spec = parse_sweep_text(kBase, {"sweep.seeds=1", "sweep.grid={controller.k_c: [5]}"},
-                                          "tiny.yaml");
+  const SweepSpec spec =
+      parse_sweep_text(kBase, {"sweep.seeds=1", "sweep.grid={controller.k_c: [5]}"}, "tiny.yaml");
   const fs::path dir = scratch("replace");
   SweepOptions o;
   o.out_dir = dir.string();
@@ -224,9 +220,10 @@ TEST(Sweep, ReplacesAnEarlierSweepAsAWholeAndRefusesOtherFolders) {
     ADD_FAILURE() << "no error";
   } catch (const OutputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "'" + other.string() + "' is not empty and is not an earlier sweep's output (it "
-              "holds 'notes.txt'); choose another --out, or pass --force to replace it and "
-              "everything in it");
+              "'" + other.string() +
+                  "' is not empty and is not an earlier sweep's output (it "
+                  "holds 'notes.txt'); choose another --out, or pass --force to replace it and "
+                  "everything in it");
   }
   EXPECT_TRUE(fs::exists(other / "notes.txt"));
   o.force = true;
@@ -287,8 +284,9 @@ TEST(Sweep, ShardsMergeToTheUnshardedSweep) {
   EXPECT_EQ(rows_without_wall_time(whole / "runs.csv", 2),
             rows_without_wall_time(merged / "runs.csv", 2));
   EXPECT_EQ(slurp(whole / "summary.csv"), slurp(merged / "summary.csv"));
-  EXPECT_NE(error_of([&] { merge_sweeps({s1.string(), s1.string()}, merged.string()); })
-                .find("appears in more than one input"),
+  EXPECT_NE(error_of([&] {
+              merge_sweeps({s1.string(), s1.string()}, merged.string());
+            }).find("appears in more than one input"),
             std::string::npos);
 }
 
@@ -417,13 +415,12 @@ TEST(Sweep, PlotsSuccessRateAndTimeAgainstEverySweptKey) {
   o.out_dir = dir.string();
   run_sweep(spec, o);
   const std::string cmd = "PYTHONPATH=" + std::string(RENDEZVOUS_SOURCE_DIR) +
-                          "/python /usr/bin/python3 -m rendezvous_plot.sweep " + dir.string() +
-                          " -q";
+                          "/python /usr/bin/python3 -m rendezvous_plot.sweep " + dir.string() + " -q";
   const int rc = std::system(cmd.c_str());
   if (WEXITSTATUS(rc) == 3) GTEST_SKIP() << "matplotlib missing for /usr/bin/python3";
   ASSERT_EQ(rc, 0);
-  for (const char* f : {"sweep_realism.sensing.noise_std_deg.png",
-                        "sweep_realism.sensing.latency_s.png"}) {
+  for (const char* f :
+       {"sweep_realism.sensing.noise_std_deg.png", "sweep_realism.sensing.latency_s.png"}) {
     EXPECT_GT(fs::file_size(dir / "figures" / f), 10000u) << f;
   }
   // not a finished sweep: exit 2
@@ -435,8 +432,7 @@ TEST(Sweep, PlotsSuccessRateAndTimeAgainstEverySweptKey) {
 }
 
 TEST(Sweep, ShippedRobustnessStudyParses) {
-  const SweepSpec spec =
-      load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/robustness.yaml");
+  const SweepSpec spec = load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/robustness.yaml");
   EXPECT_GE(spec.seeds, 100);
   ASSERT_EQ(spec.grid.size(), 2u);
   EXPECT_EQ(spec.grid[0].values.front(), "0");
@@ -446,9 +442,8 @@ TEST(Sweep, ShippedRobustnessStudyParses) {
 
 TEST(Sweep, ShippedLawComparisonRunsEveryLawOnTheSameSeeds) {
   // scenarios/compare_laws.yaml, shortened: one seed, 3 s.
-  const SweepSpec spec =
-      load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/compare_laws.yaml",
-                 {"sweep.seeds=1", "simulation.duration=3"});
+  const SweepSpec spec = load_sweep(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/compare_laws.yaml",
+                                    {"sweep.seeds=1", "simulation.duration=3"});
   EXPECT_GE(spec.seeds, 1);
   ASSERT_EQ(spec.grid.size(), 1u);
   EXPECT_EQ(spec.grid[0].key, "controller.law");

@@ -28,7 +28,9 @@ TEST(DifferentialDrive, BodyVelocityInvertsWheelSpeeds) {
 }
 
 TEST(DifferentialDrive, RejectsNonPositiveGeometry) {
-  EXPECT_EQ(testing::error_of([] { DifferentialDrive{0.0, 0.16}.validate(); }),
+  EXPECT_EQ(testing::error_of([] {
+              DifferentialDrive{0.0, 0.16}.validate();
+            }),
             "DifferentialDrive: wheel_radius must be finite and > 0, got 0");
 }
 

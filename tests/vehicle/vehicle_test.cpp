@@ -20,8 +20,11 @@ TEST(VelocityLimits, ClampsEachComponentToTheBurgerLimits) {
   EXPECT_EQ(burger.clamp({0.1, 0.2}), Eigen::Vector2d(0.1, 0.2));
   EXPECT_TRUE(burger.contains({0.22, -2.84}));
   EXPECT_FALSE(burger.contains({0.2201, 0.0}));
-  EXPECT_TRUE(throws_with<InvalidArgument>([] { VelocityLimits{-1.0, 1.0}.validate(); },
-                                           "max_linear must be > 0, got -1"));
+  EXPECT_TRUE(throws_with<InvalidArgument>(
+      [] {
+        VelocityLimits{-1.0, 1.0}.validate();
+      },
+      "max_linear must be > 0, got -1"));
 }
 
 TEST(VirtualUnicycle, StepIsEulerOfEquation10ThenSaturation) {
@@ -33,8 +36,11 @@ TEST(VirtualUnicycle, StepIsEulerOfEquation10ThenSaturation) {
   const Eigen::Vector2d saturated = vu.step(eta, Eigen::Vector2d(1e3, -1e3), 0.01);
   EXPECT_EQ(saturated, Eigen::Vector2d(0.22, -2.84));
   EXPECT_TRUE(throws_with<InvalidArgument>([&] { vu.step(eta, u, 0.0); }, "dt must be > 0, got 0"));
-  EXPECT_TRUE(throws_with<InvalidArgument>([] { VirtualUnicycle({0.0, 1.0, {}}); },
-                                           "mass must be > 0, got 0"));
+  EXPECT_TRUE(throws_with<InvalidArgument>(
+      [] {
+        VirtualUnicycle({0.0, 1.0, {}});
+      },
+      "mass must be > 0, got 0"));
 }
 
 TEST(VelocityTrackingUnicycle, LagTracksTheClampedCommand) {

@@ -87,7 +87,10 @@ class AgentCore {
                  std::optional<Eigen::Vector2d> measured_heading_rate = std::nullopt) const;
 
   /// Resets the virtual velocity after a fault (the robot is stopped).
-  static void stop(AgentState& state) { state.eta.setZero(); state.has_stamp = false; }
+  static void stop(AgentState& state) {
+    state.eta.setZero();
+    state.has_stamp = false;
+  }
 
  private:
   std::string robot_;

@@ -37,8 +37,8 @@ struct MeasurementSet {
 struct FleetStatus {
   bool rendezvous = false;  ///< every edge within delta and every pose fresh
   double total_distance = 0.0;
-  int active_edges = 0;     ///< edges longer than delta
-  int stale_robots = 0;     ///< robots with no fresh pose (never seen counts as stale)
+  int active_edges = 0;  ///< edges longer than delta
+  int stale_robots = 0;  ///< robots with no fresh pose (never seen counts as stale)
 };
 
 /// The motion-capture role without the middleware: per-robot pose tracks (ordered
@@ -70,7 +70,7 @@ class BearingServiceCore {
     bool seen = false;
     double stamp = 0.0;
     double received = -1e300;  // steady time
-    PoseStream stream;  // what the boundary rules keep (sample_guard.hpp)
+    PoseStream stream;         // what the boundary rules keep (sample_guard.hpp)
     Eigen::Vector2d p = Eigen::Vector2d::Zero();
     Eigen::Vector2d pd = Eigen::Vector2d::Zero();
     double yaw = 0.0;

@@ -75,10 +75,10 @@ struct TopicConfig {
 };
 
 struct SensingConfig {
-  double delta = 0.6;              ///< practical-bearing threshold of (22) [m]
-  double stale_timeout = 0.3;      ///< a pose older than this is stale [s]
-  double velocity_filter = 1.0;    ///< weight of the newest finite difference, (0, 1]
-  double status_rate_hz = 20.0;    ///< rendezvous status and log rows
+  double delta = 0.6;            ///< practical-bearing threshold of (22) [m]
+  double stale_timeout = 0.3;    ///< a pose older than this is stale [s]
+  double velocity_filter = 1.0;  ///< weight of the newest finite difference, (0, 1]
+  double status_rate_hz = 20.0;  ///< rendezvous status and log rows
 };
 
 struct AgentConfig {
@@ -88,9 +88,9 @@ struct AgentConfig {
   double virtual_mass = 1.0;         ///< m_v of VirtualUnicycle
   double virtual_inertia = 2.45e-3;  ///< I_v of VirtualUnicycle
   VelocityLimits limits{0.22, 2.84};
-  double input_timeout = 0.3;        ///< inputs older than this -> zero command + fault [s]
-  double watchdog_rate_hz = 50.0;    ///< fixed rate of the watchdog / zero commands
-  double max_step = 0.05;            ///< largest dt used for one step of the virtual dynamics [s]
+  double input_timeout = 0.3;      ///< inputs older than this -> zero command + fault [s]
+  double watchdog_rate_hz = 50.0;  ///< fixed rate of the watchdog / zero commands
+  double max_step = 0.05;          ///< largest dt used for one step of the virtual dynamics [s]
   HeadingSource heading_source = HeadingSource::kBearings;
   VelocitySource velocity_source = VelocitySource::kVirtual;
   Eigen::Vector2d theta_hat0 = Eigen::Vector2d::Zero();
@@ -128,11 +128,11 @@ struct LidarConfig {
 
 struct SimulatorConfig {
   bool enabled = true;
-  double rate_hz = 200.0;          ///< integration rate (RK4)
-  double mocap_rate_hz = 100.0;    ///< PoseStamped rate
+  double rate_hz = 200.0;        ///< integration rate (RK4)
+  double mocap_rate_hz = 100.0;  ///< PoseStamped rate
   double odom_rate_hz = 50.0;
-  double time_constant = 0.1;      ///< velocity-tracking lag [s]
-  double command_timeout = 0.5;    ///< robot stops when cmd_vel is older [s]
+  double time_constant = 0.1;    ///< velocity-tracking lag [s]
+  double command_timeout = 0.5;  ///< robot stops when cmd_vel is older [s]
   double head_offset = 0.1;
   VelocityLimits limits{0.22, 2.84};
   std::map<std::string, Eigen::Vector3d> initial;  ///< centroid pose per robot

@@ -82,11 +82,9 @@ class Participant {
                                        eprosima::fastdds::dds::TypeSupport type);
 
   eprosima::fastdds::dds::DataWriter* writer(const std::string& ros_name,
-                                             eprosima::fastdds::dds::TypeSupport type,
-                                             QosProfile qos);
+                                             eprosima::fastdds::dds::TypeSupport type, QosProfile qos);
   eprosima::fastdds::dds::DataReader* reader(const std::string& ros_name,
-                                             eprosima::fastdds::dds::TypeSupport type,
-                                             QosProfile qos,
+                                             eprosima::fastdds::dds::TypeSupport type, QosProfile qos,
                                              eprosima::fastdds::dds::DataReaderListener* listener);
 
  private:

@@ -25,7 +25,8 @@ struct SentRelocation {
 /// otherwise qd by finite difference of the head points. What the fleet does not
 /// log (tau, u, theta_hat, the Lyapunov terms) is left empty or NaN. Throws
 /// InvalidArgument when the service log is missing or has no rows.
-RunResult read_fleet_run(const FleetConfig& config, double wall_start, const std::vector<SentRelocation>& events);
+RunResult read_fleet_run(const FleetConfig& config, double wall_start,
+                         const std::vector<SentRelocation>& events);
 
 /// Writes summary.json, timeseries.csv and robots.csv into config.log_dir with the
 /// library's writer (docs/file-formats.md), so `rendezvous plot` reads a fleet run;

@@ -28,8 +28,7 @@ class FoxgloveServer {
   /// serving. Binding anything but a loopback address exposes the fleet's data to
   /// the network: the docs warn about it. Throws std::runtime_error naming the
   /// address when it cannot bind.
-  FoxgloveServer(const std::string& address, int port, std::vector<Channel> channels,
-                 std::string name);
+  FoxgloveServer(const std::string& address, int port, std::vector<Channel> channels, std::string name);
   ~FoxgloveServer();
   FoxgloveServer(const FoxgloveServer&) = delete;
   FoxgloveServer& operator=(const FoxgloveServer&) = delete;

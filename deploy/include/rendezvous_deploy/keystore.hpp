@@ -8,8 +8,8 @@
 namespace rendezvous::deploy {
 
 struct KeystoreOptions {
-  int validity_days = 365;  ///< of the CAs, the certificates and the permissions
-  bool force = false;       ///< replace a non-empty `dir` (what it held is deleted)
+  int validity_days = 365;          ///< of the CAs, the certificates and the permissions
+  bool force = false;               ///< replace a non-empty `dir` (what it held is deleted)
   std::string openssl = "openssl";  ///< the openssl(1) executable (Debian: openssl)
 };
 
@@ -25,10 +25,12 @@ struct KeystoreOptions {
 /// The keystore is built in a sibling folder and renamed into place when complete.
 /// Throws ConfigError when `dir` is not empty (without force) or openssl fails (its
 /// first error line).
-void create_keystore(const std::string& dir, const FleetConfig& config, const KeystoreOptions& options = {});
+void create_keystore(const std::string& dir, const FleetConfig& config,
+                     const KeystoreOptions& options = {});
 
 /// The governance and the permissions documents create_keystore() signs (exposed for tests).
 std::string governance_xml();
-std::string permissions_xml(const Grant& grant, const std::string& not_before, const std::string& not_after);
+std::string permissions_xml(const Grant& grant, const std::string& not_before,
+                            const std::string& not_after);
 
 }  // namespace rendezvous::deploy

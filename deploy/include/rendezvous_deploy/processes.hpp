@@ -11,11 +11,11 @@ namespace rendezvous::deploy {
 
 /// Common options of every fleet process.
 struct ProcessOptions {
-  double duration = 0.0;        ///< stop after this many seconds; 0 = until SIGINT/SIGTERM
-  std::optional<int> domain;    ///< overrides ROS_DOMAIN_ID
-  bool quiet = false;           ///< `up`: no progress lines
-  std::string record;           ///< `up`: record every topic into this MCAP file (empty: no)
-  int live_port = -1;           ///< `up`: serve the live view on this port (-1: no; 0: any)
+  double duration = 0.0;                   ///< stop after this many seconds; 0 = until SIGINT/SIGTERM
+  std::optional<int> domain;               ///< overrides ROS_DOMAIN_ID
+  bool quiet = false;                      ///< `up`: no progress lines
+  std::string record;                      ///< `up`: record every topic into this MCAP file (empty: no)
+  int live_port = -1;                      ///< `up`: serve the live view on this port (-1: no; 0: any)
   std::string live_address = "127.0.0.1";  ///< `up`: the live view's address
   int domain_id() const;
 };
@@ -43,7 +43,8 @@ struct RecorderOptions {
   int live_port = -1;                      ///< Foxglove WebSocket port (-1: none, 0: any free)
   std::string live_address = "127.0.0.1";  ///< its address; anything but loopback exposes the data
 };
-int run_recorder(const FleetConfig& config, const ProcessOptions& options, const RecorderOptions& recorder);
+int run_recorder(const FleetConfig& config, const ProcessOptions& options,
+                 const RecorderOptions& recorder);
 
 /// Publishes one RelocateRobot command (reliable) and waits for the simulator to
 /// acknowledge it (up to `wait` seconds). Returns 0 when delivered, and then sets

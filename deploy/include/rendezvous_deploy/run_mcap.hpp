@@ -33,7 +33,8 @@ class RunMessages {
     std::string topic;  ///< ROS name
     std::string type;   ///< e.g. "geometry_msgs/msg/PoseStamped"
   };
-  using Emit = std::function<void(std::size_t topic, std::uint64_t t_ns, std::span<const std::uint8_t> cdr)>;
+  using Emit =
+      std::function<void(std::size_t topic, std::uint64_t t_ns, std::span<const std::uint8_t> cdr)>;
 
   explicit RunMessages(const SimulationSetup& setup);
   const std::vector<Topic>& topics() const { return topics_; }

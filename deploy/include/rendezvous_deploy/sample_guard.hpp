@@ -39,11 +39,11 @@ const char* to_string(SampleVerdict v);
 /// The thresholds (the fleet configuration's `boundary:` section).
 struct BoundaryLimits {
   double unit_tolerance = 0.01;  ///< allowed | |q| - 1 | of an orientation, | |g| - 1 | of a bearing
-  double max_rate = 100.0;      ///< [1/s] bound on a bearing rate's components and a turn rate
-  double max_future = 0.5;             ///< [s] a stamp may be ahead of the receiver's wall clock
-  double max_age = 5.0;                ///< [s] a stamp may be behind it
-  double max_speed = 1.0;              ///< [m/s] no robot moves faster (a Burger: 0.22)
-  double jump_slack = 0.05;            ///< [m] added to max_speed * dt (motion-capture noise)
+  double max_rate = 100.0;       ///< [1/s] bound on a bearing rate's components and a turn rate
+  double max_future = 0.5;       ///< [s] a stamp may be ahead of the receiver's wall clock
+  double max_age = 5.0;          ///< [s] a stamp may be behind it
+  double max_speed = 1.0;        ///< [m/s] no robot moves faster (a Burger: 0.22)
+  double jump_slack = 0.05;      ///< [m] added to max_speed * dt (motion-capture noise)
 };
 
 /// A stamp [s, ROS time] against the receiver's wall clock `wall_now`: finite, at most
@@ -62,8 +62,8 @@ SampleVerdict check_jump(const BoundaryLimits& limits, const Eigen::Vector2d& la
 
 /// One received bearing and its rate (22): finite and, when the law uses it (`used`:
 /// valid and active), |g| within unit_tolerance of 1 and |g_dot| components within max_rate.
-SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g, const Eigen::Vector2d& g_dot,
-                            bool used);
+SampleVerdict check_bearing(const BoundaryLimits& limits, const Eigen::Vector2d& g,
+                            const Eigen::Vector2d& g_dot, bool used);
 
 /// A pose as it arrives (geometry_msgs/PoseStamped, nav_msgs/Odometry's pose).
 struct PoseSample {
@@ -79,7 +79,7 @@ double yaw_of(const Eigen::Vector4d& xyzw);
 
 /// What the pose rules remember of one stream (one robot's motion capture or odometry).
 struct PoseStream {
-  bool seen = false;  ///< a pose was accepted
+  bool seen = false;                                   ///< a pose was accepted
   double stamp = 0.0;                                  ///< of the last accepted pose
   Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< its x, y (the sample's, not a head point)
   /// The last pose refused as a jump since then, if any: a second pose that agrees
@@ -102,13 +102,14 @@ struct PoseAdmission {
 /// a robot put down elsewhere (experiment 2's relocation) is re-acquired at its
 /// second pose there, while a lone spoofed pose between a robot's own is refused.
 /// A stream whose last pose went stale restarts at its next pose. Updates `stream`.
-PoseAdmission admit_pose(const BoundaryLimits& limits, PoseStream& stream, const PoseSample& pose, bool fresh,
-                         double wall_now);
+PoseAdmission admit_pose(const BoundaryLimits& limits, PoseStream& stream, const PoseSample& pose,
+                         bool fresh, double wall_now);
 
 /// A velocity command (geometry_msgs/Twist(Stamped): linear.x, angular.z): finite
 /// and, when stamped, within the stamp window and newer than the last accepted one.
 SampleVerdict check_command(const BoundaryLimits& limits, const Eigen::Vector2d& command,
-                            std::optional<double> stamp, std::optional<double> last_stamp, double wall_now);
+                            std::optional<double> stamp, std::optional<double> last_stamp,
+                            double wall_now);
 
 /// A relocation (rendezvous_msgs/RelocateRobot): a robot of `robots` and a finite pose.
 SampleVerdict check_relocate(const std::vector<std::string>& robots, const std::string& robot,

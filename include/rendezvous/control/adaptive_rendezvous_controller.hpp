@@ -50,8 +50,7 @@ struct ControllerOutput {
 /// its reach by type.
 class AdaptiveRendezvousController {
  public:
-  AdaptiveRendezvousController(std::shared_ptr<const RobotStructure> structure,
-                               ControllerGains gains,
+  AdaptiveRendezvousController(std::shared_ptr<const RobotStructure> structure, ControllerGains gains,
                                IsolatedPolicy policy = IsolatedPolicy::kDampToRest);
 
   const RobotStructure& structure() const { return *structure_; }

@@ -13,9 +13,9 @@ namespace rendezvous {
 /// The references of (5) that robot i derives from its own state and its
 /// measurements alone (Problem 1): every law of the paper's family starts here.
 struct BearingReferences {
-  Eigen::VectorXd qd_r;   ///< (5): sum_j a_ij g_ij
-  Eigen::VectorXd qdd_r;  ///< sum_j a_ij gd_ij (NOTES item 3)
-  Eigen::VectorXd s;      ///< (5): s = qd - qd_r
+  Eigen::VectorXd qd_r;     ///< (5): sum_j a_ij g_ij
+  Eigen::VectorXd qdd_r;    ///< sum_j a_ij gd_ij (NOTES item 3)
+  Eigen::VectorXd s;        ///< (5): s = qd - qd_r
   int active_bearings = 0;  ///< number of non-zero g_ij
 };
 

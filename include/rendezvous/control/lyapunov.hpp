@@ -30,8 +30,7 @@ struct LyapunovValue {
 };
 
 /// (7): V = sum_i V_i. Throws InvalidArgument if robots.size() != graph.num_nodes().
-LyapunovValue lyapunov_function(const SensingGraph& graph,
-                                std::span<const LyapunovRobotTerms> robots);
+LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots);
 
 /// (8) as corrected in NOTES item 1: dV/dt = -sum_i (k_c |s_i|^2 + |qd_ri|^2),
 /// valid for the ideal bearing (2) away from coincidence.

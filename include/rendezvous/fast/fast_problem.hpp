@@ -33,16 +33,16 @@ struct FastEvent {
 /// The sampled bearing sensor of Section V's robots (realism.sensing; docs/realism.md),
 /// as the velocity path runs it.
 struct FastSensor {
-  double period = 0.01;         ///< T_s [s]
-  int latency_samples = 0;      ///< whole sensor periods
+  double period = 0.01;     ///< T_s [s]
+  int latency_samples = 0;  ///< whole sensor periods
   double noise_std_deg = 0.0;
   double bias_std_deg = 0.0;
   bool estimated_rate = false;  ///< gd_ij by finite difference + low-pass
   double rate_cutoff_hz = 5.0;
   double dropout_probability = 0.0;
-  bool dropout_hold = true;     ///< a dropped sample repeats the last one, else is absent
+  bool dropout_hold = true;  ///< a dropped sample repeats the last one, else is absent
   double range = std::numeric_limits<double>::infinity();  ///< [m]
-  double fov_deg = 360.0;       ///< full field of view about the heading
+  double fov_deg = 360.0;                                  ///< full field of view about the heading
   bool operator==(const FastSensor&) const = default;
 };
 
@@ -85,29 +85,29 @@ struct FastProblem {
   std::vector<TeamEdge> edges;
 
   // Per-robot parameters (size robots_per_team * num_teams each).
-  std::vector<double> mass;          ///< m
-  std::vector<double> inertia;       ///< I (unicycle)
-  std::vector<double> head_offset;   ///< l (unicycle)
-  std::vector<double> drag;          ///< b (point mass)
-  std::vector<double> k_c, gamma;    ///< gains of (4)
-  double gravity = 0.0;              ///< point mass: g along the last axis (known, team-wide)
-  int num_params = 2;                ///< unicycle: 2; point mass: 1 (m) or 2 (m, b)
+  std::vector<double> mass;         ///< m
+  std::vector<double> inertia;      ///< I (unicycle)
+  std::vector<double> head_offset;  ///< l (unicycle)
+  std::vector<double> drag;         ///< b (point mass)
+  std::vector<double> k_c, gamma;   ///< gains of (4)
+  double gravity = 0.0;             ///< point mass: g along the last axis (known, team-wide)
+  int num_params = 2;               ///< unicycle: 2; point mass: 1 (m) or 2 (m, b)
 
   /// initial_state[c][r]: component c of the physical state of robot r;
   /// initial_theta_hat[p][r] likewise.
   std::vector<std::vector<double>> initial_state;
   std::vector<std::vector<double>> initial_theta_hat;
 
-  double delta = 0.6;                 ///< threshold of (22), > 0
+  double delta = 0.6;  ///< threshold of (22), > 0
   IsolatedPolicy isolated = IsolatedPolicy::kDampToRest;
-  double step = 1e-3;                 ///< RK4 step [s]
-  double duration = 60.0;             ///< [s]
-  double output_rate_hz = 50.0;       ///< steps are clipped to this grid, as in Simulator
-  double rendezvous_hold_s = -1.0;    ///< < 0: run to the end
+  double step = 1e-3;               ///< RK4 step [s]
+  double duration = 60.0;           ///< [s]
+  double output_rate_hz = 50.0;     ///< steps are clipped to this grid, as in Simulator
+  double rendezvous_hold_s = -1.0;  ///< < 0: run to the end
   double divergence_bound = 1e6;
-  std::vector<FastEvent> events;      ///< sorted by time
-  std::vector<std::string> names;     ///< robot names of one team (messages); may be empty
-  FastVelocityPath velocity;          ///< Section V's velocity path (unicycles only)
+  std::vector<FastEvent> events;   ///< sorted by time
+  std::vector<std::string> names;  ///< robot names of one team (messages); may be empty
+  FastVelocityPath velocity;       ///< Section V's velocity path (unicycles only)
 
   /// Throws InvalidArgument naming the bad field.
   void validate() const;

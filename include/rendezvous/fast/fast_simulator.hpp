@@ -61,8 +61,7 @@ FastSensor to_fast_sensor(const SensingRealism& sensing, double period);
 
 /// The fast engine when the setup is supported, else rendezvous::Simulator with
 /// record = false. `used_fast` (optional) reports which.
-RunSummary simulate(const SimulationSetup& setup, FastOptions options = {},
-                    bool* used_fast = nullptr);
+RunSummary simulate(const SimulationSetup& setup, FastOptions options = {}, bool* used_fast = nullptr);
 
 /// Why `p` cannot join a batch whose first run is `first` (run_batch's conditions
 /// below), or empty when it can.

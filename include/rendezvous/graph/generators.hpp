@@ -45,8 +45,8 @@ SensingGraph random_connected(int n, double extra_edge_probability, std::uint64_
 /// growing shells in a cell grid on the first min(d, 3) coordinates: O(n k) time for
 /// points of bounded density (10^6 uniform planar points with k = 6: 1.9 s,
 /// bench/README.md).
-SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k,
-                       double weight = 1.0, SensingGraph::Options options = {});
+SensingGraph k_nearest(const Eigen::Ref<const Eigen::MatrixXd>& positions, int k, double weight = 1.0,
+                       SensingGraph::Options options = {});
 
 /// Random geometric (disc) graph: edge (i, j) when ||p_i - p_j|| < radius,
 /// for the columns of `positions` (d x n). Uses a uniform cell list on the

@@ -83,8 +83,8 @@ class SensingGraph {
   int num_nodes_;
   Options options_;
   std::vector<Edge> edges_;
-  std::vector<int> offsets_;          // size num_nodes_ + 1
-  std::vector<Neighbour> neighbours_; // size 2 * num_edges()
+  std::vector<int> offsets_;           // size num_nodes_ + 1
+  std::vector<Neighbour> neighbours_;  // size 2 * num_edges()
   int num_components_ = 0;
 };
 

@@ -44,8 +44,7 @@ void write_run_files(const std::string& dir, const Scenario& scenario, const Run
                      const WriteOptions& options = {});
 
 /// The content of summary.json (with "complete": true).
-nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummary& summary,
-                                       bool timing);
+nlohmann::ordered_json summary_to_json(const Scenario& scenario, const RunSummary& summary, bool timing);
 
 /// Column names of timeseries.csv and robots.csv for this scenario's team.
 std::vector<std::string> timeseries_columns();

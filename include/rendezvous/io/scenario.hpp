@@ -33,11 +33,11 @@ struct ScenarioLimits {
 
 /// A parsed and validated scenario (format: docs/scenario-format.md).
 struct Scenario {
-  std::string name;         ///< names the default output directory out/<name>
+  std::string name;  ///< names the default output directory out/<name>
   std::string description;
-  std::uint64_t seed = 0;   ///< drives every random draw (initial poses, random graphs)
-  SimulationSetup setup;    ///< ready for Simulator; setup.validate() has passed
-  ScenarioLimits limits;    ///< the bounds it was checked against
+  std::uint64_t seed = 0;  ///< drives every random draw (initial poses, random graphs)
+  SimulationSetup setup;   ///< ready for Simulator; setup.validate() has passed
+  ScenarioLimits limits;   ///< the bounds it was checked against
   /// The resolved scenario: every default and every random draw written out
   /// (explicit robots with full model parameters and initial_state, the graph as
   /// an edge list). Parsing it again gives the same setup, bit for bit.
@@ -52,8 +52,7 @@ struct Scenario {
 Scenario load_scenario(const std::string& path, const std::vector<std::string>& overrides = {});
 
 /// Parses YAML text; syntax errors are reported as "<origin>:<line>:<col>: malformed YAML: ...".
-Scenario parse_scenario_text(const std::string& text,
-                             const std::vector<std::string>& overrides = {},
+Scenario parse_scenario_text(const std::string& text, const std::vector<std::string>& overrides = {},
                              const std::string& origin = "<string>");
 
 /// The YAML tree of a scenario file's text, which must hold one document (a second

@@ -76,8 +76,8 @@ class RobotModel : public RobotStructure {
   virtual double do_default_footprint_radius() const = 0;
   virtual Eigen::VectorXd do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   virtual Eigen::VectorXd do_body_velocity(const Eigen::Ref<const Eigen::VectorXd>& x) const;
-  virtual Eigen::VectorXd do_input_from_body_force(
-      const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& force) const;
+  virtual Eigen::VectorXd do_input_from_body_force(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                                   const Eigen::Ref<const Eigen::VectorXd>& force) const;
   virtual double do_body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   virtual std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const = 0;

@@ -76,8 +76,7 @@ class RobotStructure {
 
  protected:
   /// Throws InvalidArgument unless v has `expected` entries, all finite.
-  void check_size(const char* what, const Eigen::Ref<const Eigen::VectorXd>& v,
-                  int expected) const;
+  void check_size(const char* what, const Eigen::Ref<const Eigen::VectorXd>& v, int expected) const;
 
  private:
   virtual int do_num_dofs() const = 0;
@@ -95,12 +94,10 @@ class RobotStructure {
   virtual Eigen::MatrixXd do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
                                        const Eigen::Ref<const Eigen::VectorXd>& a,
                                        const Eigen::Ref<const Eigen::VectorXd>& b) const = 0;
-  virtual Eigen::VectorXd do_input_from_force(
-      const Eigen::Ref<const Eigen::VectorXd>& x,
-      const Eigen::Ref<const Eigen::VectorXd>& tau) const = 0;
-  virtual Eigen::VectorXd do_force_from_input(
-      const Eigen::Ref<const Eigen::VectorXd>& x,
-      const Eigen::Ref<const Eigen::VectorXd>& u) const = 0;
+  virtual Eigen::VectorXd do_input_from_force(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                              const Eigen::Ref<const Eigen::VectorXd>& tau) const = 0;
+  virtual Eigen::VectorXd do_force_from_input(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                              const Eigen::Ref<const Eigen::VectorXd>& u) const = 0;
   virtual Eigen::VectorXd do_rest_state(const Eigen::Ref<const Eigen::VectorXd>& pose) const = 0;
   virtual Eigen::VectorXd do_pose(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
 };

@@ -15,15 +15,15 @@ namespace rendezvous {
 /// Defaults: two uniform 1 kg, 1 m rods (lc = l/2, I = m l^2 / 12 about the
 /// centre of mass), g = 9.81 m/s^2.
 struct TwoLinkArmParameters {
-  double m1 = 1.0;          ///< [kg], > 0
-  double m2 = 1.0;          ///< [kg], > 0
-  double l1 = 1.0;          ///< [m], > 0
-  double l2 = 1.0;          ///< [m], > 0
-  double lc1 = 0.5;         ///< joint 1 to centre of mass of link 1 [m], 0 < lc1 <= l1
-  double lc2 = 0.5;         ///< joint 2 to centre of mass of link 2 [m], 0 < lc2 <= l2
-  double I1 = 1.0 / 12.0;   ///< link 1 inertia about its centre of mass [kg m^2], >= 0
-  double I2 = 1.0 / 12.0;   ///< link 2 inertia about its centre of mass [kg m^2], >= 0
-  double gravity = 9.81;    ///< g [m/s^2], known, finite
+  double m1 = 1.0;         ///< [kg], > 0
+  double m2 = 1.0;         ///< [kg], > 0
+  double l1 = 1.0;         ///< [m], > 0
+  double l2 = 1.0;         ///< [m], > 0
+  double lc1 = 0.5;        ///< joint 1 to centre of mass of link 1 [m], 0 < lc1 <= l1
+  double lc2 = 0.5;        ///< joint 2 to centre of mass of link 2 [m], 0 < lc2 <= l2
+  double I1 = 1.0 / 12.0;  ///< link 1 inertia about its centre of mass [kg m^2], >= 0
+  double I2 = 1.0 / 12.0;  ///< link 2 inertia about its centre of mass [kg m^2], >= 0
+  double gravity = 9.81;   ///< g [m/s^2], known, finite
 };
 
 /// Planar two-link manipulator in a vertical plane (Spong, Hutchinson and

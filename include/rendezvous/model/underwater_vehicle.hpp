@@ -16,11 +16,11 @@ namespace rendezvous {
 /// Fossen's notation, given as positive numbers: added mass -X_udot, -Y_vdot, -Z_wdot,
 /// linear damping -X_u, -Y_v, -Z_w, quadratic damping -X_u|u|, -Y_v|v|, -Z_w|w|.
 struct UnderwaterVehicleParameters {
-  double mass = 1.0;                                             ///< m [kg], > 0
+  double mass = 1.0;                                            ///< m [kg], > 0
   Eigen::Vector3d added_mass = Eigen::Vector3d::Zero();         ///< [kg] per axis, >= 0
   Eigen::Vector3d linear_damping = Eigen::Vector3d::Zero();     ///< [N s/m] per axis, >= 0
   Eigen::Vector3d quadratic_damping = Eigen::Vector3d::Zero();  ///< [N s^2/m^2] per axis, >= 0
-  double weight = 0.0;    ///< W = m g [N]
+  double weight = 0.0;                                          ///< W = m g [N]
   double buoyancy = 0.0;  ///< B = rho g V [N]; W - B acts along -z (z up)
 
   /// A BlueROV2 Heavy, from von Benzon et al., "An Open-Source Benchmark Simulator:
@@ -71,9 +71,7 @@ class UnderwaterVehicleModel final : public RobotModel {
   int do_num_pose() const override { return 3; }
   std::string do_name() const override { return "underwater_vehicle"; }
   std::vector<std::string> do_param_names() const override;
-  std::vector<std::string> do_state_names() const override {
-    return {"x", "y", "z", "vx", "vy", "vz"};
-  }
+  std::vector<std::string> do_state_names() const override { return {"x", "y", "z", "vx", "vy", "vz"}; }
 
   Eigen::VectorXd do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
   Eigen::VectorXd do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const override;

@@ -27,7 +27,8 @@ struct MujocoPlantSettings {
   /// A single-robot MJCF: a body "burger" with a free joint, hinge joints "left_wheel"
   /// and "right_wheel" and a velocity actuator on each (data/mujoco/turtlebot3_burger.xml).
   std::string model_file;
-  double timestep = 1e-3;  ///< MuJoCo's step [s]; a controller step of dt takes round(dt / timestep) of them
+  double timestep =
+      1e-3;  ///< MuJoCo's step [s]; a controller step of dt takes round(dt / timestep) of them
   /// The firmware's cmd_vel conversion: nominal r and L, whatever the true wheels are.
   DifferentialDrive drive;
   /// Motor offset: the servo tracks gain * w_set + bias instead of w_set.

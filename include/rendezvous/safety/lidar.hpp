@@ -31,11 +31,11 @@ struct Pose2d {
 class LidarModel {
  public:
   struct Parameters {
-    int num_beams = 360;                     ///< > 0, evenly spaced over 360 degrees
-    double angle_min = 0.0;                  ///< [rad] angle of beam 0 in the sensor frame
-    double range_min = 0.12;                 ///< [m], >= 0
-    double range_max = 3.5;                  ///< [m], > range_min
-    double scan_time = 0.2;                  ///< [s] between scans, > 0 (5 Hz)
+    int num_beams = 360;      ///< > 0, evenly spaced over 360 degrees
+    double angle_min = 0.0;   ///< [rad] angle of beam 0 in the sensor frame
+    double range_min = 0.12;  ///< [m], >= 0
+    double range_max = 3.5;   ///< [m], > range_min
+    double scan_time = 0.2;   ///< [s] between scans, > 0 (5 Hz)
   };
 
   /// The TurtleBot3 Burger's LDS-01 (ROBOTIS e-Manual, "LDS-01" appendix; the

@@ -14,9 +14,10 @@ struct HalfPlane {
 
 /// Result of solve_qp2().
 struct Qp2Solution {
-  Eigen::Vector2d u = Eigen::Vector2d::Zero();  ///< the minimiser (target clamped to the box when infeasible)
-  bool feasible = false;  ///< false: the half-planes and the box have no common point
-  int num_active = 0;     ///< half-planes (not box sides) with a^T u = b at the minimiser
+  Eigen::Vector2d u =
+      Eigen::Vector2d::Zero();  ///< the minimiser (target clamped to the box when infeasible)
+  bool feasible = false;        ///< false: the half-planes and the box have no common point
+  int num_active = 0;           ///< half-planes (not box sides) with a^T u = b at the minimiser
 };
 
 /// The exact minimiser of |u - target|^2 over the box |u_0| <= box[0], |u_1| <= box[1]

@@ -12,8 +12,7 @@ namespace rendezvous {
 /// every (scenario seed, stream kind, robot, neighbour slot) gets its own stream,
 /// independent of the order in which streams are created.
 std::uint64_t mix64(std::uint64_t z);
-std::uint64_t derive_seed(std::uint64_t base, std::uint64_t a, std::uint64_t b = 0,
-                          std::uint64_t c = 0);
+std::uint64_t derive_seed(std::uint64_t base, std::uint64_t a, std::uint64_t b = 0, std::uint64_t c = 0);
 
 /// One deterministic random stream: std::mt19937_64 with the project's own
 /// uniform and normal draws (53-bit uniform, Box-Muller), so equal seeds give equal

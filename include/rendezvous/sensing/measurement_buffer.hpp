@@ -9,10 +9,10 @@ namespace rendezvous {
 
 /// One sample of one directed measurement i -> j as the sensor took it.
 struct BearingSample {
-  double t = 0.0;     ///< time the sample was taken [s]
-  bool valid = false; ///< false: nothing was seen (out of range or field of view)
-  Eigen::VectorXd g;  ///< measured bearing (zero when the neighbour is within delta)
-  Eigen::VectorXd gd; ///< exact bearing rate at sample time (used when the rate is exact)
+  double t = 0.0;      ///< time the sample was taken [s]
+  bool valid = false;  ///< false: nothing was seen (out of range or field of view)
+  Eigen::VectorXd g;   ///< measured bearing (zero when the neighbour is within delta)
+  Eigen::VectorXd gd;  ///< exact bearing rate at sample time (used when the rate is exact)
 };
 
 /// A fixed delay of `delay_samples` sensor samples: the latency of a camera

@@ -78,17 +78,16 @@ class BodyGrid {
   /// A small team (every pair directly) skips the pairs that surely have gap >= skip
   /// (skip >= 0; infinity: none is skipped).
   template <typename Visit>
-  void for_each_near_pair(Visit&& visit,
-                          double skip = std::numeric_limits<double>::infinity()) const;
+  void for_each_near_pair(Visit&& visit, double skip = std::numeric_limits<double>::infinity()) const;
 
   std::span<const double> c_;
   std::span<const double> r_;
   int n_ = 0, dim_ = 2;
   double r_max_ = 0.0, extent_ = 0.0;
   std::array<double, 3> lo_{};
-  double cell_ = 0.0;  ///< side of the current binning; 0: not binned since build()
-  std::vector<Key> keys_;               ///< per body, its cell
-  std::vector<Key> slot_key_;           ///< per slot, its cell
+  double cell_ = 0.0;          ///< side of the current binning; 0: not binned since build()
+  std::vector<Key> keys_;      ///< per body, its cell
+  std::vector<Key> slot_key_;  ///< per slot, its cell
   std::vector<char> slot_used_;
   std::vector<int> slot_start_, slot_count_, body_slot_, order_;
 };

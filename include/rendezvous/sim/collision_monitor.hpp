@@ -84,8 +84,9 @@ class CollisionMonitor {
   int dim_ = 2;
   BodyGrid grid_;
   std::vector<BodyContact> now_;
-  std::vector<std::pair<int, int>> touching_, touching_next_;  ///< pairs overlapping at the last time seen
-  std::vector<CollisionPair*> record_, record_next_;           ///< their entries of pairs_
+  std::vector<std::pair<int, int>> touching_,
+      touching_next_;                                 ///< pairs overlapping at the last time seen
+  std::vector<CollisionPair*> record_, record_next_;  ///< their entries of pairs_
   std::map<std::pair<int, int>, CollisionPair> pairs_;
   bool seen_ = false;
   double t_last_ = 0.0;

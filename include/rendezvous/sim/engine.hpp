@@ -13,7 +13,8 @@ namespace rendezvous {
 
 /// Which implementation of the closed loop runs a setup.
 enum class EngineKind {
-  kAuto,       ///< the optimised engine where it supports the setup, else the reference (said in RunResult::engine_note)
+  kAuto,       ///< the optimised engine where it supports the setup, else the reference (said in
+               ///< RunResult::engine_note)
   kOptimised,  ///< the optimised engine (rendezvous::fast); a setup it cannot run is an InvalidArgument
   kReference,  ///< the plain reference Simulator (src/sim/simulator.cpp), the oracle of the tests
 };

@@ -27,11 +27,14 @@ class DormandPrince54Stepper {
   /// One trial step of size h. Writes the 5th-order y(t + h) to y_out and returns
   /// the scaled RMS error norm: a value <= 1 means the step meets
   /// |err_i| <= atol + rtol * max(|y_i|, |y_out_i|).
-  double step(const OdeRhs& f, double t, const Eigen::VectorXd& y, double h,
-              Eigen::VectorXd& y_out, double rtol, double atol);
+  double step(const OdeRhs& f, double t, const Eigen::VectorXd& y, double h, Eigen::VectorXd& y_out,
+              double rtol, double atol);
 
   /// Call after an accepted step: the last stage becomes the next first stage.
-  void accept() { fsal_valid_ = true; k1_.swap(k7_); }
+  void accept() {
+    fsal_valid_ = true;
+    k1_.swap(k7_);
+  }
   /// Call whenever y or f changes outside the stepper (events, mode switches).
   void invalidate() { fsal_valid_ = false; }
 

@@ -43,15 +43,12 @@ class Plant {
 
   /// Advances `state` from time t by dt > 0; robot i tracks commands[i] = (v, omega),
   /// held over the step. Not checked beyond debug asserts (the hot path).
-  void step(PlantState& state, double t, double dt,
-            std::span<const Eigen::Vector2d> commands) const {
+  void step(PlantState& state, double t, double dt, std::span<const Eigen::Vector2d> commands) const {
     do_step(state, t, dt, commands);
   }
 
   /// Robot i's state; NaN entries once the plant has failed (the run then diverges).
-  UnicycleState robot_state(const PlantState& state, int i) const {
-    return do_robot_state(state, i);
-  }
+  UnicycleState robot_state(const PlantState& state, int i) const { return do_robot_state(state, i); }
 
   /// Puts robot i at `x` (Experiment 2's relocation: a pose at rest).
   void place(PlantState& state, int i, const UnicycleState& x) const;

@@ -27,9 +27,9 @@ struct SensingRealism {
   double noise_std_deg = 0.0;  ///< angular noise on S^{d-1} per sample (perturb_bearing) [deg]
   double bias_std_deg = 0.0;   ///< per-robot constant heading misalignment b_i ~ N(0, .) [deg]
   BearingRateSource rate = BearingRateSource::kExact;
-  double rate_cutoff_hz = 5.0;   ///< low-pass cut-off of the estimated rate; 0 = unfiltered
-  double sample_rate_hz = 0.0;   ///< sensor rate; 0 = one sample per integrator step (RK4)
-  double latency_s = 0.0;        ///< fixed delay, a whole number of sensor periods
+  double rate_cutoff_hz = 5.0;       ///< low-pass cut-off of the estimated rate; 0 = unfiltered
+  double sample_rate_hz = 0.0;       ///< sensor rate; 0 = one sample per integrator step (RK4)
+  double latency_s = 0.0;            ///< fixed delay, a whole number of sensor periods
   double dropout_probability = 0.0;  ///< per sample and directed measurement, in [0, 1]
   DropoutPolicy dropout = DropoutPolicy::kHold;
   double range = std::numeric_limits<double>::infinity();  ///< [m], > 0
@@ -50,11 +50,11 @@ enum class CommandPath {
 
 struct ActuationRealism {
   CommandPath command = CommandPath::kForce;
-  double max_force = std::numeric_limits<double>::infinity();   ///< |u_0| [N]
-  double max_torque = std::numeric_limits<double>::infinity();  ///< |u_1| [N m]
-  double max_speed = std::numeric_limits<double>::infinity();   ///< |v| [m/s]
+  double max_force = std::numeric_limits<double>::infinity();      ///< |u_0| [N]
+  double max_torque = std::numeric_limits<double>::infinity();     ///< |u_1| [N m]
+  double max_speed = std::numeric_limits<double>::infinity();      ///< |v| [m/s]
   double max_turn_rate = std::numeric_limits<double>::infinity();  ///< |omega| [rad/s]
-  double time_constant = 0.1;  ///< velocity path: first-order lag of the plant [s]
+  double time_constant = 0.1;    ///< velocity path: first-order lag of the plant [s]
   double virtual_mass = 0.0;     ///< velocity path: m_v of (10); 0 = the robot's nominal mass
   double virtual_inertia = 0.0;  ///< velocity path: I_v of (10); 0 = the nominal inertia
 

@@ -19,7 +19,8 @@ struct SensorWorld {
   const std::vector<Eigen::VectorXd>& q;   ///< generalized positions (head points)
   const std::vector<Eigen::VectorXd>& qd;  ///< generalized velocities
   const std::vector<double>& heading;      ///< phi_i, NaN when the model has none
-  const std::vector<char>& edge_active;    ///< per edge: |q_i - q_j| > delta (the practical bearing (22) is non-zero)
+  const std::vector<char>&
+      edge_active;  ///< per edge: |q_i - q_j| > delta (the practical bearing (22) is non-zero)
 };
 
 /// What one sample found out about the sensed graph.

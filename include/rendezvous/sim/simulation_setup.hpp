@@ -47,11 +47,11 @@ enum class IntegratorKind {
 
 struct IntegratorSettings {
   IntegratorKind kind = IntegratorKind::kRk4;
-  double step = 1e-3;      ///< RK4 step; initial step guess for Dormand-Prince [s]
-  double rtol = 1e-6;      ///< Dormand-Prince relative tolerance
-  double atol = 1e-9;      ///< Dormand-Prince absolute tolerance
-  double min_step = 1e-10; ///< below this an adaptive step is accepted as is [s]
-  double max_step = 0.05;  ///< upper bound on an adaptive step [s]
+  double step = 1e-3;       ///< RK4 step; initial step guess for Dormand-Prince [s]
+  double rtol = 1e-6;       ///< Dormand-Prince relative tolerance
+  double atol = 1e-9;       ///< Dormand-Prince absolute tolerance
+  double min_step = 1e-10;  ///< below this an adaptive step is accepted as is [s]
+  double max_step = 0.05;   ///< upper bound on an adaptive step [s]
 };
 
 enum class ControllerTiming {
@@ -69,7 +69,8 @@ struct ControllerTimingSettings {
 enum class CoincidencePolicy {
   kRefuse,  ///< delta = 0 is rejected at validation with an explanation (default)
   kStop,    ///< run, and stop with status "coincidence" when an edge shrinks below coincidence_radius
-  kMerge    ///< run; an edge shorter than coincidence_radius is latched off: the two robots count as merged
+  kMerge    ///< run; an edge shorter than coincidence_radius is latched off: the two robots count as
+            ///< merged
 };
 
 struct SensingSettings {
@@ -87,9 +88,10 @@ struct RelocateEvent {
 };
 
 struct StopSettings {
-  double duration = 60.0;                   ///< simulated time [s]
-  std::optional<double> rendezvous_hold_s;  ///< stop once Delta = 1 held this long (after the last event)
-  double divergence_bound = 1e6;            ///< |x|, |theta_hat| or |tau| above this counts as diverged
+  double duration = 60.0;  ///< simulated time [s]
+  std::optional<double>
+      rendezvous_hold_s;          ///< stop once Delta = 1 held this long (after the last event)
+  double divergence_bound = 1e6;  ///< |x|, |theta_hat| or |tau| above this counts as diverged
 };
 
 struct OutputSettings {
@@ -106,7 +108,8 @@ struct SimulationSetup {
   IntegratorSettings integrator;
   ControllerTimingSettings controller;
   IsolatedPolicy isolated = IsolatedPolicy::kDampToRest;
-  std::vector<RelocateEvent> events;  ///< sorted by time by validate()'s caller or not: validate rejects unsorted
+  std::vector<RelocateEvent>
+      events;  ///< sorted by time by validate()'s caller or not: validate rejects unsorted
   StopSettings stop;
   OutputSettings output;
   RealismSettings realism;  ///< real-world sensing, actuation and plant; all off by default

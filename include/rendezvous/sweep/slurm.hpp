@@ -18,10 +18,10 @@ namespace rendezvous {
 
 /// What a few runs of the sweep cost on this machine (probe_cost).
 struct CostProbe {
-  int runs = 0;               ///< runs measured
-  double mean_run_s = 0.0;    ///< mean wall time of one run
-  double max_run_s = 0.0;     ///< slowest run
-  long peak_rss_mb = 0;       ///< peak resident set of this process after them (getrusage)
+  int runs = 0;             ///< runs measured
+  double mean_run_s = 0.0;  ///< mean wall time of one run
+  double max_run_s = 0.0;   ///< slowest run
+  long peak_rss_mb = 0;     ///< peak resident set of this process after them (getrusage)
 };
 
 /// Runs `runs` runs of the sweep spread evenly over its run_ids (first, ..., last)
@@ -30,9 +30,9 @@ CostProbe probe_cost(const SweepSpec& spec, int runs, bool reference_only);
 
 /// sbatch resources of one shard.
 struct ShardResources {
-  int cpus = 1;              ///< --cpus-per-task (the shard's --threads)
-  std::string time;          ///< --time, Slurm's [D-]HH:MM:SS
-  std::string mem;           ///< --mem, e.g. "256M"
+  int cpus = 1;      ///< --cpus-per-task (the shard's --threads)
+  std::string time;  ///< --time, Slurm's [D-]HH:MM:SS
+  std::string mem;   ///< --mem, e.g. "256M"
 };
 
 /// From a probe: time = 2 x max_run_s x ceil(runs_per_shard / cpus) + 60 s, in whole
@@ -49,15 +49,15 @@ std::string slurm_time(double seconds);
 
 /// Everything the batch scripts say.
 struct SlurmPlan {
-  std::string exe;            ///< absolute path of the rendezvous executable
-  std::string dir;            ///< absolute sweep directory (--out)
+  std::string exe;                     ///< absolute path of the rendezvous executable
+  std::string dir;                     ///< absolute sweep directory (--out)
   std::vector<std::string> overrides;  ///< the sweep's --set list
   int shards = 1;
-  std::vector<int> array;     ///< shards this submission runs (1-based)
+  std::vector<int> array;  ///< shards this submission runs (1-based)
   std::string job_name, partition, account;
   ShardResources resources;
   bool reference_only = false;
-  bool plot = true;           ///< the merge job plots (rendezvous sweep-merge without --no-plot)
+  bool plot = true;  ///< the merge job plots (rendezvous sweep-merge without --no-plot)
 };
 
 /// DIR/slurm/scenario.yaml: the frozen copy of the scenario every shard runs.
@@ -90,7 +90,7 @@ struct SubmissionRecord {
   int shards = 0;
   long runs = 0;
   struct Job {
-    std::string kind;        ///< array, merge, report
+    std::string kind;  ///< array, merge, report
     std::string job_id;
     std::vector<int> shards;  ///< array only
   };
@@ -106,12 +106,12 @@ void write_submission(const std::string& dir, const SubmissionRecord& record);
 /// One shard as its journal and the scheduler see it.
 struct ShardState {
   int index = 0;
-  long runs = 0;           ///< runs of this shard
-  long done = 0;           ///< journaled runs (0 without a journal)
+  long runs = 0;  ///< runs of this shard
+  long done = 0;  ///< journaled runs (0 without a journal)
   bool complete() const { return done == runs; }
-  std::string job;         ///< "<array>_<K>" of the last submission, "" if never submitted
-  std::string slurm_state; ///< PENDING, RUNNING, FAILED, ... ("" if the scheduler does not know)
-  std::string exit_code;   ///< sacct's ExitCode, when known
+  std::string job;          ///< "<array>_<K>" of the last submission, "" if never submitted
+  std::string slurm_state;  ///< PENDING, RUNNING, FAILED, ... ("" if the scheduler does not know)
+  std::string exit_code;    ///< sacct's ExitCode, when known
   /// done, pending, running, failed, not submitted (see docs/sweep.md)
   std::string state() const;
 };
@@ -123,8 +123,7 @@ std::vector<ShardState> read_shard_states(const std::string& dir, const Submissi
 /// Parses `squeue -h -r -t all -o %i|%T` and `sacct -n -P -X -o JobID,State,ExitCode`
 /// lines ("12_3|FAILED|1:0") into job -> {state, exit code}. Lines of other shapes
 /// are ignored.
-std::map<std::string, std::pair<std::string, std::string>> parse_job_states(
-    const std::string& text);
+std::map<std::string, std::pair<std::string, std::string>> parse_job_states(const std::string& text);
 
 /// True for the states in which a job may still run (PENDING, RUNNING, CONFIGURING,
 /// COMPLETING, REQUEUED, RESIZING, SUSPENDED, ...).

@@ -27,8 +27,8 @@ struct SweepAxis {
 };
 
 struct SweepSpec {
-  std::string origin;     ///< the scenario file (for messages and the rerun hint)
-  std::string base_text;  ///< the scenario YAML, sweep block included (parse_scenario ignores it)
+  std::string origin;           ///< the scenario file (for messages and the rerun hint)
+  std::string base_text;        ///< the scenario YAML, sweep block included (parse_scenario ignores it)
   std::uint64_t base_seed = 0;  ///< the scenario's seed
   std::vector<std::string> overrides;  ///< --set applied to every run, before the grid values
   std::vector<SweepAxis> grid;         ///< empty: one grid point
@@ -99,8 +99,7 @@ inline constexpr std::size_t kSweepChunk = 32;
 /// run one by one, and once `stop` is set no further run of the chunk starts: the
 /// rows returned are those that ran).
 std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> runs,
-                              EngineKind engine = EngineKind::kAuto,
-                              std::string* engine_note = nullptr,
+                              EngineKind engine = EngineKind::kAuto, std::string* engine_note = nullptr,
                               const std::function<void(const RunRow&)>& on_row = {},
                               const std::atomic<bool>* stop = nullptr);
 
@@ -153,10 +152,10 @@ struct SweepOptions {
 };
 
 struct SweepOutcome {
-  long total = 0;       ///< runs of this shard
-  long done = 0;        ///< finished, including those from before a resume
-  long resumed = 0;     ///< finished runs found in out_dir on --resume
-  long ran = 0;         ///< runs executed by this call
+  long total = 0;    ///< runs of this shard
+  long done = 0;     ///< finished, including those from before a resume
+  long resumed = 0;  ///< finished runs found in out_dir on --resume
+  long ran = 0;      ///< runs executed by this call
   bool complete = false;
   bool interrupted = false;
   double wall_time_s = 0.0;
@@ -177,6 +176,5 @@ SweepOutcome run_sweep(const SweepSpec& spec, const SweepOptions& options);
 /// overlap, or (unless allow_incomplete) miss runs.
 SweepOutcome merge_sweeps(const std::vector<std::string>& inputs, const std::string& out_dir,
                           bool allow_incomplete = false);
-
 
 }  // namespace rendezvous

@@ -38,7 +38,7 @@ struct RunRow {
   int replicate = 0;
   std::uint64_t seed = 0;
   std::vector<std::string> values;
-  std::string status;  ///< ok, diverged, coincidence, error
+  std::string status;    ///< ok, diverged, coincidence, error
   bool success = false;  ///< status ok and Delta = 1 at the end
   bool rendezvous_reached = false;
   std::optional<double> rendezvous_time;
@@ -53,12 +53,12 @@ struct RunRow {
   std::optional<double> control_effort;
   bool sensing_disconnected = false;
   // Bodies and the safety filter (docs/bodies.md, docs/safety.md), from RunSummary.
-  long collisions = 0;                          ///< contact onsets over all pairs
+  long collisions = 0;                         ///< contact onsets over all pairs
   std::optional<double> first_collision_time;  ///< empty: no collision
   double contact_time = 0.0;                   ///< time with some pair in contact [s]
-  std::optional<double> min_clearance;         ///< smallest gap between two bodies [m]; empty with one robot
-  long safety_interventions = 0;               ///< filtered commands the filter changed
-  long safety_infeasible = 0;                  ///< of those, with no command meeting every constraint
+  std::optional<double> min_clearance;  ///< smallest gap between two bodies [m]; empty with one robot
+  long safety_interventions = 0;        ///< filtered commands the filter changed
+  long safety_infeasible = 0;           ///< of those, with no command meeting every constraint
   double end_time = 0.0;
   double wall_time = 0.0;
   std::string overrides;  ///< run_overrides() joined with ';'

@@ -20,9 +20,9 @@ namespace rendezvous {
 class VirtualUnicycle {
  public:
   struct Parameters {
-    double mass = 1.0;        ///< m_v [kg], > 0
-    double inertia = 2.45e-3; ///< I_v [kg m^2], > 0
-    VelocityLimits limits;    ///< applied to eta after every step
+    double mass = 1.0;         ///< m_v [kg], > 0
+    double inertia = 2.45e-3;  ///< I_v [kg m^2], > 0
+    VelocityLimits limits;     ///< applied to eta after every step
   };
 
   explicit VirtualUnicycle(const Parameters& parameters);

@@ -17,12 +17,10 @@ std::shared_ptr<const RobotModel> parse(const MapReader& r) {
   p.lc1 = r.number("lc1", p.lc1);
   p.lc2 = r.number("lc2", p.lc2);
   if (!(p.lc1 > 0.0 && p.lc1 <= p.l1)) {
-    fail(r.at("lc1"), "must be in (0, l1 = " + format_double(p.l1) + "], got " +
-                          format_double(p.lc1));
+    fail(r.at("lc1"), "must be in (0, l1 = " + format_double(p.l1) + "], got " + format_double(p.lc1));
   }
   if (!(p.lc2 > 0.0 && p.lc2 <= p.l2)) {
-    fail(r.at("lc2"), "must be in (0, l2 = " + format_double(p.l2) + "], got " +
-                          format_double(p.lc2));
+    fail(r.at("lc2"), "must be in (0, l2 = " + format_double(p.l2) + "], got " + format_double(p.lc2));
   }
   p.I1 = r.nonnegative("I1", p.I1);
   p.I2 = r.nonnegative("I2", p.I2);

@@ -37,14 +37,13 @@ YAML::Node resolve(const RobotModel& m) {
 }  // namespace
 
 const ModelScenario& unicycle_scenario() {
-  static const ModelScenario s{
-      "unicycle",
-      {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation", "wheel_radius",
-       "max_linear_speed", "max_angular_speed"},
-      "[x_o, y_o, phi]",
-      true,
-      parse,
-      resolve};
+  static const ModelScenario s{"unicycle",
+                               {"type", "preset", "mass", "inertia", "head_offset", "wheel_separation",
+                                "wheel_radius", "max_linear_speed", "max_angular_speed"},
+                               "[x_o, y_o, phi]",
+                               true,
+                               parse,
+                               resolve};
   return s;
 }
 
