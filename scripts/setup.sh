@@ -21,6 +21,8 @@ packages=(
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri
   # DDS middleware (distributed deployment)
   libfastrtps-dev libfastcdr-dev fastddsgen
+  # `fastdds shm clean`: the deploy tests remove stale shared-memory files first (tests/deploy)
+  fastdds-tools
   # a second DDS vendor, the ROS 2 peer of the interoperation tests (docs/deployment.md)
   cyclonedds-dev cyclonedds-tools
   # the live view's WebSocket server (Boost.Beast, header-only)

@@ -127,3 +127,11 @@ if(TARGET rendezvous_cli AND TARGET rendezvous_mujoco)
   set_tests_properties(mujoco.physics_comparison_script PROPERTIES LABELS mujoco TIMEOUT 120
     PASS_REGULAR_EXPRESSION "\\| 1 \\| 1 \\| MuJoCo \\|.*\\| right wheel gain 1.1 \\| MuJoCo \\| 1 \\|")
 endif()
+
+# The C++ sources follow .clang-format (docs/contributing.md): scripts/format.sh --check
+# names every tracked file whose formatting differs and exits 1.
+find_program(RENDEZVOUS_GIT git)
+if(RENDEZVOUS_GIT AND EXISTS ${PROJECT_SOURCE_DIR}/.git)
+  add_test(NAME style.clang_format COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+  set_tests_properties(style.clang_format PROPERTIES LABELS style)
+endif()

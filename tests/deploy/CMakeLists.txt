@@ -15,12 +15,29 @@ set(RENDEZVOUS_FLEET_TEST_PYTHON "/usr/bin/python3" CACHE FILEPATH
 # takes another base (scripts/sanitize.sh).
 set(RENDEZVOUS_TEST_DOMAIN_BASE 111 CACHE STRING "First of the 25 DDS domains the deploy tests use")
 
+# Fast DDS's shared-memory transport leaves its files in /dev/shm (fastrtps_port<N>,
+# fastrtps_<id> and their lock files) when a process is killed or crashes; on a
+# long-lived machine enough of them block discovery in a domain (docs/sanitizers.md).
+# Before the first deploy test, `fastdds shm clean` (Debian fastdds-tools) removes the
+# ones no living process holds (their lock files are not locked); it leaves the files of
+# running participants alone. Every deploy test requires this fixture.
+find_program(RENDEZVOUS_FASTDDS_TOOL fastdds)
+set(_dds_fixture)
+if(RENDEZVOUS_FASTDDS_TOOL)
+  add_test(NAME deploy.shm_clean COMMAND ${RENDEZVOUS_FASTDDS_TOOL} shm clean)
+  set_tests_properties(deploy.shm_clean PROPERTIES LABELS deploy FIXTURES_SETUP dds_shm
+                       PASS_REGULAR_EXPRESSION "zombie segments cleaned")
+  set(_dds_fixture FIXTURES_REQUIRED dds_shm)
+else()
+  message(WARNING "fastdds (Debian fastdds-tools) not found: stale Fast DDS shared-memory files are not cleaned before the deploy tests")
+endif()
+
 foreach(name cdr_encoding config cores dds_faults ros2_schemas security sample_guard)
   add_executable(deploy_${name}_test ${name}_test.cpp)
   target_link_libraries(deploy_${name}_test PRIVATE rendezvous::deploy GTest::gtest_main)
   target_compile_definitions(deploy_${name}_test PRIVATE RENDEZVOUS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(deploy_${name}_test TEST_PREFIX "deploy." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS deploy TIMEOUT 120)
+                       PROPERTIES LABELS deploy TIMEOUT 120 ${_dds_fixture})
 endforeach()
 target_compile_definitions(deploy_dds_faults_test PRIVATE RENDEZVOUS_TEST_DOMAIN_BASE=${RENDEZVOUS_TEST_DOMAIN_BASE})
 # Under TSan (tests/CMakeLists.txt): the agent and bearing service on threads of one
@@ -28,7 +45,7 @@ target_compile_definitions(deploy_dds_faults_test PRIVATE RENDEZVOUS_TEST_DOMAIN
 # live view's server thread in deploy.fleet.live_view; labelled threads below).
 if(RENDEZVOUS_SANITIZE STREQUAL "thread")
   add_test(NAME threads.deploy_dds_faults_test COMMAND deploy_dds_faults_test)
-  set_tests_properties(threads.deploy_dds_faults_test PROPERTIES LABELS threads TIMEOUT 900)
+  set_tests_properties(threads.deploy_dds_faults_test PROPERTIES LABELS threads TIMEOUT 900 ${_dds_fixture})
   add_dependencies(threaded_tests deploy_dds_faults_test rendezvous_fleet rendezvous_cli)
 endif()
 
@@ -62,12 +79,12 @@ if(RENDEZVOUS_NODE)
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_test.py
                    --rendezvous $<TARGET_FILE:rendezvous_cli> --node "${RENDEZVOUS_NODE}"
                    --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/run_mcap)
-  set_tests_properties(deploy.run_mcap PROPERTIES LABELS deploy TIMEOUT 120)
+  set_tests_properties(deploy.run_mcap PROPERTIES LABELS deploy TIMEOUT 120 ${_dds_fixture})
   add_test(NAME deploy.run_live_view
            COMMAND ${RENDEZVOUS_FLEET_TEST_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_mcap_test.py --live
                    --rendezvous $<TARGET_FILE:rendezvous_cli> --node "${RENDEZVOUS_NODE}"
                    --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/run_live_view)
-  set_tests_properties(deploy.run_live_view PROPERTIES LABELS deploy TIMEOUT 300)
+  set_tests_properties(deploy.run_live_view PROPERTIES LABELS deploy TIMEOUT 300 ${_dds_fixture})
 endif()
 
 # Fleet integration tests: real processes, one ROS_DOMAIN_ID each, shared memory
@@ -90,7 +107,8 @@ foreach(case experiment2 sigkill_restart impairment bad_input netem discovery_ud
                    --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer> --node "${RENDEZVOUS_NODE}"
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/fleet_${case} --domain ${domain})
-  set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77)
+  set_tests_properties(deploy.fleet.${case} PROPERTIES LABELS deploy TIMEOUT 150 SKIP_RETURN_CODE 77
+                       ${_dds_fixture})
 endforeach()
 set_tests_properties(deploy.fleet.experiment2 PROPERTIES LABELS "deploy;threads")
 if(TEST deploy.fleet.live_view)
@@ -105,7 +123,8 @@ foreach(case rendezvous outsiders permissions capture)
                    --exe $<TARGET_FILE:rendezvous_fleet> --cyclone-peer $<TARGET_FILE:deploy_cyclone_peer>
                    --source ${PROJECT_SOURCE_DIR}
                    --workdir ${CMAKE_CURRENT_BINARY_DIR}/secure_${case} --domain ${domain})
-  set_tests_properties(deploy.secure.${case} PROPERTIES LABELS deploy TIMEOUT 180 SKIP_RETURN_CODE 77)
+  set_tests_properties(deploy.secure.${case} PROPERTIES LABELS deploy TIMEOUT 180 SKIP_RETURN_CODE 77
+                       ${_dds_fixture})
 endforeach()
 
 math(EXPR domain "${domain} + 1")
@@ -124,4 +143,5 @@ add_test(NAME deploy.soak.short
                  --exe $<TARGET_FILE:rendezvous_fleet> --netdelay $<TARGET_FILE:rendezvous_netdelay>
                  --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/soak_short --domain ${domain}
                  ${_soak_memory})
-set_tests_properties(deploy.soak.short PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77)
+set_tests_properties(deploy.soak.short PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77
+                     ${_dds_fixture})
