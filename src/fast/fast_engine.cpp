@@ -62,7 +62,11 @@ void FastProblem::validate() const {
             "fast: bad edge (", e.i, ", ", e.j, ")");
     require(e.a_ij > 0 && std::isfinite(e.a_ij), "fast: edge weight must be > 0");
   }
-  require(std::isfinite(delta) && delta > 0.0, "fast: delta must be > 0, got ", delta);
+  require(std::isfinite(delta) && delta >= 0.0, "fast: delta must be >= 0, got ", delta);
+  require(delta > 0.0 || (std::isfinite(coincidence_radius) && coincidence_radius > 0.0),
+          "fast: delta = 0 needs a coincidence_radius > 0, got ", coincidence_radius);
+  require(controller_rate_hz >= 0.0 && std::isfinite(controller_rate_hz),
+          "fast: controller_rate_hz must be >= 0, got ", controller_rate_hz);
   require(step > 0 && std::isfinite(step), "fast: step must be > 0, got ", step);
   require(duration > 0 && std::isfinite(duration), "fast: duration must be > 0");
   require(output_rate_hz > 0, "fast: output_rate_hz must be > 0");
@@ -208,6 +212,14 @@ struct FastEngine::Impl {
   // watch_centres(): lp.watch_dim > 0; the times of the steps before the last one of
   // the last pass (advance_pass), when the running teams' centres did not move.
   std::vector<double> inner_times;
+  // Sampled controller timing (controller_rate_hz > 0): ticks at k / rate_hz.
+  double tick_period = 0.0;
+  long next_tick = 1;
+  // delta = 0 with sensing.coincidence: stop. The time whose state the coincidence
+  // check has seen (before an event at a boundary), and each edge's index in P.edges.
+  bool stop_at_coincidence = false;
+  double coincidence_checked = -1.0;
+  std::vector<int> edge_rank;
 
   int team_of(int node) const { return node / n; }
   int original(int node) const { return (node / n) * n + perm[node % n]; }
@@ -231,6 +243,10 @@ struct FastEngine::Impl {
   void check_divergence(double t_new);
   void apply_events();
   void finalise_team(int team);
+  /// delta = 0, sensing.coincidence: stop: every running team with an edge off (shorter
+  /// than the radius) at t, from the modes last decided, stops with status kCoincidence
+  /// (the reference's coincidence_check).
+  void coincidence_stop();
   /// The step loop until t_stop; one_pass: one iteration only (a step or a burst).
   bool loop(double t_stop, bool one_pass = false);
   void build_lanes(const std::vector<int>& row, const std::vector<int>& ent);
@@ -310,7 +326,17 @@ void FastEngine::Impl::build() {
 
   st.allocate(R, E, S, D);
   st.R = R;
-  st.delta = P.delta;
+  // delta = 0: an edge is on iff |q_i - q_j| >= coincidence_radius (the reference's
+  // !(dist < radius)), i.e. > the double just below the radius.
+  st.delta = P.delta > 0.0 ? P.delta : std::nextafter(P.coincidence_radius, 0.0);
+  st.merge = P.delta == 0.0 && P.coincidence_merge;
+  stop_at_coincidence = P.delta == 0.0 && !P.coincidence_merge;
+  st.sampled = P.controller_rate_hz > 0.0;
+  st.tick = true;  // the reference's tick at t = 0
+  if (st.sampled) {
+    tick_period = 1.0 / P.controller_rate_hz;
+    st.held.assign(static_cast<std::size_t>(P.model == ModelKind::kUnicycle ? 4 : D + 2) * R, 0.0);
+  }
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
   st.bound = P.divergence_bound;
   st.gravity = P.gravity;
@@ -437,9 +463,22 @@ void FastEngine::Impl::build() {
   running = T;
   before_flags.assign(T, 0);
 
-  const bool fits = lane_kernel_fits(P.model, n, E_team);
+  if (stop_at_coincidence) {
+    edge_rank.assign(E, 0);
+    for (int e = 0; e < E; ++e) {
+      const int a = perm[st.ei[e] % n], b = perm[st.ej[e] % n];
+      for (int k = 0; k < E_team; ++k)
+        if (std::min(P.edges[k].i, P.edges[k].j) == std::min(a, b) &&
+            std::max(P.edges[k].i, P.edges[k].j) == std::max(a, b))
+          edge_rank[e] = k;
+    }
+  }
+
+  // The lane kernel runs the continuous law with delta > 0 only.
+  const bool fits = lane_kernel_fits(P.model, n, E_team) && !st.sampled && P.delta > 0.0;
   require(O.lane_kernel != 1 || fits, "fast: lane_kernel = 1 needs a team of at most ", kLanes,
-          " robots and ", kLaneMaxEdges, " edges, got ", n, " and ", E_team);
+          " robots and ", kLaneMaxEdges, " edges, the continuous law and delta > 0, got ", n, " and ",
+          E_team);
   lanes = fits && O.lane_kernel != 0;
   if (lanes) isa = lane_isa_resolve(O.lane_isa);
   if (lanes) build_lanes(row, ent);
@@ -749,15 +788,17 @@ void FastEngine::Impl::measure(bool count_switches) {
       const double dd = st.kin_at(j)[c] - st.kin_at(i)[c];
       d2 += dd * dd;
     }
-    const bool active = std::sqrt(d2) > P.delta;
+    bool active = std::sqrt(d2) > st.delta;
     const bool old = st.mode[e] & 1;
+    const bool merged = st.merge && ((st.mode[e] & 4) || !active);
+    active = active && !merged;
     const int k = team_of(i);
     if (count_switches && active != old) {
       ++team_switch[k];
       if (old) team_off[k] = 1;
     }
     team_active[k] += active;
-    st.mode[e] = static_cast<std::uint8_t>(active);
+    st.mode[e] = static_cast<std::uint8_t>(active | (merged ? 4 : 0));
   }
   track_all(P.model, st);
   update_team_flags();
@@ -771,8 +812,8 @@ void FastEngine::Impl::reduce_modes(int tid) {
       const std::uint8_t m = st.mode[e];
       act += m & 1;
       sw += ((m ^ (m >> 1)) & 1);
-      off |= (m == 2);
-      if (clear) st.mode[e] = m & 1;
+      off |= (m & 3) == 2;
+      if (clear) st.mode[e] = m & 5;  // bit 2: merged, latched
     }
   };
   if (T == 1) {
@@ -800,20 +841,23 @@ void FastEngine::Impl::reduce_modes(int tid) {
 
 void FastEngine::Impl::stage(int s, double h) {
   const StageCoef coef = stage_coef(s, h);
+  // Sampled timing: stages 1-3 read the held law, so no bearing is needed (stage 0
+  // decides the modes, and evaluates the law at a tick); the sums stay 0.
+  const bool bearings = !(st.sampled && s > 0);
   auto body = [&](int tid) {
-    compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0, true);
+    if (bearings) compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0, true);
     pool->sync();
     const std::vector<CrossTerm>& first = cross_first[tid];
-    add_cross_terms(st, first.data(), first.data() + first.size());
+    if (bearings) add_cross_terms(st, first.data(), first.data() + first.size());
     const CrossTerm* last = cross_last[tid].data();
     const CrossTerm* const last_end = last + cross_last[tid].size();
     bool bad = false;
     for (int a = blk[tid]; a < blk[tid + 1]; a += kChunk) {
       const int b = std::min(a + kChunk, blk[tid + 1]);
-      compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0, false);
+      if (bearings) compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0, false);
       const CrossTerm* const from = last;
       while (last != last_end && last->robot < b) ++last;
-      add_cross_terms(st, from, last);
+      if (bearings) add_cross_terms(st, from, last);
       bad |= node_pass(P.model, st, a, b, s, coef);
       if (bad && s == 3) {
         for (int i = a; i < b; ++i)
@@ -827,6 +871,7 @@ void FastEngine::Impl::stage(int s, double h) {
     if (s == 0) reduce_modes(tid);
   };
   pool->run(body);
+  if (s == 0) st.tick = false;  // a tick's law is held from now on
 }
 
 void FastEngine::Impl::update_team_flags() {
@@ -856,7 +901,36 @@ void FastEngine::Impl::bookkeeping_after_stage1() {
     team_off[0] = off;
   }
   update_team_flags();
+  if (coincidence_checked != t) coincidence_stop();
   flag_check();
+}
+
+void FastEngine::Impl::coincidence_stop() {
+  if (!stop_at_coincidence) return;
+  coincidence_checked = t;
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done || team_active[k] == E_team) continue;
+    // The first edge in the setup's order that is off.
+    int first = E_team, lo = 0, hi = 0;
+    for (int e = 0; e < E; ++e)
+      if (team_of(st.ei[e]) == k && !(st.mode[e] & 1) && edge_rank[e] < first) {
+        first = edge_rank[e];
+        lo = P.edges[first].i;
+        hi = P.edges[first].j;
+      }
+    auto name = [&](int r) { return P.names.empty() ? "#" + std::to_string(r) : P.names[r]; };
+    std::ostringstream os;
+    os << "robots " << name(lo) << " and " << name(hi) << " met at t = " << t << " s (|q_i - q_j| < "
+       << P.coincidence_radius
+       << " m), where the ideal bearing (2) is singular; stopped (sensing.coincidence: stop)";
+    ts.status = RunStatus::kCoincidence;
+    ts.message = os.str();
+    ts.failed_robot = lo;
+    ts.failed_time = t;
+    ts.end_time = t;
+    finalise_team(k);
+  }
 }
 
 /// The reference's end-of-iteration stop test, with the flags at the current time.
@@ -987,7 +1061,8 @@ void FastEngine::Impl::finalise_team(int k) {
     sum.final_total_distance += d;
     all_in &= !(d > P.delta);
   }
-  sum.rendezvous_at_end = all_in;
+  // delta = 0: Delta of (23) from the modes last decided (merged edges stay off).
+  sum.rendezvous_at_end = P.delta > 0.0 ? all_in : team_active[k] == 0;
   sum.final_spread = O.final_spread ? team_spread(qx, n, D) : 0.0;
   sum.peak_speed.resize(n);
   sum.peak_linear_speed.assign(n, 0.0);  // models without v, omega: 0, as the reference
@@ -1013,6 +1088,7 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
   inner_times.clear();
   for (bool first = true; running > 0 && t < Tend && t < t_stop && (first || !one_pass); first = false) {
     double boundary = std::min(Tend, static_cast<double>(next_out) * out_period);
+    if (st.sampled) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
     if (next_event < P.events.size()) boundary = std::min(boundary, P.events[next_event].time);
     const auto [step, to_boundary] = clip_step(t, h0, boundary);
     if (step > 0.0) {
@@ -1065,8 +1141,14 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
       if (next_event < P.events.size() && P.events[next_event].time <= t) {
         if (lanes) lanes_out();
         measure(true);  // the reference's modes_for + track after the step
+        coincidence_stop();
         apply_events();
         if (lanes) lanes_in();
+      }
+      // A controller tick: the next step's stage 0 evaluates the law (held after it).
+      if (st.sampled && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
+        st.tick = true;
+        while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
       }
       if (t >= static_cast<double>(next_out) * out_period - 1e-12)
         while (static_cast<double>(next_out) * out_period <= t + 1e-12) ++next_out;
@@ -1075,6 +1157,7 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
   if (t >= Tend && running > 0) {
     if (lanes) lanes_out();
     measure(true);
+    if (coincidence_checked != t) coincidence_stop();
     for (int k = 0; k < T; ++k)
       if (!teams[k].done) {
         teams[k].end_time = t;

@@ -69,8 +69,17 @@ struct Soa {
   /// (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
   std::vector<double> eg;
   int cross0 = 0;
-  std::vector<int> nact;           // R: active edges at i (kZeroForce only)
-  std::vector<std::uint8_t> mode;  // E: bit 0 active now, bit 1 active last step
+  std::vector<int> nact;  // R: active edges at i (kZeroForce only)
+  /// E: bit 0 active now, bit 1 active last step, bit 2 merged (delta = 0 with
+  /// sensing.coincidence: merge: latched off once shorter than the radius)
+  std::vector<std::uint8_t> mode;
+  bool merge = false;  // edges latch bit 2 when they decide "off" (delta is then below the radius)
+  /// Zero-order hold (controller.timing: sampled): the stages read the law's terms
+  /// from `held` ([c * R + i]; unicycle: v', omega' of (10) and theta_hat' (4); point
+  /// mass: tau (D) and theta_hat' (2)) instead of evaluating it; `tick`: this step's
+  /// stage 0 evaluates the law at y and writes them (a controller tick).
+  bool sampled = false, tick = false;
+  std::vector<double> held;
 
   /// Every array but eg, which is sized once the cross edges are known.
   void allocate(int r, int e, int s, int d) {

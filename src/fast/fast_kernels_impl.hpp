@@ -117,6 +117,7 @@ struct EPtrs {
   std::uint8_t* mode;
   double delta;
   int cross0;
+  bool merge;
 };
 
 /// sum_i += t and sum_j -= t for edge (i, j), with si and sj the offsets of the ends'
@@ -176,7 +177,14 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
       double onw;
       if constexpr (W == 1) onw = on;
       else onw = on[w];
-      s.mode[e + w] = static_cast<std::uint8_t>((onw != 0.0 ? 1 : 0) | ((m & 1) << 1));
+      // sensing.coincidence: merge: an edge that decides "off" stays off (bit 2)
+      const int merged = s.merge && ((m & 4) || onw == 0.0) ? 4 : 0;
+      if (merged) {
+        onw = 0.0;
+        if constexpr (W == 1) on = 0.0;
+        else on[w] = 0.0;
+      }
+      s.mode[e + w] = static_cast<std::uint8_t>((onw != 0.0 ? 1 : 0) | ((m & 1) << 1) | merged);
     }
   } else {
     if constexpr (W == 1) {
@@ -232,8 +240,10 @@ RDV_INLINE void edge_lanes(const EPtrs& s, int e) {
 
 template <int D, bool Decide, bool Cross, bool ZeroForce>
 RDV_INLINE void edges_d(Soa& soa, int e0, int e1) {
-  const EPtrs s{soa.node.data(),         soa.ei.data(),   soa.ej.data(),   soa.w.data(), soa.eg.data(),
-                soa.node.data() + 2 * D, soa.nact.data(), soa.mode.data(), soa.delta,    soa.cross0};
+  const EPtrs s{soa.node.data(), soa.ei.data(),   soa.ej.data(),
+                soa.w.data(),    soa.eg.data(),   soa.node.data() + 2 * D,
+                soa.nact.data(), soa.mode.data(), soa.delta,
+                soa.cross0,      soa.merge};
   int e = e0;
   // The upper ends' kinematics (and sums) are the irregular accesses of the edge pass:
   // prefetch them kPrefetchEdges edges ahead (the lower ends advance in order).
@@ -319,6 +329,8 @@ struct Ptrs {
   int R;
   int pmask;  // parameter index mask: -1, or 0 when every robot has the same ones
   double bound, gravity, eb;
+  double* held = nullptr;  // the zero-order hold's terms (Soa::held), or null (continuous law)
+  bool hold = false;       // this stage reads them: sampled, and not stage 0 of a tick
 };
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
@@ -328,6 +340,13 @@ inline Ptrs ptrs(Soa& s, int stage) {
           s.inv_m.data(),  s.inv_I.data(),  s.peak.data(), s.thmax.data(),
           s.peak_v.data(), s.peak_w.data(), s.R,           s.uniform_params ? 0 : -1,
           s.bound,         s.gravity,       s.estimate_b};
+}
+/// ptrs() with the zero-order hold's terms (controller.timing: sampled).
+inline Ptrs held_ptrs(Soa& s, int stage) {
+  Ptrs p = ptrs(s, stage);
+  p.held = s.sampled ? s.held.data() : nullptr;
+  p.hold = s.sampled && !(stage == 0 && s.tick);
+  return p;
 }
 
 /// The RK4 stage update (law::rk4_stage) for the W lanes at robot i and each of the N
@@ -370,9 +389,19 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
   const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
   const V a[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
   V kx[7];
-  law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
-                    load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]),
-                    load<V>(&s.inv_m[i & s.pmask]), load<V>(&s.inv_I[i & s.pmask]), kx);
+  if (s.hold) {
+    // Zero-order hold: (9) of the stage state, (10) and theta_hat' as at the last tick.
+    kx[0] = v * cs;
+    kx[1] = v * sn;
+    kx[2] = w;
+    for (int cc = 0; cc < 4; ++cc) kx[3 + cc] = load<V>(&s.held[cc * R + i]);
+  } else {
+    law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
+                      load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]),
+                      load<V>(&s.inv_m[i & s.pmask]), load<V>(&s.inv_I[i & s.pmask]), kx);
+    if (s.held)  // a controller tick: the law's terms at y are held until the next one
+      for (int cc = 0; cc < 4; ++cc) store(&s.held[cc * R + i], kx[3 + cc]);
+  }
   const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : load<V>(&s.acc[2 * R + i]), kx[2], c);
   V out[7];
   rk_lanes<V, Stage, 7, 3>(s, i, kx, c, dst, out);
@@ -417,9 +446,26 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
     a[cc] = load<V>(&qdr[cc][k]);
   }
   V kx[S];
-  law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
-                            load<V>(&s.gam[i & s.pmask]), load<V>(&s.m[i & s.pmask]),
-                            load<V>(&s.I[i & s.pmask]), s.gravity, s.eb, kx);
+  const V m = load<V>(&s.m[i & s.pmask]), b = load<V>(&s.I[i & s.pmask]);
+  if (s.hold) {  // zero-order hold: (1) under the tau and theta_hat' of the last tick
+    V tau[D];
+    for (int cc = 0; cc < D; ++cc) tau[cc] = load<V>(&s.held[cc * R + i]);
+    law::point_mass_plant<V, D>(v, tau, m, b, s.gravity, kx);
+    kx[2 * D] = load<V>(&s.held[D * R + i]);
+    kx[2 * D + 1] = load<V>(&s.held[(D + 1) * R + i]);
+  } else if (s.held) {  // a controller tick: tau and theta_hat' at y, held until the next one
+    V tau[D];
+    law::point_mass_law<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
+                              load<V>(&s.gam[i & s.pmask]), s.gravity, s.eb, tau, kx[2 * D],
+                              kx[2 * D + 1]);
+    law::point_mass_plant<V, D>(v, tau, m, b, s.gravity, kx);
+    for (int cc = 0; cc < D; ++cc) store(&s.held[cc * R + i], tau[cc]);
+    store(&s.held[D * R + i], kx[2 * D]);
+    store(&s.held[(D + 1) * R + i], kx[2 * D + 1]);
+  } else {
+    law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
+                              load<V>(&s.gam[i & s.pmask]), m, b, s.gravity, s.eb, kx);
+  }
   V out[S];
   rk_lanes<V, Stage, S, D>(s, i, kx, c, dst, out);
   store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 4 * D, out);
@@ -432,7 +478,7 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
 template <int Stage>
 RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
+  const Ptrs s = held_ptrs(soa, Stage);
   double bad = 0.0;
   int i = a;
   for (; i + kW <= b; i += kW) bad += hsum(unicycle_lanes<V4, Stage>(s, i, i - a, qr, qdr, keep, c));
@@ -443,7 +489,7 @@ RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk
 template <int D, int Stage>
 RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                  const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
+  const Ptrs s = held_ptrs(soa, Stage);
   double bad = 0.0;
   int i = a;
   for (; i + kW <= b; i += kW)

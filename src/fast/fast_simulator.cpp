@@ -122,16 +122,19 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
 
 Support FastSimulator::supports(const SimulationSetup& s) {
   if (s.robots.empty() || !s.graph) return no("the setup has no robots or no graph");
-  if (s.controller.mode != ControllerTiming::kContinuous)
-    return no("sampled controller timing (the fast engine evaluates the law continuously)");
   if (s.integrator.kind != IntegratorKind::kRk4)
     return no("integrator other than RK4 (Dormand-Prince runs on the reference Simulator)");
-  if (!(s.sensing.delta > 0.0)) return no("delta = 0 (coincidence policies need the reference)");
   if (s.plant)
     return no("plant '" + s.plant->name() + "' is stepped in lockstep by the reference Simulator");
   if (s.realism.active()) {
     const std::string why = velocity_path_refusal(s);
     if (!why.empty()) return no(why);
+    if (s.controller.mode == ControllerTiming::kSampled)
+      return no(
+          "sampled controller timing on the velocity path (realism) runs on the reference "
+          "Simulator");
+    if (!(s.sensing.delta > 0.0))
+      return no("delta = 0 on the velocity path (realism) runs on the reference Simulator");
   }
   if (s.bodies.collision == CollisionMode::kContact)
     return no("bodies.collision: contact (contact forces run on the reference Simulator)");
@@ -193,6 +196,11 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
     p.names.push_back(r.name);
   }
   p.delta = s.sensing.delta;
+  if (p.delta == 0.0) {  // the ideal bearing (2); validate() refused kRefuse
+    p.coincidence_radius = s.sensing.coincidence_radius;
+    p.coincidence_merge = s.sensing.coincidence == CoincidencePolicy::kMerge;
+  }
+  if (s.controller.mode == ControllerTiming::kSampled) p.controller_rate_hz = s.controller.rate_hz;
   p.isolated = s.isolated;
   p.step = s.integrator.step;
   p.duration = s.stop.duration;
@@ -284,9 +292,10 @@ std::string batch_mismatch(const FastProblem& batch, const FastProblem& p) {
   if (p.delta != batch.delta || p.step != batch.step || p.duration != batch.duration ||
       p.output_rate_hz != batch.output_rate_hz || p.rendezvous_hold_s != batch.rendezvous_hold_s ||
       p.divergence_bound != batch.divergence_bound || p.isolated != batch.isolated ||
-      p.gravity != batch.gravity)
+      p.gravity != batch.gravity || p.coincidence_radius != batch.coincidence_radius ||
+      p.coincidence_merge != batch.coincidence_merge || p.controller_rate_hz != batch.controller_rate_hz)
     return "a setup differs from the first in delta, step, duration, output rate, stop "
-           "settings, isolated policy or gravity";
+           "settings, isolated policy, gravity, coincidence policy or controller timing";
   const FastVelocityPath &a = p.velocity, &b = batch.velocity;
   if (a.enabled != b.enabled || a.max_speed != b.max_speed || a.max_turn_rate != b.max_turn_rate ||
       a.time_constant != b.time_constant || a.sensor != b.sensor || !(a.sensing == b.sensing))

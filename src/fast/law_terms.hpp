@@ -132,26 +132,43 @@ RDV_LAW_INLINE void stage_trig(V bs, V bc, V delta, V phi, V& sn, V& cs) {
   }
 }
 
-/// A point mass in R^D (M = m I, C = 0, G = m g e_D + b qd) under law (4)-(5):
-/// kx = [qd, qdd, theta_hat'] with theta = [m, b]; eb = 1 when b is estimated, else 0.
+/// Law (4)-(5) for a point mass in R^D (Y = [qdd_r + g e_D, qd] for theta = [m, b]):
+/// tau and theta_hat' = [thd0, thd1]; eb = 1 when b is estimated, else 0.
 template <class V, int D>
-RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* a, V keep, V k_c,
-                                   V gamma, V m, V b, double gravity, double eb, V* kx) {
+RDV_LAW_INLINE void point_mass_law(const V* v, V t0, V t1, const V* r, const V* a, V keep, V k_c,
+                                   V gamma, double gravity, double eb, V* tau, V& thd0, V& thd1) {
   const V nk = -k_c, ng = -gamma;
   V dot0 = V{}, dot1 = V{};
   for (int c = 0; c < D; ++c) {
-    const V sc = v[c] - r[c];                                                 // (5)
-    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                         // Y column of m
-    const V y1 = eb * v[c];                                                   // Y column of b
-    const V tau = keep * (mul_add(nk, sc, r[c]) + mul_add(y0, t0, y1 * t1));  // (4)
+    const V sc = v[c] - r[c];                                            // (5)
+    const V y0 = a[c] + (c == D - 1 ? gravity : 0.0);                    // Y column of m
+    const V y1 = eb * v[c];                                              // Y column of b
+    tau[c] = keep * (mul_add(nk, sc, r[c]) + mul_add(y0, t0, y1 * t1));  // (4)
     dot0 = mul_add(y0, sc, dot0);
     dot1 = mul_add(y1, sc, dot1);
+  }
+  thd0 = keep * (ng * dot0);
+  thd1 = keep * (ng * dot1);
+}
+
+/// (1) for a point mass (M = m I, C = 0, G = m g e_D + b qd) under the input tau:
+/// kx = [qd, qdd].
+template <class V, int D>
+RDV_LAW_INLINE void point_mass_plant(const V* v, const V* tau, V m, V b, double gravity, V* kx) {
+  for (int c = 0; c < D; ++c) {
     const V G = c == D - 1 ? mul_add(b, v[c], m * gravity) : b * v[c];
     kx[c] = v[c];
-    kx[D + c] = (tau - G) / m;  // (1)
+    kx[D + c] = (tau[c] - G) / m;  // (1)
   }
-  kx[2 * D] = keep * (ng * dot0);
-  kx[2 * D + 1] = keep * (ng * dot1);
+}
+
+/// A point mass in R^D under law (4)-(5): kx = [qd, qdd, theta_hat'] with theta = [m, b].
+template <class V, int D>
+RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* a, V keep, V k_c,
+                                   V gamma, V m, V b, double gravity, double eb, V* kx) {
+  V tau[D];
+  point_mass_law<V, D>(v, t0, t1, r, a, keep, k_c, gamma, gravity, eb, tau, kx[2 * D], kx[2 * D + 1]);
+  point_mass_plant<V, D>(v, tau, m, b, gravity, kx);
 }
 
 /// Classical RK4, stage `Stage` for one component: acc carries the weighted sum of

@@ -83,7 +83,16 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   CollisionMonitor bodies(setup);  // the collision report, step by step (docs/bodies.md)
   const int slice = bodies.centre_slice();
   std::vector<double> centres(setup.robots.size() * static_cast<std::size_t>(bodies.dim()));
+  // Sampled controller timing: the reference's ticks (step boundaries at k / rate_hz),
+  // where the recorder evaluates and holds the input it records.
+  const bool sampled = setup.controller.mode == ControllerTiming::kSampled;
+  const double tick_period = sampled ? 1.0 / setup.controller.rate_hz : 0.0;
+  long next_tick = 1;
+  // delta = 0 with merging: the recorder latches merges from every step's state.
+  const bool merge =
+      setup.sensing.delta == 0.0 && setup.sensing.coincidence == CoincidencePolicy::kMerge;
   engine.team_state(0, y.data());
+  if (sampled) recorder.hold_inputs(y);
   take_sample(0.0);
   bodies.observe(0.0, y);
   auto check_prev = [&] {
@@ -118,7 +127,8 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     after_event = event_now;
     engine.team_state(0, y.data());
     if (t == t0) break;  // stopped before stepping (rendezvous hold)
-    if (!running && engine.summaries().front().status != RunStatus::kOk) break;  // diverged
+    if (!running && engine.summaries().front().status == RunStatus::kDiverged) break;
+    if (merge) recorder.observe_modes(y);
     if (engine.team_running(0) || t >= T) {
       if (slice >= 0) {  // the centres alone, from the engine's arrays (no per-robot copies)
         engine.team_components(0, slice, bodies.dim(), centres.data());
@@ -126,6 +136,10 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
       } else {
         bodies.observe(t, y);
       }
+    }
+    if (sampled && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
+      recorder.hold_inputs(y);
+      while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
     }
     if (t >= static_cast<double>(next_out) * out_period - 1e-12) {
       take_sample(t);

@@ -1149,11 +1149,8 @@ struct ReferenceRecorder::Impl {
 };
 
 ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup) {
-  require(setup.controller.mode == ControllerTiming::kContinuous &&
-              (!setup.realism.active() || setup.realism.actuation.command == CommandPath::kVelocity) &&
-              setup.sensing.delta > 0.0,
-          "ReferenceRecorder: needs continuous control, no realism or the velocity path, and "
-          "delta > 0");
+  require(!setup.realism.active() || setup.realism.actuation.command == CommandPath::kVelocity,
+          "ReferenceRecorder: needs no realism or the velocity path");
   impl_ = std::make_unique<Impl>(setup);
   impl_->run.merged_.assign(setup.graph->num_edges(), 0);
 }
@@ -1201,6 +1198,19 @@ void ReferenceRecorder::set_velocity_inputs(std::span<const double> eta, std::sp
       m.gd_ij = Eigen::Vector2d(gd[2 * c], gd[2 * c + 1]);
     }
   }
+}
+
+void ReferenceRecorder::hold_inputs(const Eigen::VectorXd& y) {
+  Run& run = impl_->run;
+  run.modes_for(y, impl_->new_modes);
+  std::vector<ControllerOutput> out;
+  std::vector<Eigen::VectorXd> u;
+  run.loop_.control(y, impl_->new_modes, out, u);
+  run.loop_.hold(out, u);
+}
+
+void ReferenceRecorder::observe_modes(const Eigen::VectorXd& y) {
+  impl_->run.modes_for(y, impl_->new_modes);
 }
 
 void ReferenceRecorder::restart_lyapunov() { impl_->run.last_all_active_ = false; }

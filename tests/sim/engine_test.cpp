@@ -264,12 +264,12 @@ TEST(RunSimulation, EngineNamesParse) {
 }
 
 TEST(RunSimulations, BatchesMatchSingleRunsForAnyThreadCount) {
-  // Two team shapes (another delta), a run the optimised engine refuses (sampled
-  // control), and seeds that vary the initial poses.
+  // Two team shapes (another delta), a run the optimised engine refuses
+  // (Dormand-Prince), and seeds that vary the initial poses.
   std::vector<SimulationSetup> setups;
   for (const char* seed : {"seed=1", "seed=2", "seed=3"}) setups.push_back(experiment1({seed}).setup);
   setups.push_back(experiment1({"sensing.delta=0.5"}).setup);
-  setups.push_back(experiment1({"controller.timing=sampled"}).setup);
+  setups.push_back(experiment1({"integrator.type=dopri5"}).setup);
   setups.push_back(experiment1({"seed=4"}).setup);
   std::string note;
   const std::vector<RunSummary> one = run_simulations(setups, {EngineKind::kAuto, 1}, &note);
@@ -287,6 +287,98 @@ TEST(RunSimulations, BatchesMatchSingleRunsForAnyThreadCount) {
     EXPECT_EQ(two[k].peak_speed, alone.peak_speed) << k;
   }
   EXPECT_THROW(run_simulations(setups, {EngineKind::kOptimised, 1}), InvalidArgument);
+}
+
+/// The optimised engine against the reference on a setup it runs: recorded (every
+/// sample and the summary, to the tolerances above) and through the batch path of
+/// sweeps (two copies in one batch: the summary without the Lyapunov fields).
+void expect_optimised_agrees(const Scenario& sc) {
+  ASSERT_EQ(optimised_refusal(sc.setup), "");
+  const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+  const RunResult opt = run_simulation(sc.setup, {EngineKind::kOptimised, 1});
+  expect_summary_near(opt.summary, ref.summary);
+  expect_samples_near(opt, ref);
+  SimulationSetup bare = sc.setup;
+  bare.output.record = false;
+  const std::vector<SimulationSetup> two = {bare, bare};
+  for (const RunSummary& b : run_simulations(two, {EngineKind::kOptimised, 1})) {
+    EXPECT_EQ(b.status, ref.summary.status);
+    EXPECT_EQ(b.message, ref.summary.message);
+    EXPECT_EQ(b.steps, ref.summary.steps);
+    EXPECT_EQ(b.edge_switches, ref.summary.edge_switches);
+    EXPECT_NEAR(b.end_time, ref.summary.end_time, kTime);
+    near(b.final_total_distance, ref.summary.final_total_distance, "batch final_total_distance");
+  }
+}
+
+TEST(RunSimulation, SampledControllerTimingAgreesWithReference) {
+  // controller.timing: sampled (zero-order hold): ticks at 100 Hz (on the output grid)
+  // and at 300 and 500 Hz (between steps: the steps are clipped to them), for unicycles,
+  // unicycles with a relocation event, and 3-D point masses under gravity. (Not the
+  // zero-force policy on unicycles: there the engines part already with the continuous
+  // law, a sliding mode at delta that amplifies the last bits.)
+  for (const char* rate : {"100", "300", "500"}) {
+    SCOPED_TRACE(rate);
+    expect_optimised_agrees(
+        experiment1({"controller.timing=sampled", std::string("controller.rate_hz=") + rate}));
+  }
+  expect_optimised_agrees(
+      load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment2_ideal.yaml",
+                    {"simulation.duration=30", "controller.timing=sampled", "controller.rate_hz=100"}));
+  expect_optimised_agrees(
+      load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/multirotor3d.yaml",
+                    {"simulation.duration=5", "controller.timing=sampled", "controller.rate_hz=40"}));
+}
+
+TEST(RunSimulation, SampledControllerHoldsTheLawBetweenTicks) {
+  // The hold matters: at 100 Hz the run is not the continuous one (so the agreement
+  // above is not that of two continuous runs), and the recorded u is constant between
+  // ticks: with samples at 200 Hz, those at 2m / 200 and (2m + 1) / 200 s share a tick.
+  const Scenario sc = experiment1(
+      {"controller.timing=sampled", "controller.rate_hz=100", "simulation.output_rate_hz=200"});
+  const RunResult held = run_simulation(sc.setup);
+  const RunResult cont = run_simulation(experiment1().setup);
+  EXPECT_EQ(held.engine, "optimised");
+  EXPECT_GT(std::abs(held.summary.final_total_distance - cont.summary.final_total_distance), 1e-6);
+  int same = 0;
+  for (std::size_t k = 0; k + 1 < held.samples.size(); k += 2) {
+    EXPECT_EQ(held.samples[k].robots[0].u, held.samples[k + 1].robots[0].u) << held.samples[k].t;
+    EXPECT_NE(held.samples[k + 1].robots[0].u, held.samples[k + 2].robots[0].u) << held.samples[k].t;
+    ++same;
+  }
+  EXPECT_GT(same, 500);
+  // Too slow a hold destabilises Experiment 1 (the law at 50 Hz diverges within 1 s):
+  // both engines stop at the same step, naming the same robot.
+  const Scenario slow = experiment1({"controller.timing=sampled", "controller.rate_hz=50"});
+  const RunResult ref = run_simulation(slow.setup, {EngineKind::kReference, 1});
+  const RunResult opt = run_simulation(slow.setup, {EngineKind::kOptimised, 1});
+  ASSERT_EQ(ref.summary.status, RunStatus::kDiverged);
+  EXPECT_EQ(opt.summary.status, RunStatus::kDiverged);
+  EXPECT_EQ(opt.summary.message, ref.summary.message);
+  EXPECT_EQ(opt.summary.steps, ref.summary.steps);
+  EXPECT_EQ(opt.summary.failed_robot, ref.summary.failed_robot);
+}
+
+TEST(RunSimulation, IdealBearingCoincidencePoliciesAgreeWithReference) {
+  // delta = 0: sensing.coincidence stop (the run ends when two neighbours meet, status
+  // coincidence) and merge (their edge is latched off; the team ends merged).
+  const Scenario stop =
+      experiment1({"sensing.delta=0", "sensing.coincidence=stop", "sensing.coincidence_radius=0.05"});
+  const RunResult r = run_simulation(stop.setup, {EngineKind::kReference, 1});
+  ASSERT_EQ(r.summary.status, RunStatus::kCoincidence) << r.summary.message;
+  expect_optimised_agrees(stop);
+  const Scenario merge =
+      experiment1({"sensing.delta=0", "sensing.coincidence=merge", "sensing.coincidence_radius=0.05"});
+  const RunResult m = run_simulation(merge.setup, {EngineKind::kReference, 1});
+  ASSERT_EQ(m.summary.status, RunStatus::kOk);
+  ASSERT_TRUE(m.summary.rendezvous_reached);
+  expect_optimised_agrees(merge);
+  // Robots that start coincident: stop at t = 0, merged at t = 0.
+  for (const char* policy : {"stop", "merge"}) {
+    SCOPED_TRACE(policy);
+    expect_optimised_agrees(experiment1({"sensing.delta=0", std::string("sensing.coincidence=") + policy,
+                                         "sensing.coincidence_radius=3"}));
+  }
 }
 
 }  // namespace

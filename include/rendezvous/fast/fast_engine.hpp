@@ -18,8 +18,11 @@ namespace rendezvous::fast {
 /// which gives the same bits as the general kernels.
 ///
 /// It reproduces rendezvous::Simulator's loop (src/sim/simulator.cpp) for the subset of
-/// FastProblem: RK4 steps clipped to the output grid, events and the end; an edge is
-/// active iff |q_i - q_j| > delta, frozen within a step and re-evaluated after it.
+/// FastProblem: RK4 steps clipped to the output grid, controller ticks (sampled timing:
+/// the law evaluated at the stage 0 of a step that starts at a tick and held until the
+/// next), events and the end; an edge is active iff |q_i - q_j| > delta (delta = 0: iff
+/// not shorter than the coincidence radius, with the stop or merge policy), frozen
+/// within a step and re-evaluated after it.
 /// The Lyapunov fields of RunSummary are not computed (left at their defaults).
 ///
 /// With FastProblem::velocity.enabled it runs Section V's velocity path instead

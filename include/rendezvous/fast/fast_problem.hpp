@@ -68,9 +68,11 @@ struct FastVelocityPath {
 /// All arrays indexed by robot are structure-of-arrays over the global robots.
 ///
 /// This is the documented subset the engine supports: a homogeneous team, law
-/// (4)-(5) evaluated continuously, classical RK4 with steps clipped to output and
-/// event boundaries exactly as rendezvous::Simulator does, the practical bearing (22)
-/// with delta > 0 (edge modes frozen within a step), relocation events.
+/// (4)-(5) evaluated continuously or sampled (zero-order hold), classical RK4 with
+/// steps clipped to output, controller-tick and event boundaries exactly as
+/// rendezvous::Simulator does, the practical bearing (22) with delta > 0 or the ideal
+/// bearing (2) with a coincidence policy (edge modes frozen within a step), relocation
+/// events.
 struct FastProblem {
   ModelKind model = ModelKind::kUnicycle;
   int robots_per_team = 0;
@@ -98,7 +100,16 @@ struct FastProblem {
   std::vector<std::vector<double>> initial_state;
   std::vector<std::vector<double>> initial_theta_hat;
 
-  double delta = 0.6;  ///< threshold of (22), > 0
+  double delta = 0.6;  ///< threshold of (22), > 0; 0: the ideal bearing (2) (below)
+  /// delta = 0 only (sensing.coincidence, docs/simulator.md): an edge shorter than
+  /// coincidence_radius (> 0) stops its team with status kCoincidence, or with
+  /// coincidence_merge is latched off (the two robots merged).
+  double coincidence_radius = 0.0;
+  bool coincidence_merge = false;
+  /// controller.timing: sampled: > 0 evaluates the law at this rate [Hz] only, at the
+  /// ticks (step boundaries), and holds u and theta_hat' in between (zero-order hold);
+  /// 0: the law is evaluated continuously (at every RK4 stage).
+  double controller_rate_hz = 0.0;
   IsolatedPolicy isolated = IsolatedPolicy::kDampToRest;
   double step = 1e-3;               ///< RK4 step [s]
   double duration = 60.0;           ///< [s]

@@ -15,11 +15,11 @@ namespace rendezvous {
 /// optimised engine records through this one piece of code, so the two engines'
 /// time series differ only as much as their states do.
 ///
-/// For setups with continuous control, delta > 0 and no realism or Section V's velocity
-/// path (what the optimised engine runs); the constructor throws InvalidArgument
-/// otherwise. On the velocity path the sample also needs the command state the law
-/// ran with (set_velocity_inputs()), as the reference records it: u the virtual
-/// unicycle's input, tau = J^T u, v and omega the robot's. `setup` must
+/// For setups with no realism or Section V's velocity path (what the optimised engine
+/// runs); the constructor throws InvalidArgument otherwise. With sampled controller
+/// timing the sample records the input held at the last tick (hold_inputs()). On the velocity path the
+/// sample also needs the command state the law ran with (set_velocity_inputs()), as the reference
+/// records it: u the virtual unicycle's input, tau = J^T u, v and omega the robot's. `setup` must
 /// outlive the recorder. A state y is the reference's flat layout
 /// [x_0; theta_hat_0; x_1; theta_hat_1; ...].
 class ReferenceRecorder {
@@ -43,6 +43,13 @@ class ReferenceRecorder {
   /// (g_ij, gd_ij: 2 each per directed measurement, robot by robot in neighbour order).
   void set_velocity_inputs(std::span<const double> eta, std::span<const double> u,
                            std::span<const double> g, std::span<const double> gd);
+  /// controller.timing: sampled: the reference's controller tick at state y (the law
+  /// (4)-(5) at y with the modes of y); its u is held for the samples until the next tick.
+  void hold_inputs(const Eigen::VectorXd& y);
+  /// The edge modes decided from a step's end state y: with delta = 0 and
+  /// sensing.coincidence: merge they latch merged edges off, as the reference decides
+  /// them after every step (call it after every step). Other setups need not call it.
+  void observe_modes(const Eigen::VectorXd& y);
   /// Forgets the previous V (a state changed by an event).
   void restart_lyapunov();
   /// Whether every edge is active at y (the reference's modes of (22)).
