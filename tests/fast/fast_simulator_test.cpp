@@ -91,6 +91,35 @@ TEST(FastSimulator, AgreesWithReferenceOnPointMassesAndRendezvousStop) {
   expect_agree(fast, ref);
 }
 
+TEST(FastSimulator, SampledControlAndMergingGiveTheSameBitsOnTwoThreadsAndAgreeWithTheReference) {
+  // 256 point masses on a ring: two threads split the team (cross edges between their
+  // blocks), under the zero-order hold at 200 Hz and under delta = 0 with merging.
+  for (int variant = 0; variant < 2; ++variant) {
+    SCOPED_TRACE(variant == 0 ? "sampled" : "merge");
+    SimulationSetup s = testing::point_masses(256, 5, 0.3, 3.0);
+    s.output.record = false;
+    if (variant == 0) {
+      s.controller.mode = ControllerTiming::kSampled;
+      s.controller.rate_hz = 200.0;
+    } else {
+      s.sensing.delta = 0.0;
+      s.sensing.coincidence = CoincidencePolicy::kMerge;
+      s.sensing.coincidence_radius = 0.05;
+    }
+    ASSERT_TRUE(FastSimulator::supports(s).supported) << FastSimulator::supports(s).reason;
+    FastOptions two;
+    two.threads = 2;
+    const RunSummary a = FastSimulator(s).run();
+    const RunSummary b = FastSimulator(s, two).run();
+    EXPECT_EQ(a.final_total_distance, b.final_total_distance);
+    EXPECT_EQ(a.peak_speed, b.peak_speed);
+    EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
+    EXPECT_EQ(a.edge_switches, b.edge_switches);
+    expect_agree(a, Simulator(s).run().summary);
+    if (variant == 1) EXPECT_GT(a.edge_switches, 0);
+  }
+}
+
 TEST(FastSimulator, ReportsDivergenceLikeTheReference) {
   SimulationSetup s = testing::experiment1(5, 10.0);
   s.stop.divergence_bound = 2.0;  // the robots start up to 2.5 m out: trips quickly
