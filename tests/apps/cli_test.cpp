@@ -224,10 +224,15 @@ TEST_F(CliTest, CoincidenceStopIsExitCode4) {
   const Outcome o = run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",
                          "sensing={delta: 0, coincidence: stop, coincidence_radius: 0.05}"});
   EXPECT_EQ(o.code, 4) << o.err;
-  // delta = 0 runs on the reference engine: its one note line, then the error line.
-  EXPECT_NE(o.err.find("rendezvous: reference engine: "), std::string::npos) << o.err;
-  EXPECT_NE(o.err.find("\nrendezvous: error: run stopped: "), std::string::npos) << o.err;
-  EXPECT_EQ(nlohmann::json::parse(read(out / "summary.json"))["status"], "coincidence");
+  // delta = 0 runs on the optimised engine: no note line; the footprint warning, then
+  // the error line.
+  EXPECT_EQ(o.err.find("rendezvous: reference engine: "), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("\nrendezvous: error: run stopped: robots tb3_0 and tb3_5 met at t = 0.508 s"),
+            std::string::npos)
+      << o.err;
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(summary["status"], "coincidence");
+  EXPECT_EQ(summary["engine"], "optimised");
 }
 
 TEST_F(CliTest, ValuesThatOverflowDuringTheRunExitWith3AndCompleteOutputs) {
