@@ -189,12 +189,28 @@ TEST(Spatial, MortonOrderIsAPermutationThatKeepsNeighboursClose) {
 
 TEST(FastProblem, ValidateNamesTheBadField) {
   FastProblem p = swarm(10, ModelKind::kUnicycle, 1.0);
-  p.delta = 0.0;
+  p.delta = -1.0;
   try {
     p.validate();
     FAIL();
   } catch (const InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "fast: delta must be > 0, got 0");
+    EXPECT_STREQ(e.what(), "fast: delta must be >= 0, got -1");
+  }
+  p.delta = 0.0;  // the ideal bearing (2) needs the coincidence policy's radius
+  try {
+    p.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "fast: delta = 0 needs a coincidence_radius > 0, got 0");
+  }
+  p.coincidence_radius = 0.05;
+  EXPECT_NO_THROW(p.validate());
+  p.controller_rate_hz = -1.0;
+  try {
+    p.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_STREQ(e.what(), "fast: controller_rate_hz must be >= 0, got -1");
   }
 }
 
