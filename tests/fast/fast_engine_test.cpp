@@ -6,6 +6,7 @@
 #include <cstring>
 #include <new>
 #include <set>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -189,29 +190,22 @@ TEST(Spatial, MortonOrderIsAPermutationThatKeepsNeighboursClose) {
 
 TEST(FastProblem, ValidateNamesTheBadField) {
   FastProblem p = swarm(10, ModelKind::kUnicycle, 1.0);
+  auto error_of = [&p] {
+    try {
+      p.validate();
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
   p.delta = -1.0;
-  try {
-    p.validate();
-    FAIL();
-  } catch (const InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "fast: delta must be >= 0, got -1");
-  }
+  EXPECT_EQ(error_of(), "fast: delta must be >= 0, got -1");
   p.delta = 0.0;  // the ideal bearing (2) needs the coincidence policy's radius
-  try {
-    p.validate();
-    FAIL();
-  } catch (const InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "fast: delta = 0 needs a coincidence_radius > 0, got 0");
-  }
+  EXPECT_EQ(error_of(), "fast: delta = 0 needs a coincidence_radius > 0, got 0");
   p.coincidence_radius = 0.05;
-  EXPECT_NO_THROW(p.validate());
+  EXPECT_EQ(error_of(), "no error");
   p.controller_rate_hz = -1.0;
-  try {
-    p.validate();
-    FAIL();
-  } catch (const InvalidArgument& e) {
-    EXPECT_STREQ(e.what(), "fast: controller_rate_hz must be >= 0, got -1");
-  }
+  EXPECT_EQ(error_of(), "fast: controller_rate_hz must be >= 0, got -1");
 }
 
 }  // namespace
