@@ -1,7 +1,8 @@
 # Benchmark and example of sampled controller timing (zero-order hold) on the
 # optimised engine: Experiment 1 (scenarios/experiment1_ideal.yaml) with the law
-# evaluated at 100 Hz (at 50 Hz Experiment 1 diverges within 1 s) and u, theta_hat' held between ticks (docs/simulator.md,
-# "Controller timing"). Run: rendezvous run bench/scenarios/experiment1_sampled.yaml --no-plots
+# evaluated at 100 Hz and u, theta_hat' held between ticks (docs/simulator.md,
+# "Controller timing"); at 50 Hz this team diverges within 1 s.
+# Run: rendezvous run bench/scenarios/experiment1_sampled.yaml --no-plots
 name: experiment1_sampled
 description: "Experiment 1, law (21) sampled at 100 Hz with zero-order hold"
 seed: 1
