@@ -22,7 +22,11 @@
 namespace rendezvous::fast {
 
 int num_states(ModelKind kind) {
-  return kind == ModelKind::kUnicycle ? 5 : kind == ModelKind::kPointMass2 ? 4 : 6;
+  switch (kind) {
+    case ModelKind::kUnicycle: return 5;
+    case ModelKind::kPointMass3: return 6;
+    default: return 4;  // planar point mass, two-link arm
+  }
 }
 int num_dofs(ModelKind kind) { return kind == ModelKind::kPointMass3 ? 3 : 2; }
 
@@ -33,10 +37,20 @@ void FastProblem::validate() const {
   auto sized = [&](const std::vector<double>& v, const char* what) {
     require(v.size() == R, "fast: ", what, " must have ", R, " entries, got ", v.size());
   };
-  sized(mass, "mass");
+  const bool arm = model == ModelKind::kTwoLinkArm;
+  if (!arm) sized(mass, "mass");
   sized(k_c, "k_c");
   sized(gamma, "gamma");
-  if (model == ModelKind::kUnicycle) {
+  if (arm) {
+    require(num_params == 5, "fast: the two-link arm has 5 parameters, got ", num_params);
+    require(arm_theta.size() == 5, "fast: arm_theta needs 5 components, got ", arm_theta.size());
+    for (const auto& c : arm_theta) sized(c, "arm_theta[p]");
+    for (std::size_t r = 0; r < R; ++r) {
+      const double t1 = arm_theta[0][r], t2 = arm_theta[1][r], t3 = arm_theta[2][r];
+      require(t2 > 0 && t1 * t2 > t3 * t3, "fast: arm_theta of robot ", r,
+              " must give M positive definite (t2 > 0, t1 t2 > t3^2)");
+    }
+  } else if (model == ModelKind::kUnicycle) {
     sized(inertia, "inertia");
     sized(head_offset, "head_offset");
     require(num_params == 2, "fast: the unicycle has 2 parameters, got ", num_params);
@@ -46,7 +60,7 @@ void FastProblem::validate() const {
             num_params);
   }
   for (std::size_t r = 0; r < R; ++r) {
-    require(mass[r] > 0 && std::isfinite(mass[r]), "fast: mass[", r, "] must be > 0");
+    require(arm || (mass[r] > 0 && std::isfinite(mass[r])), "fast: mass[", r, "] must be > 0");
     require(k_c[r] > 0 && gamma[r] > 0, "fast: gains of robot ", r, " must be > 0");
     if (model == ModelKind::kUnicycle)
       require(inertia[r] > 0 && head_offset[r] != 0, "fast: robot ", r, " needs I > 0 and l != 0");
@@ -251,7 +265,7 @@ void FastEngine::Impl::build() {
   nreal = n * T;
   R = (nreal + 3) / 4 * 4;
   NS = num_states(P.model);
-  NP = P.model == ModelKind::kUnicycle ? 2 : 2;  // point mass: b column masked when unused
+  NP = P.model == ModelKind::kTwoLinkArm ? 5 : 2;  // point mass: b column masked when unused
   S = NS + NP;
   D = num_dofs(P.model);
   const int threads = std::max(1, std::min(O.threads, std::max(1, nreal / kChunk)));
@@ -394,14 +408,25 @@ void FastEngine::Impl::build() {
     st.m[i] = st.I[i] = st.kc[i] = st.gam[i] = 1.0;
     st.l[i] = P.model == ModelKind::kUnicycle ? 0.1 : 0.0;
   }
+  if (P.model == ModelKind::kTwoLinkArm) {
+    // Padding arms: theta = [1, 1, 0, 0, 0] (no gravity term, M = [2, 1; 1, 1]) stay at rest.
+    st.theta.assign(static_cast<std::size_t>(5) * R, 0.0);
+    for (int i = 0; i < R; ++i) {
+      for (int c = 0; c < 5; ++c) st.theta[c * R + i] = i < nreal ? P.arm_theta[c][original(i)] : 0.0;
+      if (i >= nreal) st.theta[i] = st.theta[R + i] = 1.0;
+    }
+  }
   for (int i = 0; i < nreal; ++i) {
     const int r = original(i);
-    st.m[i] = P.mass[r];
+    st.m[i] = P.model == ModelKind::kTwoLinkArm ? 1.0 : P.mass[r];
     st.kc[i] = P.k_c[r];
     st.gam[i] = P.gamma[r];
     if (P.model == ModelKind::kUnicycle) {
       st.I[i] = P.inertia[r];
       st.l[i] = P.head_offset[r];
+    } else if (P.model == ModelKind::kTwoLinkArm) {
+      st.I[i] = 1.0;  // unused: the arm kernel reads st.theta
+      st.l[i] = 0.0;
     } else {
       st.I[i] = P.drag[r];  // the point-mass kernel reads b from here
       st.l[i] = 0.0;

@@ -108,7 +108,8 @@ void kinematics_all(ModelKind kind, Soa& s) {
 
 void track_all(ModelKind kind, Soa& s) {
   const int R = s.R;
-  const int th = s.S - 2;
+  const int np = kind == ModelKind::kTwoLinkArm ? 5 : 2;
+  const int th = s.S - np;
   for (int i = 0; i < R; ++i) {
     double sp = 0.0;
     for (int c = 0; c < s.D; ++c) {
@@ -116,8 +117,9 @@ void track_all(ModelKind kind, Soa& s) {
       sp += v * v;
     }
     s.peak[i] = std::max(s.peak[i], sp);
-    const double t0 = s.y[th * R + i], t1 = s.y[(th + 1) * R + i];
-    s.thmax[i] = std::max(s.thmax[i], t0 * t0 + t1 * t1);
+    double t2 = 0.0;
+    for (int c = th; c < th + np; ++c) t2 += s.y[c * R + i] * s.y[c * R + i];
+    s.thmax[i] = std::max(s.thmax[i], t2);
     if (kind == ModelKind::kUnicycle) {
       s.peak_v[i] = std::max(s.peak_v[i], std::abs(s.y[3 * R + i]));
       s.peak_w[i] = std::max(s.peak_w[i], std::abs(s.y[4 * R + i]));

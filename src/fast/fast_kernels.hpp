@@ -61,6 +61,7 @@ struct Soa {
   std::vector<double> base;              // 2 * R: sin, cos of its heading in y
   std::vector<double> m, I, l, kc, gam;  // R (I holds b for a point mass)
   std::vector<double> inv_m, inv_I;      // R: 1 / m, 1 / I
+  std::vector<double> theta;             // 5 * R: the two-link arm's true theta (else empty)
   std::vector<double> peak, thmax;       // R: max |qd|^2, max |theta_hat|^2
   std::vector<double> peak_v, peak_w;    // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;               // E: edge ends, ei < ej

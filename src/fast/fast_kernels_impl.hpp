@@ -9,6 +9,7 @@
 
 #include "fast_kernels.hpp"
 #include "law_terms.hpp"
+#include "rendezvous/model/two_link_arm_terms.hpp"
 #include "sincos_poly.hpp"
 
 namespace rendezvous::fast::RDV_KERNEL_NS {
@@ -452,12 +453,69 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
   return bad > 0.0;
 }
 
+/// The two-link arm (model/two_link_arm.hpp) under law (4)-(5) and (1) for the W robots
+/// starting at i: the regressor, M, C and G are the model's own (two_link_arm_terms.hpp,
+/// here on vectors), the law is law::regressor_law. The angles' cos and sin come from
+/// sincos_poly (within 2 ulp of libm's, which the model calls).
+template <class V, int Stage>
+RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
+                       const double (*qr)[kChunk], const double (*qdr)[kChunk], const double* keep,
+                       double c) {
+  constexpr int S = 9;  // q1, q2, qd1, qd2, theta_hat (5)
+  const int R = s.R;
+  V x[S];
+  for (int cc = 0; cc < S; ++cc) x[cc] = load<V>(&s.src[cc * R + i]);
+  if constexpr (Stage == 0) {
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), x[2] * x[2] + x[3] * x[3]));
+    V t2 = splat<V>(0.0);
+    for (int cc = 4; cc < S; ++cc) t2 += x[cc] * x[cc];
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t2));
+  }
+  two_link_arm::Trig<V> tr;
+  V sn;
+  sincos_poly(x[0], sn, tr.c1);
+  sincos_poly(x[1], tr.s2, tr.c2);
+  sincos_poly(x[0] + x[1], sn, tr.c12);
+  const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
+  const V ar[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
+  V Y[2][5];
+  two_link_arm::regressor<V>(tr, x[2], x[3], ar, r, s.gravity, Y);  // Y(x; qdd_r, qd_r)
+  V tau[2], kx[S];
+  law::regressor_law<V, 2, 5>(Y, x + 4, x + 2, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                              load<V>(&s.gam[i]), tau, kx + 4);
+  V theta[5];
+  for (int p = 0; p < 5; ++p) theta[p] = load<V>(&th[p * R + i]);
+  kx[0] = x[2];
+  kx[1] = x[3];
+  two_link_arm::acceleration<V>(theta, s.gravity, tr, x[2], x[3], tau, kx + 2);  // (1)
+  V out[S];
+  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
+  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 8, out);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
+template <int Stage>
+RDV_INLINE bool arm_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
+                          const double (*qdr)[kChunk], const double* keep, double c) {
+  const Ptrs s = ptrs(soa, Stage);
+  const double* th = soa.theta.data();
+  double bad = 0.0;
+  int i = a;
+  for (; i + kW <= b; i += kW) bad += hsum(arm_lanes<V4, Stage>(s, th, i, i - a, qr, qdr, keep, c));
+  for (; i < b; ++i) bad += arm_lanes<double, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+  return bad > 0.0;
+}
+
 template <int Stage>
 RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
                       const double (*qdr)[kChunk], const double* keep, double c) {
   switch (kind) {
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kTwoLinkArm: return arm_local<Stage>(s, a, b, qr, qdr, keep, c);
     default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
   }
 }

@@ -11,6 +11,7 @@
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/measurement_buffer.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
@@ -141,10 +142,15 @@ Support FastSimulator::supports(const SimulationSetup& s) {
                 s.robots[i].law->name() + "'), which only the reference engine runs");
   const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
-  if (!u0 && !p0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
+  const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
+  if (!u0 && !p0 && !a0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotModel* m = s.robots[i].model.get();
-    if (u0) {
+    if (a0) {
+      const auto* a = dynamic_cast<const TwoLinkArmModel*>(m);
+      if (!a) return no("mixed team: robots[" + std::to_string(i) + "] is not a two-link arm");
+      if (a->gravity() != a0->gravity()) return no("two-link arms differ in gravity");
+    } else if (u0) {
       if (!dynamic_cast<const UnicycleModel*>(m))
         return no("mixed team: robots[" + std::to_string(i) + "] is not a unicycle");
     } else {
@@ -165,7 +171,9 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   FastProblem p;
   const int n = static_cast<int>(s.robots.size());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
-  p.model = !p0                         ? ModelKind::kUnicycle
+  const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
+  p.model = a0                          ? ModelKind::kTwoLinkArm
+            : !p0                       ? ModelKind::kUnicycle
             : p0->parameters().dim == 2 ? ModelKind::kPointMass2
                                         : ModelKind::kPointMass3;
   p.robots_per_team = n;
@@ -175,9 +183,15 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   p.initial_state.assign(ns, std::vector<double>(n));
   p.initial_theta_hat.assign(p.num_params, std::vector<double>(n));
   if (p0) p.gravity = p0->parameters().gravity;
+  if (a0) {
+    p.gravity = a0->gravity();
+    p.arm_theta.assign(5, std::vector<double>(n));
+  }
   for (int i = 0; i < n; ++i) {
     const RobotSetup& r = s.robots[i];
-    if (const auto* u = dynamic_cast<const UnicycleModel*>(r.model.get())) {
+    if (a0) {
+      for (int c = 0; c < 5; ++c) p.arm_theta[c][i] = r.model->theta()[c];
+    } else if (const auto* u = dynamic_cast<const UnicycleModel*>(r.model.get())) {
       p.mass.push_back(u->parameters().mass);
       p.inertia.push_back(u->parameters().inertia);
       p.head_offset.push_back(u->parameters().head_offset);
@@ -327,6 +341,7 @@ std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastO
       append(batch.initial_state[c], p.initial_state[c]);
     for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
       append(batch.initial_theta_hat[c], p.initial_theta_hat[c]);
+    for (std::size_t c = 0; c < p.arm_theta.size(); ++c) append(batch.arm_theta[c], p.arm_theta[c]);
     append(batch.velocity.virtual_mass, p.velocity.virtual_mass);
     append(batch.velocity.virtual_inertia, p.velocity.virtual_inertia);
     batch.velocity.seed.insert(batch.velocity.seed.end(), p.velocity.seed.begin(),

@@ -10,7 +10,7 @@
 namespace rendezvous::fast {
 
 bool lane_kernel_fits(ModelKind kind, int robots, int edges) {
-  return robots >= 1 && robots <= kLanes && edges <= kLaneMaxEdges &&
+  return kind != ModelKind::kTwoLinkArm && robots >= 1 && robots <= kLanes && edges <= kLaneMaxEdges &&
          2 * num_dofs(kind) + 2 <= kLaneStates;
 }
 

@@ -154,6 +154,28 @@ RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* 
   kx[2 * D + 1] = keep * (ng * dot1);
 }
 
+/// Law (4)-(5) for a fully actuated robot given its regressor Y(x; qdd_r, qd_r) (D x P,
+/// row-major): s = qd - qd_r, tau = keep (-k_c s + qd_r + Y theta_hat) and
+/// theta_hat' = -gamma keep Y^T s, as AdaptiveRendezvousController::compute writes it
+/// (keep = 0: IsolatedPolicy::kZeroForce with no active bearing). Models whose
+/// regressor factors (the unicycle, the point mass) use their own forms above.
+template <class V, int D, int P>
+RDV_LAW_INLINE void regressor_law(const V (*Y)[P], const V* theta_hat, const V* qd, const V* r, V keep,
+                                  V k_c, V gamma, V* tau, V* theta_hat_dot) {
+  V s[D];
+  for (int c = 0; c < D; ++c) {
+    s[c] = qd[c] - r[c];  // (5)
+    V yt = V{};
+    for (int p = 0; p < P; ++p) yt = mul_add(Y[c][p], theta_hat[p], yt);
+    tau[c] = keep * (mul_add(-k_c, s[c], r[c]) + yt);  // (4)
+  }
+  for (int p = 0; p < P; ++p) {
+    V ys = V{};
+    for (int c = 0; c < D; ++c) ys = mul_add(Y[c][p], s[c], ys);
+    theta_hat_dot[p] = keep * (-gamma * ys);  // (4)
+  }
+}
+
 /// Classical RK4, stage `Stage` for one component: acc carries the weighted sum of
 /// the stage derivatives; returns the next stage state (or the step's end at stage 3).
 /// c is h/2, h/2, h, h/6 (stage_coef).

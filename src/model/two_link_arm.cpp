@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/model/two_link_arm_terms.hpp"
 
 namespace rendezvous {
 
@@ -94,21 +95,13 @@ Eigen::VectorXd TwoLinkArmModel::do_qd(const Eigen::Ref<const Eigen::VectorXd>& 
 Eigen::MatrixXd TwoLinkArmModel::do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
                                               const Eigen::Ref<const Eigen::VectorXd>& a,
                                               const Eigen::Ref<const Eigen::VectorXd>& b) const {
-  // Property 3, expanded by hand from M a + C b + G:
-  //   row 1: t1 a1 + t2 (a1 + a2) + t3 (c2 (2 a1 + a2) - s2 (qd2 b1 + (qd1 + qd2) b2))
-  //          + t4 g c1 + t5 g c12
-  //   row 2: t2 (a1 + a2) + t3 (c2 a1 + s2 qd1 b1) + t5 g c12
-  const double c1 = std::cos(x(0));
-  const double c2 = std::cos(x(1));
-  const double s2 = std::sin(x(1));
-  const double c12 = std::cos(x(0) + x(1));
-  const double qd1 = x(2);
-  const double qd2 = x(3);
-  const double g = gravity_;
+  // Property 3 (two_link_arm_terms.hpp, shared with the optimised engine's kernel).
+  const double av[2] = {a(0), a(1)}, bv[2] = {b(0), b(1)};
+  double y[2][5];
+  two_link_arm::regressor(two_link_arm::trig(x(0), x(1)), x(2), x(3), av, bv, gravity_, y);
   Eigen::MatrixXd Y(2, 5);
-  Y << a(0), a(0) + a(1), c2 * (2.0 * a(0) + a(1)) - s2 * (qd2 * b(0) + (qd1 + qd2) * b(1)), g * c1,
-      g * c12,  //
-      0.0, a(0) + a(1), c2 * a(0) + s2 * qd1 * b(0), 0.0, g * c12;
+  for (int r = 0; r < 2; ++r)
+    for (int c = 0; c < 5; ++c) Y(r, c) = y[r][c];
   return Y;
 }
 
@@ -133,31 +126,28 @@ Eigen::VectorXd TwoLinkArmModel::do_pose(const Eigen::Ref<const Eigen::VectorXd>
 }
 
 Eigen::MatrixXd TwoLinkArmModel::do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  const double t1 = theta_(0), t2 = theta_(1), t3 = theta_(2);
-  const double c2 = std::cos(x(1));
-  const double m12 = t2 + t3 * c2;
+  double m[2][2];
+  two_link_arm::inertia(theta_.data(), std::cos(x(1)), m);
   Eigen::Matrix2d M;
-  M << t1 + t2 + 2.0 * t3 * c2, m12,  //
-      m12, t2;
+  M << m[0][0], m[0][1],  //
+      m[1][0], m[1][1];
   return M;
 }
 
 Eigen::MatrixXd TwoLinkArmModel::do_C(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   // Christoffel-symbol form, so that Mdot - 2C is skew (Property 2).
-  const double h = -theta_(2) * std::sin(x(1));
-  const double qd1 = x(2);
-  const double qd2 = x(3);
+  double c[2][2];
+  two_link_arm::coriolis(theta_.data(), std::sin(x(1)), x(2), x(3), c);
   Eigen::Matrix2d C;
-  C << h * qd2, h * (qd1 + qd2),  //
-      -h * qd1, 0.0;
+  C << c[0][0], c[0][1],  //
+      c[1][0], c[1][1];
   return C;
 }
 
 Eigen::VectorXd TwoLinkArmModel::do_G(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  const double c1 = std::cos(x(0));
-  const double c12 = std::cos(x(0) + x(1));
-  const double g5 = theta_(4) * gravity_ * c12;
-  return Eigen::Vector2d(theta_(3) * gravity_ * c1 + g5, g5);
+  double g[2];
+  two_link_arm::gravity(theta_.data(), gravity_, std::cos(x(0)), std::cos(x(0) + x(1)), g);
+  return Eigen::Vector2d(g[0], g[1]);
 }
 
 Eigen::VectorXd TwoLinkArmModel::do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -29,6 +29,13 @@ namespace {
 // The flag (23) and the active edges compare equal: they would differ only if a
 // distance sat within ~1e-14 of delta at a sample.
 constexpr double kRel = 1e-9;
+// scenarios/arms.yaml: delta = 0.02 rad and bodies in contact for 29 s; once the arms
+// have met, their edges chatter about |q_i - q_j| = delta (355 switches in 30 s), and the
+// law's terms in 1/|q_i - q_j| amplify the engines' last-bit differences: measured up to
+// 3.5e-7 relative (tau, u) at 10 s, the same steps, switches and flags. Both engines
+// agree to 1e-12 step by step before that (tests/fast/two_link_arm_kernel_test.cpp).
+constexpr double kRelChattering = 1e-6;
+double g_rel = kRel;  // the tolerance in force: AutoAgreesWithReference sets it per scenario
 // Times: the optimised engine adds the step to the time (t + h), the reference counts
 // steps from the last boundary (t_b + k h); between boundaries the two differ in the
 // last bits (output samples and events sit on boundaries, where both are exact).
@@ -41,7 +48,7 @@ void near_time(const std::optional<double>& a, const std::optional<double>& ref,
 }
 
 void near(double a, double ref, const std::string& what) {
-  EXPECT_LE(std::abs(a - ref), kRel * std::max(1.0, std::abs(ref)))
+  EXPECT_LE(std::abs(a - ref), g_rel * std::max(1.0, std::abs(ref)))
       << what << ": " << a << " vs " << ref;
 }
 
@@ -159,6 +166,7 @@ TEST_P(ShippedScenario, AutoAgreesWithReference) {
   else if (sc.setup.events.empty()) sc = load_scenario(path, {"simulation.duration=10"});
   const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
   const RunResult aut = run_simulation(sc.setup, {EngineKind::kAuto, 1});
+  g_rel = GetParam() == "arms" ? kRelChattering : kRel;
   EXPECT_EQ(ref.engine, "reference");
   EXPECT_TRUE(ref.engine_note.empty());
   ASSERT_FALSE(ref.samples.empty());
