@@ -28,16 +28,8 @@ Scenario arms(const std::vector<std::string>& sets) {
 TEST(TwoLinkArmTerms, AccelerationMatchesModelStateDerivative) {
   // The closed-form 2 x 2 solve of the kernel against the model's LDLT: the same M, C, G
   // (two_link_arm_terms.hpp), so they agree to rounding.
-  TwoLinkArmParameters p;
-  p.m1 = 1.4;
-  p.m2 = 1.0;
-  p.l1 = 0.6;
-  p.l2 = 0.5;
-  p.lc1 = 0.3;
-  p.lc2 = 0.25;
-  p.I1 = 0.042;
-  p.I2 = 0.021;
-  const TwoLinkArmModel model(p);
+  const Scenario sc = arms({});
+  const auto& model = dynamic_cast<const TwoLinkArmModel&>(*sc.setup.robots[1].model);
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   for (int k = 0; k < 200; ++k) {
@@ -48,8 +40,8 @@ TEST(TwoLinkArmTerms, AccelerationMatchesModelStateDerivative) {
     const Eigen::VectorXd& th = model.theta();
     double qdd[2];
     const double tv[2] = {tau[0], tau[1]};
-    two_link_arm::acceleration(th.data(), p.gravity, two_link_arm::trig(x[0], x[1]), x[2], x[3], tv,
-                               qdd);
+    two_link_arm::acceleration(th.data(), model.gravity(), two_link_arm::trig(x[0], x[1]), x[2], x[3],
+                               tv, qdd);
     for (int c = 0; c < 2; ++c)
       EXPECT_NEAR(qdd[c], ref[2 + c], 1e-12 * std::max(1.0, std::abs(ref[2 + c]))) << "case " << k;
   }
