@@ -24,11 +24,17 @@ namespace rendezvous::fast {
 int num_states(ModelKind kind) {
   switch (kind) {
     case ModelKind::kUnicycle: return 5;
-    case ModelKind::kPointMass3: return 6;
+    case ModelKind::kPointMass3:
+    case ModelKind::kUnderwater: return 6;
     default: return 4;  // planar point mass, two-link arm
   }
 }
-int num_dofs(ModelKind kind) { return kind == ModelKind::kPointMass3 ? 3 : 2; }
+int num_dofs(ModelKind kind) {
+  return kind == ModelKind::kPointMass3 || kind == ModelKind::kUnderwater ? 3 : 2;
+}
+int num_model_theta(ModelKind kind) {
+  return kind == ModelKind::kTwoLinkArm ? 5 : kind == ModelKind::kUnderwater ? 10 : 0;
+}
 
 void FastProblem::validate() const {
   require(robots_per_team >= 1, "fast: robots_per_team must be >= 1, got ", robots_per_team);
@@ -37,18 +43,22 @@ void FastProblem::validate() const {
   auto sized = [&](const std::vector<double>& v, const char* what) {
     require(v.size() == R, "fast: ", what, " must have ", R, " entries, got ", v.size());
   };
-  const bool arm = model == ModelKind::kTwoLinkArm;
+  const int nt = num_model_theta(model);
+  const bool arm = nt > 0;  // a model given by its true theta (model_theta)
   if (!arm) sized(mass, "mass");
   sized(k_c, "k_c");
   sized(gamma, "gamma");
   if (arm) {
-    require(num_params == 5, "fast: the two-link arm has 5 parameters, got ", num_params);
-    require(arm_theta.size() == 5, "fast: arm_theta needs 5 components, got ", arm_theta.size());
-    for (const auto& c : arm_theta) sized(c, "arm_theta[p]");
+    require(num_params == nt, "fast: the model has ", nt, " parameters, got ", num_params);
+    require(static_cast<int>(model_theta.size()) == nt, "fast: model_theta needs ", nt,
+            " components, got ", model_theta.size());
+    for (const auto& c : model_theta) sized(c, "model_theta[p]");
     for (std::size_t r = 0; r < R; ++r) {
-      const double t1 = arm_theta[0][r], t2 = arm_theta[1][r], t3 = arm_theta[2][r];
-      require(t2 > 0 && t1 * t2 > t3 * t3, "fast: arm_theta of robot ", r,
-              " must give M positive definite (t2 > 0, t1 t2 > t3^2)");
+      const auto& t = model_theta;
+      const bool pd = model == ModelKind::kTwoLinkArm
+                          ? t[1][r] > 0 && t[0][r] * t[1][r] > t[2][r] * t[2][r]
+                          : t[0][r] > 0 && t[1][r] > 0 && t[2][r] > 0;
+      require(pd, "fast: model_theta of robot ", r, " must give M positive definite");
     }
   } else if (model == ModelKind::kUnicycle) {
     sized(inertia, "inertia");
@@ -265,7 +275,7 @@ void FastEngine::Impl::build() {
   nreal = n * T;
   R = (nreal + 3) / 4 * 4;
   NS = num_states(P.model);
-  NP = P.model == ModelKind::kTwoLinkArm ? 5 : 2;  // point mass: b column masked when unused
+  NP = num_model_theta(P.model) > 0 ? num_model_theta(P.model) : 2;  // point mass: b masked when unused
   S = NS + NP;
   D = num_dofs(P.model);
   const int threads = std::max(1, std::min(O.threads, std::max(1, nreal / kChunk)));
@@ -408,24 +418,26 @@ void FastEngine::Impl::build() {
     st.m[i] = st.I[i] = st.kc[i] = st.gam[i] = 1.0;
     st.l[i] = P.model == ModelKind::kUnicycle ? 0.1 : 0.0;
   }
-  if (P.model == ModelKind::kTwoLinkArm) {
-    // Padding arms: theta = [1, 1, 0, 0, 0] (no gravity term, M = [2, 1; 1, 1]) stay at rest.
-    st.theta.assign(static_cast<std::size_t>(5) * R, 0.0);
+  if (const int nt = num_model_theta(P.model); nt > 0) {
+    // Padding robots stay at rest: theta = [1, 1, 0, ...] (an arm: no gravity term, M = [2,
+    // 1; 1, 1]) or [1, 1, 1, 0, ...] (an underwater vehicle: M = I, no damping, no trim).
+    st.theta.assign(static_cast<std::size_t>(nt) * R, 0.0);
+    const int ones = P.model == ModelKind::kTwoLinkArm ? 2 : 3;
     for (int i = 0; i < R; ++i) {
-      for (int c = 0; c < 5; ++c) st.theta[c * R + i] = i < nreal ? P.arm_theta[c][original(i)] : 0.0;
-      if (i >= nreal) st.theta[i] = st.theta[R + i] = 1.0;
+      for (int c = 0; c < nt; ++c)
+        st.theta[c * R + i] = i < nreal ? P.model_theta[c][original(i)] : c < ones ? 1.0 : 0.0;
     }
   }
   for (int i = 0; i < nreal; ++i) {
     const int r = original(i);
-    st.m[i] = P.model == ModelKind::kTwoLinkArm ? 1.0 : P.mass[r];
+    st.m[i] = num_model_theta(P.model) > 0 ? 1.0 : P.mass[r];
     st.kc[i] = P.k_c[r];
     st.gam[i] = P.gamma[r];
     if (P.model == ModelKind::kUnicycle) {
       st.I[i] = P.inertia[r];
       st.l[i] = P.head_offset[r];
-    } else if (P.model == ModelKind::kTwoLinkArm) {
-      st.I[i] = 1.0;  // unused: the arm kernel reads st.theta
+    } else if (num_model_theta(P.model) > 0) {
+      st.I[i] = 1.0;  // unused: the kernel reads st.theta
       st.l[i] = 0.0;
     } else {
       st.I[i] = P.drag[r];  // the point-mass kernel reads b from here

@@ -108,7 +108,7 @@ void kinematics_all(ModelKind kind, Soa& s) {
 
 void track_all(ModelKind kind, Soa& s) {
   const int R = s.R;
-  const int np = kind == ModelKind::kTwoLinkArm ? 5 : 2;
+  const int np = num_model_theta(kind) > 0 ? num_model_theta(kind) : 2;
   const int th = s.S - np;
   for (int i = 0; i < R; ++i) {
     double sp = 0.0;

@@ -61,7 +61,7 @@ struct Soa {
   std::vector<double> base;              // 2 * R: sin, cos of its heading in y
   std::vector<double> m, I, l, kc, gam;  // R (I holds b for a point mass)
   std::vector<double> inv_m, inv_I;      // R: 1 / m, 1 / I
-  std::vector<double> theta;             // 5 * R: the two-link arm's true theta (else empty)
+  std::vector<double> theta;             // P * R: an arm's or underwater vehicle's true theta
   std::vector<double> peak, thmax;       // R: max |qd|^2, max |theta_hat|^2
   std::vector<double> peak_v, peak_w;    // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;               // E: edge ends, ei < ej
@@ -122,6 +122,8 @@ bool state_ok(const Soa& s, int S, int i);
 void kinematics_all(ModelKind kind, Soa& s);
 void track_all(ModelKind kind, Soa& s);
 void kinematics_one(ModelKind kind, const Soa& s, int i, double* q);
+/// Entries of FastProblem::model_theta of a model: 5 (arm), 10 (underwater), else 0.
+int num_model_theta(ModelKind kind);
 /// Largest pairwise distance of n points (column c at q[c * n + r]).
 double team_spread(const std::vector<double>& q, int n, int d);
 

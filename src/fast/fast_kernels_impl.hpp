@@ -10,6 +10,7 @@
 #include "fast_kernels.hpp"
 #include "law_terms.hpp"
 #include "rendezvous/model/two_link_arm_terms.hpp"
+#include "rendezvous/model/underwater_vehicle_terms.hpp"
 #include "sincos_poly.hpp"
 
 namespace rendezvous::fast::RDV_KERNEL_NS {
@@ -497,6 +498,59 @@ RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
   return viol;
 }
 
+/// The underwater vehicle (model/underwater_vehicle.hpp) under law (4)-(5) and (1) for
+/// the W robots starting at i: its regressor and (1) are the model's own
+/// (underwater_vehicle_terms.hpp), the law is law::regressor_law.
+template <class V, int Stage>
+RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
+                              const double (*qr)[kChunk], const double (*qdr)[kChunk],
+                              const double* keep, double c) {
+  constexpr int S = 16;  // q (3), qd (3), theta_hat (10)
+  const int R = s.R;
+  V x[S];
+  for (int cc = 0; cc < S; ++cc) x[cc] = load<V>(&s.src[cc * R + i]);
+  if constexpr (Stage == 0) {
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), x[3] * x[3] + x[4] * x[4] + x[5] * x[5]));
+    V t2 = splat<V>(0.0);
+    for (int cc = 6; cc < S; ++cc) t2 += x[cc] * x[cc];
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t2));
+  }
+  V r[3], ar[3];
+  for (int cc = 0; cc < 3; ++cc) {
+    r[cc] = load<V>(&qr[cc][k]);
+    ar[cc] = load<V>(&qdr[cc][k]);
+  }
+  V Y[3][10];
+  underwater_vehicle::regressor<V>(x + 3, ar, Y);  // Y(x; qdd_r, qd_r)
+  V tau[3], kx[S];
+  law::regressor_law<V, 3, 10>(Y, x + 6, x + 3, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                               load<V>(&s.gam[i]), tau, kx + 6);
+  V theta[10];
+  for (int p = 0; p < 10; ++p) theta[p] = load<V>(&th[p * R + i]);
+  for (int cc = 0; cc < 3; ++cc) kx[cc] = x[3 + cc];
+  underwater_vehicle::acceleration<V>(theta, x + 3, tau, kx + 3);  // (1)
+  V out[S];
+  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
+  store_kin<V, 6>(s.kin + static_cast<std::size_t>(i) * 12, out);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
+template <int Stage>
+RDV_INLINE bool underwater_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
+                                 const double (*qdr)[kChunk], const double* keep, double c) {
+  const Ptrs s = ptrs(soa, Stage);
+  const double* th = soa.theta.data();
+  double bad = 0.0;
+  int i = a;
+  for (; i + kW <= b; i += kW)
+    bad += hsum(underwater_lanes<V4, Stage>(s, th, i, i - a, qr, qdr, keep, c));
+  for (; i < b; ++i) bad += underwater_lanes<double, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+  return bad > 0.0;
+}
+
 template <int Stage>
 RDV_INLINE bool arm_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                           const double (*qdr)[kChunk], const double* keep, double c) {
@@ -516,6 +570,7 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kTwoLinkArm: return arm_local<Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kUnderwater: return underwater_local<Stage>(s, a, b, qr, qdr, keep, c);
     default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
   }
 }
@@ -542,14 +597,14 @@ void edges_dim(Soa& s, int e0, int e1, bool decide, bool cross) {
 
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross) {
   if (e1 <= e0) return;
-  if (kind == ModelKind::kPointMass3) edges_dim<3>(s, e0, e1, decide, cross);
+  if (num_dofs(kind) == 3) edges_dim<3>(s, e0, e1, decide, cross);
   else edges_dim<2>(s, e0, e1, decide, cross);
 }
 
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
   double qr[3][kChunk], qdr[3][kChunk];
   double keep[kChunk];
-  if (kind == ModelKind::kPointMass3) take_sums<3>(s, a, b, qr, qdr, keep);
+  if (num_dofs(kind) == 3) take_sums<3>(s, a, b, qr, qdr, keep);
   else take_sums<2>(s, a, b, qr, qdr, keep);
   switch (stage) {
     case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);

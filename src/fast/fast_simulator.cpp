@@ -12,6 +12,7 @@
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/point_mass.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
+#include "rendezvous/model/underwater_vehicle.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/measurement_buffer.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
@@ -143,10 +144,15 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
   const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
-  if (!u0 && !p0 && !a0) return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
+  const auto* w0 = dynamic_cast<const UnderwaterVehicleModel*>(s.robots[0].model.get());
+  if (!u0 && !p0 && !a0 && !w0)
+    return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotModel* m = s.robots[i].model.get();
-    if (a0) {
+    if (w0) {
+      if (!dynamic_cast<const UnderwaterVehicleModel*>(m))
+        return no("mixed team: robots[" + std::to_string(i) + "] is not an underwater vehicle");
+    } else if (a0) {
       const auto* a = dynamic_cast<const TwoLinkArmModel*>(m);
       if (!a) return no("mixed team: robots[" + std::to_string(i) + "] is not a two-link arm");
       if (a->gravity() != a0->gravity()) return no("two-link arms differ in gravity");
@@ -172,7 +178,9 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   const int n = static_cast<int>(s.robots.size());
   const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
   const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
-  p.model = a0                          ? ModelKind::kTwoLinkArm
+  const bool w0 = dynamic_cast<const UnderwaterVehicleModel*>(s.robots[0].model.get()) != nullptr;
+  p.model = w0                          ? ModelKind::kUnderwater
+            : a0                        ? ModelKind::kTwoLinkArm
             : !p0                       ? ModelKind::kUnicycle
             : p0->parameters().dim == 2 ? ModelKind::kPointMass2
                                         : ModelKind::kPointMass3;
@@ -183,14 +191,12 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   p.initial_state.assign(ns, std::vector<double>(n));
   p.initial_theta_hat.assign(p.num_params, std::vector<double>(n));
   if (p0) p.gravity = p0->parameters().gravity;
-  if (a0) {
-    p.gravity = a0->gravity();
-    p.arm_theta.assign(5, std::vector<double>(n));
-  }
+  if (a0) p.gravity = a0->gravity();
+  if (a0 || w0) p.model_theta.assign(p.num_params, std::vector<double>(n));
   for (int i = 0; i < n; ++i) {
     const RobotSetup& r = s.robots[i];
-    if (a0) {
-      for (int c = 0; c < 5; ++c) p.arm_theta[c][i] = r.model->theta()[c];
+    if (a0 || w0) {
+      for (int c = 0; c < p.num_params; ++c) p.model_theta[c][i] = r.model->theta()[c];
     } else if (const auto* u = dynamic_cast<const UnicycleModel*>(r.model.get())) {
       p.mass.push_back(u->parameters().mass);
       p.inertia.push_back(u->parameters().inertia);
@@ -341,7 +347,8 @@ std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastO
       append(batch.initial_state[c], p.initial_state[c]);
     for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
       append(batch.initial_theta_hat[c], p.initial_theta_hat[c]);
-    for (std::size_t c = 0; c < p.arm_theta.size(); ++c) append(batch.arm_theta[c], p.arm_theta[c]);
+    for (std::size_t c = 0; c < p.model_theta.size(); ++c)
+      append(batch.model_theta[c], p.model_theta[c]);
     append(batch.velocity.virtual_mass, p.velocity.virtual_mass);
     append(batch.velocity.virtual_inertia, p.velocity.virtual_inertia);
     batch.velocity.seed.insert(batch.velocity.seed.end(), p.velocity.seed.begin(),

@@ -10,8 +10,8 @@
 namespace rendezvous::fast {
 
 bool lane_kernel_fits(ModelKind kind, int robots, int edges) {
-  return kind != ModelKind::kTwoLinkArm && robots >= 1 && robots <= kLanes && edges <= kLaneMaxEdges &&
-         2 * num_dofs(kind) + 2 <= kLaneStates;
+  return kind != ModelKind::kTwoLinkArm && kind != ModelKind::kUnderwater && robots >= 1 &&
+         robots <= kLanes && edges <= kLaneMaxEdges && 2 * num_dofs(kind) + 2 <= kLaneStates;
 }
 
 namespace {

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rendezvous/error.hpp"
+#include "rendezvous/model/underwater_vehicle_terms.hpp"
 
 namespace rendezvous {
 
@@ -58,15 +59,14 @@ Eigen::MatrixXd UnderwaterVehicleModel::do_regressor(
     const Eigen::Ref<const Eigen::VectorXd>& x, const Eigen::Ref<const Eigen::VectorXd>& a,
     const Eigen::Ref<const Eigen::VectorXd>& /*b*/) const {
   // Property 3: M a + G(x) = [diag(a), diag(qd), diag(|qd| o qd), e_z] theta. C = 0, so
-  // the velocity argument does not enter; the damping columns take qd from x.
-  const Eigen::Vector3d qd = x.tail<3>();
-  Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(3, 10);
-  for (int k = 0; k < 3; ++k) {
-    Y(k, k) = a(k);
-    Y(k, 3 + k) = qd(k);
-    Y(k, 6 + k) = std::abs(qd(k)) * qd(k);
-  }
-  Y(2, 9) = 1.0;
+  // the velocity argument does not enter; the damping columns take qd from x
+  // (underwater_vehicle_terms.hpp, shared with the optimised engine's kernel).
+  const double qd[3] = {x(3), x(4), x(5)}, av[3] = {a(0), a(1), a(2)};
+  double y[3][10];
+  underwater_vehicle::regressor(qd, av, y);
+  Eigen::MatrixXd Y(3, 10);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 10; ++c) Y(r, c) = y[r][c];
   return Y;
 }
 

@@ -101,7 +101,7 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
 
 TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
-  const std::string uw = kScenarios + "/underwater.yaml";
+  const std::string mixed = kScenarios + "/heterogeneous.yaml";
   const std::string shorter = "simulation.duration=1";
   for (const char* kind : {"auto", "optimised", "reference"}) {
     const fs::path out = tmp_ / kind;
@@ -111,12 +111,12 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
     const auto summary = nlohmann::json::parse(read(out / "summary.json"));
     EXPECT_EQ(summary["engine"], std::string(kind) == "reference" ? "reference" : "optimised");
   }
-  // The underwater vehicles have no optimised kernel: auto says so once, optimised refuses.
-  const std::string why = "model 'underwater_vehicle' has no fast kernel";
-  const Outcome fb = run({"run", uw, "--set", shorter, "--out", (tmp_ / "uw").string()});
+  // A mixed team has no optimised kernel: auto says so once, optimised refuses.
+  const std::string why = "mixed team: robots[3] is not a unicycle";
+  const Outcome fb = run({"run", mixed, "--set", shorter, "--out", (tmp_ / "mixed").string()});
   ASSERT_EQ(fb.code, 0) << fb.err;
   EXPECT_EQ(fb.err, "rendezvous: reference engine: " + why + "\n");
-  expect_error(run({"run", uw, "--set", shorter, "--engine", "optimised", "--out",
+  expect_error(run({"run", mixed, "--set", shorter, "--engine", "optimised", "--out",
                     (tmp_ / "uw2").string()}),
                2, "engine optimised: " + why);
   for (const std::vector<std::string>& args : {std::vector<std::string>{"run", e1, "--engine", "fast"},
@@ -126,11 +126,11 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   }
   // sweep: the same values; a fallback is one line, not one per run.
   const std::string grid = "sweep.grid={controller.k_c: [5]}";
-  const Outcome sw = run({"sweep", uw, "--set", shorter, "--set", "sweep.seeds=3", "--set", grid,
+  const Outcome sw = run({"sweep", mixed, "--set", shorter, "--set", "sweep.seeds=3", "--set", grid,
                           "--out", (tmp_ / "sw").string(), "--no-plots", "-q", "--threads", "1"});
   ASSERT_EQ(sw.code, 0) << sw.err;
   EXPECT_EQ(sw.err, "rendezvous: reference engine: " + why + "\n");
-  const Outcome so = run({"sweep", uw, "--set", shorter, "--set", "sweep.seeds=2", "--set", grid,
+  const Outcome so = run({"sweep", mixed, "--set", shorter, "--set", "sweep.seeds=2", "--set", grid,
                           "--out", (tmp_ / "so").string(), "--no-plots", "-q", "--engine", "optimised"});
   EXPECT_EQ(so.code, 2) << so.err;
   EXPECT_NE(so.err.find("engine optimised: "), std::string::npos) << so.err;

@@ -17,6 +17,7 @@ enum class ModelKind {
   kPointMass2,  ///< planar point mass: x = [q; qd] in R^2, theta = [m] or [m, b]
   kPointMass3,  ///< spatial point mass: x = [q; qd] in R^3, theta = [m] or [m, b]
   kTwoLinkArm,  ///< model/two_link_arm.hpp: x = [q1, q2, qd1, qd2], theta = [t1, ..., t5]
+  kUnderwater,  ///< model/underwater_vehicle.hpp: x = [q; qd] in R^3, theta (10 entries)
 };
 
 int num_states(ModelKind kind);
@@ -92,10 +93,10 @@ struct FastProblem {
   std::vector<double> drag;         ///< b (point mass)
   std::vector<double> k_c, gamma;   ///< gains of (4)
   double gravity = 0.0;             ///< point mass: g along the last axis; arm: g (known, team-wide)
-  int num_params = 2;               ///< unicycle: 2; point mass: 1 (m) or 2 (m, b); arm: 5
-  /// Two-link arm: arm_theta[p][r], its true theta (Property 3); mass, inertia,
-  /// head_offset and drag are unused.
-  std::vector<std::vector<double>> arm_theta;
+  int num_params = 2;  ///< unicycle: 2; point mass: 1 (m) or 2 (m, b); arm: 5; underwater: 10
+  /// Two-link arm and underwater vehicle: model_theta[p][r], the true theta (Property 3);
+  /// mass, inertia, head_offset and drag are unused.
+  std::vector<std::vector<double>> model_theta;
 
   /// initial_state[c][r]: component c of the physical state of robot r;
   /// initial_theta_hat[p][r] likewise.
