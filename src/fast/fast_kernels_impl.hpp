@@ -538,28 +538,22 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
   return viol;
 }
 
-template <int Stage>
-RDV_INLINE bool underwater_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
-                                 const double (*qdr)[kChunk], const double* keep, double c) {
+/// The models given by their true theta (FastProblem::model_theta): 4 robots per vector,
+/// then one by one.
+template <ModelKind Kind, int Stage>
+RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
+                                  const double (*qdr)[kChunk], const double* keep, double c) {
   const Ptrs s = ptrs(soa, Stage);
   const double* th = soa.theta.data();
+  auto lanes = [&]<class V>(int i) {
+    if constexpr (Kind == ModelKind::kTwoLinkArm)
+      return arm_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+    else return underwater_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+  };
   double bad = 0.0;
   int i = a;
-  for (; i + kW <= b; i += kW)
-    bad += hsum(underwater_lanes<V4, Stage>(s, th, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += underwater_lanes<double, Stage>(s, th, i, i - a, qr, qdr, keep, c);
-  return bad > 0.0;
-}
-
-template <int Stage>
-RDV_INLINE bool arm_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
-                          const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
-  const double* th = soa.theta.data();
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW) bad += hsum(arm_lanes<V4, Stage>(s, th, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += arm_lanes<double, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+  for (; i + kW <= b; i += kW) bad += hsum(lanes.template operator()<V4>(i));
+  for (; i < b; ++i) bad += lanes.template operator()<double>(i);
   return bad > 0.0;
 }
 
@@ -569,8 +563,10 @@ RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[k
   switch (kind) {
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
-    case ModelKind::kTwoLinkArm: return arm_local<Stage>(s, a, b, qr, qdr, keep, c);
-    case ModelKind::kUnderwater: return underwater_local<Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kTwoLinkArm:
+      return theta_model_local<ModelKind::kTwoLinkArm, Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kUnderwater:
+      return theta_model_local<ModelKind::kUnderwater, Stage>(s, a, b, qr, qdr, keep, c);
     default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
   }
 }

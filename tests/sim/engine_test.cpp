@@ -33,7 +33,7 @@ constexpr double kRel = 1e-9;
 // have met, their edges chatter about |q_i - q_j| = delta (355 switches in 30 s), and the
 // law's terms in 1/|q_i - q_j| amplify the engines' last-bit differences: measured up to
 // 3.5e-7 relative (tau, u) at 10 s, the same steps, switches and flags. Both engines
-// agree to 1e-12 step by step before that (tests/fast/two_link_arm_kernel_test.cpp).
+// agree to 1e-12 step by step before that (tests/fast/theta_model_kernels_test.cpp).
 constexpr double kRelChattering = 1e-6;
 double g_rel = kRel;  // the tolerance in force: AutoAgreesWithReference sets it per scenario
 // Times: the optimised engine adds the step to the time (t + h), the reference counts

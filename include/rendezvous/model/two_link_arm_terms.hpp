@@ -69,7 +69,7 @@ inline void gravity(const T* theta, double g, T c1, T c12, T* G) {
 
 /// (1): qdd = M^{-1} (tau - C qd - G), the 2 x 2 system solved in closed form (the model's
 /// state_derivative uses an LDLT factorisation of the same M: the results agree to
-/// rounding, tests/fast/two_link_arm_kernel_test.cpp).
+/// rounding, tests/fast/theta_model_kernels_test.cpp).
 template <class T>
 inline void acceleration(const T* theta, double g, const Trig<T>& t, T qd1, T qd2, const T* tau,
                          T* qdd) {

@@ -1,7 +1,9 @@
-// The optimised engine's two-link arm kernel (ModelKind::kTwoLinkArm in
-// src/fast/fast_kernels_impl.hpp) against the reference: its dynamics against
-// TwoLinkArmModel::state_derivative, its RK4 steps against rendezvous::Simulator's
-// step by step, the shipped arms scenario end to end, and its step loop's allocations.
+// The optimised engine's kernels of the models given by their true theta
+// (ModelKind::kTwoLinkArm and kUnderwater in src/fast/fast_kernels_impl.hpp) against the
+// reference: their dynamics against the models' state_derivative, their RK4 steps against
+// rendezvous::Simulator's step by step, the shipped arms scenario end to end (underwater's
+// is tests/sim/engine_test.cpp's ShippedScenario.AutoAgreesWithReference/underwater,
+// 1e-9), and their step loops' allocations.
 
 #include <cmath>
 #include <random>
@@ -15,15 +17,18 @@
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
 #include "rendezvous/model/two_link_arm_terms.hpp"
+#include "rendezvous/model/underwater_vehicle_terms.hpp"
 #include "rendezvous/sim/engine.hpp"
 #include "rendezvous/sim/simulator.hpp"
 
 namespace rendezvous::fast {
 namespace {
 
-Scenario arms(const std::vector<std::string>& sets) {
-  return load_scenario(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/arms.yaml", sets);
+Scenario shipped(const std::string& name, const std::vector<std::string>& sets) {
+  return load_scenario(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/" + name + ".yaml", sets);
 }
+Scenario arms(const std::vector<std::string>& sets) { return shipped("arms", sets); }
+Scenario underwater(const std::vector<std::string>& sets) { return shipped("underwater", sets); }
 
 TEST(TwoLinkArmTerms, AccelerationMatchesModelStateDerivative) {
   // The closed-form 2 x 2 solve of the kernel against the model's LDLT: the same M, C, G
@@ -47,17 +52,47 @@ TEST(TwoLinkArmTerms, AccelerationMatchesModelStateDerivative) {
   }
 }
 
-TEST(TwoLinkArmKernel, StepsMatchTheReferenceStepByStep) {
-  // Every RK4 step of the first 0.2 s (all edges active, then some switching off near
-  // the end) against the reference's state at the same time: the law (4)-(5), the
-  // bearings (22) and (1) in another order of operations and the engine's sin/cos
+TEST(UnderwaterVehicleTerms, AccelerationIsTheModelsStateDerivative) {
+  // (1) from theta in the model's order of operations: bit for bit.
+  const Scenario sc = underwater({});
+  const RobotModel& model = *sc.setup.robots[0].model;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int k = 0; k < 200; ++k) {
+    Eigen::VectorXd x(6), tau(3);
+    for (int c = 0; c < 6; ++c) x[c] = u(rng);
+    for (int c = 0; c < 3; ++c) tau[c] = 50.0 * u(rng);
+    const Eigen::VectorXd ref = model.state_derivative(x, tau);
+    const double qd[3] = {x[3], x[4], x[5]}, tv[3] = {tau[0], tau[1], tau[2]};
+    double qdd[3];
+    underwater_vehicle::acceleration(model.theta().data(), qd, tv, qdd);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(qdd[c], ref[3 + c]) << "case " << k << " axis " << c;
+  }
+}
+
+/// A shipped scenario of one model and how long its steps are compared.
+struct KernelCase {
+  const char* scenario;
+  const char* duration;  ///< simulation.duration of the step-by-step comparison
+};
+
+class ThetaModelKernel : public ::testing::TestWithParam<KernelCase> {};
+
+TEST_P(ThetaModelKernel, StepsMatchTheReferenceStepByStep) {
+  // Every RK4 step (arms: the first 0.2 s, all edges active then some switching off;
+  // underwater: 0.5 s) against the reference's state at the same time: the law (4)-(5),
+  // the bearings (22) and (1) in another order of operations and the arm's sin/cos
   // (sincos_poly, within 2 ulp of libm) leave the states within 1e-12.
-  const Scenario sc = arms({"simulation.duration=0.2", "simulation.output_rate_hz=1000"});
+  const Scenario sc =
+      shipped(GetParam().scenario, {std::string("simulation.duration=") + GetParam().duration,
+                                    "simulation.output_rate_hz=1000"});
   ASSERT_TRUE(FastSimulator::supports(sc.setup).supported) << FastSimulator::supports(sc.setup).reason;
   const RunResult ref = Simulator(sc.setup).run();
   FastEngine engine(to_fast_problem(sc.setup), {});
   const int n = static_cast<int>(sc.setup.robots.size());
-  std::vector<double> y(static_cast<std::size_t>(n) * 9);
+  const RobotModel& m = *sc.setup.robots[0].model;
+  const int nx = m.num_states(), w = nx + m.num_params();
+  std::vector<double> y(static_cast<std::size_t>(n) * w);
   double worst = 0.0;
   for (std::size_t k = 1; k < ref.samples.size(); ++k) {
     engine.advance(ref.samples[k].t);
@@ -65,9 +100,9 @@ TEST(TwoLinkArmKernel, StepsMatchTheReferenceStepByStep) {
     engine.team_state(0, y.data());
     for (int i = 0; i < n; ++i) {
       const RobotSample& r = ref.samples[k].robots[i];
-      for (int c = 0; c < 9; ++c) {
-        const double want = c < 4 ? r.x[c] : r.theta_hat[c - 4];
-        const double err = std::abs(y[i * 9 + c] - want) / std::max(1.0, std::abs(want));
+      for (int c = 0; c < w; ++c) {
+        const double want = c < nx ? r.x[c] : r.theta_hat[c - nx];
+        const double err = std::abs(y[i * w + c] - want) / std::max(1.0, std::abs(want));
         worst = std::max(worst, err);
         ASSERT_LE(err, 1e-12) << "t = " << ref.samples[k].t << " robot " << i << " component " << c;
       }
@@ -75,6 +110,21 @@ TEST(TwoLinkArmKernel, StepsMatchTheReferenceStepByStep) {
   }
   EXPECT_GT(worst, 0.0) << "bit-identical: the tolerance above can be tightened";
 }
+
+TEST_P(ThetaModelKernel, StepLoopDoesNotAllocate) {
+  const Scenario sc = shipped(GetParam().scenario, {"simulation.duration=2"});
+  FastEngine e(to_fast_problem(sc.setup), {});
+  e.advance(0.01);  // warm-up
+  const long before = g_allocations.load();
+  ASSERT_GT(before, 0) << "the counting operator new is not in use";
+  e.advance(1.0);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_GT(e.steps(), 900);
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, ThetaModelKernel,
+                         ::testing::Values(KernelCase{"arms", "0.2"}, KernelCase{"underwater", "0.5"}),
+                         [](const auto& info) { return std::string(info.param.scenario); });
 
 TEST(TwoLinkArmKernel, ArmsScenarioAgreesWithReference) {
   // The whole shipped scenario (30 s, with the edges chattering about delta once the arms
@@ -101,17 +151,6 @@ TEST(TwoLinkArmKernel, ArmsScenarioAgreesWithReference) {
     near(fast.summary.peak_speed[i], ref.summary.peak_speed[i], "peak_speed");
     near(fast.summary.max_theta_hat_norm[i], ref.summary.max_theta_hat_norm[i], "max_theta_hat_norm");
   }
-}
-
-TEST(TwoLinkArmKernel, StepLoopDoesNotAllocate) {
-  const Scenario sc = arms({"simulation.duration=2"});
-  FastEngine e(to_fast_problem(sc.setup), {});
-  e.advance(0.01);  // warm-up
-  const long before = g_allocations.load();
-  ASSERT_GT(before, 0) << "the counting operator new is not in use";
-  e.advance(1.0);
-  EXPECT_EQ(g_allocations.load() - before, 0);
-  EXPECT_GT(e.steps(), 900);
 }
 
 }  // namespace
