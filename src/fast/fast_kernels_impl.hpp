@@ -454,6 +454,20 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
   return bad > 0.0;
 }
 
+/// A fully actuated robot's RK4 stage from its derivative kx (S components, every one
+/// stored), its kinematics (q, qd: the first 2D components) into its record, and at stage
+/// 3 the count of components beyond the divergence bound.
+template <class V, int Stage, int S, int D>
+RDV_INLINE V stage_end(const Ptrs& s, int i, const V* kx, double c) {
+  V out[S];
+  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
+  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 4 * D, out);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
 /// The two-link arm (model/two_link_arm.hpp) under law (4)-(5) and (1) for the W robots
 /// starting at i: the regressor, M, C and G are the model's own (two_link_arm_terms.hpp,
 /// here on vectors), the law is law::regressor_law. The angles' cos and sin come from
@@ -489,13 +503,7 @@ RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
   kx[0] = x[2];
   kx[1] = x[3];
   two_link_arm::acceleration<V>(theta, s.gravity, tr, x[2], x[3], tau, kx + 2);  // (1)
-  V out[S];
-  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
-  store_kin<V, 4>(s.kin + static_cast<std::size_t>(i) * 8, out);
-  V viol = splat<V>(0.0);
-  if constexpr (Stage == 3)
-    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
-  return viol;
+  return stage_end<V, Stage, S, 2>(s, i, kx, c);
 }
 
 /// The underwater vehicle (model/underwater_vehicle.hpp) under law (4)-(5) and (1) for
@@ -529,13 +537,7 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
   for (int p = 0; p < 10; ++p) theta[p] = load<V>(&th[p * R + i]);
   for (int cc = 0; cc < 3; ++cc) kx[cc] = x[3 + cc];
   underwater_vehicle::acceleration<V>(theta, x + 3, tau, kx + 3);  // (1)
-  V out[S];
-  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
-  store_kin<V, 6>(s.kin + static_cast<std::size_t>(i) * 12, out);
-  V viol = splat<V>(0.0);
-  if constexpr (Stage == 3)
-    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
-  return viol;
+  return stage_end<V, Stage, S, 3>(s, i, kx, c);
 }
 
 /// The models given by their true theta (FastProblem::model_theta): 4 robots per vector,
