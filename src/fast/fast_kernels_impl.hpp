@@ -9,6 +9,8 @@
 
 #include "fast_kernels.hpp"
 #include "law_terms.hpp"
+#include "rendezvous/model/two_link_arm_terms.hpp"
+#include "rendezvous/model/underwater_vehicle_terms.hpp"
 #include "sincos_poly.hpp"
 
 namespace rendezvous::fast::RDV_KERNEL_NS {
@@ -498,12 +500,121 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
   return bad > 0.0;
 }
 
+/// A fully actuated robot's RK4 stage from its derivative kx (S components, every one
+/// stored), its kinematics (q, qd: the first 2D components) into its record, and at stage
+/// 3 the count of components beyond the divergence bound.
+template <class V, int Stage, int S, int D>
+RDV_INLINE V stage_end(const Ptrs& s, int i, const V* kx, double c) {
+  V out[S];
+  rk_lanes<V, Stage, S, 0>(s, i, kx, c, s.dst, out);
+  store_kin<V, 2 * D>(s.kin + static_cast<std::size_t>(i) * 4 * D, out);
+  V viol = splat<V>(0.0);
+  if constexpr (Stage == 3)
+    for (int cc = 0; cc < S; ++cc) viol += within(out[cc], s.bound);
+  return viol;
+}
+
+/// The two-link arm (model/two_link_arm.hpp) under law (4)-(5) and (1) for the W robots
+/// starting at i: the regressor, M, C and G are the model's own (two_link_arm_terms.hpp,
+/// here on vectors), the law is law::regressor_law. The angles' cos and sin come from
+/// sincos_poly (within 2 ulp of libm's, which the model calls).
+template <class V, int Stage>
+RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
+                       const double (*qr)[kChunk], const double (*qdr)[kChunk], const double* keep,
+                       double c) {
+  constexpr int S = 9;  // q1, q2, qd1, qd2, theta_hat (5)
+  const int R = s.R;
+  V x[S];
+  for (int cc = 0; cc < S; ++cc) x[cc] = load<V>(&s.src[cc * R + i]);
+  if constexpr (Stage == 0) {
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), x[2] * x[2] + x[3] * x[3]));
+    V t2 = splat<V>(0.0);
+    for (int cc = 4; cc < S; ++cc) t2 += x[cc] * x[cc];
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t2));
+  }
+  two_link_arm::Trig<V> tr;
+  V sn;
+  sincos_poly(x[0], sn, tr.c1);
+  sincos_poly(x[1], tr.s2, tr.c2);
+  sincos_poly(x[0] + x[1], sn, tr.c12);
+  const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
+  const V ar[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
+  V Y[2][5];
+  two_link_arm::regressor<V>(tr, x[2], x[3], ar, r, s.gravity, Y);  // Y(x; qdd_r, qd_r)
+  V tau[2], kx[S];
+  law::regressor_law<V, 2, 5>(Y, x + 4, x + 2, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                              load<V>(&s.gam[i]), tau, kx + 4);
+  V theta[5];
+  for (int p = 0; p < 5; ++p) theta[p] = load<V>(&th[p * R + i]);
+  kx[0] = x[2];
+  kx[1] = x[3];
+  two_link_arm::acceleration<V>(theta, s.gravity, tr, x[2], x[3], tau, kx + 2);  // (1)
+  return stage_end<V, Stage, S, 2>(s, i, kx, c);
+}
+
+/// The underwater vehicle (model/underwater_vehicle.hpp) under law (4)-(5) and (1) for
+/// the W robots starting at i: its regressor and (1) are the model's own
+/// (underwater_vehicle_terms.hpp), the law is law::regressor_law.
+template <class V, int Stage>
+RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
+                              const double (*qr)[kChunk], const double (*qdr)[kChunk],
+                              const double* keep, double c) {
+  constexpr int S = 16;  // q (3), qd (3), theta_hat (10)
+  const int R = s.R;
+  V x[S];
+  for (int cc = 0; cc < S; ++cc) x[cc] = load<V>(&s.src[cc * R + i]);
+  if constexpr (Stage == 0) {
+    store(&s.peak[i], vmax(load<V>(&s.peak[i]), x[3] * x[3] + x[4] * x[4] + x[5] * x[5]));
+    V t2 = splat<V>(0.0);
+    for (int cc = 6; cc < S; ++cc) t2 += x[cc] * x[cc];
+    store(&s.thmax[i], vmax(load<V>(&s.thmax[i]), t2));
+  }
+  V r[3], ar[3];
+  for (int cc = 0; cc < 3; ++cc) {
+    r[cc] = load<V>(&qr[cc][k]);
+    ar[cc] = load<V>(&qdr[cc][k]);
+  }
+  V Y[3][10];
+  underwater_vehicle::regressor<V>(x + 3, ar, Y);  // Y(x; qdd_r, qd_r)
+  V tau[3], kx[S];
+  law::regressor_law<V, 3, 10>(Y, x + 6, x + 3, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                               load<V>(&s.gam[i]), tau, kx + 6);
+  V theta[10];
+  for (int p = 0; p < 10; ++p) theta[p] = load<V>(&th[p * R + i]);
+  for (int cc = 0; cc < 3; ++cc) kx[cc] = x[3 + cc];
+  underwater_vehicle::acceleration<V>(theta, x + 3, tau, kx + 3);  // (1)
+  return stage_end<V, Stage, S, 3>(s, i, kx, c);
+}
+
+/// The models given by their true theta (FastProblem::model_theta): 4 robots per vector,
+/// then one by one.
+template <ModelKind Kind, int Stage>
+RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
+                                  const double (*qdr)[kChunk], const double* keep, double c) {
+  const Ptrs s = ptrs(soa, Stage);
+  const double* th = soa.theta.data();
+  auto lanes = [&]<class V>(int i) {
+    if constexpr (Kind == ModelKind::kTwoLinkArm)
+      return arm_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+    else return underwater_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
+  };
+  double bad = 0.0;
+  int i = a;
+  for (; i + kW <= b; i += kW) bad += hsum(lanes.template operator()<V4>(i));
+  for (; i < b; ++i) bad += lanes.template operator()<double>(i);
+  return bad > 0.0;
+}
+
 template <int Stage>
 RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
                       const double (*qdr)[kChunk], const double* keep, double c) {
   switch (kind) {
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kTwoLinkArm:
+      return theta_model_local<ModelKind::kTwoLinkArm, Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kUnderwater:
+      return theta_model_local<ModelKind::kUnderwater, Stage>(s, a, b, qr, qdr, keep, c);
     default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
   }
 }
@@ -530,14 +641,14 @@ void edges_dim(Soa& s, int e0, int e1, bool decide, bool cross) {
 
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross) {
   if (e1 <= e0) return;
-  if (kind == ModelKind::kPointMass3) edges_dim<3>(s, e0, e1, decide, cross);
+  if (num_dofs(kind) == 3) edges_dim<3>(s, e0, e1, decide, cross);
   else edges_dim<2>(s, e0, e1, decide, cross);
 }
 
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
   double qr[3][kChunk], qdr[3][kChunk];
   double keep[kChunk];
-  if (kind == ModelKind::kPointMass3) take_sums<3>(s, a, b, qr, qdr, keep);
+  if (num_dofs(kind) == 3) take_sums<3>(s, a, b, qr, qdr, keep);
   else take_sums<2>(s, a, b, qr, qdr, keep);
   switch (stage) {
     case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);
