@@ -359,7 +359,11 @@ void FastEngine::Impl::build() {
   st.tick = true;  // the reference's tick at t = 0
   if (st.sampled) {
     tick_period = 1.0 / P.controller_rate_hz;
-    st.held.assign(static_cast<std::size_t>(P.model == ModelKind::kUnicycle ? 4 : D + 2) * R, 0.0);
+    // Held terms per robot: the unicycle's v', omega' and theta_hat' (4); a point mass's
+    // tau (D) and both theta_hat' slots; an arm's or a vehicle's tau (D) and theta_hat'.
+    const bool regressor_model = P.model == ModelKind::kTwoLinkArm || P.model == ModelKind::kUnderwater;
+    const int terms = P.model == ModelKind::kUnicycle ? 4 : D + (regressor_model ? P.num_params : 2);
+    st.held.assign(static_cast<std::size_t>(terms) * R, 0.0);
   }
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
   st.bound = P.divergence_bound;

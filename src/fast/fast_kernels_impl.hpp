@@ -514,6 +514,20 @@ RDV_INLINE V stage_end(const Ptrs& s, int i, const V* kx, double c) {
   return viol;
 }
 
+/// Sampled controller timing for the models of law::regressor_law: at a tick the law's
+/// tau (D) and theta_hat' (P) go to Soa::held ([c * R + i], tau first), and the other
+/// stages until the next tick read them back, as the reference holds its input.
+template <class V, int D, int P>
+RDV_INLINE void hold_terms(const Ptrs& s, int i, const V* tau, const V* theta_rate) {
+  for (int c = 0; c < D; ++c) store(&s.held[c * s.R + i], tau[c]);
+  for (int p = 0; p < P; ++p) store(&s.held[(D + p) * s.R + i], theta_rate[p]);
+}
+template <class V, int D, int P>
+RDV_INLINE void held_terms(const Ptrs& s, int i, V* tau, V* theta_rate) {
+  for (int c = 0; c < D; ++c) tau[c] = load<V>(&s.held[c * s.R + i]);
+  for (int p = 0; p < P; ++p) theta_rate[p] = load<V>(&s.held[(D + p) * s.R + i]);
+}
+
 /// The two-link arm (model/two_link_arm.hpp) under law (4)-(5) and (1) for the W robots
 /// starting at i: the regressor, M, C and G are the model's own (two_link_arm_terms.hpp,
 /// here on vectors), the law is law::regressor_law. The angles' cos and sin come from
@@ -539,11 +553,16 @@ RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
   sincos_poly(x[0] + x[1], sn, tr.c12);
   const V r[2] = {load<V>(&qr[0][k]), load<V>(&qr[1][k])};
   const V ar[2] = {load<V>(&qdr[0][k]), load<V>(&qdr[1][k])};
-  V Y[2][5];
-  two_link_arm::regressor<V>(tr, x[2], x[3], ar, r, s.gravity, Y);  // Y(x; qdd_r, qd_r)
   V tau[2], kx[S];
-  law::regressor_law<V, 2, 5>(Y, x + 4, x + 2, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
-                              load<V>(&s.gam[i]), tau, kx + 4);
+  if (s.hold) {
+    held_terms<V, 2, 5>(s, i, tau, kx + 4);  // zero-order hold: the last tick's tau, theta_hat'
+  } else {
+    V Y[2][5];
+    two_link_arm::regressor<V>(tr, x[2], x[3], ar, r, s.gravity, Y);  // Y(x; qdd_r, qd_r)
+    law::regressor_law<V, 2, 5>(Y, x + 4, x + 2, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                                load<V>(&s.gam[i]), tau, kx + 4);
+    if (s.held) hold_terms<V, 2, 5>(s, i, tau, kx + 4);  // a tick: held until the next one
+  }
   V theta[5];
   for (int p = 0; p < 5; ++p) theta[p] = load<V>(&th[p * R + i]);
   kx[0] = x[2];
@@ -574,11 +593,16 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
     r[cc] = load<V>(&qr[cc][k]);
     ar[cc] = load<V>(&qdr[cc][k]);
   }
-  V Y[3][10];
-  underwater_vehicle::regressor<V>(x + 3, ar, Y);  // Y(x; qdd_r, qd_r)
   V tau[3], kx[S];
-  law::regressor_law<V, 3, 10>(Y, x + 6, x + 3, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
-                               load<V>(&s.gam[i]), tau, kx + 6);
+  if (s.hold) {
+    held_terms<V, 3, 10>(s, i, tau, kx + 6);  // zero-order hold: the last tick's tau, theta_hat'
+  } else {
+    V Y[3][10];
+    underwater_vehicle::regressor<V>(x + 3, ar, Y);  // Y(x; qdd_r, qd_r)
+    law::regressor_law<V, 3, 10>(Y, x + 6, x + 3, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
+                                 load<V>(&s.gam[i]), tau, kx + 6);
+    if (s.held) hold_terms<V, 3, 10>(s, i, tau, kx + 6);  // a tick: held until the next one
+  }
   V theta[10];
   for (int p = 0; p < 10; ++p) theta[p] = load<V>(&th[p * R + i]);
   for (int cc = 0; cc < 3; ++cc) kx[cc] = x[3 + cc];
@@ -591,7 +615,7 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
 template <ModelKind Kind, int Stage>
 RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                   const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = ptrs(soa, Stage);
+  const Ptrs s = held_ptrs(soa, Stage);
   const double* th = soa.theta.data();
   auto lanes = [&]<class V>(int i) {
     if constexpr (Kind == ModelKind::kTwoLinkArm)

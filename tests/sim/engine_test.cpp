@@ -338,6 +338,24 @@ TEST(RunSimulation, SampledControllerTimingAgreesWithReference) {
                     {"simulation.duration=5", "controller.timing=sampled", "controller.rate_hz=40"}));
 }
 
+TEST(RunSimulation, SampledControllerTimingAgreesWithReferenceOnRegressorModels) {
+  // The two-link arm's and the underwater vehicle's kernels hold tau and theta_hat'
+  // between ticks (fast_kernels_impl.hpp, hold_terms): 1 s at 100 Hz (the arms before
+  // they meet and chatter about delta), to the tolerances above, and the hold changes
+  // the run (a kernel that ignored it would run the continuous law).
+  for (const std::string name : {"arms", "underwater"}) {
+    SCOPED_TRACE(name);
+    const std::string path = RENDEZVOUS_SOURCE_DIR "/scenarios/" + name + ".yaml";
+    const Scenario sampled = load_scenario(path, {"simulation.duration=1", "controller.timing=sampled",
+                                                  "controller.rate_hz=100"});
+    expect_optimised_agrees(sampled);
+    const RunResult held = run_simulation(sampled.setup, {EngineKind::kOptimised, 1});
+    const RunResult cont = run_simulation(load_scenario(path, {"simulation.duration=1"}).setup,
+                                          {EngineKind::kOptimised, 1});
+    EXPECT_GT(std::abs(held.summary.final_total_distance - cont.summary.final_total_distance), 1e-7);
+  }
+}
+
 TEST(RunSimulation, SampledControllerHoldsTheLawBetweenTicks) {
   // The hold matters: at 100 Hz the run is not the continuous one (so the agreement
   // above is not that of two continuous runs), and the recorded u is constant between
