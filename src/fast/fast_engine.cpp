@@ -156,6 +156,9 @@ struct TeamState {
   double failed_time = 0.0;
   double end_time = 0.0;
   std::vector<EventOutcome> events;
+  // Sampled timing: the control effort, the integral of sum_i |tau_i|^2 by the
+  // reference's right-endpoint rule (Run::track), and the time of its last update.
+  double effort = 0.0, effort_t = 0.0;
   RunSummary final;  // filled when the team stops
   bool finalised = false;
 };
@@ -215,6 +218,8 @@ struct FastEngine::Impl {
   // Sampled controller timing (controller_rate_hz > 0): ticks at k / rate_hz.
   double tick_period = 0.0;
   long next_tick = 1;
+  int NU = 0;                  // inputs per robot: unicycle (force, torque) 2, point mass D
+  std::vector<double> peak_u;  // sampled: [c * R + i] component-wise max |u| of the held input
   // delta = 0 with sensing.coincidence: stop. The time whose state the coincidence
   // check has seen (before an event at a boundary), and each edge's index in P.edges.
   bool stop_at_coincidence = false;
@@ -243,6 +248,9 @@ struct FastEngine::Impl {
   void check_divergence(double t_new);
   void apply_events();
   void finalise_team(int team);
+  /// Sampled timing: the reference's Run::track for the held input at the state y of
+  /// time t: peak_u, and (effort) the control effort of the running teams.
+  void track_inputs(bool effort);
   /// delta = 0, sensing.coincidence: stop: every running team with an edge off (shorter
   /// than the radius) at t, from the modes last decided, stops with status kCoincidence
   /// (the reference's coincidence_check).
@@ -336,6 +344,8 @@ void FastEngine::Impl::build() {
   if (st.sampled) {
     tick_period = 1.0 / P.controller_rate_hz;
     st.held.assign(static_cast<std::size_t>(P.model == ModelKind::kUnicycle ? 4 : D + 2) * R, 0.0);
+    NU = P.model == ModelKind::kUnicycle ? 2 : D;
+    peak_u.assign(static_cast<std::size_t>(NU) * R, 0.0);
   }
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
   st.bound = P.divergence_bound;
@@ -1077,8 +1087,45 @@ void FastEngine::Impl::finalise_team(int k) {
     }
     sum.max_theta_hat_norm[r] = std::sqrt(st.thmax[i]);
   }
+  if (st.sampled) {  // the reference's peak_input and control_effort of a sampled law
+    sum.peak_input.assign(n, Eigen::VectorXd(NU));
+    for (int r = 0; r < n; ++r)
+      for (int c = 0; c < NU; ++c) sum.peak_input[r][c] = peak_u[c * R + internal(k * n + r)];
+    sum.control_effort = ts.effort;
+  }
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ts.finalised = true;
+}
+
+void FastEngine::Impl::track_inputs(bool effort) {
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    double tau2 = 0.0;  // sum_i |tau_i|^2, robots in the setup's order as the reference
+    for (int r = 0; r < n; ++r) {
+      const int i = internal(k * n + r);
+      double u[3];
+      if (P.model == ModelKind::kUnicycle) {
+        // The held v', omega' of (10) are u / m and u / I.
+        u[0] = st.held[i] * st.m[i];
+        u[1] = st.held[R + i] * st.I[i];
+        // (18): tau = J^T u at the heading of y (UnicycleModel::force_from_input).
+        const double phi = st.y[2 * R + i], c = std::cos(phi), s = std::sin(phi), l = st.l[i];
+        const double tau0 = c * u[0] - s * u[1] / l, tau1 = s * u[0] + c * u[1] / l;
+        tau2 += tau0 * tau0 + tau1 * tau1;
+      } else {
+        double sq = 0.0;  // a point mass: tau = u
+        for (int c = 0; c < D; ++c) {
+          u[c] = st.held[c * R + i];
+          sq += u[c] * u[c];
+        }
+        tau2 += sq;
+      }
+      for (int c = 0; c < NU; ++c) peak_u[c * R + i] = std::max(peak_u[c * R + i], std::abs(u[c]));
+    }
+    if (effort) ts.effort += (t - ts.effort_t) * tau2;
+    ts.effort_t = t;
+  }
 }
 
 bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
@@ -1112,6 +1159,8 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
         if (running == 0) break;
       } else {
         stage(0, step);
+        // The reference tracks the input of its tick at t = 0 before the first step.
+        if (st.sampled && total_steps == 0) track_inputs(false);
         bookkeeping_after_stage1();
         if (running == 0) break;
         stage(1, step);
@@ -1126,6 +1175,7 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
       ++total_steps;
       for (auto& ts : teams)
         if (!ts.done) ++ts.steps;
+      if (st.sampled) track_inputs(true);
     } else {
       t = boundary;  // (practically unreachable: the reference does the same)
       if (lanes) lanes_out();

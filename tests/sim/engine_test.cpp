@@ -289,17 +289,36 @@ TEST(RunSimulations, BatchesMatchSingleRunsForAnyThreadCount) {
   EXPECT_THROW(run_simulations(setups, {EngineKind::kOptimised, 1}), InvalidArgument);
 }
 
+/// A sampled law's peak_input (per robot, component-wise max |u| held) and control
+/// effort (the integral of sum_i |tau_i|^2): present in both, within kRel. The held u
+/// is the law's output at a tick, which the engines compute in different orders.
+void expect_input_summary_near(const RunSummary& a, const RunSummary& r, const std::string& what) {
+  ASSERT_TRUE(r.control_effort.has_value()) << what;
+  ASSERT_TRUE(a.control_effort.has_value()) << what;
+  near(*a.control_effort, *r.control_effort, what + " control_effort");
+  ASSERT_EQ(a.peak_input.size(), r.peak_input.size()) << what;
+  for (std::size_t i = 0; i < r.peak_input.size(); ++i) {
+    ASSERT_GT(r.peak_input[i].size(), 0) << what;
+    near(a.peak_input[i], r.peak_input[i], what + " peak_input");
+  }
+}
+
 /// The optimised engine against the reference on a setup it runs: recorded (every
 /// sample and the summary, to the tolerances above) and through the batch path of
 /// sweeps (two copies in one batch: the summary without the Lyapunov fields).
-void expect_optimised_agrees(const Scenario& sc) {
+/// sampled: also peak_input and control_effort, which only a sampled law reports there.
+void expect_optimised_agrees(const Scenario& sc, bool sampled = false) {
   ASSERT_EQ(optimised_refusal(sc.setup), "");
   const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
   const RunResult opt = run_simulation(sc.setup, {EngineKind::kOptimised, 1});
   expect_summary_near(opt.summary, ref.summary);
   expect_samples_near(opt, ref);
+  if (sampled) expect_input_summary_near(opt.summary, ref.summary, "recorded");
   SimulationSetup bare = sc.setup;
   bare.output.record = false;
+  if (sampled)
+    expect_input_summary_near(run_simulation(bare, {EngineKind::kOptimised, 1}).summary, ref.summary,
+                              "unrecorded");
   const std::vector<SimulationSetup> two = {bare, bare};
   for (const RunSummary& b : run_simulations(two, {EngineKind::kOptimised, 1})) {
     EXPECT_EQ(b.status, ref.summary.status);
@@ -308,6 +327,7 @@ void expect_optimised_agrees(const Scenario& sc) {
     EXPECT_EQ(b.edge_switches, ref.summary.edge_switches);
     EXPECT_NEAR(b.end_time, ref.summary.end_time, kTime);
     near(b.final_total_distance, ref.summary.final_total_distance, "batch final_total_distance");
+    if (sampled) expect_input_summary_near(b, ref.summary, "batch");
   }
 }
 
@@ -319,15 +339,18 @@ TEST(RunSimulation, SampledControllerTimingAgreesWithReference) {
   // law, a sliding mode at delta that amplifies the last bits.)
   for (const char* rate : {"100", "300", "500"}) {
     SCOPED_TRACE(rate);
-    expect_optimised_agrees(
-        experiment1({"controller.timing=sampled", std::string("controller.rate_hz=") + rate}));
+    expect_optimised_agrees(experiment1({"controller.timing=sampled",
+                                         std::string("controller.rate_hz=") + rate}),
+                            true);
   }
-  expect_optimised_agrees(
-      load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment2_ideal.yaml",
-                    {"simulation.duration=30", "controller.timing=sampled", "controller.rate_hz=100"}));
-  expect_optimised_agrees(
-      load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/multirotor3d.yaml",
-                    {"simulation.duration=5", "controller.timing=sampled", "controller.rate_hz=40"}));
+  expect_optimised_agrees(load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/experiment2_ideal.yaml",
+                                        {"simulation.duration=30", "controller.timing=sampled",
+                                         "controller.rate_hz=100"}),
+                          true);
+  expect_optimised_agrees(load_scenario(RENDEZVOUS_SOURCE_DIR "/scenarios/multirotor3d.yaml",
+                                        {"simulation.duration=5", "controller.timing=sampled",
+                                         "controller.rate_hz=40"}),
+                          true);
 }
 
 TEST(RunSimulation, SampledControllerHoldsTheLawBetweenTicks) {
