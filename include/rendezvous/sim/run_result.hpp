@@ -75,15 +75,19 @@ struct RunSummary {
   std::vector<EventOutcome> events;
   double final_total_distance = 0.0;
   double final_spread = 0.0;
-  std::vector<double> peak_speed;           ///< per robot, max |qd| over all steps
-  std::vector<double> max_theta_hat_norm;   ///< per robot
-  std::vector<double> peak_linear_speed;    ///< per robot, max |v| (models with a state "v"), else 0
-  std::vector<double> peak_angular_speed;   ///< per robot, max |omega| (state "omega"), else 0
-  std::vector<Eigen::VectorXd> peak_input;  ///< per robot, component-wise max |u| applied at step ends
+  std::vector<double> peak_speed;          ///< per robot, max |qd| over all steps
+  std::vector<double> max_theta_hat_norm;  ///< per robot
+  std::vector<double> peak_linear_speed;   ///< per robot, max |v| (models with a state "v"), else 0
+  std::vector<double> peak_angular_speed;  ///< per robot, max |omega| (state "omega"), else 0
+  /// per robot, component-wise max |u| applied at step ends (a sampled law or realism;
+  /// empty vectors otherwise); empty on the optimised engine's force path with a
+  /// continuous law (not computed)
+  std::vector<Eigen::VectorXd> peak_input;
   /// Control effort: integral over the run of sum_i |tau_i|^2 [N^2 s for a unicycle's
   /// head point], tau_i the generalized force of the input applied (right-endpoint rule
   /// over the integrator steps). Null when the engine does not compute it (the
-  /// optimised one) or a robot's law outputs no force (LawOutput::kVelocity).
+  /// optimised one's force path with a continuous law) or a robot's law outputs no force
+  /// (LawOutput::kVelocity).
   std::optional<double> control_effort;
   /// Sensing limits (range, field of view): the sensed graph split into several
   /// components at some sample (docs/realism.md).
