@@ -20,6 +20,7 @@
 #include "rendezvous/sim/integrators.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "rendezvous/sim/sensor_pipeline.hpp"
+#include "rendezvous/sim/team_spread.hpp"
 #include "rendezvous/vehicle/velocity_tracking_unicycle.hpp"
 #include "rendezvous/vehicle/virtual_controller.hpp"
 #include "rendezvous/vehicle/virtual_unicycle.hpp"
@@ -685,10 +686,7 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
   }
   sample.rendezvous = rendezvous_flag(modes);
   if (const ClosestBodies c = monitor_.closest(y); c.i >= 0) sample.min_clearance = c.gap;
-  const auto& q = loop_.q();
-  for (std::size_t i = 0; i < q.size(); ++i)
-    for (std::size_t j = i + 1; j < q.size(); ++j)
-      sample.spread = std::max(sample.spread, (q[i] - q[j]).norm());
+  sample.spread = team_spread(loop_.q());
   sample.robots.reserve(loop_.num_robots());
   for (int i = 0; i < loop_.num_robots(); ++i) {
     const RobotSetup& r = s_.robots[i];
@@ -1091,11 +1089,7 @@ RunResult Run::execute() {
   loop_.edge_distances(y, dist_);
   sum.final_total_distance = 0.0;
   for (double d : dist_) sum.final_total_distance += d;
-  sum.final_spread = 0.0;
-  const auto& q = loop_.q();
-  for (std::size_t i = 0; i < q.size(); ++i)
-    for (std::size_t j = i + 1; j < q.size(); ++j)
-      sum.final_spread = std::max(sum.final_spread, (q[i] - q[j]).norm());
+  sum.final_spread = team_spread(loop_.q());
   sum.rendezvous_at_end = rendezvous_flag(modes);
   monitor_.write(sum);
   if (loop_.safety()) {
