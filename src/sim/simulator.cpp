@@ -255,32 +255,38 @@ class ClosedLoop {
   /// Only the frozen mode decides whether an edge reports its bearing.
   void sense(const EdgeModes& modes) const {
     const int n = num_robots();
-    std::vector<int> fill(n, 0);
     const int d = static_cast<int>(q_[0].size());
     for (int i = 0; i < n; ++i)
       for (NeighbourMeasurement& m : meas_[i]) {
         m.g_ij.setZero(d);
         m.gd_ij.setZero(d);
       }
+    // In place, with no temporary vector (no allocation once meas_ has its sizes):
+    // g = (q_j - q_i) / |q_j - q_i| and gd = (rel - g (g . rel)) / |q_j - q_i|.
+    rel_.resize(d);
     for (int i = 0; i < n; ++i) {
-      for (const Neighbour& nb : s_.graph->neighbours(i)) {
-        NeighbourMeasurement& m = meas_[i][fill[i]++];
+      const auto nbs = s_.graph->neighbours(i);
+      for (std::size_t k = 0; k < nbs.size(); ++k) {
+        const Neighbour& nb = nbs[k];
+        NeighbourMeasurement& m = meas_[i][k];
         m.a_ij = nb.a_ij;
         if (nb.j < i || !modes[nb.edge]) continue;  // computed once, from the lower index
-        const Eigen::VectorXd diff = q_[nb.j] - q_[i];
-        const double dist = diff.norm();
-        if (dist == 0.0) continue;  // (2): g = 0 at coincidence
-        const Eigen::VectorXd g = diff / dist;
-        const Eigen::VectorXd rel = qd_[nb.j] - qd_[i];
-        const Eigen::VectorXd gd = (rel - g * g.dot(rel)) / dist;
-        m.g_ij = g;
-        m.gd_ij = gd;
+        Eigen::VectorXd& g = m.g_ij;
+        g = q_[nb.j] - q_[i];
+        const double dist = g.norm();
+        if (dist == 0.0) {  // (2): g = 0 at coincidence
+          g.setZero();
+          continue;
+        }
+        g /= dist;
+        rel_ = qd_[nb.j] - qd_[i];
+        m.gd_ij = (rel_ - g * g.dot(rel_)) / dist;
         // the matching entry at robot j
         const auto nbs_j = s_.graph->neighbours(nb.j);
-        for (std::size_t k = 0; k < nbs_j.size(); ++k) {
-          if (nbs_j[k].edge == nb.edge) {
-            meas_[nb.j][k].g_ij = -g;
-            meas_[nb.j][k].gd_ij = -gd;
+        for (std::size_t kj = 0; kj < nbs_j.size(); ++kj) {
+          if (nbs_j[kj].edge == nb.edge) {
+            meas_[nb.j][kj].g_ij = -g;
+            meas_[nb.j][kj].gd_ij = -m.gd_ij;
             break;
           }
         }
@@ -489,6 +495,7 @@ class ClosedLoop {
   std::vector<std::shared_ptr<const ControlLaw>> laws_;  ///< one per robot
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
+  mutable Eigen::VectorXd rel_;  ///< sense(): qd_j - qd_i
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;
   std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;
