@@ -297,23 +297,31 @@ class ClosedLoop {
   /// Evaluates every robot's law (4) at y with the given modes.
   void control(const Eigen::VectorXd& y, const EdgeModes& modes, std::vector<ControllerOutput>& out,
                std::vector<Eigen::VectorXd>& u) const {
+    control(y, modes, out, &u);
+  }
+  /// control() that also skips the inputs u when `u` is null (V of (7) needs only the
+  /// law's s and qd_r).
+  void control(const Eigen::VectorXd& y, const EdgeModes& modes, std::vector<ControllerOutput>& out,
+               std::vector<Eigen::VectorXd>* u_or_null) const {
     kinematics(y);
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
-    u.resize(num_robots());
+    std::vector<Eigen::VectorXd> no_inputs;
+    std::vector<Eigen::VectorXd>& u = u_or_null ? *u_or_null : no_inputs;
+    if (u_or_null) u.resize(num_robots());
     for (int i = 0; i < num_robots(); ++i) {
       if (velocity_) {
         // Section V: the law runs on the robot's pose and the virtual velocity eta.
         Eigen::VectorXd xc = x(y, i);
         xc.tail<2>() = eta_[i];
         out[i] = laws_[i]->compute(xc, meas_[i], theta_hat(y, i));
-        u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
+        if (u_or_null) u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
       } else {
         const auto xi = x(y, i);
         out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
-        u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
+        if (u_or_null) u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
       }
-      if (saturate_u_) saturate(u[i]);
+      if (saturate_u_ && u_or_null) saturate(u[i]);
       if (project_) {
         out[i].theta_hat_dot =
             project_theta_rate(s_.realism.projection.bounds, theta_hat(y, i), out[i].theta_hat_dot);
@@ -601,7 +609,8 @@ class Run {
   /// s and qd_r are moved into V's terms; the kinematics of y are the loop's current
   /// ones (control() at y just ran).
   LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>&& out, double* v_dot) {
-    std::vector<LyapunovRobotTerms> terms(loop_.num_robots());
+    std::vector<LyapunovRobotTerms>& terms = terms_;  // reused: q and theta_tilde keep their storage
+    terms.resize(loop_.num_robots());
     for (int i = 0; i < loop_.num_robots(); ++i) {
       const RobotSetup& r = s_.robots[i];
       const auto xi = loop_.x(y, i);
@@ -662,6 +671,7 @@ class Run {
   std::vector<double> last_switch_;
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
+  std::vector<LyapunovRobotTerms> terms_;  ///< lyapunov()'s terms, kept between calls
   double last_V_ = kInf;
   bool last_all_active_ = false;
   std::optional<SensorPipeline> pipeline_;
@@ -765,8 +775,7 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
   if (!held() && !pipeline_ && all_active) {
     std::vector<ControllerOutput> out;
-    std::vector<Eigen::VectorXd> u;
-    loop_.control(y, modes, out, u);
+    loop_.control(y, modes, out, nullptr);
     const double V = lyapunov(y, std::move(out), nullptr).total;
     if (last_all_active_ && std::isfinite(last_V_)) {
       const double increase = V - last_V_;
