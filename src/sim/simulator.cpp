@@ -20,6 +20,7 @@
 #include "rendezvous/sim/integrators.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "rendezvous/sim/sensor_pipeline.hpp"
+#include "rendezvous/sim/team_spread.hpp"
 #include "rendezvous/vehicle/velocity_tracking_unicycle.hpp"
 #include "rendezvous/vehicle/virtual_controller.hpp"
 #include "rendezvous/vehicle/virtual_unicycle.hpp"
@@ -254,32 +255,38 @@ class ClosedLoop {
   /// Only the frozen mode decides whether an edge reports its bearing.
   void sense(const EdgeModes& modes) const {
     const int n = num_robots();
-    std::vector<int> fill(n, 0);
     const int d = static_cast<int>(q_[0].size());
     for (int i = 0; i < n; ++i)
       for (NeighbourMeasurement& m : meas_[i]) {
         m.g_ij.setZero(d);
         m.gd_ij.setZero(d);
       }
+    // In place, with no temporary vector (no allocation once meas_ has its sizes):
+    // g = (q_j - q_i) / |q_j - q_i| and gd = (rel - g (g . rel)) / |q_j - q_i|.
+    rel_.resize(d);
     for (int i = 0; i < n; ++i) {
-      for (const Neighbour& nb : s_.graph->neighbours(i)) {
-        NeighbourMeasurement& m = meas_[i][fill[i]++];
+      const auto nbs = s_.graph->neighbours(i);
+      for (std::size_t k = 0; k < nbs.size(); ++k) {
+        const Neighbour& nb = nbs[k];
+        NeighbourMeasurement& m = meas_[i][k];
         m.a_ij = nb.a_ij;
         if (nb.j < i || !modes[nb.edge]) continue;  // computed once, from the lower index
-        const Eigen::VectorXd diff = q_[nb.j] - q_[i];
-        const double dist = diff.norm();
-        if (dist == 0.0) continue;  // (2): g = 0 at coincidence
-        const Eigen::VectorXd g = diff / dist;
-        const Eigen::VectorXd rel = qd_[nb.j] - qd_[i];
-        const Eigen::VectorXd gd = (rel - g * g.dot(rel)) / dist;
-        m.g_ij = g;
-        m.gd_ij = gd;
+        Eigen::VectorXd& g = m.g_ij;
+        g = q_[nb.j] - q_[i];
+        const double dist = g.norm();
+        if (dist == 0.0) {  // (2): g = 0 at coincidence
+          g.setZero();
+          continue;
+        }
+        g /= dist;
+        rel_ = qd_[nb.j] - qd_[i];
+        m.gd_ij = (rel_ - g * g.dot(rel_)) / dist;
         // the matching entry at robot j
         const auto nbs_j = s_.graph->neighbours(nb.j);
-        for (std::size_t k = 0; k < nbs_j.size(); ++k) {
-          if (nbs_j[k].edge == nb.edge) {
-            meas_[nb.j][k].g_ij = -g;
-            meas_[nb.j][k].gd_ij = -gd;
+        for (std::size_t kj = 0; kj < nbs_j.size(); ++kj) {
+          if (nbs_j[kj].edge == nb.edge) {
+            meas_[nb.j][kj].g_ij = -g;
+            meas_[nb.j][kj].gd_ij = -m.gd_ij;
             break;
           }
         }
@@ -290,23 +297,31 @@ class ClosedLoop {
   /// Evaluates every robot's law (4) at y with the given modes.
   void control(const Eigen::VectorXd& y, const EdgeModes& modes, std::vector<ControllerOutput>& out,
                std::vector<Eigen::VectorXd>& u) const {
+    control(y, modes, out, &u);
+  }
+  /// control() that also skips the inputs u when `u` is null (V of (7) needs only the
+  /// law's s and qd_r).
+  void control(const Eigen::VectorXd& y, const EdgeModes& modes, std::vector<ControllerOutput>& out,
+               std::vector<Eigen::VectorXd>* u_or_null) const {
     kinematics(y);
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
-    u.resize(num_robots());
+    std::vector<Eigen::VectorXd> no_inputs;
+    std::vector<Eigen::VectorXd>& u = u_or_null ? *u_or_null : no_inputs;
+    if (u_or_null) u.resize(num_robots());
     for (int i = 0; i < num_robots(); ++i) {
       if (velocity_) {
         // Section V: the law runs on the robot's pose and the virtual velocity eta.
         Eigen::VectorXd xc = x(y, i);
         xc.tail<2>() = eta_[i];
         out[i] = laws_[i]->compute(xc, meas_[i], theta_hat(y, i));
-        u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
+        if (u_or_null) u[i] = s_.robots[i].model->input_from_force(xc, out[i].tau);
       } else {
         const auto xi = x(y, i);
         out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
-        u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
+        if (u_or_null) u[i] = s_.robots[i].model->input_from_force(xi, out[i].tau);
       }
-      if (saturate_u_) saturate(u[i]);
+      if (saturate_u_ && u_or_null) saturate(u[i]);
       if (project_) {
         out[i].theta_hat_dot =
             project_theta_rate(s_.realism.projection.bounds, theta_hat(y, i), out[i].theta_hat_dot);
@@ -488,6 +503,7 @@ class ClosedLoop {
   std::vector<std::shared_ptr<const ControlLaw>> laws_;  ///< one per robot
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
+  mutable Eigen::VectorXd rel_;  ///< sense(): qd_j - qd_i
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;
   std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;
@@ -593,7 +609,8 @@ class Run {
   /// s and qd_r are moved into V's terms; the kinematics of y are the loop's current
   /// ones (control() at y just ran).
   LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>&& out, double* v_dot) {
-    std::vector<LyapunovRobotTerms> terms(loop_.num_robots());
+    std::vector<LyapunovRobotTerms>& terms = terms_;  // reused: q and theta_tilde keep their storage
+    terms.resize(loop_.num_robots());
     for (int i = 0; i < loop_.num_robots(); ++i) {
       const RobotSetup& r = s_.robots[i];
       const auto xi = loop_.x(y, i);
@@ -654,6 +671,7 @@ class Run {
   std::vector<double> last_switch_;
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
+  std::vector<LyapunovRobotTerms> terms_;  ///< lyapunov()'s terms, kept between calls
   double last_V_ = kInf;
   bool last_all_active_ = false;
   std::optional<SensorPipeline> pipeline_;
@@ -685,10 +703,7 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
   }
   sample.rendezvous = rendezvous_flag(modes);
   if (const ClosestBodies c = monitor_.closest(y); c.i >= 0) sample.min_clearance = c.gap;
-  const auto& q = loop_.q();
-  for (std::size_t i = 0; i < q.size(); ++i)
-    for (std::size_t j = i + 1; j < q.size(); ++j)
-      sample.spread = std::max(sample.spread, (q[i] - q[j]).norm());
+  sample.spread = team_spread(loop_.q());
   sample.robots.reserve(loop_.num_robots());
   for (int i = 0; i < loop_.num_robots(); ++i) {
     const RobotSetup& r = s_.robots[i];
@@ -760,8 +775,7 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
   if (!held() && !pipeline_ && all_active) {
     std::vector<ControllerOutput> out;
-    std::vector<Eigen::VectorXd> u;
-    loop_.control(y, modes, out, u);
+    loop_.control(y, modes, out, nullptr);
     const double V = lyapunov(y, std::move(out), nullptr).total;
     if (last_all_active_ && std::isfinite(last_V_)) {
       const double increase = V - last_V_;
@@ -1091,11 +1105,7 @@ RunResult Run::execute() {
   loop_.edge_distances(y, dist_);
   sum.final_total_distance = 0.0;
   for (double d : dist_) sum.final_total_distance += d;
-  sum.final_spread = 0.0;
-  const auto& q = loop_.q();
-  for (std::size_t i = 0; i < q.size(); ++i)
-    for (std::size_t j = i + 1; j < q.size(); ++j)
-      sum.final_spread = std::max(sum.final_spread, (q[i] - q[j]).norm());
+  sum.final_spread = team_spread(loop_.q());
   sum.rendezvous_at_end = rendezvous_flag(modes);
   monitor_.write(sum);
   if (loop_.safety()) {
