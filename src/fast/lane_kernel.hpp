@@ -91,7 +91,10 @@ struct alignas(64) LaneTeam {
   std::uint32_t mode = 0;                 ///< bit e: edge e active in this step
   std::uint32_t last_mode = 0;            ///< the same, previous step
   bool bad = false;                       ///< the step's end state is non-finite or out of bound
-  bool watch = false;                     ///< LaneParams::watch_dim applies to this team
+  /// Every edge is inactive in this step (on all 0, decided at its first stage): the
+  /// terms of (5) are then +-0 and their sums exactly +0, so the later stages skip them.
+  bool edges_off = false;
+  bool watch = false;  ///< LaneParams::watch_dim applies to this team
 };
 
 /// Whether a team of this shape fits the lane kernel.

@@ -133,28 +133,39 @@ RDV_INLINE V pick(const double* table, const Lookup& l) {
   }
 }
 
-/// Bearings (22) and rates of every edge of one team: compute_edges().
+/// Bearings (22) and rates of every edge of one team: compute_edges(). The first
+/// stage decides the modes and, when every edge is inactive (LaneTeam::edges_off),
+/// leaves the terms alone: sums() then reads none of them, in any stage of the step.
 template <int D, int RG, int EG, bool Decide>
 RDV_INLINE void edges(const Run& x, LaneTeam& t) {
+  if constexpr (!Decide)
+    if (t.edges_off) return;
+  V dx[EG][D], rel[EG][D], d2[EG], dist[EG], on[EG];
+  V any_on = splat(0.0);
   for (int e = 0; e < EG; ++e) {
     const Lookup &I = x.ei[e], &J = x.ej[e];
-    V dx[D], rel[D];
-    V d2 = splat(0.0);
+    d2[e] = splat(0.0);
     for (int c = 0; c < D; ++c) {
-      dx[c] = pick<RG>(t.kin[c], J) - pick<RG>(t.kin[c], I);
-      rel[c] = pick<RG>(t.kin[D + c], J) - pick<RG>(t.kin[D + c], I);
-      d2 = mul_add(dx[c], dx[c], d2);
+      dx[e][c] = pick<RG>(t.kin[c], J) - pick<RG>(t.kin[c], I);
+      rel[e][c] = pick<RG>(t.kin[D + c], J) - pick<RG>(t.kin[D + c], I);
+      d2[e] = mul_add(dx[e][c], dx[e][c], d2[e]);
     }
-    const V dist = vsqrt(d2);
-    V on;
+    dist[e] = vsqrt(d2[e]);
     if constexpr (Decide) {
-      on = dist > x.p.delta ? splat(1.0) : splat(0.0);  // (22): |q_j - q_i| > delta
-      st(t.on + e * W, on);
+      on[e] = dist[e] > x.p.delta ? splat(1.0) : splat(0.0);  // (22): |q_j - q_i| > delta
+      st(t.on + e * W, on[e]);
+      any_on += on[e];
     } else {
-      on = ld(t.on + e * W);
+      on[e] = ld(t.on + e * W);
     }
+  }
+  if constexpr (Decide) {
+    t.edges_off = law::lane_max(any_on) == 0.0;
+    if (t.edges_off) return;
+  }
+  for (int e = 0; e < EG; ++e) {
     V ag[D], agd[D];
-    law::edge_terms<V, D>(dx, rel, d2, dist, on, ld(x.g.w + e * W), ag, agd);
+    law::edge_terms<V, D>(dx[e], rel[e], d2[e], dist[e], on[e], ld(x.g.w + e * W), ag, agd);
     for (int c = 0; c < D; ++c) {
       st(t.eg[c] + e * W, ag[c]);
       st(t.eg[D + c] + e * W, agd[c]);
@@ -169,7 +180,14 @@ RDV_INLINE void sums(const Run& x, const LaneTeam& t, int rv, V* qr, V* qdr, V& 
   const bool zero_force = x.p.zero_force;
   for (int c = 0; c < D; ++c) qr[c] = qdr[c] = splat(0.0);
   V na = splat(0.0);
-  for (int k = 0; k < x.g.K; ++k) {
+  // Every edge inactive (LaneTeam::edges_off): each term is +-0 (a_ij g of (22) times
+  // on = 0, with finite dx and rel), sgn times it +-0, and +0 plus +-0 is +0 in every
+  // rounding to nearest, so the sums stay the +0 they start at, and na stays 0: the
+  // loop below would give these bits. (A stage state that is not finite, only possible
+  // when the step's end state is not finite either and the team stops as diverged,
+  // would give NaN terms there.)
+  const int K = t.edges_off ? 0 : x.g.K;
+  for (int k = 0; k < K; ++k) {
     const Lookup& idx = x.slot[k][rv];
     const V sg = ld(x.g.sgn[k] + rv * W);
     for (int c = 0; c < D; ++c) {
