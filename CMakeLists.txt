@@ -92,6 +92,7 @@ endif()
 if(RENDEZVOUS_CXX_HAS_AVX2_FMA AND RENDEZVOUS_CXX_HAS_AVX512F)
   set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS RENDEZVOUS_FAST_AVX512=1)
   set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
+                      ${PROJECT_SOURCE_DIR}/src/fast/velocity_path_kernel_avx512.cpp
     APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
 

@@ -1092,7 +1092,7 @@ FastEngine::FastEngine(FastProblem problem, const FastOptions& options) {
   problem.validate();
   require(options.threads >= 1, "fast: threads must be >= 1, got ", options.threads);
   if (problem.velocity.enabled) {  // Section V's velocity path: its own loop
-    velocity_ = std::make_unique<VelocityPathLoop>(std::move(problem));
+    velocity_ = std::make_unique<VelocityPathLoop>(std::move(problem), options.lane_isa);
     return;
   }
   impl_ = std::make_unique<Impl>();
@@ -1236,7 +1236,7 @@ void FastEngine::team_components(int team, int first, int count, double* out) co
 
 bool FastEngine::team_bodies_apart(int team, int first, int dim, const double* radii,
                                    double skip) const {
-  if (velocity_) return false;
+  if (velocity_) return velocity_->team_bodies_apart(team, first, dim, radii, skip);
   const Impl& m = *impl_;
   // Called after every step for every running team (src/fast/fast_simulator.cpp): no
   // require() here; the caller passes the monitor's own slice and dimension.
@@ -1260,7 +1260,7 @@ bool FastEngine::team_bodies_apart(int team, int first, int dim, const double* r
 }
 
 bool FastEngine::team_centres_unchanged(int team, int first, int dim) const {
-  if (velocity_) return false;
+  if (velocity_) return velocity_->team_centres_unchanged(team, first, dim);
   const Impl& m = *impl_;
   // After a step the end state is x[cur] (lanes) or y, its start x[1 - cur] or yn (the
   // loop flips or swaps instead of copying); an event after the step changes only the

@@ -1,10 +1,8 @@
 #include "velocity_path_kernel.hpp"
 
-#include "isa.hpp"
-
 namespace rendezvous::fast {
 
-// Both builds' entry points (velocity_path_kernel_base.cpp, _v3.cpp).
+// Every build's entry points (velocity_path_kernel_base.cpp, _v3.cpp, _avx512.cpp).
 #define RDV_DECLARE_VELOCITY_KERNELS(NS)                                     \
   namespace NS {                                                             \
   void velocity_kinematics(const VelocityArrays& s, int b, int e);           \
@@ -16,26 +14,33 @@ RDV_DECLARE_VELOCITY_KERNELS(velocity_isa_base)
 #if defined(RENDEZVOUS_FAST_V3)
 RDV_DECLARE_VELOCITY_KERNELS(velocity_isa_v3)
 #endif
+#if defined(RENDEZVOUS_FAST_AVX512)
+RDV_DECLARE_VELOCITY_KERNELS(velocity_isa_avx512)
+#endif
 #undef RDV_DECLARE_VELOCITY_KERNELS
 
-namespace {
-/// x86-64-v3 when the processor has it and RENDEZVOUS_MAX_ISA allows it.
-bool use_v3() {
-#if defined(RENDEZVOUS_FAST_V3)
-  static const bool v3 = isa_supported() >= 1;
-  return v3;
+// VelocityArrays::isa, resolved by the caller (lane_isa_resolve): 2 exists only with
+// RENDEZVOUS_FAST_AVX512, 1 only with RENDEZVOUS_FAST_V3.
+#if defined(RENDEZVOUS_FAST_AVX512)
+#define RDV_PICK_AVX512(fn, ...) \
+  case 2:                        \
+    return velocity_isa_avx512::fn(__VA_ARGS__);
 #else
-  return false;
+#define RDV_PICK_AVX512(fn, ...)
 #endif
-}
-}  // namespace
-
 #if defined(RENDEZVOUS_FAST_V3)
-#define RDV_PICK(fn, ...) \
-  (use_v3() ? velocity_isa_v3::fn(__VA_ARGS__) : velocity_isa_base::fn(__VA_ARGS__))
+#define RDV_PICK_V3(fn, ...) \
+  case 1:                    \
+    return velocity_isa_v3::fn(__VA_ARGS__);
 #else
-#define RDV_PICK(fn, ...) velocity_isa_base::fn(__VA_ARGS__)
+#define RDV_PICK_V3(fn, ...)
 #endif
+#define RDV_PICK(fn, ...)                               \
+  switch (s.isa) {                                      \
+    RDV_PICK_AVX512(fn, __VA_ARGS__)                    \
+    RDV_PICK_V3(fn, __VA_ARGS__)                        \
+    default: return velocity_isa_base::fn(__VA_ARGS__); \
+  }
 
 void velocity_kinematics(const VelocityArrays& s, int b, int e) {
   RDV_PICK(velocity_kinematics, s, b, e);
@@ -50,5 +55,7 @@ void velocity_plant_step(const VelocityArrays& s, int b, int e, double h) {
   RDV_PICK(velocity_plant_step, s, b, e, h);
 }
 #undef RDV_PICK
+#undef RDV_PICK_V3
+#undef RDV_PICK_AVX512
 
 }  // namespace rendezvous::fast

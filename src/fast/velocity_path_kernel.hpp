@@ -2,10 +2,11 @@
 
 // The per-robot arithmetic of the optimised velocity path (private header): Section V's
 // virtual controller, law (21) integrated on a virtual unicycle (10) and the robot that
-// tracks its (v, omega), over structure-of-arrays data. Built for baseline x86-64 and
-// for x86-64-v3 (velocity_path_kernel_base.cpp, _v3.cpp) and picked at run time as
-// the other kernels (isa.hpp); both builds give the same bits (every FMA is an explicit
-// mul_add, src/fast is compiled with -ffp-contract=off).
+// tracks its (v, omega), over structure-of-arrays data. Built for baseline x86-64, for
+// x86-64-v3 and for AVX-512F (velocity_path_kernel_base.cpp, _v3.cpp, _avx512.cpp) and
+// picked at run time by VelocityArrays::isa, as the lane kernel (lane_isa_resolve);
+// every build gives the same bits (every FMA is an explicit mul_add, src/fast is
+// compiled with -ffp-contract=off).
 
 namespace rendezvous::fast {
 
@@ -31,6 +32,7 @@ struct VelocityArrays {
   const double* keep;                           ///< 0: IsolatedPolicy::kZeroForce and no bearing; else 1
   double max_speed = 0.0, max_turn_rate = 0.0;  ///< the hardware limits
   double time_constant = 0.0;                   ///< the robot's lag; 0 = exact
+  int isa = 0;  ///< the build to run: 0 baseline, 1 x86-64-v3, 2 AVX-512F (lane_isa_resolve)
 };
 
 /// sin, cos of phi and the kinematics (11)-(12) of robots [b, e).
@@ -44,7 +46,8 @@ void velocity_command(const VelocityArrays& s, int b, int e, double dt);
 void velocity_apply_exact(const VelocityArrays& s, int b, int e);
 /// One classical RK4 step of length h of robots [b, e): kinematics (9) with the
 /// first-order lag towards clamp(eta) (VelocityTrackingUnicycle) and theta_hat' held.
-/// Needs sn, cs of the current state; leaves them stale.
+/// Needs sn, cs of the current state; leaves sn, cs, q and qd those of the new state
+/// (velocity_kinematics()).
 void velocity_plant_step(const VelocityArrays& s, int b, int e, double h);
 
 }  // namespace rendezvous::fast

@@ -3,5 +3,6 @@
 // compiler has no such target (RENDEZVOUS_FAST_V3 unset).
 #if defined(RENDEZVOUS_FAST_V3)
 #define RDV_KERNEL_NS velocity_isa_v3
+#define RDV_KERNEL_WIDTH 4
 #include "velocity_path_kernel_impl.hpp"
 #endif

@@ -5,13 +5,16 @@
 #include <limits>
 #include <sstream>
 
+#include "lane_kernel.hpp"
 #include "law_terms.hpp"
 #include "rendezvous/error.hpp"
+#include "rendezvous/sim/body_grid.hpp"
 #include "step_clip.hpp"
 
 namespace rendezvous::fast {
 
-VelocityPathLoop::VelocityPathLoop(FastProblem problem) : P_(std::move(problem)), V_(P_.velocity) {
+VelocityPathLoop::VelocityPathLoop(FastProblem problem, int isa)
+    : P_(std::move(problem)), V_(P_.velocity) {
   P_.validate();
   require(P_.model == ModelKind::kUnicycle && V_.enabled,
           "fast: the velocity path needs a unicycle team with velocity.enabled");
@@ -82,6 +85,7 @@ VelocityPathLoop::VelocityPathLoop(FastProblem problem) : P_(std::move(problem))
   arr_.max_speed = V_.max_speed;
   arr_.max_turn_rate = V_.max_turn_rate;
   arr_.time_constant = V_.time_constant;
+  arr_.isa = lane_isa_resolve(isa);
 
   // Neighbour lists by increasing index (SensingGraph::neighbours), edge ids as in
   // P_.edges (the reference's edge ids).
@@ -153,10 +157,25 @@ bool VelocityPathLoop::modes(int k, char* out) const {
 }
 
 void VelocityPathLoop::sums() {
+  // The sampled sensor's held measurements change only at its samples, and the sums
+  // read nothing else: those of the last sample still hold.
+  if (V_.sensor && sums_of_sample_) return;
+  sums_of_sample_ = V_.sensor;
   const bool zero_force = P_.isolated == IsolatedPolicy::kZeroForce;
   for (int k = 0; k < T_; ++k) {
     if (teams_[k].done) continue;
     const std::size_t base = static_cast<std::size_t>(k) * n_;
+    const char* mode = &mode_[static_cast<std::size_t>(k) * E_];
+    if (!V_.sensor && std::none_of(mode, mode + E_, [](char m) { return m != 0; })) {
+      // Every edge inactive: each term below is a_ij g times on = 0, +-0 for finite
+      // kinematics, so every sum is the +0 it starts at and no bearing is active.
+      for (int i = 0; i < n_; ++i) {
+        col(r_, 0)[base + i] = col(r_, 1)[base + i] = 0.0;
+        col(a_, 0)[base + i] = col(a_, 1)[base + i] = 0.0;
+        keep_[base + i] = zero_force ? 0.0 : 1.0;
+      }
+      continue;
+    }
     if (!V_.sensor) {
       // The exact bearings of (22) and their rates at the update (ClosedLoop::sense),
       // each edge once from its lower end, by the shared arithmetic.
@@ -240,6 +259,7 @@ void VelocityPathLoop::finish(int k, double end_time) {
 }
 
 void VelocityPathLoop::sample_sensor() {
+  sums_of_sample_ = false;
   for (int k = 0; k < T_; ++k) {
     if (teams_[k].done) continue;
     const std::size_t base = static_cast<std::size_t>(k) * n_;
@@ -315,6 +335,14 @@ void VelocityPathLoop::apply_events() {
 
 bool VelocityPathLoop::check(int k, double t_new) {
   const double bound = P_.divergence_bound;
+  // Every component within the bound (so finite, NaN fails <=): the loop below would
+  // find nothing. One pass without branches first.
+  bool within = true;
+  for (int c = 0; c < 5; ++c)
+    for (int r = k * n_; r < (k + 1) * n_; ++r) within &= std::abs(col(x_, c)[r]) <= bound;
+  for (int c = 0; c < 2; ++c)
+    for (int r = k * n_; r < (k + 1) * n_; ++r) within &= std::abs(col(th_, c)[r]) <= bound;
+  if (within) return true;
   for (int i = 0; i < n_; ++i) {
     const int r = k * n_ + i;
     bool finite = true;
@@ -359,6 +387,7 @@ void VelocityPathLoop::step_once() {
   if (next_event_ < P_.events.size()) boundary = std::min(boundary, P_.events[next_event_].time);
   if (V_.sensor) boundary = std::min(boundary, static_cast<double>(next_sense_) * sense_period_);
   const auto [step, to_boundary] = clip_step(t_, h_, boundary);
+  stepped_ = step > 0.0;
   if (step > 0.0) {
     if (!fresh_) {  // ClosedLoop::velocity_update over the coming step
       sums();
@@ -376,9 +405,10 @@ void VelocityPathLoop::step_once() {
     // Times count k h from the last boundary, as the reference's.
     const double t_new =
         to_boundary ? boundary : segment_start_ + static_cast<double>(segment_steps_ + 1) * h_;
+    // velocity_plant_step() left the kinematics of the new state (finish() redoes a
+    // diverged team's, at the state it keeps).
     for (int k = 0; k < T_; ++k)
       if (!teams_[k].done) check(k, t_ + step);
-    kinematics();
     for (int k = 0; k < T_; ++k) {
       Team& tm = teams_[k];
       if (tm.done) continue;
@@ -460,6 +490,32 @@ void VelocityPathLoop::team_state(int team, double* y) const {
 void VelocityPathLoop::team_components(int team, int first, int count, double* out) const {
   for (int i = 0; i < n_; ++i)
     for (int c = first; c < first + count; ++c) *out++ = col(x_, c)[team * n_ + i];
+}
+
+bool VelocityPathLoop::team_centres_unchanged(int team, int first, int dim) const {
+  if (!stepped_) return false;
+  for (int c = first; c < first + dim; ++c) {
+    const double* now = col(x_, c) + static_cast<std::size_t>(team) * n_;
+    const double* before = col(x_prev_, c) + static_cast<std::size_t>(team) * n_;
+    for (int i = 0; i < n_; ++i)
+      if (now[i] != before[i]) return false;
+  }
+  return true;
+}
+
+bool VelocityPathLoop::team_bodies_apart(int team, int first, int dim, const double* radii,
+                                         double skip) const {
+  const std::size_t base = static_cast<std::size_t>(team) * n_;
+  for (int a = 0; a < n_; ++a)
+    for (int b = a + 1; b < n_; ++b) {
+      double d2 = 0.0;
+      for (int c = first; c < first + dim; ++c) {
+        const double e = col(x_, c)[base + b] - col(x_, c)[base + a];
+        d2 += e * e;
+      }
+      if (!gap_at_least(d2, skip, radii[a], radii[b])) return false;  // NaN: false too
+    }
+  return true;
 }
 
 std::vector<double> VelocityPathLoop::state(int robot) const {

@@ -26,7 +26,8 @@ namespace rendezvous::fast {
 /// allocation per step.
 class VelocityPathLoop {
  public:
-  explicit VelocityPathLoop(FastProblem problem);
+  /// isa: the kernels' build, as FastOptions::lane_isa (-1: the best available).
+  explicit VelocityPathLoop(FastProblem problem, int isa = -1);
 
   bool advance(double t_stop);
   double time() const { return t_; }
@@ -40,6 +41,13 @@ class VelocityPathLoop {
   bool team_running(int team) const { return !teams_[team].done; }
   void team_state(int team, double* y) const;
   void team_components(int team, int first, int count, double* out) const;
+  /// FastEngine::team_centres_unchanged: components [first, first + dim) of team
+  /// `team` equal at the end of the last step and at its start (x_prev_, the state
+  /// seen after the step before, its events included). False when the last call of
+  /// advance() took no step.
+  bool team_centres_unchanged(int team, int first, int dim) const;
+  /// FastEngine::team_bodies_apart on this loop's arrays.
+  bool team_bodies_apart(int team, int first, int dim, const double* radii, double skip) const;
   /// The virtual velocity eta and the held input u of every robot of team `team`
   /// (2 per robot), and the measurements its law reads (g_ij, gd_ij: 2 each per
   /// directed measurement, robot by robot, neighbours by increasing index).
@@ -112,7 +120,9 @@ class VelocityPathLoop {
   long iterations_ = 0;
   long segment_steps_ = 0, next_out_ = 1, next_sense_ = 1, total_steps_ = 0;
   std::size_t next_event_ = 0;
-  bool fresh_ = false;  // the command for the coming step is already computed
+  bool fresh_ = false;           // the command for the coming step is already computed
+  bool stepped_ = false;         // the last step_once() took a step: x_prev_ is its start
+  bool sums_of_sample_ = false;  // r_, a_, keep_ are the sums of the sensor's last sample
 };
 
 }  // namespace rendezvous::fast

@@ -17,6 +17,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <string>
 #include <vector>
@@ -319,6 +320,72 @@ TEST(VelocityPath, StepLoopDoesNotAllocate) {
   EXPECT_EQ(g_allocations.load() - before, 0);
   engine.advance(29.0);  // the relocation at 28 s (its outcome slot is reserved)
   EXPECT_EQ(g_allocations.load() - before, 0);
+}
+
+/// Every real component of two summaries bit for bit (the fields a kernel feeds).
+void expect_same_summary(const RunSummary& a, const RunSummary& b) {
+  EXPECT_EQ(a.status, b.status);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_EQ(a.end_time, b.end_time);
+  EXPECT_EQ(a.rendezvous_time, b.rendezvous_time);
+  EXPECT_EQ(a.edge_switches, b.edge_switches);
+  EXPECT_EQ(a.final_total_distance, b.final_total_distance);
+  EXPECT_EQ(a.final_spread, b.final_spread);
+  EXPECT_EQ(a.control_effort, b.control_effort);
+  EXPECT_EQ(a.peak_speed, b.peak_speed);
+  EXPECT_EQ(a.peak_linear_speed, b.peak_linear_speed);
+  EXPECT_EQ(a.peak_angular_speed, b.peak_angular_speed);
+  EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
+  EXPECT_EQ(a.min_clearance, b.min_clearance);
+  EXPECT_EQ(a.contact_time, b.contact_time);
+  EXPECT_EQ(a.collisions, b.collisions);
+}
+
+TEST(VelocityPath, EveryBuildGivesTheSameBits) {
+  // The velocity-path kernels' builds (velocity_path_kernel.hpp: baseline, x86-64-v3
+  // and AVX-512F, where present) on the sampled sensor (experiment1) and on exact
+  // bearings (its sensing switched off, where the sums skip a team whose edges are all
+  // inactive after the rendezvous), one team (8 robot slots: one vector of 8 or two of
+  // 4) and two teams (12 slots: the AVX-512 build ends with a vector of 4).
+  for (const bool exact : {false, true}) {
+    std::vector<SimulationSetup> both;
+    for (const char* seed : {"seed=1", "seed=2"}) {
+      SimulationSetup s = scenario("experiment1", {"simulation.duration=30", seed});
+      if (exact) s.realism.sensing = SensingRealism{};
+      s.output.record = false;
+      both.push_back(s);
+    }
+    const SimulationSetup& a = both[0];
+    SCOPED_TRACE(exact ? "exact bearings" : "sampled sensor");
+    fast::FastOptions base;
+    base.lane_isa = 0;
+    const fast::FastSimulator::Result one0 = fast::FastSimulator(a, base).run_with_state();
+    ASSERT_TRUE(one0.summary.rendezvous_reached);
+    const std::vector<RunSummary> two0 = fast::run_batch(both, base);
+    ASSERT_NE(two0[0].final_total_distance, two0[1].final_total_distance);
+    int builds = 0;
+    for (const int isa : {1, 2}) {
+      fast::FastOptions o;
+      o.lane_isa = isa;
+      try {
+        fast::FastSimulator(a, o).run();
+      } catch (const InvalidArgument&) {
+        continue;  // not on this processor, not built, or excluded by RENDEZVOUS_MAX_ISA
+      }
+      ++builds;
+      SCOPED_TRACE("lane_isa " + std::to_string(isa));
+      const fast::FastSimulator::Result one = fast::FastSimulator(a, o).run_with_state();
+      ASSERT_EQ(one.final_state.size(), one0.final_state.size());
+      for (std::size_t i = 0; i < one.final_state.size(); ++i)
+        for (std::size_t c = 0; c < one.final_state[i].size(); ++c)
+          EXPECT_EQ(std::memcmp(&one.final_state[i][c], &one0.final_state[i][c], sizeof(double)), 0)
+              << "robot " << i << " x[" << c << "]";
+      expect_same_summary(one.summary, one0.summary);
+      const std::vector<RunSummary> two = fast::run_batch(both, o);
+      for (std::size_t k = 0; k < 2; ++k) expect_same_summary(two[k], two0[k]);
+    }
+    if (builds == 0) GTEST_SKIP() << "this processor or this build has neither AVX2+FMA nor AVX-512F";
+  }
 }
 
 }  // namespace

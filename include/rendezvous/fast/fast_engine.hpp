@@ -88,8 +88,7 @@ class FastEngine {
   /// numbering) about components [first, first + dim) of each robot's physical state,
   /// tested with gap_at_least (body_grid.hpp) on the engine's own arrays, no copy and
   /// no allocation: the test behind CollisionMonitor::observe_quiet (docs/bodies.md).
-  /// A non-finite centre is never apart. The velocity path: always false (its steps are
-  /// observed in full).
+  /// A non-finite centre is never apart.
   bool team_bodies_apart(int team, int first, int dim, const double* radii, double skip) const;
 
   /// Whether components [first, first + dim) of every robot's physical state of team
@@ -97,7 +96,7 @@ class FastEngine {
   /// at its start (the state the caller saw after the advance() before, events
   /// included), compared in the engine's own arrays, no copy: the test behind
   /// CollisionMonitor::observe_same_centres when the caller advances one step at a time.
-  /// The velocity path: always false.
+  /// The velocity path: false after an advance() that took no step.
   bool team_centres_unchanged(int team, int first, int dim) const;
 
   /// Whether this engine runs the velocity path (FastProblem::velocity.enabled).
