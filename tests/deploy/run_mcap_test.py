@@ -137,11 +137,18 @@ def live(a):
               % (d["refused_without_subprotocol"], len(d["channels"]), len(status), len(bad), bad[:1]))
         return 1
     ts = [m["timestamp"] for m in status]
-    nb = len(d["messages"]["/tb3_0/bearings"])
-    # The two subscriptions start one after the other and the client stops after 2 s:
-    # at each end a sample's messages can be split, so the counts may differ by 2.
-    if ts != sorted(ts) or abs(nb - len(status)) > 2:
-        print("FAIL: live samples out of order, or %d bearing messages for %d statuses" % (nb, len(status)))
+    tb = [m["timestamp"] for m in d["messages"]["/tb3_0/bearings"]]
+    nb = len(tb)
+    # The two subscriptions take effect one after the other, and the client stops after
+    # 2 s: at each end one channel may have samples the other has not (how many depends
+    # on how fast the run goes). Between the later first sample and the earlier last
+    # one, every sample has both messages.
+    lo, hi = max(ts[0], tb[0]), min(ts[-1], tb[-1])
+    both_s = [x for x in ts if lo <= x <= hi]
+    both_b = [x for x in tb if lo <= x <= hi]
+    if ts != sorted(ts) or tb != sorted(tb) or both_s != both_b or len(both_s) < 10:
+        print("FAIL: live samples out of order, or the %d bearing messages and %d statuses do not "
+              "cover the same samples between t = %.3f and %.3f s" % (nb, len(status), lo / 1e9, hi / 1e9))
         return 1
     print("ok: %d live statuses (t = %.2f..%.2f s) equal timeseries.csv; %d bearing messages"
           % (len(status), ts[0] / 1e9, ts[-1] / 1e9, len(d["messages"]["/tb3_0/bearings"])))
