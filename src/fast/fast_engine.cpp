@@ -1050,7 +1050,9 @@ void FastEngine::Impl::apply_events() {
     std::vector<char>& before = before_flags;
     for (int k = 0; k < T; ++k) before[k] = teams[k].flag;
     for (int k = 0; k < T; ++k) {
-      if (ev.team >= 0 && ev.team != k) continue;
+      // A team that has stopped (a coincidence found at this boundary, divergence) keeps
+      // its state: the reference stops before it applies the event.
+      if ((ev.team >= 0 && ev.team != k) || teams[k].done) continue;
       const int i = internal(k * n + ev.robot);
       for (int c = 0; c < S; ++c)
         if (c < NS) st.y[c * R + i] = 0.0;

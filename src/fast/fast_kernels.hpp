@@ -77,7 +77,8 @@ struct Soa {
   bool merge = false;  // edges latch bit 2 when they decide "off" (delta is then below the radius)
   /// Zero-order hold (controller.timing: sampled): the stages read the law's terms
   /// from `held` ([c * R + i]; unicycle: v', omega' of (10) and theta_hat' (4); point
-  /// mass: tau (D) and theta_hat' (2)) instead of evaluating it; `tick`: this step's
+  /// mass: tau (D) and theta_hat' (2); arm and underwater vehicle: tau (D) and
+  /// theta_hat' (num_params)) instead of evaluating it; `tick`: this step's
   /// stage 0 evaluates the law at y and writes them (a controller tick).
   bool sampled = false, tick = false;
   std::vector<double> held;

@@ -91,6 +91,13 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   // delta = 0 with merging: the recorder latches merges from every step's state.
   const bool merge =
       setup.sensing.delta == 0.0 && setup.sensing.coincidence == CoincidencePolicy::kMerge;
+  // delta = 0 with stopping: the reference stops at a coincidence before that
+  // boundary's events and tick, so no input is held then. At an event's boundary the
+  // engine has checked the state before the event and stopped; elsewhere it notices
+  // the coincidence only as its next step begins, so the recorder checks the step's
+  // state (with delta = 0 an edge is off exactly when it is shorter than the radius).
+  const bool stop_at_coincidence =
+      setup.sensing.delta == 0.0 && setup.sensing.coincidence == CoincidencePolicy::kStop;
   engine.team_state(0, y.data());
   if (sampled) recorder.hold_inputs(y);
   take_sample(0.0);
@@ -138,7 +145,11 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
       }
     }
     if (sampled && t >= static_cast<double>(next_tick) * tick_period - 1e-12) {
-      recorder.hold_inputs(y);
+      const bool stops_here =
+          stop_at_coincidence &&
+          (event_now ? !running && engine.summaries().front().status == RunStatus::kCoincidence
+                     : !recorder.all_edges_active(y));
+      if (!stops_here) recorder.hold_inputs(y);
       while (static_cast<double>(next_tick) * tick_period <= t + 1e-12) ++next_tick;
     }
     if (t >= static_cast<double>(next_out) * out_period - 1e-12) {

@@ -430,5 +430,44 @@ TEST(RunSimulation, IdealBearingCoincidencePoliciesAgreeWithReference) {
   }
 }
 
+TEST(RunSimulation, CoincidenceStopAtAnEventBoundaryAgreesWithReference) {
+  // Events at 0.2 s put tb3_0 and tb3_1 1 cm apart (radius 5 cm); the step to 0.201 s
+  // ends with them coincident, on the boundary of another event (tb3_2 to (4, 4)). The
+  // reference stops there before that event and before that boundary's controller
+  // tick: the recorded last sample keeps tb3_2 where it was, and (sampled at 1 kHz,
+  // a tick every step) the input held at 0.2 s.
+  const std::string text = R"(
+name: coincidence_at_event
+seed: 3
+team:
+  count: 6
+  name_prefix: tb3_
+  model: {type: unicycle, preset: turtlebot3_burger}
+  initial:
+    random: {min: [-2.5, -2.5], max: [2.5, 2.5], heading: [-3.14, 3.14], min_separation: 0.8}
+  theta_hat: zeros
+graph: {type: ring}
+controller: {k_c: 5, gamma: 0.5}
+sensing: {delta: 0, coincidence: stop, coincidence_radius: 0.05}
+integrator: {type: rk4, step: 0.001}
+simulation: {duration: 2, output_rate_hz: 50}
+events:
+  - {time: 0.2, relocate: {robot: tb3_0, pose: [0.0, 0.0, 0.0]}}
+  - {time: 0.2, relocate: {robot: tb3_1, pose: [0.01, 0.0, 0.0]}}
+  - {time: 0.201, relocate: {robot: tb3_2, pose: [4.0, 4.0, 0.0]}}
+)";
+  for (const std::vector<std::string>& timing :
+       {std::vector<std::string>{}, {"controller.timing=sampled", "controller.rate_hz=1000"}}) {
+    SCOPED_TRACE(timing.empty() ? "continuous" : "sampled");
+    const Scenario sc = parse_scenario_text(text, timing);
+    const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+    ASSERT_EQ(ref.summary.status, RunStatus::kCoincidence) << ref.summary.message;
+    EXPECT_NEAR(ref.summary.end_time, 0.201, 1e-12);
+    ASSERT_GT(ref.samples.back().robots[2].q.norm(), 0.0);
+    EXPECT_GT((ref.samples.back().robots[2].q - Eigen::Vector2d(4.0, 4.0)).norm(), 0.1);
+    expect_optimised_agrees(sc);
+  }
+}
+
 }  // namespace
 }  // namespace rendezvous
