@@ -10,6 +10,9 @@
 #include <sstream>
 
 #include "rendezvous/control/adaptive_law.hpp"
+#include "rendezvous/control/bearing_references.hpp"
+#include "rendezvous/control/frozen_adaptation_law.hpp"
+#include "rendezvous/control/kinematic_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/safety/lidar.hpp"
@@ -46,6 +49,12 @@ class ClosedLoop {
       th_off_.push_back(offset);
       offset += r.model->num_params();
       laws_.push_back(r.law ? r.law : std::make_shared<const AdaptiveLaw>(r.model, r.gains, s.isolated));
+      // These laws return bearing_references()' qd_r and s of (5) unchanged and pass
+      // theta_hat to it as is; references() may then skip the rest of the law.
+      const ControlLaw* law = laws_.back().get();
+      bearing_refs_.push_back(dynamic_cast<const AdaptiveLaw*>(law) ||
+                              dynamic_cast<const FrozenAdaptationLaw*>(law) ||
+                              dynamic_cast<const KinematicLaw*>(law));
     }
     size_ = offset;
     const int n = num_robots();
@@ -329,6 +338,29 @@ class ClosedLoop {
     }
   }
 
+  /// The references qd_r and s of (5) at y with the given modes, into out[i].qd_r and
+  /// out[i].s (the rest of out[i] is unspecified): all V of (7) needs from the law.
+  /// For the laws that return bearing_references()' values, only those are computed
+  /// (no regressor, tau or theta_hat_dot); any other law is evaluated in full.
+  /// Continuous force path only (the velocity path's law runs on eta).
+  void references(const Eigen::VectorXd& y, const EdgeModes& modes,
+                  std::vector<ControllerOutput>& out) const {
+    kinematics(y);
+    if (!external_meas_) sense(modes);
+    out.resize(num_robots());
+    for (int i = 0; i < num_robots(); ++i) {
+      const auto xi = x(y, i);
+      if (!bearing_refs_[i]) {
+        out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
+        continue;
+      }
+      BearingReferences ref = bearing_references(laws_[i]->structure(), xi, meas_[i], theta_hat(y, i),
+                                                 "ClosedLoop::references");
+      out[i].qd_r = std::move(ref.qd_r);
+      out[i].s = std::move(ref.s);
+    }
+  }
+
   /// Velocity path: one interval of Section V's command path (VirtualController: law
   /// (21), u = J^{-T} tau, the virtual dynamics (10) with saturation, or a kinematic
   /// law through the inverse of (12)) at the start of every control interval of
@@ -501,6 +533,7 @@ class ClosedLoop {
   std::vector<int> x_off_, th_off_;
   int size_ = 0;
   std::vector<std::shared_ptr<const ControlLaw>> laws_;  ///< one per robot
+  std::vector<char> bearing_refs_;  ///< per robot: references() may use bearing_references()
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
   mutable Eigen::VectorXd rel_;  ///< sense(): qd_j - qd_i
@@ -672,6 +705,7 @@ class Run {
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
   std::vector<LyapunovRobotTerms> terms_;  ///< lyapunov()'s terms, kept between calls
+  std::vector<ControllerOutput> check_out_;  ///< check_lyapunov()'s references, kept between calls
   double last_V_ = kInf;
   bool last_all_active_ = false;
   std::optional<SensorPipeline> pipeline_;
@@ -774,8 +808,8 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   // the ideal ones (2)) and the law is continuous; checked step by step.
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
   if (!held() && !pipeline_ && all_active) {
-    std::vector<ControllerOutput> out;
-    loop_.control(y, modes, out, nullptr);
+    std::vector<ControllerOutput>& out = check_out_;  // reused between steps
+    loop_.references(y, modes, out);
     const double V = lyapunov(y, std::move(out), nullptr).total;
     if (last_all_active_ && std::isfinite(last_V_)) {
       const double increase = V - last_V_;

@@ -1,10 +1,12 @@
 #include "rendezvous/sim/simulator.hpp"
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 
 #include <gtest/gtest.h>
 
+#include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/model/two_link_arm.hpp"
@@ -114,6 +116,74 @@ TEST(Simulator, LyapunovRateMatchesEquation8ForUnderwaterVehicles) {
   s.sensing.delta = 1e-3;
   s.stop.duration = 0.3;
   expect_lyapunov_rate_matches(s);
+}
+
+// AdaptiveLaw behind a law type the simulator does not know: its per-step Lyapunov
+// check then evaluates the whole law, not only bearing_references().
+class OpaqueAdaptiveLaw final : public ControlLaw {
+ public:
+  OpaqueAdaptiveLaw(std::shared_ptr<const RobotModel> model, ControllerGains gains)
+      : ControlLaw(model), law_(std::move(model), gains) {}
+
+ private:
+  ControllerOutput do_compute(const Eigen::Ref<const Eigen::VectorXd>& x,
+                              std::span<const NeighbourMeasurement> neighbours,
+                              const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const override {
+    return law_.compute(x, neighbours, theta_hat);
+  }
+  std::string do_name() const override { return "opaque adaptive"; }
+  AdaptiveLaw law_;
+};
+
+// The per-step check of V (7) from the references of (5) alone equals the check from
+// the full law, bit for bit, for every model family. A coarse RK4 step makes V rise
+// on some steps, so lyapunov_max_increase is a value, not its default 0.
+TEST(Simulator, LyapunovCheckFromTheReferencesEqualsTheFullLaw) {
+  std::vector<SimulationSetup> setups;
+  setups.push_back(testing::point_masses(6, 2, 1e-3, 2.0));
+  setups.push_back(testing::experiment1(4, 2.0));
+  {
+    SimulationSetup s;
+    const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
+    const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
+    for (int i = 0; i < 4; ++i)
+      s.robots.push_back({"arm" + std::to_string(i), arm, {3.0, 0.2}, arm->rest_state(poses[i]),
+                          Eigen::VectorXd::Zero(arm->num_params())});
+    s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
+    s.sensing.delta = 1e-3;
+    s.stop.duration = 2.0;
+    setups.push_back(s);
+  }
+  {
+    SimulationSetup s;
+    const auto rov =
+        std::make_shared<UnderwaterVehicleModel>(UnderwaterVehicleParameters::bluerov2_heavy());
+    const Eigen::Vector3d poses[] = {{0.0, 0.0, -1.0}, {3.0, 1.0, -2.0}, {1.0, 4.0, -0.5}};
+    for (int i = 0; i < 3; ++i)
+      s.robots.push_back({"rov" + std::to_string(i), rov, {20.0, 10.0}, rov->rest_state(poses[i]),
+                          Eigen::VectorXd::Constant(rov->num_params(), 5.0)});
+    s.graph = std::make_shared<SensingGraph>(3, std::vector<Edge>{{0, 1}, {1, 2}, {2, 0}});
+    s.sensing.delta = 1e-3;
+    s.stop.duration = 2.0;
+    setups.push_back(s);
+  }
+  int rising = 0;
+  for (std::size_t k = 0; k < setups.size(); ++k) {
+    SimulationSetup s = setups[k];
+    s.integrator.kind = IntegratorKind::kRk4;
+    s.integrator.step = 0.1;
+    s.output.record = false;
+    SimulationSetup opaque = s;
+    for (RobotSetup& r : opaque.robots) r.law = std::make_shared<OpaqueAdaptiveLaw>(r.model, r.gains);
+    const RunSummary a = Simulator(s).run().summary;
+    const RunSummary b = Simulator(opaque).run().summary;
+    EXPECT_EQ(a.lyapunov_nonincreasing, b.lyapunov_nonincreasing) << "setup " << k;
+    EXPECT_EQ(a.lyapunov_max_increase, b.lyapunov_max_increase) << "setup " << k;
+    EXPECT_EQ(a.final_total_distance, b.final_total_distance) << "setup " << k;
+    rising += a.lyapunov_max_increase > 0.0 ? 1 : 0;
+    std::cout << "setup " << k << ": max increase " << a.lyapunov_max_increase << "\n";
+  }
+  EXPECT_GE(rising, 2);
 }
 
 TEST(Simulator, PointMassesWithTinyDeltaKeepVNonIncreasingUntilTheFirstSwitch) {
