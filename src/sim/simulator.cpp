@@ -704,7 +704,7 @@ class Run {
   std::vector<double> last_switch_;
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
-  std::vector<LyapunovRobotTerms> terms_;  ///< lyapunov()'s terms, kept between calls
+  std::vector<LyapunovRobotTerms> terms_;    ///< lyapunov()'s terms, kept between calls
   std::vector<ControllerOutput> check_out_;  ///< check_lyapunov()'s references, kept between calls
   double last_V_ = kInf;
   bool last_all_active_ = false;

@@ -147,7 +147,10 @@ TEST(Simulator, LyapunovCheckFromTheReferencesEqualsTheFullLaw) {
     const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
     const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
     for (int i = 0; i < 4; ++i)
-      s.robots.push_back({"arm" + std::to_string(i), arm, {3.0, 0.2}, arm->rest_state(poses[i]),
+      s.robots.push_back({"arm" + std::to_string(i),
+                          arm,
+                          {3.0, 0.2},
+                          arm->rest_state(poses[i]),
                           Eigen::VectorXd::Zero(arm->num_params())});
     s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
     s.sensing.delta = 1e-3;
@@ -160,7 +163,10 @@ TEST(Simulator, LyapunovCheckFromTheReferencesEqualsTheFullLaw) {
         std::make_shared<UnderwaterVehicleModel>(UnderwaterVehicleParameters::bluerov2_heavy());
     const Eigen::Vector3d poses[] = {{0.0, 0.0, -1.0}, {3.0, 1.0, -2.0}, {1.0, 4.0, -0.5}};
     for (int i = 0; i < 3; ++i)
-      s.robots.push_back({"rov" + std::to_string(i), rov, {20.0, 10.0}, rov->rest_state(poses[i]),
+      s.robots.push_back({"rov" + std::to_string(i),
+                          rov,
+                          {20.0, 10.0},
+                          rov->rest_state(poses[i]),
                           Eigen::VectorXd::Constant(rov->num_params(), 5.0)});
     s.graph = std::make_shared<SensingGraph>(3, std::vector<Edge>{{0, 1}, {1, 2}, {2, 0}});
     s.sensing.delta = 1e-3;
