@@ -81,7 +81,8 @@ TEST(Simulator, LyapunovRateMatchesEquation8ForUnicycles) {
   expect_lyapunov_rate_matches(s);
 }
 
-TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
+// Four two-link arms at rest on a ring, delta = 1e-3.
+SimulationSetup four_arms(double duration) {
   SimulationSetup s;
   const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
   const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
@@ -94,8 +95,12 @@ TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
   }
   s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
   s.sensing.delta = 1e-3;
-  s.stop.duration = 0.2;
-  expect_lyapunov_rate_matches(s);
+  s.stop.duration = duration;
+  return s;
+}
+
+TEST(Simulator, LyapunovRateMatchesEquation8ForTwoLinkArms) {
+  expect_lyapunov_rate_matches(four_arms(0.2));
 }
 
 TEST(Simulator, LyapunovRateMatchesEquation8ForUnderwaterVehicles) {
@@ -142,21 +147,7 @@ TEST(Simulator, LyapunovCheckFromTheReferencesEqualsTheFullLaw) {
   std::vector<SimulationSetup> setups;
   setups.push_back(testing::point_masses(6, 2, 1e-3, 2.0));
   setups.push_back(testing::experiment1(4, 2.0));
-  {
-    SimulationSetup s;
-    const auto arm = std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{});
-    const Eigen::Vector2d poses[] = {{0.0, 0.5}, {1.0, -0.5}, {-0.5, 1.2}, {0.7, 1.0}};
-    for (int i = 0; i < 4; ++i)
-      s.robots.push_back({"arm" + std::to_string(i),
-                          arm,
-                          {3.0, 0.2},
-                          arm->rest_state(poses[i]),
-                          Eigen::VectorXd::Zero(arm->num_params())});
-    s.graph = std::make_shared<SensingGraph>(4, std::vector<Edge>{{0, 1}, {1, 2}, {2, 3}, {3, 0}});
-    s.sensing.delta = 1e-3;
-    s.stop.duration = 2.0;
-    setups.push_back(s);
-  }
+  setups.push_back(four_arms(2.0));
   {
     SimulationSetup s;
     const auto rov =
