@@ -36,6 +36,13 @@ int num_model_theta(ModelKind kind) {
   return kind == ModelKind::kTwoLinkArm ? 5 : kind == ModelKind::kUnderwater ? 10 : 0;
 }
 
+ModelKind robot_kind(const FastProblem& p, int robot) {
+  return p.kinds.empty() ? p.model : p.kinds[robot % p.robots_per_team];
+}
+int robot_num_params(const FastProblem& p, int robot) {
+  return p.num_params_of.empty() ? p.num_params : p.num_params_of[robot % p.robots_per_team];
+}
+
 void FastProblem::validate() const {
   require(robots_per_team >= 1, "fast: robots_per_team must be >= 1, got ", robots_per_team);
   require(num_teams >= 1, "fast: num_teams must be >= 1, got ", num_teams);
@@ -64,7 +71,23 @@ void FastProblem::validate() const {
     sized(inertia, "inertia");
     sized(head_offset, "head_offset");
     require(num_params == 2, "fast: the unicycle has 2 parameters, got ", num_params);
+    if (!kinds.empty()) {  // a mixed team of unicycles and planar point masses
+      sized(drag, "drag");
+      require(static_cast<int>(kinds.size()) == robots_per_team &&
+                  static_cast<int>(num_params_of.size()) == robots_per_team,
+              "fast: kinds and num_params_of need one entry per robot of a team");
+      require(controller_rate_hz == 0.0 && !velocity.enabled,
+              "fast: a mixed team runs the continuous law on the force path only");
+      for (int r = 0; r < robots_per_team; ++r) {
+        const bool uni = kinds[r] == ModelKind::kUnicycle;
+        require(uni || kinds[r] == ModelKind::kPointMass2,
+                "fast: a mixed team has unicycles and planar point masses only");
+        require(uni ? num_params_of[r] == 2 : num_params_of[r] == 1 || num_params_of[r] == 2,
+                "fast: robot ", r, " of the mixed team has ", num_params_of[r], " parameters");
+      }
+    }
   } else {
+    require(kinds.empty(), "fast: a mixed team needs model = kUnicycle (the widest layout)");
     sized(drag, "drag");
     require(num_params == 1 || num_params == 2, "fast: a point mass has 1 or 2 parameters, got ",
             num_params);
@@ -72,7 +95,7 @@ void FastProblem::validate() const {
   for (std::size_t r = 0; r < R; ++r) {
     require(arm || (mass[r] > 0 && std::isfinite(mass[r])), "fast: mass[", r, "] must be > 0");
     require(k_c[r] > 0 && gamma[r] > 0, "fast: gains of robot ", r, " must be > 0");
-    if (model == ModelKind::kUnicycle)
+    if (robot_kind(*this, static_cast<int>(r)) == ModelKind::kUnicycle)
       require(inertia[r] > 0 && head_offset[r] != 0, "fast: robot ", r, " needs I > 0 and l != 0");
   }
   require(static_cast<int>(initial_state.size()) == num_states(model), "fast: initial_state needs ",
@@ -101,7 +124,8 @@ void FastProblem::validate() const {
     last = e.time;
     require(e.robot >= 0 && e.robot < robots_per_team, "fast: event robot out of range");
     require(e.team < num_teams, "fast: event team out of range");
-    require(static_cast<int>(e.pose.size()) == (model == ModelKind::kUnicycle ? 3 : num_dofs(model)),
+    const ModelKind k = robot_kind(*this, e.robot);
+    require(static_cast<int>(e.pose.size()) == (k == ModelKind::kUnicycle ? 3 : num_dofs(k)),
             "fast: event pose has the wrong size");
   }
   require(names.empty() || static_cast<int>(names.size()) == robots_per_team,
@@ -253,10 +277,23 @@ struct FastEngine::Impl {
   int team_of(int node) const { return node / n; }
   int original(int node) const { return (node / n) * n + perm[node % n]; }
   int internal(int robot) const { return (robot / n) * n + inv_perm[robot % n]; }
+  /// Robots [a, b) (internal numbering) of one kind, and whether a point mass among
+  /// them estimates b: the node pass runs each group's kernel. A homogeneous team is
+  /// one group [0, R); a mixed team (FastProblem::kinds) one per run of equal kinds.
+  struct Group {
+    int a, b;
+    ModelKind kind;
+    double eb;
+  };
+  std::vector<Group> groups;
+  /// Kind, physical states and parameters of global robot r (original numbering).
+  ModelKind kind_of(int robot) const { return robot_kind(P, robot); }
+  int states_of(int robot) const { return P.kinds.empty() ? NS : num_states(kind_of(robot)); }
+  int width_of(int robot) const { return states_of(robot) + robot_num_params(P, robot); }
   /// Physical state then theta_hat of global robot r (original numbering) into x.
   void robot_state(int robot, double* x) const {
     const int i = internal(robot);
-    for (int c = 0; c < NS + P.num_params; ++c)
+    for (int c = 0; c < width_of(robot); ++c)
       x[c] = lanes ? lt[i / n].x[cur][c][i % n] : st.y[c * R + i];
   }
 
@@ -456,7 +493,7 @@ void FastEngine::Impl::build() {
   // Per-robot parameters and state, internal numbering.
   for (int i = nreal; i < R; ++i) {  // padding: at rest, no neighbours, stays at rest
     st.m[i] = st.I[i] = st.kc[i] = st.gam[i] = 1.0;
-    st.l[i] = P.model == ModelKind::kUnicycle ? 0.1 : 0.0;
+    st.l[i] = robot_kind(P, nreal - 1) == ModelKind::kUnicycle ? 0.1 : 0.0;
   }
   if (const int nt = num_model_theta(P.model); nt > 0) {
     // Padding robots stay at rest: theta = [1, 1, 0, ...] (an arm: no gravity term, M = [2,
@@ -473,7 +510,7 @@ void FastEngine::Impl::build() {
     st.m[i] = num_model_theta(P.model) > 0 ? 1.0 : P.mass[r];
     st.kc[i] = P.k_c[r];
     st.gam[i] = P.gamma[r];
-    if (P.model == ModelKind::kUnicycle) {
+    if (kind_of(r) == ModelKind::kUnicycle) {
       st.I[i] = P.inertia[r];
       st.l[i] = P.head_offset[r];
     } else if (num_model_theta(P.model) > 0) {
@@ -483,14 +520,26 @@ void FastEngine::Impl::build() {
       st.I[i] = P.drag[r];  // the point-mass kernel reads b from here
       st.l[i] = 0.0;
     }
-    for (int c = 0; c < NS; ++c) st.y[c * R + i] = P.initial_state[c][r];
+    const int ns = states_of(r);  // a mixed team's point mass: theta_hat from component 4
+    for (int c = 0; c < ns; ++c) st.y[c * R + i] = P.initial_state[c][r];
     for (int c = 0; c < NP; ++c)
-      st.y[(NS + c) * R + i] = c < P.num_params ? P.initial_theta_hat[c][r] : 0.0;
+      st.y[(ns + c) * R + i] = c < robot_num_params(P, r) ? P.initial_theta_hat[c][r] : 0.0;
+  }
+  // Groups of equal kind; the padding robots join the last one.
+  groups.clear();
+  for (int i = 0; i < R; ++i) {
+    const int r = original(std::min(i, nreal - 1));
+    const ModelKind kind = kind_of(r);
+    const double eb = P.kinds.empty() ? st.estimate_b : robot_num_params(P, r) == 2 ? 1.0 : 0.0;
+    if (i >= nreal || (!groups.empty() && groups.back().kind == kind && groups.back().eb == eb))
+      ++groups.back().b;
+    else groups.push_back({i, i + 1, kind, eb});
   }
 
   for (int i = 0; i < R; ++i) {
     st.inv_m[i] = 1.0 / st.m[i];
-    st.inv_I[i] = P.model == ModelKind::kUnicycle ? 1.0 / st.I[i] : 0.0;  // I holds b otherwise
+    const ModelKind kind = robot_kind(P, original(std::min(i, nreal - 1)));
+    st.inv_I[i] = kind == ModelKind::kUnicycle ? 1.0 / st.I[i] : 0.0;  // I holds b otherwise
   }
   // One set of parameters for the whole run (padding robots at rest with no neighbour
   // evolve to the same zeros under any finite parameters).
@@ -498,7 +547,7 @@ void FastEngine::Impl::build() {
   for (int i = 1; i < nreal && st.uniform_params; ++i)
     for (const auto* v : {&st.m, &st.I, &st.l, &st.kc, &st.gam, &st.inv_m, &st.inv_I})
       if (std::memcmp(&(*v)[i], &(*v)[0], sizeof(double)) != 0) st.uniform_params = false;
-  st.uniform_params = st.uniform_params && R >= 4;
+  st.uniform_params = st.uniform_params && R >= 4 && P.kinds.empty();
 
   pool = std::make_unique<Pool>(threads);
   partial.assign(threads, Partial{});
@@ -526,7 +575,8 @@ void FastEngine::Impl::build() {
   }
 
   // The lane kernel runs the continuous law with delta > 0 only.
-  const bool fits = lane_kernel_fits(P.model, n, E_team) && !st.sampled && P.delta > 0.0;
+  const bool fits =
+      lane_kernel_fits(P.model, n, E_team) && !st.sampled && P.delta > 0.0 && P.kinds.empty();
   require(O.lane_kernel != 1 || fits, "fast: lane_kernel = 1 needs a team of at most ", kLanes,
           " robots and ", kLaneMaxEdges, " edges, the continuous law and delta > 0, got ", n, " and ",
           E_team);
@@ -826,7 +876,7 @@ void FastEngine::Impl::lanes_commit() { cur = 1 - cur; }
 /// Cold path: kinematics of y for every robot, then every edge's mode, the per-robot
 /// tracking and the per-team flags (the reference's modes_for + track).
 void FastEngine::Impl::measure(bool count_switches) {
-  kinematics_all(P.model, st);
+  for (const Group& g : groups) kinematics_all(g.kind, st, g.a, g.b);
   for (int k = 0; k < T; ++k) {
     team_active[k] = 0;
     team_switch[k] = 0;
@@ -851,7 +901,7 @@ void FastEngine::Impl::measure(bool count_switches) {
     team_active[k] += active;
     st.mode[e] = static_cast<std::uint8_t>(active | (merged ? 4 : 0));
   }
-  track_all(P.model, st);
+  for (const Group& g : groups) track_all(g.kind, st, g.a, g.b);
   update_team_flags();
 }
 
@@ -909,7 +959,10 @@ void FastEngine::Impl::stage(int s, double h) {
       const CrossTerm* const from = last;
       while (last != last_end && last->robot < b) ++last;
       if (bearings) add_cross_terms(st, from, last);
-      bad |= node_pass(P.model, st, a, b, s, coef);
+      for (const Group& g : groups) {
+        const int ga = std::max(a, g.a), gb = std::min(b, g.b);
+        if (ga < gb) bad |= node_pass(g.kind, st, ga, gb, s, coef, g.eb);
+      }
       if (bad && s == 3) {
         for (int i = a; i < b; ++i)
           if (i < nreal && !state_ok(st, S, i)) {
@@ -1015,10 +1068,11 @@ void FastEngine::Impl::check_divergence(double t_new) {
       const char* why = nullptr;
       bool finite = true;
       double xmax = 0.0, thmax = 0.0;
+      const int ns = states_of(k * n + r);
       for (int c = 0; c < S; ++c) {
         const double v = st.yn[c * R + i];
         finite &= std::isfinite(v);
-        (c < NS ? xmax : thmax) = std::max(c < NS ? xmax : thmax, std::abs(v));
+        (c < ns ? xmax : thmax) = std::max(c < ns ? xmax : thmax, std::abs(v));
       }
       if (!finite) why = "state became non-finite";
       else if (xmax > P.divergence_bound) why = "state exceeded the divergence bound";
@@ -1053,7 +1107,7 @@ void FastEngine::Impl::apply_events() {
       if (ev.team >= 0 && ev.team != k) continue;
       const int i = internal(k * n + ev.robot);
       for (int c = 0; c < S; ++c)
-        if (c < NS) st.y[c * R + i] = 0.0;
+        if (c < states_of(k * n + ev.robot)) st.y[c * R + i] = 0.0;
       for (std::size_t c = 0; c < ev.pose.size(); ++c) st.y[c * R + i] = ev.pose[c];
     }
     measure(false);
@@ -1097,7 +1151,7 @@ void FastEngine::Impl::finalise_team(int k) {
   for (int r = 0; r < n; ++r) {
     const int i = internal(k * n + r);
     double q[3];
-    kinematics_one(P.model, st, i, q);
+    kinematics_one(kind_of(k * n + r), st, i, q);
     for (int c = 0; c < D; ++c) qx[c * n + r] = q[c];
   }
   bool all_in = true;
@@ -1122,7 +1176,7 @@ void FastEngine::Impl::finalise_team(int k) {
   for (int r = 0; r < n; ++r) {
     const int i = internal(k * n + r);
     sum.peak_speed[r] = std::sqrt(st.peak[i]);
-    if (P.model == ModelKind::kUnicycle) {
+    if (kind_of(k * n + r) == ModelKind::kUnicycle) {
       sum.peak_linear_speed[r] = st.peak_v[i];
       sum.peak_angular_speed[r] = st.peak_w[i];
     }
@@ -1349,7 +1403,7 @@ std::vector<double> FastEngine::state(int robot) const {
   }
   const Impl& m = *impl_;
   require(robot >= 0 && robot < m.nreal, "fast: robot out of range");
-  std::vector<double> x(static_cast<std::size_t>(m.NS + m.P.num_params));
+  std::vector<double> x(static_cast<std::size_t>(m.width_of(robot)));
   m.robot_state(robot, x.data());
   return x;
 }
@@ -1379,8 +1433,10 @@ void FastEngine::team_state(int team, double* y) const {
   }
   const Impl& m = *impl_;
   require(team >= 0 && team < m.T, "fast: team out of range");
-  const int w = m.NS + m.P.num_params;
-  for (int r = 0; r < m.n; ++r) m.robot_state(team * m.n + r, y + static_cast<std::size_t>(r) * w);
+  for (int r = 0; r < m.n; ++r) {  // [x_0; theta_hat_0; x_1; ...], each robot its own width
+    m.robot_state(team * m.n + r, y);
+    y += m.width_of(team * m.n + r);
+  }
 }
 
 void FastEngine::team_components(int team, int first, int count, double* out) const {

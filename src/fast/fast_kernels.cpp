@@ -12,11 +12,11 @@ namespace rendezvous::fast {
 
 namespace kernel_isa_base {
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
-bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
 }  // namespace kernel_isa_base
 namespace kernel_isa_v3 {
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
-bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
 }  // namespace kernel_isa_v3
 
 #if defined(RENDEZVOUS_FAST_V3)
@@ -51,11 +51,11 @@ void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
   }
 }
 
-bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb) {
 #if defined(RENDEZVOUS_FAST_V3)
-  if (use_v3()) return kernel_isa_v3::node_pass(kind, s, a, b, stage, c);
+  if (use_v3()) return kernel_isa_v3::node_pass(kind, s, a, b, stage, c, eb);
 #endif
-  return kernel_isa_base::node_pass(kind, s, a, b, stage, c);
+  return kernel_isa_base::node_pass(kind, s, a, b, stage, c, eb);
 }
 
 std::size_t Soa::bytes() const {
@@ -87,9 +87,9 @@ void kinematics_one(ModelKind kind, const Soa& s, int i, double* q) {
   }
 }
 
-void kinematics_all(ModelKind kind, Soa& s) {
+void kinematics_all(ModelKind kind, Soa& s, int a, int b) {
   const int R = s.R;
-  for (int i = 0; i < R; ++i) {
+  for (int i = a; i < b; ++i) {
     if (kind == ModelKind::kUnicycle) {
       const double x[5] = {s.y[i], s.y[R + i], s.y[2 * R + i], s.y[3 * R + i], s.y[4 * R + i]};
       double sn, cs;
@@ -106,11 +106,11 @@ void kinematics_all(ModelKind kind, Soa& s) {
   }
 }
 
-void track_all(ModelKind kind, Soa& s) {
+void track_all(ModelKind kind, Soa& s, int a, int b) {
   const int R = s.R;
   const int np = num_model_theta(kind) > 0 ? num_model_theta(kind) : 2;
-  const int th = s.S - np;
-  for (int i = 0; i < R; ++i) {
+  const int th = num_states(kind);  // theta_hat follows the physical state
+  for (int i = a; i < b; ++i) {
     double sp = 0.0;
     for (int c = 0; c < s.D; ++c) {
       const double v = s.kin_at(i)[s.D + c];

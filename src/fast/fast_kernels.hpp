@@ -122,14 +122,16 @@ struct CrossTerm {
 };
 /// Adds the stored terms of [first, last) to their robots' sums, in that order.
 void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last);
-/// Law (4)-(5), the dynamics and RK4 stage `stage` for robots [a, b) (at most 64).
-/// Returns true when stage 3 produced a non-finite or out-of-bound state.
-bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c);
+/// Law (4)-(5), the dynamics and RK4 stage `stage` for robots [a, b) (at most 64), all
+/// of kind `kind`; eb: a point mass estimates b (1) or not (0; Soa::estimate_b of a
+/// homogeneous team). Returns true when stage 3 produced a non-finite or out-of-bound
+/// state.
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
 bool state_ok(const Soa& s, int S, int i);
-/// q, qd of y for every robot; peak speeds (|qd|, and |v|, |omega| of a unicycle) and
-/// |theta_hat| tracking at y.
-void kinematics_all(ModelKind kind, Soa& s);
-void track_all(ModelKind kind, Soa& s);
+/// q, qd of y for robots [a, b) of kind `kind`; peak speeds (|qd|, and |v|, |omega| of a
+/// unicycle) and |theta_hat| tracking at y.
+void kinematics_all(ModelKind kind, Soa& s, int a, int b);
+void track_all(ModelKind kind, Soa& s, int a, int b);
 void kinematics_one(ModelKind kind, const Soa& s, int i, double* q);
 /// Entries of FastProblem::model_theta of a model: 5 (arm), 10 (underwater), else 0.
 int num_model_theta(ModelKind kind);

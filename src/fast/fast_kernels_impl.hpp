@@ -490,8 +490,9 @@ RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk
 
 template <int D, int Stage>
 RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
-                                 const double (*qdr)[kChunk], const double* keep, double c) {
-  const Ptrs s = held_ptrs(soa, Stage);
+                                 const double (*qdr)[kChunk], const double* keep, double c, double eb) {
+  Ptrs s = held_ptrs(soa, Stage);
+  s.eb = eb;
   double bad = 0.0;
   int i = a;
   for (; i + kW <= b; i += kW)
@@ -631,15 +632,15 @@ RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kCh
 
 template <int Stage>
 RDV_INLINE bool local(ModelKind kind, Soa& s, int a, int b, const double (*qr)[kChunk],
-                      const double (*qdr)[kChunk], const double* keep, double c) {
+                      const double (*qdr)[kChunk], const double* keep, double c, double eb) {
   switch (kind) {
     case ModelKind::kUnicycle: return unicycle_local<Stage>(s, a, b, qr, qdr, keep, c);
-    case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c);
+    case ModelKind::kPointMass2: return point_mass_local<2, Stage>(s, a, b, qr, qdr, keep, c, eb);
     case ModelKind::kTwoLinkArm:
       return theta_model_local<ModelKind::kTwoLinkArm, Stage>(s, a, b, qr, qdr, keep, c);
     case ModelKind::kUnderwater:
       return theta_model_local<ModelKind::kUnderwater, Stage>(s, a, b, qr, qdr, keep, c);
-    default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c);
+    default: return point_mass_local<3, Stage>(s, a, b, qr, qdr, keep, c, eb);
   }
 }
 
@@ -669,16 +670,16 @@ void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cro
   else edges_dim<2>(s, e0, e1, decide, cross);
 }
 
-bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c) {
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb) {
   double qr[3][kChunk], qdr[3][kChunk];
   double keep[kChunk];
   if (num_dofs(kind) == 3) take_sums<3>(s, a, b, qr, qdr, keep);
   else take_sums<2>(s, a, b, qr, qdr, keep);
   switch (stage) {
-    case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    case 1: return local<1>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    case 2: return local<2>(kind, s, a, b, qr, qdr, keep, c.c_next);
-    default: return local<3>(kind, s, a, b, qr, qdr, keep, c.c_next);
+    case 0: return local<0>(kind, s, a, b, qr, qdr, keep, c.c_next, eb);
+    case 1: return local<1>(kind, s, a, b, qr, qdr, keep, c.c_next, eb);
+    case 2: return local<2>(kind, s, a, b, qr, qdr, keep, c.c_next, eb);
+    default: return local<3>(kind, s, a, b, qr, qdr, keep, c.c_next, eb);
   }
 }
 

@@ -120,6 +120,16 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
   return sums;
 }
 
+/// Unicycles and point masses in one team.
+bool mixed_team(const SimulationSetup& s) {
+  bool uni = false, pm = false;
+  for (const RobotSetup& r : s.robots) {
+    uni |= dynamic_cast<const UnicycleModel*>(r.model.get()) != nullptr;
+    pm |= dynamic_cast<const PointMassModel*>(r.model.get()) != nullptr;
+  }
+  return uni && pm;
+}
+
 }  // namespace
 
 Support FastSimulator::supports(const SimulationSetup& s) {
@@ -159,16 +169,39 @@ Support FastSimulator::supports(const SimulationSetup& s) {
       const auto* a = dynamic_cast<const TwoLinkArmModel*>(m);
       if (!a) return no("mixed team: robots[" + std::to_string(i) + "] is not a two-link arm");
       if (a->gravity() != a0->gravity()) return no("two-link arms differ in gravity");
-    } else if (u0) {
-      if (!dynamic_cast<const UnicycleModel*>(m))
-        return no("mixed team: robots[" + std::to_string(i) + "] is not a unicycle");
     } else {
+      // Unicycles and point masses: one kind, or a mixed team (Remark 3) of unicycles
+      // and planar point masses, which FastProblem::kinds describes.
       const auto* p = dynamic_cast<const PointMassModel*>(m);
-      if (!p) return no("mixed team: robots[" + std::to_string(i) + "] is not a point mass");
-      if (p->parameters().dim != p0->parameters().dim ||
-          p->parameters().gravity != p0->parameters().gravity || p->num_params() != p0->num_params())
+      const bool uni = dynamic_cast<const UnicycleModel*>(m) != nullptr;
+      if (!p && !uni)
+        return no("mixed team: robots[" + std::to_string(i) + "] is not a " +
+                  (u0 ? "unicycle" : "point mass"));
+      if (p && p0 && u0 == nullptr &&
+          (p->parameters().dim != p0->parameters().dim ||
+           p->parameters().gravity != p0->parameters().gravity ||
+           (!mixed_team(s) && p->num_params() != p0->num_params())))
         return no("point masses differ in dimension, gravity or parameter layout");
     }
+  }
+  if (mixed_team(s)) {
+    const PointMassModel* first = nullptr;
+    for (std::size_t i = 0; i < s.robots.size(); ++i) {
+      const auto* p = dynamic_cast<const PointMassModel*>(s.robots[i].model.get());
+      if (!p) continue;
+      if (p->parameters().dim != 2)
+        return no("mixed team: robots[" + std::to_string(i) +
+                  "] is a spatial point mass (a mixed team's point masses are planar)");
+      if (first && p->parameters().gravity != first->parameters().gravity)
+        return no("point masses differ in dimension, gravity or parameter layout");
+      if (!first) first = p;
+    }
+    if (s.controller.mode == ControllerTiming::kSampled)
+      return no("sampled controller timing with a mixed team runs on the reference Simulator");
+    if (s.realism.active())
+      return no(
+          "realism with a mixed team (the velocity path is for unicycles) runs on the "
+          "reference Simulator");
   }
   return {true, ""};
 }
@@ -187,13 +220,25 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
             : !p0                       ? ModelKind::kUnicycle
             : p0->parameters().dim == 2 ? ModelKind::kPointMass2
                                         : ModelKind::kPointMass3;
+  const bool mixed = mixed_team(s);
+  if (mixed) {  // the widest layout, the unicycle's (FastProblem::kinds)
+    p.model = ModelKind::kUnicycle;
+    for (const RobotSetup& r : s.robots) {
+      const bool uni = dynamic_cast<const UnicycleModel*>(r.model.get()) != nullptr;
+      p.kinds.push_back(uni ? ModelKind::kUnicycle : ModelKind::kPointMass2);
+      p.num_params_of.push_back(r.model->num_params());
+    }
+  }
   p.robots_per_team = n;
   for (const Edge& e : s.graph->edges()) p.edges.push_back({e.i, e.j, e.weight});
   const int ns = num_states(p.model);
-  p.num_params = s.robots[0].model->num_params();
+  p.num_params = mixed ? 2 : s.robots[0].model->num_params();
   p.initial_state.assign(ns, std::vector<double>(n));
   p.initial_theta_hat.assign(p.num_params, std::vector<double>(n));
   if (p0) p.gravity = p0->parameters().gravity;
+  for (const RobotSetup& r : s.robots)  // a mixed team: its point masses' (one value)
+    if (const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get()); pm && mixed)
+      p.gravity = pm->parameters().gravity;
   if (a0) p.gravity = a0->gravity();
   if (a0 || w0) p.model_theta.assign(p.num_params, std::vector<double>(n));
   for (int i = 0; i < n; ++i) {
@@ -204,15 +249,23 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
       p.mass.push_back(u->parameters().mass);
       p.inertia.push_back(u->parameters().inertia);
       p.head_offset.push_back(u->parameters().head_offset);
+      if (mixed) p.drag.push_back(0.0);
     } else {
       const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
       p.mass.push_back(pm->parameters().mass);
       p.drag.push_back(pm->parameters().drag);
+      if (mixed) {
+        p.inertia.push_back(0.0);
+        p.head_offset.push_back(0.0);
+      }
     }
     p.k_c.push_back(r.gains.k_c);
     p.gamma.push_back(r.gains.gamma);
-    for (int c = 0; c < ns; ++c) p.initial_state[c][i] = r.initial_state[c];
-    for (int c = 0; c < p.num_params; ++c) p.initial_theta_hat[c][i] = r.initial_theta_hat[c];
+    // A mixed team's point mass fills the first 4 components and its own parameters.
+    for (int c = 0; c < ns; ++c)
+      p.initial_state[c][i] = c < r.initial_state.size() ? r.initial_state[c] : 0.0;
+    for (int c = 0; c < p.num_params; ++c)
+      p.initial_theta_hat[c][i] = c < r.initial_theta_hat.size() ? r.initial_theta_hat[c] : 0.0;
     p.names.push_back(r.name);
   }
   p.delta = s.sensing.delta;
@@ -302,7 +355,8 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options, bool* use
 
 std::string batch_mismatch(const FastProblem& batch, const FastProblem& p) {
   if (p.model != batch.model || p.robots_per_team != batch.robots_per_team ||
-      p.num_params != batch.num_params)
+      p.num_params != batch.num_params || p.kinds != batch.kinds ||
+      p.num_params_of != batch.num_params_of)
     return "a setup has another team shape than the first";
   if (p.edges.size() != batch.edges.size()) return "a setup has another graph";
   for (std::size_t e = 0; e < p.edges.size(); ++e)

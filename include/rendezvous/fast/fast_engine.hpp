@@ -78,7 +78,8 @@ class FastEngine {
   bool team_running(int team) const;
   /// The state of every robot of team `team`, robot by robot in original numbering
   /// (rendezvous::Simulator's layout [x_0; theta_hat_0; x_1; ...]), into y, which
-  /// holds robots_per_team * (num_states + num_params) doubles. No allocation.
+  /// holds robots_per_team * (num_states + num_params) doubles (a mixed team: the sum of
+  /// its robots' own widths, 7 per unicycle, 5 or 6 per planar point mass). No allocation.
   void team_state(int team, double* y) const;
   /// Components [first, first + count) of the physical state of every robot of team
   /// `team`, robot by robot in original numbering, into out (robots_per_team * count

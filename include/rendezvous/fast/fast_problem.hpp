@@ -10,8 +10,9 @@
 namespace rendezvous::fast {
 
 /// The robot models the optimised engine has kernels for. A team handled by the
-/// engine is homogeneous in kind (all unicycles, or all planar point masses...);
-/// parameters (m, I, l, gains) may still differ robot by robot.
+/// engine is homogeneous in kind (all unicycles, or all planar point masses...), or
+/// mixes unicycles and planar point masses (FastProblem::kinds); parameters (m, I, l,
+/// gains) may differ robot by robot.
 enum class ModelKind {
   kUnicycle,    ///< Section IV: x = [x_o, y_o, phi, v, omega], theta = [m, I/l^2]
   kPointMass2,  ///< planar point mass: x = [q; qd] in R^2, theta = [m] or [m, b]
@@ -69,7 +70,8 @@ struct FastVelocityPath {
 /// team shape ("teams"): robot r of team t is global robot t * robots_per_team + r.
 /// All arrays indexed by robot are structure-of-arrays over the global robots.
 ///
-/// This is the documented subset the engine supports: a homogeneous team, law
+/// This is the documented subset the engine supports: a homogeneous team (or a mixed
+/// team of unicycles and planar point masses under the continuous law), law
 /// (4)-(5) evaluated continuously or sampled (zero-order hold), classical RK4 with
 /// steps clipped to output, controller-tick and event boundaries exactly as
 /// rendezvous::Simulator does, the practical bearing (22) with delta > 0 or the ideal
@@ -77,6 +79,13 @@ struct FastVelocityPath {
 /// events.
 struct FastProblem {
   ModelKind model = ModelKind::kUnicycle;
+  /// A mixed team (Remark 3): kinds[r], num_params_of[r] for robot r of a team (every
+  /// team alike), each kUnicycle or kPointMass2 with 2 or 1-2 parameters; `model` is then
+  /// kUnicycle, the widest layout: initial_state has its 5 components and
+  /// initial_theta_hat 2 (a point mass uses the first 4 and its num_params_of[r], the
+  /// rest are 0). Empty: every robot is `model` with num_params. Continuous law only.
+  std::vector<ModelKind> kinds;
+  std::vector<int> num_params_of;
   int robots_per_team = 0;
   int num_teams = 1;
 
@@ -128,6 +137,11 @@ struct FastProblem {
   /// Throws InvalidArgument naming the bad field.
   void validate() const;
 };
+
+/// The kind and the number of parameters of global robot `robot` (kinds and
+/// num_params_of for a mixed team, else model and num_params).
+ModelKind robot_kind(const FastProblem& p, int robot);
+int robot_num_params(const FastProblem& p, int robot);
 
 /// How the engine runs. Results never depend on `threads` (bit for bit).
 struct FastOptions {
