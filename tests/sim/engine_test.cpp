@@ -430,6 +430,23 @@ TEST(RunSimulation, IdealBearingCoincidencePoliciesAgreeWithReference) {
   }
 }
 
+TEST(RunSimulation, MixedTeamCoincidencePoliciesAgreeWithReference) {
+  // A mixed team (heterogeneous.yaml: unicycles and point masses) with delta = 0: the
+  // policies act in the edge pass, which every kind shares, so stop and merge run on
+  // the optimised engine and agree as for one model.
+  const std::string path = RENDEZVOUS_SOURCE_DIR "/scenarios/heterogeneous.yaml";
+  for (const std::string policy : {"stop", "merge"}) {
+    SCOPED_TRACE(policy);
+    const Scenario sc =
+        load_scenario(path, {"simulation.duration=10", "sensing.delta=0",
+                             "sensing.coincidence=" + policy, "sensing.coincidence_radius=0.3"});
+    const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+    if (policy == "stop") EXPECT_EQ(ref.summary.status, RunStatus::kCoincidence) << ref.summary.message;
+    else EXPECT_TRUE(ref.summary.rendezvous_reached);
+    expect_optimised_agrees(sc);
+  }
+}
+
 TEST(RunSimulation, CoincidenceStopAtAnEventBoundaryAgreesWithReference) {
   // Events at 0.2 s put tb3_0 and tb3_1 1 cm apart (radius 5 cm); the step to 0.201 s
   // ends with them coincident, on the boundary of another event (tb3_2 to (4, 4)). The
