@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "fast/step_by_step.hpp"
 #include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/io/scenario.hpp"
@@ -40,33 +41,8 @@ TEST(FastMixedTeam, StepsMatchTheReferenceStepByStep) {
   // states + 1 or 2 parameters). A group run by the wrong kernel, with the wrong
   // estimate_b or the wrong parameters is off by far more than 1e-12.
   const Scenario sc = heterogeneous({"simulation.duration=2", "simulation.output_rate_hz=1000"});
-  const RunResult ref = Simulator(sc.setup).run();
-  FastEngine engine(to_fast_problem(sc.setup), {});
-  const int n = static_cast<int>(sc.setup.robots.size());
-  std::vector<int> nx(n), off(n + 1, 0);
-  for (int i = 0; i < n; ++i) {
-    const RobotModel& m = *sc.setup.robots[i].model;
-    nx[i] = m.num_states();
-    off[i + 1] = off[i] + nx[i] + m.num_params();
-  }
-  std::vector<double> y(static_cast<std::size_t>(off[n]));
-  double worst = 0.0;
-  ASSERT_GT(ref.samples.size(), 1000u);
-  for (std::size_t k = 1; k < ref.samples.size(); ++k) {
-    engine.advance(ref.samples[k].t);
-    ASSERT_NEAR(engine.time(), ref.samples[k].t, 1e-12);
-    engine.team_state(0, y.data());
-    for (int i = 0; i < n; ++i) {
-      const RobotSample& r = ref.samples[k].robots[i];
-      ASSERT_EQ(static_cast<int>(engine.state(i).size()), off[i + 1] - off[i]);
-      for (int c = 0; c < off[i + 1] - off[i]; ++c) {
-        const double want = c < nx[i] ? r.x[c] : r.theta_hat[c - nx[i]];
-        const double err = std::abs(y[off[i] + c] - want) / std::max(1.0, std::abs(want));
-        worst = std::max(worst, err);
-        ASSERT_LE(err, 1e-12) << "t = " << ref.samples[k].t << " robot " << i << " component " << c;
-      }
-    }
-  }
+  ASSERT_GT(sc.setup.stop.duration * sc.setup.output.rate_hz, 1000.0);
+  const double worst = expect_steps_near_reference(sc.setup, 1e-12);
   EXPECT_GT(worst, 0.0) << "bit-identical: the tolerance above can be tightened";
 }
 

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "fast/allocation_counter.hpp"  // g_allocations, for the allocation guard below
+#include "fast/step_by_step.hpp"
 #include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/io/scenario.hpp"
@@ -87,27 +88,7 @@ TEST_P(ThetaModelKernel, StepsMatchTheReferenceStepByStep) {
       shipped(GetParam().scenario, {std::string("simulation.duration=") + GetParam().duration,
                                     "simulation.output_rate_hz=1000"});
   ASSERT_TRUE(FastSimulator::supports(sc.setup).supported) << FastSimulator::supports(sc.setup).reason;
-  const RunResult ref = Simulator(sc.setup).run();
-  FastEngine engine(to_fast_problem(sc.setup), {});
-  const int n = static_cast<int>(sc.setup.robots.size());
-  const RobotModel& m = *sc.setup.robots[0].model;
-  const int nx = m.num_states(), w = nx + m.num_params();
-  std::vector<double> y(static_cast<std::size_t>(n) * w);
-  double worst = 0.0;
-  for (std::size_t k = 1; k < ref.samples.size(); ++k) {
-    engine.advance(ref.samples[k].t);
-    ASSERT_NEAR(engine.time(), ref.samples[k].t, 1e-12);
-    engine.team_state(0, y.data());
-    for (int i = 0; i < n; ++i) {
-      const RobotSample& r = ref.samples[k].robots[i];
-      for (int c = 0; c < w; ++c) {
-        const double want = c < nx ? r.x[c] : r.theta_hat[c - nx];
-        const double err = std::abs(y[i * w + c] - want) / std::max(1.0, std::abs(want));
-        worst = std::max(worst, err);
-        ASSERT_LE(err, 1e-12) << "t = " << ref.samples[k].t << " robot " << i << " component " << c;
-      }
-    }
-  }
+  const double worst = expect_steps_near_reference(sc.setup, 1e-12);
   EXPECT_GT(worst, 0.0) << "bit-identical: the tolerance above can be tightened";
 }
 
