@@ -101,8 +101,9 @@ TEST_F(CliTest, EveryShippedScenarioRunsToRendezvous) {
 
 TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   const std::string e1 = kScenarios + "/experiment1_ideal.yaml";
-  const std::string mixed = kScenarios + "/heterogeneous.yaml";
   const std::string shorter = "simulation.duration=1";
+  // Dormand-Prince runs on the reference only (docs/simulator.md, "Engines").
+  const std::string dopri = "integrator.type=dopri5";
   for (const char* kind : {"auto", "optimised", "reference"}) {
     const fs::path out = tmp_ / kind;
     const Outcome o = run({"run", e1, "--set", shorter, "--engine", kind, "--out", out.string()});
@@ -111,13 +112,14 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
     const auto summary = nlohmann::json::parse(read(out / "summary.json"));
     EXPECT_EQ(summary["engine"], std::string(kind) == "reference" ? "reference" : "optimised");
   }
-  // A mixed team has no optimised kernel: auto says so once, optimised refuses.
-  const std::string why = "mixed team: robots[3] is not a unicycle";
-  const Outcome fb = run({"run", mixed, "--set", shorter, "--out", (tmp_ / "mixed").string()});
+  // Dormand-Prince has no optimised loop: auto says so once, optimised refuses.
+  const std::string why = "integrator other than RK4 (Dormand-Prince runs on the reference Simulator)";
+  const Outcome fb =
+      run({"run", e1, "--set", shorter, "--set", dopri, "--out", (tmp_ / "dopri").string()});
   ASSERT_EQ(fb.code, 0) << fb.err;
   EXPECT_EQ(fb.err, "rendezvous: reference engine: " + why + "\n");
-  expect_error(run({"run", mixed, "--set", shorter, "--engine", "optimised", "--out",
-                    (tmp_ / "uw2").string()}),
+  expect_error(run({"run", e1, "--set", shorter, "--set", dopri, "--engine", "optimised", "--out",
+                    (tmp_ / "dopri2").string()}),
                2, "engine optimised: " + why);
   for (const std::vector<std::string>& args : {std::vector<std::string>{"run", e1, "--engine", "fast"},
                                                {"sweep", e1, "--engine", "fast"},
@@ -126,12 +128,14 @@ TEST_F(CliTest, EngineFlagOfRunAndSweep) {
   }
   // sweep: the same values; a fallback is one line, not one per run.
   const std::string grid = "sweep.grid={controller.k_c: [5]}";
-  const Outcome sw = run({"sweep", mixed, "--set", shorter, "--set", "sweep.seeds=3", "--set", grid,
-                          "--out", (tmp_ / "sw").string(), "--no-plots", "-q", "--threads", "1"});
+  const Outcome sw =
+      run({"sweep", e1, "--set", shorter, "--set", dopri, "--set", "sweep.seeds=3", "--set", grid,
+           "--out", (tmp_ / "sw").string(), "--no-plots", "-q", "--threads", "1"});
   ASSERT_EQ(sw.code, 0) << sw.err;
   EXPECT_EQ(sw.err, "rendezvous: reference engine: " + why + "\n");
-  const Outcome so = run({"sweep", mixed, "--set", shorter, "--set", "sweep.seeds=2", "--set", grid,
-                          "--out", (tmp_ / "so").string(), "--no-plots", "-q", "--engine", "optimised"});
+  const Outcome so =
+      run({"sweep", e1, "--set", shorter, "--set", dopri, "--set", "sweep.seeds=2", "--set", grid,
+           "--out", (tmp_ / "so").string(), "--no-plots", "-q", "--engine", "optimised"});
   EXPECT_EQ(so.code, 2) << so.err;
   EXPECT_NE(so.err.find("engine optimised: "), std::string::npos) << so.err;
 }
