@@ -4,16 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <span>
 #include <atomic>
 #include <exception>
 #include <thread>
 
 #include "rendezvous/error.hpp"
-#include "rendezvous/model/point_mass.hpp"
-#include "rendezvous/model/two_link_arm.hpp"
-#include "rendezvous/model/underwater_vehicle.hpp"
-#include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/measurement_buffer.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/simulator.hpp"
@@ -120,14 +117,39 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
   return sums;
 }
 
+/// Every robot's kernel (RobotModel::kernel_spec), robot by robot; empty when one has
+/// none, `why` then names it.
+std::vector<KernelSpec> kernel_specs(const SimulationSetup& s, std::string* why) {
+  std::vector<KernelSpec> specs;
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const std::optional<KernelSpec> k = s.robots[i].model->kernel_spec();
+    if (!k) {
+      if (why) *why = "model '" + s.robots[i].model->name() + "' has no fast kernel";
+      return {};
+    }
+    specs.push_back(*k);
+  }
+  return specs;
+}
+
+bool is_point_mass(ModelKind k) { return k == ModelKind::kPointMass2 || k == ModelKind::kPointMass3; }
+
 /// Unicycles and point masses in one team.
-bool mixed_team(const SimulationSetup& s) {
+bool mixed_team(const std::vector<KernelSpec>& specs) {
   bool uni = false, pm = false;
-  for (const RobotSetup& r : s.robots) {
-    uni |= dynamic_cast<const UnicycleModel*>(r.model.get()) != nullptr;
-    pm |= dynamic_cast<const PointMassModel*>(r.model.get()) != nullptr;
+  for (const KernelSpec& k : specs) {
+    uni |= k.kind == ModelKind::kUnicycle;
+    pm |= is_point_mass(k.kind);
   }
   return uni && pm;
+}
+
+/// The team's one gravity: its point masses' or arms' (supports() refused teams whose
+/// robots differ), else 0.
+double team_gravity(const std::vector<KernelSpec>& specs) {
+  for (const KernelSpec& k : specs)
+    if (is_point_mass(k.kind) || k.kind == ModelKind::kTwoLinkArm) return k.gravity;
+  return 0.0;
 }
 
 }  // namespace
@@ -154,48 +176,36 @@ Support FastSimulator::supports(const SimulationSetup& s) {
     if (s.robots[i].law)
       return no("robots[" + std::to_string(i) + "] has its own control law ('" +
                 s.robots[i].law->name() + "'), which only the reference engine runs");
-  const auto* u0 = dynamic_cast<const UnicycleModel*>(s.robots[0].model.get());
-  const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
-  const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
-  const auto* w0 = dynamic_cast<const UnderwaterVehicleModel*>(s.robots[0].model.get());
-  if (!u0 && !p0 && !a0 && !w0)
-    return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const RobotModel* m = s.robots[i].model.get();
-    if (w0) {
-      if (!dynamic_cast<const UnderwaterVehicleModel*>(m))
-        return no("mixed team: robots[" + std::to_string(i) + "] is not an underwater vehicle");
-    } else if (a0) {
-      const auto* a = dynamic_cast<const TwoLinkArmModel*>(m);
-      if (!a) return no("mixed team: robots[" + std::to_string(i) + "] is not a two-link arm");
-      if (a->gravity() != a0->gravity()) return no("two-link arms differ in gravity");
-    } else {
-      // Unicycles and point masses: one kind, or a mixed team (Remark 3) of unicycles
-      // and planar point masses, which FastProblem::kinds describes.
-      const auto* p = dynamic_cast<const PointMassModel*>(m);
-      const bool uni = dynamic_cast<const UnicycleModel*>(m) != nullptr;
-      if (!p && !uni)
-        return no("mixed team: robots[" + std::to_string(i) + "] is not a " +
-                  (u0 ? "unicycle" : "point mass"));
-      if (p && p0 && u0 == nullptr &&
-          (p->parameters().dim != p0->parameters().dim ||
-           p->parameters().gravity != p0->parameters().gravity ||
-           (!mixed_team(s) && p->num_params() != p0->num_params())))
-        return no("point masses differ in dimension, gravity or parameter layout");
+  std::string why;
+  const std::vector<KernelSpec> specs = kernel_specs(s, &why);
+  if (specs.empty()) return no(why);
+  const ModelKind first = specs[0].kind;
+  const bool mixed = mixed_team(specs);
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    const KernelSpec& k = specs[i];
+    const std::string robot = "robots[" + std::to_string(i) + "]";
+    if (first == ModelKind::kUnderwater || first == ModelKind::kTwoLinkArm) {
+      // The regressor kernels: one model for the whole team.
+      if (k.kind != first)
+        return no("mixed team: " + robot + " is not " +
+                  (first == ModelKind::kUnderwater ? "an underwater vehicle" : "a two-link arm"));
+      if (k.gravity != specs[0].gravity) return no("two-link arms differ in gravity");
+      continue;
     }
+    // Unicycles and point masses: one kind, or a mixed team (Remark 3) of unicycles
+    // and planar point masses, which FastProblem::kinds describes.
+    if (k.kind != ModelKind::kUnicycle && !is_point_mass(k.kind))
+      return no("mixed team: " + robot + " is not a " +
+                (first == ModelKind::kUnicycle ? "unicycle" : "point mass"));
+    if (!is_point_mass(k.kind)) continue;
+    if (mixed && k.kind != ModelKind::kPointMass2)
+      return no("mixed team: " + robot +
+                " is a spatial point mass (a mixed team's point masses are planar)");
+    if (k.gravity != team_gravity(specs) || (!mixed && k.kind != first) ||
+        (!mixed && s.robots[i].model->num_params() != s.robots[0].model->num_params()))
+      return no("point masses differ in dimension, gravity or parameter layout");
   }
-  if (mixed_team(s)) {
-    const PointMassModel* first = nullptr;
-    for (std::size_t i = 0; i < s.robots.size(); ++i) {
-      const auto* p = dynamic_cast<const PointMassModel*>(s.robots[i].model.get());
-      if (!p) continue;
-      if (p->parameters().dim != 2)
-        return no("mixed team: robots[" + std::to_string(i) +
-                  "] is a spatial point mass (a mixed team's point masses are planar)");
-      if (first && p->parameters().gravity != first->parameters().gravity)
-        return no("point masses differ in dimension, gravity or parameter layout");
-      if (!first) first = p;
-    }
+  if (mixed) {
     if (s.controller.mode == ControllerTiming::kSampled)
       return no("sampled controller timing with a mixed team runs on the reference Simulator");
     if (s.realism.active())
@@ -212,48 +222,39 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
   require(sup.supported, "FastSimulator: unsupported setup: ", sup.reason);
   FastProblem p;
   const int n = static_cast<int>(s.robots.size());
-  const auto* p0 = dynamic_cast<const PointMassModel*>(s.robots[0].model.get());
-  const auto* a0 = dynamic_cast<const TwoLinkArmModel*>(s.robots[0].model.get());
-  const bool w0 = dynamic_cast<const UnderwaterVehicleModel*>(s.robots[0].model.get()) != nullptr;
-  p.model = w0                          ? ModelKind::kUnderwater
-            : a0                        ? ModelKind::kTwoLinkArm
-            : !p0                       ? ModelKind::kUnicycle
-            : p0->parameters().dim == 2 ? ModelKind::kPointMass2
-                                        : ModelKind::kPointMass3;
-  const bool mixed = mixed_team(s);
-  if (mixed) {  // the widest layout, the unicycle's (FastProblem::kinds)
-    p.model = ModelKind::kUnicycle;
-    for (const RobotSetup& r : s.robots) {
-      const bool uni = dynamic_cast<const UnicycleModel*>(r.model.get()) != nullptr;
-      p.kinds.push_back(uni ? ModelKind::kUnicycle : ModelKind::kPointMass2);
-      p.num_params_of.push_back(r.model->num_params());
+  const std::vector<KernelSpec> specs = kernel_specs(s, nullptr);
+  const bool mixed = mixed_team(specs);
+  // A mixed team: the widest layout, the unicycle's (FastProblem::kinds).
+  p.model = mixed ? ModelKind::kUnicycle : specs[0].kind;
+  if (mixed) {
+    for (std::size_t i = 0; i < specs.size(); ++i) {
+      p.kinds.push_back(specs[i].kind);
+      p.num_params_of.push_back(s.robots[i].model->num_params());
     }
   }
+  // The regressor kernels read the true theta; the others their closed-form parameters.
+  const bool regressor = p.model == ModelKind::kTwoLinkArm || p.model == ModelKind::kUnderwater;
   p.robots_per_team = n;
   for (const Edge& e : s.graph->edges()) p.edges.push_back({e.i, e.j, e.weight});
   const int ns = num_states(p.model);
   p.num_params = mixed ? 2 : s.robots[0].model->num_params();
   p.initial_state.assign(ns, std::vector<double>(n));
   p.initial_theta_hat.assign(p.num_params, std::vector<double>(n));
-  if (p0) p.gravity = p0->parameters().gravity;
-  for (const RobotSetup& r : s.robots)  // a mixed team: its point masses' (one value)
-    if (const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get()); pm && mixed)
-      p.gravity = pm->parameters().gravity;
-  if (a0) p.gravity = a0->gravity();
-  if (a0 || w0) p.model_theta.assign(p.num_params, std::vector<double>(n));
+  p.gravity = team_gravity(specs);
+  if (regressor) p.model_theta.assign(p.num_params, std::vector<double>(n));
   for (int i = 0; i < n; ++i) {
     const RobotSetup& r = s.robots[i];
-    if (a0 || w0) {
+    const KernelSpec& k = specs[i];
+    if (regressor) {
       for (int c = 0; c < p.num_params; ++c) p.model_theta[c][i] = r.model->theta()[c];
-    } else if (const auto* u = dynamic_cast<const UnicycleModel*>(r.model.get())) {
-      p.mass.push_back(u->parameters().mass);
-      p.inertia.push_back(u->parameters().inertia);
-      p.head_offset.push_back(u->parameters().head_offset);
+    } else if (k.kind == ModelKind::kUnicycle) {
+      p.mass.push_back(k.mass);
+      p.inertia.push_back(k.inertia);
+      p.head_offset.push_back(k.head_offset);
       if (mixed) p.drag.push_back(0.0);
     } else {
-      const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
-      p.mass.push_back(pm->parameters().mass);
-      p.drag.push_back(pm->parameters().drag);
+      p.mass.push_back(k.mass);
+      p.drag.push_back(k.drag);
       if (mixed) {
         p.inertia.push_back(0.0);
         p.head_offset.push_back(0.0);
@@ -290,10 +291,9 @@ FastProblem to_fast_problem(const SimulationSetup& s) {
     v.max_turn_rate = a.max_turn_rate;
     v.time_constant = a.time_constant;
     for (int i = 0; i < n; ++i) {
-      const UnicycleParameters& up = dynamic_cast<const UnicycleModel&>(*s.robots[i].model).parameters();
       v.virtual_mass.push_back(a.virtual_mass > 0.0 ? a.virtual_mass
-                                                    : up.mass / s.realism.plant.mass_scale);
-      v.virtual_inertia.push_back(a.virtual_inertia > 0.0 ? a.virtual_inertia : up.inertia);
+                                                    : specs[i].mass / s.realism.plant.mass_scale);
+      v.virtual_inertia.push_back(a.virtual_inertia > 0.0 ? a.virtual_inertia : specs[i].inertia);
     }
     const SensingRealism& sr = s.realism.sensing;
     if (sr.active()) {

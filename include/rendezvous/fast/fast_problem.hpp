@@ -6,20 +6,15 @@
 #include <vector>
 
 #include "rendezvous/control/adaptive_rendezvous_controller.hpp"
+#include "rendezvous/model/kernel_spec.hpp"
 
 namespace rendezvous::fast {
 
-/// The robot models the optimised engine has kernels for. A team handled by the
-/// engine is homogeneous in kind (all unicycles, or all planar point masses...), or
-/// mixes unicycles and planar point masses (FastProblem::kinds); parameters (m, I, l,
-/// gains) may differ robot by robot.
-enum class ModelKind {
-  kUnicycle,    ///< Section IV: x = [x_o, y_o, phi, v, omega], theta = [m, I/l^2]
-  kPointMass2,  ///< planar point mass: x = [q; qd] in R^2, theta = [m] or [m, b]
-  kPointMass3,  ///< spatial point mass: x = [q; qd] in R^3, theta = [m] or [m, b]
-  kTwoLinkArm,  ///< model/two_link_arm.hpp: x = [q1, q2, qd1, qd2], theta = [t1, ..., t5]
-  kUnderwater,  ///< model/underwater_vehicle.hpp: x = [q; qd] in R^3, theta (10 entries)
-};
+/// The robot models the optimised engine has kernels for (a model declares its own:
+/// RobotModel::kernel_spec). A team handled by the engine is homogeneous in kind (all
+/// unicycles, or all planar point masses...), or mixes unicycles and planar point
+/// masses (FastProblem::kinds); parameters (m, I, l, gains) may differ robot by robot.
+using ModelKind = KernelKind;
 
 int num_states(ModelKind kind);
 int num_dofs(ModelKind kind);

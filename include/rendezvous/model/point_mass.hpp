@@ -76,6 +76,12 @@ class PointMassModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const override;
+  std::optional<KernelSpec> do_kernel_spec() const override {
+    return KernelSpec{.kind = parameters_.dim == 2 ? KernelKind::kPointMass2 : KernelKind::kPointMass3,
+                      .mass = parameters_.mass,
+                      .drag = parameters_.drag,
+                      .gravity = parameters_.gravity};
+  }
 
   PointMassParameters parameters_;
   Eigen::VectorXd theta_;  // [m] or [m, b]

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 
 #include <Eigen/Dense>
 
+#include "rendezvous/model/kernel_spec.hpp"
 #include "rendezvous/model/robot_structure.hpp"
 
 namespace rendezvous {
@@ -66,6 +68,11 @@ class RobotModel : public RobotStructure {
   /// physically admissible for the model, e.g. positive masses).
   std::unique_ptr<RobotModel> with_theta(const Eigen::Ref<const Eigen::VectorXd>& theta) const;
 
+  /// The optimised engine's kernel this model runs on and what it reads from the model
+  /// (model/kernel_spec.hpp), or none: the model runs on the reference Simulator only.
+  /// The engine chooses its kernel from this alone (src/fast/fast_simulator.cpp).
+  std::optional<KernelSpec> kernel_spec() const { return do_kernel_spec(); }
+
  private:
   virtual const Eigen::VectorXd& do_theta() const = 0;
   virtual Eigen::MatrixXd do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
@@ -81,6 +88,7 @@ class RobotModel : public RobotStructure {
   virtual double do_body_mass(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   virtual std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const = 0;
+  virtual std::optional<KernelSpec> do_kernel_spec() const { return std::nullopt; }
 };
 
 }  // namespace rendezvous

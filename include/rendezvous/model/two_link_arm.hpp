@@ -99,6 +99,10 @@ class TwoLinkArmModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const override;
+  /// The regressor kernel: it reads theta() and the team's one gravity.
+  std::optional<KernelSpec> do_kernel_spec() const override {
+    return KernelSpec{.kind = KernelKind::kTwoLinkArm, .gravity = gravity_};
+  }
 
   std::optional<TwoLinkArmParameters> parameters_;
   Eigen::VectorXd theta_;  // [t1, ..., t5]

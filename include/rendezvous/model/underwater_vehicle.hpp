@@ -96,6 +96,10 @@ class UnderwaterVehicleModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const override;
+  /// The regressor kernel: it reads theta() alone.
+  std::optional<KernelSpec> do_kernel_spec() const override {
+    return KernelSpec{.kind = KernelKind::kUnderwater};
+  }
 
   UnderwaterVehicleParameters parameters_;
   Eigen::VectorXd theta_;  // see the class comment

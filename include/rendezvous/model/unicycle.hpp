@@ -103,6 +103,12 @@ class UnicycleModel final : public RobotModel {
                                       const Eigen::Ref<const Eigen::VectorXd>& u) const override;
   std::unique_ptr<RobotModel> do_with_theta(
       const Eigen::Ref<const Eigen::VectorXd>& theta) const override;
+  std::optional<KernelSpec> do_kernel_spec() const override {
+    return KernelSpec{.kind = KernelKind::kUnicycle,
+                      .mass = parameters_.mass,
+                      .inertia = parameters_.inertia,
+                      .head_offset = parameters_.head_offset};
+  }
 
   UnicycleParameters parameters_;
   Eigen::VectorXd theta_;  // [m, I/l^2]
