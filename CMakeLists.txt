@@ -69,8 +69,8 @@ rendezvous_sanitize_consumers(rendezvous)
 # The engine's kernels give the same bits on every instruction set: no FMA
 # contraction anywhere in src/fast (the kernels' FMAs are explicit, src/fast/mul_add.hpp),
 # and sqrt without errno so that it vectorises. The lane kernel is built three times
-# and picked at run time (src/fast/lane_kernel.hpp), the general kernels twice
-# (fast_kernels_base.cpp, fast_kernels_v3.cpp). The x86-64-v3 and AVX-512 builds exist
+# and picked at run time (src/fast/lane_kernel.hpp), the general kernels too
+# (fast_kernels_base.cpp, fast_kernels_v3.cpp, fast_kernels_avx512.cpp). The x86-64-v3 and AVX-512 builds exist
 # only for an x86-64 target whose compiler takes their flags (RENDEZVOUS_FAST_V3, and
 # RENDEZVOUS_FAST_AVX512 only with it); elsewhere their sources compile to nothing and the engine
 # runs the baseline build (src/fast/isa.hpp).
@@ -92,6 +92,7 @@ endif()
 if(RENDEZVOUS_CXX_HAS_AVX2_FMA AND RENDEZVOUS_CXX_HAS_AVX512F)
   set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS RENDEZVOUS_FAST_AVX512=1)
   set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_avx512.cpp
+                      ${PROJECT_SOURCE_DIR}/src/fast/fast_kernels_avx512.cpp
                       ${PROJECT_SOURCE_DIR}/src/fast/velocity_path_kernel_avx512.cpp
     APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "fast_kernels.hpp"
+#include "isa.hpp"
 #include "lane_kernel.hpp"
 #include "step_clip.hpp"
 #include "velocity_path_loop.hpp"
@@ -290,11 +291,24 @@ struct FastEngine::Impl {
   ModelKind kind_of(int robot) const { return robot_kind(P, robot); }
   int states_of(int robot) const { return P.kinds.empty() ? NS : num_states(kind_of(robot)); }
   int width_of(int robot) const { return states_of(robot) + robot_num_params(P, robot); }
-  /// Physical state then theta_hat of global robot r (original numbering) into x.
-  void robot_state(int robot, double* x) const {
-    const int i = internal(robot);
-    for (int c = 0; c < width_of(robot); ++c)
-      x[c] = lanes ? lt[i / n].x[cur][c][i % n] : st.y[c * R + i];
+  /// Per robot r of a team (original numbering): its internal position inv_perm[r] and
+  /// width_of(r), fixed at build: team_state reads these after every step instead of
+  /// asking the problem robot by robot.
+  struct Slot {
+    int p, width;
+  };
+  std::vector<Slot> slots;
+  int team_width = 0;  // sum of the widths: team_state's output size
+  /// Physical state then theta_hat of robot r of team k (original numbering) into x.
+  void robot_state(int k, int r, double* x) const {
+    const Slot sl = slots[static_cast<std::size_t>(r)];
+    if (lanes) {
+      const auto& xs = lt[static_cast<std::size_t>(k)].x[cur];
+      for (int c = 0; c < sl.width; ++c) x[c] = xs[c][sl.p];
+    } else {
+      const double* y = st.y.data() + static_cast<std::size_t>(k) * n + sl.p;
+      for (int c = 0; c < sl.width; ++c) x[c] = y[static_cast<std::size_t>(c) * R];
+    }
   }
 
   void build();
@@ -413,6 +427,9 @@ void FastEngine::Impl::build() {
     peak_u.assign(static_cast<std::size_t>(NU) * R, 0.0);
   }
   st.zero_force = P.isolated == IsolatedPolicy::kZeroForce;
+  // The general kernels' build: FastOptions::lane_isa when given, else the best this
+  // process may run (isa.hpp; an unknown RENDEZVOUS_MAX_ISA caps it at baseline here).
+  st.isa = O.lane_isa < 0 ? isa_supported() : lane_isa_resolve(O.lane_isa);
   st.bound = P.divergence_bound;
   st.gravity = P.gravity;
   st.estimate_b = P.num_params == 2 ? 1.0 : 0.0;
@@ -524,6 +541,12 @@ void FastEngine::Impl::build() {
     for (int c = 0; c < ns; ++c) st.y[c * R + i] = P.initial_state[c][r];
     for (int c = 0; c < NP; ++c)
       st.y[(ns + c) * R + i] = c < robot_num_params(P, r) ? P.initial_theta_hat[c][r] : 0.0;
+  }
+  slots.resize(n);
+  team_width = 0;
+  for (int r = 0; r < n; ++r) {
+    slots[r] = {inv_perm[r], width_of(r)};
+    team_width += slots[r].width;
   }
   // Groups of equal kind; the padding robots join the last one.
   groups.clear();
@@ -1406,7 +1429,7 @@ std::vector<double> FastEngine::state(int robot) const {
   const Impl& m = *impl_;
   require(robot >= 0 && robot < m.nreal, "fast: robot out of range");
   std::vector<double> x(static_cast<std::size_t>(m.width_of(robot)));
-  m.robot_state(robot, x.data());
+  m.robot_state(robot / m.n, robot % m.n, x.data());
   return x;
 }
 
@@ -1436,8 +1459,8 @@ void FastEngine::team_state(int team, double* y) const {
   const Impl& m = *impl_;
   require(team >= 0 && team < m.T, "fast: team out of range");
   for (int r = 0; r < m.n; ++r) {  // [x_0; theta_hat_0; x_1; ...], each robot its own width
-    m.robot_state(team * m.n + r, y);
-    y += m.width_of(team * m.n + r);
+    m.robot_state(team, r, y);
+    y += m.slots[static_cast<std::size_t>(r)].width;
   }
 }
 

@@ -18,23 +18,37 @@ namespace kernel_isa_v3 {
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
 }  // namespace kernel_isa_v3
+namespace kernel_isa_avx512 {
+void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross);
+bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
+}  // namespace kernel_isa_avx512
 
-#if defined(RENDEZVOUS_FAST_V3)
-namespace {
-/// x86-64-v3 (AVX2 and FMA) when the processor has it and RENDEZVOUS_MAX_ISA allows
-/// it (isa_supported). Both builds give the same bits.
-bool use_v3() {
-  static const bool v3 = isa_supported() >= 1;
-  return v3;
-}
-}  // namespace
+// Soa::isa, resolved by the engine (isa_supported, or lane_isa_resolve of
+// FastOptions::lane_isa): 2 exists only with RENDEZVOUS_FAST_AVX512, 1 only with
+// RENDEZVOUS_FAST_V3. Every build gives the same bits.
+#if defined(RENDEZVOUS_FAST_AVX512)
+#define RDV_PICK_AVX512(call) \
+  case 2:                     \
+    return kernel_isa_avx512::call;
+#else
+#define RDV_PICK_AVX512(call)
 #endif
+#if defined(RENDEZVOUS_FAST_V3)
+#define RDV_PICK_V3(call) \
+  case 1:                 \
+    return kernel_isa_v3::call;
+#else
+#define RDV_PICK_V3(call)
+#endif
+#define RDV_PICK(call)                     \
+  switch (s.isa) {                         \
+    RDV_PICK_AVX512(call)                  \
+    RDV_PICK_V3(call)                      \
+    default: return kernel_isa_base::call; \
+  }
 
 void compute_edges(ModelKind kind, Soa& s, int e0, int e1, bool decide, bool cross) {
-#if defined(RENDEZVOUS_FAST_V3)
-  if (use_v3()) return kernel_isa_v3::compute_edges(kind, s, e0, e1, decide, cross);
-#endif
-  kernel_isa_base::compute_edges(kind, s, e0, e1, decide, cross);
+  RDV_PICK(compute_edges(kind, s, e0, e1, decide, cross));
 }
 
 void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
@@ -52,11 +66,11 @@ void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last) {
 }
 
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb) {
-#if defined(RENDEZVOUS_FAST_V3)
-  if (use_v3()) return kernel_isa_v3::node_pass(kind, s, a, b, stage, c, eb);
-#endif
-  return kernel_isa_base::node_pass(kind, s, a, b, stage, c, eb);
+  RDV_PICK(node_pass(kind, s, a, b, stage, c, eb));
 }
+#undef RDV_PICK
+#undef RDV_PICK_V3
+#undef RDV_PICK_AVX512
 
 std::size_t Soa::bytes() const {
   std::size_t b = 0;

@@ -44,6 +44,8 @@ struct Soa {
   int R = 0, E = 0, S = 0, D = 0;
   double delta = 0.0, bound = 1e6, gravity = 0.0, estimate_b = 0.0;
   bool zero_force = false;
+  /// The kernels' build to run (isa.hpp): 0 baseline, 1 x86-64-v3, 2 AVX-512F.
+  int isa = 0;
   /// Every robot has the same m, I, l, k_c, gamma: the kernels read entry 0..3 of those
   /// arrays only (one stream instead of five).
   bool uniform_params = false;

@@ -1,7 +1,8 @@
 // The general kernels' bodies (private, included once per instruction set by
-// fast_kernels_base.cpp and fast_kernels_v3.cpp with RDV_KERNEL_NS naming the
-// namespace; fast_kernels.cpp picks one at run time). Everything here has internal
-// linkage, for the reason given in lane_kernel.hpp.
+// fast_kernels_base.cpp, fast_kernels_v3.cpp and fast_kernels_avx512.cpp with
+// RDV_KERNEL_NS naming the namespace and RDV_NODE_WIDTH the widest vector of the node
+// pass, 4 or 8 doubles; fast_kernels.cpp picks one at run time). Everything here has
+// internal linkage, for the reason given in lane_kernel.hpp.
 
 #include <algorithm>
 #include <cmath>
@@ -30,6 +31,14 @@ constexpr int kChunk = 64;
 using V4 = double __attribute__((vector_size(32)));
 using M4 = long long __attribute__((vector_size(32)));
 constexpr int kW = 4;
+// The node pass also runs 8 robots per vector in the AVX-512 build
+// (fast_kernels_avx512.cpp): the same operations lane by lane, so the same bits.
+using V8 = double __attribute__((vector_size(64)));
+#if !defined(RDV_NODE_WIDTH)
+#define RDV_NODE_WIDTH 4
+#endif
+constexpr int kNodeW = RDV_NODE_WIDTH;
+static_assert(kNodeW == 4 || kNodeW == 8);
 
 #define RDV_INLINE [[gnu::always_inline]] inline
 
@@ -45,8 +54,15 @@ RDV_INLINE V4 load<V4>(const double* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
+template <>
+RDV_INLINE V8 load<V8>(const double* p) {
+  V8 v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
 RDV_INLINE void store(double* p, double v) { *p = v; }
 RDV_INLINE void store(double* p, V4 v) { __builtin_memcpy(p, &v, sizeof v); }
+RDV_INLINE void store(double* p, V8 v) { __builtin_memcpy(p, &v, sizeof v); }
 RDV_INLINE double vsqrt(double x) { return std::sqrt(x); }
 using V2 = double __attribute__((vector_size(16)));
 RDV_INLINE V4 vsqrt(V4 x) {
@@ -60,17 +76,29 @@ RDV_INLINE V4 vabs(V4 x) {
   const M4 sign = {~(1LL << 63), ~(1LL << 63), ~(1LL << 63), ~(1LL << 63)};
   return reinterpret_cast<V4>(reinterpret_cast<M4>(x) & sign);
 }
+RDV_INLINE V8 vabs(V8 x) {
+  using M8 = long long __attribute__((vector_size(64)));
+  constexpr long long m = ~(1LL << 63);
+  const M8 sign = {m, m, m, m, m, m, m, m};
+  return reinterpret_cast<V8>(reinterpret_cast<M8>(x) & sign);
+}
+/// x in every lane (bit for bit: V{} + x would turn -0 into +0).
 template <class V>
 RDV_INLINE V splat(double x) {
   if constexpr (sizeof(V) == sizeof(double)) return x;
-  else return V{x, x, x, x};
+  else if constexpr (sizeof(V) == sizeof(V4)) return V{x, x, x, x};
+  else return V{x, x, x, x, x, x, x, x};
 }
 RDV_INLINE double vmax(double a, double b) { return std::max(a, b); }
-RDV_INLINE V4 vmax(V4 a, V4 b) { return a < b ? b : a; }
+template <class V>
+RDV_INLINE V vmax(V a, V b) {
+  return a < b ? b : a;
+}
 /// 1 where |x| <= bound (false for NaN), else 0.
 RDV_INLINE double within(double x, double bound) { return vabs(x) <= bound ? 0.0 : 1.0; }
-RDV_INLINE V4 within(V4 x, double bound) {
-  return vabs(x) <= splat<V4>(bound) ? splat<V4>(0.0) : splat<V4>(1.0);
+template <class V>
+RDV_INLINE V within(V x, double bound) {
+  return vabs(x) <= splat<V>(bound) ? splat<V>(0.0) : splat<V>(1.0);
 }
 /// base[idx[0]], ..., base[idx[W-1]]
 template <class V>
@@ -96,6 +124,14 @@ template <class V, int K>
 RDV_INLINE void store_kin(double* dst, const V* v) {
   if constexpr (sizeof(V) == sizeof(double)) {
     for (int c = 0; c < K; ++c) dst[c] = v[c];
+  } else if constexpr (sizeof(V) == sizeof(V8)) {  // as two vectors of 4 robots
+    V4 lo[K], hi[K];
+    for (int c = 0; c < K; ++c) {
+      lo[c] = __builtin_shufflevector(v[c], v[c], 0, 1, 2, 3);
+      hi[c] = __builtin_shufflevector(v[c], v[c], 4, 5, 6, 7);
+    }
+    store_kin<V4, K>(dst, lo);
+    store_kin<V4, K>(dst + 4 * 2 * K, hi);
   } else if constexpr (K == 4) {
     V4 t[4] = {v[0], v[1], v[2], v[3]};
     transpose4(t[0], t[1], t[2], t[3]);
@@ -107,6 +143,23 @@ RDV_INLINE void store_kin(double* dst, const V* v) {
 }
 RDV_INLINE double hsum(double x) { return x; }
 RDV_INLINE double hsum(V4 x) { return (x[0] + x[1]) + (x[2] + x[3]); }
+RDV_INLINE double hsum(V8 x) {
+  return ((x[0] + x[1]) + (x[2] + x[3])) + ((x[4] + x[5]) + (x[6] + x[7]));
+}
+
+/// body.template operator()<V>(i) over robots [a, b): kNodeW robots per vector, then 4
+/// (in the 8-wide build), then one by one; returns the sum of hsum of what body
+/// returns (the count of components beyond the divergence bound at stage 3).
+template <class F>
+RDV_INLINE double for_robots(int a, int b, F&& body) {
+  double bad = 0.0;
+  int i = a;
+  if constexpr (kNodeW == 8)
+    for (; i + 8 <= b; i += 8) bad += hsum(body.template operator()<V8>(i));
+  for (; i + kW <= b; i += kW) bad += hsum(body.template operator()<V4>(i));
+  for (; i < b; ++i) bad += body.template operator()<double>(i);
+  return bad;
+}
 
 /// Bearing and rate of the W edges starting at e (W = 1 or 4 lanes).
 struct EPtrs {
@@ -481,11 +534,9 @@ template <int Stage>
 RDV_INLINE bool unicycle_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                const double (*qdr)[kChunk], const double* keep, double c) {
   const Ptrs s = held_ptrs(soa, Stage);
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW) bad += hsum(unicycle_lanes<V4, Stage>(s, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += unicycle_lanes<double, Stage>(s, i, i - a, qr, qdr, keep, c);
-  return bad > 0.0;
+  return for_robots(a, b, [&]<class V>(int i) {
+           return unicycle_lanes<V, Stage>(s, i, i - a, qr, qdr, keep, c);
+         }) > 0.0;
 }
 
 template <int D, int Stage>
@@ -493,12 +544,9 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
                                  const double (*qdr)[kChunk], const double* keep, double c, double eb) {
   Ptrs s = held_ptrs(soa, Stage);
   s.eb = eb;
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW)
-    bad += hsum(point_mass_lanes<V4, D, Stage>(s, i, i - a, qr, qdr, keep, c));
-  for (; i < b; ++i) bad += point_mass_lanes<double, D, Stage>(s, i, i - a, qr, qdr, keep, c);
-  return bad > 0.0;
+  return for_robots(a, b, [&]<class V>(int i) {
+           return point_mass_lanes<V, D, Stage>(s, i, i - a, qr, qdr, keep, c);
+         }) > 0.0;
 }
 
 /// A fully actuated robot's RK4 stage from its derivative kx (S components, every one
@@ -611,8 +659,7 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
   return stage_end<V, Stage, S, 3>(s, i, kx, c);
 }
 
-/// The models given by their true theta (FastProblem::model_theta): 4 robots per vector,
-/// then one by one.
+/// The models given by their true theta (FastProblem::model_theta), by for_robots.
 template <ModelKind Kind, int Stage>
 RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kChunk],
                                   const double (*qdr)[kChunk], const double* keep, double c) {
@@ -623,11 +670,7 @@ RDV_INLINE bool theta_model_local(Soa& soa, int a, int b, const double (*qr)[kCh
       return arm_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
     else return underwater_lanes<V, Stage>(s, th, i, i - a, qr, qdr, keep, c);
   };
-  double bad = 0.0;
-  int i = a;
-  for (; i + kW <= b; i += kW) bad += hsum(lanes.template operator()<V4>(i));
-  for (; i < b; ++i) bad += lanes.template operator()<double>(i);
-  return bad > 0.0;
+  return for_robots(a, b, lanes) > 0.0;
 }
 
 template <int Stage>

@@ -1,11 +1,11 @@
 # ctest -R lane_kernel_isa_objects: the external symbols that the x86-64-v3 and AVX-512
-# objects of the lane kernel, and the x86-64-v3 object of the general kernels, define
+# objects of the lane kernel, of the general kernels and of the velocity path define
 # must be their entry points alone. A shared inline
 # function compiled there could be the copy the linker keeps for baseline callers.
 # Data that holds no code, the same whatever the ISA, is allowed (below).
 # Arguments: NM, OBJECTS (list), UNITS (comma-separated: the units built for their
-# instruction set, from lane_kernel_v3, lane_kernel_avx512, fast_kernels_v3 and
-# velocity_path_kernel_v3).
+# instruction set, from lane_kernel_v3, lane_kernel_avx512, fast_kernels_v3,
+# fast_kernels_avx512, velocity_path_kernel_v3 and velocity_path_kernel_avx512).
 string(REPLACE "," ";" units "${UNITS}")
 foreach(unit IN LISTS units)
   if(unit STREQUAL "lane_kernel_v3")
@@ -18,7 +18,7 @@ foreach(unit IN LISTS units)
     string(REPLACE "velocity_path_kernel_" "velocity_isa_" isa "${unit}")
     set(entries "velocity_kinematics|velocity_command|velocity_apply_exact|velocity_plant_step")
   else()
-    set(isa kernel_isa_v3)
+    string(REPLACE "fast_kernels_" "kernel_isa_" isa "${unit}")
     set(entries "compute_edges|node_pass")
   endif()
   set(found FALSE)
