@@ -548,12 +548,19 @@ void FastEngine::Impl::build() {
     slots[r] = {inv_perm[r], width_of(r)};
     team_width += slots[r].width;
   }
-  // Groups of equal kind; the padding robots join the last one.
+  // Groups of equal kind; the padding robots join the last one. A mixed team's point
+  // masses form one group whether or not they estimate b (eb = -1: each its own,
+  // st.eb_of), so that they share vectors.
   groups.clear();
+  if (!P.kinds.empty()) st.eb_of.assign(R, 0.0);
   for (int i = 0; i < R; ++i) {
     const int r = original(std::min(i, nreal - 1));
     const ModelKind kind = kind_of(r);
-    const double eb = P.kinds.empty() ? st.estimate_b : robot_num_params(P, r) == 2 ? 1.0 : 0.0;
+    double eb = st.estimate_b;
+    if (!P.kinds.empty()) {
+      st.eb_of[i] = robot_num_params(P, r) == 2 ? 1.0 : 0.0;
+      eb = kind == ModelKind::kUnicycle ? 0.0 : -1.0;
+    }
     if (i >= nreal || (!groups.empty() && groups.back().kind == kind && groups.back().eb == eb))
       ++groups.back().b;
     else groups.push_back({i, i + 1, kind, eb});

@@ -64,6 +64,7 @@ struct Soa {
   std::vector<double> m, I, l, kc, gam;  // R (I holds b for a point mass)
   std::vector<double> inv_m, inv_I;      // R: 1 / m, 1 / I
   std::vector<double> theta;             // P * R: an arm's or underwater vehicle's true theta
+  std::vector<double> eb_of;             // R: a mixed team's point mass estimates b (1) or not (0)
   std::vector<double> peak, thmax;       // R: max |qd|^2, max |theta_hat|^2
   std::vector<double> peak_v, peak_w;    // R: max |v|, max |omega| (unicycle)
   std::vector<int> ei, ej;               // E: edge ends, ei < ej
@@ -127,8 +128,8 @@ struct CrossTerm {
 void add_cross_terms(Soa& s, const CrossTerm* first, const CrossTerm* last);
 /// Law (4)-(5), the dynamics and RK4 stage `stage` for robots [a, b) (at most 64), all
 /// of kind `kind`; eb: a point mass estimates b (1) or not (0; Soa::estimate_b of a
-/// homogeneous team). Returns true when stage 3 produced a non-finite or out-of-bound
-/// state.
+/// homogeneous team), or -1: each robot's own, Soa::eb_of (a mixed team). Returns true
+/// when stage 3 produced a non-finite or out-of-bound state.
 bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef& c, double eb);
 bool state_ok(const Soa& s, int S, int i);
 /// q, qd of y for robots [a, b) of kind `kind`; peak speeds (|qd|, and |v|, |omega| of a

@@ -384,6 +384,8 @@ struct Ptrs {
   int R;
   int pmask;  // parameter index mask: -1, or 0 when every robot has the same ones
   double bound, gravity, eb;
+  /// Soa::eb_of when the point masses of this pass differ in eb (a mixed team), else null.
+  const double* ebv = nullptr;
   double* held = nullptr;  // the zero-order hold's terms (Soa::held), or null (continuous law)
   bool hold = false;       // this stage reads them: sampled, and not stage 0 of a tick
 };
@@ -517,6 +519,19 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
     for (int cc = 0; cc < D; ++cc) store(&s.held[cc * R + i], tau[cc]);
     store(&s.held[D * R + i], kx[2 * D]);
     store(&s.held[(D + 1) * R + i], kx[2 * D + 1]);
+  } else if (s.ebv) {
+    // Robots that estimate b (eb = 1) beside robots that do not (eb = 0): the law under
+    // both, each lane keeping its own (the operations its eb gives, so its bits), then (1).
+    V tau[2][D], thd0[2], thd1[2];
+    for (int e = 0; e < 2; ++e)
+      law::point_mass_law<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
+                                load<V>(&s.gam[i & s.pmask]), s.gravity, e, tau[e], thd0[e], thd1[e]);
+    const auto on = load<V>(&s.ebv[i]) != 0.0;
+    V tau_i[D];
+    for (int cc = 0; cc < D; ++cc) tau_i[cc] = on ? tau[1][cc] : tau[0][cc];
+    kx[2 * D] = on ? thd0[1] : thd0[0];
+    kx[2 * D + 1] = on ? thd1[1] : thd1[0];
+    law::point_mass_plant<V, D>(v, tau_i, m, b, s.gravity, kx);
   } else {
     law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
                               load<V>(&s.gam[i & s.pmask]), m, b, s.gravity, s.eb, kx);
@@ -544,6 +559,7 @@ RDV_INLINE bool point_mass_local(Soa& soa, int a, int b, const double (*qr)[kChu
                                  const double (*qdr)[kChunk], const double* keep, double c, double eb) {
   Ptrs s = held_ptrs(soa, Stage);
   s.eb = eb;
+  if (eb < 0.0) s.ebv = soa.eb_of.data();  // per robot (node_pass)
   return for_robots(a, b, [&]<class V>(int i) {
            return point_mass_lanes<V, D, Stage>(s, i, i - a, qr, qdr, keep, c);
          }) > 0.0;

@@ -5,7 +5,9 @@
 // alone, and the combinations the engine refuses by name. The whole scenario end to end
 // is tests/sim/engine_test.cpp's ShippedScenario.AutoAgreesWithReference/heterogeneous.
 
+#include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -76,6 +78,66 @@ TEST(FastMixedTeam, BatchOfMixedTeamsMatchesEachRunAlone) {
     }
   }
   EXPECT_NE(batch[0].final_total_distance, batch[1].final_total_distance);
+}
+
+/// Robots `who` of mixed team p (point masses that all have num_params parameters) as a
+/// homogeneous planar point-mass team, with p's edges among them.
+FastProblem point_masses(const FastProblem& p, const std::vector<int>& who, int num_params) {
+  FastProblem q = p;
+  q.model = ModelKind::kPointMass2;
+  q.num_params = num_params;
+  q.kinds.clear();
+  q.num_params_of.clear();
+  q.names.clear();
+  q.robots_per_team = static_cast<int>(who.size());
+  auto pick = [&](std::vector<double>& v) {
+    std::vector<double> out;
+    for (const int r : who) out.push_back(v[r]);
+    v = out;
+  };
+  for (auto* v : {&q.mass, &q.inertia, &q.head_offset, &q.drag, &q.k_c, &q.gamma}) pick(*v);
+  q.initial_state.resize(4);  // a point mass's q, qd (the mixed layout has 5 rows)
+  for (auto& c : q.initial_state) pick(c);
+  q.initial_theta_hat.resize(num_params);
+  for (auto& c : q.initial_theta_hat) pick(c);
+  q.edges.clear();
+  for (const FastProblem::TeamEdge& e : p.edges) {
+    const auto i = std::find(who.begin(), who.end(), e.i), j = std::find(who.begin(), who.end(), e.j);
+    if (i != who.end() && j != who.end())
+      q.edges.push_back({static_cast<int>(i - who.begin()), static_cast<int>(j - who.begin()), e.a_ij});
+  }
+  return q;
+}
+
+TEST(FastMixedTeam, PointMassesThatDifferInEbShareAVectorWithTheirOwnBits) {
+  // The point masses of a mixed team form one group whether or not they estimate b
+  // (pm_small and pm_large do not, pm_drag does): robots 3-6 share a vector of 4 (6 is
+  // padding). Each keeps the operations of its own eb: with the bearings among the point
+  // masses only (3 ~ 4; 5 alone), robots 3, 4 and 5 have, bit for bit, the states of
+  // homogeneous teams {3, 4} (eb = 0) and {5} (eb = 1) on the same kernels.
+  FastProblem mixed = to_fast_problem(heterogeneous({"simulation.duration=2"}).setup);
+  mixed.rendezvous_hold_s = -1.0;  // no team stops early: every run takes every step
+  std::vector<FastProblem::TeamEdge> edges{{3, 4, 1.0}};
+  for (const FastProblem::TeamEdge& e : mixed.edges)
+    if (e.i < 3 && e.j < 3) edges.push_back(e);  // the unicycles keep theirs
+  mixed.edges = edges;
+  mixed.initial_state[2][5] = 0.5;  // pm_drag, alone, moves: b's column of Y is its velocity
+  FastOptions o;
+  o.lane_kernel = 0;  // the general kernels for the one-robot team too
+  FastEngine all(mixed, o);
+  all.run();
+  FastEngine no_b(point_masses(mixed, {3, 4}, 1), o), with_b(point_masses(mixed, {5}, 2), o);
+  no_b.run();
+  with_b.run();
+  auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  EXPECT_GT(all.steps(), 1900);
+  EXPECT_EQ(all.steps(), no_b.steps());
+  EXPECT_TRUE(same(all.state(3), no_b.state(0)));
+  EXPECT_TRUE(same(all.state(4), no_b.state(1)));
+  EXPECT_TRUE(same(all.state(5), with_b.state(0)));
+  EXPECT_NE(all.state(5)[5], 0.0);  // pm_drag's b estimate moved
 }
 
 TEST(FastMixedTeam, RefusesSampledTimingByName) {
