@@ -159,10 +159,11 @@ struct FastOptions {
   /// (the general kernels); 1: required (the constructor throws when the team does not
   /// fit). Both kernels give the same bits.
   int lane_kernel = -1;
-  /// The build of the lane kernel, and of the velocity path's kernels
-  /// (src/fast/velocity_path_kernel.hpp), to run: -1 the best the processor supports; 0
-  /// baseline x86-64 (2 doubles per vector, FMA in software: slow); 1 x86-64-v3 (AVX2
-  /// and FMA, 4 doubles); 2 AVX-512F (8 doubles). Builds 1 and 2 exist only where the
+  /// The build of the lane kernel, of the general kernels (src/fast/fast_kernels.hpp)
+  /// and of the velocity path's kernels (src/fast/velocity_path_kernel.hpp), to run: -1
+  /// the best the processor supports; 0 baseline x86-64 (2 doubles per vector, FMA in
+  /// software: slow); 1 x86-64-v3 (AVX2 and FMA, 4 doubles); 2 AVX-512F (8 doubles; the
+  /// general kernels' edge pass 4). Builds 1 and 2 exist only where the
   /// compiler targets them. Every build gives the same bits (tests compare them). Asking
   /// for an instruction set the processor or the build lacks throws.
   int lane_isa = -1;
