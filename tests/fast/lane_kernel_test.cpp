@@ -34,10 +34,12 @@ struct Outcome {
   std::vector<RunSummary> summary;
 };
 
-Outcome run(const FastProblem& p, int lanes, int isa = -1) {
+Outcome run(const FastProblem& p, int lanes, int isa = -1, int threads = 1, int renumber = -1) {
   FastOptions o;
   o.lane_kernel = lanes;
   o.lane_isa = isa;
+  o.threads = threads;
+  o.spatial_renumber = renumber;
   FastEngine e(p, o);
   e.run();
   Outcome out;
@@ -76,7 +78,7 @@ void expect_same_bits(const Outcome& a, const Outcome& b) {
     EXPECT_EQ(x.peak_speed, y.peak_speed);
     EXPECT_EQ(x.peak_linear_speed, y.peak_linear_speed);
     EXPECT_EQ(x.peak_angular_speed, y.peak_angular_speed);
-    EXPECT_EQ(x.max_theta_hat_norm, y.max_theta_hat_norm);
+    EXPECT_EQ(x.max_theta_hat_norm, y.max_theta_hat_norm) << "team " << k;
     ASSERT_EQ(x.events.size(), y.events.size());
     for (std::size_t j = 0; j < x.events.size(); ++j) {
       EXPECT_EQ(x.events[j].lost, y.events[j].lost);
@@ -273,6 +275,109 @@ TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
   EXPECT_EQ(lanes.summary[0].status, RunStatus::kOk);
   EXPECT_EQ(lanes.summary[2].status, RunStatus::kDiverged) << lanes.summary[2].message;
   expect_same_bits(lanes, general);
+}
+
+/// Team k of the batch b (every per-robot field's slice k) as a problem of its own.
+FastProblem team_slice(const FastProblem& b, int k) {
+  const int n = b.robots_per_team;
+  FastProblem p = b;
+  p.num_teams = 1;
+  auto cut = [&](std::vector<double>& v) {
+    if (v.empty()) return;
+    v = std::vector<double>(v.begin() + k * n, v.begin() + (k + 1) * n);
+  };
+  for (auto* v : {&p.mass, &p.inertia, &p.head_offset, &p.drag, &p.k_c, &p.gamma}) cut(*v);
+  for (auto& c : p.initial_state) cut(c);
+  for (auto& c : p.initial_theta_hat) cut(c);
+  return p;
+}
+
+/// The teams of b in the order `order` as one batch.
+FastProblem reordered(const FastProblem& b, const std::vector<int>& order) {
+  FastProblem out = team_slice(b, order[0]);
+  out.num_teams = static_cast<int>(order.size());
+  for (std::size_t m = 1; m < order.size(); ++m) {
+    const FastProblem p = team_slice(b, order[m]);
+    auto add = [](std::vector<double>& a, const std::vector<double>& v) {
+      a.insert(a.end(), v.begin(), v.end());
+    };
+    add(out.mass, p.mass);
+    add(out.inertia, p.inertia);
+    add(out.head_offset, p.head_offset);
+    add(out.drag, p.drag);
+    add(out.k_c, p.k_c);
+    add(out.gamma, p.gamma);
+    for (std::size_t c = 0; c < p.initial_state.size(); ++c)
+      add(out.initial_state[c], p.initial_state[c]);
+    for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
+      add(out.initial_theta_hat[c], p.initial_theta_hat[c]);
+  }
+  return out;
+}
+
+/// Team k's part of a batch's outcome (n robots per team): its summary, and its final
+/// state when it ran to the end (the engine keeps stepping a team that stopped, in a
+/// batch, while others run; its summary holds what it had when it stopped).
+Outcome team_part(const Outcome& o, int k, int n, double duration) {
+  Outcome t;
+  t.summary = {o.summary[static_cast<std::size_t>(k)]};
+  if (t.summary[0].end_time == duration)
+    t.state.assign(o.state.begin() + k * n, o.state.begin() + (k + 1) * n);
+  return t;
+}
+
+TEST(LaneKernel, EachTeamOfAGroupGivesTheBitsItGivesAlone) {
+  // 7 teams: a group of 4 stepped together (lane_kernel_impl.hpp, step()), then the
+  // rest of 3. Partners stop at different times: team 1 diverges at once (team 5, with
+  // high gains, may diverge later), teams 3 and 6 (low gains) run to the end, the others stop after
+  // holding rendezvous for 0.3 s, each at its own time. Each team must give the bits
+  // it gives alone, in the batch's order, in the reverse order (other partners) and on
+  // two threads (other groups), at every build. (Not against the general kernel: for
+  // teams 3 and 6, which do not meet, its max_theta_hat_norm differs from the lane
+  // kernel's in the last digits even for one team alone, a difference this test found
+  // and left open.)
+  for (const ModelKind kind : {ModelKind::kUnicycle, ModelKind::kPointMass2}) {
+    FastProblem b = batch_of(team(6, kind, false, 4.0, 31), 7);
+    const int n = b.robots_per_team, T = b.num_teams;
+    for (int r = 0; r < n; ++r) {
+      b.k_c[1 * n + r] = 1e9;                               // diverges at once
+      b.k_c[5 * n + r] = 300.0 * (1 + r);                   // high gains
+      for (int slow : {3, 6}) b.k_c[slow * n + r] *= 0.02;  // no rendezvous within 4 s
+    }
+    b.divergence_bound = 1e3;
+    b.rendezvous_hold_s = 0.3;
+    std::vector<int> reverse(T);
+    for (int k = 0; k < T; ++k) reverse[k] = T - 1 - k;
+    const FastProblem rb = reordered(b, reverse);
+    const Outcome general = run(b, 0, -1, 1, 0);  // for the stop times
+    int diverged = 0;
+    std::vector<double> ends;
+    for (const RunSummary& s : general.summary) {
+      diverged += s.status == RunStatus::kDiverged;
+      ends.push_back(s.end_time);
+    }
+    EXPECT_GE(diverged, 1);
+    // Some teams run to the end (their final states are compared too), the others stop
+    // at several different times.
+    EXPECT_GE(std::count(ends.begin(), ends.end(), b.duration), 2);
+    std::sort(ends.begin(), ends.end());
+    EXPECT_GE(std::unique(ends.begin(), ends.end()) - ends.begin(), 4);
+    for (int isa : {0, 1, 2}) {
+      if (!build_runs(isa)) continue;
+      SCOPED_TRACE("lane_isa " + std::to_string(isa) + ", kind " +
+                   std::to_string(static_cast<int>(kind)));
+      // As fast::run_batch runs a batch: no spatial renumbering (each team keeps its
+      // robots' order, as alone). Two threads split the teams into other groups.
+      const Outcome together = run(b, 1, isa, 1, 0), backwards = run(rb, 1, isa, 1, 0);
+      expect_same_bits(run(b, 1, isa, 2, 0), together);
+      for (int k = 0; k < T; ++k) {
+        SCOPED_TRACE("team " + std::to_string(k));
+        const Outcome alone = team_part(run(team_slice(b, k), 1, isa, 1, 0), 0, n, b.duration);
+        expect_same_bits(team_part(together, k, n, b.duration), alone);
+        expect_same_bits(team_part(backwards, T - 1 - k, n, b.duration), alone);
+      }
+    }
+  }
 }
 
 TEST(LaneKernel, EveryBuildGivesTheSameBits) {
