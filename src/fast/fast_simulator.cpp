@@ -181,6 +181,7 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   if (specs.empty()) return no(why);
   const ModelKind first = specs[0].kind;
   const bool mixed = mixed_team(specs);
+  const double gravity = team_gravity(specs);  // once: O(n) for the team, not per robot
   for (std::size_t i = 0; i < specs.size(); ++i) {
     const KernelSpec& k = specs[i];
     const std::string robot = "robots[" + std::to_string(i) + "]";
@@ -201,7 +202,7 @@ Support FastSimulator::supports(const SimulationSetup& s) {
     if (mixed && k.kind != ModelKind::kPointMass2)
       return no("mixed team: " + robot +
                 " is a spatial point mass (a mixed team's point masses are planar)");
-    if (k.gravity != team_gravity(specs) || (!mixed && k.kind != first) ||
+    if (k.gravity != gravity || (!mixed && k.kind != first) ||
         (!mixed && s.robots[i].model->num_params() != s.robots[0].model->num_params()))
       return no("point masses differ in dimension, gravity or parameter layout");
   }
