@@ -16,3 +16,8 @@ add_executable(rendezvous_fast_run ${CMAKE_CURRENT_SOURCE_DIR}/fast_run.cpp)
 target_link_libraries(rendezvous_fast_run PRIVATE rendezvous::rendezvous CLI11::CLI11)
 target_compile_options(rendezvous_fast_run PRIVATE -Wall -Wextra)
 target_include_directories(rendezvous_fast_run PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+
+# The parse and write phases of `rendezvous run` without the simulation (session 12).
+add_executable(rendezvous_io_phases ${CMAKE_CURRENT_SOURCE_DIR}/io_phases.cpp)
+target_link_libraries(rendezvous_io_phases PRIVATE rendezvous::io)
+target_compile_options(rendezvous_io_phases PRIVATE -Wall -Wextra)

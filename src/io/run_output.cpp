@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <memory>
 #include <span>
+#include <stdexcept>
 #include <string_view>
 #include <system_error>
 
@@ -316,8 +317,16 @@ void write_robots(const fs::path& path, const SimulationSetup& setup, const RunR
   f.close();
 }
 
-void write_json(const fs::path& path, const nlohmann::ordered_json& j) {
-  write_text(path, j.dump(2) + "\n");
+/// summary.json's text with "complete": true, from its text with false: the top-level key
+/// is the only one at an indent of 2 (nested keys have 4 or more, and a string's newline
+/// is written as the two characters \n), so this is the text dump(2) writes after setting it to true, without
+/// dumping the summary (47 MB for 10^5 robots) a second time.
+std::string completed(std::string text) {
+  static constexpr std::string_view kFalse = "\n  \"complete\": false";
+  const std::size_t at = text.find(kFalse);
+  if (at == std::string::npos) throw std::logic_error("summary.json has no top-level \"complete\"");
+  text.replace(at + kFalse.size() - 5, 5, "true");
+  return text;
 }
 
 nlohmann::ordered_json optional_json(const std::optional<double>& v) {
@@ -480,12 +489,12 @@ void write_run_files(const std::string& dir, const Scenario& scenario, const Run
   summary["engine_note"] = result.engine_note;
   for (const auto& [key, value] : options.summary_overrides.items()) summary[key] = value;
   summary["complete"] = false;
-  write_json(root / "summary.json", summary);
+  std::string text = summary.dump(2) + "\n";
+  write_text(root / "summary.json", text);
   write_timeseries(root / "timeseries.csv", result);
   write_robots(root / "robots.csv", scenario.setup, result);
   if (options.scenario_file) write_text(root / "scenario.yaml", emit_resolved(scenario));
-  summary["complete"] = true;
-  write_json(root / "summary.json", summary);
+  write_text(root / "summary.json", completed(std::move(text)));
 }
 
 void write_run_output(const std::string& dir, const Scenario& scenario, const RunResult& result,

@@ -29,6 +29,7 @@
 #include "scenario_reader.hpp"
 #include "rendezvous/io/did_you_mean.hpp"
 #include "rendezvous/io/printable.hpp"
+#include "rendezvous/io/yaml_text.hpp"
 #include "rendezvous/control/law_registry.hpp"
 #include "rendezvous/graph/generators.hpp"
 #include "rendezvous/model/unicycle.hpp"  // the MuJoCo plant reads the wheels of robots[0]
@@ -1058,35 +1059,34 @@ YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::
   root["description"] = str(sc.description);
   root["seed"] = unsigned_integer(sc.seed);
 
-  YAML::Node list(YAML::NodeType::Sequence);
-  for (const RobotSetup& b : s.robots) {
-    YAML::Node r(YAML::NodeType::Map);
-    r["name"] = str(b.name);
+  // The robots and the edges (10^5 and more entries) are written in place (put_*).
+  YAML::Node list = root["robots"];
+  if (s.robots.empty()) list = YAML::Node(YAML::NodeType::Sequence);
+  for (std::size_t i = 0; i < s.robots.size(); ++i) {
+    const RobotSetup& b = s.robots[i];
+    YAML::Node r = list[i];
+    put_str(r["name"], b.name);
     r["model"] = model_scenario_of(*b.model).resolve(*b.model);
-    r["initial_state"] = numbers(b.initial_state);
-    r["theta_hat"] = numbers(b.initial_theta_hat);
-    YAML::Node g(YAML::NodeType::Map);
-    g["k_c"] = num(b.gains.k_c);
-    g["gamma"] = num(b.gains.gamma);
-    r["gains"] = g;
-    if (b.footprint_radius) r["footprint"] = num(*b.footprint_radius);
-    list.push_back(r);
+    put_numbers(r["initial_state"], b.initial_state);
+    put_numbers(r["theta_hat"], b.initial_theta_hat);
+    YAML::Node g = r["gains"];
+    put_num(g["k_c"], b.gains.k_c);
+    put_num(g["gamma"], b.gains.gamma);
+    if (b.footprint_radius) put_num(r["footprint"], *b.footprint_radius);
   }
-  root["robots"] = list;
 
-  YAML::Node graph(YAML::NodeType::Map);
+  YAML::Node graph = root["graph"];
   graph["type"] = word("edges");
-  YAML::Node edges(YAML::NodeType::Sequence);
-  for (const Edge& e : s.graph->edges()) {
-    YAML::Node entry(YAML::NodeType::Sequence);
-    entry.push_back(integer(e.i));
-    entry.push_back(integer(e.j));
-    entry.push_back(num(e.weight));
-    edges.push_back(entry);
+  YAML::Node edges = graph["edges"];
+  const std::vector<Edge>& edge_list = s.graph->edges();
+  if (edge_list.empty()) edges = YAML::Node(YAML::NodeType::Sequence);
+  for (std::size_t k = 0; k < edge_list.size(); ++k) {
+    YAML::Node entry = edges[k];
+    put_integer(entry[0], edge_list[k].i);
+    put_integer(entry[1], edge_list[k].j);
+    put_num(entry[2], edge_list[k].weight);
   }
-  graph["edges"] = edges;
   graph["allow_disconnected"] = boolean(s.graph->options().allow_disconnected);
-  root["graph"] = graph;
 
   YAML::Node c(YAML::NodeType::Map);
   c["k_c"] = num(gains.k_c);
@@ -1147,37 +1147,6 @@ YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::
     root["limits"] = lim;
   }
   return root;
-}
-
-/// Emits a tree built by resolve(): maps in block style, lists of scalars in
-/// flow style, strings double-quoted, everything else plain.
-void emit_node(YAML::Emitter& out, const YAML::Node& n) {
-  switch (n.Type()) {
-    case YAML::NodeType::Map:
-      out << YAML::BeginMap;
-      for (auto it = n.begin(); it != n.end(); ++it) {
-        out << YAML::Key << it->first.Scalar() << YAML::Value;
-        emit_node(out, it->second);
-      }
-      out << YAML::EndMap;
-      break;
-    case YAML::NodeType::Sequence: {
-      const bool flat =
-          std::all_of(n.begin(), n.end(), [](const YAML::Node& e) { return e.IsScalar(); });
-      out << (flat ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
-      for (const YAML::Node& e : n) emit_node(out, e);
-      out << YAML::EndSeq;
-      break;
-    }
-    case YAML::NodeType::Scalar:
-      if (n.Tag() == kStringTag) {
-        out << YAML::DoubleQuoted << n.Scalar();
-      } else {
-        out << n.Scalar();
-      }
-      break;
-    default: out << YAML::Null; break;
-  }
 }
 
 // ---------------------------------------------------------------------------
@@ -1544,12 +1513,9 @@ std::string emit_resolved(const Scenario& scenario) {
              printable(e.what(), 300) + "\n~\n";
     }
   }
-  YAML::Emitter out;
-  out.SetIndent(2);
-  emit_node(out, tree);
   return "# Resolved scenario (docs/scenario-format.md): every default and every random draw\n"
          "# is explicit. Running it again reproduces the run bit for bit.\n" +
-         std::string(out.c_str()) + "\n";
+         yaml_text(tree) + "\n";
 }
 
 std::string summarize_scenario(const Scenario& scenario) {

@@ -159,4 +159,16 @@ YAML::Node numbers(const Eigen::VectorXd& v) {
   return n;
 }
 
+// Assigning a std::string sets the node's scalar in place (YAML::Node::Assign).
+void put_num(YAML::Node slot, double v) { slot = format_double(v); }
+void put_integer(YAML::Node slot, long long v) { slot = std::to_string(v); }
+void put_str(YAML::Node slot, const std::string& s) {
+  slot = s;
+  slot.SetTag(kStringTag);
+}
+void put_numbers(YAML::Node slot, const Eigen::VectorXd& v) {
+  if (v.size() == 0) slot = YAML::Node(YAML::NodeType::Sequence);  // [], not null
+  for (Eigen::Index k = 0; k < v.size(); ++k) put_num(slot[static_cast<std::size_t>(k)], v[k]);
+}
+
 }  // namespace rendezvous::io_detail

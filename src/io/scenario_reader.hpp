@@ -136,6 +136,14 @@ YAML::Node boolean(bool v);
 YAML::Node word(const std::string& s);
 YAML::Node str(const std::string& s);
 YAML::Node numbers(const Eigen::VectorXd& v);
+/// The same scalars and lists written into `slot`, a node of the tree (`map["key"]`,
+/// `list[i]`): its text is set in place, where assigning a YAML::Node built apart merges
+/// that node's memory into the tree's, which for 10^5 robots took most of resolve()
+/// (bench/README.md session 12).
+void put_num(YAML::Node slot, double v);
+void put_integer(YAML::Node slot, long long v);
+void put_str(YAML::Node slot, const std::string& s);
+void put_numbers(YAML::Node slot, const Eigen::VectorXd& v);
 
 /// Runs `make` (a model's or a graph's constructor), turning its InvalidArgument into the
 /// error line of `path`.

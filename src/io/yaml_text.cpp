@@ -1,0 +1,196 @@
+// The YAML text of a resolved tree (yaml_text.hpp).
+#include "rendezvous/io/yaml_text.hpp"
+
+#include <algorithm>
+#include <string_view>
+
+#include "scenario_reader.hpp"
+
+namespace rendezvous {
+namespace {
+
+bool is_alnum(char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool is_digit(char c) { return c >= '0' && c <= '9'; }
+
+/// A word or a number (what resolve() writes plain: "point_mass", "1e-06", "-0.5",
+/// "true"), which the Emitter writes as it is, in block and in flow context alike.
+bool plain_as_is(std::string_view s) {
+  if (s.empty() || s == "null" || s == "Null" || s == "NULL") return false;
+  for (char c : s)
+    if (!is_alnum(c) && c != '_' && c != '.' && c != '+' && c != '-') return false;
+  return is_alnum(s[0]) || (s[0] == '-' && s.size() > 1 && is_digit(s[1]));
+}
+
+/// Printable ASCII with nothing to escape: double-quoted, the text is "s".
+bool quoted_as_is(std::string_view s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return c >= ' ' && c <= '~' && c != '"' && c != '\\'; });
+}
+
+/// A list written in flow style: every entry a scalar (emit_node's rule; an empty list too).
+bool flat(const YAML::Node& n) {
+  return std::all_of(n.begin(), n.end(), [](const YAML::Node& e) { return e.IsScalar(); });
+}
+
+class TextWriter {
+ public:
+  /// False once the tree holds something left to the Emitter as a whole.
+  bool ok() const { return ok_; }
+  std::string& text() { return out_; }
+
+  /// Map entries at column `indent`; the first on the current line when `inline_first`
+  /// (a list entry's "- ").
+  void block_map(const YAML::Node& m, std::size_t indent, bool inline_first) {
+    if (m.size() == 0) ok_ = false;
+    bool first = true;
+    for (auto it = m.begin(); it != m.end() && ok_; ++it) {
+      if (!(first && inline_first)) out_.append(indent, ' ');
+      first = false;
+      if (!it->first.IsScalar() || !plain_as_is(it->first.Scalar())) {
+        ok_ = false;
+        return;
+      }
+      out_ += it->first.Scalar();
+      out_ += ':';
+      value(it->second, indent);
+    }
+  }
+
+ private:
+  void scalar(const YAML::Node& n) {
+    const std::string& s = n.Scalar();
+    if (n.Tag() == io_detail::kStringTag) {
+      if (quoted_as_is(s)) {
+        out_ += '"';
+        out_ += s;
+        out_ += '"';
+      } else {  // escapes: the Emitter's (a double-quoted scalar is the same text anywhere)
+        YAML::Emitter e;
+        e << YAML::DoubleQuoted << s;
+        out_ += e.c_str();
+      }
+    } else if (plain_as_is(s)) {
+      out_ += s;
+    } else {
+      ok_ = false;
+    }
+  }
+  void flow_list(const YAML::Node& n) {
+    out_ += '[';
+    bool first = true;
+    for (const YAML::Node& e : n) {
+      if (!first) out_ += ", ";
+      first = false;
+      scalar(e);
+    }
+    out_ += ']';
+  }
+  /// What follows "key:" of a map entry at column `indent`.
+  void value(const YAML::Node& v, std::size_t indent) {
+    switch (v.Type()) {
+      case YAML::NodeType::Scalar:
+        out_ += ' ';
+        scalar(v);
+        out_ += '\n';
+        break;
+      case YAML::NodeType::Sequence:
+        if (flat(v)) {
+          out_ += ' ';
+          flow_list(v);
+          out_ += '\n';
+        } else {
+          out_ += '\n';
+          block_list(v, indent + 2);
+        }
+        break;
+      case YAML::NodeType::Map:
+        out_ += '\n';
+        block_map(v, indent + 2, false);
+        break;
+      default: out_ += " ~\n"; break;
+    }
+  }
+  /// List entries "- ..." at column `indent`.
+  void block_list(const YAML::Node& l, std::size_t indent) {
+    for (const YAML::Node& e : l) {
+      if (!ok_) return;
+      out_.append(indent, ' ');
+      out_ += '-';
+      switch (e.Type()) {
+        case YAML::NodeType::Scalar:
+          out_ += ' ';
+          scalar(e);
+          out_ += '\n';
+          break;
+        case YAML::NodeType::Sequence:
+          if (!flat(e)) {  // a block list in a block list: the Emitter's
+            ok_ = false;
+            return;
+          }
+          out_ += ' ';
+          flow_list(e);
+          out_ += '\n';
+          break;
+        case YAML::NodeType::Map:
+          out_ += ' ';
+          block_map(e, indent + 2, true);
+          break;
+        default: out_ += " ~\n"; break;
+      }
+    }
+  }
+
+  std::string out_;
+  bool ok_ = true;
+};
+
+/// Emits a tree built by resolve(): maps in block style, lists of scalars in
+/// flow style, strings double-quoted, everything else plain.
+void emit_node(YAML::Emitter& out, const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Map:
+      out << YAML::BeginMap;
+      for (auto it = n.begin(); it != n.end(); ++it) {
+        out << YAML::Key << it->first.Scalar() << YAML::Value;
+        emit_node(out, it->second);
+      }
+      out << YAML::EndMap;
+      break;
+    case YAML::NodeType::Sequence:
+      out << (flat(n) ? YAML::Flow : YAML::Block) << YAML::BeginSeq;
+      for (const YAML::Node& e : n) emit_node(out, e);
+      out << YAML::EndSeq;
+      break;
+    case YAML::NodeType::Scalar:
+      if (n.Tag() == io_detail::kStringTag) {
+        out << YAML::DoubleQuoted << n.Scalar();
+      } else {
+        out << n.Scalar();
+      }
+      break;
+    default: out << YAML::Null; break;
+  }
+}
+
+}  // namespace
+
+std::string yaml_text(const YAML::Node& tree) {
+  if (tree.IsMap()) {
+    TextWriter w;
+    w.block_map(tree, 0, false);
+    if (w.ok()) {
+      std::string& text = w.text();
+      text.pop_back();  // the Emitter ends without the last line's newline
+      return std::move(text);
+    }
+  }
+  return yaml_text_by_emitter(tree);
+}
+
+std::string yaml_text_by_emitter(const YAML::Node& tree) {
+  YAML::Emitter out;
+  out.SetIndent(2);
+  emit_node(out, tree);
+  return out.c_str();
+}
+
+}  // namespace rendezvous
