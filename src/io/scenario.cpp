@@ -1066,7 +1066,7 @@ YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::
     const RobotSetup& b = s.robots[i];
     YAML::Node r = list[i];
     put_str(r["name"], b.name);
-    r["model"] = model_scenario_of(*b.model).resolve(*b.model);
+    put_tree(r["model"], model_scenario_of(*b.model).resolve(*b.model));
     put_numbers(r["initial_state"], b.initial_state);
     put_numbers(r["theta_hat"], b.initial_theta_hat);
     YAML::Node g = r["gains"];

@@ -170,5 +170,23 @@ void put_numbers(YAML::Node slot, const Eigen::VectorXd& v) {
   if (v.size() == 0) slot = YAML::Node(YAML::NodeType::Sequence);  // [], not null
   for (Eigen::Index k = 0; k < v.size(); ++k) put_num(slot[static_cast<std::size_t>(k)], v[k]);
 }
+void put_tree(YAML::Node slot, const YAML::Node& source) {
+  switch (source.Type()) {
+    case YAML::NodeType::Scalar:
+      slot = source.Scalar();
+      if (source.Tag() == kStringTag) slot.SetTag(kStringTag);
+      return;
+    case YAML::NodeType::Map:
+      if (source.size() == 0) break;
+      for (auto it = source.begin(); it != source.end(); ++it) put_tree(slot[it->first.Scalar()], it->second);
+      return;
+    case YAML::NodeType::Sequence:
+      if (source.size() == 0) break;
+      for (std::size_t k = 0; k < source.size(); ++k) put_tree(slot[k], source[k]);
+      return;
+    default: break;
+  }
+  slot = YAML::Node(source.Type());  // null, {} or []
+}
 
 }  // namespace rendezvous::io_detail

@@ -144,6 +144,8 @@ void put_num(YAML::Node slot, double v);
 void put_integer(YAML::Node slot, long long v);
 void put_str(YAML::Node slot, const std::string& s);
 void put_numbers(YAML::Node slot, const Eigen::VectorXd& v);
+/// A copy of the tree `source` (a model's resolved block) written into `slot` the same way.
+void put_tree(YAML::Node slot, const YAML::Node& source);
 
 /// Runs `make` (a model's or a graph's constructor), turning its InvalidArgument into the
 /// error line of `path`.

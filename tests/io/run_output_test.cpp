@@ -378,5 +378,21 @@ TEST_F(RunOutputTest, AFailedWriteLeavesThePreviousRunIntact) {
   EXPECT_FALSE(fs::exists(staging));
 }
 
+// summary.json's final text is its first ("complete": false) with the top-level key set
+// to true (run_output.cpp's completed()): the same text as dumping the JSON again.
+TEST_F(RunOutputTest, SummaryIsTheDumpOfItsJsonWithCompleteTrue) {
+  Scenario sc;
+  const RunResult r = run_with_event_and_range(sc);
+  WriteOptions options;
+  // A nested "complete": false ahead of the top-level key (an override keeps its place).
+  options.summary_overrides["status"] = {{"complete", false}, {"note", "a \"complete\": false\n"}};
+  write_run_output(dir_.string(), sc, r, options);
+  const std::string text = read(dir_ / "summary.json");
+  const auto j = nlohmann::ordered_json::parse(text);
+  EXPECT_EQ(j["complete"], true);
+  EXPECT_EQ(j["status"]["complete"], false);
+  EXPECT_EQ(text, j.dump(2) + "\n");
+}
+
 }  // namespace
 }  // namespace rendezvous
