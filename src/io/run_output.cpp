@@ -317,10 +317,10 @@ void write_robots(const fs::path& path, const SimulationSetup& setup, const RunR
   f.close();
 }
 
-/// summary.json's text with "complete": true, from its text with false: the top-level key
-/// is the only one at an indent of 2 (nested keys have 4 or more, and a string's newline
-/// is written as the two characters \n), so this is the text dump(2) writes after setting it to true, without
-/// dumping the summary (47 MB for 10^5 robots) a second time.
+/// summary.json's text with "complete": true, from its text with false: the top-level
+/// key is the only one at an indent of 2 (nested keys have 4 or more, and a string's
+/// newline is written as the two characters \n), so this is the text dump(2) writes
+/// after setting it to true, without dumping the summary (47 MB for 10^5 robots) again.
 std::string completed(std::string text) {
   static constexpr std::string_view kFalse = "\n  \"complete\": false";
   const std::size_t at = text.find(kFalse);

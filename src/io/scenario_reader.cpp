@@ -178,7 +178,8 @@ void put_tree(YAML::Node slot, const YAML::Node& source) {
       return;
     case YAML::NodeType::Map:
       if (source.size() == 0) break;
-      for (auto it = source.begin(); it != source.end(); ++it) put_tree(slot[it->first.Scalar()], it->second);
+      for (auto it = source.begin(); it != source.end(); ++it)
+        put_tree(slot[it->first.Scalar()], it->second);
       return;
     case YAML::NodeType::Sequence:
       if (source.size() == 0) break;

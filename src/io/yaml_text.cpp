@@ -9,7 +9,9 @@
 namespace rendezvous {
 namespace {
 
-bool is_alnum(char c) { return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'); }
+bool is_alnum(char c) {
+  return (c >= '0' && c <= '9') || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z');
+}
 bool is_digit(char c) { return c >= '0' && c <= '9'; }
 
 /// A word or a number (what resolve() writes plain: "point_mass", "1e-06", "-0.5",
@@ -23,7 +25,8 @@ bool plain_as_is(std::string_view s) {
 
 /// Printable ASCII with nothing to escape: double-quoted, the text is "s".
 bool quoted_as_is(std::string_view s) {
-  return std::all_of(s.begin(), s.end(), [](char c) { return c >= ' ' && c <= '~' && c != '"' && c != '\\'; });
+  return std::all_of(s.begin(), s.end(),
+                     [](char c) { return c >= ' ' && c <= '~' && c != '"' && c != '\\'; });
 }
 
 /// A list written in flow style: every entry a scalar (emit_node's rule; an empty list too).
@@ -51,7 +54,7 @@ class TextWriter {
       }
       out_ += it->first.Scalar();
       out_ += ':';
-      value(it->second, indent);
+      value(it->second, indent, false);
     }
   }
 
@@ -84,8 +87,9 @@ class TextWriter {
     }
     out_ += ']';
   }
-  /// What follows "key:" of a map entry at column `indent`.
-  void value(const YAML::Node& v, std::size_t indent) {
+  /// What follows "key:" of a map entry at column `indent`, or "-" of a list entry
+  /// (`in_list`) at that column.
+  void value(const YAML::Node& v, std::size_t indent, bool in_list) {
     switch (v.Type()) {
       case YAML::NodeType::Scalar:
         out_ += ' ';
@@ -97,45 +101,26 @@ class TextWriter {
           out_ += ' ';
           flow_list(v);
           out_ += '\n';
+        } else if (in_list) {  // a block list in a block list: the Emitter's
+          ok_ = false;
         } else {
           out_ += '\n';
           block_list(v, indent + 2);
         }
         break;
       case YAML::NodeType::Map:
-        out_ += '\n';
-        block_map(v, indent + 2, false);
+        out_ += in_list ? ' ' : '\n';
+        block_map(v, indent + 2, in_list);
         break;
       default: out_ += " ~\n"; break;
     }
   }
   /// List entries "- ..." at column `indent`.
   void block_list(const YAML::Node& l, std::size_t indent) {
-    for (const YAML::Node& e : l) {
-      if (!ok_) return;
+    for (auto it = l.begin(); it != l.end() && ok_; ++it) {
       out_.append(indent, ' ');
       out_ += '-';
-      switch (e.Type()) {
-        case YAML::NodeType::Scalar:
-          out_ += ' ';
-          scalar(e);
-          out_ += '\n';
-          break;
-        case YAML::NodeType::Sequence:
-          if (!flat(e)) {  // a block list in a block list: the Emitter's
-            ok_ = false;
-            return;
-          }
-          out_ += ' ';
-          flow_list(e);
-          out_ += '\n';
-          break;
-        case YAML::NodeType::Map:
-          out_ += ' ';
-          block_map(e, indent + 2, true);
-          break;
-        default: out_ += " ~\n"; break;
-      }
+      value(*it, indent, true);
     }
   }
 

@@ -22,9 +22,7 @@ YAML::Node quoted(const std::string& s) {
   return n;
 }
 
-void expect_same_text(const YAML::Node& tree) {
-  EXPECT_EQ(yaml_text(tree), yaml_text_by_emitter(tree));
-}
+void expect_same_text(const YAML::Node& tree) { EXPECT_EQ(yaml_text(tree), yaml_text_by_emitter(tree)); }
 
 TEST(YamlText, MatchesTheEmitterOnEveryShippedScenario) {
   std::vector<std::string> files;
@@ -54,8 +52,8 @@ events: [{time: 1, relocate: {robot: 2, pose: [0.5, 0.25, 3]}}]
 TEST(YamlText, LeavesWhatResolveDoesNotWriteToTheEmitter) {
   YAML::Node tree(YAML::NodeType::Map);
   tree["words"] = quoted("plain");
-  tree["spaced"] = std::string("a b");         // plain scalar that is not a word
-  tree["null_word"] = std::string("null");     // would read back as null
+  tree["spaced"] = std::string("a b");      // plain scalar that is not a word
+  tree["null_word"] = std::string("null");  // would read back as null
   tree["dash"] = std::string("-");
   tree["empty"] = std::string("");
   tree["list"].push_back(std::string("x: y"));  // flow context
