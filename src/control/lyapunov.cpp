@@ -5,6 +5,12 @@
 namespace rendezvous {
 
 LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots) {
+  Eigen::VectorXd scratch;
+  return lyapunov_function(graph, robots, scratch);
+}
+
+LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots,
+                                Eigen::VectorXd& scratch) {
   require(static_cast<int>(robots.size()) == graph.num_nodes(), "lyapunov_function: expected ",
           graph.num_nodes(), " robots, got ", robots.size());
   LyapunovValue v;
@@ -15,7 +21,8 @@ LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const Lyapu
   }
   for (const LyapunovRobotTerms& r : robots) {
     require(r.gamma > 0.0, "lyapunov_function: gamma must be > 0, got ", r.gamma);
-    v.kinetic += 0.5 * r.s.dot(r.M * r.s);
+    scratch.noalias() = r.M * r.s;  // M_i s_i, evaluated as s.dot(M * s) would
+    v.kinetic += 0.5 * r.s.dot(scratch);
     v.estimation += 0.5 / r.gamma * r.theta_tilde.squaredNorm();
   }
   v.total = v.distance + v.kinetic + v.estimation;

@@ -33,11 +33,25 @@ std::vector<std::string> PointMassModel::do_state_names() const {
 }
 
 Eigen::VectorXd PointMassModel::do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  return x.head(parameters_.dim);
+  Eigen::VectorXd q(parameters_.dim);
+  do_q_into(x, q);
+  return q;
 }
 
 Eigen::VectorXd PointMassModel::do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-  return x.tail(parameters_.dim);
+  Eigen::VectorXd qd(parameters_.dim);
+  do_qd_into(x, qd);
+  return qd;
+}
+
+void PointMassModel::do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                               Eigen::Ref<Eigen::VectorXd> out) const {
+  out = x.head(parameters_.dim);
+}
+
+void PointMassModel::do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                                Eigen::Ref<Eigen::VectorXd> out) const {
+  out = x.tail(parameters_.dim);
 }
 
 Eigen::MatrixXd PointMassModel::do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -73,9 +87,16 @@ Eigen::VectorXd PointMassModel::do_pose(const Eigen::Ref<const Eigen::VectorXd>&
   return x.head(parameters_.dim);
 }
 
-Eigen::MatrixXd PointMassModel::do_M(const Eigen::Ref<const Eigen::VectorXd>& /*x*/) const {
+Eigen::MatrixXd PointMassModel::do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::MatrixXd M(parameters_.dim, parameters_.dim);
+  do_M_into(x, M);
+  return M;
+}
+
+void PointMassModel::do_M_into(const Eigen::Ref<const Eigen::VectorXd>& /*x*/,
+                               Eigen::Ref<Eigen::MatrixXd> out) const {
   const int d = parameters_.dim;
-  return parameters_.mass * Eigen::MatrixXd::Identity(d, d);
+  out = parameters_.mass * Eigen::MatrixXd::Identity(d, d);
 }
 
 Eigen::MatrixXd PointMassModel::do_C(const Eigen::Ref<const Eigen::VectorXd>& /*x*/) const {

@@ -9,6 +9,12 @@ Eigen::MatrixXd RobotModel::M(const Eigen::Ref<const Eigen::VectorXd>& x) const 
   return do_M(x);
 }
 
+void RobotModel::M_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::MatrixXd& out) const {
+  check_size("state", x, num_states());
+  out.resize(num_dofs(), num_dofs());
+  do_M_into(x, out);
+}
+
 Eigen::MatrixXd RobotModel::C(const Eigen::Ref<const Eigen::VectorXd>& x) const {
   check_size("state", x, num_states());
   return do_C(x);

@@ -28,6 +28,18 @@ Eigen::VectorXd RobotStructure::qd(const Eigen::Ref<const Eigen::VectorXd>& x) c
   return do_qd(x);
 }
 
+void RobotStructure::q_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& out) const {
+  check_size("state", x, num_states());
+  out.resize(num_dofs());
+  do_q_into(x, out);
+}
+
+void RobotStructure::qd_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& out) const {
+  check_size("state", x, num_states());
+  out.resize(num_dofs());
+  do_qd_into(x, out);
+}
+
 Eigen::MatrixXd RobotStructure::regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
                                           const Eigen::Ref<const Eigen::VectorXd>& a,
                                           const Eigen::Ref<const Eigen::VectorXd>& b) const {

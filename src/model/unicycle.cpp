@@ -49,9 +49,17 @@ UnicycleModel::UnicycleModel(const UnicycleParameters& parameters) : parameters_
 }
 
 Eigen::VectorXd UnicycleModel::do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::VectorXd q(2);
+  do_q_into(x, q);
+  return q;
+}
+
+void UnicycleModel::do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                              Eigen::Ref<Eigen::VectorXd> out) const {
   // (11): p = p_o + l [cos phi; sin phi]
   const double l = parameters_.head_offset;
-  return Eigen::Vector2d(x(0) + l * std::cos(x(2)), x(1) + l * std::sin(x(2)));
+  out(0) = x(0) + l * std::cos(x(2));
+  out(1) = x(1) + l * std::sin(x(2));
 }
 
 Eigen::VectorXd UnicycleModel::do_body_centre(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -72,13 +80,21 @@ Eigen::VectorXd UnicycleModel::do_input_from_body_force(
 }
 
 Eigen::VectorXd UnicycleModel::do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::VectorXd qd(2);
+  do_qd_into(x, qd);
+  return qd;
+}
+
+void UnicycleModel::do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                               Eigen::Ref<Eigen::VectorXd> out) const {
   // (12): pd = [cos phi, -l sin phi; sin phi, l cos phi] [v; omega]
   const double l = parameters_.head_offset;
   const double c = std::cos(x(2));
   const double s = std::sin(x(2));
   const double v = x(3);
   const double omega = x(4);
-  return Eigen::Vector2d(c * v - l * s * omega, s * v + l * c * omega);
+  out(0) = c * v - l * s * omega;
+  out(1) = s * v + l * c * omega;
 }
 
 Eigen::MatrixXd UnicycleModel::do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
@@ -125,6 +141,13 @@ Eigen::VectorXd UnicycleModel::do_pose(const Eigen::Ref<const Eigen::VectorXd>& 
 }
 
 Eigen::MatrixXd UnicycleModel::do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  Eigen::MatrixXd M(2, 2);
+  do_M_into(x, M);
+  return M;
+}
+
+void UnicycleModel::do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                              Eigen::Ref<Eigen::MatrixXd> out) const {
   // (19), written from m, I and l (not via the regressor).
   const double m = parameters_.mass;
   const double l = parameters_.head_offset;
@@ -132,10 +155,10 @@ Eigen::MatrixXd UnicycleModel::do_M(const Eigen::Ref<const Eigen::VectorXd>& x) 
   const double c = std::cos(x(2));
   const double s = std::sin(x(2));
   const double m12 = (m - j) * s * c;
-  Eigen::Matrix2d M;
-  M << m * c * c + j * s * s, m12,  //
-      m12, m * s * s + j * c * c;
-  return M;
+  out(0, 0) = m * c * c + j * s * s;
+  out(0, 1) = m12;
+  out(1, 0) = m12;
+  out(1, 1) = m * s * s + j * c * c;
 }
 
 Eigen::MatrixXd UnicycleModel::do_C(const Eigen::Ref<const Eigen::VectorXd>& x) const {

@@ -192,6 +192,20 @@ ClosestBodies BodyGrid::closest_below_and_contacts(double below, std::vector<Bod
   return best.gap < below ? best : ClosestBodies{};
 }
 
+void BodyGrid::pairs_below(double below, std::vector<BodyContact>& out) {
+  out.clear();
+  if (n_ < 2) return;
+  if (n_ > kDirect) bin(2.0 * r_max_ + below);
+  for_each_near_pair(
+      [&](int i, int j, double gap) {
+        if (gap < below) out.push_back({i, j, gap});
+      },
+      below);
+  std::sort(out.begin(), out.end(), [](const BodyContact& a, const BodyContact& b) {
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+}
+
 ClosestBodies BodyGrid::closest() {
   ClosestBodies best;
   if (n_ < 2) return best;

@@ -112,11 +112,8 @@ void CollisionMonitor::observe_unchanged(double t) {
 
 void CollisionMonitor::observe_loaded(double t) {
   if (seen_ && centres_ == last_) return observe_unchanged(t);
+  const ClosestBodies c = within_budget() ? candidates_pass() : full_pass();
   last_ = centres_;
-  grid_.build(centres_, dim_, radii_);
-  // Only a pair closer than the minimum so far can change it (the earlier of equal
-  // minima is kept), so the grid need not take the square root of the others.
-  const ClosestBodies c = grid_.closest_below_and_contacts(min_.gap, now_);
   const double dt = seen_ ? t - t_last_ : 0.0;
   if (c.i >= 0 && (!seen_ || c.gap < min_.gap || min_.i < 0)) {
     min_ = c;
@@ -155,6 +152,86 @@ void CollisionMonitor::observe_loaded(double t) {
   record_.swap(record_next_);
   seen_ = true;
   t_last_ = t;
+}
+
+namespace {
+
+/// The candidate pairs cover this many steps of the largest displacement seen in the
+/// step before a full pass (a team that moves steadily makes one full pass in so many
+/// steps; a faster one simply makes them sooner).
+constexpr double kBudgetSteps = 8.0;
+
+}  // namespace
+
+ClosestBodies CollisionMonitor::full_pass() {
+  const int n = static_cast<int>(radii_.size());
+  const auto d = static_cast<std::size_t>(dim_);
+  grid_.build(centres_, dim_, radii_);
+  budget_ = -1.0;
+  if (n <= BodyGrid::kDirect || !seen_ || min_.i < 0 || !std::isfinite(min_.gap)) {
+    // Only a pair closer than the minimum so far can change it (the earlier of equal
+    // minima is kept), so the grid need not take the square root of the others.
+    return grid_.closest_below_and_contacts(min_.gap, now_);
+  }
+  // The budget: kBudgetSteps times the largest displacement since the last time seen.
+  // The margin covers the rounding of the gaps (about 1e-16 of the coordinates'
+  // magnitude) and of the displacements, far below it.
+  double step2 = 0.0, scale = 0.0, r_max = 0.0;
+  for (int i = 0; i < n; ++i) {
+    double d2 = 0.0;
+    for (std::size_t k = 0; k < d; ++k) {
+      const double e = centres_[i * d + k] - last_[i * d + k];
+      d2 += e * e;
+      scale = std::max(scale, std::abs(centres_[i * d + k]));
+    }
+    step2 = std::max(step2, d2);
+    r_max = std::max(r_max, radii_[static_cast<std::size_t>(i)]);
+  }
+  const double budget = kBudgetSteps * std::sqrt(step2);
+  const double margin = 1e-9 * (1.0 + scale + r_max + budget);
+  const double below = std::max(min_.gap, 0.0) + 2.0 * budget + margin;
+  if (!std::isfinite(below)) return grid_.closest_below_and_contacts(min_.gap, now_);
+  grid_.pairs_below(below, candidates_);
+  ref_ = centres_;
+  budget_ = budget;
+  // Every pair with gap < min_.gap (<= below) or < 0 is a candidate: the same closest
+  // pair and contacts as closest_below_and_contacts() finds.
+  ClosestBodies best;
+  now_.clear();
+  for (const BodyContact& k : candidates_) {
+    if (k.gap < best.gap) best = {k.i, k.j, k.gap};
+    if (k.gap < 0.0) now_.push_back(k);
+  }
+  return best.gap < min_.gap ? best : ClosestBodies{};
+}
+
+bool CollisionMonitor::within_budget() const {
+  if (budget_ < 0.0) return false;
+  const double b2 = budget_ * budget_;
+  const auto d = static_cast<std::size_t>(dim_);
+  for (std::size_t i = 0; i < radii_.size(); ++i) {
+    double d2 = 0.0;
+    for (std::size_t k = 0; k < d; ++k) {
+      const double e = centres_[i * d + k] - ref_[i * d + k];
+      d2 += e * e;
+    }
+    if (!(d2 <= b2)) return false;
+  }
+  return true;
+}
+
+ClosestBodies CollisionMonitor::candidates_pass() {
+  // A pair not among the candidates had gap >= max(m, 0) + 2 budget_ + margin at the
+  // last full pass (m: the minimum then, >= the minimum now); each body has moved at
+  // most budget_ since, so its gap now is >= max(m, 0): no contact, no new minimum.
+  ClosestBodies best;
+  now_.clear();
+  for (const BodyContact& k : candidates_) {
+    const double gap = BodyGrid::pair_gap(centres_.data(), dim_, radii_.data(), k.i, k.j);
+    if (gap < best.gap) best = {k.i, k.j, gap};
+    if (gap < 0.0) now_.push_back({k.i, k.j, gap});
+  }
+  return best.gap < min_.gap ? best : ClosestBodies{};
 }
 
 void CollisionMonitor::write(RunSummary& s) const {

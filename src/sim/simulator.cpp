@@ -232,14 +232,14 @@ class ClosedLoop {
   void kinematics(const Eigen::VectorXd& y) const {
     for (int i = 0; i < num_robots(); ++i) {
       const auto xi = x(y, i);
-      q_[i] = s_.robots[i].model->q(xi);
+      s_.robots[i].model->q_into(xi, q_[i]);  // in place: no allocation per robot and call
       if (offsets_) {  // the true motion includes the wheel-speed offsets
         Eigen::VectorXd xt = xi;
         xt[3] += s_.realism.plant.linear_offset;
         xt[4] += s_.realism.plant.angular_offset;
         qd_[i] = s_.robots[i].model->qd(xt);
       } else {
-        qd_[i] = s_.robots[i].model->qd(xi);
+        s_.robots[i].model->qd_into(xi, qd_[i]);
       }
       if (phi_idx_[i] >= 0) heading_[i] = xi[phi_idx_[i]];
     }
@@ -341,23 +341,26 @@ class ClosedLoop {
   /// The references qd_r and s of (5) at y with the given modes, into out[i].qd_r and
   /// out[i].s (the rest of out[i] is unspecified): all V of (7) needs from the law.
   /// For the laws that return bearing_references()' values, only those are computed
-  /// (no regressor, tau or theta_hat_dot); any other law is evaluated in full.
-  /// Continuous force path only (the velocity path's law runs on eta).
+  /// (no regressor, tau or theta_hat_dot), in place (bearing_references_into(): no
+  /// allocation once out and the kept references have their sizes); any other law is
+  /// evaluated in full. Continuous force path only (the velocity path's law runs on eta).
   void references(const Eigen::VectorXd& y, const EdgeModes& modes,
                   std::vector<ControllerOutput>& out) const {
     kinematics(y);
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
+    refs_.resize(num_robots());
     for (int i = 0; i < num_robots(); ++i) {
       const auto xi = x(y, i);
       if (!bearing_refs_[i]) {
         out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
         continue;
       }
-      BearingReferences ref = bearing_references(laws_[i]->structure(), xi, meas_[i], theta_hat(y, i),
-                                                 "ClosedLoop::references");
-      out[i].qd_r = std::move(ref.qd_r);
-      out[i].s = std::move(ref.s);
+      BearingReferences& ref = refs_[i];
+      bearing_references_into(laws_[i]->structure(), xi, meas_[i], theta_hat(y, i),
+                              "ClosedLoop::references", ref);
+      out[i].qd_r = ref.qd_r;
+      out[i].s = ref.s;
     }
   }
 
@@ -537,6 +540,7 @@ class ClosedLoop {
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
   mutable Eigen::VectorXd rel_;  ///< sense(): qd_j - qd_i
+  mutable std::vector<BearingReferences> refs_;  ///< references(): kept between calls
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;
   std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;
@@ -649,14 +653,14 @@ class Run {
       const auto xi = loop_.x(y, i);
       terms[i].q = loop_.q()[i];
       terms[i].s = std::move(out[i].s);
-      terms[i].M = r.model->M(xi);
+      r.model->M_into(xi, terms[i].M);
       terms[i].theta_tilde = loop_.theta_hat(y, i) - r.model->theta();
       terms[i].qd_r = std::move(out[i].qd_r);
       terms[i].k_c = r.gains.k_c;
       terms[i].gamma = r.gains.gamma;
     }
     if (v_dot) *v_dot = lyapunov_derivative(terms);
-    return lyapunov_function(*s_.graph, terms);
+    return lyapunov_function(*s_.graph, terms, lyapunov_scratch_);
   }
 
   /// Returns the index of the first robot whose state is non-finite or beyond the
@@ -705,6 +709,7 @@ class Run {
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
   std::vector<LyapunovRobotTerms> terms_;    ///< lyapunov()'s terms, kept between calls
+  Eigen::VectorXd lyapunov_scratch_;         ///< lyapunov_function()'s M_i s_i
   std::vector<ControllerOutput> check_out_;  ///< check_lyapunov()'s references, kept between calls
   double last_V_ = kInf;
   bool last_all_active_ = false;

@@ -270,6 +270,29 @@ TEST_P(RobotModelProperties, RestStateIsAtRestAtPose) {
   }
 }
 
+TEST_P(RobotModelProperties, InPlaceKinematicsAndInertiaAreTheSameBits) {
+  // q_into, qd_into and M_into (the per-step Lyapunov check's allocation-free forms) give
+  // q(), qd() and M() bit for bit, into storage of any earlier size and content.
+  Eigen::VectorXd q, qd;
+  Eigen::MatrixXd M;
+  for (int k = 0; k < kSamples; ++k) {
+    const Eigen::VectorXd x = random_state();
+    if (k % 3 == 1) {  // stale storage of another size
+      q = Eigen::VectorXd::Constant(7, 9.0);
+      M = Eigen::MatrixXd::Constant(1, 4, 9.0);
+    }
+    model_->q_into(x, q);
+    model_->qd_into(x, qd);
+    model_->M_into(x, M);
+    EXPECT_EQ(q, model_->q(x)) << "sample " << k;
+    EXPECT_EQ(qd, model_->qd(x)) << "sample " << k;
+    EXPECT_EQ(M, model_->M(x)) << "sample " << k;
+  }
+  const Eigen::VectorXd bad = Eigen::VectorXd::Zero(model_->num_states() + 1);
+  EXPECT_THROW(model_->q_into(bad, q), InvalidArgument);
+  EXPECT_THROW(model_->M_into(bad, M), InvalidArgument);
+}
+
 TEST_P(RobotModelProperties, WrongSizesAreRejected) {
   const Eigen::VectorXd bad = Eigen::VectorXd::Zero(model_->num_states() + 1);
   EXPECT_THROW(model_->M(bad), InvalidArgument);

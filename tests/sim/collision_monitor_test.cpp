@@ -1,7 +1,14 @@
 #include "rendezvous/sim/collision_monitor.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
 #include <memory>
+#include <random>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -179,6 +186,163 @@ TEST(CollisionMonitor, BothEnginesReportTheSameOnExperimentOne) {
       EXPECT_EQ(o->min_clearance_pair, ref.summary.min_clearance_pair);
     }
   }
+}
+
+/// The report of docs/bodies.md written as plainly as possible: every pair at every time
+/// seen, the gap as |c_j - c_i| - r_i - r_j with the coordinates summed in order.
+struct AllPairsReport {
+  std::map<std::pair<int, int>, CollisionPair> pairs;
+  std::vector<std::pair<int, int>> touching;
+  long collisions = 0;
+  std::optional<double> first;
+  double contact_time = 0.0, max_penetration = 0.0;
+  int min_i = -1, min_j = -1;
+  double min_gap = 0.0, min_time = 0.0;
+  bool seen = false;
+  double t_last = 0.0;
+
+  void observe(double t, const std::vector<double>& c, const std::vector<double>& r, int dim) {
+    const int n = static_cast<int>(r.size());
+    const double dt = seen ? t - t_last : 0.0;
+    std::vector<std::pair<int, int>> now;
+    int bi = -1, bj = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        double d2 = 0.0;
+        for (int k = 0; k < dim; ++k) {
+          const double e = c[static_cast<std::size_t>(j * dim + k)] - c[static_cast<std::size_t>(i * dim + k)];
+          d2 += e * e;
+        }
+        const double gap = std::sqrt(d2) - r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(j)];
+        if (gap < best) {
+          best = gap;
+          bi = i;
+          bj = j;
+        }
+        if (gap < 0.0) {
+          now.push_back({i, j});
+          CollisionPair& p = pairs[{i, j}];
+          if (std::find(touching.begin(), touching.end(), std::make_pair(i, j)) == touching.end()) {
+            if (p.onsets == 0) {
+              p.a = i;
+              p.b = j;
+              p.first_time = t;
+            }
+            ++p.onsets;
+            ++collisions;
+            if (!first) first = t;
+          }
+          p.contact_time += dt;
+          p.max_penetration = std::max(p.max_penetration, -gap);
+          max_penetration = std::max(max_penetration, -gap);
+        }
+      }
+    if (!now.empty()) contact_time += dt;
+    if (bi >= 0 && (!seen || best < min_gap || min_i < 0)) {
+      min_i = bi;
+      min_j = bj;
+      min_gap = best;
+      min_time = t;
+    }
+    touching = now;
+    seen = true;
+    t_last = t;
+  }
+};
+
+SimulationSetup bodies_of(const std::vector<double>& radii, int dim) {
+  SimulationSetup s;
+  auto model = std::make_shared<PointMassModel>(PointMassParameters{.dim = dim});
+  for (std::size_t i = 0; i < radii.size(); ++i) {
+    RobotSetup rs;
+    rs.name = "b" + std::to_string(i);
+    rs.model = model;
+    rs.initial_state = Eigen::VectorXd::Zero(2 * dim);
+    rs.initial_theta_hat = Eigen::VectorXd::Zero(1);
+    rs.footprint_radius = radii[i];
+    s.robots.push_back(rs);
+  }
+  s.graph = std::make_shared<SensingGraph>(static_cast<int>(radii.size()), std::vector<Edge>{});
+  return s;
+}
+
+void expect_same_report(const CollisionMonitor& m, const AllPairsReport& o, const std::string& what) {
+  RunSummary s;
+  m.write(s);
+  EXPECT_EQ(s.collisions, o.collisions) << what;
+  EXPECT_EQ(s.first_collision_time, o.first) << what;
+  EXPECT_EQ(s.contact_time, o.contact_time) << what;
+  EXPECT_EQ(s.max_penetration, o.max_penetration) << what;
+  ASSERT_EQ(s.collision_pairs.size(), o.pairs.size()) << what;
+  std::size_t k = 0;
+  for (const auto& [key, p] : o.pairs) {
+    const CollisionPair& q = s.collision_pairs[k++];
+    EXPECT_EQ(q.a, p.a) << what;
+    EXPECT_EQ(q.b, p.b) << what;
+    EXPECT_EQ(q.onsets, p.onsets) << what;
+    EXPECT_EQ(q.first_time, p.first_time) << what;
+    EXPECT_EQ(q.contact_time, p.contact_time) << what;
+    EXPECT_EQ(q.max_penetration, p.max_penetration) << what;
+  }
+  ASSERT_TRUE(s.min_clearance.has_value()) << what;
+  EXPECT_EQ(*s.min_clearance, o.min_gap) << what;
+  EXPECT_EQ(*s.min_clearance_time, o.min_time) << what;
+  EXPECT_EQ(s.min_clearance_pair->first, o.min_i) << what;
+  EXPECT_EQ(s.min_clearance_pair->second, o.min_j) << what;
+}
+
+TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
+  // Teams small (every pair) and large (the grid, candidate pairs between full passes),
+  // planar and spatial, in motions that exercise the candidate pairs' displacement
+  // budget: a steady contraction towards one point (all bodies end at the same point),
+  // a steady drift with one fast body crossing the team, random jumps of varying size,
+  // a lattice whose neighbours just touch (gap exactly 0, then -0 and +0 again), and
+  // steps with no motion. The report must equal AllPairsReport's bit for bit.
+  std::mt19937_64 rng(1224);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int cases = 0;
+  for (const int dim : {2, 3})
+    for (const int n : {5, 9, 40, 300})
+      for (int motion = 0; motion < 4; ++motion) {
+        std::vector<double> radii(static_cast<std::size_t>(n));
+        for (double& r : radii) r = motion == 3 ? 0.5 : 0.05 + 0.1 * std::abs(u(rng));
+        const SimulationSetup setup = bodies_of(radii, dim);
+        CollisionMonitor m(setup);
+        AllPairsReport o;
+        std::vector<double> c0(static_cast<std::size_t>(n * dim)), c = c0, v = c0;
+        const int side = static_cast<int>(std::ceil(std::pow(n, 1.0 / dim)));
+        for (int i = 0; i < n; ++i)
+          for (int k = 0, rest = i; k < dim; ++k, rest /= side) {
+            const auto at = static_cast<std::size_t>(i * dim + k);
+            // lattice of pitch 1: neighbours at distance exactly 2 r = 1 touch
+            c0[at] = motion == 3 ? static_cast<double>(rest % side) : 3.0 * u(rng) * std::cbrt(n);
+            v[at] = u(rng);
+          }
+        for (int step = 0; step <= 120; ++step) {
+          const double t = 1e-3 * step;
+          for (std::size_t a = 0; a < c.size(); ++a) {
+            switch (motion) {
+              case 0: c[a] = c0[a] * std::max(0.0, 1.0 - step / 100.0); break;  // to one point
+              case 1:
+                c[a] = c0[a] + 0.01 * step * v[a] + (a < static_cast<std::size_t>(dim) ? 0.5 * step : 0.0);
+                break;
+              case 2: c[a] = c0[a] + (step % 17 == 0 ? 0.3 : 0.002 * step) * u(rng); break;
+              default: c[a] = c0[a] + (step % 30 < 10 ? 0.0 : 1e-3 * (step % 30 - 10) * v[a]); break;
+            }
+          }
+          if (step % 11 == 5) {  // a repeated time: the same centres again
+            m.observe_centres(t, c);
+            o.observe(t, c, radii, dim);
+          }
+          m.observe_centres(t, c);
+          o.observe(t, c, radii, dim);
+        }
+        expect_same_report(m, o, "dim " + std::to_string(dim) + ", n " + std::to_string(n) +
+                                     ", motion " + std::to_string(motion));
+        ++cases;
+      }
+  EXPECT_EQ(cases, 32);
 }
 
 }  // namespace

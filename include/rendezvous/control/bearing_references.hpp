@@ -28,4 +28,13 @@ BearingReferences bearing_references(const RobotStructure& structure,
                                      const Eigen::Ref<const Eigen::VectorXd>& theta_hat,
                                      std::string_view label);
 
+/// bearing_references() into `out`, whose vectors keep their storage between calls (no
+/// allocation once they have num_dofs() entries): the one evaluation of these formulas,
+/// which bearing_references() calls. Throws as it does.
+void bearing_references_into(const RobotStructure& structure,
+                             const Eigen::Ref<const Eigen::VectorXd>& own_state,
+                             std::span<const NeighbourMeasurement> neighbours,
+                             const Eigen::Ref<const Eigen::VectorXd>& theta_hat, std::string_view label,
+                             BearingReferences& out);
+
 }  // namespace rendezvous

@@ -31,6 +31,11 @@ struct LyapunovValue {
 
 /// (7): V = sum_i V_i. Throws InvalidArgument if robots.size() != graph.num_nodes().
 LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots);
+/// The same with `scratch` holding M_i s_i (no allocation once it has num_dofs()
+/// entries): the one evaluation of (7), which the two-argument form calls. A step-by-step
+/// check over a whole team keeps its scratch (and its terms) between calls.
+LyapunovValue lyapunov_function(const SensingGraph& graph, std::span<const LyapunovRobotTerms> robots,
+                                Eigen::VectorXd& scratch);
 
 /// (8) as corrected in NOTES item 1: dV/dt = -sum_i (k_c |s_i|^2 + |qd_ri|^2),
 /// valid for the ideal bearing (2) away from coincidence.

@@ -25,6 +25,9 @@ class RobotModel : public RobotStructure {
 
   /// Inertia matrix M(x), Property 1: symmetric positive definite.
   Eigen::MatrixXd M(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// M(x) written into `out` (resized to num_dofs() x num_dofs(); no allocation once it
+  /// has that size), the same values bit for bit.
+  void M_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::MatrixXd& out) const;
   /// Coriolis/centrifugal matrix C(x), Property 2: Mdot - 2C skew-symmetric.
   Eigen::MatrixXd C(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// Gravity (and other state-dependent forces such as linear drag) G(x).
@@ -69,6 +72,10 @@ class RobotModel : public RobotStructure {
  private:
   virtual const Eigen::VectorXd& do_theta() const = 0;
   virtual Eigen::MatrixXd do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
+  /// Default: out = do_M(x) (through a temporary); see RobotStructure::do_q_into.
+  virtual void do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const {
+    out = do_M(x);
+  }
   virtual Eigen::MatrixXd do_C(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::VectorXd do_G(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::VectorXd do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,

@@ -52,6 +52,11 @@ class RobotStructure {
   Eigen::VectorXd q(const Eigen::Ref<const Eigen::VectorXd>& x) const;
   /// Generalized velocity qd(x).
   Eigen::VectorXd qd(const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// q(x) and qd(x) written into `out` (resized to num_dofs(), so no allocation once it
+  /// has that size): the same values bit for bit, for loops over a whole team at every
+  /// step (the per-step Lyapunov check, docs/simulator.md).
+  void q_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& out) const;
+  void qd_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::VectorXd& out) const;
 
   /// Property 3: the regressor Y(x; a, b), num_dofs() x num_params(), with
   /// M(x) a + C(x) b + G(x) = Y(x; a, b) theta, where a is an acceleration and
@@ -91,6 +96,15 @@ class RobotStructure {
   virtual std::string do_position_unit() const { return "m"; }
   virtual Eigen::VectorXd do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   virtual Eigen::VectorXd do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
+  /// Default: out = do_q(x) (through a temporary). A model that overrides these writes
+  /// in place and implements do_q / do_qd through them, so each formula is written once.
+  virtual void do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const {
+    out = do_q(x);
+  }
+  virtual void do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                          Eigen::Ref<Eigen::VectorXd> out) const {
+    out = do_qd(x);
+  }
   virtual Eigen::MatrixXd do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
                                        const Eigen::Ref<const Eigen::VectorXd>& a,
                                        const Eigen::Ref<const Eigen::VectorXd>& b) const = 0;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <span>
@@ -68,6 +69,22 @@ class BodyGrid {
   /// rounding error, so the pairs and gaps found are exactly those of
   /// closest_and_contacts()); below = infinity is closest_and_contacts().
   ClosestBodies closest_below_and_contacts(double below, std::vector<BodyContact>& out);
+  /// Every pair whose gap is < below (>= 0, finite), sorted by (i, j), into out (cleared
+  /// first), each with its gap (BodyContact's fields; gap >= 0 here is no contact). Cells
+  /// of side 2 max r + below: a pair in non-adjacent cells has a gap >= below.
+  void pairs_below(double below, std::vector<BodyContact>& out);
+
+  /// The gap of bodies i < j as every search here computes it: |c_j - c_i| (coordinates
+  /// in order) minus both radii. For a caller that re-evaluates chosen pairs (the
+  /// candidate pairs of CollisionMonitor) and must get the same bits.
+  static double pair_gap(const double* centres, int dim, const double* radii, int i, int j) {
+    double d2 = 0.0;
+    for (int d = 0; d < dim; ++d) {
+      const double e = centres[j * dim + d] - centres[i * dim + d];
+      d2 += e * e;
+    }
+    return std::sqrt(d2) - radii[i] - radii[j];
+  }
 
  private:
   using Key = std::array<std::int64_t, 3>;

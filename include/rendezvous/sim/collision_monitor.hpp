@@ -72,6 +72,16 @@ class CollisionMonitor {
   void observe_loaded(double t);
   /// observe() when the centres are those of the last time seen.
   void observe_unchanged(double t);
+  /// The full pass of observe_loaded(): the closest pair below the minimum so far and
+  /// the contacts into now_, and (a team of more than BodyGrid::kDirect bodies whose
+  /// minimum is known) the candidate pairs for the steps that follow.
+  ClosestBodies full_pass();
+  /// Whether every body is within budget_ of its centre at the last full pass (then
+  /// only the candidate pairs can be in contact or below the minimum clearance).
+  bool within_budget() const;
+  /// The candidate pairs' gaps at centres_: the closest one below the minimum so far
+  /// (the first in (i, j) order on a tie) and the contacts into now_.
+  ClosestBodies candidates_pass();
 
   const SimulationSetup& setup_;
   std::vector<int> offset_;  ///< of x_i in y
@@ -96,6 +106,14 @@ class CollisionMonitor {
   double max_penetration_ = 0.0;
   ClosestBodies min_;
   double min_time_ = 0.0;
+  /// The candidate pairs (docs/bodies.md "Steps between full passes"): every pair whose
+  /// gap at the last full pass was < max(minimum then, 0) + 2 budget_ + a rounding
+  /// margin. While no body has moved more than budget_ from ref_ (its centre then), no
+  /// other pair can be in contact or below the minimum clearance, so a step evaluates
+  /// these pairs alone, each gap computed as the full pass does (BodyGrid::pair_gap).
+  std::vector<BodyContact> candidates_;
+  std::vector<double> ref_;  ///< the centres at the last full pass with candidates
+  double budget_ = -1.0;     ///< < 0: no candidates (the next step makes a full pass)
 };
 
 }  // namespace rendezvous
