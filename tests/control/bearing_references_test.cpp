@@ -22,7 +22,7 @@ TEST(BearingReferences, InPlaceGivesTheBitsOfTheFormulaWithKeptStorage) {
   std::vector<std::shared_ptr<const RobotModel>> models{
       std::make_shared<PointMassModel>(PointMassParameters{}),
       std::make_shared<PointMassModel>(PointMassParameters{.dim = 3}),
-      std::make_shared<UnicycleModel>(UnicycleParameters{}),
+      std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()),
       std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{})};
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
@@ -35,8 +35,8 @@ TEST(BearingReferences, InPlaceGivesTheBitsOfTheFormulaWithKeptStorage) {
     std::vector<NeighbourMeasurement> nbs(static_cast<std::size_t>(trial % 6));
     for (NeighbourMeasurement& n : nbs) {
       n.a_ij = std::abs(u(rng));
-      n.g_ij = trial % 5 == 0 ? Eigen::VectorXd::Zero(d)
-                              : Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); });
+      n.g_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); });
+      if (trial % 5 == 0) n.g_ij.setZero();  // no bearing
       n.gd_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); });
     }
     Eigen::VectorXd qd_r = Eigen::VectorXd::Zero(d), qdd_r = Eigen::VectorXd::Zero(d);

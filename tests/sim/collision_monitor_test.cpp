@@ -263,7 +263,8 @@ SimulationSetup bodies_of(const std::vector<double>& radii, int dim) {
     rs.footprint_radius = radii[i];
     s.robots.push_back(rs);
   }
-  s.graph = std::make_shared<SensingGraph>(static_cast<int>(radii.size()), std::vector<Edge>{});
+  s.graph = std::make_shared<SensingGraph>(static_cast<int>(radii.size()), std::vector<Edge>{},
+                                         SensingGraphOptions{.allow_disconnected = true});
   return s;
 }
 
