@@ -233,7 +233,7 @@ class ClosedLoop {
     for (int i = 0; i < num_robots(); ++i) {
       const auto xi = x(y, i);
       s_.robots[i].model->q_into(xi, q_[i]);  // in place: no allocation per robot and call
-      if (offsets_) {  // the true motion includes the wheel-speed offsets
+      if (offsets_) {                         // the true motion includes the wheel-speed offsets
         Eigen::VectorXd xt = xi;
         xt[3] += s_.realism.plant.linear_offset;
         xt[4] += s_.realism.plant.angular_offset;
@@ -539,7 +539,7 @@ class ClosedLoop {
   std::vector<char> bearing_refs_;  ///< per robot: references() may use bearing_references()
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
-  mutable Eigen::VectorXd rel_;  ///< sense(): qd_j - qd_i
+  mutable Eigen::VectorXd rel_;                  ///< sense(): qd_j - qd_i
   mutable std::vector<BearingReferences> refs_;  ///< references(): kept between calls
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;

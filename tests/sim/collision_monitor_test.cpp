@@ -211,10 +211,12 @@ struct AllPairsReport {
       for (int j = i + 1; j < n; ++j) {
         double d2 = 0.0;
         for (int k = 0; k < dim; ++k) {
-          const double e = c[static_cast<std::size_t>(j * dim + k)] - c[static_cast<std::size_t>(i * dim + k)];
+          const double e =
+              c[static_cast<std::size_t>(j * dim + k)] - c[static_cast<std::size_t>(i * dim + k)];
           d2 += e * e;
         }
-        const double gap = std::sqrt(d2) - r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(j)];
+        const double gap =
+            std::sqrt(d2) - r[static_cast<std::size_t>(i)] - r[static_cast<std::size_t>(j)];
         if (gap < best) {
           best = gap;
           bi = i;
@@ -264,7 +266,7 @@ SimulationSetup bodies_of(const std::vector<double>& radii, int dim) {
     s.robots.push_back(rs);
   }
   s.graph = std::make_shared<SensingGraph>(static_cast<int>(radii.size()), std::vector<Edge>{},
-                                         SensingGraphOptions{.allow_disconnected = true});
+                                           SensingGraphOptions{.allow_disconnected = true});
   return s;
 }
 
@@ -326,7 +328,8 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
             switch (motion) {
               case 0: c[a] = c0[a] * std::max(0.0, 1.0 - step / 100.0); break;  // to one point
               case 1:
-                c[a] = c0[a] + 0.01 * step * v[a] + (a < static_cast<std::size_t>(dim) ? 0.5 * step : 0.0);
+                c[a] =
+                    c0[a] + 0.01 * step * v[a] + (a < static_cast<std::size_t>(dim) ? 0.5 * step : 0.0);
                 break;
               case 2: c[a] = c0[a] + (step % 17 == 0 ? 0.3 : 0.002 * step) * u(rng); break;
               default: c[a] = c0[a] + (step % 30 < 10 ? 0.0 : 1e-3 * (step % 30 - 10) * v[a]); break;
@@ -339,8 +342,9 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
           m.observe_centres(t, c);
           o.observe(t, c, radii, dim);
         }
-        expect_same_report(m, o, "dim " + std::to_string(dim) + ", n " + std::to_string(n) +
-                                     ", motion " + std::to_string(motion));
+        expect_same_report(m, o,
+                           "dim " + std::to_string(dim) + ", n " + std::to_string(n) + ", motion " +
+                               std::to_string(motion));
         ++cases;
       }
   EXPECT_EQ(cases, 32);

@@ -73,7 +73,8 @@ class RobotModel : public RobotStructure {
   virtual const Eigen::VectorXd& do_theta() const = 0;
   virtual Eigen::MatrixXd do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   /// Default: out = do_M(x) (through a temporary); see RobotStructure::do_q_into.
-  virtual void do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const {
+  virtual void do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                         Eigen::Ref<Eigen::MatrixXd> out) const {
     out = do_M(x);
   }
   virtual Eigen::MatrixXd do_C(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;

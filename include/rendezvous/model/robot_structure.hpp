@@ -98,7 +98,8 @@ class RobotStructure {
   virtual Eigen::VectorXd do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const = 0;
   /// Default: out = do_q(x) (through a temporary). A model that overrides these writes
   /// in place and implements do_q / do_qd through them, so each formula is written once.
-  virtual void do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const {
+  virtual void do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                         Eigen::Ref<Eigen::VectorXd> out) const {
     out = do_q(x);
   }
   virtual void do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x,

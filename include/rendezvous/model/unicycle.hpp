@@ -71,8 +71,10 @@ class UnicycleModel final : public RobotModel {
 
   Eigen::VectorXd do_q(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
   Eigen::VectorXd do_qd(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
-  void do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const override;
-  void do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> out) const override;
+  void do_q_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                 Eigen::Ref<Eigen::VectorXd> out) const override;
+  void do_qd_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                  Eigen::Ref<Eigen::VectorXd> out) const override;
   Eigen::MatrixXd do_regressor(const Eigen::Ref<const Eigen::VectorXd>& x,
                                const Eigen::Ref<const Eigen::VectorXd>& a,
                                const Eigen::Ref<const Eigen::VectorXd>& b) const override;
@@ -99,7 +101,8 @@ class UnicycleModel final : public RobotModel {
 
   const Eigen::VectorXd& do_theta() const override { return theta_; }
   Eigen::MatrixXd do_M(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
-  void do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::MatrixXd> out) const override;
+  void do_M_into(const Eigen::Ref<const Eigen::VectorXd>& x,
+                 Eigen::Ref<Eigen::MatrixXd> out) const override;
   Eigen::MatrixXd do_C(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
   Eigen::VectorXd do_G(const Eigen::Ref<const Eigen::VectorXd>& x) const override;
   Eigen::VectorXd do_state_derivative(const Eigen::Ref<const Eigen::VectorXd>& x,
