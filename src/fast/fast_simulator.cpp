@@ -160,6 +160,7 @@ Support FastSimulator::supports(const SimulationSetup& s) {
   const auto* w0 = dynamic_cast<const UnderwaterVehicleModel*>(s.robots[0].model.get());
   if (!u0 && !p0 && !a0 && !w0)
     return no("model '" + s.robots[0].model->name() + "' has no fast kernel");
+  const bool mixed = mixed_team(s);  // once: inside the loop it was O(n^2) casts
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotModel* m = s.robots[i].model.get();
     if (w0) {
@@ -180,11 +181,11 @@ Support FastSimulator::supports(const SimulationSetup& s) {
       if (p && p0 && u0 == nullptr &&
           (p->parameters().dim != p0->parameters().dim ||
            p->parameters().gravity != p0->parameters().gravity ||
-           (!mixed_team(s) && p->num_params() != p0->num_params())))
+           (!mixed && p->num_params() != p0->num_params())))
         return no("point masses differ in dimension, gravity or parameter layout");
     }
   }
-  if (mixed_team(s)) {
+  if (mixed) {
     const PointMassModel* first = nullptr;
     for (std::size_t i = 0; i < s.robots.size(); ++i) {
       const auto* p = dynamic_cast<const PointMassModel*>(s.robots[i].model.get());
