@@ -338,14 +338,22 @@ RDV_INLINE void group(const Run& x, LaneTeam* grp, int cnt, int cur, double h) {
   }
 }
 
+/// Teams in flight together: 4 in the x86-64-v3 and AVX-512 builds. The baseline build
+/// (2 doubles per vector, run only by processors without AVX2) steps one team at a time:
+/// its 3 x 4 team shapes are the most of any build, and grouping them made it the
+/// slowest object of the project to compile, 9 minutes under the sanitizers. Each team's
+/// operations are the same either way (bit-identical, LaneKernel tests).
+constexpr int kGroup = RDV_LANE_ISA == 0 ? 1 : 4;
+
 template <int RG, int EG, ModelKind Kind>
 void step(const Run& x, LaneTeam* teams, int count, int cur, double h) {
-  constexpr int kGroup = 4;  // teams in flight together
   int k0 = 0;
   for (; k0 + kGroup <= count; k0 += kGroup) group<RG, EG, kGroup, Kind>(x, teams + k0, kGroup, cur, h);
-  const int rest = count - k0;
-  if (rest == 1) group<RG, EG, 1, Kind>(x, teams + k0, 1, cur, h);
-  else if (rest > 1) group<RG, EG, 0, Kind>(x, teams + k0, rest, cur, h);
+  if constexpr (kGroup > 1) {
+    const int rest = count - k0;
+    if (rest == 1) group<RG, EG, 1, Kind>(x, teams + k0, 1, cur, h);
+    else if (rest > 1) group<RG, EG, 0, Kind>(x, teams + k0, rest, cur, h);
+  }
 }
 
 /// Whether a watched team's centres (LaneParams::watch_first, watch_dim) differ in
