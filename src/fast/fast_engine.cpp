@@ -1317,7 +1317,8 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
     if (to_boundary) {
       if (next_event < P.events.size() && P.events[next_event].time <= t) {
         if (lanes) lanes_out();
-        measure(true);  // the reference's modes_for + track after the step
+        measure(true);          // the reference's modes_for + track after the step
+        if (lanes) lanes_in();  // the tracked peaks, for a team coincidence_stop() finalises
         coincidence_stop();
         apply_events();
         if (lanes) lanes_in();
@@ -1333,7 +1334,11 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
   }
   if (t >= Tend && running > 0) {
     if (lanes) lanes_out();
-    measure(true);
+    measure(true);  // tracks the final state's peaks and max |theta_hat| (track_all)
+    // Back into the lane teams, which finalise_team() reads (lanes_out): else the final
+    // state's peaks tracked here were lost and a lane-kernel run reported the peaks up to
+    // the last step's start, where the reference's include the final state.
+    if (lanes) lanes_in();
     if (coincidence_checked != t) coincidence_stop();
     for (int k = 0; k < T; ++k)
       if (!teams[k].done) {

@@ -474,5 +474,27 @@ TEST(LaneKernel, RequiredButTheTeamDoesNotFitIsAnError) {
   EXPECT_THROW(FastEngine(q, o), InvalidArgument);
 }
 
+TEST(LaneKernel, PeaksIncludeTheFinalStateAsTheGeneralKernels) {
+  // Teams that do not meet within the run: |theta_hat| grows to the end, so its maximum
+  // is the final state's, which the engine tracks after the last step (measure). The
+  // lane kernel's teams once lost it when they were finalised (lanes_out over the
+  // tracked values): max_theta_hat_norm was the one at the last step's start, 7e-4 lower
+  // for one of these robots, where the general kernels and the reference include it.
+  for (const ModelKind kind : {ModelKind::kUnicycle, ModelKind::kPointMass2}) {
+    FastProblem p = team(6, kind, false, 4.0, 31);
+    for (double& k : p.k_c) k *= 0.02;
+    const Outcome general = run(p, 0);
+    for (int isa : {0, 1, 2}) {
+      if (!build_runs(isa)) continue;
+      SCOPED_TRACE("lane_isa " + std::to_string(isa) + ", kind " +
+                   std::to_string(static_cast<int>(kind)));
+      const Outcome lanes = run(p, 1, isa);
+      ASSERT_FALSE(lanes.summary[0].rendezvous_reached);
+      expect_same_bits(general, lanes);
+    }
+  }
+}
+
 }  // namespace
+
 }  // namespace rendezvous::fast
