@@ -9,6 +9,7 @@
 #include <atomic>
 #include <exception>
 #include <thread>
+#include <utility>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/sensing/measurement_buffer.hpp"
@@ -381,6 +382,26 @@ std::string batch_mismatch(const FastProblem& batch, const FastProblem& p) {
   return {};
 }
 
+void append_team(FastProblem& batch, const FastProblem& team) {
+  auto append = [](auto& a, const auto& b) { a.insert(a.end(), b.begin(), b.end()); };
+  for (auto [to, from] : {std::pair{&batch.mass, &team.mass},
+                          {&batch.inertia, &team.inertia},
+                          {&batch.head_offset, &team.head_offset},
+                          {&batch.drag, &team.drag},
+                          {&batch.k_c, &team.k_c},
+                          {&batch.gamma, &team.gamma},
+                          {&batch.velocity.virtual_mass, &team.velocity.virtual_mass},
+                          {&batch.velocity.virtual_inertia, &team.velocity.virtual_inertia}})
+    append(*to, *from);
+  for (std::size_t c = 0; c < team.initial_state.size(); ++c)
+    append(batch.initial_state[c], team.initial_state[c]);
+  for (std::size_t c = 0; c < team.initial_theta_hat.size(); ++c)
+    append(batch.initial_theta_hat[c], team.initial_theta_hat[c]);
+  for (std::size_t c = 0; c < team.model_theta.size(); ++c)
+    append(batch.model_theta[c], team.model_theta[c]);
+  append(batch.velocity.seed, team.velocity.seed);
+}
+
 namespace {
 
 /// One engine over setups[begin, end) packed as disjoint teams, single-threaded.
@@ -397,26 +418,7 @@ std::vector<RunSummary> run_group(std::span<const SimulationSetup> setups, FastO
       fe.team = k;
       events.push_back(fe);
     }
-    if (k == 0) continue;
-    auto append = [](std::vector<double>& a, const std::vector<double>& b) {
-      a.insert(a.end(), b.begin(), b.end());
-    };
-    append(batch.mass, p.mass);
-    append(batch.inertia, p.inertia);
-    append(batch.head_offset, p.head_offset);
-    append(batch.drag, p.drag);
-    append(batch.k_c, p.k_c);
-    append(batch.gamma, p.gamma);
-    for (std::size_t c = 0; c < p.initial_state.size(); ++c)
-      append(batch.initial_state[c], p.initial_state[c]);
-    for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
-      append(batch.initial_theta_hat[c], p.initial_theta_hat[c]);
-    for (std::size_t c = 0; c < p.model_theta.size(); ++c)
-      append(batch.model_theta[c], p.model_theta[c]);
-    append(batch.velocity.virtual_mass, p.velocity.virtual_mass);
-    append(batch.velocity.virtual_inertia, p.velocity.virtual_inertia);
-    batch.velocity.seed.insert(batch.velocity.seed.end(), p.velocity.seed.begin(),
-                               p.velocity.seed.end());
+    if (k != 0) append_team(batch, p);
   }
   std::stable_sort(events.begin(), events.end(),
                    [](const FastEvent& a, const FastEvent& b) { return a.time < b.time; });

@@ -296,22 +296,7 @@ FastProblem team_slice(const FastProblem& b, int k) {
 FastProblem reordered(const FastProblem& b, const std::vector<int>& order) {
   FastProblem out = team_slice(b, order[0]);
   out.num_teams = static_cast<int>(order.size());
-  for (std::size_t m = 1; m < order.size(); ++m) {
-    const FastProblem p = team_slice(b, order[m]);
-    auto add = [](std::vector<double>& a, const std::vector<double>& v) {
-      a.insert(a.end(), v.begin(), v.end());
-    };
-    add(out.mass, p.mass);
-    add(out.inertia, p.inertia);
-    add(out.head_offset, p.head_offset);
-    add(out.drag, p.drag);
-    add(out.k_c, p.k_c);
-    add(out.gamma, p.gamma);
-    for (std::size_t c = 0; c < p.initial_state.size(); ++c)
-      add(out.initial_state[c], p.initial_state[c]);
-    for (std::size_t c = 0; c < p.initial_theta_hat.size(); ++c)
-      add(out.initial_theta_hat[c], p.initial_theta_hat[c]);
-  }
+  for (std::size_t m = 1; m < order.size(); ++m) append_team(out, team_slice(b, order[m]));
   return out;
 }
 

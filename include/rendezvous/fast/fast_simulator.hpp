@@ -67,6 +67,11 @@ RunSummary simulate(const SimulationSetup& setup, FastOptions options = {}, bool
 /// below), or empty when it can.
 std::string batch_mismatch(const FastProblem& first, const FastProblem& p);
 
+/// Appends `team`'s per-robot parameters, gains and initial values (one team of
+/// `batch`'s shape) after `batch`'s, as run_batch packs runs into teams; events, the
+/// team count and everything shared are the caller's.
+void append_team(FastProblem& batch, const FastProblem& team);
+
 /// Many runs of one team shape at once (a sweep): every setup must be supported and
 /// share the model kind, graph, delta, step, duration, output rate, stop settings and
 /// event times/robots (poses, parameters, gains and initial states may differ). Groups
