@@ -486,5 +486,73 @@ events:
   }
 }
 
+TEST(RunSimulation, CoincidenceMergeAtAnEventBoundaryAgreesWithReference) {
+  // delta = 0 with merge: events at 0.2 s put tb3_0 and tb3_1 1 cm apart (radius 5 cm),
+  // and an event at 0.201 s moves tb3_1 to (4, 4). Their edge is latched off while they
+  // are coincident, before the move; after it they are far apart, so an engine or
+  // recorder that missed the latch would keep the edge on (6 active edges, not 5) and
+  // pull them back together. Samples, summaries and the batch must agree with the
+  // reference.
+  const std::string text = R"(
+name: merge_at_event
+seed: 3
+team:
+  count: 6
+  name_prefix: tb3_
+  model: {type: unicycle, preset: turtlebot3_burger}
+  initial:
+    random: {min: [-2.5, -2.5], max: [2.5, 2.5], heading: [-3.14, 3.14], min_separation: 0.8}
+  theta_hat: zeros
+graph: {type: ring}
+controller: {k_c: 5, gamma: 0.5}
+sensing: {delta: 0, coincidence: merge, coincidence_radius: 0.05}
+integrator: {type: rk4, step: 0.001}
+simulation: {duration: 1, output_rate_hz: 50}
+events:
+  - {time: 0.2, relocate: {robot: tb3_0, pose: [0.0, 0.0, 0.0]}}
+  - {time: 0.2, relocate: {robot: tb3_1, pose: [0.01, 0.0, 0.0]}}
+  - {time: 0.201, relocate: {robot: tb3_1, pose: [4.0, 4.0, 0.0]}}
+)";
+  for (const std::vector<std::string>& timing :
+       {std::vector<std::string>{}, {"controller.timing=sampled", "controller.rate_hz=1000"}}) {
+    SCOPED_TRACE(timing.empty() ? "continuous" : "sampled");
+    const Scenario sc = parse_scenario_text(text, timing);
+    const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+    ASSERT_EQ(ref.summary.status, RunStatus::kOk) << ref.summary.message;
+    // The ring has 6 edges; the merged one stays off after tb3_1 is moved away.
+    ASSERT_FALSE(ref.samples.empty());
+    EXPECT_EQ(ref.samples.back().active_edges, 5);
+    expect_optimised_agrees(sc);
+  }
+}
+
+TEST(RunSimulation, CoincidenceMergeBetweenSamplesIsRecordedAsTheReferenceLatchesIt) {
+  // delta = 0 with merge: two point masses fly at each other (4 m/s closing speed), meet
+  // at a step that is no output sample and no event boundary, and the reference latches
+  // their edge off there; with it off nothing pulls them back and they fly apart, so
+  // every later state has them far apart. The recorder must latch the merge from that
+  // step's state too (ReferenceRecorder::observe_modes): deciding the modes from the
+  // samples alone would show the edge active again at the next sample.
+  const std::string text = R"(
+name: merge_between_samples
+robots:
+  - {model: {type: point_mass, dim: 2, mass: 1.0}, initial_state: [-1.0, 0.0, 2.0, 0.0]}
+  - {model: {type: point_mass, dim: 2, mass: 1.0}, initial_state: [1.1, 0.001, -2.0, 0.0]}
+graph: {type: edges, edges: [[0, 1]]}
+controller: {k_c: 1, gamma: 0.5}
+sensing: {delta: 0, coincidence: merge, coincidence_radius: 0.05}
+integrator: {type: rk4, step: 0.001}
+simulation: {duration: 1, output_rate_hz: 4}
+)";
+  const Scenario sc = parse_scenario_text(text, {});
+  const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
+  ASSERT_EQ(ref.summary.status, RunStatus::kOk) << ref.summary.message;
+  ASSERT_FALSE(ref.samples.empty());
+  EXPECT_EQ(ref.samples.front().active_edges, 1);
+  EXPECT_EQ(ref.samples.back().active_edges, 0);
+  EXPECT_GT((ref.samples.back().robots[0].q - ref.samples.back().robots[1].q).norm(), 1.0);
+  expect_optimised_agrees(sc);
+}
+
 }  // namespace
 }  // namespace rendezvous
