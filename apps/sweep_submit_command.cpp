@@ -293,8 +293,8 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
   app->add_flag("--dry-run", o->dry_run,
                 "write the batch scripts, print the sbatch commands, submit nothing");
   app->add_flag("--reference", o->reference, "every run on the reference Simulator");
-  app->add_flag("--no-plot", o->no_plot, "the merge job does not plot");
-  app->add_flag("-q,--quiet", o->quiet, "print only the job ids");
+  add_no_plots_flag(*app, o->no_plot, "the merge job does not plot", true);
+  add_quiet_flag(*app, o->quiet, "print only the job ids");
   return {app, [o]() {
             if (!o->dry_run && !on_path("sbatch"))
               fail(

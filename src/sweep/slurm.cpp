@@ -156,7 +156,7 @@ std::string array_script(const SlurmPlan& p) {
   s += " --shard \"${SLURM_ARRAY_TASK_ID}/" + std::to_string(p.shards) + "\"";
   s += " --out " + shell_quote(p.dir + "/shards") + "/\"${SLURM_ARRAY_TASK_ID}\"";
   s += " --threads \"${SLURM_CPUS_PER_TASK:-" + std::to_string(p.resources.cpus) + "}\"";
-  s += " --resume --no-plot -q";
+  s += " --resume --no-plots -q";
   if (p.reference_only) s += " --reference";
   return s + "\n";
 }
@@ -167,7 +167,7 @@ std::string merge_script(const SlurmPlan& p) {
        " shards into " + p.dir + " once all succeeded (afterok).\n";
   s += "set -eu\nexec " + shell_quote(p.exe) + " sweep-merge " + shell_quote(p.dir);
   for (const std::string& d : shard_dirs(p.dir, p.shards)) s += " " + shell_quote(d);
-  s += p.plot ? " -q" : " --no-plot -q";
+  s += p.plot ? " -q" : " --no-plots -q";
   return s + "\n";
 }
 

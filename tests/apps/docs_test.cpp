@@ -51,7 +51,8 @@ std::string usage_line(const std::string& command) {
 }
 
 TEST_F(CliTest, DocsCliUsageLinesListTheOptionsOfEachCommand) {
-  for (const char* command : {"run", "validate", "sweep", "sweep-merge"}) {
+  for (const char* command :
+       {"run", "validate", "sweep", "sweep-merge", "sweep-submit", "sweep-status"}) {
     const std::string usage = usage_line(command);
     ASSERT_FALSE(usage.empty()) << "docs/cli.md has no usage line for " << command;
     std::set<std::string> documented = long_flags(usage);

@@ -36,9 +36,11 @@ std::size_t count(const std::string& text, const std::string& needle) {
 TEST_F(CliTest, RunAndSweepSpellTheSharedOptionsAlike) {
   const std::string run_help = run({"run", "--help"}).out;
   const std::string sweep_help = run({"sweep", "--help"}).out;
+  const std::string submit_help = run({"sweep-submit", "--help"}).out;
   for (const char* flag : {"--out", "--set", "--no-plots", "--quiet", "-q"}) {
     EXPECT_NE(run_help.find(flag), std::string::npos) << "run --help lacks " << flag;
     EXPECT_NE(sweep_help.find(flag), std::string::npos) << "sweep --help lacks " << flag;
+    EXPECT_NE(submit_help.find(flag), std::string::npos) << "sweep-submit --help lacks " << flag;
   }
   // The old spelling is hidden from --help.
   EXPECT_EQ(count(sweep_help, "--no-plot "), 0u) << sweep_help;

@@ -107,7 +107,7 @@ def test_sweep_equals_the_cli_sweep(tmp_path):
     import json
     path = tmp_path / "sweep.yaml"
     path.write_text(json.dumps(SWEEP))
-    cli("sweep", path, "--out", tmp_path / "cli", "--threads", "2", "--no-plot", "-q")
+    cli("sweep", path, "--out", tmp_path / "cli", "--threads", "2", "--no-plots", "-q")
     seen = []
     table = rendezvous.sweep(path, out_dir=tmp_path / "py", threads=2,
                              progress=lambda d, t: seen.append((d, t)))

@@ -91,7 +91,7 @@ def check_sweep(cluster, a):
              "--set", "sweep.grid={controller.k_c: [2, 5, 8]}"]  # 12 runs
     out = os.path.join(a.workdir, "slurm sweep #1 (50%)")
     base = [exe, "sweep-submit", scenario, *sweep]
-    submit = base + ["--out", out, "--shards", "4", "--no-plot", "--job-name", "rv test"]
+    submit = base + ["--out", out, "--shards", "4", "--no-plots", "--job-name", "rv test"]
 
     # 1. bad input: one line, exit 2, nothing queued
     no_sbatch = dict(cluster.env, PATH=tempfile.mkdtemp(dir=a.workdir))
@@ -139,7 +139,7 @@ def check_sweep(cluster, a):
     # 4. resume: shard 3 alone, then the merge
     os.remove(blocker)
     t_resume = time.monotonic()
-    run(cluster, base + ["--out", out, "--resume", "--no-plot"])
+    run(cluster, base + ["--out", out, "--resume", "--no-plots"])
     record = open(os.path.join(out, "slurm", "submission.txt")).read().splitlines()
     assert record[0].endswith(" shards 4 runs 12"), record
     arrays = [l for l in record if l.startswith("array ")]
@@ -156,7 +156,7 @@ def check_sweep(cluster, a):
 
     # 5. the same rows as one machine
     local = os.path.join(a.workdir, "local-sweep")
-    run(cluster, [exe, "sweep", scenario, *sweep, "--out", local, "--threads", "1", "--no-plot", "-q"])
+    run(cluster, [exe, "sweep", scenario, *sweep, "--out", local, "--threads", "1", "--no-plots", "-q"])
     merged_rows = rows_without_wall_time(os.path.join(out, "runs.csv"))
     local_rows = rows_without_wall_time(os.path.join(local, "runs.csv"))
     assert len(merged_rows) == 13 and merged_rows == local_rows, "merged runs.csv differs from the local sweep"
@@ -166,7 +166,7 @@ def check_sweep(cluster, a):
 
     # 6. a cancelled task (scancel while the partition is down, so that it has not run)
     cancelled = os.path.join(a.workdir, "cancelled sweep")
-    csubmit = base + ["--out", cancelled, "--shards", "4", "--no-plot", "--job-name", "rv cancel"]
+    csubmit = base + ["--out", cancelled, "--shards", "4", "--no-plots", "--job-name", "rv cancel"]
     partition = f"PartitionName={cluster.partition}"
     run(cluster, ["scontrol", "update", partition, "State=DOWN"])
     try:
@@ -187,7 +187,7 @@ def check_sweep(cluster, a):
         assert " done " in lines[k], lines[k]
     assert "3 done, 0 running, 0 pending, 1 failed" in status and " CANCELLED; merged: no" in status, status
     assert "resubmit the unfinished shards" in status, status
-    run(cluster, base + ["--out", cancelled, "--resume", "--no-plot"])
+    run(cluster, base + ["--out", cancelled, "--resume", "--no-plots"])
     status = run(cluster, [exe, "sweep-status", cancelled, "--wait", "--poll", "0.5"]).stdout
     t_cancel = time.monotonic() - t_cancel
     assert "4 done, 0 running, 0 pending, 0 failed" in status and "merged: 12 of 12 runs" in status, status

@@ -138,7 +138,7 @@ TEST(SlurmPlan, ScriptsRunEveryShardIntoItsOwnDirectory) {
                                          "--shard",   "3/4",
                                          "--out",     "/scratch/it's/sweep/shards/3",
                                          "--threads", "2",
-                                         "--resume",  "--no-plot",
+                                         "--resume",  "--no-plots",
                                          "-q"};
   EXPECT_EQ(words, want);
 }

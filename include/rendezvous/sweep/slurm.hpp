@@ -57,7 +57,7 @@ struct SlurmPlan {
   std::string job_name, partition, account;
   ShardResources resources;
   bool reference_only = false;
-  bool plot = true;  ///< the merge job plots (rendezvous sweep-merge without --no-plot)
+  bool plot = true;  ///< the merge job plots (rendezvous sweep-merge without --no-plots)
 };
 
 /// DIR/slurm/scenario.yaml: the frozen copy of the scenario every shard runs.
