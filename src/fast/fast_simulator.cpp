@@ -35,7 +35,7 @@ std::string velocity_path_refusal(const SimulationSetup& s) {
     return "realism.plant (friction, wheel-speed offsets, mass_scale) runs on the reference "
            "Simulator";
   if (re.projection.enabled)
-    return "realism.projection (theta_hat bounds) runs on the reference Simulator";
+    return "realism.theta_projection (theta_hat bounds) runs on the reference Simulator";
   if (s.safety.active()) return "the safety filter (safety.filter: cbf) runs on the reference Simulator";
   return {};
 }

@@ -217,6 +217,10 @@ std::vector<RunSummary> run_simulations(std::span<const SimulationSetup> setups,
     if (options.kind == EngineKind::kReference) break;
     const std::string refusal = optimised_refusal(setups[k]);
     if (!refusal.empty()) {
+      // "run k" (the setup's index) only where there are several: a sweep runs a chunk
+      // one setup at a time and names the runs itself.
+      if (setups.size() == 1)
+        require(options.kind != EngineKind::kOptimised, "engine optimised: ", refusal);
       require(options.kind != EngineKind::kOptimised, "engine optimised: run ", k, ": ", refusal);
       if (engine_note && engine_note->empty()) *engine_note = "reference engine: " + refusal;
       continue;

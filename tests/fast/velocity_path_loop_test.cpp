@@ -282,7 +282,7 @@ TEST(VelocityPath, RefusesWhatItDoesNotRunByName) {
       {{"realism.actuation.max_force=1"}, "max_force / max_torque"},
       {{"realism.plant.mass_scale=1.2"}, "realism.plant"},
       {{"realism.theta_projection.lower=[0.5, 0.01]", "realism.theta_projection.upper=[5, 1]"},
-       "realism.projection"},
+       "realism.theta_projection"},
       {{"safety.filter=cbf"}, "safety filter"},
       {{"bodies.collision=contact"}, "bodies.collision: contact"},
       {{"controller.timing=sampled"}, "sampled controller timing"},
