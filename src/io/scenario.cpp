@@ -1294,8 +1294,11 @@ void build_laws(const std::string& law, const SimulationSetup& s, std::vector<Ro
   }
 }
 
-Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>& overrides,
-                        const std::string& origin) {
+namespace {
+/// parse_scenario() and parse_scenario_setup(): with_resolved says whether `resolved` is
+/// written.
+Scenario parse_tree(const YAML::Node& input, const std::vector<std::string>& overrides,
+                    const std::string& origin, bool with_resolved) {
   const YAML::Node tree = apply_overrides(input, overrides);
   if (!present(tree)) fail(origin, "empty scenario (expected a map with team or robots)");
   if (!tree.IsMap()) fail(origin, "expected a map at the top level, got " + kind(tree));
@@ -1367,9 +1370,20 @@ Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>&
   } catch (const InvalidArgument& e) {
     throw ScenarioError(e.what());
   }
-  sc.resolved = resolve(sc, gains, law);
+  if (with_resolved) sc.resolved = resolve(sc, gains, law);
   sc.warnings = body_warnings(s);
   return sc;
+}
+}  // namespace
+
+Scenario parse_scenario(const YAML::Node& input, const std::vector<std::string>& overrides,
+                        const std::string& origin) {
+  return parse_tree(input, overrides, origin, true);
+}
+
+Scenario parse_scenario_setup(const YAML::Node& input, const std::vector<std::string>& overrides,
+                              const std::string& origin) {
+  return parse_tree(input, overrides, origin, false);
 }
 
 namespace {

@@ -215,11 +215,13 @@ std::vector<RunSpec> expand_runs(const SweepSpec& spec, const Shard& shard) {
 
 namespace {
 
-Scenario scenario_of(const SweepSpec& spec, const RunSpec& run) {
-  // Each run parses its own tree: yaml-cpp nodes are not shared between threads.
-  Scenario sc = parse_scenario(YAML::Load(spec.base_text), run.run_overrides(), spec.origin);
-  sc.setup.output.record = false;
-  return sc;
+/// The setup of one run from `base`, the tree of spec.base_text: parse_scenario_setup()
+/// leaves base as it is (its overrides go to a copy), so one tree serves every run of a
+/// chunk. Each chunk loads its own: yaml-cpp nodes are not shared between threads.
+SimulationSetup setup_of(const SweepSpec& spec, const YAML::Node& base, const RunSpec& run) {
+  SimulationSetup s = parse_scenario_setup(base, run.run_overrides(), spec.origin).setup;
+  s.output.record = false;
+  return s;
 }
 
 RunRow row_of(const RunSpec& run, const RunSummary& s, double wall_time) {
@@ -270,12 +272,12 @@ std::vector<RunRow> run_chunk(const SweepSpec& spec, std::span<const RunSpec> ru
   // Every scenario is parsed once, whichever engine then runs it.
   std::vector<SimulationSetup> setups;
   std::vector<double> parse_time;
+  auto t0 = std::chrono::steady_clock::now();
+  const YAML::Node base = YAML::Load(spec.base_text);
   for (const RunSpec& r : runs) {
-    const auto t0 = std::chrono::steady_clock::now();
-    SimulationSetup s = scenario_of(spec, r).setup;
-    s.output.record = false;
-    setups.push_back(std::move(s));
-    parse_time.push_back(seconds_since(t0));
+    setups.push_back(setup_of(spec, base, r));
+    parse_time.push_back(seconds_since(t0));  // the first run's includes the tree's load
+    t0 = std::chrono::steady_clock::now();
   }
   // One thread: the sweep's workers are the parallelism.
   EngineOptions options;

@@ -66,6 +66,13 @@ YAML::Node load_scenario_yaml(const std::string& text, const std::string& origin
 Scenario parse_scenario(const YAML::Node& root, const std::vector<std::string>& overrides = {},
                         const std::string& origin = "<string>");
 
+/// As parse_scenario(), but `resolved` is left empty (emit_resolved() then resolves
+/// from the setup): for a caller that only runs the setup, such as each run of a sweep,
+/// where writing the resolved tree is about a third of a small scenario's parse. The
+/// setup, the checks and their errors are those of parse_scenario().
+Scenario parse_scenario_setup(const YAML::Node& root, const std::vector<std::string>& overrides = {},
+                              const std::string& origin = "<string>");
+
 /// The scenario of a run set up in code (a SimulationSetup not read from a file): the
 /// resolved tree a file would give (every robot's model through its registry entry,
 /// the graph as an edge list, seed = setup.realism.seed), so emit_resolved() writes a
