@@ -1,6 +1,8 @@
 #include "rendezvous/io/scenario.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <regex>
 #include <string>
@@ -541,6 +543,33 @@ TEST(ScenarioResolved, IsExplicit) {
   EXPECT_EQ(r["graph"]["edges"][0].size(), 3u);
   EXPECT_EQ(r["integrator"]["max_step"].Scalar(), "0.05");
   EXPECT_TRUE(r["simulation"]["stop_after_rendezvous_s"].IsNull());
+}
+
+TEST(ScenarioResolved, TheSetupOnlyParseGivesTheSameSetupAndLeavesTheTreeAlone) {
+  // parse_scenario_setup() (each run of a sweep): the setup of parse_scenario(), its
+  // random draws included, without the resolved tree; one tree serves many runs.
+  for (const std::string& file : scenario_files()) {
+    SCOPED_TRACE(file);
+    std::ifstream in(file);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const YAML::Node tree = load_scenario_yaml(text, file);
+    for (const std::vector<std::string>& o :
+         {std::vector<std::string>{"seed=7"}, std::vector<std::string>{"seed=8"},
+          std::vector<std::string>{}}) {
+      const Scenario full = parse_scenario(tree, o, file);
+      const Scenario part = parse_scenario_setup(tree, o, file);
+      EXPECT_TRUE(full.resolved.IsMap());
+      EXPECT_TRUE(part.resolved.IsNull());
+      EXPECT_EQ(part.name, full.name);
+      EXPECT_EQ(part.seed, full.seed);
+      EXPECT_EQ(part.setup.realism.seed, full.setup.realism.seed);
+      EXPECT_EQ(part.warnings, full.warnings);
+      expect_same_setup(part.setup, full.setup);
+    }
+    // After the overrides above the tree still gives what a fresh one gives.
+    expect_same_setup(parse_scenario_setup(tree, {}, file).setup,
+                      parse_scenario_text(text, {}, file).setup);
+  }
 }
 
 TEST(ScenarioShipped, EveryScenarioParses) {
