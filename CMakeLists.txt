@@ -96,6 +96,21 @@ if(RENDEZVOUS_CXX_HAS_AVX2_FMA AND RENDEZVOUS_CXX_HAS_AVX512F)
                       ${PROJECT_SOURCE_DIR}/src/fast/velocity_path_kernel_avx512.cpp
     APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
+# Under AddressSanitizer the kernels' memory accesses are checked through the runtime's
+# calls (__asan_load8, ...) instead of inline checks: every check is still made, but
+# the inline branches made GCC's register allocation and dataflow passes over the
+# kernels' long inlined bodies the slowest part of the sanitizer build
+# (lane_kernel_base.cpp under ASan + UBSan: 547.6 s of CPU with inline checks, 246.8 s
+# with calls; docs/sanitizers.md).
+if(RENDEZVOUS_SANITIZE MATCHES "address")
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
+                 "--param=asan-instrumentation-with-call-threshold=0")
+  elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
+                 "SHELL:-mllvm -asan-instrumentation-with-call-threshold=0")
+  endif()
+endif()
 
 install(TARGETS rendezvous EXPORT rendezvousTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
