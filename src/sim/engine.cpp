@@ -4,12 +4,15 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/fast/fast_engine.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
+#include "rendezvous/sim/lyapunov_trend.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
+#include "rendezvous/sim/team_lyapunov.hpp"
 #include "parallel_for.hpp"
 
 namespace rendezvous {
@@ -52,10 +55,11 @@ RunResult run_reference(const SimulationSetup& setup, const Simulator::Progress&
 /// The optimised engine with recording: one step at a time, and the reference's own
 /// recording code (ReferenceRecorder) reads the engine's state: a TeamSample at every
 /// output time (the engine clips its steps to the output grid exactly as the
-/// reference does) and at the end, and the Lyapunov check after every step. The
-/// engine decides a state's edge modes at the start of the next step, so the check of
-/// the state at t runs one step later, on a copy of it, only when every edge is
-/// active (else it only breaks the chain of compared steps).
+/// reference does) and at the end. After every step, the check of V of (7)
+/// (LyapunovTrend, as the reference's), with V from TeamLyapunov (the reference's bits,
+/// without its per-robot sensing). The engine decides a state's edge modes at the start
+/// of the next step, so the check of the state at t runs one step later, on a copy of
+/// it, only when every edge is active (else it only breaks the chain of compared steps).
 RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastOptions& options,
                                  const Simulator::Progress& progress,
                                  const Simulator::SampleObserver& on_sample) {
@@ -102,9 +106,20 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   if (sampled) recorder.hold_inputs(y);
   take_sample(0.0);
   bodies.observe(0.0, y);
-  auto check_prev = [&] {
-    recorder.check_lyapunov(y_prev, engine.active_edges(0) == num_edges, lyapunov);
+  // V of (7) is checked, as by the reference, only with the continuous law on the
+  // force path (its held inputs skip the check).
+  std::optional<TeamLyapunov> team_v;
+  if (!sampled && setup.realism.actuation.command != CommandPath::kVelocity &&
+      !setup.realism.sensing.active())
+    team_v.emplace(setup);
+  LyapunovTrend trend;
+  auto check = [&](const Eigen::VectorXd& state, bool all_edges_active) {
+    if (team_v && all_edges_active)
+      trend.observe(team_v->value({state.data(), static_cast<std::size_t>(state.size())}).total,
+                    lyapunov);
+    else trend.restart();
   };
+  auto check_prev = [&] { check(y_prev, engine.active_edges(0) == num_edges); };
 
   const double T = setup.stop.duration;
   const double out_period = 1.0 / setup.output.rate_hz;
@@ -127,9 +142,8 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     // The state at t0: after an event the reference starts the check afresh one step
     // later, so it is skipped; when the step ended at an event or at the end, the
     // engine has decided newer modes since, so the reference's own decide them.
-    if (after_event) recorder.restart_lyapunov();
-    else if (event_now || ended)
-      recorder.check_lyapunov(y_prev, recorder.all_edges_active(y_prev), lyapunov);
+    if (after_event) trend.restart();
+    else if (event_now || ended) check(y_prev, recorder.all_edges_active(y_prev));
     else check_prev();
     after_event = event_now;
     engine.team_state(0, y.data());

@@ -21,6 +21,7 @@
 #include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/contact_model.hpp"
 #include "rendezvous/sim/integrators.hpp"
+#include "rendezvous/sim/lyapunov_trend.hpp"
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "rendezvous/sim/sensor_pipeline.hpp"
 #include "rendezvous/sim/team_spread.hpp"
@@ -711,8 +712,7 @@ class Run {
   std::vector<LyapunovRobotTerms> terms_;    ///< lyapunov()'s terms, kept between calls
   Eigen::VectorXd lyapunov_scratch_;         ///< lyapunov_function()'s M_i s_i
   std::vector<ControllerOutput> check_out_;  ///< check_lyapunov()'s references, kept between calls
-  double last_V_ = kInf;
-  bool last_all_active_ = false;
+  LyapunovTrend lyapunov_trend_;             ///< check_lyapunov()'s chain of steps
   std::optional<SensorPipeline> pipeline_;
   std::vector<int> phi_idx_, v_idx_, w_idx_;
   double sense_period_ = kInf;
@@ -815,16 +815,9 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   if (!held() && !pipeline_ && all_active) {
     std::vector<ControllerOutput>& out = check_out_;  // reused between steps
     loop_.references(y, modes, out);
-    const double V = lyapunov(y, std::move(out), nullptr).total;
-    if (last_all_active_ && std::isfinite(last_V_)) {
-      const double increase = V - last_V_;
-      sum.lyapunov_max_increase = std::max(sum.lyapunov_max_increase, increase);
-      if (increase > 1e-9 * std::max(1.0, std::abs(last_V_))) sum.lyapunov_nonincreasing = false;
-    }
-    last_V_ = V;
-    last_all_active_ = true;
+    lyapunov_trend_.observe(lyapunov(y, std::move(out), nullptr).total, sum);
   } else {
-    last_all_active_ = false;
+    lyapunov_trend_.restart();
   }
 }
 
@@ -1068,7 +1061,7 @@ RunResult Run::execute() {
             if (modes[e] && !new_modes[e] && !sum.first_switch_off_time)
               sum.first_switch_off_time = t_new;
           }
-          last_all_active_ = false;
+          lyapunov_trend_.restart();
         }
         y.swap(y_new);
         modes.swap(new_modes);
@@ -1094,7 +1087,7 @@ RunResult Run::execute() {
           apply_events();
           dp.invalidate();
           track(t, y, modes);
-          last_all_active_ = false;
+          lyapunov_trend_.restart();
         }
         if (loop_.safety() && t >= static_cast<double>(next_scan) * scan_period - 1e-12) {
           loop_.take_scans(y);  // the next command update uses it
@@ -1194,7 +1187,7 @@ struct ReferenceRecorder::Impl {
   Simulator::Progress no_progress;
   Simulator::SampleObserver no_observer;
   Run run;
-  EdgeModes modes, new_modes;
+  EdgeModes new_modes;
 };
 
 ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup) {
@@ -1211,17 +1204,6 @@ int ReferenceRecorder::state_size() const { return impl_->run.loop_.size(); }
 TeamSample ReferenceRecorder::sample(double t, const Eigen::VectorXd& y) {
   impl_->run.modes_for(y, impl_->new_modes);
   return impl_->run.make_sample(t, y, impl_->new_modes);
-}
-
-void ReferenceRecorder::check_lyapunov(const Eigen::VectorXd& y, bool all_edges_active,
-                                       RunSummary& summary) {
-  Impl& m = *impl_;
-  if (!all_edges_active) {
-    m.run.last_all_active_ = false;
-    return;
-  }
-  m.modes.assign(m.run.loop_.num_edges(), 1);
-  m.run.check_lyapunov(y, m.modes, summary);
 }
 
 void ReferenceRecorder::set_velocity_inputs(std::span<const double> eta, std::span<const double> u,
@@ -1261,8 +1243,6 @@ void ReferenceRecorder::hold_inputs(const Eigen::VectorXd& y) {
 void ReferenceRecorder::observe_modes(const Eigen::VectorXd& y) {
   impl_->run.modes_for(y, impl_->new_modes);
 }
-
-void ReferenceRecorder::restart_lyapunov() { impl_->run.last_all_active_ = false; }
 
 bool ReferenceRecorder::all_edges_active(const Eigen::VectorXd& y) {
   impl_->run.modes_for(y, impl_->new_modes);

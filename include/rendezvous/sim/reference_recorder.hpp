@@ -10,10 +10,11 @@
 
 namespace rendezvous {
 
-/// The reference Simulator's recording (its output sample and its step-by-step
-/// Lyapunov check, src/sim/simulator.cpp), driven by states computed elsewhere: the
-/// optimised engine records through this one piece of code, so the two engines'
-/// time series differ only as much as their states do.
+/// The reference Simulator's recording (its output sample, src/sim/simulator.cpp),
+/// driven by states computed elsewhere: the optimised engine records through this one
+/// piece of code, so the two engines' time series differ only as much as their states
+/// do. (Its step-by-step check of V of (7) runs through TeamLyapunov, which gives the
+/// reference's bits, and LyapunovTrend, which both engines use.)
 ///
 /// For setups with no realism or Section V's velocity path (what the optimised engine
 /// runs); the constructor throws InvalidArgument otherwise. With sampled controller
@@ -32,12 +33,6 @@ class ReferenceRecorder {
   int state_size() const;
   /// The TeamSample at time t (edge modes of (22) from y, law (4)-(5) evaluated at y).
   TeamSample sample(double t, const Eigen::VectorXd& y);
-  /// After a step ending at y (or at t = 0): the check of docs/simulator.md, "V of (7)
-  /// non-increasing over steps with every edge active and no switch", into
-  /// summary.lyapunov_nonincreasing / lyapunov_max_increase. The caller says whether
-  /// every edge of (22) is active at y (then V is evaluated; two consecutive steps
-  /// with every edge active cannot have switched one).
-  void check_lyapunov(const Eigen::VectorXd& y, bool all_edges_active, RunSummary& summary);
   /// Velocity path: before sample(), the virtual velocity eta and the held input u of
   /// every robot (2 per robot) and, with the sampled sensor, the held measurements
   /// (g_ij, gd_ij: 2 each per directed measurement, robot by robot in neighbour order).
@@ -50,8 +45,6 @@ class ReferenceRecorder {
   /// sensing.coincidence: merge they latch merged edges off, as the reference decides
   /// them after every step (call it after every step). Other setups need not call it.
   void observe_modes(const Eigen::VectorXd& y);
-  /// Forgets the previous V (a state changed by an event).
-  void restart_lyapunov();
   /// Whether every edge is active at y (the reference's modes of (22)).
   bool all_edges_active(const Eigen::VectorXd& y);
 

@@ -1,0 +1,182 @@
+// rendezvous::TeamLyapunov (include/rendezvous/sim/team_lyapunov.hpp): V of (7) of a
+// whole team from its flat state, against the reference's evaluation bit for bit
+// (ReferenceRecorder::sample, i.e. Run::lyapunov in src/sim/simulator.cpp) and against
+// an independent one (the ideal bearing (2) of sensing/bearing.hpp, the model's own q,
+// qd and M, and lyapunov_function), for every model the optimised engine records.
+
+#include "rendezvous/sim/team_lyapunov.hpp"
+
+#include <cmath>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/control/lyapunov.hpp"
+#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
+#include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/sensing/bearing.hpp"
+#include "rendezvous/sim/lyapunov_trend.hpp"
+#include "rendezvous/sim/reference_recorder.hpp"
+#include "sim/sim_fixtures.hpp"
+
+namespace rendezvous {
+namespace {
+
+using testing::uniform;
+
+/// A team of n robots from make(i), on a ring with chords (i, i + 3) and weights in
+/// [0.5, 2], poses in a 10 m box, random velocities and theta_hat; delta = 1e-3, so
+/// every edge is active.
+template <class Make>
+SimulationSetup team(int n, std::uint64_t seed, Make make) {
+  SimulationSetup s;
+  std::mt19937_64 rng(seed);
+  std::vector<Edge> edges;
+  for (int i = 0; i < n; ++i) edges.push_back({i, (i + 1) % n, uniform(rng, 0.5, 2.0)});
+  for (int i = 0; i + 3 < n; i += 2) edges.push_back({i + 3, i, uniform(rng, 0.5, 2.0)});
+  s.graph = std::make_shared<SensingGraph>(n, edges);
+  for (int i = 0; i < n; ++i) {
+    RobotSetup r;
+    r.name = "r" + std::to_string(i);
+    r.model = make(i, rng);
+    r.gains = {uniform(rng, 1.0, 5.0), uniform(rng, 0.2, 2.0)};
+    r.initial_state = Eigen::VectorXd::Zero(r.model->num_states());
+    r.initial_theta_hat = Eigen::VectorXd::Zero(r.model->num_params());
+    s.robots.push_back(r);
+  }
+  s.sensing.delta = 1e-3;
+  s.stop.duration = 1.0;
+  return s;
+}
+
+/// A random flat state y = [x_0; theta_hat_0; ...] of the team.
+Eigen::VectorXd random_state(const SimulationSetup& s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<double> y;
+  for (const RobotSetup& r : s.robots) {
+    const int d = r.model->num_dofs();
+    for (int k = 0; k < r.model->num_states(); ++k)
+      y.push_back(k < d ? uniform(rng, -5.0, 5.0) : uniform(rng, -1.0, 1.0));
+    for (int k = 0; k < r.model->num_params(); ++k) y.push_back(uniform(rng, -2.0, 3.0));
+  }
+  return Eigen::Map<Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
+}
+
+/// V of (7) written out from the paper with the library's parts: q, qd and M from the
+/// model, the ideal bearing (2), qd_r and s of (5), then lyapunov_function.
+LyapunovValue independent_lyapunov(const SimulationSetup& s, const Eigen::VectorXd& y) {
+  const int n = static_cast<int>(s.robots.size());
+  std::vector<Eigen::VectorXd> x(n), q(n);
+  std::vector<LyapunovRobotTerms> terms(n);
+  int off = 0;
+  for (int i = 0; i < n; ++i) {
+    const RobotModel& m = *s.robots[i].model;
+    x[i] = y.segment(off, m.num_states());
+    terms[i].theta_tilde = y.segment(off + m.num_states(), m.num_params()) - m.theta();
+    off += m.num_states() + m.num_params();
+    q[i] = m.q(x[i]);
+  }
+  for (int i = 0; i < n; ++i) {
+    const RobotModel& m = *s.robots[i].model;
+    Eigen::VectorXd qd_r = Eigen::VectorXd::Zero(m.num_dofs());
+    for (const Neighbour& nb : s.graph->neighbours(i)) qd_r += nb.a_ij * ideal_bearing(q[i], q[nb.j]);
+    terms[i].q = q[i];
+    terms[i].qd_r = qd_r;
+    terms[i].s = m.qd(x[i]) - qd_r;
+    terms[i].M = m.M(x[i]);
+    terms[i].k_c = s.robots[i].gains.k_c;
+    terms[i].gamma = s.robots[i].gains.gamma;
+  }
+  return lyapunov_function(*s.graph, terms);
+}
+
+/// TeamLyapunov against the reference's bits and the independent evaluation (1e-12
+/// relative: ideal_bearing and lyapunov_function's own temporaries may round
+/// differently), over several random states of the same team.
+void expect_matches(const SimulationSetup& s) {
+  TeamLyapunov team_v(s);
+  ReferenceRecorder reference(s);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Eigen::VectorXd y = random_state(s, seed);
+    ASSERT_TRUE(reference.all_edges_active(y));
+    const LyapunovValue v = team_v.value({y.data(), static_cast<std::size_t>(y.size())});
+    const LyapunovValue ref = reference.sample(0.0, y).V;  // bit for bit
+    EXPECT_EQ(v.distance, ref.distance) << "state " << seed;
+    EXPECT_EQ(v.kinetic, ref.kinetic) << "state " << seed;
+    EXPECT_EQ(v.estimation, ref.estimation) << "state " << seed;
+    EXPECT_EQ(v.total, ref.total) << "state " << seed;
+    const LyapunovValue ind = independent_lyapunov(s, y);
+    const double tol = 1e-12 * std::max(1.0, std::abs(ind.total));
+    EXPECT_NEAR(v.distance, ind.distance, tol) << "state " << seed;
+    EXPECT_NEAR(v.kinetic, ind.kinetic, tol) << "state " << seed;
+    EXPECT_NEAR(v.estimation, ind.estimation, tol) << "state " << seed;
+    EXPECT_NEAR(v.total, ind.total, tol) << "state " << seed;
+    EXPECT_GT(v.kinetic, 0.0);
+    EXPECT_GT(v.estimation, 0.0);
+  }
+}
+
+std::shared_ptr<const RobotModel> point_mass(int dim, std::mt19937_64& rng, bool drag) {
+  PointMassParameters p;
+  p.dim = dim;
+  p.mass = uniform(rng, 0.5, 2.0);
+  p.drag = drag ? uniform(rng, 0.0, 0.5) : 0.0;
+  p.drag_unknown = drag;
+  return std::make_shared<PointMassModel>(p);
+}
+
+TEST(TeamLyapunov, PlanarPointMassesMatchReferenceBitForBit) {
+  expect_matches(team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }));
+  expect_matches(team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }));
+}
+
+TEST(TeamLyapunov, SpatialPointMassesMatchReferenceBitForBit) {
+  expect_matches(team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); }));
+}
+
+TEST(TeamLyapunov, UnicyclesMatchReferenceBitForBit) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  expect_matches(team(7, 6, [&](int, std::mt19937_64&) { return burger; }));
+}
+
+TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  expect_matches(team(8, 7, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+    if (i % 3 == 0) return burger;
+    return point_mass(2, rng, i % 2);
+  }));
+}
+
+TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) {
+  expect_matches(team(6, 8, [](int, std::mt19937_64& rng) {
+    TwoLinkArmParameters p;
+    p.m1 = uniform(rng, 0.5, 2.0);
+    p.m2 = uniform(rng, 0.5, 2.0);
+    return std::make_shared<TwoLinkArmModel>(p);
+  }));
+}
+
+TEST(LyapunovTrend, FlagsAnIncreaseOnlyBetweenStepsWithEveryEdgeActive) {
+  RunSummary sum;
+  LyapunovTrend trend;
+  trend.observe(2.0, sum);
+  trend.observe(1.5, sum);  // a decrease
+  EXPECT_TRUE(sum.lyapunov_nonincreasing);
+  EXPECT_EQ(sum.lyapunov_max_increase, 0.0);
+  trend.restart();  // an inactive edge or an event in between: no comparison
+  trend.observe(4.0, sum);
+  EXPECT_TRUE(sum.lyapunov_nonincreasing);
+  trend.observe(4.0 + 1e-9, sum);  // within 1e-9 max(1, |V|) = 4e-9: tolerated
+  EXPECT_TRUE(sum.lyapunov_nonincreasing);
+  EXPECT_GT(sum.lyapunov_max_increase, 0.0);
+  trend.observe(4.0 + 1e-9 + 2e-8, sum);  // 2e-8 > 4e-9: an increase
+  EXPECT_FALSE(sum.lyapunov_nonincreasing);
+  EXPECT_DOUBLE_EQ(sum.lyapunov_max_increase, (4.0 + 1e-9 + 2e-8) - (4.0 + 1e-9));
+}
+
+}  // namespace
+}  // namespace rendezvous
