@@ -82,6 +82,10 @@ endif()
 file(GLOB RENDEZVOUS_FAST_SOURCES ${PROJECT_SOURCE_DIR}/src/fast/*.cpp)
 set_source_files_properties(${RENDEZVOUS_FAST_SOURCES}
   PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
+# TeamLyapunov (V of (7) of a recorded run, the reference's bits): the same flags, so
+# that its loop over the edges vectorises its square roots.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/src/sim/team_lyapunov.cpp
+  PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-fno-math-errno")
 if(RENDEZVOUS_CXX_HAS_AVX2_FMA)
   set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_DEFINITIONS RENDEZVOUS_FAST_V3=1)
   set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_v3.cpp

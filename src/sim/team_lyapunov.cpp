@@ -8,128 +8,206 @@
 
 namespace rendezvous {
 
-TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) : s_(setup) {
-  require(setup.graph && !setup.robots.empty(), "TeamLyapunov: needs a graph and robots");
-  const SensingGraph& graph = *setup.graph;
-  n_ = static_cast<int>(setup.robots.size());
-  d_ = setup.robots.front().model->num_dofs();
-  num_edges_ = graph.num_edges();
-  require(graph.num_nodes() == n_, "TeamLyapunov: the graph has ", graph.num_nodes(), " nodes for ", n_,
-          " robots");
-  int offset = 0;
-  for (const RobotSetup& r : setup.robots) {
-    require(r.model->num_dofs() == d_, "TeamLyapunov: every robot needs ", d_, " degrees of freedom");
-    x_off_.push_back(offset);
-    offset += r.model->num_states();
-    th_off_.push_back(offset);
-    offset += r.model->num_params();
-    const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
-    point_mass_.push_back(pm != nullptr);
-    mass_.push_back(pm ? pm->parameters().mass : 0.0);
-  }
-  nb_begin_.push_back(0);
-  for (int i = 0; i < n_; ++i) {
-    for (const Neighbour& nb : graph.neighbours(i)) {
-      nb_edge_.push_back(nb.edge);
-      nb_a_.push_back(nb.a_ij);
-      nb_sign_.push_back(nb.j > i ? 1.0 : -1.0);  // g_ji = -g_ij
+namespace {
+
+/// What value() reads, robot by robot (neighbour lists in neighbour order).
+struct Layout {
+  std::vector<int> x_off, th_off;  ///< robot i's x and theta_hat in y
+  std::vector<char> point_mass;    ///< q = x[0, d), qd = x[d, 2d), M = m I
+  std::vector<double> mass;        ///< a point mass's m
+  std::vector<int> num_params;
+  std::vector<double> theta;           ///< 2 per robot: a point mass's true theta
+  std::vector<double> half_inv_gamma;  ///< 0.5 / gamma_i, as lyapunov_function computes it
+  std::vector<int> nb_begin, nb_edge;
+  std::vector<double> nb_a;     ///< a_ij of robot i's own entry
+  std::vector<double> nb_sign;  ///< 1 at the edge's lower end, -1 at its upper end
+  std::vector<int> lo, hi;      ///< E: each edge's lower and upper end
+};
+
+/// (2) for every edge from its lower end a to its upper end b: g = (q_b - q_a) /
+/// |q_b - q_a| into g[e * D + c] (0 at coincidence) and |q_b - q_a| into dist[e], as the
+/// reference's sensing computes them (the norm: the squares summed in order, Eigen's
+/// squaredNorm() of a d <= 3 vector). Robot i's q is kin[i * stride + c], c < D.
+template <int D>
+void edge_bearings(const double* kin, int stride, const Layout& l, double* g, double* dist) {
+  const int E = static_cast<int>(l.lo.size());
+  const int* lo = l.lo.data();
+  const int* hi = l.hi.data();
+  for (int e = 0; e < E; ++e) {
+    const double* qa = kin + static_cast<std::size_t>(lo[e]) * stride;
+    const double* qb = kin + static_cast<std::size_t>(hi[e]) * stride;
+    double r[D];
+    double sq = 0.0;
+    for (int c = 0; c < D; ++c) {
+      r[c] = qb[c] - qa[c];
+      sq = c == 0 ? r[c] * r[c] : sq + r[c] * r[c];
     }
-    nb_begin_.push_back(static_cast<int>(nb_edge_.size()));
+    const double norm = std::sqrt(sq);
+    dist[e] = norm;
+    for (int c = 0; c < D; ++c) g[static_cast<std::size_t>(e) * D + c] = norm == 0.0 ? 0.0 : r[c] / norm;
   }
-  for (const Edge& e : graph.edges()) {
-    lo_.push_back(std::min(e.i, e.j));
-    hi_.push_back(std::max(e.i, e.j));
-  }
-  const std::size_t nd = static_cast<std::size_t>(n_) * d_;
-  q_.assign(nd, 0.0);
-  qd_.assign(nd, 0.0);
-  sv_.assign(nd, 0.0);
-  g_.assign(static_cast<std::size_t>(num_edges_) * d_, 0.0);
-  dist_.assign(num_edges_, 0.0);
-  xq_.resize(d_);
-  s_i_.resize(d_);
-  scratch_.resize(d_);
 }
 
-LyapunovValue TeamLyapunov::value(std::span<const double> y) {
-  const int n = n_, d = d_, E = num_edges_;
-  // q_i and qd_i of every robot.
+/// The robots' terms of (7), robot by robot: qd_r and s of (5) from the edges' bearings
+/// (robot i's g_ij is the edge's g, negated at its upper end, exactly as the reference
+/// stores it), and the kinetic and estimation terms; robot i's qd is kin[i * stride + D
+/// + c]. Other models' terms through other(i, s, theta_hat_i, v).
+template <int D, class Other>
+void robot_terms(const double* kin, int stride, std::span<const double> y, const Layout& l,
+                 const double* g, LyapunovValue& v, Other&& other) {
+  const int n = static_cast<int>(l.x_off.size());
   for (int i = 0; i < n; ++i) {
-    const double* x = y.data() + x_off_[i];
-    if (point_mass_[i]) {  // q = x[0, d), qd = x[d, 2d)
-      for (int c = 0; c < d; ++c) {
-        q_[c * n + i] = x[c];
-        qd_[c * n + i] = x[d + c];
-      }
+    const double* ki = kin + static_cast<std::size_t>(i) * stride;
+    double qd_r[D] = {};  // (5): qd_r = sum_j a_ij g_ij, from 0 in neighbour order
+    for (int k = l.nb_begin[i]; k < l.nb_begin[i + 1]; ++k) {
+      const double* ge = g + static_cast<std::size_t>(l.nb_edge[k]) * D;
+      for (int c = 0; c < D; ++c) qd_r[c] += l.nb_a[k] * (l.nb_sign[k] * ge[c]);
+    }
+    double s[D];
+    for (int c = 0; c < D; ++c) s[c] = ki[D + c] - qd_r[c];  // (5): s = qd - qd_r
+    const double* th = y.data() + l.th_off[i];
+    if (!l.point_mass[i]) {
+      other(i, s, th, v);
       continue;
     }
-    const RobotModel& model = *s_.robots[i].model;
-    const Eigen::Map<const Eigen::VectorXd> xi(x, model.num_states());
-    model.q_into(xi, xq_);
-    for (int c = 0; c < d; ++c) q_[c * n + i] = xq_[c];
-    model.qd_into(xi, xq_);
-    for (int c = 0; c < d; ++c) qd_[c * n + i] = xq_[c];
-  }
-  // (2) for every edge, from its lower end: g = (q_j - q_i) / |q_j - q_i|, 0 at
-  // coincidence; |q_j - q_i| is the square root of the squares summed in order (Eigen's
-  // norm() of a d <= 3 vector).
-  for (int e = 0; e < E; ++e) {
-    const int a = lo_[e], b = hi_[e];
-    double sq = 0.0;
-    for (int c = 0; c < d; ++c) {
-      const double r = q_[c * n + b] - q_[c * n + a];
-      sq = c == 0 ? r * r : sq + r * r;
+    // 1/2 s^T (m I) s: (m I) s is m s_c in every component (up to the sign of a zero
+    // product, which the sum of squares cannot show), then Eigen's dot (d <= 3: in order).
+    const double m = l.mass[i];
+    double dot = 0.0;
+    for (int c = 0; c < D; ++c) dot = c == 0 ? s[c] * (m * s[c]) : dot + s[c] * (m * s[c]);
+    v.kinetic += 0.5 * dot;
+    double tt2 = 0.0;  // |theta_hat - theta|^2, in order (p <= 2)
+    for (int k = 0; k < l.num_params[i]; ++k) {
+      const double t = th[k] - l.theta[2 * i + k];
+      tt2 = k == 0 ? t * t : tt2 + t * t;
     }
-    const double dist = std::sqrt(sq);
-    dist_[e] = dist;
-    for (int c = 0; c < d; ++c) {
-      const double r = q_[c * n + b] - q_[c * n + a];
-      g_[c * E + e] = dist == 0.0 ? 0.0 : r / dist;
-    }
+    v.estimation += l.half_inv_gamma[i] * tt2;
   }
-  // (5): qd_r_i = sum_j a_ij g_ij from 0 in neighbour order, s_i = qd_i - qd_r_i.
-  for (int i = 0; i < n; ++i) {
-    for (int c = 0; c < d; ++c) {
-      double qd_r = 0.0;
-      for (int k = nb_begin_[i]; k < nb_begin_[i + 1]; ++k)
-        qd_r += nb_a_[k] * (nb_sign_[k] * g_[c * E + nb_edge_[k]]);
-      sv_[c * n + i] = qd_[c * n + i] - qd_r;
-    }
-  }
-  // (7), in lyapunov_function's order.
-  LyapunovValue v;
-  const std::vector<Edge>& edges = s_.graph->edges();
-  for (int e = 0; e < E; ++e) v.distance += edges[e].weight * dist_[e];
-  for (int i = 0; i < n; ++i) {
-    const RobotSetup& r = s_.robots[i];
-    const double* th = y.data() + th_off_[i];
+}
+
+}  // namespace
+
+struct TeamLyapunov::Impl {
+  explicit Impl(const SimulationSetup& setup) : s(setup) {}
+  const SimulationSetup& s;
+  int n = 0, d = 0;
+  Layout l;
+  int uniform_stride = 0;    ///< every robot a point mass at y[i * stride]: read y in place
+  std::vector<double> kin;   ///< else 2d per robot: q_i, qd_i
+  std::vector<double> g;     ///< d * E: each edge's bearing (2) from its lower end
+  std::vector<double> dist;  ///< E: |q_j - q_i|
+  Eigen::VectorXd xq, s_i, scratch, theta_tilde;  ///< the other models' per-robot terms
+  Eigen::MatrixXd M;
+};
+
+TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) {
+  require(setup.graph && !setup.robots.empty(), "TeamLyapunov: needs a graph and robots");
+  const SensingGraph& graph = *setup.graph;
+  impl_ = std::make_unique<Impl>(setup);
+  Impl& m = *impl_;
+  Layout& l = m.l;
+  m.n = static_cast<int>(setup.robots.size());
+  m.d = setup.robots.front().model->num_dofs();
+  require(graph.num_nodes() == m.n, "TeamLyapunov: the graph has ", graph.num_nodes(), " nodes for ",
+          m.n, " robots");
+  require(m.d == 2 || m.d == 3, "TeamLyapunov: needs planar or spatial robots, got d = ", m.d);
+  int offset = 0;
+  bool uniform = true;
+  const int stride0 =
+      setup.robots.front().model->num_states() + setup.robots.front().model->num_params();
+  for (const RobotSetup& r : setup.robots) {
+    require(r.model->num_dofs() == m.d, "TeamLyapunov: every robot needs ", m.d, " degrees of freedom");
+    l.x_off.push_back(offset);
+    offset += r.model->num_states();
+    l.th_off.push_back(offset);
+    offset += r.model->num_params();
+    const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
     const int p = r.model->num_params();
-    const Eigen::VectorXd& theta = r.model->theta();
-    if (point_mass_[i] && p <= 2) {
-      // s^T (m s): (m I) s is m s_c in every component (up to the sign of a zero
-      // product, which the sums of squares below cannot show).
-      double dot = 0.0;
-      for (int c = 0; c < d; ++c) {
-        const double sc = sv_[c * n + i];
-        dot = c == 0 ? sc * (mass_[i] * sc) : dot + sc * (mass_[i] * sc);
-      }
-      v.kinetic += 0.5 * dot;
-      double tt2 = 0.0;
-      for (int k = 0; k < p; ++k) {
-        const double t = th[k] - theta[k];
-        tt2 = k == 0 ? t * t : tt2 + t * t;
-      }
-      v.estimation += 0.5 / r.gains.gamma * tt2;
-      continue;
-    }
-    const Eigen::Map<const Eigen::VectorXd> xi(y.data() + x_off_[i], r.model->num_states());
-    for (int c = 0; c < d; ++c) s_i_[c] = sv_[c * n + i];
-    r.model->M_into(xi, M_);
-    scratch_.noalias() = M_ * s_i_;  // as lyapunov_function evaluates it
-    v.kinetic += 0.5 * s_i_.dot(scratch_);
-    theta_tilde_ = Eigen::Map<const Eigen::VectorXd>(th, p) - theta;
-    v.estimation += 0.5 / r.gains.gamma * theta_tilde_.squaredNorm();
+    l.point_mass.push_back(pm != nullptr && p <= 2);
+    l.mass.push_back(pm ? pm->parameters().mass : 0.0);
+    l.num_params.push_back(p);
+    for (int k = 0; k < 2; ++k) l.theta.push_back(pm && k < p ? r.model->theta()[k] : 0.0);
+    l.half_inv_gamma.push_back(0.5 / r.gains.gamma);
+    uniform = uniform && l.point_mass.back() && r.model->num_states() + p == stride0;
   }
+  m.uniform_stride = uniform ? stride0 : 0;
+  l.nb_begin.push_back(0);
+  for (int i = 0; i < m.n; ++i) {
+    for (const Neighbour& nb : graph.neighbours(i)) {
+      l.nb_edge.push_back(nb.edge);
+      l.nb_a.push_back(nb.a_ij);
+      l.nb_sign.push_back(nb.j > i ? 1.0 : -1.0);  // g_ji = -g_ij
+    }
+    l.nb_begin.push_back(static_cast<int>(l.nb_edge.size()));
+  }
+  for (const Edge& e : graph.edges()) {
+    l.lo.push_back(std::min(e.i, e.j));
+    l.hi.push_back(std::max(e.i, e.j));
+  }
+  if (!uniform) m.kin.assign(static_cast<std::size_t>(m.n) * 2 * m.d, 0.0);
+  m.g.assign(static_cast<std::size_t>(graph.num_edges()) * m.d, 0.0);
+  m.dist.assign(graph.num_edges(), 0.0);
+  m.xq.resize(m.d);
+  m.s_i.resize(m.d);
+  m.scratch.resize(m.d);
+}
+
+TeamLyapunov::~TeamLyapunov() = default;
+TeamLyapunov::TeamLyapunov(TeamLyapunov&&) noexcept = default;
+TeamLyapunov& TeamLyapunov::operator=(TeamLyapunov&&) noexcept = default;
+
+LyapunovValue TeamLyapunov::value(std::span<const double> y) {
+  Impl& m = *impl_;
+  const Layout& l_ = m.l;
+  const SimulationSetup& s_ = m.s;
+  const int n = m.n, d = m.d;
+  // Every robot's q and qd: a point-mass team's straight from y (stride: its layout),
+  // else copied into kin_ (q_into, qd_into for the other models).
+  const double* kin = y.data();
+  int stride = m.uniform_stride;
+  if (stride == 0) {
+    stride = 2 * d;
+    for (int i = 0; i < n; ++i) {
+      const double* x = y.data() + l_.x_off[i];
+      double* k = m.kin.data() + static_cast<std::size_t>(i) * stride;
+      if (l_.point_mass[i]) {  // q = x[0, d), qd = x[d, 2d)
+        std::copy(x, x + 2 * d, k);
+        continue;
+      }
+      const RobotModel& model = *s_.robots[i].model;
+      const Eigen::Map<const Eigen::VectorXd> xi(x, model.num_states());
+      model.q_into(xi, m.xq);
+      std::copy(m.xq.data(), m.xq.data() + d, k);
+      model.qd_into(xi, m.xq);
+      std::copy(m.xq.data(), m.xq.data() + d, k + d);
+    }
+    kin = m.kin.data();
+  }
+  LyapunovValue v;
+  // The other models: 1/2 s^T M s and the estimation term as lyapunov_function
+  // evaluates them (M_i s_i into a kept vector, then Eigen's dot and squaredNorm).
+  auto other = [&](int i, const double* s, const double* th, LyapunovValue& v) {
+    const RobotSetup& r = s_.robots[i];
+    const Eigen::Map<const Eigen::VectorXd> xi(y.data() + l_.x_off[i], r.model->num_states());
+    for (int c = 0; c < d; ++c) m.s_i[c] = s[c];
+    r.model->M_into(xi, m.M);
+    m.scratch.noalias() = m.M * m.s_i;
+    v.kinetic += 0.5 * m.s_i.dot(m.scratch);
+    m.theta_tilde = Eigen::Map<const Eigen::VectorXd>(th, r.model->num_params()) - r.model->theta();
+    v.estimation += 0.5 / r.gains.gamma * m.theta_tilde.squaredNorm();
+  };
+  if (d == 2) {
+    edge_bearings<2>(kin, stride, l_, m.g.data(), m.dist.data());
+    robot_terms<2>(kin, stride, y, l_, m.g.data(), v, other);
+  } else {
+    edge_bearings<3>(kin, stride, l_, m.g.data(), m.dist.data());
+    robot_terms<3>(kin, stride, y, l_, m.g.data(), v, other);
+  }
+  // (7)'s distance term over the edges in SensingGraph::edges() order.
+  const std::vector<Edge>& edges = s_.graph->edges();
+  double distance = 0.0;
+  for (std::size_t e = 0; e < edges.size(); ++e) distance += edges[e].weight * m.dist[e];
+  v.distance = distance;
   v.total = v.distance + v.kinetic + v.estimation;
   return v;
 }

@@ -1,9 +1,7 @@
 #pragma once
 
+#include <memory>
 #include <span>
-#include <vector>
-
-#include <Eigen/Dense>
 
 #include "rendezvous/control/lyapunov.hpp"
 #include "rendezvous/sim/simulation_setup.hpp"
@@ -11,9 +9,10 @@
 namespace rendezvous {
 
 /// V of (7) of a whole team from its flat state, for the step-by-step Lyapunov check of
-/// a recorded optimised run (src/sim/engine.cpp): edge by edge and robot by robot over
-/// structure-of-arrays buffers kept between calls, with no per-robot sensing
-/// (NeighbourMeasurement) and no allocation per call.
+/// a recorded optimised run (src/sim/engine.cpp): one pass over the edges (each
+/// bearing once, into a kept array) and one over the robots, reading a point-mass
+/// team's flat state in place (other models' q and qd are first copied into a kept
+/// array), with no per-robot sensing (NeighbourMeasurement) and no allocation per call.
 ///
 /// It gives the reference's bits (Run::lyapunov in src/sim/simulator.cpp, the
 /// references of bearing_references_into and lyapunov_function): the same operations in
@@ -30,6 +29,9 @@ namespace rendezvous {
 class TeamLyapunov {
  public:
   explicit TeamLyapunov(const SimulationSetup& setup);
+  ~TeamLyapunov();
+  TeamLyapunov(TeamLyapunov&&) noexcept;
+  TeamLyapunov& operator=(TeamLyapunov&&) noexcept;
 
   /// V of (7) at y = [x_0; theta_hat_0; x_1; theta_hat_1; ...] (the reference
   /// Simulator's layout, fast::FastEngine::team_state) with every edge of (22) active,
@@ -37,21 +39,8 @@ class TeamLyapunov {
   LyapunovValue value(std::span<const double> y);
 
  private:
-  const SimulationSetup& s_;
-  int n_ = 0, d_ = 0, num_edges_ = 0;
-  std::vector<int> x_off_, th_off_;  ///< robot i's x and theta_hat in y
-  std::vector<char> point_mass_;     ///< robot i is a point mass (read from y directly)
-  std::vector<double> mass_;         ///< its m (M = m I)
-  /// Neighbour lists, robot by robot in neighbour order: the edge, a_ij, and the sign
-  /// of g_ij against the edge's bearing (from its lower end).
-  std::vector<int> nb_begin_, nb_edge_;
-  std::vector<double> nb_a_, nb_sign_;
-  std::vector<int> lo_, hi_;      ///< E: each edge's lower and upper end
-  std::vector<double> q_, qd_;    ///< d * n: q_i, qd_i (component c of robot i at [c * n + i])
-  std::vector<double> g_, dist_;  ///< d * E and E: each edge's bearing (2) and |q_j - q_i|
-  std::vector<double> sv_;        ///< d * n: s_i of (5)
-  Eigen::VectorXd xq_, s_i_, scratch_, theta_tilde_;  ///< the other models' per-robot terms
-  Eigen::MatrixXd M_;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 }  // namespace rendezvous
