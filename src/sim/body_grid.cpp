@@ -12,6 +12,12 @@ std::size_t hash_key(const std::array<std::int64_t, 3>& k) {
   return static_cast<std::size_t>(h ^ (h >> 29));
 }
 
+/// Key equality component by component (std::array's == calls memcmp here, not inlined:
+/// a third of the probes' time in a 10^4-robot run, bench/README.md session 13).
+bool same_key(const std::array<std::int64_t, 3>& a, const std::array<std::int64_t, 3>& b) {
+  return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
+}
+
 }  // namespace
 
 void BodyGrid::build(std::span<const double> centres, int dim, std::span<const double> radii) {
@@ -51,7 +57,7 @@ BodyGrid::Key BodyGrid::key_of(int body) const {
 std::size_t BodyGrid::slot_of(const Key& k) const {
   const std::size_t mask = slot_key_.size() - 1;
   std::size_t s = hash_key(k) & mask;
-  while (slot_used_[s] && slot_key_[s] != k) s = (s + 1) & mask;
+  while (slot_used_[s] && !same_key(slot_key_[s], k)) s = (s + 1) & mask;
   return s;
 }
 
