@@ -20,6 +20,7 @@
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/bearing.hpp"
 #include "rendezvous/sim/lyapunov_trend.hpp"
+#include "fast/allocation_counter.hpp"  // g_allocations, for the allocation guard below
 #include "rendezvous/sim/reference_recorder.hpp"
 #include "sim/sim_fixtures.hpp"
 
@@ -158,6 +159,30 @@ TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) {
     p.m2 = uniform(rng, 0.5, 2.0);
     return std::make_shared<TwoLinkArmModel>(p);
   }));
+}
+
+// The check runs after every step of a recorded run: after the first call, value()
+// takes no memory from operator new (a point-mass team reads y in place; the other
+// models' Eigen buffers keep their sizes, and Eigen allocates through malloc, which this
+// counter does not see: the mixed team covers the vectors only).
+TEST(TeamLyapunov, ValueDoesNotAllocateAfterTheFirstCall) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  const SimulationSetup teams[] = {
+      team(40, 9, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }),
+      team(12, 10, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+        if (i % 2) return burger;
+        return point_mass(2, rng, true);
+      })};
+  for (const SimulationSetup& s : teams) {
+    TeamLyapunov team_v(s);
+    const Eigen::VectorXd y = random_state(s, 11);
+    const std::span<const double> ys(y.data(), static_cast<std::size_t>(y.size()));
+    const double first = team_v.value(ys).total;
+    const long before = g_allocations.load();
+    ASSERT_GT(before, 0) << "the counting operator new is not in use";
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(team_v.value(ys).total, first);
+    EXPECT_EQ(g_allocations.load() - before, 0);
+  }
 }
 
 TEST(LyapunovTrend, FlagsAnIncreaseOnlyBetweenStepsWithEveryEdgeActive) {

@@ -38,7 +38,9 @@ struct EngineOptions {
 /// RunResult::engine_note says, in one line, why kAuto did not use the optimised one.
 /// With OutputSettings::record the optimised engine records the same time series
 /// and Lyapunov summary fields as the reference, through the reference's recording
-/// code (ReferenceRecorder); docs/simulator.md gives the agreement per quantity.
+/// code (ReferenceRecorder; V of (7) step by step through TeamLyapunov and
+/// LyapunovTrend, with the reference's bits); docs/simulator.md gives the agreement per
+/// quantity.
 RunResult run_simulation(const SimulationSetup& setup, const EngineOptions& options = {},
                          const Simulator::Progress& progress = {});
 
