@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/point_mass.hpp"
@@ -25,26 +26,39 @@ struct Layout {
 };
 
 /// (2) for every edge from its lower end a to its upper end b: g = (q_b - q_a) /
-/// |q_b - q_a| into g[e * D + c] (0 at coincidence) and |q_b - q_a| into dist[e], as the
+/// |q_b - q_a| into g[c * E + e] (0 at coincidence) and |q_b - q_a| into dist[e], as the
 /// reference's sensing computes them (the norm: the squares summed in order, Eigen's
 /// squaredNorm() of a d <= 3 vector). Robot i's q is kin[i * stride + c], c < D.
 template <int D>
-void edge_bearings(const double* kin, int stride, const Layout& l, double* g, double* dist) {
+void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, double* g,
+                   double* dist) {
   const int E = static_cast<int>(l.lo.size());
   const int* lo = l.lo.data();
   const int* hi = l.hi.data();
+  // q_b - q_a of every edge, component c at rel[c * E + e] (the gathers, then a loop over
+  // contiguous arrays that vectorises: the square roots and divisions).
   for (int e = 0; e < E; ++e) {
     const double* qa = kin + static_cast<std::size_t>(lo[e]) * stride;
     const double* qb = kin + static_cast<std::size_t>(hi[e]) * stride;
-    double r[D];
-    double sq = 0.0;
-    for (int c = 0; c < D; ++c) {
-      r[c] = qb[c] - qa[c];
-      sq = c == 0 ? r[c] * r[c] : sq + r[c] * r[c];
-    }
+    for (int c = 0; c < D; ++c) rel[static_cast<std::size_t>(c) * E + e] = qb[c] - qa[c];
+  }
+  const double* __restrict r0 = rel;
+  const double* __restrict r1 = rel + E;
+  const double* __restrict r2 = rel + (D - 1) * static_cast<std::size_t>(E);
+  double* __restrict gg = g;
+  double* __restrict dd = dist;
+  for (int e = 0; e < E; ++e) {
+    const double sq =
+        D == 3 ? (r0[e] * r0[e] + r1[e] * r1[e]) + r2[e] * r2[e] : r0[e] * r0[e] + r1[e] * r1[e];
     const double norm = std::sqrt(sq);
-    dist[e] = norm;
-    for (int c = 0; c < D; ++c) g[static_cast<std::size_t>(e) * D + c] = norm == 0.0 ? 0.0 : r[c] / norm;
+    dd[e] = norm;
+    // At coincidence every r_c is +-0 and g = r / DBL_MIN is +-0 (the reference's +0; a -0
+    // cannot change (5)'s sums, which start at +0); else norm > DBL_MIN (norm >= 2e-162 once
+    // sq is not 0), so max() leaves it as it is. No branch: the loop vectorises.
+    const double den = std::max(norm, std::numeric_limits<double>::min());
+    gg[e] = r0[e] / den;
+    gg[static_cast<std::size_t>(E) + e] = r1[e] / den;
+    if constexpr (D == 3) gg[2 * static_cast<std::size_t>(E) + e] = r2[e] / den;
   }
 }
 
@@ -56,12 +70,13 @@ template <int D, class Other>
 void robot_terms(const double* kin, int stride, std::span<const double> y, const Layout& l,
                  const double* g, LyapunovValue& v, Other&& other) {
   const int n = static_cast<int>(l.x_off.size());
+  const std::size_t num_edges = l.lo.size();
   for (int i = 0; i < n; ++i) {
     const double* ki = kin + static_cast<std::size_t>(i) * stride;
     double qd_r[D] = {};  // (5): qd_r = sum_j a_ij g_ij, from 0 in neighbour order
     for (int k = l.nb_begin[i]; k < l.nb_begin[i + 1]; ++k) {
-      const double* ge = g + static_cast<std::size_t>(l.nb_edge[k]) * D;
-      for (int c = 0; c < D; ++c) qd_r[c] += l.nb_a[k] * (l.nb_sign[k] * ge[c]);
+      const std::size_t e = static_cast<std::size_t>(l.nb_edge[k]);
+      for (int c = 0; c < D; ++c) qd_r[c] += l.nb_a[k] * (l.nb_sign[k] * g[c * num_edges + e]);
     }
     double s[D];
     for (int c = 0; c < D; ++c) s[c] = ki[D + c] - qd_r[c];  // (5): s = qd - qd_r
@@ -94,7 +109,8 @@ struct TeamLyapunov::Impl {
   Layout l;
   int uniform_stride = 0;    ///< every robot a point mass at y[i * stride]: read y in place
   std::vector<double> kin;   ///< else 2d per robot: q_i, qd_i
-  std::vector<double> g;     ///< d * E: each edge's bearing (2) from its lower end
+  std::vector<double> rel;   ///< d * E: q_b - q_a of each edge, component c at [c * E + e]
+  std::vector<double> g;     ///< d * E: each edge's bearing (2) from its lower end, the same layout
   std::vector<double> dist;  ///< E: |q_j - q_i|
   Eigen::VectorXd xq, s_i, scratch, theta_tilde;  ///< the other models' per-robot terms
   Eigen::MatrixXd M;
@@ -145,7 +161,8 @@ TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) {
     l.hi.push_back(std::max(e.i, e.j));
   }
   if (!uniform) m.kin.assign(static_cast<std::size_t>(m.n) * 2 * m.d, 0.0);
-  m.g.assign(static_cast<std::size_t>(graph.num_edges()) * m.d, 0.0);
+  m.rel.assign(static_cast<std::size_t>(graph.num_edges()) * m.d, 0.0);
+  m.g.assign(m.rel.size(), 0.0);
   m.dist.assign(graph.num_edges(), 0.0);
   m.xq.resize(m.d);
   m.s_i.resize(m.d);
@@ -197,10 +214,10 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     v.estimation += 0.5 / r.gains.gamma * m.theta_tilde.squaredNorm();
   };
   if (d == 2) {
-    edge_bearings<2>(kin, stride, l_, m.g.data(), m.dist.data());
+    edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data());
     robot_terms<2>(kin, stride, y, l_, m.g.data(), v, other);
   } else {
-    edge_bearings<3>(kin, stride, l_, m.g.data(), m.dist.data());
+    edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data());
     robot_terms<3>(kin, stride, y, l_, m.g.data(), v, other);
   }
   // (7)'s distance term over the edges in SensingGraph::edges() order.
