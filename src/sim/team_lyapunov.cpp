@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "rendezvous/error.hpp"
-#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/robot_model.hpp"
 
 namespace rendezvous {
 
@@ -137,10 +138,13 @@ TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) {
     offset += r.model->num_states();
     l.th_off.push_back(offset);
     offset += r.model->num_params();
-    const auto* pm = dynamic_cast<const PointMassModel*>(r.model.get());
+    // A point mass (its declared kernel, model/kernel_spec.hpp): M = m I, read in place.
+    const std::optional<KernelSpec> spec = r.model->kernel_spec();
+    const bool pm =
+        spec && (spec->kind == KernelKind::kPointMass2 || spec->kind == KernelKind::kPointMass3);
     const int p = r.model->num_params();
-    l.point_mass.push_back(pm != nullptr && p <= 2);
-    l.mass.push_back(pm ? pm->parameters().mass : 0.0);
+    l.point_mass.push_back(pm && p <= 2);
+    l.mass.push_back(pm ? spec->mass : 0.0);
     l.num_params.push_back(p);
     for (int k = 0; k < 2; ++k) l.theta.push_back(pm && k < p ? r.model->theta()[k] : 0.0);
     l.half_inv_gamma.push_back(0.5 / r.gains.gamma);
