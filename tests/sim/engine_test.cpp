@@ -447,14 +447,12 @@ TEST(RunSimulation, MixedTeamCoincidencePoliciesAgreeWithReference) {
   }
 }
 
-TEST(RunSimulation, CoincidenceStopAtAnEventBoundaryAgreesWithReference) {
-  // Events at 0.2 s put tb3_0 and tb3_1 1 cm apart (radius 5 cm); the step to 0.201 s
-  // ends with them coincident, on the boundary of another event (tb3_2 to (4, 4)). The
-  // reference stops there before that event and before that boundary's controller
-  // tick: the recorded last sample keeps tb3_2 where it was, and (sampled at 1 kHz,
-  // a tick every step) the input held at 0.2 s.
-  const std::string text = R"(
-name: coincidence_at_event
+/// Six Burgers on a ring with delta = 0, sensing.coincidence `policy` and a 5 cm
+/// radius: events at 0.2 s put tb3_0 and tb3_1 1 cm apart, so the step to 0.201 s ends
+/// with them coincident, on the boundary of an event that moves `moved` to (4, 4).
+std::string coincident_at_an_event(const std::string& policy, const std::string& moved) {
+  return R"(
+name: coincident_at_an_event
 seed: 3
 team:
   count: 6
@@ -465,18 +463,30 @@ team:
   theta_hat: zeros
 graph: {type: ring}
 controller: {k_c: 5, gamma: 0.5}
-sensing: {delta: 0, coincidence: stop, coincidence_radius: 0.05}
+sensing: {delta: 0, coincidence: )" +
+         policy + R"(, coincidence_radius: 0.05}
 integrator: {type: rk4, step: 0.001}
 simulation: {duration: 2, output_rate_hz: 50}
 events:
   - {time: 0.2, relocate: {robot: tb3_0, pose: [0.0, 0.0, 0.0]}}
   - {time: 0.2, relocate: {robot: tb3_1, pose: [0.01, 0.0, 0.0]}}
-  - {time: 0.201, relocate: {robot: tb3_2, pose: [4.0, 4.0, 0.0]}}
+  - {time: 0.201, relocate: {robot: )" +
+         moved + R"(, pose: [4.0, 4.0, 0.0]}}
 )";
-  for (const std::vector<std::string>& timing :
-       {std::vector<std::string>{}, {"controller.timing=sampled", "controller.rate_hz=1000"}}) {
+}
+
+/// The continuous law, and the sampled one with a tick at every step.
+const std::vector<std::vector<std::string>> kBothTimings = {{},
+                                                            {"controller.timing=sampled",
+                                                             "controller.rate_hz=1000"}};
+
+TEST(RunSimulation, CoincidenceStopAtAnEventBoundaryAgreesWithReference) {
+  // The reference stops at 0.201 s before that boundary's event (tb3_2 moved) and
+  // before its controller tick: the recorded last sample keeps tb3_2 where it was,
+  // and (sampled at 1 kHz) the input held at 0.2 s.
+  for (const std::vector<std::string>& timing : kBothTimings) {
     SCOPED_TRACE(timing.empty() ? "continuous" : "sampled");
-    const Scenario sc = parse_scenario_text(text, timing);
+    const Scenario sc = parse_scenario_text(coincident_at_an_event("stop", "tb3_2"), timing);
     const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
     ASSERT_EQ(ref.summary.status, RunStatus::kCoincidence) << ref.summary.message;
     EXPECT_NEAR(ref.summary.end_time, 0.201, 1e-12);
@@ -487,41 +497,21 @@ events:
 }
 
 TEST(RunSimulation, CoincidenceMergeAtAnEventBoundaryAgreesWithReference) {
-  // delta = 0 with merge: events at 0.2 s put tb3_0 and tb3_1 1 cm apart (radius 5 cm),
-  // and an event at 0.201 s moves tb3_1 to (4, 4). Their edge is latched off while they
-  // are coincident, before the move; after it they are far apart, so an engine or
-  // recorder that missed the latch would keep the edge on (6 active edges, not 5) and
-  // pull them back together. Samples, summaries and the batch must agree with the
-  // reference.
-  const std::string text = R"(
-name: merge_at_event
-seed: 3
-team:
-  count: 6
-  name_prefix: tb3_
-  model: {type: unicycle, preset: turtlebot3_burger}
-  initial:
-    random: {min: [-2.5, -2.5], max: [2.5, 2.5], heading: [-3.14, 3.14], min_separation: 0.8}
-  theta_hat: zeros
-graph: {type: ring}
-controller: {k_c: 5, gamma: 0.5}
-sensing: {delta: 0, coincidence: merge, coincidence_radius: 0.05}
-integrator: {type: rk4, step: 0.001}
-simulation: {duration: 1, output_rate_hz: 50}
-events:
-  - {time: 0.2, relocate: {robot: tb3_0, pose: [0.0, 0.0, 0.0]}}
-  - {time: 0.2, relocate: {robot: tb3_1, pose: [0.01, 0.0, 0.0]}}
-  - {time: 0.201, relocate: {robot: tb3_1, pose: [4.0, 4.0, 0.0]}}
-)";
-  for (const std::vector<std::string>& timing :
-       {std::vector<std::string>{}, {"controller.timing=sampled", "controller.rate_hz=1000"}}) {
+  // merge, and the event at 0.201 s moves tb3_1 away: their edge is latched off while
+  // they are coincident, before the move; after it they are far apart, so an engine
+  // or recorder that missed the latch would keep the edge on (6 active edges, not 5)
+  // and pull them back together. Samples, summaries and the batch must agree.
+  for (const std::vector<std::string>& timing : kBothTimings) {
     SCOPED_TRACE(timing.empty() ? "continuous" : "sampled");
-    const Scenario sc = parse_scenario_text(text, timing);
+    const Scenario sc = parse_scenario_text(coincident_at_an_event("merge", "tb3_1"), timing);
     const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
     ASSERT_EQ(ref.summary.status, RunStatus::kOk) << ref.summary.message;
-    // The ring has 6 edges; the merged one stays off after tb3_1 is moved away.
-    ASSERT_FALSE(ref.samples.empty());
-    EXPECT_EQ(ref.samples.back().active_edges, 5);
+    // The first sample after the move (t = 0.22 s): that one edge off (later meetings
+    // of the team latch more).
+    const auto after = std::find_if(ref.samples.begin(), ref.samples.end(),
+                                    [](const TeamSample& x) { return x.t > 0.21; });
+    ASSERT_NE(after, ref.samples.end());
+    EXPECT_EQ(after->active_edges, 5);
     expect_optimised_agrees(sc);
   }
 }
