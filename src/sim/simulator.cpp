@@ -14,7 +14,7 @@
 #include "rendezvous/control/frozen_adaptation_law.hpp"
 #include "rendezvous/control/kinematic_law.hpp"
 #include "rendezvous/error.hpp"
-#include "rendezvous/model/unicycle.hpp"
+#include "rendezvous/model/robot_model.hpp"
 #include "rendezvous/safety/lidar.hpp"
 #include "rendezvous/safety/safety_filter.hpp"
 #include "rendezvous/sim/body_grid.hpp"
@@ -93,19 +93,21 @@ class ClosedLoop {
       const VelocityLimits limits{re.actuation.max_speed, re.actuation.max_turn_rate};
       eta_.resize(n);
       for (int i = 0; i < n; ++i) {
-        const auto* uni = dynamic_cast<const UnicycleModel*>(s.robots[i].model.get());
-        const UnicycleParameters& up = uni->parameters();
+        // A unicycle's m, I and l, as its model declares them (model/kernel_spec.hpp).
+        const std::optional<KernelSpec> up = s.robots[i].model->kernel_spec();
+        require(up && up->kind == KernelKind::kUnicycle, "the velocity path drives unicycles; robots[",
+                i, "] is ", s.robots[i].model->name());
         // The virtual inertia is the controller's design (VirtualUnicycle); the
         // default is the nominal robot, i.e. the mass before mass_scale.
         VirtualUnicycle::Parameters vp;
         vp.mass =
-            re.actuation.virtual_mass > 0.0 ? re.actuation.virtual_mass : up.mass / re.plant.mass_scale;
-        vp.inertia = re.actuation.virtual_inertia > 0.0 ? re.actuation.virtual_inertia : up.inertia;
+            re.actuation.virtual_mass > 0.0 ? re.actuation.virtual_mass : up->mass / re.plant.mass_scale;
+        vp.inertia = re.actuation.virtual_inertia > 0.0 ? re.actuation.virtual_inertia : up->inertia;
         vp.limits = limits;
         virtual_.emplace_back(vp);
         VelocityTrackingUnicycle::Parameters pp;
         pp.time_constant = re.actuation.time_constant;
-        pp.head_offset = up.head_offset;
+        pp.head_offset = up->head_offset;
         pp.limits = limits;
         pp.linear_offset = re.plant.linear_offset;
         pp.angular_offset = re.plant.angular_offset;
