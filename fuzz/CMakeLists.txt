@@ -21,6 +21,7 @@ add_library(rendezvous_fuzz_scenario STATIC ${RENDEZVOUS_FUZZ_CORE_SOURCES}
   ${src}/sim/simulation_setup.cpp ${src}/sim/realism.cpp ${src}/sim/integrators.cpp
   ${src}/sim/contact_model.cpp ${src}/sim/safety_settings.cpp
   ${src}/io/scenario.cpp ${src}/io/scenario_reader.cpp ${src}/io/model_scenarios.cpp ${src}/io/yaml_text.cpp
+  ${src}/io/resolved_text.cpp
   ${RENDEZVOUS_FUZZ_MODEL_SCENARIOS} ${src}/io/did_you_mean.cpp ${src}/io/printable.cpp
   ${src}/sweep/sweep_files.cpp)
 target_include_directories(rendezvous_fuzz_scenario PUBLIC ${PROJECT_SOURCE_DIR}/include)

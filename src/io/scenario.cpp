@@ -26,6 +26,7 @@
 
 #include "number_format.hpp"
 #include "model_scenario.hpp"
+#include "resolved_text.hpp"
 #include "scenario_reader.hpp"
 #include "rendezvous/io/did_you_mean.hpp"
 #include "rendezvous/io/printable.hpp"
@@ -1050,7 +1051,8 @@ const char* timing_name(ControllerTiming t) {
 
 /// The resolved tree of a scenario: what its file says, with every default and random
 /// draw written out, read back from the setup itself (the models through their registry
-/// entries), so a setup built in code has one as well (scenario_from_setup). `gains` are
+/// entries), so a setup built in code has one as well (scenario_from_setup); `robots` and
+/// `graph.edges` are ~, written from the setup (Scenario::resolved). `gains` are
 /// controller.k_c and gamma (every robot's own are written too), `law` controller.law.
 YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::string& law) {
   const SimulationSetup& s = sc.setup;
@@ -1059,33 +1061,12 @@ YAML::Node resolve(const Scenario& sc, const ControllerGains& gains, const std::
   root["description"] = str(sc.description);
   root["seed"] = unsigned_integer(sc.seed);
 
-  // The robots and the edges (10^5 and more entries) are written in place (put_*).
-  YAML::Node list = root["robots"];
-  if (s.robots.empty()) list = YAML::Node(YAML::NodeType::Sequence);
-  for (std::size_t i = 0; i < s.robots.size(); ++i) {
-    const RobotSetup& b = s.robots[i];
-    YAML::Node r = list[i];
-    put_str(r["name"], b.name);
-    put_tree(r["model"], model_scenario_of(*b.model).resolve(*b.model));
-    put_numbers(r["initial_state"], b.initial_state);
-    put_numbers(r["theta_hat"], b.initial_theta_hat);
-    YAML::Node g = r["gains"];
-    put_num(g["k_c"], b.gains.k_c);
-    put_num(g["gamma"], b.gains.gamma);
-    if (b.footprint_radius) put_num(r["footprint"], *b.footprint_radius);
-  }
-
+  // The robots and the edges (10^5 and more entries) are left to the setup: emit_resolved()
+  // writes them as text (resolved_text.hpp), resolved_tree() as nodes.
+  root["robots"] = YAML::Node(YAML::NodeType::Null);
   YAML::Node graph = root["graph"];
   graph["type"] = word("edges");
-  YAML::Node edges = graph["edges"];
-  const std::vector<Edge>& edge_list = s.graph->edges();
-  if (edge_list.empty()) edges = YAML::Node(YAML::NodeType::Sequence);
-  for (std::size_t k = 0; k < edge_list.size(); ++k) {
-    YAML::Node entry = edges[k];
-    put_integer(entry[0], edge_list[k].i);
-    put_integer(entry[1], edge_list[k].j);
-    put_num(entry[2], edge_list[k].weight);
-  }
+  graph["edges"] = YAML::Node(YAML::NodeType::Null);
   graph["allow_disconnected"] = boolean(s.graph->options().allow_disconnected);
 
   YAML::Node c(YAML::NodeType::Map);
@@ -1441,6 +1422,11 @@ Scenario scenario_from_setup(SimulationSetup setup, std::string name, std::strin
   const ControllerGains gains = sc.setup.robots.front().gains;
   try {
     sc.resolved = resolve(sc, gains, law);
+    const RobotModel* checked = nullptr;  // a generated team shares one model
+    for (const RobotSetup& r : sc.setup.robots) {
+      if (r.model.get() != checked) model_scenario_of(*r.model).resolve(*r.model);
+      checked = r.model.get();
+    }
   } catch (const std::logic_error& e) {  // a model its registry entry cannot write
     throw ScenarioError(std::string("scenario_from_setup: ") + e.what());
   }
@@ -1515,21 +1501,50 @@ Scenario load_scenario(const std::string& path, const std::vector<std::string>& 
   return parse_scenario_text(read_file(path), overrides, path);
 }
 
+namespace {
+/// The scenario whose resolved tree is written for `scenario`: itself, or, for one put
+/// together in code (an empty `resolved`), scenario_from_setup() of its setup.
+Scenario resolvable(const Scenario& scenario) {
+  return scenario_from_setup(scenario.setup, scenario.name.empty() ? "in_code" : scenario.name,
+                             scenario.description);
+}
+
+/// `map[key]` is there and ~: a list resolve() leaves to the setup.
+bool left_to_setup(const YAML::Node& map, const char* key) {
+  return map.IsMap() && map[key].IsDefined() && map[key].IsNull();
+}
+
+/// A copy of the scenario's resolved tree with the lists left to the setup put in.
+YAML::Node filled(const Scenario& scenario) {
+  YAML::Node tree = YAML::Clone(scenario.resolved);
+  if (left_to_setup(tree, "robots")) put_robots(tree["robots"], scenario.setup.robots);
+  if (tree.IsMap() && left_to_setup(tree["graph"], "edges"))
+    put_edges(tree["graph"]["edges"], scenario.setup.graph->edges());
+  return tree;
+}
+}  // namespace
+
+YAML::Node resolved_tree(const Scenario& scenario) {
+  return present(scenario.resolved) ? filled(scenario) : filled(resolvable(scenario));
+}
+
 std::string emit_resolved(const Scenario& scenario) {
-  YAML::Node tree = scenario.resolved;
-  if (!present(tree)) {  // a Scenario put together in code: resolve its setup
+  std::optional<Scenario> in_code;
+  if (!present(scenario.resolved)) {  // a Scenario put together in code: resolve its setup
     try {
-      tree = scenario_from_setup(scenario.setup, scenario.name.empty() ? "in_code" : scenario.name,
-                                 scenario.description)
-                 .resolved;
+      in_code = resolvable(scenario);
     } catch (const ScenarioError& e) {
       return "# This run was set up in code, and no scenario file can reproduce it:\n# " +
              printable(e.what(), 300) + "\n~\n";
     }
   }
+  const Scenario& sc = in_code ? *in_code : scenario;
+  // Straight from the setup; what only the Emitter writes goes through the filled tree.
+  std::optional<std::string> text = resolved_text(sc.resolved, sc.setup);
+  if (!text) text = yaml_text(filled(sc));
   return "# Resolved scenario (docs/scenario-format.md): every default and every random draw\n"
          "# is explicit. Running it again reproduces the run bit for bit.\n" +
-         yaml_text(tree) + "\n";
+         *text + "\n";
 }
 
 std::string summarize_scenario(const Scenario& scenario) {

@@ -5,8 +5,9 @@
 #include <string_view>
 
 #include "scenario_reader.hpp"
+#include "text_writer.hpp"
 
-namespace rendezvous {
+namespace rendezvous::io_detail {
 namespace {
 
 bool is_alnum(char c) {
@@ -34,99 +35,111 @@ bool flat(const YAML::Node& n) {
   return std::all_of(n.begin(), n.end(), [](const YAML::Node& e) { return e.IsScalar(); });
 }
 
-class TextWriter {
- public:
-  /// False once the tree holds something left to the Emitter as a whole.
-  bool ok() const { return ok_; }
-  std::string& text() { return out_; }
+}  // namespace
 
-  /// Map entries at column `indent`; the first on the current line when `inline_first`
-  /// (a list entry's "- ").
-  void block_map(const YAML::Node& m, std::size_t indent, bool inline_first) {
-    if (m.size() == 0) ok_ = false;
-    bool first = true;
-    for (auto it = m.begin(); it != m.end() && ok_; ++it) {
-      if (!(first && inline_first)) out_.append(indent, ' ');
-      first = false;
-      if (!it->first.IsScalar() || !plain_as_is(it->first.Scalar())) {
-        ok_ = false;
-        return;
-      }
-      out_ += it->first.Scalar();
-      out_ += ':';
-      value(it->second, indent, false);
-    }
-  }
-
- private:
-  void scalar(const YAML::Node& n) {
-    const std::string& s = n.Scalar();
-    if (n.Tag() == io_detail::kStringTag) {
-      if (quoted_as_is(s)) {
-        out_ += '"';
-        out_ += s;
-        out_ += '"';
-      } else {  // escapes: the Emitter's (a double-quoted scalar is the same text anywhere)
-        YAML::Emitter e;
-        e << YAML::DoubleQuoted << s;
-        out_ += e.c_str();
-      }
-    } else if (plain_as_is(s)) {
-      out_ += s;
-    } else {
+void TextWriter::block_map(const YAML::Node& m, std::size_t indent, bool inline_first) {
+  if (m.size() == 0) ok_ = false;
+  bool first = true;
+  for (auto it = m.begin(); it != m.end() && ok_; ++it) {
+    if (!it->first.IsScalar()) {
       ok_ = false;
+      return;
     }
+    entry(it->first.Scalar(), it->second, indent, first && inline_first);
+    first = false;
   }
-  void flow_list(const YAML::Node& n) {
-    out_ += '[';
-    bool first = true;
-    for (const YAML::Node& e : n) {
-      if (!first) out_ += ", ";
-      first = false;
-      scalar(e);
-    }
-    out_ += ']';
-  }
-  /// What follows "key:" of a map entry at column `indent`, or "-" of a list entry
-  /// (`in_list`) at that column.
-  void value(const YAML::Node& v, std::size_t indent, bool in_list) {
-    switch (v.Type()) {
-      case YAML::NodeType::Scalar:
-        out_ += ' ';
-        scalar(v);
-        out_ += '\n';
-        break;
-      case YAML::NodeType::Sequence:
-        if (flat(v)) {
-          out_ += ' ';
-          flow_list(v);
-          out_ += '\n';
-        } else if (in_list) {  // a block list in a block list: the Emitter's
-          ok_ = false;
-        } else {
-          out_ += '\n';
-          block_list(v, indent + 2);
-        }
-        break;
-      case YAML::NodeType::Map:
-        out_ += in_list ? ' ' : '\n';
-        block_map(v, indent + 2, in_list);
-        break;
-      default: out_ += " ~\n"; break;
-    }
-  }
-  /// List entries "- ..." at column `indent`.
-  void block_list(const YAML::Node& l, std::size_t indent) {
-    for (auto it = l.begin(); it != l.end() && ok_; ++it) {
-      out_.append(indent, ' ');
-      out_ += '-';
-      value(*it, indent, true);
-    }
-  }
+}
 
-  std::string out_;
-  bool ok_ = true;
-};
+void TextWriter::key(std::string_view k, std::size_t indent, bool inline_first) {
+  if (!inline_first) out_.append(indent, ' ');
+  if (!plain_as_is(k)) {
+    ok_ = false;
+    return;
+  }
+  out_ += k;
+  out_ += ':';
+}
+
+void TextWriter::entry(std::string_view k, const YAML::Node& v, std::size_t indent, bool inline_first) {
+  key(k, indent, inline_first);
+  if (ok_) value(v, indent, false);
+}
+
+void TextWriter::plain(std::string_view s) {
+  if (plain_as_is(s)) {
+    out_ += s;
+  } else {
+    ok_ = false;
+  }
+}
+
+void TextWriter::quoted(std::string_view s) {
+  if (quoted_as_is(s)) {
+    out_ += '"';
+    out_ += s;
+    out_ += '"';
+  } else {  // escapes: the Emitter's (a double-quoted scalar is the same text anywhere)
+    YAML::Emitter e;
+    e << YAML::DoubleQuoted << std::string(s);
+    out_ += e.c_str();
+  }
+}
+
+void TextWriter::scalar(const YAML::Node& n) {
+  if (n.Tag() == kStringTag) {
+    quoted(n.Scalar());
+  } else {
+    plain(n.Scalar());
+  }
+}
+
+void TextWriter::flow_list(const YAML::Node& n) {
+  out_ += '[';
+  bool first = true;
+  for (const YAML::Node& e : n) {
+    if (!first) out_ += ", ";
+    first = false;
+    scalar(e);
+  }
+  out_ += ']';
+}
+
+void TextWriter::value(const YAML::Node& v, std::size_t indent, bool in_list) {
+  switch (v.Type()) {
+    case YAML::NodeType::Scalar:
+      out_ += ' ';
+      scalar(v);
+      out_ += '\n';
+      break;
+    case YAML::NodeType::Sequence:
+      if (flat(v)) {
+        out_ += ' ';
+        flow_list(v);
+        out_ += '\n';
+      } else if (in_list) {  // a block list in a block list: the Emitter's
+        ok_ = false;
+      } else {
+        out_ += '\n';
+        block_list(v, indent + 2);
+      }
+      break;
+    case YAML::NodeType::Map:
+      out_ += in_list ? ' ' : '\n';
+      block_map(v, indent + 2, in_list);
+      break;
+    default: out_ += " ~\n"; break;
+  }
+}
+
+void TextWriter::block_list(const YAML::Node& l, std::size_t indent) {
+  for (auto it = l.begin(); it != l.end() && ok_; ++it) {
+    out_.append(indent, ' ');
+    out_ += '-';
+    value(*it, indent, true);
+  }
+}
+
+namespace {
 
 /// Emits a tree built by resolve(): maps in block style, lists of scalars in
 /// flow style, strings double-quoted, everything else plain.
@@ -146,7 +159,7 @@ void emit_node(YAML::Emitter& out, const YAML::Node& n) {
       out << YAML::EndSeq;
       break;
     case YAML::NodeType::Scalar:
-      if (n.Tag() == io_detail::kStringTag) {
+      if (n.Tag() == kStringTag) {
         out << YAML::DoubleQuoted << n.Scalar();
       } else {
         out << n.Scalar();
@@ -157,10 +170,13 @@ void emit_node(YAML::Emitter& out, const YAML::Node& n) {
 }
 
 }  // namespace
+}  // namespace rendezvous::io_detail
+
+namespace rendezvous {
 
 std::string yaml_text(const YAML::Node& tree) {
   if (tree.IsMap()) {
-    TextWriter w;
+    io_detail::TextWriter w;
     w.block_map(tree, 0, false);
     if (w.ok()) {
       std::string& text = w.text();
@@ -174,7 +190,7 @@ std::string yaml_text(const YAML::Node& tree) {
 std::string yaml_text_by_emitter(const YAML::Node& tree) {
   YAML::Emitter out;
   out.SetIndent(2);
-  emit_node(out, tree);
+  io_detail::emit_node(out, tree);
   return out.c_str();
 }
 

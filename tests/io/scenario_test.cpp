@@ -533,7 +533,10 @@ TEST(ScenarioResolved, RoundTripsToAnIdenticalSetup) {
 
 TEST(ScenarioResolved, IsExplicit) {
   const Scenario sc = parse(kTeam, {"graph={type: random}"});
-  const YAML::Node r = sc.resolved;
+  // The robots and the edges are left to the setup in `resolved` itself.
+  EXPECT_TRUE(sc.resolved["robots"].IsNull());
+  EXPECT_TRUE(sc.resolved["graph"]["edges"].IsNull());
+  const YAML::Node r = resolved_tree(sc);
   EXPECT_FALSE(r["team"].IsDefined());
   ASSERT_TRUE(r["robots"].IsSequence());
   EXPECT_EQ(r["robots"].size(), 6u);

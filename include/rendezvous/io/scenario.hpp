@@ -40,7 +40,10 @@ struct Scenario {
   ScenarioLimits limits;   ///< the bounds it was checked against
   /// The resolved scenario: every default and every random draw written out
   /// (explicit robots with full model parameters and initial_state, the graph as
-  /// an edge list). Parsing it again gives the same setup, bit for bit.
+  /// an edge list), except its two long lists: `robots` and `graph.edges` are `~`,
+  /// left to `setup`, from which emit_resolved() writes them as text (for 10^5 robots
+  /// a node per value was most of the parse, the write and the exit; bench/README.md
+  /// session 13). resolved_tree() gives the tree with them put in.
   YAML::Node resolved;
   /// Lines for the user that do not stop the run (e.g. "robots[0].footprint: 0.4 is
   /// larger than half of sensing.delta = 0.6: ..."); `rendezvous run` prints each as
@@ -89,7 +92,14 @@ Scenario scenario_from_setup(SimulationSetup setup, std::string name = "in_code"
 /// (equal appends). Throws ScenarioError naming the override ("--set ...").
 YAML::Node apply_overrides(const YAML::Node& root, const std::vector<std::string>& overrides);
 
-/// The resolved scenario as YAML text (deterministic; doubles round-trip exactly). A
+/// Scenario::resolved with `robots` and `graph.edges` put in from the setup, node by node
+/// (a copy: the scenario is left alone), resolved from the setup when `resolved` is empty
+/// (scenario_from_setup). emit_resolved() writes the text of this tree. Throws
+/// ScenarioError when no scenario file can hold a setup built in code.
+YAML::Node resolved_tree(const Scenario& scenario);
+
+/// The resolved scenario as YAML text (deterministic; doubles round-trip exactly): the
+/// text of resolved_tree(), with the robots and the edges written straight from the setup. A
 /// Scenario whose `resolved` is empty (put together in code) is resolved from its setup
 /// (scenario_from_setup); when no file can hold that setup, the text is a comment saying
 /// why, and `~`.
