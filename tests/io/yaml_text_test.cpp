@@ -95,6 +95,21 @@ graph: {type: knn, k: 2, allow_disconnected: true}
   expect_emitter_text(scenario_from_setup(sc.setup, "in_code"));
 }
 
+TEST(EmitResolved, LeavesATreeWithWhatOnlyTheEmitterWritesToTheEmitterWithTheListsPutIn) {
+  Scenario sc = parse_scenario_text(R"(
+name: team
+team: {count: 3, model: {type: unicycle}, initial: {random: {min: [-1, -1], max: [1, 1]}}}
+graph: {type: complete}
+)");
+  sc.resolved = YAML::Clone(sc.resolved);
+  sc.resolved["note"] = std::string("a b");  // a plain scalar that is not a word: the Emitter's
+  const std::string text = emit_resolved(sc);
+  EXPECT_NE(text.find("  - name: \"robot_2\"\n    model:\n      type: unicycle\n"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("  edges:\n    - [0, 1, 1]\n"), std::string::npos) << text;
+  expect_emitter_text(sc);
+}
+
 TEST(EmitResolved, WritesTheRobotsAndEdgesOfMixedListedRobotsAsBefore) {
   // The text 556d1a0 (main before the robots and edges were left to the setup) wrote,
   // from "robots:" to "controller:": per-robot gains and footprint, two models, an edge
