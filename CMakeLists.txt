@@ -100,19 +100,22 @@ if(RENDEZVOUS_CXX_HAS_AVX2_FMA AND RENDEZVOUS_CXX_HAS_AVX512F)
                       ${PROJECT_SOURCE_DIR}/src/fast/velocity_path_kernel_avx512.cpp
     APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
-# Under AddressSanitizer the kernels' memory accesses are checked through the runtime's
-# calls (__asan_load8, ...) instead of inline checks: every check is still made, but
-# the inline branches made GCC's register allocation and dataflow passes over the
-# kernels' long inlined bodies the slowest part of the sanitizer build
-# (lane_kernel_base.cpp under ASan + UBSan: 547.6 s of CPU with inline checks, 246.8 s
-# with calls; docs/sanitizers.md).
+# Under AddressSanitizer the lane kernel's baseline build (lane_kernel_base.cpp, run
+# only on a CPU without AVX2 and by the tests that compare every build) checks memory
+# through the runtime's calls (__asan_load8, ...) instead of inline checks: every
+# access is still checked, but its inline branches made GCC's register allocation and
+# dataflow passes over the kernel's long inlined bodies the slowest compile of the
+# sanitizer build (547.6 s of CPU with inline checks, 246.8 s with calls). The calls
+# make the checked code 3-4x slower to run (the ASan fast tests with every src/fast
+# source so built: 220.7 s of CPU against 144.2 s with this file alone), so the builds
+# that run on CI's processors keep the inline checks (docs/sanitizers.md).
 if(RENDEZVOUS_SANITIZE MATCHES "address")
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
-                 "--param=asan-instrumentation-with-call-threshold=0")
+    set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp APPEND PROPERTY
+                 COMPILE_OPTIONS "--param=asan-instrumentation-with-call-threshold=0")
   elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    set_property(SOURCE ${RENDEZVOUS_FAST_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
-                 "SHELL:-mllvm -asan-instrumentation-with-call-threshold=0")
+    set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp APPEND PROPERTY
+                 COMPILE_OPTIONS "SHELL:-mllvm -asan-instrumentation-with-call-threshold=0")
   endif()
 endif()
 
