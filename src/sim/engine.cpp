@@ -106,12 +106,9 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   if (sampled) recorder.hold_inputs(y);
   take_sample(0.0);
   bodies.observe(0.0, y);
-  // V of (7) is checked, as by the reference, only with the continuous law on the
-  // force path (its held inputs skip the check).
+  // V of (7) is checked where the reference checks it (LyapunovTrend::applies).
   std::optional<TeamLyapunov> team_v;
-  if (!sampled && setup.realism.actuation.command != CommandPath::kVelocity &&
-      !setup.realism.sensing.active())
-    team_v.emplace(setup);
+  if (LyapunovTrend::applies(setup)) team_v.emplace(setup);
   LyapunovTrend trend;
   auto check = [&](const Eigen::VectorXd& state, bool all_edges_active) {
     if (team_v && all_edges_active)
@@ -233,9 +230,8 @@ std::vector<RunSummary> run_simulations(std::span<const SimulationSetup> setups,
     if (!refusal.empty()) {
       // "run k" (the setup's index) only where there are several: a sweep runs a chunk
       // one setup at a time and names the runs itself.
-      if (setups.size() == 1)
-        require(options.kind != EngineKind::kOptimised, "engine optimised: ", refusal);
-      require(options.kind != EngineKind::kOptimised, "engine optimised: run ", k, ": ", refusal);
+      require(options.kind != EngineKind::kOptimised, "engine optimised: ",
+              setups.size() > 1 ? "run " + std::to_string(k) + ": " : std::string(), refusal);
       if (engine_note && engine_note->empty()) *engine_note = "reference engine: " + refusal;
       continue;
     }

@@ -814,7 +814,7 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   // V of (7) is non-increasing while every edge is active (the bearings are then
   // the ideal ones (2)) and the law is continuous; checked step by step.
   const bool all_active = std::all_of(modes.begin(), modes.end(), [](char m) { return m != 0; });
-  if (!held() && !pipeline_ && all_active) {
+  if (LyapunovTrend::applies(s_) && all_active) {
     std::vector<ControllerOutput>& out = check_out_;  // reused between steps
     loop_.references(y, modes, out);
     lyapunov_trend_.observe(lyapunov(y, std::move(out), nullptr).total, sum);

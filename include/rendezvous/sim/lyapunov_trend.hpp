@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "rendezvous/sim/run_result.hpp"
+#include "rendezvous/sim/simulation_setup.hpp"
 
 namespace rendezvous {
 
@@ -15,6 +16,13 @@ namespace rendezvous {
 /// RunSummary::lyapunov_nonincreasing and lyapunov_max_increase.
 class LyapunovTrend {
  public:
+  /// Whether a run of `s` is checked at all: only with the continuous law on the force
+  /// path and ideal sensing (a held input, Section V's velocity path or the sensor
+  /// pipeline's measured bearings are not the law (4)-(5) of the ideal bearings).
+  static bool applies(const SimulationSetup& s) {
+    return s.controller.mode != ControllerTiming::kSampled &&
+           s.realism.actuation.command != CommandPath::kVelocity && !s.realism.sensing.active();
+  }
   /// V of (7) after a step whose state has every edge active: compared with the V of
   /// the step before when that step had every edge active too (then no edge switched
   /// between the two); an increase above 1e-9 max(1, |V before|) clears
