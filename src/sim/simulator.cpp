@@ -11,8 +11,6 @@
 
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/control/bearing_references.hpp"
-#include "rendezvous/control/frozen_adaptation_law.hpp"
-#include "rendezvous/control/kinematic_law.hpp"
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/robot_model.hpp"
 #include "rendezvous/safety/lidar.hpp"
@@ -50,12 +48,9 @@ class ClosedLoop {
       th_off_.push_back(offset);
       offset += r.model->num_params();
       laws_.push_back(r.law ? r.law : std::make_shared<const AdaptiveLaw>(r.model, r.gains, s.isolated));
-      // These laws return bearing_references()' qd_r and s of (5) unchanged and pass
-      // theta_hat to it as is; references() may then skip the rest of the law.
-      const ControlLaw* law = laws_.back().get();
-      bearing_refs_.push_back(dynamic_cast<const AdaptiveLaw*>(law) ||
-                              dynamic_cast<const FrozenAdaptationLaw*>(law) ||
-                              dynamic_cast<const KinematicLaw*>(law));
+      // references() may skip the rest of a law that returns bearing_references()'
+      // qd_r and s of (5) unchanged.
+      bearing_refs_.push_back(laws_.back()->returns_bearing_references());
     }
     size_ = offset;
     const int n = num_robots();

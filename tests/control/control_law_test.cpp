@@ -4,14 +4,19 @@
 #include "rendezvous/control/control_law.hpp"
 
 #include <memory>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
 
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/control/bearing_references.hpp"
+#include "rendezvous/control/law_registry.hpp"
 #include "rendezvous/fast/fast_simulator.hpp"
 #include "rendezvous/sim/engine.hpp"
+#include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
+#include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/simulator.hpp"
 #include "sim/sim_fixtures.hpp"
 #include "test_util.hpp"
@@ -163,6 +168,48 @@ TEST(ControlLaw, ValidateRejectsALawBuiltForAnotherModel) {
       [&] { s.validate(); },
       "robots[1].law: control law 'adaptive' is built for 2 coordinates and 2 parameters, the "
       "robot's model has 2 and 1"));
+}
+
+TEST(ControlLaw, ALawThatSaysItReturnsTheBearingReferencesReturnsThemBitForBit) {
+  // The simulator's V (7) takes qd_r and s from bearing_references() alone for a law
+  // whose returns_bearing_references() is true: such a law's compute() must return
+  // exactly those of (5), for every model, neighbour count and theta_hat.
+  const std::vector<std::shared_ptr<const RobotModel>> models{
+      std::make_shared<PointMassModel>(PointMassParameters{}),
+      std::make_shared<PointMassModel>(PointMassParameters{.dim = 3}),
+      std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()),
+      std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{})};
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<std::string> saying_so;
+  for (const LawRegistration& reg : registered_laws()) {
+    bool says = false;
+    for (int trial = 0; trial < 40; ++trial) {
+      const auto& m = models[static_cast<std::size_t>(trial) % models.size()];
+      const LawContext ctx{m, ControllerGains{}, IsolatedPolicy::kDampToRest, m->theta()};
+      const std::shared_ptr<const ControlLaw> law = reg.make(ctx);
+      says = law->returns_bearing_references();
+      if (!says) break;
+      const int d = m->num_dofs();
+      const Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(m->num_states(), [&] { return u(rng); });
+      const Eigen::VectorXd th = Eigen::VectorXd::NullaryExpr(m->num_params(), [&] { return u(rng); });
+      std::vector<NeighbourMeasurement> nbs(static_cast<std::size_t>(trial % 4));
+      for (NeighbourMeasurement& n : nbs) {
+        n.a_ij = std::abs(u(rng));
+        n.g_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); }).normalized();
+        n.gd_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); });
+      }
+      const ControllerOutput out = law->compute(x, nbs, th);
+      const BearingReferences r = bearing_references(*m, x, nbs, th, "test");
+      EXPECT_EQ(out.qd_r, r.qd_r) << reg.name << " trial " << trial;
+      EXPECT_EQ(out.qdd_r, r.qdd_r) << reg.name << " trial " << trial;
+      EXPECT_EQ(out.s, r.s) << reg.name << " trial " << trial;
+    }
+    if (says) saying_so.push_back(reg.name);
+  }
+  // The built-in laws that take the short cut; a user's law does not unless it says so.
+  EXPECT_EQ(saying_so, (std::vector<std::string>{"adaptive", "frozen", "kinematic"}));
+  EXPECT_FALSE(DampingLaw(models[0], 1.0).returns_bearing_references());
 }
 
 }  // namespace

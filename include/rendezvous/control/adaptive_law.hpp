@@ -26,6 +26,7 @@ class AdaptiveLaw final : public ControlLaw {
     return controller_.compute(own_state, neighbours, theta_hat);
   }
   std::string do_name() const override { return "adaptive"; }
+  bool do_returns_bearing_references() const override { return true; }
 
   AdaptiveRendezvousController controller_;
 };

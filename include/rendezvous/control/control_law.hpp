@@ -46,6 +46,11 @@ class ControlLaw {
   std::string name() const { return do_name(); }
   /// What the output drives: a force (default) or a velocity command.
   LawOutput output() const { return do_output(); }
+  /// True when compute() returns bearing_references()' qd_r, qdd_r and s of (5)
+  /// unchanged, computed from theta_hat as passed: the simulator then takes the
+  /// references of V (7) from bearing_references() alone, without the rest of the law.
+  /// False (the default) for any other law, whose own references are used.
+  bool returns_bearing_references() const { return do_returns_bearing_references(); }
 
   /// Evaluates the law (NVI). Throws InvalidArgument on bad inputs (the law's own
   /// checks) and when the law returns vectors of the wrong size (the message names
@@ -64,6 +69,7 @@ class ControlLaw {
                                       const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const = 0;
   virtual std::string do_name() const = 0;
   virtual LawOutput do_output() const { return LawOutput::kForce; }
+  virtual bool do_returns_bearing_references() const { return false; }
 
   std::shared_ptr<const RobotStructure> structure_;
 };

@@ -27,6 +27,7 @@ class FrozenAdaptationLaw final : public ControlLaw {
                               std::span<const NeighbourMeasurement> neighbours,
                               const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const override;
   std::string do_name() const override { return "frozen"; }
+  bool do_returns_bearing_references() const override { return true; }
 
   AdaptiveRendezvousController controller_;
 };

@@ -30,6 +30,7 @@ class KinematicLaw final : public ControlLaw {
                               const Eigen::Ref<const Eigen::VectorXd>& theta_hat) const override;
   std::string do_name() const override { return "kinematic"; }
   LawOutput do_output() const override { return LawOutput::kVelocity; }
+  bool do_returns_bearing_references() const override { return true; }
 };
 
 }  // namespace rendezvous
