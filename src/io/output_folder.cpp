@@ -25,9 +25,11 @@ namespace fs = std::filesystem;
 /// The names a run or a sweep writes (docs/file-formats.md, docs/sweep.md), and
 /// the one of them that marks the folder as such an output.
 const std::set<std::string>& names_of(OutputKind kind) {
-  static const std::set<std::string> run = {
-      "timeseries.csv",  "robots.csv", "summary.json", "scenario.yaml", "report.html",
-      "report.html.tmp", "figures",    ".partial"};  // the staging folder of older versions
+  static const std::set<std::string> run = {"timeseries.csv",  "robots.csv",
+                                            "summary.json",    "scenario.yaml",
+                                            "run.mcap",        "report.html",
+                                            "report.html.tmp", "figures",
+                                            ".partial"};  // the staging folder of older versions
   static const std::set<std::string> sweep = {"runs.csv",       "journal.txt",  "summary.csv",
                                               "figures",        "runs.csv.tmp", "journal.txt.tmp",
                                               "summary.csv.tmp"};
@@ -38,14 +40,16 @@ const char* marker_of(OutputKind kind) {
 }
 const char* noun_of(OutputKind kind) { return kind == OutputKind::kRun ? "run" : "sweep"; }
 
-/// The first entry of `dir` (sorted), or "" if it is empty.
-std::string first_entry(const fs::path& dir, std::error_code& ec) {
-  std::string first;
+/// The first entry of `dir` (sorted) that is not one of `known`'s names, or, when
+/// every entry is, its first entry; "" if it is empty.
+std::string first_entry(const fs::path& dir, const std::set<std::string>& known, std::error_code& ec) {
+  std::string first, first_unknown;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (first.empty() || name < first) first = name;
+    if (!known.count(name) && (first_unknown.empty() || name < first_unknown)) first_unknown = name;
   }
-  return first;
+  return first_unknown.empty() ? first : first_unknown;
 }
 
 /// Whether `dir` lies inside `outer` (or is it), comparing canonical paths.
@@ -109,7 +113,7 @@ std::string output_folder_refusal(const std::string& target, OutputKind kind, bo
            "' contains the working directory, so it is never replaced; choose "
            "another --out";
   }
-  const std::string first = first_entry(root, ec);
+  const std::string first = first_entry(root, names_of(kind), ec);
   if (ec) return "cannot read output directory '" + target + "': " + ec.message();
   if (first.empty()) return "";
   if (is_output_of(target, kind) || force) return "";

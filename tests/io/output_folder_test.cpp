@@ -100,6 +100,27 @@ TEST_F(OutputFolderTest, RefusesAFolderThatIsNotAnEarlierOutputUnlessForced) {
                 "in it");
 }
 
+TEST_F(OutputFolderTest, ARunWithItsMcapLogIsAnEarlierRunsOutput) {
+  // `rendezvous run --mcap` writes run.mcap beside the CSV files: rerunning into that
+  // folder replaces it as any earlier run's output.
+  for (const char* name : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml", "run.mcap"})
+    touch(fs::path(target_) / name);
+  EXPECT_TRUE(is_output_of(target_, OutputKind::kRun));
+  EXPECT_EQ(refusal(), "");
+}
+
+TEST_F(OutputFolderTest, TheRefusalNamesTheEntryThatIsNoRunsFile) {
+  // A run's files beside one stranger: the message names the stranger, not the
+  // alphabetically first file.
+  touch(fs::path(target_) / "robots.csv");
+  touch(fs::path(target_) / "summary.json");
+  touch(fs::path(target_) / "zz_notes.txt");
+  EXPECT_EQ(refusal(), "'" + target_ +
+                           "' is not empty and is not an earlier run's output (it "
+                           "holds 'zz_notes.txt'); choose another --out, or pass --force to replace it "
+                           "and everything in it");
+}
+
 TEST_F(OutputFolderTest, NeverReplacesAFolderThatContainsTheWorkingDirectory) {
   touch(fs::path(target_) / "sub" / "file");
   const fs::path cwd = fs::current_path();
