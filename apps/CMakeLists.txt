@@ -15,7 +15,8 @@ add_executable(rendezvous_cli
 set_target_properties(rendezvous_cli PROPERTIES OUTPUT_NAME rendezvous)
 target_link_libraries(rendezvous_cli PRIVATE rendezvous::io rendezvous::sweep CLI11::CLI11)
 target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_VERSION="${PROJECT_VERSION}"
-  RENDEZVOUS_SOURCE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+  RENDEZVOUS_SOURCE_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python"
+  RENDEZVOUS_PYTHON_INSTALL_DIR="${RENDEZVOUS_PYTHON_INSTALL_DIR}")
 target_compile_options(rendezvous_cli PRIVATE -Wall -Wextra -Wpedantic)
 if(RENDEZVOUS_BUILD_DEPLOY)
   # `run --mcap`: the run as a ROS 2 bag, with the deployment's message types.

@@ -19,10 +19,11 @@ namespace fs = std::filesystem;
 
 std::string package_dir() {
   if (const char* env = std::getenv("RENDEZVOUS_PLOT_PYTHONPATH")) return env;
+  if (const char* env = std::getenv("RENDEZVOUS_PYTHONPATH")) return env;  // the sweep's older name
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    const fs::path installed = exe.parent_path().parent_path() / "share/rendezvous/python";
+    const fs::path installed = exe.parent_path().parent_path() / RENDEZVOUS_PYTHON_INSTALL_DIR;
     if (fs::exists(installed / "rendezvous_plot", ec)) return installed.string();
   }
 #ifdef RENDEZVOUS_SOURCE_PYTHON_DIR
@@ -43,8 +44,13 @@ std::string interpreter() {
 
 int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args,
                 const volatile std::sig_atomic_t* stop) {
+  return run_plot_module("rendezvous_plot", dir, extra_args, stop);
+}
+
+int run_plot_module(const std::string& module, const std::string& dir,
+                    const std::vector<std::string>& extra_args, const volatile std::sig_atomic_t* stop) {
   const std::string python = interpreter();
-  std::vector<std::string> args{python, "-m", "rendezvous_plot", dir};
+  std::vector<std::string> args{python, "-m", module, dir};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());

@@ -17,13 +17,19 @@ enum PlotExit : int {
   kPlotMissingDependency = 3,
 };
 
-/// Runs the plotter on a run directory with extra arguments and returns its exit
-/// status (or kPlotMissingDependency when no interpreter could be started).
-/// The interpreter is $RENDEZVOUS_PYTHON, else /usr/bin/python3, else python3 on
-/// PATH; the package is found next to the installed executable
-/// (<prefix>/share/rendezvous/python) or, in a build tree, in the source tree.
-/// When `stop` becomes non-zero while it waits (a signal handler sets it), the
-/// plotter is sent SIGTERM.
+/// Runs `python3 -m <module> DIR <extra_args>` for a module of the plotting package
+/// and returns its exit status (or kPlotMissingDependency when no interpreter could
+/// be started). The interpreter is $RENDEZVOUS_PYTHON, else /usr/bin/python3, else
+/// python3 on PATH; the package is found in $RENDEZVOUS_PLOT_PYTHONPATH (or the
+/// older name $RENDEZVOUS_PYTHONPATH), else next to the installed executable
+/// (<prefix>/${RENDEZVOUS_PYTHON_INSTALL_DIR}, share/rendezvous/python by default),
+/// else, for a build-tree binary, in the source tree. When `stop` becomes non-zero
+/// while it waits (a signal handler sets it), the child is sent SIGTERM.
+int run_plot_module(const std::string& module, const std::string& dir,
+                    const std::vector<std::string>& extra_args,
+                    const volatile std::sig_atomic_t* stop = nullptr);
+
+/// run_plot_module("rendezvous_plot", ...): a run directory's figures and report.
 int run_plotter(const std::string& dir, const std::vector<std::string>& extra_args,
                 const volatile std::sig_atomic_t* stop = nullptr);
 

@@ -53,8 +53,8 @@ int run_main(int argc, char** argv) {
   CLI::App app{
       "Bearing-only adaptive rendezvous of networked Euler-Lagrange robots.\n"
       "Exit codes: 0 ok, 1 internal error, 2 invalid input, 3 diverged,\n"
-      "4 coincidence stop, 5 output not writable, 6 plotting dependency missing\n"
-      "(docs/cli.md).",
+      "4 coincidence stop, 5 output not writable, 6 plotting dependency missing,\n"
+      "130 sweep interrupted (docs/cli.md).",
       "rendezvous"};
   app.set_version_flag("--version", std::string("rendezvous ") + RENDEZVOUS_VERSION);
   app.require_subcommand(1);

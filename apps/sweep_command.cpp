@@ -1,9 +1,6 @@
 // `rendezvous sweep SCENARIO` and `rendezvous sweep-merge OUT DIR...`: Monte Carlo
 // sweeps (docs/sweep.md). Thin: parse, run the sweep library, print, plot.
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <csignal>
@@ -15,15 +12,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "plotting.hpp"
 #include "progress.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sweep/sweep.hpp"
-
-#ifndef RENDEZVOUS_SOURCE_PYTHON_DIR
-#define RENDEZVOUS_SOURCE_PYTHON_DIR ""
-#endif
-
-extern char** environ;
 
 namespace rendezvous::cli {
 namespace {
@@ -36,32 +28,17 @@ extern "C" void on_sigint(int) {
   std::signal(SIGTERM, SIG_DFL);
 }
 
-/// /usr/bin/python3 -m rendezvous_plot.sweep DIR (docs/sweep.md). Returns false
-/// (with a warning) when plotting is not possible; the sweep itself succeeded.
+/// python3 -m rendezvous_plot.sweep DIR (docs/sweep.md), found as `rendezvous plot`
+/// finds its package (plotting.hpp). A failure is a warning: the sweep succeeded.
 void plot(const std::string& dir, bool quiet) {
-  const char* py_env = std::getenv("RENDEZVOUS_PYTHON");
-  std::string python =
-      py_env ? py_env : (access("/usr/bin/python3", X_OK) == 0 ? "/usr/bin/python3" : "python3");
-  const char* pp_env = std::getenv("RENDEZVOUS_PYTHONPATH");
-  std::string pythonpath = pp_env ? pp_env : std::string(RENDEZVOUS_SOURCE_PYTHON_DIR);
-  if (const char* old = std::getenv("PYTHONPATH")) pythonpath += std::string(":") + old;
   std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setenv("PYTHONPATH", pythonpath.c_str(), 1);
-    std::vector<std::string> args = {python, "-m", "rendezvous_plot.sweep", dir};
-    if (quiet) args.push_back("-q");
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execvp(argv[0], argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  if (pid < 0 || waitpid(pid, &status, 0) < 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::cerr << "rendezvous sweep: warning: plotting failed (" << python << " -m rendezvous_plot.sweep "
-              << dir << "); runs.csv and summary.csv are written" << std::endl;
-  }
+  const int status =
+      run_plot_module("rendezvous_plot.sweep", dir,
+                      quiet ? std::vector<std::string>{"-q"} : std::vector<std::string>{});
+  if (status != kPlotOk)
+    std::cerr << "rendezvous sweep: warning: plotting failed (python3 -m rendezvous_plot.sweep " << dir
+              << " exited with status " << status << "); runs.csv and summary.csv are written"
+              << std::endl;
 }
 
 /// Whether the peak v and omega columns apply: the sweep's team has a model with

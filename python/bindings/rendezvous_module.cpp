@@ -256,6 +256,7 @@ py::dict pack_rows(const std::vector<std::string>& keys, const std::vector<RunRo
   out["min_clearance"] = column<double>(B, [&](auto b) { return at(b).min_clearance.value_or(kNaN); });
   out["safety_interventions"] =
       column<std::int64_t>(B, [&](auto b) { return at(b).safety_interventions; });
+  out["safety_infeasible"] = column<std::int64_t>(B, [&](auto b) { return at(b).safety_infeasible; });
   out["end_time"] = column<double>(B, [&](auto b) { return at(b).end_time; });
   out["wall_time"] = column<double>(B, [&](auto b) { return at(b).wall_time; });
   out["overrides"] = overrides;

@@ -129,7 +129,7 @@ def sweep(source, overrides=(), out_dir=None, threads=None, progress=True, resum
     peak_angular_speed, max_theta_hat_norm, control_effort (NaN where runs.csv's
     control_effort_N2s is empty), sensing_disconnected, collisions,
     first_collision_time and min_clearance (NaN where empty), contact_time,
-    safety_interventions, end_time, wall_time, overrides; its attributes grid_keys, total, done, complete,
+    safety_interventions, safety_infeasible, end_time, wall_time, overrides; its attributes grid_keys, total, done, complete,
     wall_time_s and summary_table (the per-point table the CLI prints), and with
     an executor ran and shards.
     """

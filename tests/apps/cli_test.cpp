@@ -427,6 +427,36 @@ TEST_F(CliTest, RunWithoutMatplotlibWarnsOnceAndStillSucceeds) {
   EXPECT_EQ(p.code, 6) << p.err;
 }
 
+TEST_F(CliTest, SweepFindsThePlottingPackageAsPlotDoes) {
+  // The sweep's figures come from the package `rendezvous plot` uses, found the same
+  // way ($RENDEZVOUS_PLOT_PYTHONPATH here): a stand-in package records its arguments.
+  const fs::path pkg = tmp_ / "pkg" / "rendezvous_plot";
+  fs::create_directories(pkg);
+  std::ofstream(pkg / "__init__.py") << "";
+  std::ofstream(pkg / "sweep.py") << "import sys\nopen(sys.argv[1] + '/plotted.txt', 'w').write("
+                                     "' '.join(sys.argv[1:]))\n";
+  const fs::path out = tmp_ / "sw";
+  const std::vector<std::string> args{"sweep", kScenarios + "/experiment1_ideal.yaml",
+                                      "--set", "simulation.duration=0.5",
+                                      "--set", "sweep.seeds=2",
+                                      "--out", out.string(),
+                                      "-q"};
+  const Outcome o = run(args, true, "RENDEZVOUS_PLOT_PYTHONPATH=" + quote((tmp_ / "pkg").string()));
+  ASSERT_EQ(o.code, 0) << o.err;
+  EXPECT_EQ(read(out / "plotted.txt"), out.string() + " -q");
+  EXPECT_EQ(o.err, "");
+  // A package that fails: a warning, and the sweep still succeeds with its files.
+  std::ofstream(pkg / "sweep.py") << "raise SystemExit(1)\n";
+  std::vector<std::string> again = args;
+  again[7] = (tmp_ / "sw2").string();  // the --out
+  const Outcome f = run(again, true, "RENDEZVOUS_PLOT_PYTHONPATH=" + quote((tmp_ / "pkg").string()));
+  EXPECT_EQ(f.code, 0) << f.err;
+  EXPECT_NE(f.err.find("rendezvous sweep: warning: plotting failed"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("exited with status 1"), std::string::npos) << f.err;
+  EXPECT_TRUE(fs::exists(tmp_ / "sw2" / "runs.csv"));
+  EXPECT_TRUE(fs::exists(tmp_ / "sw2" / "summary.csv"));
+}
+
 TEST_F(CliTest, PlotRemakesFiguresAndRejectsADirectoryThatIsNotARun) {
   const fs::path out = tmp_ / "e1";
   ASSERT_EQ(run({"run", kScenarios + "/experiment1_ideal.yaml", "--out", out.string(), "--set",

@@ -123,6 +123,10 @@ def test_sweep_equals_the_cli_sweep(tmp_path):
         np.testing.assert_array_equal(csv_column(h, rows, col), table[name].astype(float),
                                       err_msg=col)
     assert list(table["controller.k_c"]) == [r[h.index("controller.k_c")] for r in rows]
+    # Every runs.csv column is a column of the table, its name without the unit.
+    import re
+    names = [re.sub(r"_(s|m|mps|radps|N2s)$", "", c) for c in h]
+    assert sorted(names) == sorted(table.keys()), set(names) ^ set(table.keys())
     assert (tmp_path / "py" / "summary.csv").read_text() == (
         tmp_path / "cli" / "summary.csv").read_text()
 
