@@ -20,6 +20,10 @@ bool same_key(const std::array<std::int64_t, 3>& a, const std::array<std::int64_
 
 }  // namespace
 
+std::uint32_t BodyGrid::tag_of(std::size_t hash) {
+  return static_cast<std::uint32_t>(static_cast<std::uint64_t>(hash) >> 32) | 1u;
+}
+
 void BodyGrid::build(std::span<const double> centres, int dim, std::span<const double> radii) {
   c_ = centres;
   r_ = radii;
@@ -55,9 +59,13 @@ BodyGrid::Key BodyGrid::key_of(int body) const {
 }
 
 std::size_t BodyGrid::slot_of(const Key& k) const {
-  const std::size_t mask = slot_key_.size() - 1;
-  std::size_t s = hash_key(k) & mask;
-  while (slot_used_[s] && !same_key(slot_key_[s], k)) s = (s + 1) & mask;
+  // The tag (a second part of the hash) settles almost every probe of an occupied slot
+  // that holds another cell without reading its key (a 24-byte entry of a table of 3n to
+  // 6n of them: a cache miss, most of a sparse team's probes in session 13's profile).
+  const std::size_t h = hash_key(k);
+  const std::uint32_t tag = tag_of(h);
+  std::size_t s = h & mask_;
+  while (slot_tag_[s] != 0 && (slot_tag_[s] != tag || !same_key(slot_key_[s], k))) s = (s + 1) & mask_;
   return s;
 }
 
@@ -65,33 +73,44 @@ void BodyGrid::bin(double cell) {
   cell_ = cell;
   std::size_t size = 4;
   while (size < 2 * static_cast<std::size_t>(n_)) size *= 2;
-  slot_key_.resize(size);
-  slot_used_.assign(size, 0);
-  slot_count_.assign(size, 0);
-  slot_start_.resize(size);
-  keys_.resize(static_cast<std::size_t>(n_));
+  if (slot_tag_.size() != size) {
+    slot_key_.resize(size);
+    slot_tag_.assign(size, 0);
+    slot_count_.assign(size, 0);
+    slot_start_.resize(size);
+    mask_ = size - 1;
+  } else {  // only the slots of the last binning are in use
+    for (const int s : occupied_) {
+      slot_tag_[static_cast<std::size_t>(s)] = 0;
+      slot_count_[static_cast<std::size_t>(s)] = 0;
+    }
+  }
   body_slot_.resize(static_cast<std::size_t>(n_));
   order_.resize(static_cast<std::size_t>(n_));
+  occupied_.clear();
   for (int b = 0; b < n_; ++b) {
     const Key k = key_of(b);
-    keys_[static_cast<std::size_t>(b)] = k;
     const std::size_t s = slot_of(k);
-    slot_used_[s] = 1;
-    slot_key_[s] = k;
+    if (slot_tag_[s] == 0) {
+      occupied_.push_back(static_cast<int>(s));
+      slot_tag_[s] = tag_of(hash_key(k));
+      slot_key_[s] = k;
+    }
     ++slot_count_[s];
     body_slot_[static_cast<std::size_t>(b)] = static_cast<int>(s);
   }
+  // Each occupied slot's bodies, in order of index, at [slot_start_, slot_count_).
   int start = 0;
-  for (std::size_t s = 0; s < size; ++s) {
-    slot_start_[s] = start;
-    start += slot_count_[s];
+  for (const int s : occupied_) {
+    const auto u = static_cast<std::size_t>(s);
+    slot_start_[u] = start;
+    start += slot_count_[u];
+    slot_count_[u] = slot_start_[u];  // reused as the fill position
   }
-  std::vector<int>& fill = slot_count_;  // reused as the fill position
-  for (std::size_t s = 0; s < size; ++s) fill[s] = slot_start_[s];
   for (int b = 0; b < n_; ++b)
     order_[static_cast<std::size_t>(
-        fill[static_cast<std::size_t>(body_slot_[static_cast<std::size_t>(b)])]++)] = b;
-  // slot_count_ now holds each slot's end.
+        slot_count_[static_cast<std::size_t>(body_slot_[static_cast<std::size_t>(b)])]++)] = b;
+  // slot_count_ now holds each occupied slot's end.
 }
 
 namespace {
@@ -116,6 +135,25 @@ void for_each_pair(const double* c, const double* r, int n, int dim, double skip
     }
 }
 
+/// The forward half of the 3^d stencil: the offsets whose last non-zero component is +1
+/// (1-D: 1 of 2, 2-D: 4 of 8, 3-D: 13 of 26). Of two distinct adjacent cells A and B,
+/// exactly one is the other plus such an offset, so every such pair of cells is met once.
+std::span<const std::array<std::int64_t, 3>> forward_stencil(int dim) {
+  static const std::array<std::array<std::int64_t, 3>, 13> k3 = [] {
+    std::array<std::array<std::int64_t, 3>, 13> o{};
+    std::size_t m = 0;
+    for (int code = 0; code < 27; ++code) {
+      const std::array<std::int64_t, 3> k{code % 3 - 1, code / 3 % 3 - 1, code / 9 - 1};
+      const std::int64_t last = k[2] != 0 ? k[2] : k[1] != 0 ? k[1] : k[0];
+      if (last == 1) o[m++] = k;
+    }
+    return o;
+  }();
+  // k3 lists the offsets with z = 0 first (x, then y growing), so the 1-D and 2-D ones
+  // (zero in the components beyond dim) are its first 1 and 4 entries.
+  return {k3.data(), dim == 1 ? 1u : dim == 2 ? 4u : 13u};
+}
+
 }  // namespace
 
 template <typename Visit>
@@ -128,27 +166,30 @@ void BodyGrid::for_each_near_pair(Visit&& visit, double skip) const {
     }
     return;
   }
-  int neighbours = 1;
-  for (int d = 0; d < dim_; ++d) neighbours *= 3;
-  for (int b = 0; b < n_; ++b) {
-    const Key home = keys_[static_cast<std::size_t>(b)];
-    for (int code = 0; code < neighbours; ++code) {
-      Key k = home;
-      for (int d = 0, rest = code; d < dim_; ++d, rest /= 3)
-        k[static_cast<std::size_t>(d)] += rest % 3 - 1;
-      const std::size_t s = slot_of(k);
-      if (!slot_used_[s]) continue;
-      for (int m = slot_start_[s]; m < slot_count_[s]; ++m) {
-        const int j = order_[static_cast<std::size_t>(m)];
-        if (j <= b) continue;
-        double d2 = 0.0;
-        for (int d = 0; d < dim_; ++d) {
-          const double e =
-              c_[static_cast<std::size_t>(j * dim_ + d)] - c_[static_cast<std::size_t>(b * dim_ + d)];
-          d2 += e * e;
-        }
-        visit(b, j, std::sqrt(d2) - r_[static_cast<std::size_t>(b)] - r_[static_cast<std::size_t>(j)]);
-      }
+  // Cell by cell: the pairs within an occupied cell, then those with each occupied cell of
+  // the forward half of its stencil (one probe per cell and offset, not per body and
+  // offset). Every pair in the same or adjacent cells is visited once, in no particular
+  // order, with its gap as pair_gap() computes it (lower index first); the callers sort or
+  // break ties by (i, j).
+  auto pair = [&](int a, int b) {
+    const int i = std::min(a, b), j = std::max(a, b);
+    visit(i, j, pair_gap(c_.data(), dim_, r_.data(), i, j));
+  };
+  const std::span<const Key> stencil = forward_stencil(dim_);
+  for (const int s : occupied_) {
+    const int begin = slot_start_[static_cast<std::size_t>(s)],
+              end = slot_count_[static_cast<std::size_t>(s)];
+    for (int m = begin; m < end; ++m)
+      for (int q = m + 1; q < end; ++q)
+        pair(order_[static_cast<std::size_t>(m)], order_[static_cast<std::size_t>(q)]);
+    const Key home = slot_key_[static_cast<std::size_t>(s)];
+    for (const Key& off : stencil) {
+      const Key k{home[0] + off[0], home[1] + off[1], home[2] + off[2]};
+      const std::size_t t = slot_of(k);
+      if (slot_tag_[t] == 0) continue;
+      for (int m = begin; m < end; ++m)
+        for (int q = slot_start_[t]; q < slot_count_[t]; ++q)
+          pair(order_[static_cast<std::size_t>(m)], order_[static_cast<std::size_t>(q)]);
     }
   }
 }

@@ -17,6 +17,7 @@ CollisionMonitor::CollisionMonitor(const SimulationSetup& setup) : setup_(setup)
   }
   dim_ = setup.robots.empty() ? 2 : setup.robots.front().model->num_dofs();
   centres_.resize(radii_.size() * static_cast<std::size_t>(dim_));
+  last_.resize(centres_.size());  // swapped with centres_ after every pass
   for (const RobotSetup& r : setup.robots) {
     const int n = r.model->num_states();
     Eigen::VectorXd p1(n), p2(n);
@@ -74,6 +75,7 @@ void CollisionMonitor::observe_centres(double t, std::span<const double> centres
 
 void CollisionMonitor::observe(double t, const Eigen::Ref<const Eigen::VectorXd>& y) {
   if (!load(y)) return;
+  if (seen_ && centres_ == last_) return observe_unchanged(t);
   observe_loaded(t);
 }
 
@@ -111,9 +113,10 @@ void CollisionMonitor::observe_unchanged(double t) {
 }
 
 void CollisionMonitor::observe_loaded(double t) {
-  if (seen_ && centres_ == last_) return observe_unchanged(t);
   const ClosestBodies c = within_budget() ? candidates_pass() : full_pass();
-  last_ = centres_;
+  // The centres seen become last_; centres_ is overwritten by the next load or copy
+  // before it is read again (and the grid is built anew at every full pass).
+  last_.swap(centres_);
   const double dt = seen_ ? t - t_last_ : 0.0;
   if (c.i >= 0 && (!seen_ || c.gap < min_.gap || min_.i < 0)) {
     min_ = c;
@@ -159,7 +162,7 @@ namespace {
 /// The candidate pairs cover this many steps of the largest displacement seen in the
 /// step before a full pass (a team that moves steadily makes one full pass in so many
 /// steps; a faster one simply makes them sooner).
-constexpr double kBudgetSteps = 8.0;
+constexpr double kBudgetSteps = 32.0;
 
 }  // namespace
 
@@ -224,10 +227,17 @@ ClosestBodies CollisionMonitor::candidates_pass() {
   // A pair not among the candidates had gap >= max(m, 0) + 2 budget_ + margin at the
   // last full pass (m: the minimum then, >= the minimum now); each body has moved at
   // most budget_ since, so its gap now is >= max(m, 0): no contact, no new minimum.
+  // A candidate whose squared distance already shows gap >= max(minimum now, 0)
+  // (gap_at_least, as the full pass of a small team skips) is neither a contact nor below
+  // the minimum: no square root for it. The others' gaps are BodyGrid::pair_gap()'s bits.
+  const double skip = std::max(min_.gap, 0.0);
   ClosestBodies best;
   now_.clear();
   for (const BodyContact& k : candidates_) {
-    const double gap = BodyGrid::pair_gap(centres_.data(), dim_, radii_.data(), k.i, k.j);
+    const double d2 = BodyGrid::pair_distance2(centres_.data(), dim_, k.i, k.j);
+    const double ri = radii_[static_cast<std::size_t>(k.i)], rj = radii_[static_cast<std::size_t>(k.j)];
+    if (gap_at_least(d2, skip, ri, rj)) continue;
+    const double gap = std::sqrt(d2) - ri - rj;
     if (gap < best.gap) best = {k.i, k.j, gap};
     if (gap < 0.0) now_.push_back({k.i, k.j, gap});
   }

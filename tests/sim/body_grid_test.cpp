@@ -136,6 +136,44 @@ TEST(BodyGrid, ClosestBelowMatchesBruteForce) {
   expect_same_below(t);
 }
 
+/// pairs_below(below): every pair with gap < below, sorted by (i, j), with the gaps of
+/// the brute-force comparison, at thresholds 0, between the pairs' gaps and beyond them.
+void expect_same_pairs_below(BodyGrid& grid, const Team& t) {
+  std::vector<BodyContact> all;
+  const int n = static_cast<int>(t.radii.size());
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) all.push_back({i, j, gap(t, i, j)});
+  grid.build(t.centres, t.dim, t.radii);
+  std::vector<double> belows{0.0, 0.05, 0.5, 3.0};
+  if (!all.empty()) belows.push_back(std::max(0.0, all[all.size() / 2].gap));  // a pair's own gap
+  for (const double below : belows) {
+    std::vector<BodyContact> got{{7, 9, 1.0}};  // cleared first
+    grid.pairs_below(below, got);
+    std::vector<BodyContact> want;
+    for (const BodyContact& k : all)
+      if (k.gap < below) want.push_back(k);
+    ASSERT_EQ(got.size(), want.size()) << "n " << n << ", dim " << t.dim << ", below " << below;
+    for (std::size_t k = 0; k < got.size(); ++k) {
+      EXPECT_EQ(got[k].i, want[k].i);
+      EXPECT_EQ(got[k].j, want[k].j);
+      EXPECT_EQ(got[k].gap, want[k].gap);
+    }
+  }
+}
+
+TEST(BodyGrid, PairsBelowMatchesBruteForce) {
+  // One grid for every team (its slot table reused at the same size, regrown and shrunk),
+  // 1-D to 3-D, the direct path and the binned one, dense and sparse.
+  BodyGrid grid;
+  for (std::uint64_t seed = 1; seed <= 24; ++seed) {
+    const int dim = 1 + static_cast<int>(seed % 3);
+    const int n = seed % 4 == 0 ? 2 + static_cast<int>(seed % 7) : 20 + 37 * static_cast<int>(seed % 9);
+    expect_same_pairs_below(grid, random_team(n, dim,
+                                              (0.2 + 0.4 * static_cast<double>(seed % 5)) * std::cbrt(n),
+                                              0.05, 0.2, 900 + seed));
+  }
+}
+
 TEST(BodyGrid, MatchesBruteForceOnRandomPlanarTeams) {
   for (std::uint64_t seed = 1; seed <= 20; ++seed) {
     // dense (many contacts) and sparse (closest pair far apart) teams, 9 to 300 bodies

@@ -301,13 +301,17 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
   // budget: a steady contraction towards one point (all bodies end at the same point),
   // a steady drift with one fast body crossing the team, random jumps of varying size,
   // a lattice whose neighbours just touch (gap exactly 0, then -0 and +0 again), and
-  // steps with no motion. The report must equal AllPairsReport's bit for bit.
+  // steps with no motion; a dense team in contact from t = 0 drifting slowly (candidate
+  // passes with contacts: every candidate not shown apart by its squared distance gets
+  // its gap), and a sparse team contracting slowly (a new minimum clearance at most
+  // steps: candidates whose squared distance shows a gap >= the minimum are skipped).
+  // The report must equal AllPairsReport's bit for bit.
   std::mt19937_64 rng(1224);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int cases = 0;
   for (const int dim : {2, 3})
     for (const int n : {5, 9, 40, 300})
-      for (int motion = 0; motion < 4; ++motion) {
+      for (int motion = 0; motion < 6; ++motion) {
         std::vector<double> radii(static_cast<std::size_t>(n));
         for (double& r : radii) r = motion == 3 ? 0.5 : 0.05 + 0.1 * std::abs(u(rng));
         const SimulationSetup setup = bodies_of(radii, dim);
@@ -319,7 +323,9 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
           for (int k = 0, rest = i; k < dim; ++k, rest /= side) {
             const auto at = static_cast<std::size_t>(i * dim + k);
             // lattice of pitch 1: neighbours at distance exactly 2 r = 1 touch
-            c0[at] = motion == 3 ? static_cast<double>(rest % side) : 3.0 * u(rng) * std::cbrt(n);
+            c0[at] = motion == 3   ? static_cast<double>(rest % side)
+                     : motion == 4 ? 0.3 * u(rng) * std::cbrt(n)  // dense: contacts from t = 0
+                                   : 3.0 * u(rng) * std::cbrt(n);
             v[at] = u(rng);
           }
         for (int step = 0; step <= 120; ++step) {
@@ -332,7 +338,9 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
                     c0[a] + 0.01 * step * v[a] + (a < static_cast<std::size_t>(dim) ? 0.5 * step : 0.0);
                 break;
               case 2: c[a] = c0[a] + (step % 17 == 0 ? 0.3 : 0.002 * step) * u(rng); break;
-              default: c[a] = c0[a] + (step % 30 < 10 ? 0.0 : 1e-3 * (step % 30 - 10) * v[a]); break;
+              case 3: c[a] = c0[a] + (step % 30 < 10 ? 0.0 : 1e-3 * (step % 30 - 10) * v[a]); break;
+              case 4: c[a] = c0[a] + 1e-4 * step * v[a]; break;    // in contact, slowly
+              default: c[a] = c0[a] * (1.0 - 2e-3 * step); break;  // closing in slowly
             }
           }
           if (step % 11 == 5) {  // a repeated time: the same centres again
@@ -347,7 +355,7 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
                                std::to_string(motion));
         ++cases;
       }
-  EXPECT_EQ(cases, 32);
+  EXPECT_EQ(cases, 48);
 }
 
 }  // namespace

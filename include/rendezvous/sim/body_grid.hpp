@@ -74,26 +74,35 @@ class BodyGrid {
   /// of side 2 max r + below: a pair in non-adjacent cells has a gap >= below.
   void pairs_below(double below, std::vector<BodyContact>& out);
 
-  /// The gap of bodies i < j as every search here computes it: |c_j - c_i| (coordinates
-  /// in order) minus both radii. For a caller that re-evaluates chosen pairs (the
-  /// candidate pairs of CollisionMonitor) and must get the same bits.
-  static double pair_gap(const double* centres, int dim, const double* radii, int i, int j) {
+  /// The squared distance of bodies i < j as every search here computes it: the sum of
+  /// (c_j - c_i)^2 over the coordinates, in order.
+  static double pair_distance2(const double* centres, int dim, int i, int j) {
     double d2 = 0.0;
     for (int d = 0; d < dim; ++d) {
       const double e = centres[j * dim + d] - centres[i * dim + d];
       d2 += e * e;
     }
-    return std::sqrt(d2) - radii[i] - radii[j];
+    return d2;
+  }
+  /// The gap of bodies i < j as every search here computes it: sqrt(pair_distance2())
+  /// minus both radii. For a caller that re-evaluates chosen pairs (the candidate pairs of
+  /// CollisionMonitor) and must get the same bits.
+  static double pair_gap(const double* centres, int dim, const double* radii, int i, int j) {
+    return std::sqrt(pair_distance2(centres, dim, i, j)) - radii[i] - radii[j];
   }
 
  private:
   using Key = std::array<std::int64_t, 3>;
   void bin(double cell);
+  /// The slot of cell k: its own, or the free one where it would go.
   std::size_t slot_of(const Key& k) const;
+  static std::uint32_t tag_of(std::size_t hash);
   Key key_of(int body) const;
-  /// Calls visit(i, j, gap) for each pair of bodies in the same or adjacent cells, i < j.
-  /// A small team (every pair directly) skips the pairs that surely have gap >= skip
-  /// (skip >= 0; infinity: none is skipped).
+  /// Calls visit(i, j, gap) for each pair of bodies in the same or adjacent cells, i < j,
+  /// once each: a small team every pair in (i, j) order, skipping the pairs that surely
+  /// have gap >= skip (skip >= 0; infinity: none is skipped); a binned team cell by cell
+  /// (each occupied cell with itself and the forward half of its 3^d - 1 neighbours), in
+  /// no particular order.
   template <typename Visit>
   void for_each_near_pair(Visit&& visit, double skip = std::numeric_limits<double>::infinity()) const;
 
@@ -103,10 +112,13 @@ class BodyGrid {
   double r_max_ = 0.0, extent_ = 0.0;
   std::array<double, 3> lo_{};
   double cell_ = 0.0;          ///< side of the current binning; 0: not binned since build()
-  std::vector<Key> keys_;      ///< per body, its cell
   std::vector<Key> slot_key_;  ///< per slot, its cell
-  std::vector<char> slot_used_;
+  /// Per slot, 0 when free, else a tag of its cell's hash (bits the slot's index does
+  /// not use, never 0): a probe reads a key only when the tags agree.
+  std::vector<std::uint32_t> slot_tag_;
+  std::size_t mask_ = 0;  ///< the table's size - 1
   std::vector<int> slot_start_, slot_count_, body_slot_, order_;
+  std::vector<int> occupied_;  ///< the occupied slots, in the order first met
 };
 
 }  // namespace rendezvous

@@ -80,7 +80,9 @@ class CollisionMonitor {
   /// only the candidate pairs can be in contact or below the minimum clearance).
   bool within_budget() const;
   /// The candidate pairs' gaps at centres_: the closest one below the minimum so far
-  /// (the first in (i, j) order on a tie) and the contacts into now_.
+  /// (the first in (i, j) order on a tie) and the contacts into now_. A candidate whose
+  /// squared distance shows a gap >= max(minimum so far, 0) (gap_at_least) is neither and
+  /// is skipped without a square root.
   ClosestBodies candidates_pass();
 
   const SimulationSetup& setup_;
@@ -111,6 +113,7 @@ class CollisionMonitor {
   /// margin. While no body has moved more than budget_ from ref_ (its centre then), no
   /// other pair can be in contact or below the minimum clearance, so a step evaluates
   /// these pairs alone, each gap computed as the full pass does (BodyGrid::pair_gap).
+  /// The budget is 32 steps of the step's displacement (collision_monitor.cpp, kBudgetSteps).
   std::vector<BodyContact> candidates_;
   std::vector<double> ref_;  ///< the centres at the last full pass with candidates
   double budget_ = -1.0;     ///< < 0: no candidates (the next step makes a full pass)
