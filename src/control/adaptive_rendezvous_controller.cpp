@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "adaptive_force.hpp"
 #include "rendezvous/control/bearing_references.hpp"
 #include "rendezvous/error.hpp"
 
@@ -35,8 +36,9 @@ ControllerOutput AdaptiveRendezvousController::compute(
   }
 
   // (4) with Y(q, qd, x = qdd_r, y = qd_r) (NOTES items 1 and 2).
-  const Eigen::MatrixXd Y = structure_->regressor(own_state, out.qdd_r, out.qd_r);
-  out.tau = -gains_.k_c * out.s + out.qd_r + Y * theta_hat;
+  const Eigen::MatrixXd Y =
+      control_detail::adaptive_force_into(*structure_, gains_.k_c, own_state, out.qd_r, out.qdd_r, out.s,
+                                          theta_hat, out.tau);
   out.theta_hat_dot = -gains_.gamma * Y.transpose() * out.s;
   return out;
 }

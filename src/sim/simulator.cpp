@@ -8,7 +8,9 @@
 #include <numbers>
 #include <optional>
 #include <sstream>
+#include <typeinfo>
 
+#include "../control/adaptive_force.hpp"
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/control/bearing_references.hpp"
 #include "rendezvous/control/frozen_adaptation_law.hpp"
@@ -56,6 +58,10 @@ class ClosedLoop {
       bearing_refs_.push_back(dynamic_cast<const AdaptiveLaw*>(law) ||
                               dynamic_cast<const FrozenAdaptationLaw*>(law) ||
                               dynamic_cast<const KinematicLaw*>(law));
+      // The adaptive law itself (not a subclass): sample_control() may evaluate (4) in place.
+      adaptive_.push_back(typeid(*law) == typeid(AdaptiveLaw)
+                              ? &static_cast<const AdaptiveLaw*>(law)->controller()
+                              : nullptr);
     }
     size_ = offset;
     const int n = num_robots();
@@ -341,6 +347,48 @@ class ClosedLoop {
     }
   }
 
+  /// What a recorded sample needs of the law at y (Run::make_sample): out[i].tau,
+  /// out[i].qd_r and out[i].s and the inputs u, the bits control() gives them
+  /// (out[i].theta_hat_dot and out[i].qdd_r are unspecified). For the adaptive law (4)
+  /// on the force path the references (5) are formed in place (bearing_references_into)
+  /// and tau by adaptive_force_into, the law's own code, without theta_hat_dot (its
+  /// gemv and allocations); with kept `out` and refs_, Y is the only allocation per
+  /// robot besides u. Other laws and the velocity path run control().
+  /// `kinematics_current`: q_ and qd_ already hold the kinematics of y.
+  void sample_control(const Eigen::VectorXd& y, const EdgeModes& modes, bool kinematics_current,
+                      std::vector<ControllerOutput>& out, std::vector<Eigen::VectorXd>& u) const {
+    if (velocity_) {
+      control(y, modes, out, u);
+      return;
+    }
+    if (!kinematics_current) kinematics(y);
+    if (!external_meas_) sense(modes);
+    out.resize(num_robots());
+    u.resize(num_robots());
+    refs_.resize(num_robots());
+    for (int i = 0; i < num_robots(); ++i) {
+      const auto xi = x(y, i);
+      ControllerOutput& o = out[i];
+      if (const AdaptiveRendezvousController* c = adaptive_[i]) {
+        BearingReferences& ref = refs_[i];
+        bearing_references_into(c->structure(), xi, meas_[i], theta_hat(y, i),
+                                "AdaptiveRendezvousController", ref);
+        if (ref.active_bearings == 0 && c->isolated_policy() == IsolatedPolicy::kZeroForce)
+          o.tau.setZero(c->num_dofs());
+        else
+          control_detail::adaptive_force_into(c->structure(), c->gains().k_c, xi, ref.qd_r, ref.qdd_r,
+                                              ref.s, theta_hat(y, i), o.tau);
+        o.qd_r = ref.qd_r;
+        o.s = ref.s;
+        o.active_bearings = ref.active_bearings;
+      } else {
+        o = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
+      }
+      u[i] = s_.robots[i].model->input_from_force(xi, o.tau);
+      if (saturate_u_) saturate(u[i]);
+    }
+  }
+
   /// The references qd_r and s of (5) at y with the given modes, into out[i].qd_r and
   /// out[i].s (the rest of out[i] is unspecified): all V of (7) needs from the law.
   /// For the laws that return bearing_references()' values, only those are computed
@@ -540,6 +588,8 @@ class ClosedLoop {
   int size_ = 0;
   std::vector<std::shared_ptr<const ControlLaw>> laws_;  ///< one per robot
   std::vector<char> bearing_refs_;  ///< per robot: references() may use bearing_references()
+  /// Per robot: the AdaptiveLaw's controller when its law is exactly AdaptiveLaw, else null.
+  std::vector<const AdaptiveRendezvousController*> adaptive_;
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
   mutable Eigen::VectorXd rel_;                  ///< sense(): qd_j - qd_i
@@ -646,19 +696,20 @@ class Run {
   }
 
   /// V of (7) (and its rate (8) into *v_dot) at y with the law's outputs `out`, whose
-  /// s and qd_r are moved into V's terms; the kinematics of y are the loop's current
-  /// ones (control() at y just ran).
-  LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>&& out, double* v_dot) {
+  /// s and qd_r are swapped into V's terms (out keeps the terms' previous storage, so a
+  /// kept `out` is refilled with no allocation); the kinematics of y are the loop's
+  /// current ones (control() at y just ran).
+  LyapunovValue lyapunov(const Eigen::VectorXd& y, std::vector<ControllerOutput>& out, double* v_dot) {
     std::vector<LyapunovRobotTerms>& terms = terms_;  // reused: q and theta_tilde keep their storage
     terms.resize(loop_.num_robots());
     for (int i = 0; i < loop_.num_robots(); ++i) {
       const RobotSetup& r = s_.robots[i];
       const auto xi = loop_.x(y, i);
       terms[i].q = loop_.q()[i];
-      terms[i].s = std::move(out[i].s);
+      terms[i].s.swap(out[i].s);
       r.model->M_into(xi, terms[i].M);
       terms[i].theta_tilde = loop_.theta_hat(y, i) - r.model->theta();
-      terms[i].qd_r = std::move(out[i].qd_r);
+      terms[i].qd_r.swap(out[i].qd_r);
       terms[i].k_c = r.gains.k_c;
       terms[i].gamma = r.gains.gamma;
     }
@@ -694,7 +745,10 @@ class Run {
 
  private:
   friend class ::rendezvous::ReferenceRecorder;
-  TeamSample make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes);
+  /// The TeamSample at (t, y) with the edge modes `modes`; `kinematics_current`: the
+  /// loop's kinematics are those of y (modes_for(y) just ran).
+  TeamSample make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes,
+                         bool kinematics_current = false);
   /// The Lyapunov part of track(): V of (7) non-increasing over steps with no switch.
   void check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSummary& sum);
 
@@ -711,10 +765,12 @@ class Run {
   std::vector<double> last_switch_;
   std::vector<ControllerOutput> out_;
   std::vector<Eigen::VectorXd> u_;
-  std::vector<LyapunovRobotTerms> terms_;    ///< lyapunov()'s terms, kept between calls
-  Eigen::VectorXd lyapunov_scratch_;         ///< lyapunov_function()'s M_i s_i
-  std::vector<ControllerOutput> check_out_;  ///< check_lyapunov()'s references, kept between calls
-  LyapunovTrend lyapunov_trend_;             ///< check_lyapunov()'s chain of steps
+  std::vector<ControllerOutput> sample_out_;  ///< make_sample()'s law outputs, kept between calls
+  std::vector<Eigen::VectorXd> sample_u_;     ///< make_sample()'s inputs, kept between calls
+  std::vector<LyapunovRobotTerms> terms_;     ///< lyapunov()'s terms, kept between calls
+  Eigen::VectorXd lyapunov_scratch_;          ///< lyapunov_function()'s M_i s_i
+  std::vector<ControllerOutput> check_out_;   ///< check_lyapunov()'s references, kept between calls
+  LyapunovTrend lyapunov_trend_;              ///< check_lyapunov()'s chain of steps
   std::optional<SensorPipeline> pipeline_;
   std::vector<int> phi_idx_, v_idx_, w_idx_;
   double sense_period_ = kInf;
@@ -728,14 +784,15 @@ void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
   if (on_sample_) on_sample_(result_.samples.back());
 }
 
-TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
-  std::vector<ControllerOutput> out;
-  std::vector<Eigen::VectorXd> u;
-  loop_.control(y, modes, out, u);
+TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes& modes,
+                            bool kinematics_current) {
+  std::vector<ControllerOutput>& out = sample_out_;
+  std::vector<Eigen::VectorXd>& u = sample_u_;
+  loop_.sample_control(y, modes, kinematics_current, out, u);
   const std::vector<Eigen::VectorXd>& applied = held() ? loop_.held_u() : u;
   TeamSample sample;
   sample.t = t;
-  sample.V = lyapunov(y, std::move(out), &sample.V_dot);
+  sample.V = lyapunov(y, out, &sample.V_dot);
   loop_.kinematic_edge_distances(dist_);  // control() computed the kinematics of y
   const auto& edges = s_.graph->edges();
   for (std::size_t e = 0; e < edges.size(); ++e) {
@@ -752,7 +809,8 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
     rs.x = loop_.x(y, i);
     rs.q = loop_.q()[i];
     rs.qd = loop_.qd_is_model_qd() ? loop_.qd()[i] : r.model->qd(rs.x);
-    rs.u = applied[i];
+    if (held()) rs.u = applied[i];
+    else rs.u = std::move(u[i]);  // refilled by the next sample_control()
     rs.tau = r.model->force_from_input(rs.x, rs.u);
     rs.theta_hat = loop_.theta_hat(y, i);
     rs.speed = rs.qd.norm();
@@ -817,7 +875,7 @@ void Run::check_lyapunov(const Eigen::VectorXd& y, const EdgeModes& modes, RunSu
   if (LyapunovTrend::applies(s_) && all_active) {
     std::vector<ControllerOutput>& out = check_out_;  // reused between steps
     loop_.references(y, modes, out);
-    lyapunov_trend_.observe(lyapunov(y, std::move(out), nullptr).total, sum);
+    lyapunov_trend_.observe(lyapunov(y, out, nullptr).total, sum);
   } else {
     lyapunov_trend_.restart();
   }
@@ -1205,7 +1263,7 @@ int ReferenceRecorder::state_size() const { return impl_->run.loop_.size(); }
 
 TeamSample ReferenceRecorder::sample(double t, const Eigen::VectorXd& y) {
   impl_->run.modes_for(y, impl_->new_modes);
-  return impl_->run.make_sample(t, y, impl_->new_modes);
+  return impl_->run.make_sample(t, y, impl_->new_modes, /*kinematics_current=*/true);
 }
 
 void ReferenceRecorder::set_velocity_inputs(std::span<const double> eta, std::span<const double> u,

@@ -27,45 +27,10 @@
 namespace rendezvous {
 namespace {
 
+using testing::point_mass;
+using testing::random_state;
+using testing::team;
 using testing::uniform;
-
-/// A team of n robots from make(i), on a ring with chords (i, i + 3) and weights in
-/// [0.5, 2], poses in a 10 m box, random velocities and theta_hat; delta = 1e-3, so
-/// every edge is active.
-template <class Make>
-SimulationSetup team(int n, std::uint64_t seed, Make make) {
-  SimulationSetup s;
-  std::mt19937_64 rng(seed);
-  std::vector<Edge> edges;
-  for (int i = 0; i < n; ++i) edges.push_back({i, (i + 1) % n, uniform(rng, 0.5, 2.0)});
-  for (int i = 0; i + 3 < n; i += 2) edges.push_back({i + 3, i, uniform(rng, 0.5, 2.0)});
-  s.graph = std::make_shared<SensingGraph>(n, edges);
-  for (int i = 0; i < n; ++i) {
-    RobotSetup r;
-    r.name = "r" + std::to_string(i);
-    r.model = make(i, rng);
-    r.gains = {uniform(rng, 1.0, 5.0), uniform(rng, 0.2, 2.0)};
-    r.initial_state = Eigen::VectorXd::Zero(r.model->num_states());
-    r.initial_theta_hat = Eigen::VectorXd::Zero(r.model->num_params());
-    s.robots.push_back(r);
-  }
-  s.sensing.delta = 1e-3;
-  s.stop.duration = 1.0;
-  return s;
-}
-
-/// A random flat state y = [x_0; theta_hat_0; ...] of the team.
-Eigen::VectorXd random_state(const SimulationSetup& s, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<double> y;
-  for (const RobotSetup& r : s.robots) {
-    const int d = r.model->num_dofs();
-    for (int k = 0; k < r.model->num_states(); ++k)
-      y.push_back(k < d ? uniform(rng, -5.0, 5.0) : uniform(rng, -1.0, 1.0));
-    for (int k = 0; k < r.model->num_params(); ++k) y.push_back(uniform(rng, -2.0, 3.0));
-  }
-  return Eigen::Map<Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-}
 
 /// V of (7) written out from the paper with the library's parts: q, qd and M from the
 /// model, the ideal bearing (2), qd_r and s of (5), then lyapunov_function.
@@ -119,15 +84,6 @@ void expect_matches(const SimulationSetup& s) {
     EXPECT_GT(v.kinetic, 0.0);
     EXPECT_GT(v.estimation, 0.0);
   }
-}
-
-std::shared_ptr<const RobotModel> point_mass(int dim, std::mt19937_64& rng, bool drag) {
-  PointMassParameters p;
-  p.dim = dim;
-  p.mass = uniform(rng, 0.5, 2.0);
-  p.drag = drag ? uniform(rng, 0.0, 0.5) : 0.0;
-  p.drag_unknown = drag;
-  return std::make_shared<PointMassModel>(p);
 }
 
 TEST(TeamLyapunov, PlanarPointMassesMatchReferenceBitForBit) {

@@ -1,0 +1,190 @@
+// rendezvous::ReferenceRecorder (include/rendezvous/sim/reference_recorder.hpp): a
+// recorded sample's law outputs (the applied u, the recorded tau, V of (7) and its rate
+// (8)) come from the sample's own evaluation of the adaptive law (references (5) in
+// place, tau by the law's adaptive_force_into, no theta_hat_dot). They are held bit for
+// bit to the reference computation written here with the library's public parts:
+// sense()'s ideal measurements of every active edge, bearing_references, tau of (4) as
+// the one expression -k_c s + qd_r + Y theta_hat, u = input_from_force(x, tau), the
+// recorded tau = force_from_input(x, u); and to AdaptiveLaw::compute, for every model
+// the optimised engine records.
+
+#include "rendezvous/sim/reference_recorder.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "rendezvous/control/adaptive_law.hpp"
+#include "rendezvous/control/bearing_references.hpp"
+#include "rendezvous/control/lyapunov.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
+#include "rendezvous/model/unicycle.hpp"
+#include "sim/sim_fixtures.hpp"
+
+namespace rendezvous {
+namespace {
+
+using testing::point_mass;
+using testing::random_state;
+using testing::team;
+using testing::uniform;
+
+/// What the reference computes for one sample at y.
+struct Expected {
+  std::vector<Eigen::VectorXd> u, tau;
+  double V_dot = 0.0;
+  LyapunovValue V;
+};
+
+Expected reference_sample(const SimulationSetup& s, const Eigen::VectorXd& y) {
+  const int n = static_cast<int>(s.robots.size());
+  std::vector<Eigen::VectorXd> x(n), th(n), q(n), qd(n);
+  for (int i = 0, off = 0; i < n; ++i) {
+    const RobotModel& m = *s.robots[i].model;
+    x[i] = y.segment(off, m.num_states());
+    th[i] = y.segment(off + m.num_states(), m.num_params());
+    off += m.num_states() + m.num_params();
+    q[i] = m.q(x[i]);
+    qd[i] = m.qd(x[i]);
+  }
+  // Measurements as ClosedLoop::sense() forms them: an edge is active when longer than
+  // delta; its bearing (2) and rate from the lower end, negated at the upper end.
+  std::vector<std::vector<NeighbourMeasurement>> meas(n);
+  for (int i = 0; i < n; ++i) {
+    const int d = static_cast<int>(q[i].size());
+    for (const Neighbour& nb : s.graph->neighbours(i))
+      meas[i].push_back({nb.a_ij, Eigen::VectorXd::Zero(d), Eigen::VectorXd::Zero(d)});
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto nbs = s.graph->neighbours(i);
+    for (std::size_t k = 0; k < nbs.size(); ++k) {
+      const int j = nbs[k].j;
+      if (j < i || (q[j] - q[i]).norm() <= s.sensing.delta) continue;
+      Eigen::VectorXd g = q[j] - q[i];
+      const double dist = g.norm();
+      g /= dist;
+      const Eigen::VectorXd rel = qd[j] - qd[i];
+      const Eigen::VectorXd gd = (rel - g * g.dot(rel)) / dist;
+      meas[i][k].g_ij = g;
+      meas[i][k].gd_ij = gd;
+      const auto nbs_j = s.graph->neighbours(j);
+      for (std::size_t kj = 0; kj < nbs_j.size(); ++kj)
+        if (nbs_j[kj].edge == nbs[k].edge) {
+          meas[j][kj].g_ij = -g;
+          meas[j][kj].gd_ij = -gd;
+        }
+    }
+  }
+  Expected e;
+  std::vector<LyapunovRobotTerms> terms(n);
+  for (int i = 0; i < n; ++i) {
+    const RobotSetup& r = s.robots[i];
+    const RobotModel& m = *r.model;
+    const BearingReferences ref = bearing_references(m, x[i], meas[i], th[i], "test");
+    Eigen::VectorXd tau;
+    if (ref.active_bearings == 0 && s.isolated == IsolatedPolicy::kZeroForce) {
+      tau = Eigen::VectorXd::Zero(m.num_dofs());
+    } else {
+      const Eigen::MatrixXd Y = m.regressor(x[i], ref.qdd_r, ref.qd_r);
+      tau = -r.gains.k_c * ref.s + ref.qd_r + Y * th[i];  // (4), as one expression
+    }
+    const ControllerOutput law = AdaptiveLaw(r.model, r.gains, s.isolated).compute(x[i], meas[i], th[i]);
+    for (int k = 0; k < m.num_dofs(); ++k)
+      EXPECT_EQ(law.tau[k], tau[k]) << "robot " << i << " tau " << k;
+    e.u.push_back(m.input_from_force(x[i], tau));
+    e.tau.push_back(m.force_from_input(x[i], e.u.back()));
+    terms[i] = {q[i], ref.s, m.M(x[i]), th[i] - m.theta(), ref.qd_r, r.gains.k_c, r.gains.gamma};
+  }
+  e.V_dot = lyapunov_derivative(terms);
+  e.V = lyapunov_function(*s.graph, terms);
+  return e;
+}
+
+/// Several random states of the team, each twice (the recorder's kept storage is reused).
+void expect_matches(const SimulationSetup& s) {
+  ReferenceRecorder recorder(s);
+  for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    const Eigen::VectorXd y = random_state(s, seed);
+    const Expected e = reference_sample(s, y);
+    for (int pass = 0; pass < 2; ++pass) {
+      const TeamSample got = recorder.sample(0.0, y);
+      ASSERT_EQ(got.robots.size(), s.robots.size());
+      for (std::size_t i = 0; i < s.robots.size(); ++i) {
+        const RobotSample& r = got.robots[i];
+        ASSERT_EQ(r.u.size(), e.u[i].size());
+        ASSERT_EQ(r.tau.size(), e.tau[i].size());
+        for (Eigen::Index k = 0; k < r.u.size(); ++k)
+          EXPECT_EQ(r.u[k], e.u[i][k]) << "state " << seed << " robot " << i << " u " << k;
+        for (Eigen::Index k = 0; k < r.tau.size(); ++k)
+          EXPECT_EQ(r.tau[k], e.tau[i][k]) << "state " << seed << " robot " << i << " tau " << k;
+      }
+      EXPECT_EQ(got.V_dot, e.V_dot) << "state " << seed;
+      EXPECT_EQ(got.V.distance, e.V.distance) << "state " << seed;
+      EXPECT_EQ(got.V.kinetic, e.V.kinetic) << "state " << seed;
+      EXPECT_EQ(got.V.estimation, e.V.estimation) << "state " << seed;
+      EXPECT_EQ(got.V.total, e.V.total) << "state " << seed;
+    }
+  }
+}
+
+/// The team with delta = `delta` and the isolated-robot policy `policy`.
+SimulationSetup with(SimulationSetup s, double delta, IsolatedPolicy policy) {
+  s.sensing.delta = delta;
+  s.isolated = policy;
+  return s;
+}
+
+std::shared_ptr<const RobotModel> arm(std::mt19937_64& rng) {
+  TwoLinkArmParameters p;
+  p.m1 = uniform(rng, 0.5, 2.0);
+  p.m2 = uniform(rng, 0.5, 2.0);
+  return std::make_shared<TwoLinkArmModel>(p);
+}
+
+TEST(ReferenceRecorder, PlanarPointMassSampleMatchesTheReferenceBitForBit) {
+  expect_matches(team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }));
+  expect_matches(team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }));
+}
+
+TEST(ReferenceRecorder, SpatialPointMassSampleMatchesTheReferenceBitForBit) {
+  expect_matches(team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); }));
+}
+
+TEST(ReferenceRecorder, UnicycleSampleMatchesTheReferenceBitForBit) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  expect_matches(team(7, 6, [&](int, std::mt19937_64&) { return burger; }));
+}
+
+TEST(ReferenceRecorder, TwoLinkArmSampleMatchesTheReferenceBitForBit) {
+  expect_matches(team(6, 8, [](int, std::mt19937_64& rng) { return arm(rng); }));
+}
+
+TEST(ReferenceRecorder, MixedTeamSampleMatchesTheReferenceBitForBit) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  const auto make = [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+    if (i % 3 == 0) return burger;
+    if (i % 3 == 1) return arm(rng);
+    return point_mass(2, rng, i % 2);
+  };
+  expect_matches(team(9, 7, make));
+}
+
+// Some edges off (delta = 4 m in a 10 m box) and every edge off (delta = 20 m): the
+// isolated robots' force under either policy (kZeroForce: tau = 0).
+TEST(ReferenceRecorder, SampleWithEdgesOffMatchesTheReferenceBitForBit) {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  const SimulationSetup mixed =
+      team(9, 11, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+        return i % 2 ? burger : point_mass(2, rng, false);
+      });
+  for (IsolatedPolicy policy : {IsolatedPolicy::kDampToRest, IsolatedPolicy::kZeroForce}) {
+    expect_matches(with(mixed, 4.0, policy));
+    expect_matches(with(mixed, 20.0, policy));
+  }
+}
+
+}  // namespace
+}  // namespace rendezvous
