@@ -156,8 +156,10 @@ struct CellMemo {
 /// The cells of robots.csv rows, written into reserved room (OutputFile::reserve):
 /// every number as io_detail::write_double writes it. The cells that repeat across rows
 /// (t within a sample; name, model and theta of a robot) are formatted once and copied;
-/// a number bit-equal to the same cell of the robot's previous row, or a cell of x
-/// bit-equal to heading, v or omega (those states of x), copies that text.
+/// a number bit-equal to the same cell of the robot's previous row copies that text,
+/// and so does a cell of u or x bit-equal to an earlier cell of its row that is
+/// remembered (q, qd, heading, v, omega, tau): x holds q and qd of a point mass or an
+/// arm and phi, v, omega of a unicycle; u is tau for a fully actuated robot.
 class RobotRowWriter {
  public:
   explicit RobotRowWriter(char* p) : p_(p) {}
@@ -196,19 +198,25 @@ class RobotRowWriter {
       else ++memo_;
     }
   }
-  /// "," then the value, empty if absent; remembered for state_cells().
+  /// cells() remembered for copying_cells().
+  void remembered_cells(const Eigen::VectorXd& v, int width) {
+    for (int k = 0; k < width; ++k) {
+      comma();
+      if (k < v.size()) remembered_number(v[k]);
+      else ++memo_;
+    }
+  }
+  /// "," then the value, empty if absent; remembered for copying_cells().
   void optional(const std::optional<double>& v) {
     comma();
     if (!v) {
       ++memo_;
       return;
     }
-    const char* start = p_;
-    number(*v);
-    if (num_known_ < kKnown) known_[num_known_++] = {std::bit_cast<std::uint64_t>(*v), start, p_};
+    remembered_number(*v);
   }
-  /// cells() for x: a value bit-equal to a remembered optional() cell copies its text.
-  void state_cells(const Eigen::VectorXd& x, int width) {
+  /// cells() where a value bit-equal to a remembered cell of the row copies its text.
+  void copying_cells(const Eigen::VectorXd& x, int width) {
     for (int k = 0; k < width; ++k) {
       comma();
       const Known* hit = nullptr;
@@ -233,7 +241,14 @@ class RobotRowWriter {
     const char* begin;
     const char* end;
   };
-  static constexpr int kKnown = 3;  // heading, v, omega
+  /// number(), remembered while there is room (a cell not remembered is only not copied).
+  void remembered_number(double v) {
+    const char* start = p_;
+    number(v);
+    if (num_known_ < kKnown) known_[num_known_++] = {std::bit_cast<std::uint64_t>(v), start, p_};
+  }
+
+  static constexpr int kKnown = 24;  // q, qd, tau (up to 6 each), heading, v, omega
   char* p_;
   CellMemo* memo_ = nullptr;
   Known known_[kKnown] = {};
@@ -287,18 +302,18 @@ void format_robot_rows(const RobotsLayout& layout, std::span<const TeamSample> s
       cells.start_row(memo.data() + i * layout.number_cells());
       cells.text(t_text);
       cells.text(layout.identity[i]);
-      cells.cells(r.q, w.D);
-      cells.cells(r.qd, w.D);
+      cells.remembered_cells(r.q, w.D);
+      cells.remembered_cells(r.qd, w.D);
       cells.comma();
       cells.number(r.speed);
       cells.optional(r.heading);
       cells.optional(r.v);
       cells.optional(r.omega);
-      cells.cells(r.tau, w.D);
-      cells.cells(r.u, w.U);
+      cells.remembered_cells(r.tau, w.D);
+      cells.copying_cells(r.u, w.U);
       cells.cells(r.theta_hat, w.P);
       cells.text(layout.theta[i]);
-      cells.state_cells(r.x, w.S);
+      cells.copying_cells(r.x, w.S);
       cells.text("\n");
     }
     f.commit(cells.end());

@@ -290,8 +290,9 @@ std::string oracle_timeseries(const RunResult& r) {
 
 TEST_F(RunOutputTest, CsvCellsAreTheShortestRoundTripTextOfEverySampleValue) {
   // Over a megabyte of robots.csv (the output buffer is written out part-way), and
-  // values that test the writer's shortcuts: a state bit-equal to heading, v or
-  // omega, or a cell bit-equal to the robot's previous row, copies that text, so -0
+  // values that test the writer's shortcuts: a state bit-equal to q, qd, heading, v or
+  // omega, an input bit-equal to tau, or a cell bit-equal to the robot's previous row,
+  // copies that text, so -0
   // next to 0, NaN, infinities, subnormals and the longest texts must each stay their own.
   const Scenario sc =
       parse_scenario_text(kScenario, {"simulation.duration=20", "simulation.output_rate_hz=100"});
@@ -321,6 +322,15 @@ TEST_F(RunOutputTest, CsvCellsAreTheShortestRoundTripTextOfEverySampleValue) {
     // A cell equal to the robot's previous row copies its text: -0 after 0 must not.
     s.robots[1].qd[0] = k % 2 == 0 ? 0.0 : -0.0;
     s.robots[1].theta_hat[0] = k < 500 ? 0.1 : 0.30000000000000004;
+    // A cell of u or x bit-equal to an earlier cell of its row (q, qd, tau) copies its
+    // text (the point mass p2's x is [q; qd] and its u is tau): neighbours in `odd`
+    // (-0 and 0, NaN and infinities) must each stay their own.
+    RobotSample& p2 = s.robots[2];
+    p2.q[1] = odd[(k + 6) % std::size(odd)];
+    p2.x[1] = odd[(k + 7) % std::size(odd)];
+    p2.tau[1] = odd[(k + 8) % std::size(odd)];
+    s.robots[1].tau[0] = odd[(k + 9) % std::size(odd)];
+    s.robots[1].u[0] = odd[(k + 10) % std::size(odd)];
     s.spread = odd[(k + 5) % std::size(odd)];
     ++k;
   }
