@@ -69,6 +69,20 @@ class ClosedLoop {
     qd_.resize(n);
     meas_.resize(n);
     for (int i = 0; i < n; ++i) meas_[i].resize(s.graph->degree(i));
+    // Where each measurement's edge sits in its other end's list (sense() writes both).
+    mirror_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const auto nbs = s.graph->neighbours(i);
+      mirror_[i].assign(nbs.size(), -1);
+      for (std::size_t k = 0; k < nbs.size(); ++k) {
+        const auto nbs_j = s.graph->neighbours(nbs[k].j);
+        for (std::size_t kj = 0; kj < nbs_j.size(); ++kj)
+          if (nbs_j[kj].edge == nbs[k].edge) {
+            mirror_[i][k] = static_cast<int>(kj);
+            break;
+          }
+      }
+    }
     held_u_.resize(n);
     held_theta_dot_.resize(n);
     // Realism (docs/realism.md); every branch below is skipped when it is off.
@@ -300,13 +314,9 @@ class ClosedLoop {
         rel_ = qd_[nb.j] - qd_[i];
         m.gd_ij = (rel_ - g * g.dot(rel_)) / dist;
         // the matching entry at robot j
-        const auto nbs_j = s_.graph->neighbours(nb.j);
-        for (std::size_t kj = 0; kj < nbs_j.size(); ++kj) {
-          if (nbs_j[kj].edge == nb.edge) {
-            meas_[nb.j][kj].g_ij = -g;
-            meas_[nb.j][kj].gd_ij = -m.gd_ij;
-            break;
-          }
+        if (const int kj = mirror_[i][k]; kj >= 0) {
+          meas_[nb.j][kj].g_ij = -g;
+          meas_[nb.j][kj].gd_ij = -m.gd_ij;
         }
       }
     }
@@ -592,6 +602,7 @@ class ClosedLoop {
   std::vector<const AdaptiveRendezvousController*> adaptive_;
   mutable std::vector<Eigen::VectorXd> q_, qd_;
   mutable std::vector<std::vector<NeighbourMeasurement>> meas_;
+  std::vector<std::vector<int>> mirror_;         ///< meas_[i][k]'s edge is meas_[j][mirror_[i][k]] at j
   mutable Eigen::VectorXd rel_;                  ///< sense(): qd_j - qd_i
   mutable std::vector<BearingReferences> refs_;  ///< references(): kept between calls
   mutable std::vector<ControllerOutput> scratch_out_;
