@@ -11,8 +11,6 @@
 #include "rendezvous/sim/reference_recorder.hpp"
 
 #include <cstdint>
-#include <memory>
-#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -20,17 +18,12 @@
 #include "rendezvous/control/adaptive_law.hpp"
 #include "rendezvous/control/bearing_references.hpp"
 #include "rendezvous/control/lyapunov.hpp"
-#include "rendezvous/model/two_link_arm.hpp"
-#include "rendezvous/model/unicycle.hpp"
 #include "sim/sim_fixtures.hpp"
 
 namespace rendezvous {
 namespace {
 
-using testing::point_mass;
 using testing::random_state;
-using testing::team;
-using testing::uniform;
 
 /// What the reference computes for one sample at y.
 struct Expected {
@@ -137,49 +130,30 @@ SimulationSetup with(SimulationSetup s, double delta, IsolatedPolicy policy) {
   return s;
 }
 
-std::shared_ptr<const RobotModel> arm(std::mt19937_64& rng) {
-  TwoLinkArmParameters p;
-  p.m1 = uniform(rng, 0.5, 2.0);
-  p.m2 = uniform(rng, 0.5, 2.0);
-  return std::make_shared<TwoLinkArmModel>(p);
-}
-
 TEST(ReferenceRecorder, PlanarPointMassSampleMatchesTheReferenceBitForBit) {
-  expect_matches(team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }));
-  expect_matches(team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }));
+  for (const SimulationSetup& s : testing::planar_point_mass_teams()) expect_matches(s);
 }
 
 TEST(ReferenceRecorder, SpatialPointMassSampleMatchesTheReferenceBitForBit) {
-  expect_matches(team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); }));
+  expect_matches(testing::spatial_point_mass_team());
 }
 
 TEST(ReferenceRecorder, UnicycleSampleMatchesTheReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  expect_matches(team(7, 6, [&](int, std::mt19937_64&) { return burger; }));
+  expect_matches(testing::unicycle_team());
 }
 
 TEST(ReferenceRecorder, TwoLinkArmSampleMatchesTheReferenceBitForBit) {
-  expect_matches(team(6, 8, [](int, std::mt19937_64& rng) { return arm(rng); }));
+  expect_matches(testing::two_link_arm_team());
 }
 
 TEST(ReferenceRecorder, MixedTeamSampleMatchesTheReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  const auto make = [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
-    if (i % 3 == 0) return burger;
-    if (i % 3 == 1) return arm(rng);
-    return point_mass(2, rng, i % 2);
-  };
-  expect_matches(team(9, 7, make));
+  expect_matches(testing::mixed_team());
 }
 
 // Some edges off (delta = 4 m in a 10 m box) and every edge off (delta = 20 m): the
 // isolated robots' force under either policy (kZeroForce: tau = 0).
 TEST(ReferenceRecorder, SampleWithEdgesOffMatchesTheReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  const SimulationSetup mixed =
-      team(9, 11, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
-        return i % 2 ? burger : point_mass(2, rng, false);
-      });
+  const SimulationSetup mixed = testing::mixed_team();
   for (IsolatedPolicy policy : {IsolatedPolicy::kDampToRest, IsolatedPolicy::kZeroForce}) {
     expect_matches(with(mixed, 4.0, policy));
     expect_matches(with(mixed, 20.0, policy));

@@ -11,6 +11,7 @@
 
 #include "rendezvous/graph/sensing_graph.hpp"
 #include "rendezvous/model/point_mass.hpp"
+#include "rendezvous/model/two_link_arm.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sim/simulation_setup.hpp"
 
@@ -145,6 +146,40 @@ inline std::shared_ptr<const RobotModel> point_mass(int dim, std::mt19937_64& rn
   p.drag = drag ? uniform(rng, 0.0, 0.5) : 0.0;
   p.drag_unknown = drag;
   return std::make_shared<PointMassModel>(p);
+}
+
+/// A two-link arm of random link masses.
+inline std::shared_ptr<const RobotModel> two_link_arm(std::mt19937_64& rng) {
+  TwoLinkArmParameters p;
+  p.m1 = uniform(rng, 0.5, 2.0);
+  p.m2 = uniform(rng, 0.5, 2.0);
+  return std::make_shared<TwoLinkArmModel>(p);
+}
+
+// The teams (team() above) that the recorded-run tests check for every model the
+// optimised engine records (team_lyapunov_test, reference_recorder_test).
+inline std::vector<SimulationSetup> planar_point_mass_teams() {
+  return {team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }),
+          team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); })};
+}
+inline SimulationSetup spatial_point_mass_team() {
+  return team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); });
+}
+inline SimulationSetup unicycle_team() {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  return team(7, 6, [&](int, std::mt19937_64&) { return burger; });
+}
+inline SimulationSetup two_link_arm_team() {
+  return team(6, 8, [](int, std::mt19937_64& rng) { return two_link_arm(rng); });
+}
+/// Unicycles, arms and planar point masses (with and without drag) in turn.
+inline SimulationSetup mixed_team() {
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  return team(9, 7, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+    if (i % 3 == 0) return burger;
+    if (i % 3 == 1) return two_link_arm(rng);
+    return point_mass(2, rng, i % 2);
+  });
 }
 
 }  // namespace rendezvous::testing

@@ -16,7 +16,6 @@
 
 #include "rendezvous/control/lyapunov.hpp"
 #include "rendezvous/model/point_mass.hpp"
-#include "rendezvous/model/two_link_arm.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/bearing.hpp"
 #include "rendezvous/sim/lyapunov_trend.hpp"
@@ -30,7 +29,6 @@ namespace {
 using testing::point_mass;
 using testing::random_state;
 using testing::team;
-using testing::uniform;
 
 /// V of (7) written out from the paper with the library's parts: q, qd and M from the
 /// model, the ideal bearing (2), qd_r and s of (5), then lyapunov_function.
@@ -87,35 +85,18 @@ void expect_matches(const SimulationSetup& s) {
 }
 
 TEST(TeamLyapunov, PlanarPointMassesMatchReferenceBitForBit) {
-  expect_matches(team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }));
-  expect_matches(team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }));
+  for (const SimulationSetup& s : testing::planar_point_mass_teams()) expect_matches(s);
 }
 
 TEST(TeamLyapunov, SpatialPointMassesMatchReferenceBitForBit) {
-  expect_matches(team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); }));
+  expect_matches(testing::spatial_point_mass_team());
 }
 
-TEST(TeamLyapunov, UnicyclesMatchReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  expect_matches(team(7, 6, [&](int, std::mt19937_64&) { return burger; }));
-}
+TEST(TeamLyapunov, UnicyclesMatchReferenceBitForBit) { expect_matches(testing::unicycle_team()); }
 
-TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  expect_matches(team(8, 7, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
-    if (i % 3 == 0) return burger;
-    return point_mass(2, rng, i % 2);
-  }));
-}
+TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) { expect_matches(testing::mixed_team()); }
 
-TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) {
-  expect_matches(team(6, 8, [](int, std::mt19937_64& rng) {
-    TwoLinkArmParameters p;
-    p.m1 = uniform(rng, 0.5, 2.0);
-    p.m2 = uniform(rng, 0.5, 2.0);
-    return std::make_shared<TwoLinkArmModel>(p);
-  }));
-}
+TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) { expect_matches(testing::two_link_arm_team()); }
 
 // The check runs after every step of a recorded run: after the first call, value()
 // takes no memory from operator new (a point-mass team reads y in place; the other
