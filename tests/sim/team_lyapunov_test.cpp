@@ -16,7 +16,6 @@
 
 #include "rendezvous/control/lyapunov.hpp"
 #include "rendezvous/model/point_mass.hpp"
-#include "rendezvous/model/two_link_arm.hpp"
 #include "rendezvous/model/unicycle.hpp"
 #include "rendezvous/sensing/bearing.hpp"
 #include "rendezvous/sim/lyapunov_trend.hpp"
@@ -27,45 +26,9 @@
 namespace rendezvous {
 namespace {
 
-using testing::uniform;
-
-/// A team of n robots from make(i), on a ring with chords (i, i + 3) and weights in
-/// [0.5, 2], poses in a 10 m box, random velocities and theta_hat; delta = 1e-3, so
-/// every edge is active.
-template <class Make>
-SimulationSetup team(int n, std::uint64_t seed, Make make) {
-  SimulationSetup s;
-  std::mt19937_64 rng(seed);
-  std::vector<Edge> edges;
-  for (int i = 0; i < n; ++i) edges.push_back({i, (i + 1) % n, uniform(rng, 0.5, 2.0)});
-  for (int i = 0; i + 3 < n; i += 2) edges.push_back({i + 3, i, uniform(rng, 0.5, 2.0)});
-  s.graph = std::make_shared<SensingGraph>(n, edges);
-  for (int i = 0; i < n; ++i) {
-    RobotSetup r;
-    r.name = "r" + std::to_string(i);
-    r.model = make(i, rng);
-    r.gains = {uniform(rng, 1.0, 5.0), uniform(rng, 0.2, 2.0)};
-    r.initial_state = Eigen::VectorXd::Zero(r.model->num_states());
-    r.initial_theta_hat = Eigen::VectorXd::Zero(r.model->num_params());
-    s.robots.push_back(r);
-  }
-  s.sensing.delta = 1e-3;
-  s.stop.duration = 1.0;
-  return s;
-}
-
-/// A random flat state y = [x_0; theta_hat_0; ...] of the team.
-Eigen::VectorXd random_state(const SimulationSetup& s, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<double> y;
-  for (const RobotSetup& r : s.robots) {
-    const int d = r.model->num_dofs();
-    for (int k = 0; k < r.model->num_states(); ++k)
-      y.push_back(k < d ? uniform(rng, -5.0, 5.0) : uniform(rng, -1.0, 1.0));
-    for (int k = 0; k < r.model->num_params(); ++k) y.push_back(uniform(rng, -2.0, 3.0));
-  }
-  return Eigen::Map<Eigen::VectorXd>(y.data(), static_cast<Eigen::Index>(y.size()));
-}
+using testing::point_mass;
+using testing::random_state;
+using testing::team;
 
 /// V of (7) written out from the paper with the library's parts: q, qd and M from the
 /// model, the ideal bearing (2), qd_r and s of (5), then lyapunov_function.
@@ -121,45 +84,19 @@ void expect_matches(const SimulationSetup& s) {
   }
 }
 
-std::shared_ptr<const RobotModel> point_mass(int dim, std::mt19937_64& rng, bool drag) {
-  PointMassParameters p;
-  p.dim = dim;
-  p.mass = uniform(rng, 0.5, 2.0);
-  p.drag = drag ? uniform(rng, 0.0, 0.5) : 0.0;
-  p.drag_unknown = drag;
-  return std::make_shared<PointMassModel>(p);
-}
-
 TEST(TeamLyapunov, PlanarPointMassesMatchReferenceBitForBit) {
-  expect_matches(team(12, 3, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }));
-  expect_matches(team(9, 4, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }));
+  for (const SimulationSetup& s : testing::planar_point_mass_teams()) expect_matches(s);
 }
 
 TEST(TeamLyapunov, SpatialPointMassesMatchReferenceBitForBit) {
-  expect_matches(team(10, 5, [](int i, std::mt19937_64& rng) { return point_mass(3, rng, i % 2); }));
+  expect_matches(testing::spatial_point_mass_team());
 }
 
-TEST(TeamLyapunov, UnicyclesMatchReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  expect_matches(team(7, 6, [&](int, std::mt19937_64&) { return burger; }));
-}
+TEST(TeamLyapunov, UnicyclesMatchReferenceBitForBit) { expect_matches(testing::unicycle_team()); }
 
-TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) {
-  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
-  expect_matches(team(8, 7, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
-    if (i % 3 == 0) return burger;
-    return point_mass(2, rng, i % 2);
-  }));
-}
+TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) { expect_matches(testing::mixed_team()); }
 
-TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) {
-  expect_matches(team(6, 8, [](int, std::mt19937_64& rng) {
-    TwoLinkArmParameters p;
-    p.m1 = uniform(rng, 0.5, 2.0);
-    p.m2 = uniform(rng, 0.5, 2.0);
-    return std::make_shared<TwoLinkArmModel>(p);
-  }));
-}
+TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) { expect_matches(testing::two_link_arm_team()); }
 
 // The check runs after every step of a recorded run: after the first call, value()
 // takes no memory from operator new (a point-mass team reads y in place; the other

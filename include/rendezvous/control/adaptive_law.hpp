@@ -27,6 +27,7 @@ class AdaptiveLaw final : public ControlLaw {
   }
   std::string do_name() const override { return "adaptive"; }
   bool do_returns_bearing_references() const override { return true; }
+  const AdaptiveRendezvousController* do_adaptive_controller() const override { return &controller_; }
 
   AdaptiveRendezvousController controller_;
 };

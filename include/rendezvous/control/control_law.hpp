@@ -51,6 +51,11 @@ class ControlLaw {
   /// references of V (7) from bearing_references() alone, without the rest of the law.
   /// False (the default) for any other law, whose own references are used.
   bool returns_bearing_references() const { return do_returns_bearing_references(); }
+  /// The controller whose compute() gives this law's tau and references unchanged
+  /// (AdaptiveLaw: (4)-(5) as written), or nullptr (the default): the reference
+  /// simulator's recorded samples then evaluate tau of (4) in place with it, without
+  /// theta_hat_dot, instead of calling compute().
+  const AdaptiveRendezvousController* adaptive_controller() const { return do_adaptive_controller(); }
 
   /// Evaluates the law (NVI). Throws InvalidArgument on bad inputs (the law's own
   /// checks) and when the law returns vectors of the wrong size (the message names
@@ -70,6 +75,7 @@ class ControlLaw {
   virtual std::string do_name() const = 0;
   virtual LawOutput do_output() const { return LawOutput::kForce; }
   virtual bool do_returns_bearing_references() const { return false; }
+  virtual const AdaptiveRendezvousController* do_adaptive_controller() const { return nullptr; }
 
   std::shared_ptr<const RobotStructure> structure_;
 };
