@@ -212,5 +212,40 @@ TEST(ControlLaw, ALawThatSaysItReturnsTheBearingReferencesReturnsThemBitForBit) 
   EXPECT_FALSE(DampingLaw(models[0], 1.0).returns_bearing_references());
 }
 
+TEST(ControlLaw, ALawThatNamesItsControllerOf4ReturnsThatControllersOutput) {
+  // The reference's recorded samples evaluate tau of (4) in place with
+  // adaptive_controller(): a law that names one must return its compute() unchanged.
+  const std::vector<std::shared_ptr<const RobotModel>> models{
+      std::make_shared<PointMassModel>(PointMassParameters{.dim = 3}),
+      std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()),
+      std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{})};
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  std::vector<std::string> naming;
+  for (const LawRegistration& reg : registered_laws()) {
+    for (const auto& m : models) {
+      const LawContext ctx{m, ControllerGains{3.0, 0.7}, IsolatedPolicy::kDampToRest, m->theta()};
+      const std::shared_ptr<const ControlLaw> law = reg.make(ctx);
+      const AdaptiveRendezvousController* c = law->adaptive_controller();
+      if (!c) break;
+      if (m == models.front()) naming.push_back(reg.name);
+      const Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(m->num_states(), [&] { return u(rng); });
+      const Eigen::VectorXd th = Eigen::VectorXd::NullaryExpr(m->num_params(), [&] { return u(rng); });
+      std::vector<NeighbourMeasurement> nbs(2);
+      for (NeighbourMeasurement& n : nbs) {
+        n.a_ij = std::abs(u(rng));
+        n.g_ij = Eigen::VectorXd::NullaryExpr(m->num_dofs(), [&] { return u(rng); }).normalized();
+        n.gd_ij = Eigen::VectorXd::NullaryExpr(m->num_dofs(), [&] { return u(rng); });
+      }
+      const ControllerOutput a = law->compute(x, nbs, th), b = c->compute(x, nbs, th);
+      EXPECT_EQ(a.tau, b.tau) << reg.name;
+      EXPECT_EQ(a.theta_hat_dot, b.theta_hat_dot) << reg.name;
+      EXPECT_EQ(a.s, b.s) << reg.name;
+    }
+  }
+  EXPECT_EQ(naming, std::vector<std::string>{"adaptive"});
+  EXPECT_EQ(DampingLaw(models[0], 1.0).adaptive_controller(), nullptr);
+}
+
 }  // namespace
 }  // namespace rendezvous
