@@ -205,9 +205,16 @@ struct TeamState {
   double failed_time = 0.0;
   double end_time = 0.0;
   std::vector<EventOutcome> events;
-  // Sampled timing: the control effort, the integral of sum_i |tau_i|^2 by the
-  // reference's right-endpoint rule (Run::track), and the time of its last update.
+  // The control effort, the integral of sum_i |tau_i|^2 by the reference's
+  // right-endpoint rule (Run::track), and the time of its last term: of the held input
+  // (sampled timing, track_inputs) or of the law at each step's start (the continuous
+  // law, track_effort; the lane kernel keeps them in LaneTeam between lanes_in and lanes_out).
   double effort = 0.0, effort_t = 0.0;
+  /// The term of time t: sum_i |tau_i|^2 at t times the time since the last term.
+  void add_effort(double t, double tau2) {
+    effort += (t - effort_t) * tau2;
+    effort_t = t;
+  }
   RunSummary final;  // filled when the team stops
   bool finalised = false;
 };
@@ -326,6 +333,15 @@ struct FastEngine::Impl {
   /// Sampled timing: the reference's Run::track for the held input at the state y of
   /// time t: peak_u, and (effort) the control effort of the running teams.
   void track_inputs(bool effort);
+  /// The continuous law: the reference's control-effort term of Run::track at the state y
+  /// of time t for every running team, from the |tau_i|^2 of the law at y that the last
+  /// stage 0 left in st.tau2, robots in the setup's order. The law at a step's end is the
+  /// one the next step's stage 0 evaluates, so the loop calls this after each stage 0.
+  void track_effort();
+  /// The same where no step starts from y (a boundary with an event, which changes y,
+  /// and the end): a stage 0 at y for its law (its stage state is dropped, the
+  /// kinematics of y and the modes measure() decided are put back), then track_effort().
+  void track_effort_at_y();
   /// delta = 0, sensing.coincidence: stop: every running team with an edge off (shorter
   /// than the radius) at t, from the modes last decided, stops with status kCoincidence
   /// (the reference's coincidence_check).
@@ -759,6 +775,7 @@ void FastEngine::Impl::build_lanes(const std::vector<int>& row, const std::vecto
   const int width = lane_width(isa);
   const std::vector<int> lane = tl.lanes(width);
   lg = tl.graph(lane, width);
+  for (int r = 0; r < n && r < kLanes; ++r) lg.order[r] = static_cast<std::int8_t>(inv_perm[r]);
   int lane_of[kLanes][kLanes];
   for (int e = 0; e < E_team; ++e) lane_of[tl.lo[e]][tl.hi[e]] = lane_of[tl.hi[e]][tl.lo[e]] = lane[e];
   lp.kind = P.model;
@@ -808,6 +825,8 @@ void FastEngine::Impl::lanes_out(int k) {
   for (int e = 0; e < E_team; ++e)
     st.mode[lane_edge[static_cast<std::size_t>(k) * E_team + e]] =
         static_cast<std::uint8_t>((tm.mode >> e) & 1u);
+  teams[k].effort = tm.effort;
+  teams[k].effort_t = tm.effort_t;
 }
 
 void FastEngine::Impl::lanes_out() {
@@ -830,6 +849,8 @@ void FastEngine::Impl::lanes_in() {
       tm.peak_v[p] = st.peak_v[i];
       tm.peak_w[p] = st.peak_w[i];
     }
+    tm.effort = teams[k].effort;
+    tm.effort_t = teams[k].effort_t;
     tm.mode = 0;
     for (int e = 0; e < E_team; ++e) {
       const bool on = st.mode[lane_edge[static_cast<std::size_t>(k) * E_team + e]] & 1;
@@ -843,6 +864,7 @@ int FastEngine::Impl::lane_pass(double h, int steps) {
   int done = 1;
   auto body = [&](int tid) {
     const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
+    for (int k = k0; k < k1; ++k) lt[k].clock = t;  // the first step's start
     const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, isa);
     if (tid == 0) done = d;
     auto bits = [](std::uint32_t x) {
@@ -1214,12 +1236,12 @@ void FastEngine::Impl::finalise_team(int k) {
     }
     sum.max_theta_hat_norm[r] = std::sqrt(st.thmax[i]);
   }
-  if (st.sampled) {  // the reference's peak_input and control_effort of a sampled law
+  if (st.sampled) {  // the reference's peak_input of a sampled law
     sum.peak_input.assign(n, Eigen::VectorXd(NU));
     for (int r = 0; r < n; ++r)
       for (int c = 0; c < NU; ++c) sum.peak_input[r][c] = peak_u[c * R + internal(k * n + r)];
-    sum.control_effort = ts.effort;
   }
+  sum.control_effort = ts.effort;
   sum.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   ts.finalised = true;
 }
@@ -1250,9 +1272,27 @@ void FastEngine::Impl::track_inputs(bool effort) {
       }
       for (int c = 0; c < NU; ++c) peak_u[c * R + i] = std::max(peak_u[c * R + i], std::abs(u[c]));
     }
-    if (effort) ts.effort += (t - ts.effort_t) * tau2;
-    ts.effort_t = t;
+    if (effort) ts.add_effort(t, tau2);
+    else ts.effort_t = t;
   }
+}
+
+void FastEngine::Impl::track_effort() {
+  for (int k = 0; k < T; ++k) {
+    TeamState& ts = teams[k];
+    if (ts.done) continue;
+    const double* tau2 = st.tau2.data() + static_cast<std::size_t>(k) * n;
+    double sum = 0.0;  // as the lane kernel's track_effort (lane_kernel_impl.hpp)
+    for (int r = 0; r < n; ++r) sum += tau2[slots[static_cast<std::size_t>(r)].p];
+    ts.add_effort(t, sum);
+  }
+}
+
+void FastEngine::Impl::track_effort_at_y() {
+  stage(0, P.step);
+  track_effort();
+  for (const Group& g : groups) kinematics_all(g.kind, st, g.a, g.b);
+  for (std::uint8_t& m : st.mode) m &= 5;  // bit 1 (the mode of the step before) as measure() leaves it
 }
 
 bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
@@ -1288,6 +1328,7 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
         stage(0, step);
         // The reference tracks the input of its tick at t = 0 before the first step.
         if (st.sampled && total_steps == 0) track_inputs(false);
+        if (!st.sampled) track_effort();  // the law at y: the reference's at the last step's end
         bookkeeping_after_stage1();
         if (running == 0) break;
         stage(1, step);
@@ -1317,7 +1358,8 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
     if (to_boundary) {
       if (next_event < P.events.size() && P.events[next_event].time <= t) {
         if (lanes) lanes_out();
-        measure(true);          // the reference's modes_for + track after the step
+        measure(true);                         // the reference's modes_for + track after the step
+        if (!st.sampled) track_effort_at_y();  // the next step starts from the event's state
         if (lanes) lanes_in();  // the tracked peaks, for a team coincidence_stop() finalises
         coincidence_stop();
         apply_events();
@@ -1335,6 +1377,7 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
   if (t >= Tend && running > 0) {
     if (lanes) lanes_out();
     measure(true);  // tracks the final state's peaks and max |theta_hat| (track_all)
+    if (!st.sampled) track_effort_at_y();  // and the control effort's last term
     // Back into the lane teams, which finalise_team() reads (lanes_out): else the final
     // state's peaks tracked here were lost and a lane-kernel run reported the peaks up to
     // the last step's start, where the reference's include the final state.

@@ -75,8 +75,8 @@ bool node_pass(ModelKind kind, Soa& s, int a, int b, int stage, const StageCoef&
 std::size_t Soa::bytes() const {
   std::size_t b = 0;
   b += node.capacity() * sizeof(double);
-  for (const auto* v : {&y,   &yn,    &ys0,   &ys1,  &acc,   &trig,   &base,   &m, &I,  &l,    &kc,
-                        &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w, &w, &eg, &eb_of})
+  for (const auto* v : {&y,   &yn,    &ys0,   &ys1,  &acc,   &trig,   &base,   &m,    &I, &l,  &kc,
+                        &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w, &tau2, &w, &eg, &eb_of})
     b += v->capacity() * sizeof(double);
   b += (ei.capacity() + ej.capacity() + nact.capacity()) * sizeof(int);
   b += mode.capacity();

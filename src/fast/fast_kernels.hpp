@@ -67,8 +67,11 @@ struct Soa {
   std::vector<double> eb_of;             // R: a mixed team's point mass estimates b (1) or not (0)
   std::vector<double> peak, thmax;       // R: max |qd|^2, max |theta_hat|^2
   std::vector<double> peak_v, peak_w;    // R: max |v|, max |omega| (unicycle)
-  std::vector<int> ei, ej;               // E: edge ends, ei < ej
-  std::vector<double> w;                 // E: a_ij
+  /// R: |tau_i|^2 of the law at y, written by every stage 0 that evaluates it (the
+  /// continuous law's control effort, FastEngine::Impl::track_effort)
+  std::vector<double> tau2;
+  std::vector<int> ei, ej;  // E: edge ends, ei < ej
+  std::vector<double> w;    // E: a_ij
   /// Cross edges only (ids >= cross0): eg[(e - cross0) * 2D + c] holds a_ij g_ij
   /// (c < D) then a_ij gd_ij of edge e, from its lower to its upper end.
   std::vector<double> eg;
@@ -96,7 +99,7 @@ struct Soa {
     node.assign(static_cast<std::size_t>(4 * D) * R, 0.0);
     trig.assign(static_cast<std::size_t>(2) * R, 0.0);
     base.assign(static_cast<std::size_t>(2) * R, 0.0);
-    for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w})
+    for (auto* v : {&m, &I, &l, &kc, &gam, &inv_m, &inv_I, &peak, &thmax, &peak_v, &peak_w, &tau2})
       v->assign(R, 0.0);
     ei.assign(E, 0);
     ej.assign(E, 0);

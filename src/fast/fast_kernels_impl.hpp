@@ -388,6 +388,7 @@ struct Ptrs {
   const double* ebv = nullptr;
   double* held = nullptr;  // the zero-order hold's terms (Soa::held), or null (continuous law)
   bool hold = false;       // this stage reads them: sampled, and not stage 0 of a tick
+  double* tau2 = nullptr;  // Soa::tau2: stage 0 stores |tau_i|^2 where it evaluates the law
 };
 inline Ptrs ptrs(Soa& s, int stage) {
   const Bufs b = bufs(s, stage);
@@ -398,11 +399,12 @@ inline Ptrs ptrs(Soa& s, int stage) {
           s.peak_v.data(), s.peak_w.data(), s.R,           s.uniform_params ? 0 : -1,
           s.bound,         s.gravity,       s.estimate_b};
 }
-/// ptrs() with the zero-order hold's terms (controller.timing: sampled).
+/// ptrs() with the zero-order hold's terms (controller.timing: sampled) and Soa::tau2.
 inline Ptrs held_ptrs(Soa& s, int stage) {
   Ptrs p = ptrs(s, stage);
   p.held = s.sampled ? s.held.data() : nullptr;
   p.hold = s.sampled && !(stage == 0 && s.tick);
+  p.tau2 = s.tau2.data();
   return p;
 }
 
@@ -453,9 +455,11 @@ RDV_INLINE V unicycle_lanes(const Ptrs& s, int i, int k, const double (*qr)[kChu
     kx[2] = w;
     for (int cc = 0; cc < 4; ++cc) kx[3 + cc] = load<V>(&s.held[cc * R + i]);
   } else {
+    V tau2;
     law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, load<V>(&keep[k]),
                       load<V>(&s.kc[i & s.pmask]), load<V>(&s.gam[i & s.pmask]),
-                      load<V>(&s.inv_m[i & s.pmask]), load<V>(&s.inv_I[i & s.pmask]), kx);
+                      load<V>(&s.inv_m[i & s.pmask]), load<V>(&s.inv_I[i & s.pmask]), kx, tau2);
+    if constexpr (Stage == 0) store(&s.tau2[i], tau2);
     if (s.held)  // a controller tick: the law's terms at y are held until the next one
       for (int cc = 0; cc < 4; ++cc) store(&s.held[cc * R + i], kx[3 + cc]);
   }
@@ -516,6 +520,7 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
                               load<V>(&s.gam[i & s.pmask]), s.gravity, s.eb, tau, kx[2 * D],
                               kx[2 * D + 1]);
     law::point_mass_plant<V, D>(v, tau, m, b, s.gravity, kx);
+    if constexpr (Stage == 0) store(&s.tau2[i], law::squared_norm<D>(tau));
     for (int cc = 0; cc < D; ++cc) store(&s.held[cc * R + i], tau[cc]);
     store(&s.held[D * R + i], kx[2 * D]);
     store(&s.held[(D + 1) * R + i], kx[2 * D + 1]);
@@ -532,9 +537,12 @@ RDV_INLINE V point_mass_lanes(const Ptrs& s, int i, int k, const double (*qr)[kC
     kx[2 * D] = on ? thd0[1] : thd0[0];
     kx[2 * D + 1] = on ? thd1[1] : thd1[0];
     law::point_mass_plant<V, D>(v, tau_i, m, b, s.gravity, kx);
+    if constexpr (Stage == 0) store(&s.tau2[i], law::squared_norm<D>(tau_i));
   } else {
+    V tau2;
     law::point_mass_rhs<V, D>(v, t0, t1, r, a, load<V>(&keep[k]), load<V>(&s.kc[i & s.pmask]),
-                              load<V>(&s.gam[i & s.pmask]), m, b, s.gravity, s.eb, kx);
+                              load<V>(&s.gam[i & s.pmask]), m, b, s.gravity, s.eb, kx, tau2);
+    if constexpr (Stage == 0) store(&s.tau2[i], tau2);
   }
   V out[S];
   rk_lanes<V, Stage, S, D>(s, i, kx, c, dst, out);
@@ -626,6 +634,7 @@ RDV_INLINE V arm_lanes(const Ptrs& s, const double* __restrict th, int i, int k,
     two_link_arm::regressor<V>(tr, x[2], x[3], ar, r, s.gravity, Y);  // Y(x; qdd_r, qd_r)
     law::regressor_law<V, 2, 5>(Y, x + 4, x + 2, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
                                 load<V>(&s.gam[i]), tau, kx + 4);
+    if constexpr (Stage == 0) store(&s.tau2[i], law::squared_norm<2>(tau));
     if (s.held) hold_terms<V, 2, 5>(s, i, tau, kx + 4);  // a tick: held until the next one
   }
   V theta[5];
@@ -666,6 +675,7 @@ RDV_INLINE V underwater_lanes(const Ptrs& s, const double* __restrict th, int i,
     underwater_vehicle::regressor<V>(x + 3, ar, Y);  // Y(x; qdd_r, qd_r)
     law::regressor_law<V, 3, 10>(Y, x + 6, x + 3, r, load<V>(&keep[k]), load<V>(&s.kc[i]),
                                  load<V>(&s.gam[i]), tau, kx + 6);
+    if constexpr (Stage == 0) store(&s.tau2[i], law::squared_norm<3>(tau));
     if (s.held) hold_terms<V, 3, 10>(s, i, tau, kx + 6);  // a tick: held until the next one
   }
   V theta[10];

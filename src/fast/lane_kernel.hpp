@@ -51,6 +51,9 @@ struct alignas(64) LaneGraph {
   alignas(64) std::int64_t slot[kLanes - 1][kLanes] = {};
   alignas(64) double sgn[kLanes - 1][kLanes] = {};
   alignas(64) double valid[kLanes] = {};  ///< 1 on lanes < n
+  /// The lane of the setup's robot r (r < n): the control effort sums |tau|^2 in the
+  /// setup's order, as the engine's general path does (FastEngine::Impl::track_effort).
+  std::int8_t order[kLanes] = {};
   /// The width (lane_width) that `one` was worked out for, and for it the vector of
   /// its table that every lane of a pick reads, or -1 when they read several: the lower
   /// ends (ei) and the upper ends (ej) of edge vector v, slot k of robot vector r.
@@ -88,9 +91,15 @@ struct alignas(64) LaneTeam {
   double inv_m[kLanes], inv_I[kLanes];                              ///< 1 / m, 1 / I (unicycle)
   double peak[kLanes], thmax[kLanes];     ///< max |qd|^2, max |theta_hat|^2 seen at step starts
   double peak_v[kLanes], peak_w[kLanes];  ///< max |v|, max |omega| (unicycle), likewise
-  std::uint32_t mode = 0;                 ///< bit e: edge e active in this step
-  std::uint32_t last_mode = 0;            ///< the same, previous step
-  bool bad = false;                       ///< the step's end state is non-finite or out of bound
+  double tau2[kLanes];                    ///< |tau|^2 of the law at the step's start (stage 0)
+  /// The control effort so far (the integral of sum_i |tau_i|^2 by the reference's
+  /// right-endpoint rule, Run::track), the time of its last term, and the time of the
+  /// step's start (the engine sets it before lane_step; each step adds h to it, as the
+  /// engine adds h to its time).
+  double effort = 0.0, effort_t = 0.0, clock = 0.0;
+  std::uint32_t mode = 0;       ///< bit e: edge e active in this step
+  std::uint32_t last_mode = 0;  ///< the same, previous step
+  bool bad = false;             ///< the step's end state is non-finite or out of bound
   /// Every edge is inactive in this step (on all 0, decided at its first stage): the
   /// terms of (5) are then +-0 and their sums exactly +0, so the later stages skip them.
   bool edges_off = false;
@@ -101,7 +110,8 @@ struct alignas(64) LaneTeam {
 bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 
 /// RK4 steps of length h for `count` teams. One step: x[1 - cur] from x[cur], the edge
-/// modes decided at y (mode, last_mode), tracking at y, kin and trig of yn, and `bad`.
+/// modes decided at y (mode, last_mode), tracking at y, the control effort's term of y at
+/// `clock` (effort, effort_t), kin and trig of yn, and `bad`.
 /// Up to `steps` steps run back to back: after each but the last one done, cur flips
 /// (the step is committed), and the run stops early after a step in which some team's
 /// modes changed or some team went bad, so that the caller sees that step as the last

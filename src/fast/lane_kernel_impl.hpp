@@ -242,9 +242,10 @@ RDV_INLINE void unicycle(const Run& x, LaneTeam& t, int rv, int cur, double c, V
   }
   V r[2], a[2], kp;
   sums<2, EG>(x, t, rv, r, a, kp);
-  V kx[7];
+  V kx[7], tau2;
   law::unicycle_rhs(v, w, t0, t1, sn, cs, li, qd0, qd1, r, a, kp, ld(t.kc + o), ld(t.gam + o),
-                    ld(t.inv_m + o), ld(t.inv_I + o), kx);
+                    ld(t.inv_m + o), ld(t.inv_I + o), kx, tau2);
+  if constexpr (Stage == 0) st(t.tau2 + o, tau2);
   const V dphi = law::rk4_delta<Stage>(Stage == 0 ? V{} : ld(t.acc[2] + o), kx[2], c);
   V out[7];
   rk<Stage, 7>(t, o, cur, kx, c, out);
@@ -282,9 +283,10 @@ RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c,
   }
   V r[D], a[D], kp;
   sums<D, EG>(x, t, rv, r, a, kp);
-  V kx[S];
+  V kx[S], tau2;
   law::point_mass_rhs<V, D>(v, t0, t1, r, a, kp, ld(t.kc + o), ld(t.gam + o), ld(t.m + o), ld(t.I + o),
-                            p.gravity, p.estimate_b, kx);
+                            p.gravity, p.estimate_b, kx, tau2);
+  if constexpr (Stage == 0) st(t.tau2 + o, tau2);
   V out[S];
   rk<Stage, S>(t, o, cur, kx, c, out);
   for (int cc = 0; cc < 2 * D; ++cc) st(t.kin[cc] + o, out[cc]);
@@ -321,6 +323,18 @@ RDV_INLINE void stage(const Run& x, LaneTeam* teams, int count, int cur, double 
   for (int k = 0; k < count; ++k) nodes<RG, EG, Stage, Kind>(x, teams[k], cur, c);
 }
 
+/// The control effort's term of the step's start y at t.clock: the law at y is the one
+/// the reference evaluates at the end of the step before (Run::track), sum_i |tau_i|^2
+/// in the setup's order times the time since the last term; then the next step's time.
+/// FastEngine::Impl::track_effort does the same operations for the general kernels.
+RDV_INLINE void track_effort(const LaneGraph& g, LaneTeam& t, double h) {
+  double tau2 = 0.0;
+  for (int r = 0; r < g.n; ++r) tau2 += t.tau2[g.order[r]];
+  t.effort += (t.clock - t.effort_t) * tau2;
+  t.effort_t = t.clock;
+  t.clock += h;
+}
+
 /// One RK4 step of the teams of one group, in flight together (their data stays in L1).
 template <int RG, int EG, int G, ModelKind Kind>
 RDV_INLINE void group(const Run& x, LaneTeam* grp, int cnt, int cur, double h) {
@@ -335,6 +349,7 @@ RDV_INLINE void group(const Run& x, LaneTeam* grp, int cnt, int cur, double h) {
     for (int e = 0; e < x.g.E; ++e) bits |= (t.on[e] != 0.0 ? 1u : 0u) << e;
     t.last_mode = t.mode;
     t.mode = bits;
+    track_effort(x.g, t, h);
   }
 }
 

@@ -60,9 +60,11 @@ RDV_LAW_INLINE void unicycle_qd(V sn, V cs, V v, V w, V l, V& qd0, V& qd1) {
 ///   u = diag(1, l) keep (R^T (-k_c s + qd_r) + diag(alpha, beta) theta_hat)      (4)
 ///   theta_hat' = -gamma keep diag(alpha, beta) R^T s,  s = qd - qd_r              (4)-(5)
 /// which is (4) term by term, with fewer operations on the path from qd_r to u.
+/// tau2 = |tau|^2 of the head-point force tau = J^T u (18) = R(phi) [u_1, u_2 / l] (17), so
+/// |tau|^2 = u_1^2 + (u_2 / l)^2 in the robot's frame (the control effort's integrand).
 template <class V>
 RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V qd1, const V* r,
-                                 const V* a, V keep, V k_c, V gamma, V inv_m, V inv_I, V* kx) {
+                                 const V* a, V keep, V k_c, V gamma, V inv_m, V inv_I, V* kx, V& tau2) {
   const V s0 = qd0 - r[0], s1 = qd1 - r[1];  // (5)
   const V e1 = mul_add(r[1], w, a[0]), e2 = mul_add(-r[0], w, a[1]);
   const V al = mul_add(e1, cs, e2 * sn), be = mul_add(e2, cs, -(e1 * sn));
@@ -74,10 +76,28 @@ RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V
   kx[0] = v * cs;
   kx[1] = v * sn;
   kx[2] = w;
-  kx[3] = mul_add(al, t0, B0) * (keep * inv_m);        // (9)
-  kx[4] = mul_add(be, t1, B1) * (keep * (l * inv_I));  // (10)
+  const V f0 = mul_add(al, t0, B0), f1 = mul_add(be, t1, B1);  // u_1 and u_2 / l without keep
+  kx[3] = f0 * (keep * inv_m);                                 // (9)
+  kx[4] = f1 * (keep * (l * inv_I));                           // (10)
   kx[5] = (al * sr0) * kg;
   kx[6] = (be * sr1) * kg;
+  const V u0 = keep * f0, u1 = keep * f1;
+  tau2 = u0 * u0 + u1 * u1;
+}
+template <class V>
+RDV_LAW_INLINE void unicycle_rhs(V v, V w, V t0, V t1, V sn, V cs, V l, V qd0, V qd1, const V* r,
+                                 const V* a, V keep, V k_c, V gamma, V inv_m, V inv_I, V* kx) {
+  V tau2;
+  unicycle_rhs(v, w, t0, t1, sn, cs, l, qd0, qd1, r, a, keep, k_c, gamma, inv_m, inv_I, kx, tau2);
+}
+
+/// |tau|^2 of a force in R^D, summed in component order as Eigen's squaredNorm() sums a
+/// vector of 2 or 3 (the reference's control effort, Run::track).
+template <int D, class V>
+RDV_LAW_INLINE V squared_norm(const V* tau) {
+  V s = tau[0] * tau[0];
+  for (int c = 1; c < D; ++c) s = s + tau[c] * tau[c];
+  return s;
 }
 
 /// (11)-(12): head point q and its velocity qd of a unicycle state x (sn, cs of x[2]).
@@ -162,13 +182,15 @@ RDV_LAW_INLINE void point_mass_plant(const V* v, const V* tau, V m, V b, double 
   }
 }
 
-/// A point mass in R^D under law (4)-(5): kx = [qd, qdd, theta_hat'] with theta = [m, b].
+/// A point mass in R^D under law (4)-(5): kx = [qd, qdd, theta_hat'] with theta = [m, b],
+/// and tau2 = |tau|^2 (u = tau).
 template <class V, int D>
 RDV_LAW_INLINE void point_mass_rhs(const V* v, V t0, V t1, const V* r, const V* a, V keep, V k_c,
-                                   V gamma, V m, V b, double gravity, double eb, V* kx) {
+                                   V gamma, V m, V b, double gravity, double eb, V* kx, V& tau2) {
   V tau[D];
   point_mass_law<V, D>(v, t0, t1, r, a, keep, k_c, gamma, gravity, eb, tau, kx[2 * D], kx[2 * D + 1]);
   point_mass_plant<V, D>(v, tau, m, b, gravity, kx);
+  tau2 = squared_norm<D>(tau);
 }
 
 /// Law (4)-(5) for a fully actuated robot given its regressor Y(x; qdd_r, qd_r) (D x P,
