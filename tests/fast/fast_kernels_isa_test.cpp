@@ -83,6 +83,8 @@ TEST_P(FastKernelsIsa, EveryBuildGivesTheBaselineBits) {
       EXPECT_TRUE(same_bits(a.peak_speed, b.peak_speed));
       EXPECT_TRUE(same_bits(a.max_theta_hat_norm, b.max_theta_hat_norm));
       EXPECT_TRUE(same_bits({a.final_total_distance}, {b.final_total_distance}));
+      ASSERT_TRUE(a.control_effort && b.control_effort);
+      EXPECT_TRUE(same_bits({*a.control_effort}, {*b.control_effort}));
     }
   }
 }

@@ -1,7 +1,9 @@
 #include "rendezvous/fast/fast_simulator.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -50,6 +52,11 @@ void expect_agree(const RunSummary& fast, const RunSummary& ref) {
     EXPECT_NEAR(fast.peak_linear_speed[i], ref.peak_linear_speed[i], kTol) << "robot " << i;
     EXPECT_NEAR(fast.peak_angular_speed[i], ref.peak_angular_speed[i], kTol) << "robot " << i;
   }
+  // The control effort: tau differs from the reference's as the states do, and the
+  // times (t + h against t_b + k h) in the last bits.
+  ASSERT_TRUE(ref.control_effort.has_value());
+  ASSERT_TRUE(fast.control_effort.has_value());
+  EXPECT_NEAR(*fast.control_effort, *ref.control_effort, kTol * std::max(1.0, *ref.control_effort));
   ASSERT_EQ(fast.events.size(), ref.events.size());
   for (std::size_t k = 0; k < ref.events.size(); ++k) {
     EXPECT_EQ(fast.events[k].lost, ref.events[k].lost);
@@ -115,6 +122,7 @@ TEST(FastSimulator, SampledControlAndMergingGiveTheSameBitsOnTwoThreadsAndAgreeW
     EXPECT_EQ(a.peak_speed, b.peak_speed);
     EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
     EXPECT_EQ(a.edge_switches, b.edge_switches);
+    EXPECT_EQ(a.control_effort, b.control_effort);  // summed in the setup's order either way
     expect_agree(a, Simulator(s).run().summary);
     if (variant == 1) EXPECT_GT(a.edge_switches, 0);
   }
@@ -193,6 +201,96 @@ TEST(FastSimulator, BatchIsBitIdenticalToSingleRuns) {
     EXPECT_EQ(batch[k].peak_speed, one.peak_speed);
     EXPECT_EQ(batch[k].max_theta_hat_norm, one.max_theta_hat_norm);
     EXPECT_EQ(batch[k].edge_switches, one.edge_switches);
+    EXPECT_EQ(batch[k].control_effort, one.control_effort);
+  }
+}
+
+/// setup on the optimised engine with the lane kernel (lanes = 1, when the team fits it)
+/// or the general kernels (0), unrecorded.
+RunSummary on_kernel(const SimulationSetup& s, int lanes) {
+  FastOptions o;
+  o.lane_kernel = lanes;
+  return FastSimulator(s, o).run();
+}
+
+// The continuous force law's control effort (docs/simulator.md, "Agreement"): the
+// reference's right-endpoint sum of sum_i |tau_i|^2 over its tracked times, which the
+// engine takes from the law of each step's stage 0 and one evaluation where no step
+// follows (an event's boundary, the end). Against the reference to kTol relative on
+// every model and both kernels, and bit for bit between the lane kernel and the general
+// kernels (the same law terms, the same sums in the same order).
+TEST(FastSimulator, ControlEffortOfTheContinuousLawAgreesWithTheReferenceOnBothKernels) {
+  struct Case {
+    std::string what;
+    SimulationSetup setup;
+    bool lanes;  // the team fits the lane kernel
+  };
+  std::vector<Case> cases;
+  auto scenario = [](const std::string& name, const std::vector<std::string>& sets) {
+    Scenario sc =
+        load_scenario(std::string(RENDEZVOUS_SOURCE_DIR) + "/scenarios/" + name + ".yaml", sets);
+    sc.setup.output.record = false;
+    return sc.setup;
+  };
+  // Output samples at 300 Hz: steps clipped to boundaries between the 1 kHz grid points.
+  cases.push_back(
+      {"unicycles, output boundaries off the step grid",
+       scenario("experiment1_ideal", {"simulation.duration=6", "simulation.output_rate_hz=300"}), true});
+  {
+    SimulationSetup s = scenario("experiment2_ideal", {});
+    s.stop.duration = 4.0;
+    s.events.at(0).time = 2.0;  // a boundary where the state changes: its law is evaluated alone
+    cases.push_back({"unicycles, a relocation event at 2 s", s, true});
+  }
+  cases.push_back(
+      {"3-D point masses under gravity", scenario("multirotor3d", {"simulation.duration=4"}), true});
+  {
+    SimulationSetup s = testing::point_masses(6, 3, 0.3, 20.0);
+    s.stop.rendezvous_hold_s = 0.5;
+    s.output.record = false;
+    cases.push_back({"planar point masses, stopped by the rendezvous hold", s, true});
+  }
+  {
+    // Robot 1 flies out at 1.5 m/s from x = 1.8 m and passes the bound of 2 after ~0.15 s.
+    SimulationSetup s = parse_scenario_text(R"(
+name: flies_out
+robots:
+  - {model: {type: point_mass, dim: 2, mass: 1.0}, initial_state: [0.0, 0.0, 0.0, 0.0]}
+  - {model: {type: point_mass, dim: 2, mass: 1.0}, initial_state: [1.8, 0.0, 1.5, 0.0]}
+  - {model: {type: point_mass, dim: 2, mass: 1.0}, initial_state: [0.0, 1.0, 0.0, 0.0]}
+graph: {type: edges, edges: [[0, 1], [1, 2], [0, 2]]}
+controller: {k_c: 1, gamma: 0.5}
+sensing: {delta: 0.1}
+integrator: {type: rk4, step: 0.001}
+simulation: {duration: 5, output_rate_hz: 10, divergence_bound: 2.0}
+)")
+                            .setup;
+    s.output.record = false;
+    cases.push_back({"planar point masses, stopped as diverged", s, true});
+  }
+  cases.push_back({"two-link arms", scenario("arms", {"simulation.duration=1"}), false});
+  cases.push_back({"underwater vehicles", scenario("underwater", {"simulation.duration=3"}), false});
+  cases.push_back({"mixed team", scenario("heterogeneous", {"simulation.duration=4"}), false});
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    ASSERT_TRUE(FastSimulator::supports(c.setup).supported) << FastSimulator::supports(c.setup).reason;
+    const RunSummary ref = Simulator(c.setup).run().summary;
+    ASSERT_TRUE(ref.control_effort.has_value());
+    EXPECT_GT(*ref.control_effort, 0.0);
+    if (c.what.find("diverged") != std::string::npos) {
+      EXPECT_EQ(ref.status, RunStatus::kDiverged) << ref.message;
+      EXPECT_GT(ref.end_time, 0.05);
+    }
+    if (c.what.find("hold") != std::string::npos) {
+      EXPECT_EQ(ref.status, RunStatus::kOk);
+      EXPECT_LT(ref.end_time, c.setup.stop.duration);
+    }
+    const RunSummary general = on_kernel(c.setup, 0);
+    expect_agree(general, ref);
+    if (!c.lanes) continue;
+    const RunSummary lanes = on_kernel(c.setup, 1);
+    expect_agree(lanes, ref);
+    EXPECT_EQ(lanes.control_effort, general.control_effort);
   }
 }
 

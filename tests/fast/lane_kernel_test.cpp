@@ -79,6 +79,7 @@ void expect_same_bits(const Outcome& a, const Outcome& b) {
     EXPECT_EQ(x.peak_linear_speed, y.peak_linear_speed);
     EXPECT_EQ(x.peak_angular_speed, y.peak_angular_speed);
     EXPECT_EQ(x.max_theta_hat_norm, y.max_theta_hat_norm) << "team " << k;
+    EXPECT_EQ(x.control_effort, y.control_effort) << "team " << k;
     ASSERT_EQ(x.events.size(), y.events.size());
     for (std::size_t j = 0; j < x.events.size(); ++j) {
       EXPECT_EQ(x.events[j].lost, y.events[j].lost);

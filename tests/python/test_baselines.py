@@ -53,7 +53,10 @@ def test_control_effort_is_the_integral_of_tau_squared():
     expected = float(np.sum(np.diff(t) * tau2[1:]))
     assert expected > 0.0
     assert r.summary["control_effort_N2s"] == pytest.approx(expected, rel=1e-12)
-    # The batch table carries it; the optimised engine does not compute it.
+    # The batch table carries it, the optimised engine's (the adaptive law's force path)
+    # within 1e-9 of the reference's (docs/simulator.md, "Agreement").
     tab = rendezvous.run_batch([sc.with_overrides("controller.law=frozen"), sc], progress=None)
     assert tab["control_effort"][0] == r.summary["control_effort_N2s"]
-    assert np.isnan(tab["control_effort"][1])
+    reference = rendezvous.run(sc, engine="reference").summary["control_effort_N2s"]
+    assert reference > 0.0
+    assert tab["control_effort"][1] == pytest.approx(reference, rel=1e-9)

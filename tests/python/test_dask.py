@@ -96,7 +96,7 @@ def test_a_fresh_sweep_equals_the_local_one_and_refuses_a_used_out_dir(client, t
     assert t.shards == 2 and t.ran == 3  # default: one shard per worker thread
     local = rendezvous.sweep(exp1, spec, threads=1, progress=None)
     for key in local.keys():
-        if key != "wall_time":  # NaN (e.g. control_effort on the optimised engine) equals NaN
+        if key != "wall_time":  # NaN (e.g. rendezvous_time of a run that never met) equals NaN
             np.testing.assert_array_equal(np.asarray(t[key]), np.asarray(local[key]), err_msg=key)
     with pytest.raises(rendezvous.SweepError, match="already holds a sweep; pass resume=True"):
         rendezvous.sweep(exp1, spec, out_dir=tmp_path / "d", executor=client, progress=None)

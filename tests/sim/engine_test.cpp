@@ -87,6 +87,10 @@ void expect_summary_near(const RunSummary& a, const RunSummary& r) {
     near(a.peak_linear_speed[i], r.peak_linear_speed[i], "peak_linear_speed");
     near(a.peak_angular_speed[i], r.peak_angular_speed[i], "peak_angular_speed");
   }
+  // The control effort (the integral of sum_i |tau_i|^2, the reference's right-endpoint
+  // rule): every engine and path reports it (null only for a kinematic law, which the
+  // optimised engine refuses), from tau that differs from the reference's as the states do.
+  near(a.control_effort, r.control_effort, "control_effort");
   EXPECT_EQ(a.lyapunov_nonincreasing, r.lyapunov_nonincreasing);
   // V's largest rise over steps without a switch: rounding noise of V (its sum of
   // terms), so held to kRel of V(0) rather than of itself.
@@ -297,13 +301,16 @@ TEST(RunSimulations, BatchesMatchSingleRunsForAnyThreadCount) {
   EXPECT_THROW(run_simulations(setups, {EngineKind::kOptimised, 1}), InvalidArgument);
 }
 
-/// A sampled law's peak_input (per robot, component-wise max |u| held) and control
-/// effort (the integral of sum_i |tau_i|^2): present in both, within kRel. The held u
-/// is the law's output at a tick, which the engines compute in different orders.
-void expect_input_summary_near(const RunSummary& a, const RunSummary& r, const std::string& what) {
+/// The control effort (the integral of sum_i |tau_i|^2): present in both, within kRel;
+/// sampled: also a sampled law's peak_input (per robot, component-wise max |u| held;
+/// the continuous law tracks none). The held u is the law's output at a tick, which the
+/// engines compute in different orders.
+void expect_input_summary_near(const RunSummary& a, const RunSummary& r, const std::string& what,
+                               bool sampled) {
   ASSERT_TRUE(r.control_effort.has_value()) << what;
   ASSERT_TRUE(a.control_effort.has_value()) << what;
   near(*a.control_effort, *r.control_effort, what + " control_effort");
+  if (!sampled) return;
   ASSERT_EQ(a.peak_input.size(), r.peak_input.size()) << what;
   for (std::size_t i = 0; i < r.peak_input.size(); ++i) {
     ASSERT_GT(r.peak_input[i].size(), 0) << what;
@@ -314,19 +321,18 @@ void expect_input_summary_near(const RunSummary& a, const RunSummary& r, const s
 /// The optimised engine against the reference on a setup it runs: recorded (every
 /// sample and the summary, to the tolerances above) and through the batch path of
 /// sweeps (two copies in one batch: the summary without the Lyapunov fields).
-/// sampled: also peak_input and control_effort, which only a sampled law reports there.
+/// Each path also reports the control effort (and, sampled, peak_input) as above.
 void expect_optimised_agrees(const Scenario& sc, bool sampled = false) {
   ASSERT_EQ(optimised_refusal(sc.setup), "");
   const RunResult ref = run_simulation(sc.setup, {EngineKind::kReference, 1});
   const RunResult opt = run_simulation(sc.setup, {EngineKind::kOptimised, 1});
   expect_summary_near(opt.summary, ref.summary);
   expect_samples_near(opt, ref);
-  if (sampled) expect_input_summary_near(opt.summary, ref.summary, "recorded");
+  expect_input_summary_near(opt.summary, ref.summary, "recorded", sampled);
   SimulationSetup bare = sc.setup;
   bare.output.record = false;
-  if (sampled)
-    expect_input_summary_near(run_simulation(bare, {EngineKind::kOptimised, 1}).summary, ref.summary,
-                              "unrecorded");
+  expect_input_summary_near(run_simulation(bare, {EngineKind::kOptimised, 1}).summary, ref.summary,
+                            "unrecorded", sampled);
   const std::vector<SimulationSetup> two = {bare, bare};
   for (const RunSummary& b : run_simulations(two, {EngineKind::kOptimised, 1})) {
     EXPECT_EQ(b.status, ref.summary.status);
@@ -335,7 +341,7 @@ void expect_optimised_agrees(const Scenario& sc, bool sampled = false) {
     EXPECT_EQ(b.edge_switches, ref.summary.edge_switches);
     EXPECT_NEAR(b.end_time, ref.summary.end_time, kTime);
     near(b.final_total_distance, ref.summary.final_total_distance, "batch final_total_distance");
-    if (sampled) expect_input_summary_near(b, ref.summary, "batch");
+    expect_input_summary_near(b, ref.summary, "batch", sampled);
   }
 }
 

@@ -361,6 +361,9 @@ sweep:
     EXPECT_NEAR(f.peak_angular_speed, r.peak_angular_speed, 1e-9);
     EXPECT_NEAR(f.max_theta_hat_norm, r.max_theta_hat_norm, 1e-9);
     EXPECT_EQ(f.end_time, r.end_time);
+    // runs.csv's control_effort_N2s: the continuous law's on both engines.
+    ASSERT_TRUE(f.control_effort && r.control_effort);
+    EXPECT_NEAR(*f.control_effort, *r.control_effort, 1e-9 * *r.control_effort);
   }
   // The same runs as one batch (run_chunk -> fast::run_batch): bit for bit the rows of
   // the runs one by one, except the wall time.
@@ -370,6 +373,13 @@ sweep:
     RunRow one = run_one(spec, runs[k]), b = batch[k];
     one.wall_time = b.wall_time = 0.0;
     EXPECT_EQ(csv_row(b), csv_row(one)) << "run " << k;
+  }
+  // summary.csv's median_control_effort_N2s of each grid point (k_c = 2, 5: two seeds each).
+  const auto points = summarize({"controller.k_c"}, batch);
+  ASSERT_EQ(points.size(), 2u);
+  for (const auto& p : points) {
+    ASSERT_TRUE(p.median_control_effort.has_value());
+    EXPECT_GT(*p.median_control_effort, 0.0);
   }
   // Runs the batch cannot take together (here: different gains are fine, different
   // graphs are not) fall back to one by one, with the same rows.
