@@ -88,8 +88,8 @@ def run_batch(scenarios, engine="auto", threads=None, progress=True, chunk=32):
 
     Columns: status, message, rendezvous_reached, rendezvous_at_end,
     rendezvous_time (NaN if never), end_time, final_total_distance, final_spread,
-    steps, wall_time, control_effort (NaN on the optimised engine and for the
-    kinematic law, docs/file-formats.md), and (runs, robots) arrays peak_speed,
+    steps, wall_time, control_effort (NaN for the kinematic law,
+    docs/file-formats.md), and (runs, robots) arrays peak_speed,
     max_theta_hat_norm.
     """
     items = [as_scenario(s)._impl for s in scenarios]
