@@ -85,9 +85,8 @@ struct RunSummary {
   std::vector<Eigen::VectorXd> peak_input;
   /// Control effort: integral over the run of sum_i |tau_i|^2 [N^2 s for a unicycle's
   /// head point], tau_i the generalized force of the input applied (right-endpoint rule
-  /// over the integrator steps). Null when the engine does not compute it (the
-  /// optimised one's force path with a continuous law) or a robot's law outputs no force
-  /// (LawOutput::kVelocity).
+  /// over the integrator steps; docs/simulator.md gives the engines' agreement). Null
+  /// when a robot's law outputs no force (LawOutput::kVelocity).
   std::optional<double> control_effort;
   /// Sensing limits (range, field of view): the sensed graph split into several
   /// components at some sample (docs/realism.md).

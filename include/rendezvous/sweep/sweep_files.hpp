@@ -49,8 +49,7 @@ struct RunRow {
   double peak_angular_speed = 0.0;  ///< max |omega|
   double max_theta_hat_norm = 0.0;
   /// RunSummary::control_effort (sum over robots of the integral of |tau_i|^2); empty
-  /// on the optimised engine's force path with a continuous law and for a
-  /// velocity-commanding law.
+  /// for a velocity-commanding law.
   std::optional<double> control_effort;
   bool sensing_disconnected = false;
   // Bodies and the safety filter (docs/bodies.md, docs/safety.md), from RunSummary.
