@@ -100,21 +100,24 @@ if(RENDEZVOUS_CXX_HAS_AVX2_FMA AND RENDEZVOUS_CXX_HAS_AVX512F)
                       ${PROJECT_SOURCE_DIR}/src/fast/velocity_path_kernel_avx512.cpp
     APPEND PROPERTY COMPILE_OPTIONS "-mavx512f;-mfma")
 endif()
-# Under AddressSanitizer the lane kernel's baseline build (lane_kernel_base.cpp, run
-# only on a CPU without AVX2 and by the tests that compare every build) checks memory
-# through the runtime's calls (__asan_load8, ...) instead of inline checks: every
-# access is still checked, but its inline branches made GCC's register allocation and
-# dataflow passes over the kernel's long inlined bodies the slowest compile of the
-# sanitizer build (547.6 s of CPU with inline checks, 246.8 s with calls). The calls
-# make the checked code 3-4x slower to run (the ASan fast tests with every src/fast
-# source so built: 220.7 s of CPU against 144.2 s with this file alone), so the builds
-# that run on CI's processors keep the inline checks (docs/sanitizers.md).
+# Under AddressSanitizer the kernels' objects (the lane kernel's and the general
+# kernels' builds for each instruction set) check memory through the runtime's calls
+# (__asan_load8, ...) instead of inline checks: every access is still checked, but the
+# inline test-and-branch per access made GCC's register allocation and dataflow passes
+# over the kernels' long inlined bodies the slowest compiles of the sanitizer build, and
+# that build is most of CI's time (lane_kernel_base.cpp 547.6 s of CPU with inline
+# checks, 246.8 s with calls; fast_kernels_v3.cpp 68.2 s against 39.5 s). The calls make
+# the kernel-bound tests 3-4x slower to run (the ASan fast tests: 220.7 s of CPU against
+# 144.2 s with lane_kernel_base.cpp alone so built), less than the compile time saved
+# (docs/sanitizers.md).
 if(RENDEZVOUS_SANITIZE MATCHES "address")
+  file(GLOB RENDEZVOUS_KERNEL_ISA_SOURCES ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_*.cpp
+       ${PROJECT_SOURCE_DIR}/src/fast/fast_kernels_*.cpp)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-    set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp APPEND PROPERTY
+    set_property(SOURCE ${RENDEZVOUS_KERNEL_ISA_SOURCES} APPEND PROPERTY
                  COMPILE_OPTIONS "--param=asan-instrumentation-with-call-threshold=0")
   elseif(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    set_property(SOURCE ${PROJECT_SOURCE_DIR}/src/fast/lane_kernel_base.cpp APPEND PROPERTY
+    set_property(SOURCE ${RENDEZVOUS_KERNEL_ISA_SOURCES} APPEND PROPERTY
                  COMPILE_OPTIONS "SHELL:-mllvm -asan-instrumentation-with-call-threshold=0")
   endif()
 endif()

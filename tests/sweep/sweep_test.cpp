@@ -364,6 +364,16 @@ sweep:
     // runs.csv's control_effort_N2s: the continuous law's on both engines.
     ASSERT_TRUE(f.control_effort && r.control_effort);
     EXPECT_NEAR(*f.control_effort, *r.control_effort, 1e-9 * *r.control_effort);
+    // The collision and connectivity columns: the same report on both engines' states.
+    EXPECT_EQ(f.sensing_disconnected, r.sensing_disconnected);
+    EXPECT_EQ(f.collisions, r.collisions);
+    ASSERT_EQ(f.first_collision_time.has_value(), r.first_collision_time.has_value());
+    if (r.first_collision_time) EXPECT_NEAR(*f.first_collision_time, *r.first_collision_time, 1e-9);
+    EXPECT_NEAR(f.contact_time, r.contact_time, 1e-9);
+    ASSERT_EQ(f.min_clearance.has_value(), r.min_clearance.has_value());
+    if (r.min_clearance) EXPECT_NEAR(*f.min_clearance, *r.min_clearance, 1e-9);
+    EXPECT_EQ(f.safety_interventions, r.safety_interventions);
+    EXPECT_EQ(f.safety_infeasible, r.safety_infeasible);
   }
   // The same runs as one batch (run_chunk -> fast::run_batch): bit for bit the rows of
   // the runs one by one, except the wall time.
