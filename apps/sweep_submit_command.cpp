@@ -278,10 +278,12 @@ Subcommand add_sweep_submit_command(CLI::App& parent) {
       "run a sweep as a Slurm job array: one task per shard, then merge (docs/sweep.md)");
   app->add_option("scenario", o->scenario, "scenario YAML with a sweep: block")->required();
   app->add_option("--set", o->overrides, "override key=value (repeatable; sweep.* too)");
-  app->add_option("--out", o->out,
-                  "sweep directory, on a filesystem the nodes share (default out/<scenario file stem>-sweep)");
+  app->add_option(
+      "--out", o->out,
+      "sweep directory, on a filesystem the nodes share (default out/<scenario file stem>-sweep)");
   app->add_option("--shards", o->shards, "array tasks (default: about one hour of measured work each)");
-  app->add_option("--job-name", o->job_name, "job name (default rv-<scenario file stem>; -merge, -report appended)");
+  app->add_option("--job-name", o->job_name,
+                  "job name (default rv-<scenario file stem>; -merge, -report appended)");
   app->add_option("--partition", o->partition, "partition (default: the cluster's default)");
   app->add_option("--account", o->account, "account (default: your default account)");
   app->add_option("--time", o->time, "time limit per shard, Slurm format (default: from the probe)");
