@@ -320,7 +320,9 @@ struct FastEngine::Impl {
 
   void build();
   void measure(bool count_switches);
-  void stage(int s, double h);
+  /// One RK4 stage over every robot. Stage 0 decides the edges' modes (22) unless
+  /// `decide` is false: it then reads the modes measure() left, as stages 1-3 do.
+  void stage(int s, double h, bool decide = true);
   void reduce_modes(int tid);
   void bookkeeping_after_stage1();
   /// Per-team switches, first switch-off, Delta of (23) and regained times from
@@ -992,13 +994,14 @@ void FastEngine::Impl::reduce_modes(int tid) {
   }
 }
 
-void FastEngine::Impl::stage(int s, double h) {
+void FastEngine::Impl::stage(int s, double h, bool decide) {
   const StageCoef coef = stage_coef(s, h);
+  const bool decides = s == 0 && decide;
   // Sampled timing: stages 1-3 read the held law, so no bearing is needed (stage 0
   // decides the modes, and evaluates the law at a tick); the sums stay 0.
   const bool bearings = !(st.sampled && s > 0);
   auto body = [&](int tid) {
-    if (bearings) compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], s == 0, true);
+    if (bearings) compute_edges(P.model, st, cross_off[tid], cross_off[tid + 1], decides, true);
     pool->sync();
     const std::vector<CrossTerm>& first = cross_first[tid];
     if (bearings) add_cross_terms(st, first.data(), first.data() + first.size());
@@ -1007,7 +1010,7 @@ void FastEngine::Impl::stage(int s, double h) {
     bool bad = false;
     for (int a = blk[tid]; a < blk[tid + 1]; a += kChunk) {
       const int b = std::min(a + kChunk, blk[tid + 1]);
-      if (bearings) compute_edges(P.model, st, eown_off[a], eown_off[b], s == 0, false);
+      if (bearings) compute_edges(P.model, st, eown_off[a], eown_off[b], decides, false);
       const CrossTerm* const from = last;
       while (last != last_end && last->robot < b) ++last;
       if (bearings) add_cross_terms(st, from, last);
@@ -1024,7 +1027,7 @@ void FastEngine::Impl::stage(int s, double h) {
         bad = false;
       }
     }
-    if (s == 0) reduce_modes(tid);
+    if (decides) reduce_modes(tid);
   };
   pool->run(body);
   if (s == 0) st.tick = false;  // a tick's law is held from now on
@@ -1289,10 +1292,13 @@ void FastEngine::Impl::track_effort() {
 }
 
 void FastEngine::Impl::track_effort_at_y() {
-  stage(0, P.step);
+  // The law at y with the modes measure() decided there (the reference's modes_for(y)):
+  // stage 0 does not decide them again, so the modes and the teams' active, switch and
+  // off counts stay measure()'s (a distance within an ulp of delta could decide
+  // otherwise through the kernels' fused sum).
+  stage(0, P.step, /*decide=*/false);
   track_effort();
   for (const Group& g : groups) kinematics_all(g.kind, st, g.a, g.b);
-  for (std::uint8_t& m : st.mode) m &= 5;  // bit 1 (the mode of the step before) as measure() leaves it
 }
 
 bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
