@@ -170,6 +170,26 @@ TEST(ControlLaw, ValidateRejectsALawBuiltForAnotherModel) {
       "robot's model has 2 and 1"));
 }
 
+/// A random own state, theta_hat and `count` neighbours (unit bearings) for model m:
+/// the inputs of the law-contract tests below.
+struct LawInput {
+  Eigen::VectorXd x, th;
+  std::vector<NeighbourMeasurement> nbs;
+};
+LawInput random_law_input(const RobotModel& m, int count, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  LawInput in;
+  in.x = Eigen::VectorXd::NullaryExpr(m.num_states(), [&] { return u(rng); });
+  in.th = Eigen::VectorXd::NullaryExpr(m.num_params(), [&] { return u(rng); });
+  in.nbs.resize(static_cast<std::size_t>(count));
+  for (NeighbourMeasurement& n : in.nbs) {
+    n.a_ij = std::abs(u(rng));
+    n.g_ij = Eigen::VectorXd::NullaryExpr(m.num_dofs(), [&] { return u(rng); }).normalized();
+    n.gd_ij = Eigen::VectorXd::NullaryExpr(m.num_dofs(), [&] { return u(rng); });
+  }
+  return in;
+}
+
 TEST(ControlLaw, ALawThatSaysItReturnsTheBearingReferencesReturnsThemBitForBit) {
   // The simulator's V (7) takes qd_r and s from bearing_references() alone for a law
   // whose returns_bearing_references() is true: such a law's compute() must return
@@ -180,7 +200,6 @@ TEST(ControlLaw, ALawThatSaysItReturnsTheBearingReferencesReturnsThemBitForBit) 
       std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()),
       std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{})};
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::vector<std::string> saying_so;
   for (const LawRegistration& reg : registered_laws()) {
     bool says = false;
@@ -190,17 +209,9 @@ TEST(ControlLaw, ALawThatSaysItReturnsTheBearingReferencesReturnsThemBitForBit) 
       const std::shared_ptr<const ControlLaw> law = reg.make(ctx);
       says = law->returns_bearing_references();
       if (!says) break;
-      const int d = m->num_dofs();
-      const Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(m->num_states(), [&] { return u(rng); });
-      const Eigen::VectorXd th = Eigen::VectorXd::NullaryExpr(m->num_params(), [&] { return u(rng); });
-      std::vector<NeighbourMeasurement> nbs(static_cast<std::size_t>(trial % 4));
-      for (NeighbourMeasurement& n : nbs) {
-        n.a_ij = std::abs(u(rng));
-        n.g_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); }).normalized();
-        n.gd_ij = Eigen::VectorXd::NullaryExpr(d, [&] { return u(rng); });
-      }
-      const ControllerOutput out = law->compute(x, nbs, th);
-      const BearingReferences r = bearing_references(*m, x, nbs, th, "test");
+      const LawInput in = random_law_input(*m, trial % 4, rng);
+      const ControllerOutput out = law->compute(in.x, in.nbs, in.th);
+      const BearingReferences r = bearing_references(*m, in.x, in.nbs, in.th, "test");
       EXPECT_EQ(out.qd_r, r.qd_r) << reg.name << " trial " << trial;
       EXPECT_EQ(out.qdd_r, r.qdd_r) << reg.name << " trial " << trial;
       EXPECT_EQ(out.s, r.s) << reg.name << " trial " << trial;
@@ -220,7 +231,6 @@ TEST(ControlLaw, ALawThatNamesItsControllerOf4ReturnsThatControllersOutput) {
       std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger()),
       std::make_shared<TwoLinkArmModel>(TwoLinkArmParameters{})};
   std::mt19937_64 rng(13);
-  std::uniform_real_distribution<double> u(-2.0, 2.0);
   std::vector<std::string> naming;
   for (const LawRegistration& reg : registered_laws()) {
     for (const auto& m : models) {
@@ -229,15 +239,8 @@ TEST(ControlLaw, ALawThatNamesItsControllerOf4ReturnsThatControllersOutput) {
       const AdaptiveRendezvousController* c = law->adaptive_controller();
       if (!c) break;
       if (m == models.front()) naming.push_back(reg.name);
-      const Eigen::VectorXd x = Eigen::VectorXd::NullaryExpr(m->num_states(), [&] { return u(rng); });
-      const Eigen::VectorXd th = Eigen::VectorXd::NullaryExpr(m->num_params(), [&] { return u(rng); });
-      std::vector<NeighbourMeasurement> nbs(2);
-      for (NeighbourMeasurement& n : nbs) {
-        n.a_ij = std::abs(u(rng));
-        n.g_ij = Eigen::VectorXd::NullaryExpr(m->num_dofs(), [&] { return u(rng); }).normalized();
-        n.gd_ij = Eigen::VectorXd::NullaryExpr(m->num_dofs(), [&] { return u(rng); });
-      }
-      const ControllerOutput a = law->compute(x, nbs, th), b = c->compute(x, nbs, th);
+      const LawInput in = random_law_input(*m, 2, rng);
+      const ControllerOutput a = law->compute(in.x, in.nbs, in.th), b = c->compute(in.x, in.nbs, in.th);
       EXPECT_EQ(a.tau, b.tau) << reg.name;
       EXPECT_EQ(a.theta_hat_dot, b.theta_hat_dot) << reg.name;
       EXPECT_EQ(a.s, b.s) << reg.name;
