@@ -355,19 +355,27 @@ class ClosedLoop {
   /// on the force path the references (5) are formed in place (bearing_references_into)
   /// and tau by adaptive_force_into, the law's own code, without theta_hat_dot (its
   /// gemv and allocations); with kept `out` and refs_, Y is the only allocation per
-  /// robot besides u. Other laws and the velocity path run control().
+  /// robot besides u. Other laws run control().
+  /// On the velocity path the sample applies the held input (Run::held()), so of the
+  /// law at the pose and eta (control()'s xc) it needs only V's qd_r and s:
+  /// references_at() on xc, and out[i].tau and u are left unspecified.
   /// `kinematics_current`: q_ and qd_ already hold the kinematics of y.
   void sample_control(const Eigen::VectorXd& y, const EdgeModes& modes, bool kinematics_current,
                       std::vector<ControllerOutput>& out, std::vector<Eigen::VectorXd>& u) const {
-    if (velocity_) {
-      control(y, modes, out, u);
-      return;
-    }
     if (!kinematics_current) kinematics(y);
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
-    u.resize(num_robots());
     refs_.resize(num_robots());
+    if (velocity_) {
+      xc_.resize(num_robots());
+      for (int i = 0; i < num_robots(); ++i) {
+        xc_[i] = x(y, i);  // the law's state, as control() forms it
+        xc_[i].tail<2>() = eta_[i];
+        references_at(i, xc_[i], theta_hat(y, i), out[i]);
+      }
+      return;
+    }
+    u.resize(num_robots());
     for (int i = 0; i < num_robots(); ++i) {
       const auto xi = x(y, i);
       ControllerOutput& o = out[i];
@@ -403,18 +411,20 @@ class ClosedLoop {
     if (!external_meas_) sense(modes);
     out.resize(num_robots());
     refs_.resize(num_robots());
-    for (int i = 0; i < num_robots(); ++i) {
-      const auto xi = x(y, i);
-      if (!bearing_refs_[i]) {
-        out[i] = laws_[i]->compute(xi, meas_[i], theta_hat(y, i));
-        continue;
-      }
-      BearingReferences& ref = refs_[i];
-      bearing_references_into(laws_[i]->structure(), xi, meas_[i], theta_hat(y, i),
-                              "ClosedLoop::references", ref);
-      out[i].qd_r = ref.qd_r;
-      out[i].s = ref.s;
+    for (int i = 0; i < num_robots(); ++i) references_at(i, x(y, i), theta_hat(y, i), out[i]);
+  }
+
+  /// references() of robot i at the law's state xi (the measurements are sensed).
+  template <class State, class Theta>
+  void references_at(int i, const State& xi, const Theta& th, ControllerOutput& out) const {
+    if (!bearing_refs_[i]) {
+      out = laws_[i]->compute(xi, meas_[i], th);
+      return;
     }
+    BearingReferences& ref = refs_[i];
+    bearing_references_into(laws_[i]->structure(), xi, meas_[i], th, "ClosedLoop::references", ref);
+    out.qd_r = ref.qd_r;
+    out.s = ref.s;
   }
 
   /// Velocity path: one interval of Section V's command path (VirtualController: law
@@ -597,6 +607,7 @@ class ClosedLoop {
   std::vector<std::vector<int>> mirror_;         ///< meas_[i][k]'s edge is meas_[j][mirror_[i][k]] at j
   mutable Eigen::VectorXd rel_;                  ///< sense(): qd_j - qd_i
   mutable std::vector<BearingReferences> refs_;  ///< references(): kept between calls
+  mutable std::vector<Eigen::VectorXd> xc_;      ///< sample_control(): the velocity path's law state
   mutable std::vector<ControllerOutput> scratch_out_;
   mutable std::vector<Eigen::VectorXd> scratch_u_;
   std::vector<Eigen::VectorXd> held_u_, held_theta_dot_;

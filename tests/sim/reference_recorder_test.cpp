@@ -6,11 +6,13 @@
 // sense()'s ideal measurements of every active edge, bearing_references, tau of (4) as
 // the one expression -k_c s + qd_r + Y theta_hat, u = input_from_force(x, tau), the
 // recorded tau = force_from_input(x, u); and to AdaptiveLaw::compute, for every model
-// the optimised engine records.
+// the optimised engine records. On Section V's velocity path the law runs on the pose and
+// the virtual velocity eta and the sample applies the held input.
 
 #include "rendezvous/sim/reference_recorder.hpp"
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -25,6 +27,12 @@ namespace {
 
 using testing::random_state;
 
+/// Section V's velocity path: the virtual velocity eta and the held input u of every
+/// robot (2 each), as the engine hands them over (ReferenceRecorder::set_velocity_inputs).
+struct VelocityInputs {
+  std::vector<double> eta, u;
+};
+
 /// What the reference computes for one sample at y.
 struct Expected {
   std::vector<Eigen::VectorXd> u, tau;
@@ -32,7 +40,11 @@ struct Expected {
   LyapunovValue V;
 };
 
-Expected reference_sample(const SimulationSetup& s, const Eigen::VectorXd& y) {
+/// On the velocity path (`vel`) the law runs on the pose and eta (x with its last two
+/// states replaced), the sensed bearings and V's kinetic term come from the robot's own
+/// state, and the sample applies the held u.
+Expected reference_sample(const SimulationSetup& s, const Eigen::VectorXd& y,
+                          const VelocityInputs* vel = nullptr) {
   const int n = static_cast<int>(s.robots.size());
   std::vector<Eigen::VectorXd> x(n), th(n), q(n), qd(n);
   for (int i = 0, off = 0; i < n; ++i) {
@@ -76,18 +88,24 @@ Expected reference_sample(const SimulationSetup& s, const Eigen::VectorXd& y) {
   for (int i = 0; i < n; ++i) {
     const RobotSetup& r = s.robots[i];
     const RobotModel& m = *r.model;
-    const BearingReferences ref = bearing_references(m, x[i], meas[i], th[i], "test");
+    Eigen::VectorXd xl = x[i];  // the law's state
+    if (vel) xl.tail<2>() = Eigen::Vector2d(vel->eta[2 * i], vel->eta[2 * i + 1]);
+    const BearingReferences ref = bearing_references(m, xl, meas[i], th[i], "test");
     Eigen::VectorXd tau;
     if (ref.active_bearings == 0 && s.isolated == IsolatedPolicy::kZeroForce) {
       tau = Eigen::VectorXd::Zero(m.num_dofs());
     } else {
-      const Eigen::MatrixXd Y = m.regressor(x[i], ref.qdd_r, ref.qd_r);
+      const Eigen::MatrixXd Y = m.regressor(xl, ref.qdd_r, ref.qd_r);
       tau = -r.gains.k_c * ref.s + ref.qd_r + Y * th[i];  // (4), as one expression
     }
-    const ControllerOutput law = AdaptiveLaw(r.model, r.gains, s.isolated).compute(x[i], meas[i], th[i]);
-    for (int k = 0; k < m.num_dofs(); ++k)
+    const ControllerOutput law = AdaptiveLaw(r.model, r.gains, s.isolated).compute(xl, meas[i], th[i]);
+    for (int k = 0; k < m.num_dofs(); ++k) {
       EXPECT_EQ(law.tau[k], tau[k]) << "robot " << i << " tau " << k;
-    e.u.push_back(m.input_from_force(x[i], tau));
+      EXPECT_EQ(law.s[k], ref.s[k]) << "robot " << i << " s " << k;
+      EXPECT_EQ(law.qd_r[k], ref.qd_r[k]) << "robot " << i << " qd_r " << k;
+    }
+    e.u.push_back(vel ? Eigen::VectorXd(Eigen::Vector2d(vel->u[2 * i], vel->u[2 * i + 1]))
+                      : m.input_from_force(x[i], tau));
     e.tau.push_back(m.force_from_input(x[i], e.u.back()));
     terms[i] = {q[i], ref.s, m.M(x[i]), th[i] - m.theta(), ref.qd_r, r.gains.k_c, r.gains.gamma};
   }
@@ -96,13 +114,27 @@ Expected reference_sample(const SimulationSetup& s, const Eigen::VectorXd& y) {
   return e;
 }
 
-/// Several random states of the team, each twice (the recorder's kept storage is reused).
-void expect_matches(const SimulationSetup& s) {
+/// Random eta and held u for every robot of s.
+VelocityInputs random_velocity_inputs(const SimulationSetup& s, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  VelocityInputs v;
+  for (std::size_t i = 0; i < 2 * s.robots.size(); ++i) {
+    v.eta.push_back(testing::uniform(rng, -0.3, 0.3));
+    v.u.push_back(testing::uniform(rng, -2.0, 2.0));
+  }
+  return v;
+}
+
+/// Several random states of the team, each twice (the recorder's kept storage is reused);
+/// with `velocity`, random virtual velocities and held inputs with each state.
+void expect_matches(const SimulationSetup& s, bool velocity = false) {
   ReferenceRecorder recorder(s);
   for (std::uint64_t seed = 1; seed <= 4; ++seed) {
     const Eigen::VectorXd y = random_state(s, seed);
-    const Expected e = reference_sample(s, y);
+    const VelocityInputs vel = random_velocity_inputs(s, seed + 100);
+    const Expected e = reference_sample(s, y, velocity ? &vel : nullptr);
     for (int pass = 0; pass < 2; ++pass) {
+      if (velocity) recorder.set_velocity_inputs(vel.eta, vel.u, {}, {});
       const TeamSample got = recorder.sample(0.0, y);
       ASSERT_EQ(got.robots.size(), s.robots.size());
       for (std::size_t i = 0; i < s.robots.size(); ++i) {
@@ -144,6 +176,15 @@ TEST(ReferenceRecorder, UnicycleSampleMatchesTheReferenceBitForBit) {
 
 TEST(ReferenceRecorder, TwoLinkArmSampleMatchesTheReferenceBitForBit) {
   expect_matches(testing::two_link_arm_team());
+}
+
+// Section V's velocity path (experiment1.yaml's): V's references (5) from the law at the
+// pose and eta, the applied u the held one, tau = force_from_input(x, u).
+TEST(ReferenceRecorder, VelocityPathSampleMatchesTheReferenceBitForBit) {
+  SimulationSetup s = testing::unicycle_team();
+  s.realism.actuation.command = CommandPath::kVelocity;
+  expect_matches(s, /*velocity=*/true);
+  expect_matches(with(s, 4.0, IsolatedPolicy::kZeroForce), /*velocity=*/true);
 }
 
 TEST(ReferenceRecorder, MixedTeamSampleMatchesTheReferenceBitForBit) {
