@@ -108,7 +108,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   bodies.observe(0.0, y);
   // V of (7) is checked where the reference checks it (LyapunovTrend::applies).
   std::optional<TeamLyapunov> team_v;
-  if (LyapunovTrend::applies(setup)) team_v.emplace(setup);
+  if (LyapunovTrend::applies(setup)) team_v.emplace(setup, options.threads);
   LyapunovTrend trend;
   auto check = [&](const Eigen::VectorXd& state, bool all_edges_active) {
     if (team_v && all_edges_active)

@@ -7,6 +7,7 @@
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/robot_model.hpp"
+#include "parallel_for.hpp"
 
 namespace rendezvous {
 
@@ -32,13 +33,13 @@ struct Layout {
 /// squaredNorm() of a d <= 3 vector). Robot i's q is kin[i * stride + c], c < D.
 template <int D>
 void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, double* g,
-                   double* dist) {
+                   double* dist, int e0, int e1) {
   const int E = static_cast<int>(l.lo.size());
   const int* lo = l.lo.data();
   const int* hi = l.hi.data();
-  // q_b - q_a of every edge, component c at rel[c * E + e] (the gathers, then a loop over
-  // contiguous arrays that vectorises: the square roots and divisions).
-  for (int e = 0; e < E; ++e) {
+  // q_b - q_a of the edges [e0, e1), component c at rel[c * E + e] (the gathers, then a
+  // loop over contiguous arrays that vectorises: the square roots and divisions).
+  for (int e = e0; e < e1; ++e) {
     const double* qa = kin + static_cast<std::size_t>(lo[e]) * stride;
     const double* qb = kin + static_cast<std::size_t>(hi[e]) * stride;
     for (int c = 0; c < D; ++c) rel[static_cast<std::size_t>(c) * E + e] = qb[c] - qa[c];
@@ -48,7 +49,7 @@ void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, 
   const double* __restrict r2 = rel + (D - 1) * static_cast<std::size_t>(E);
   double* __restrict gg = g;
   double* __restrict dd = dist;
-  for (int e = 0; e < E; ++e) {
+  for (int e = e0; e < e1; ++e) {
     const double sq =
         D == 3 ? (r0[e] * r0[e] + r1[e] * r1[e]) + r2[e] * r2[e] : r0[e] * r0[e] + r1[e] * r1[e];
     const double norm = std::sqrt(sq);
@@ -63,16 +64,16 @@ void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, 
   }
 }
 
-/// The robots' terms of (7), robot by robot: qd_r and s of (5) from the edges' bearings
-/// (robot i's g_ij is the edge's g, negated at its upper end, exactly as the reference
-/// stores it), and the kinetic and estimation terms; robot i's qd is kin[i * stride + D
-/// + c]. Other models' terms through other(i, s, theta_hat_i, v).
-template <int D, class Other>
+/// The robots' terms of (7), robot by robot for the robots [i0, i1): qd_r and s of (5)
+/// from the edges' bearings (robot i's g_ij is the edge's g, negated at its upper end,
+/// exactly as the reference stores it), and the kinetic and estimation terms, handed to
+/// add(i, kinetic_i, estimation_i) in robot order; robot i's qd is kin[i * stride + D +
+/// c]. Other models' terms through other(i, s, theta_hat_i).
+template <int D, class Add, class Other>
 void robot_terms(const double* kin, int stride, std::span<const double> y, const Layout& l,
-                 const double* g, LyapunovValue& v, Other&& other) {
-  const int n = static_cast<int>(l.x_off.size());
+                 const double* g, int i0, int i1, Add&& add, Other&& other) {
   const std::size_t num_edges = l.lo.size();
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     const double* ki = kin + static_cast<std::size_t>(i) * stride;
     double qd_r[D] = {};  // (5): qd_r = sum_j a_ij g_ij, from 0 in neighbour order
     for (int k = l.nb_begin[i]; k < l.nb_begin[i + 1]; ++k) {
@@ -83,7 +84,7 @@ void robot_terms(const double* kin, int stride, std::span<const double> y, const
     for (int c = 0; c < D; ++c) s[c] = ki[D + c] - qd_r[c];  // (5): s = qd - qd_r
     const double* th = y.data() + l.th_off[i];
     if (!l.point_mass[i]) {
-      other(i, s, th, v);
+      other(i, s, th);
       continue;
     }
     // 1/2 s^T (m I) s: (m I) s is m s_c in every component (up to the sign of a zero
@@ -91,13 +92,12 @@ void robot_terms(const double* kin, int stride, std::span<const double> y, const
     const double m = l.mass[i];
     double dot = 0.0;
     for (int c = 0; c < D; ++c) dot = c == 0 ? s[c] * (m * s[c]) : dot + s[c] * (m * s[c]);
-    v.kinetic += 0.5 * dot;
     double tt2 = 0.0;  // |theta_hat - theta|^2, in order (p <= 2)
     for (int k = 0; k < l.num_params[i]; ++k) {
       const double t = th[k] - l.theta[2 * i + k];
       tt2 = k == 0 ? t * t : tt2 + t * t;
     }
-    v.estimation += l.half_inv_gamma[i] * tt2;
+    add(i, 0.5 * dot, l.half_inv_gamma[i] * tt2);
   }
 }
 
@@ -115,9 +115,11 @@ struct TeamLyapunov::Impl {
   std::vector<double> dist;  ///< E: |q_j - q_i|
   Eigen::VectorXd xq, s_i, scratch, theta_tilde;  ///< the other models' per-robot terms
   Eigen::MatrixXd M;
+  int threads = 1;  ///< > 1 only for a point-mass team (uniform_stride) of kThreadedRobots or more
+  std::vector<double> kinetic, estimation;  ///< n each, with threads > 1: robot i's two terms
 };
 
-TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) {
+TeamLyapunov::TeamLyapunov(const SimulationSetup& setup, int threads) {
   require(setup.graph && !setup.robots.empty(), "TeamLyapunov: needs a graph and robots");
   const SensingGraph& graph = *setup.graph;
   impl_ = std::make_unique<Impl>(setup);
@@ -171,6 +173,11 @@ TeamLyapunov::TeamLyapunov(const SimulationSetup& setup) {
   m.xq.resize(m.d);
   m.s_i.resize(m.d);
   m.scratch.resize(m.d);
+  if (threads > 1 && uniform && m.n >= kThreadedRobots) {
+    m.threads = threads;
+    m.kinetic.assign(m.n, 0.0);
+    m.estimation.assign(m.n, 0.0);
+  }
 }
 
 TeamLyapunov::~TeamLyapunov() = default;
@@ -205,9 +212,55 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     kin = m.kin.data();
   }
   LyapunovValue v;
+  const int num_edges = static_cast<int>(l_.lo.size());
+  if (m.threads > 1) {
+    // A point-mass team over m.threads threads: each takes a contiguous part of the edges,
+    // then (once every bearing is there) of the robots, whose two terms go to kept arrays;
+    // they are summed below in robot order, as the one-thread loop adds them: the same bits.
+    const int parts = m.threads;
+    auto run = [&](auto&& part) {
+      detail::parallel_for(static_cast<std::size_t>(parts), parts, [&](std::size_t k) {
+        part(static_cast<int>(k));
+      });
+    };
+    auto store = [&](int i, double kinetic, double estimation) {
+      m.kinetic[i] = kinetic;
+      m.estimation[i] = estimation;
+    };
+    auto none = [](int, const double*, const double*) {};  // every robot is a point mass
+    auto slice = [parts](int count, int k) {
+      return static_cast<int>(static_cast<long>(count) * k / parts);
+    };
+    if (d == 2) {
+      run([&](int k) {
+        edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(),
+                         slice(num_edges, k), slice(num_edges, k + 1));
+      });
+      run([&](int k) {
+        robot_terms<2>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
+      });
+    } else {
+      run([&](int k) {
+        edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(),
+                         slice(num_edges, k), slice(num_edges, k + 1));
+      });
+      run([&](int k) {
+        robot_terms<3>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
+      });
+    }
+    for (int i = 0; i < n; ++i) {
+      v.kinetic += m.kinetic[i];
+      v.estimation += m.estimation[i];
+    }
+    return finish(v);
+  }
+  auto add = [&v](int, double kinetic, double estimation) {
+    v.kinetic += kinetic;
+    v.estimation += estimation;
+  };
   // The other models: 1/2 s^T M s and the estimation term as lyapunov_function
   // evaluates them (M_i s_i into a kept vector, then Eigen's dot and squaredNorm).
-  auto other = [&](int i, const double* s, const double* th, LyapunovValue& v) {
+  auto other = [&](int i, const double* s, const double* th) {
     const RobotSetup& r = s_.robots[i];
     const Eigen::Map<const Eigen::VectorXd> xi(y.data() + l_.x_off[i], r.model->num_states());
     for (int c = 0; c < d; ++c) m.s_i[c] = s[c];
@@ -218,16 +271,21 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     v.estimation += 0.5 / r.gains.gamma * m.theta_tilde.squaredNorm();
   };
   if (d == 2) {
-    edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data());
-    robot_terms<2>(kin, stride, y, l_, m.g.data(), v, other);
+    edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), 0, num_edges);
+    robot_terms<2>(kin, stride, y, l_, m.g.data(), 0, n, add, other);
   } else {
-    edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data());
-    robot_terms<3>(kin, stride, y, l_, m.g.data(), v, other);
+    edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), 0, num_edges);
+    robot_terms<3>(kin, stride, y, l_, m.g.data(), 0, n, add, other);
   }
+  return finish(v);
+}
+
+LyapunovValue TeamLyapunov::finish(LyapunovValue v) const {
   // (7)'s distance term over the edges in SensingGraph::edges() order.
-  const std::vector<Edge>& edges = s_.graph->edges();
+  const std::vector<Edge>& edges = impl_->s.graph->edges();
+  const std::vector<double>& dist = impl_->dist;
   double distance = 0.0;
-  for (std::size_t e = 0; e < edges.size(); ++e) distance += edges[e].weight * m.dist[e];
+  for (std::size_t e = 0; e < edges.size(); ++e) distance += edges[e].weight * dist[e];
   v.distance = distance;
   v.total = v.distance + v.kinetic + v.estimation;
   return v;

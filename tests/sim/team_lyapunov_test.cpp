@@ -98,6 +98,42 @@ TEST(TeamLyapunov, MixedTeamMatchesReferenceBitForBit) { expect_matches(testing:
 
 TEST(TeamLyapunov, TwoLinkArmsMatchReferenceBitForBit) { expect_matches(testing::two_link_arm_team()); }
 
+// A point-mass team of kThreadedRobots or more is split over the threads (edges, then
+// robots, in contiguous parts; the robots' terms summed in robot order afterwards): V and
+// its parts have the one-thread bits for every thread count, on planar teams (with and
+// without estimated drag) and a spatial one. The ring's chords cross every part's
+// boundary, so each part reads bearings the other parts formed. A mixed team that large
+// stays on one thread (the same bits too).
+TEST(TeamLyapunov, ThreadedValueHasTheOneThreadBits) {
+  const int n = TeamLyapunov::kThreadedRobots + 905;
+  const auto burger = std::make_shared<UnicycleModel>(UnicycleParameters::turtlebot3_burger());
+  const SimulationSetup teams[] = {
+      team(n, 21, [](int, std::mt19937_64& rng) { return point_mass(2, rng, false); }),
+      team(n, 22, [](int, std::mt19937_64& rng) { return point_mass(2, rng, true); }),
+      team(n, 23, [](int, std::mt19937_64& rng) { return point_mass(3, rng, true); }),
+      team(n, 24, [&](int i, std::mt19937_64& rng) -> std::shared_ptr<const RobotModel> {
+        if (i % 5 == 0) return burger;
+        return point_mass(2, rng, false);
+      })};
+  for (const SimulationSetup& s : teams) {
+    TeamLyapunov one(s);
+    for (int threads : {2, 3}) {
+      TeamLyapunov several(s, threads);
+      for (std::uint64_t seed = 31; seed <= 33; ++seed) {
+        const Eigen::VectorXd y = random_state(s, seed);
+        const std::span<const double> ys(y.data(), static_cast<std::size_t>(y.size()));
+        const LyapunovValue a = one.value(ys);
+        const LyapunovValue b = several.value(ys);
+        EXPECT_EQ(b.distance, a.distance) << threads << " threads, state " << seed;
+        EXPECT_EQ(b.kinetic, a.kinetic) << threads << " threads, state " << seed;
+        EXPECT_EQ(b.estimation, a.estimation) << threads << " threads, state " << seed;
+        EXPECT_EQ(b.total, a.total) << threads << " threads, state " << seed;
+        EXPECT_GT(a.kinetic, 0.0);
+      }
+    }
+  }
+}
+
 // The check runs after every step of a recorded run: after the first call, value()
 // takes no memory from operator new (a point-mass team reads y in place; the other
 // models' Eigen buffers keep their sizes, and Eigen allocates through malloc, which this

@@ -28,7 +28,15 @@ namespace rendezvous {
 /// `setup` must outlive this object.
 class TeamLyapunov {
  public:
-  explicit TeamLyapunov(const SimulationSetup& setup);
+  /// A team of point masses alone (planar or spatial, at most 2 parameters each) of at
+  /// least this many robots is evaluated on `threads` threads when threads > 1; any
+  /// other team on one.
+  static constexpr int kThreadedRobots = 4096;
+
+  /// `threads` > 1: value() splits the edges and the robots of a large point-mass team
+  /// (kThreadedRobots) into `threads` contiguous parts and sums the robots' terms in
+  /// robot order afterwards, so V has the same bits for every thread count.
+  explicit TeamLyapunov(const SimulationSetup& setup, int threads = 1);
   ~TeamLyapunov();
   TeamLyapunov(TeamLyapunov&&) noexcept;
   TeamLyapunov& operator=(TeamLyapunov&&) noexcept;
@@ -39,6 +47,7 @@ class TeamLyapunov {
   LyapunovValue value(std::span<const double> y);
 
  private:
+  LyapunovValue finish(LyapunovValue v) const;  ///< the distance term and the total
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
