@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <span>
 #include <stdexcept>
@@ -74,6 +75,11 @@ class OutputFile {
   }
 
   void append(std::string_view text) {
+    if (text.size() > kChunk) {  // written as it is, not copied into the buffer first
+      flush();
+      if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) fail(errno);
+      return;
+    }
     char* p = reserve(text.size());
     std::memcpy(p, text.data(), text.size());
     commit(p + text.size());
@@ -503,12 +509,27 @@ void write_run_files(const std::string& dir, const Scenario& scenario, const Run
       result.engine.empty() ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(result.engine);
   summary["engine_note"] = result.engine_note;
   for (const auto& [key, value] : options.summary_overrides.items()) summary[key] = value;
+  const bool threaded = options.threads > 1;
+  // With threads: scenario.yaml's text is formed beside summary.json's (it reads the
+  // scenario alone), and robots.csv is written beside timeseries.csv and scenario.yaml;
+  // summary.json stays the first file and the last.
+  std::future<std::string> yaml;
+  if (options.scenario_file && threaded)
+    yaml = std::async(std::launch::async, [&scenario] { return emit_resolved(scenario); });
   summary["complete"] = false;
   std::string text = summary.dump(2) + "\n";
+  summary = nullptr;  // freed before the data files are formed
   write_text(root / "summary.json", text);
+  std::future<void> robots;
+  if (threaded) {
+    robots = std::async(std::launch::async,
+                        [&] { write_robots(root / "robots.csv", scenario.setup, result); });
+  }
   write_timeseries(root / "timeseries.csv", result);
-  write_robots(root / "robots.csv", scenario.setup, result);
-  if (options.scenario_file) write_text(root / "scenario.yaml", emit_resolved(scenario));
+  if (!threaded) write_robots(root / "robots.csv", scenario.setup, result);
+  if (options.scenario_file)
+    write_text(root / "scenario.yaml", threaded ? yaml.get() : emit_resolved(scenario));
+  if (threaded) robots.get();
   write_text(root / "summary.json", completed(std::move(text)));
 }
 

@@ -288,6 +288,20 @@ std::string oracle_timeseries(const RunResult& r) {
   return out;
 }
 
+// WriteOptions::threads > 1 forms scenario.yaml's text and writes robots.csv on a second
+// thread: the same bytes in every file, and summary.json still ends complete.
+TEST_F(RunOutputTest, ThreadedWriteGivesTheSameFiles) {
+  const fs::path other = dir_.string() + "_threads";
+  write_run_output(dir_.string(), scenario_, result_, {.timing = false});
+  write_run_output(other.string(), scenario_, result_, {.timing = false, .threads = 2});
+  for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"}) {
+    EXPECT_EQ(read(dir_ / f), read(other / f)) << f;
+    EXPECT_FALSE(read(other / f).empty()) << f;
+  }
+  EXPECT_TRUE(nlohmann::json::parse(read(other / "summary.json"))["complete"].get<bool>());
+  fs::remove_all(other);
+}
+
 TEST_F(RunOutputTest, CsvCellsAreTheShortestRoundTripTextOfEverySampleValue) {
   // Over a megabyte of robots.csv (the output buffer is written out part-way), and
   // values that test the writer's shortcuts: a state bit-equal to q, qd, heading, v or

@@ -29,6 +29,10 @@ struct WriteOptions {
   bool scenario_file = true;
   /// Replace a non-empty `dir` that is not an earlier run's output (OutputFolder).
   bool force = false;
+  /// More than 1: scenario.yaml's text and robots.csv are made on a second thread beside
+  /// summary.json and timeseries.csv (the same bytes; summary.json is still the first
+  /// file written and the last).
+  int threads = 1;
 };
 
 /// Writes timeseries.csv, robots.csv, scenario.yaml and summary.json as
