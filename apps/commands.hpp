@@ -5,6 +5,7 @@
 // adding a subcommand (plot, sweep, ...) is one more such function listed in
 // rendezvous_main.cpp.
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <vector>
@@ -64,6 +65,12 @@ std::string unknown_arguments_message(const CLI::App& subcommand);
 void add_engine_option(CLI::App& app, std::string& value);
 
 Subcommand add_run_command(CLI::App& parent);
+/// `rendezvous run`'s threads without --threads: 2 for a team of at least
+/// kThreadedRunRobots robots when `cores` (std::thread::hardware_concurrency) is 2 or
+/// more, else 1. The optimised engine's stages and the per-step V check are then split
+/// over the two; the outputs have the same bytes for every count (docs/cli.md).
+inline constexpr std::size_t kThreadedRunRobots = 10000;
+int run_threads(std::size_t robots, unsigned cores);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);
 Subcommand add_sweep_command(CLI::App& parent);

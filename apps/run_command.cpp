@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "commands.hpp"
@@ -120,6 +121,10 @@ void stop_if_signalled(OutputFolder& folder) {
 
 }  // namespace
 
+int run_threads(std::size_t robots, unsigned cores) {
+  return robots >= kThreadedRunRobots && cores >= 2 ? 2 : 1;
+}
+
 Subcommand add_run_command(CLI::App& parent) {
   struct Options {
     std::string scenario;
@@ -133,6 +138,7 @@ Subcommand add_run_command(CLI::App& parent) {
     bool mcap = false;
     int live_port = -1;
     std::string live_address = "127.0.0.1";
+    int threads = 0;  // 0: run_threads()
   };
   auto options = std::make_shared<Options>();
   CLI::App* app =
@@ -165,6 +171,11 @@ Subcommand add_run_command(CLI::App& parent) {
   app->add_flag("--force", options->force,
                 "Replace --out even if it holds files that are not an earlier run's output "
                 "(they are deleted)");
+  app->add_option("--threads", options->threads,
+                  "Threads inside the run (default: 2 for a team of at least 10000 robots on a "
+                  "machine with 2 or more cores, else 1; every count writes the same files)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 256));
 
   return {app, [options]() {
             check_scenario_file(options->scenario);
@@ -182,6 +193,9 @@ Subcommand add_run_command(CLI::App& parent) {
             catch_stop_signals();
             EngineOptions engine;
             engine.kind = engine_kind_from_string(options->engine);
+            engine.threads = options->threads > 0
+                                 ? options->threads
+                                 : run_threads(sc.setup.robots.size(), std::thread::hardware_concurrency());
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
             // The live view: each sample is encoded and sent as soon as the engine makes it.
             std::optional<deploy::RunMessages> live_messages;
@@ -219,6 +233,7 @@ Subcommand add_run_command(CLI::App& parent) {
             stop_if_signalled(folder);
             WriteOptions write;
             write.timing = !options->no_timing;
+            write.threads = engine.threads;
             write_run_files(folder.staging(), sc, result, write);
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
             if (options->mcap) deploy::write_run_mcap(folder.staging() + "/run.mcap", sc.setup, result);

@@ -168,6 +168,40 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
   }
 }
 
+// `run --threads N` and its default (2 threads from 10^4 robots on a machine with two or
+// more cores, apps/commands.hpp's run_threads): the same files for every count, on a team
+// above the threshold (its V check and write split too) and on a small one.
+TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
+  const std::string big = std::string(RENDEZVOUS_SOURCE_DIR) + "/bench/scenarios/point_masses_1e5.yaml";
+  const std::vector<std::string> big_sets = {"--set", "team.count=10000", "--set",
+                                             "limits.robots=10000", "--set",
+                                             "simulation.duration=0.003", "--set",
+                                             "simulation.output_rate_hz=1000"};
+  struct Case {
+    std::string scenario;
+    std::vector<std::string> sets;
+  };
+  for (const Case& c : {Case{big, big_sets}, Case{kScenarios + "/experiment1.yaml", {}}}) {
+    std::vector<std::string> outs;
+    for (const char* threads : {"", "1", "2", "3"}) {
+      const fs::path dir = tmp_ / ("threads" + std::string(threads));
+      std::vector<std::string> args = {"run", c.scenario, "--out", dir.string(), "--no-timing",
+                                       "--no-plots", "--quiet", "--force"};
+      args.insert(args.end(), c.sets.begin(), c.sets.end());
+      if (*threads != '\0') args.insert(args.end(), {"--threads", threads});
+      const Outcome o = run(args);
+      ASSERT_EQ(o.code, 0) << c.scenario << " --threads " << threads << ": " << o.err;
+      std::string all;
+      for (const char* f : {"timeseries.csv", "robots.csv", "summary.json", "scenario.yaml"})
+        all += read(dir / f) + '\0';
+      outs.push_back(all);
+    }
+    for (std::size_t k = 1; k < outs.size(); ++k)
+      EXPECT_TRUE(outs[k] == outs[0]) << c.scenario << ": run " << k << " differs";
+  }
+  EXPECT_EQ(run({"run", kScenarios + "/experiment1.yaml", "--threads", "0"}).code, 2);
+}
+
 TEST_F(CliTest, OverridesAndDefaultOutputDirectory) {
   const fs::path cwd = fs::current_path();
   fs::current_path(tmp_);
