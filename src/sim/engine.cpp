@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <optional>
 
@@ -64,8 +65,24 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
                                  const Simulator::Progress& progress,
                                  const Simulator::SampleObserver& on_sample) {
   const auto wall0 = std::chrono::steady_clock::now();
+  // The recorder, the collision report (docs/bodies.md, step by step) and V of (7) (where
+  // the reference checks it, LyapunovTrend::applies) read only the setup: with threads
+  // they are built on a second thread beside the engine.
+  std::optional<ReferenceRecorder> recorder_slot;
+  std::optional<CollisionMonitor> bodies_slot;
+  std::optional<TeamLyapunov> team_v;
+  auto build_observers = [&] {
+    recorder_slot.emplace(setup);
+    bodies_slot.emplace(setup);
+    if (LyapunovTrend::applies(setup)) team_v.emplace(setup, options.threads);
+  };
+  std::future<void> observers;
+  if (options.threads > 1) observers = std::async(std::launch::async, build_observers);
   fast::FastEngine engine(fast::to_fast_problem(setup), options);
-  ReferenceRecorder recorder(setup);
+  if (options.threads > 1) observers.get();
+  else build_observers();
+  ReferenceRecorder& recorder = *recorder_slot;
+  CollisionMonitor& bodies = *bodies_slot;
   const long num_edges = setup.graph->num_edges();
   RunResult r;
   RunSummary lyapunov;  // only its Lyapunov fields are used
@@ -84,7 +101,6 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
     }
     push_sample(recorder.sample(t, y));
   };
-  CollisionMonitor bodies(setup);  // the collision report, step by step (docs/bodies.md)
   const int slice = bodies.centre_slice();
   std::vector<double> centres(setup.robots.size() * static_cast<std::size_t>(bodies.dim()));
   // Sampled controller timing: the reference's ticks (step boundaries at k / rate_hz),
@@ -106,9 +122,6 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   if (sampled) recorder.hold_inputs(y);
   take_sample(0.0);
   bodies.observe(0.0, y);
-  // V of (7) is checked where the reference checks it (LyapunovTrend::applies).
-  std::optional<TeamLyapunov> team_v;
-  if (LyapunovTrend::applies(setup)) team_v.emplace(setup, options.threads);
   LyapunovTrend trend;
   auto check = [&](const Eigen::VectorXd& state, bool all_edges_active) {
     if (team_v && all_edges_active)
