@@ -1,6 +1,9 @@
 // `rendezvous run SCENARIO`: simulate and write the outputs of docs/file-formats.md.
 
 #include <signal.h>
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
 #include <unistd.h>
 
 #include <algorithm>
@@ -196,6 +199,12 @@ Subcommand add_run_command(CLI::App& parent) {
             engine.threads = options->threads > 0
                                  ? options->threads
                                  : run_threads(sc.setup.robots.size(), std::thread::hardware_concurrency());
+#ifdef __GLIBC__
+            // One malloc arena for the run's threads: they allocate little (the set-up's and
+            // the write's second thread), and a second arena's memory is touched afresh
+            // (page faults) instead of reusing what the first freed (bench/README.md, session 15).
+            if (engine.threads > 1) mallopt(M_ARENA_MAX, 1);
+#endif
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
             // The live view: each sample is encoded and sent as soon as the engine makes it.
             std::optional<deploy::RunMessages> live_messages;
