@@ -69,7 +69,7 @@ Subcommand add_run_command(CLI::App& parent);
 /// kThreadedRunRobots robots when `cores` (std::thread::hardware_concurrency) is 2 or
 /// more, else 1. The optimised engine's stages and the per-step V check are then split
 /// over the two; the outputs have the same bytes for every count (docs/cli.md).
-inline constexpr std::size_t kThreadedRunRobots = 10000;
+inline constexpr std::size_t kThreadedRunRobots = 50000;
 int run_threads(std::size_t robots, unsigned cores);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);

@@ -168,22 +168,29 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
   }
 }
 
-// `run --threads N` and its default (2 threads from 10^4 robots on a machine with two or
-// more cores, apps/commands.hpp's run_threads): the same files for every count, on a team
-// above the threshold (its V check and write split too) and on a small one.
+// `run --threads N` and its default (2 threads from 5 x 10^4 robots on a machine with two
+// or more cores, apps/commands.hpp's run_threads): the same files for every count, on a
+// team at the threshold (the default against one thread), on a 10^4 team given 1, 2 and 3
+// threads (its V check, set-up and write split too) and on Experiment 1.
 TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
   const std::string big = std::string(RENDEZVOUS_SOURCE_DIR) + "/bench/scenarios/point_masses_1e5.yaml";
-  const std::vector<std::string> big_sets = {"--set", "team.count=10000", "--set",
-                                             "limits.robots=10000", "--set",
-                                             "simulation.duration=0.003", "--set",
-                                             "simulation.output_rate_hz=1000"};
+  auto team_of = [](const char* n) {
+    return std::vector<std::string>{"--set", std::string("team.count=") + n, "--set",
+                                    std::string("limits.robots=") + n, "--set",
+                                    "simulation.duration=0.003", "--set",
+                                    "simulation.output_rate_hz=1000"};
+  };
   struct Case {
     std::string scenario;
     std::vector<std::string> sets;
+    std::vector<const char*> threads;  // "": the default
   };
-  for (const Case& c : {Case{big, big_sets}, Case{kScenarios + "/experiment1.yaml", {}}}) {
+  const Case cases[] = {{big, team_of("50000"), {"", "1"}},
+                        {big, team_of("10000"), {"1", "2", "3"}},
+                        {kScenarios + "/experiment1.yaml", {}, {"", "2"}}};
+  for (const Case& c : cases) {
     std::vector<std::string> outs;
-    for (const char* threads : {"", "1", "2", "3"}) {
+    for (const char* threads : c.threads) {
       const fs::path dir = tmp_ / ("threads" + std::string(threads));
       std::vector<std::string> args = {"run", c.scenario, "--out", dir.string(), "--no-timing",
                                        "--no-plots", "--quiet", "--force"};
