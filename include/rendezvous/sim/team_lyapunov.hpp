@@ -35,7 +35,8 @@ class TeamLyapunov {
 
   /// `threads` > 1: value() splits the edges and the robots of a large point-mass team
   /// (kThreadedRobots) into `threads` contiguous parts and sums the robots' terms in
-  /// robot order afterwards, so V has the same bits for every thread count.
+  /// robot order afterwards, so V has the same bits for every thread count (the parts'
+  /// threads are started at each call, so that path allocates).
   explicit TeamLyapunov(const SimulationSetup& setup, int threads = 1);
   ~TeamLyapunov();
   TeamLyapunov(TeamLyapunov&&) noexcept;
