@@ -46,7 +46,7 @@ endforeach()
 # its cases: TSan's start-up is paid once), built by the target threaded_tests.
 if(RENDEZVOUS_SANITIZE STREQUAL "thread")
   foreach(target fast_fast_engine_test fast_fast_simulator_test sim_engine_test sweep_sweep_test
-                 sim_team_lyapunov_test io_run_output_test)
+                 sim_team_lyapunov_test sim_reference_recorder_test io_run_output_test)
     add_test(NAME threads.${target} COMMAND ${target})
     set_tests_properties(threads.${target} PROPERTIES LABELS threads TIMEOUT 900)
     add_dependencies(threaded_tests ${target})

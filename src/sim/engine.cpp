@@ -72,7 +72,7 @@ RunResult run_optimised_recorded(const SimulationSetup& setup, const fast::FastO
   std::optional<CollisionMonitor> bodies_slot;
   std::optional<TeamLyapunov> team_v;
   auto build_observers = [&] {
-    recorder_slot.emplace(setup);
+    recorder_slot.emplace(setup, options.threads);
     bodies_slot.emplace(setup);
     if (LyapunovTrend::applies(setup)) team_v.emplace(setup, options.threads);
   };

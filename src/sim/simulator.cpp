@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <limits>
 #include <memory>
 #include <numbers>
@@ -779,6 +780,9 @@ class Run {
   double sense_period_ = kInf;
   bool bounded_ = false;
   double effort_t_ = 0.0;  ///< time of the last control-effort update
+  /// make_sample() forms the closest pair and the spread on a second thread (a large team
+  /// recorded with threads, ReferenceRecorder).
+  bool beside_ = false;
 };
 
 void Run::record(double t, const Eigen::VectorXd& y, const EdgeModes& modes) {
@@ -791,7 +795,13 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
                             bool kinematics_current) {
   std::vector<ControllerOutput>& out = sample_out_;
   std::vector<Eigen::VectorXd>& u = sample_u_;
+  // With beside_: the closest pair (monitor_ and y alone) beside the law, then the spread
+  // (the loop's q, only read from here on) beside V and the robots' rows.
+  std::future<ClosestBodies> closest;
+  if (beside_) closest = std::async(std::launch::async, [&] { return monitor_.closest(y); });
   loop_.sample_control(y, modes, kinematics_current, out, u);
+  std::future<double> spread;
+  if (beside_) spread = std::async(std::launch::async, [&] { return team_spread(loop_.q()); });
   const std::vector<Eigen::VectorXd>& applied = held() ? loop_.held_u() : u;
   TeamSample sample;
   sample.t = t;
@@ -803,8 +813,9 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
     sample.active_edges += modes[e] ? 1 : 0;
   }
   sample.rendezvous = rendezvous_flag(modes);
-  if (const ClosestBodies c = monitor_.closest(y); c.i >= 0) sample.min_clearance = c.gap;
-  sample.spread = team_spread(loop_.q());
+  if (const ClosestBodies c = beside_ ? closest.get() : monitor_.closest(y); c.i >= 0)
+    sample.min_clearance = c.gap;
+  if (!beside_) sample.spread = team_spread(loop_.q());
   sample.robots.reserve(loop_.num_robots());
   for (int i = 0; i < loop_.num_robots(); ++i) {
     const RobotSetup& r = s_.robots[i];
@@ -822,6 +833,7 @@ TeamSample Run::make_sample(double t, const Eigen::VectorXd& y, const EdgeModes&
     if (w_idx_[i] >= 0) rs.omega = rs.x[w_idx_[i]];
     sample.robots.push_back(std::move(rs));
   }
+  if (beside_) sample.spread = spread.get();
   return sample;
 }
 
@@ -1253,11 +1265,12 @@ struct ReferenceRecorder::Impl {
   EdgeModes new_modes;
 };
 
-ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup) {
+ReferenceRecorder::ReferenceRecorder(const SimulationSetup& setup, int threads) {
   require(!setup.realism.active() || setup.realism.actuation.command == CommandPath::kVelocity,
           "ReferenceRecorder: needs no realism or the velocity path");
   impl_ = std::make_unique<Impl>(setup);
   impl_->run.merged_.assign(setup.graph->num_edges(), 0);
+  impl_->run.beside_ = threads > 1 && static_cast<int>(setup.robots.size()) >= kThreadedRobots;
 }
 
 ReferenceRecorder::~ReferenceRecorder() = default;

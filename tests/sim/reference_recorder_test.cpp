@@ -11,6 +11,7 @@
 #include "rendezvous/sim/reference_recorder.hpp"
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -128,6 +129,34 @@ SimulationSetup with(SimulationSetup s, double delta, IsolatedPolicy policy) {
   s.sensing.delta = delta;
   s.isolated = policy;
   return s;
+}
+
+// With threads, a team of kThreadedRobots or more forms the closest pair and the spread
+// beside the rest of the sample: every field has the one-thread bits (the team's default
+// footprints give a closest pair), twice on the same recorders (kept storage reused).
+TEST(ReferenceRecorder, ThreadedSampleHasTheOneThreadBits) {
+  const SimulationSetup s =
+      testing::team(ReferenceRecorder::kThreadedRobots + 11, 41,
+                    [](int, std::mt19937_64& rng) { return testing::point_mass(2, rng, true); });
+  ReferenceRecorder one(s), two(s, 2);
+  for (std::uint64_t seed = 42; seed <= 43; ++seed) {
+    const Eigen::VectorXd y = random_state(s, seed);
+    const TeamSample a = one.sample(0.5, y);
+    const TeamSample b = two.sample(0.5, y);
+    ASSERT_TRUE(a.min_clearance.has_value());
+    EXPECT_EQ(b.min_clearance, a.min_clearance);
+    EXPECT_EQ(b.spread, a.spread);
+    EXPECT_GT(a.spread, 0.0);
+    EXPECT_EQ(b.total_distance, a.total_distance);
+    EXPECT_EQ(b.V.total, a.V.total);
+    EXPECT_EQ(b.V_dot, a.V_dot);
+    ASSERT_EQ(b.robots.size(), a.robots.size());
+    for (std::size_t i = 0; i < a.robots.size(); ++i) {
+      ASSERT_EQ(b.robots[i].u, a.robots[i].u) << i;
+      ASSERT_EQ(b.robots[i].tau, a.robots[i].tau) << i;
+      ASSERT_EQ(b.robots[i].x, a.robots[i].x) << i;
+    }
+  }
 }
 
 TEST(ReferenceRecorder, PlanarPointMassSampleMatchesTheReferenceBitForBit) {

@@ -25,7 +25,10 @@ namespace rendezvous {
 /// [x_0; theta_hat_0; x_1; theta_hat_1; ...].
 class ReferenceRecorder {
  public:
-  explicit ReferenceRecorder(const SimulationSetup& setup);
+  /// A team of kThreadedRobots or more samples with `threads` > 1 forms the closest pair
+  /// and the spread (9) on a second thread beside the rest of the sample (the same values).
+  static constexpr int kThreadedRobots = 4096;
+  explicit ReferenceRecorder(const SimulationSetup& setup, int threads = 1);
   ~ReferenceRecorder();
   ReferenceRecorder(const ReferenceRecorder&) = delete;
   ReferenceRecorder& operator=(const ReferenceRecorder&) = delete;
