@@ -1575,6 +1575,42 @@ bool FastEngine::team_bodies_apart(int team, int first, int dim, const double* r
   return true;
 }
 
+bool FastEngine::team_centres_moved(int team, int first, int dim, double* out) const {
+  const Impl& m = *impl_;
+  if (velocity_ || !m.lanes) {
+    if (team_centres_unchanged(team, first, dim)) return false;
+    team_components(team, first, dim, out);
+    return true;
+  }
+  // The lanes: team_centres_unchanged()'s comparison of the step's end x[cur] with its
+  // start x[1 - cur], then team_components()'s copy of the end, robot r from lane
+  // inv_perm[r], with the arrays' addresses read once (out may alias nothing of them).
+  const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
+  const auto& now = tm.x[m.cur];
+  const auto& before = tm.x[1 - m.cur];
+  const int n = m.n;
+  auto same = [&](int c) {
+    for (int p = 0; p < n; ++p)
+      if (now[c][p] != before[c][p]) return false;
+    return true;
+  };
+  bool still = true;
+  for (int c = first; c < first + dim && still; ++c) still = same(c);
+  if (still) return false;
+  const int* inv = m.inv_perm.data();
+  if (dim == 2) {  // planar bodies: the coordinate loop unrolled
+    const double *x0 = now[first], *x1 = now[first + 1];
+    for (int r = 0; r < n; ++r) {
+      out[2 * r] = x0[inv[r]];
+      out[2 * r + 1] = x1[inv[r]];
+    }
+    return true;
+  }
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < dim; ++c) out[r * dim + c] = now[first + c][inv[r]];
+  return true;
+}
+
 bool FastEngine::team_centres_unchanged(int team, int first, int dim) const {
   if (velocity_) return velocity_->team_centres_unchanged(team, first, dim);
   const Impl& m = *impl_;

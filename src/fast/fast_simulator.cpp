@@ -75,23 +75,23 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
     if (t == t0) break;  // every team stopped before stepping
     // The steps before the last one of a burst: every running team kept its centres
     // and kept running (a team stops only in the bookkeeping after the last one).
-    for (const double ti : engine.inner_step_times())
+    if (const std::span<const double> inner = engine.inner_step_times(); !inner.empty())
       for (std::size_t k = 0; k < teams; ++k)
-        if (running[k]) monitors[k]->observe_same_centres(ti);
+        if (running[k]) monitors[k]->observe_same_centres(inner);
     for (std::size_t k = 0; k < teams; ++k) {
       if (!running[k]) continue;
       const bool still = engine.team_running(static_cast<int>(k));
       // A team that stopped in this step (diverged, or held rendezvous) did not take it;
       // one that reached the end did.
       if (still && slice[k] >= 0) {
-        // The two cheap cases, tested on the engine's arrays with no copy: a team at
-        // rest (the centres did not move in this step: touching pairs add the step to
-        // their contact time), and a quiet step (no contact now or at the last step, no
-        // pair below the minimum clearance so far: the report only moves on in time).
-        // Both give what the full pass below gives (docs/bodies.md).
+        // The two cheap cases, tested on the engine's arrays: a team at rest (the
+        // centres did not move in this step: touching pairs add the step to their
+        // contact time; nothing is copied), and a quiet step (no contact now or at the
+        // last step, no pair below the minimum clearance so far: the report only moves on
+        // in time). Both give what the full pass below gives (docs/bodies.md).
         CollisionMonitor& m = *monitors[k];
         const int team = static_cast<int>(k);
-        if (engine.team_centres_unchanged(team, slice[k], m.dim())) {
+        if (!engine.team_centres_moved(team, slice[k], m.dim(), centres.data())) {
           m.observe_same_centres(t);
           running[k] = still;
           continue;
@@ -103,8 +103,7 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
           continue;
         }
         // A running team's state is finite (the engine stops a team the step its state
-        // turns non-finite), so the centres alone are read, straight from the engine.
-        engine.team_components(static_cast<int>(k), slice[k], m.dim(), centres.data());
+        // turns non-finite), so the centres alone were read, straight from the engine.
         m.observe_centres(t, std::span<const double>(centres.data(), centres_size[k]));
       } else if (still || t >= T) {
         engine.team_state(static_cast<int>(k), y[k].data());

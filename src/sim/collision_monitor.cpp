@@ -18,6 +18,8 @@ CollisionMonitor::CollisionMonitor(const SimulationSetup& setup) : setup_(setup)
   dim_ = setup.robots.empty() ? 2 : setup.robots.front().model->num_dofs();
   centres_.resize(radii_.size() * static_cast<std::size_t>(dim_));
   last_.resize(centres_.size());  // swapped with centres_ after every pass
+  if (radii_.size() <= static_cast<std::size_t>(BodyGrid::kDirect))
+    touching_pair_.assign(radii_.size() * (radii_.size() - (radii_.empty() ? 0 : 1)) / 2, nullptr);
   for (const RobotSetup& r : setup.robots) {
     const int n = r.model->num_states();
     Eigen::VectorXd p1(n), p2(n);
@@ -101,6 +103,24 @@ void CollisionMonitor::observe_same_centres(double t) {
   observe_unchanged(t);
 }
 
+void CollisionMonitor::observe_same_centres(std::span<const double> times) {
+  if (times.empty()) return;
+  require(seen_, "CollisionMonitor::observe_same_centres: no centres seen yet");
+  // observe_unchanged() for each time, with the sums of each pair kept in a register:
+  // each accumulator still adds t_k - t_(k-1) for k = 1, 2, ... in turn.
+  auto add_steps = [&](double& sum) {
+    double s = sum, last = t_last_;
+    for (const double t : times) {
+      s += t - last;
+      last = t;
+    }
+    sum = s;
+  };
+  for (CollisionPair* p : record_) add_steps(p->contact_time);
+  if (!record_.empty()) add_steps(contact_time_);
+  t_last_ = times.back();
+}
+
 void CollisionMonitor::observe_unchanged(double t) {
   // The same centres as at the last time seen (a team at rest, e.g. after rendezvous,
   // where the speeds are far below one ulp of the positions per step): the same
@@ -112,7 +132,82 @@ void CollisionMonitor::observe_unchanged(double t) {
   t_last_ = t;
 }
 
+CollisionPair* CollisionMonitor::onset(int i, int j, double t) {
+  CollisionPair* p = &pairs_[{i, j}];
+  if (p->onsets == 0) {
+    p->a = i;
+    p->b = j;
+    p->first_time = t;
+  }
+  ++p->onsets;
+  ++collisions_;
+  if (!first_collision_) first_collision_ = t;
+  return p;
+}
+
+template <int Dim>
+void CollisionMonitor::small_pass(double t) {
+  // What observe_loaded() does with full_pass() = closest_below_and_contacts(min_.gap),
+  // in one loop: a pair whose squared distance (summed as BodyGrid::pair_distance2()
+  // sums it) shows gap >= max(min_.gap, 0) (gap_at_least) is neither a contact nor
+  // below the minimum; every other pair's gap is sqrt(d2) - r_i - r_j; the closest pair
+  // is the first minimum in (i, j) order. A contact that also touched at the last time
+  // seen keeps its record, any other is an onset; each adds the step to its contact time
+  // and raises the maxima, as the merge of observe_loaded() does (a maximum does not
+  // depend on the order).
+  const int D = Dim > 0 ? Dim : dim_;
+  const int n = static_cast<int>(radii_.size());
+  const double* c = centres_.data();
+  const double* r = radii_.data();
+  CollisionPair** touching = touching_pair_.data();
+  const double dt = seen_ ? t - t_last_ : 0.0;
+  const double below = min_.gap, skip = std::max(below, 0.0);
+  ClosestBodies best;
+  double deepest = max_penetration_;
+  record_next_.clear();
+  int p = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j, ++p) {
+      double d2 = 0.0;
+      for (int d = 0; d < D; ++d) {
+        const double e = c[j * D + d] - c[i * D + d];
+        d2 += e * e;
+      }
+      CollisionPair* q = touching[p];
+      touching[p] = nullptr;
+      if (gap_at_least(d2, skip, r[i], r[j])) continue;
+      const double gap = std::sqrt(d2) - r[i] - r[j];
+      if (gap < best.gap) best = {i, j, gap};
+      if (!(gap < 0.0)) continue;
+      if (q == nullptr) q = onset(i, j, t);
+      touching[p] = q;
+      record_next_.push_back(q);
+      q->contact_time += dt;
+      q->max_penetration = std::max(q->max_penetration, -gap);
+      deepest = std::max(deepest, -gap);
+    }
+  max_penetration_ = deepest;
+  if (best.gap < below) {  // (the first time seen, below = infinity: any closest pair)
+    min_ = best;
+    min_time_ = t;
+  }
+  if (!record_next_.empty()) contact_time_ += dt;
+  record_.swap(record_next_);
+  last_.swap(centres_);
+  seen_ = true;
+  t_last_ = t;
+}
+
+void CollisionMonitor::observe_small(double t) {
+  switch (dim_) {
+    case 2: return small_pass<2>(t);
+    case 3: return small_pass<3>(t);
+    default: return small_pass<0>(t);
+  }
+}
+
 void CollisionMonitor::observe_loaded(double t) {
+  if (!touching_pair_.empty() || radii_.size() < 2) return observe_small(t);
   const ClosestBodies c = within_budget() ? candidates_pass() : full_pass();
   // The centres seen become last_; centres_ is overwritten by the next load or copy
   // before it is read again (and the grid is built anew at every full pass).
@@ -133,16 +228,8 @@ void CollisionMonitor::observe_loaded(double t) {
     CollisionPair* p = nullptr;
     if (before < touching_.size() && touching_[before] == key) {
       p = record_[before];
-    } else {  // an onset
-      p = &pairs_[key];
-      if (p->onsets == 0) {
-        p->a = k.i;
-        p->b = k.j;
-        p->first_time = t;
-      }
-      ++p->onsets;
-      ++collisions_;
-      if (!first_collision_) first_collision_ = t;
+    } else {
+      p = onset(k.i, k.j, t);
     }
     touching_next_.push_back(key);
     record_next_.push_back(p);

@@ -102,6 +102,10 @@ class FastEngine {
   /// CollisionMonitor::observe_same_centres when the caller advances one step at a time.
   /// The velocity path: false after an advance() that took no step.
   bool team_centres_unchanged(int team, int first, int dim) const;
+  /// !team_centres_unchanged(team, first, dim), and then (only then) team_components(team,
+  /// first, dim, out) too, in one call (the collision report after every step of every
+  /// running team, src/fast/fast_simulator.cpp).
+  bool team_centres_moved(int team, int first, int dim, double* out) const;
 
   /// Whether this engine runs the velocity path (FastProblem::velocity.enabled).
   bool velocity_path() const;

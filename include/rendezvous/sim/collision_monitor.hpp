@@ -55,6 +55,11 @@ class CollisionMonitor {
   /// (docs/bodies.md), with no copy and no comparison of the centres here. After
   /// observe_quiet() the centres last seen are also those of a quiet step, so the same holds.
   void observe_same_centres(double t);
+  /// observe_same_centres(t) for each of `times` in turn (ascending; none: nothing), in one
+  /// call: the inner steps of an engine's burst (FastEngine::inner_step_times), where no
+  /// running team's centres moved. Each touching pair's contact time adds the steps one
+  /// by one, as the calls one by one would (the same bits).
+  void observe_same_centres(std::span<const double> times);
   /// The bodies' radii, robot by robot (RobotSetup::footprint()).
   std::span<const double> radii() const { return radii_; }
   /// k when every robot's body_centre(x) is x.segment(k, num_dofs()) of its physical
@@ -72,6 +77,16 @@ class CollisionMonitor {
   void observe_loaded(double t);
   /// observe() when the centres are those of the last time seen.
   void observe_unchanged(double t);
+  /// observe_loaded() of a team of at most BodyGrid::kDirect bodies: the every-pair pass
+  /// of BodyGrid::closest_below_and_contacts (the same pairs skipped, the same gaps, the
+  /// first minimum in (i, j) order) and the report's update in one loop over the pairs,
+  /// each pair's record found through touching_pair_ instead of a merge with touching_.
+  void observe_small(double t);
+  /// observe_small()'s loop over the pairs, for Dim coordinates (0: dim_ at run time).
+  template <int Dim>
+  void small_pass(double t);
+  /// The entry of pairs_ for a contact onset of bodies i < j at t, counted.
+  CollisionPair* onset(int i, int j, double t);
   /// The full pass of observe_loaded(): the closest pair below the minimum so far and
   /// the contacts into now_, and (a team of more than BodyGrid::kDirect bodies whose
   /// minimum is known) the candidate pairs for the steps that follow.
@@ -99,6 +114,10 @@ class CollisionMonitor {
   std::vector<std::pair<int, int>> touching_,
       touching_next_;                                 ///< pairs overlapping at the last time seen
   std::vector<CollisionPair*> record_, record_next_;  ///< their entries of pairs_
+  /// A team of at most BodyGrid::kDirect bodies (observe_small(); touching_ is not kept):
+  /// per pair, in (i, j) order, its entry of pairs_ when it overlapped at the last time
+  /// seen, else null.
+  std::vector<CollisionPair*> touching_pair_;
   std::map<std::pair<int, int>, CollisionPair> pairs_;
   bool seen_ = false;
   double t_last_ = 0.0;
