@@ -310,7 +310,7 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   int cases = 0;
   for (const int dim : {2, 3})
-    for (const int n : {5, 9, 40, 300})
+    for (const int n : {5, 8, 9, 40, 300})
       for (int motion = 0; motion < 6; ++motion) {
         std::vector<double> radii(static_cast<std::size_t>(n));
         for (double& r : radii) r = motion == 3 ? 0.5 : 0.05 + 0.1 * std::abs(u(rng));
@@ -355,7 +355,49 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
                                std::to_string(motion));
         ++cases;
       }
-  EXPECT_EQ(cases, 48);
+  EXPECT_EQ(cases, 60);
+}
+
+TEST(CollisionMonitor, InnerStepsInOneCallEqualEveryPairAtEveryStep) {
+  // An engine's bursts (src/fast/fast_simulator.cpp): after a step in which the centres
+  // moved, observe_centres(); for the steps of the next burst, where they stay put, one
+  // observe_same_centres(times) call. AllPairsReport is shown every time, one by one;
+  // the contact times (sums of the steps, each added in turn) must agree bit for bit.
+  // Dense teams, small (the every-pair loop of observe_small) and binned, so pairs touch,
+  // part and touch again while most steps are inner ones.
+  std::mt19937_64 rng(1225);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> burst(0, 5);
+  int cases = 0;
+  for (const int dim : {2, 3})
+    for (const int n : {2, 6, 8, 9, 30}) {
+      std::vector<double> radii(static_cast<std::size_t>(n));
+      for (double& r : radii) r = 0.1 + 0.1 * std::abs(u(rng));
+      const SimulationSetup setup = bodies_of(radii, dim);
+      CollisionMonitor m(setup);
+      AllPairsReport o;
+      std::vector<double> c(static_cast<std::size_t>(n * dim));
+      for (double& x : c) x = 0.4 * u(rng) * std::cbrt(n);
+      double t = 0.0;
+      std::vector<double> inner;
+      for (int step = 0; step < 300; ++step) {
+        for (double& x : c) x += 0.02 * u(rng);
+        m.observe_centres(t, c);
+        o.observe(t, c, radii, dim);
+        inner.clear();
+        for (int k = burst(rng); k > 0; --k) {
+          t += 1e-3 * (1.0 + 0.1 * u(rng));  // uneven steps: the sums' order shows
+          inner.push_back(t);
+          o.observe(t, c, radii, dim);
+        }
+        m.observe_same_centres(inner);
+        t += 1e-3;
+      }
+      expect_same_report(m, o, "dim " + std::to_string(dim) + ", n " + std::to_string(n));
+      if (n >= 6) EXPECT_GT(o.collisions, 1) << "dim " << dim << ", n " << n;  // onsets again
+      ++cases;
+    }
+  EXPECT_EQ(cases, 10);
 }
 
 }  // namespace
