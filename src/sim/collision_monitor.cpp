@@ -106,18 +106,39 @@ void CollisionMonitor::observe_same_centres(double t) {
 void CollisionMonitor::observe_same_centres(std::span<const double> times) {
   if (times.empty()) return;
   require(seen_, "CollisionMonitor::observe_same_centres: no centres seen yet");
-  // observe_unchanged() for each time, with the sums of each pair kept in a register:
-  // each accumulator still adds t_k - t_(k-1) for k = 1, 2, ... in turn.
-  auto add_steps = [&](double& sum) {
-    double s = sum, last = t_last_;
-    for (const double t : times) {
-      s += t - last;
-      last = t;
+  // observe_unchanged() for each time: each accumulator adds dt_k = t_k - t_(k-1) for
+  // k = 1, 2, ... in turn (the steps computed once; four pairs' sums side by side, each
+  // in a register).
+  steps_.resize(times.size());
+  double last = t_last_;
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    steps_[k] = times[k] - last;
+    last = times[k];
+  }
+  const double* dt = steps_.data();
+  const std::size_t m = steps_.size(), pairs = record_.size();
+  std::size_t q = 0;
+  for (; q + 4 <= pairs; q += 4) {
+    CollisionPair *a = record_[q], *b = record_[q + 1], *c = record_[q + 2], *d = record_[q + 3];
+    double sa = a->contact_time, sb = b->contact_time, sc = c->contact_time, sd = d->contact_time;
+    for (std::size_t k = 0; k < m; ++k) {
+      sa += dt[k];
+      sb += dt[k];
+      sc += dt[k];
+      sd += dt[k];
     }
+    a->contact_time = sa;
+    b->contact_time = sb;
+    c->contact_time = sc;
+    d->contact_time = sd;
+  }
+  auto add_steps = [&](double& sum) {
+    double s = sum;
+    for (std::size_t k = 0; k < m; ++k) s += dt[k];
     sum = s;
   };
-  for (CollisionPair* p : record_) add_steps(p->contact_time);
-  if (!record_.empty()) add_steps(contact_time_);
+  for (; q < pairs; ++q) add_steps(record_[q]->contact_time);
+  if (pairs > 0) add_steps(contact_time_);
   t_last_ = times.back();
 }
 

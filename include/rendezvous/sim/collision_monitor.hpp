@@ -114,6 +114,7 @@ class CollisionMonitor {
   std::vector<std::pair<int, int>> touching_,
       touching_next_;                                 ///< pairs overlapping at the last time seen
   std::vector<CollisionPair*> record_, record_next_;  ///< their entries of pairs_
+  std::vector<double> steps_;  ///< observe_same_centres(times): the steps between the times
   /// A team of at most BodyGrid::kDirect bodies (observe_small(); touching_ is not kept):
   /// per pair, in (i, j) order, its entry of pairs_ when it overlapped at the last time
   /// seen, else null.
