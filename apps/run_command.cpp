@@ -180,131 +180,129 @@ Subcommand add_run_command(CLI::App& parent) {
       ->type_name("N")
       ->check(CLI::Range(1, 256));
 
-  return {app, [options]() {
-            check_scenario_file(options->scenario);
-            const Scenario sc = load_scenario(options->scenario, options->sets);
-            for (const std::string& w : sc.warnings) print_warning(w);
-            const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
-            // Checked before a long simulation, not after; everything is written into
-            // the staging folder and replaces dir as a whole at the end.
-            OutputFolder folder(dir, OutputKind::kRun, options->force);
-            struct Armed {  // the handler's rmdir only while the simulation runs
-              explicit Armed(const std::string& d) { g_empty_staging.store(d.c_str()); }
-              ~Armed() { g_empty_staging.store(nullptr); }
-            };
-            std::optional<Armed> armed(std::in_place, folder.staging());
-            catch_stop_signals();
-            EngineOptions engine;
-            engine.kind = engine_kind_from_string(options->engine);
-            engine.threads = options->threads > 0
-                                 ? options->threads
-                                 : run_threads(sc.setup.robots.size(), std::thread::hardware_concurrency());
+  return {
+      app, [options]() {
+        check_scenario_file(options->scenario);
+        const Scenario sc = load_scenario(options->scenario, options->sets);
+        for (const std::string& w : sc.warnings) print_warning(w);
+        const std::string dir = options->out.empty() ? "out/" + sc.name : options->out;
+        // Checked before a long simulation, not after; everything is written into
+        // the staging folder and replaces dir as a whole at the end.
+        OutputFolder folder(dir, OutputKind::kRun, options->force);
+        struct Armed {  // the handler's rmdir only while the simulation runs
+          explicit Armed(const std::string& d) { g_empty_staging.store(d.c_str()); }
+          ~Armed() { g_empty_staging.store(nullptr); }
+        };
+        std::optional<Armed> armed(std::in_place, folder.staging());
+        catch_stop_signals();
+        EngineOptions engine;
+        engine.kind = engine_kind_from_string(options->engine);
+        engine.threads = options->threads > 0
+                             ? options->threads
+                             : run_threads(sc.setup.robots.size(), std::thread::hardware_concurrency());
 #ifdef __GLIBC__
-            // One malloc arena for the run's threads: they allocate little (the set-up's and
-            // the write's second thread), and a second arena's memory is touched afresh
-            // (page faults) instead of reusing what the first freed (bench/README.md, session 15).
-            if (engine.threads > 1) mallopt(M_ARENA_MAX, 1);
+        // One malloc arena for the run's threads: they allocate little (the set-up's and
+        // the write's second thread), and a second arena's memory is touched afresh
+        // (page faults) instead of reusing what the first freed (bench/README.md, session 15).
+        if (engine.threads > 1) mallopt(M_ARENA_MAX, 1);
 #endif
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
-            // The live view: each sample is encoded and sent as soon as the engine makes it.
-            std::optional<deploy::RunMessages> live_messages;
-            std::optional<deploy::FoxgloveServer> live;
-            if (options->live_port >= 0) {
-              live_messages.emplace(sc.setup);
-              std::vector<deploy::FoxgloveServer::Channel> channels;
-              for (const auto& t : live_messages->topics())
-                channels.push_back({t.topic, t.type, deploy::ros2msg_schema(t.type)});
-              live.emplace(options->live_address, options->live_port, std::move(channels),
-                           "rendezvous run");
-              std::cerr << "rendezvous run: live view (foxglove.websocket.v1) on ws://"
-                        << options->live_address << ":" << live->port() << std::endl;
-              engine.on_sample = [&](const TeamSample& sample) {
-                live_messages->encode(sample, [&](std::size_t topic, std::uint64_t t_ns,
-                                                  std::span<const std::uint8_t> cdr) {
-                  live->publish(topic, t_ns, cdr);
-                });
-              };
-            }
+        // The live view: each sample is encoded and sent as soon as the engine makes it.
+        std::optional<deploy::RunMessages> live_messages;
+        std::optional<deploy::FoxgloveServer> live;
+        if (options->live_port >= 0) {
+          live_messages.emplace(sc.setup);
+          std::vector<deploy::FoxgloveServer::Channel> channels;
+          for (const auto& t : live_messages->topics())
+            channels.push_back({t.topic, t.type, deploy::ros2msg_schema(t.type)});
+          live.emplace(options->live_address, options->live_port, std::move(channels), "rendezvous run");
+          std::cerr << "rendezvous run: live view (foxglove.websocket.v1) on ws://"
+                    << options->live_address << ":" << live->port() << std::endl;
+          engine.on_sample = [&](const TeamSample& sample) {
+            live_messages->encode(sample, [&](std::size_t topic, std::uint64_t t_ns,
+                                              std::span<const std::uint8_t> cdr) {
+              live->publish(topic, t_ns, cdr);
+            });
+          };
+        }
 #endif
-            RunResult result;
-            {
-              ProgressReporter progress("rendezvous run: simulating",
-                                        ProgressReporter::Unit::kSimulatedSeconds, options->quiet);
-              result = run_simulation(sc.setup, engine, [&progress](double t, double duration) {
-                progress.update(t, duration);
-              });
-            }
-            armed.reset();
-            // auto never falls back silently: one line naming the unsupported feature
-            // (with --quiet it is only in summary.json's engine_note)
-            if (!result.engine_note.empty() && !options->quiet)
-              std::cerr << "rendezvous: " << result.engine_note << "\n";
-            stop_if_signalled(folder);
-            WriteOptions write;
-            write.timing = !options->no_timing;
-            write.threads = engine.threads;
-            write_run_files(folder.staging(), sc, result, write);
+        RunResult result;
+        {
+          ProgressReporter progress("rendezvous run: simulating",
+                                    ProgressReporter::Unit::kSimulatedSeconds, options->quiet);
+          result = run_simulation(sc.setup, engine, [&progress](double t, double duration) {
+            progress.update(t, duration);
+          });
+        }
+        armed.reset();
+        // auto never falls back silently: one line naming the unsupported feature
+        // (with --quiet it is only in summary.json's engine_note)
+        if (!result.engine_note.empty() && !options->quiet)
+          std::cerr << "rendezvous: " << result.engine_note << "\n";
+        stop_if_signalled(folder);
+        WriteOptions write;
+        write.timing = !options->no_timing;
+        write.threads = engine.threads;
+        write_run_files(folder.staging(), sc, result, write);
 #ifdef RENDEZVOUS_HAVE_RUN_MCAP
-            if (options->mcap) deploy::write_run_mcap(folder.staging() + "/run.mcap", sc.setup, result);
+        if (options->mcap) deploy::write_run_mcap(folder.staging() + "/run.mcap", sc.setup, result);
 #endif
-            stop_if_signalled(folder);
+        stop_if_signalled(folder);
 #ifdef RENDEZVOUS_WITH_MUJOCO
-            // The robots themselves, drawn by MuJoCo's offscreen renderer (docs/physics.md);
-            // report.html shows figures/mujoco.mp4. A failure only warns, as plotting does.
-            if (const auto* mj = dynamic_cast<const MujocoPlant*>(sc.setup.plant.get());
-                mj && !options->no_plots && !result.samples.empty()) {
-              if (!options->quiet)
-                std::cerr << "rendezvous run: rendering the MuJoCo robots (figures/mujoco.mp4)"
-                          << std::endl;
-              try {
-                std::filesystem::create_directories(folder.staging() + "/figures");
-                render_run_video(*mj, result, folder.staging() + "/figures/mujoco.mp4");
-              } catch (const InvalidArgument& e) {
-                std::cerr << "rendezvous: warning: " << e.what() << "\n";
-              }
-            }
+        // The robots themselves, drawn by MuJoCo's offscreen renderer (docs/physics.md);
+        // report.html shows figures/mujoco.mp4. A failure only warns, as plotting does.
+        if (const auto* mj = dynamic_cast<const MujocoPlant*>(sc.setup.plant.get());
+            mj && !options->no_plots && !result.samples.empty()) {
+          if (!options->quiet)
+            std::cerr << "rendezvous run: rendering the MuJoCo robots (figures/mujoco.mp4)" << std::endl;
+          try {
+            std::filesystem::create_directories(folder.staging() + "/figures");
+            render_run_video(*mj, result, folder.staging() + "/figures/mujoco.mp4");
+          } catch (const InvalidArgument& e) {
+            std::cerr << "rendezvous: warning: " << e.what() << "\n";
+          }
+        }
 #endif
-            if (!options->no_plots) {
-              // The data files are complete at this point; plotting problems only warn
-              // (the plotter prints its own one-line warning or error).
-              if (!options->quiet) {
-                std::fflush(stdout);
-                std::cerr << "rendezvous run: making figures, animation and report.html in " << dir
-                          << " (--no-plots skips this)" << std::endl;
-              }
-              const int plot = run_plotter(folder.staging(), {"-q"}, &g_signal);
-              stop_if_signalled(folder);
-              if (plot != kPlotOk && plot != kPlotMissingDependency) {
-                std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot
-                          << "); the run's data files are complete\n";
-              }
-            }
-            folder.publish();
+        if (!options->no_plots) {
+          // The data files are complete at this point; plotting problems only warn
+          // (the plotter prints its own one-line warning or error).
+          if (!options->quiet) {
+            std::fflush(stdout);
+            std::cerr << "rendezvous run: making figures, animation and report.html in " << dir
+                      << " (--no-plots skips this)" << std::endl;
+          }
+          const int plot = run_plotter(folder.staging(), {"-q"}, &g_signal);
+          stop_if_signalled(folder);
+          if (plot != kPlotOk && plot != kPlotMissingDependency) {
+            std::cerr << "rendezvous: warning: figures not written (plotter exit " << plot
+                      << "); the run's data files are complete\n";
+          }
+        }
+        folder.publish();
 
-            const RunSummary& s = result.summary;
-            if (!options->quiet || s.status != RunStatus::kOk) {
-              std::cout << describe_run(sc, s) << "\n";
-              std::cout << "results in " << dir << "\n";
-            }
-            std::string why = s.message;
-            if (why.empty()) {
-              why = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
-              if (s.failed_robot) {
-                why +=
-                    " (robot " + sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
-              }
-            }
-            switch (s.status) {
-              case RunStatus::kOk: return static_cast<int>(kExitOk);
-              case RunStatus::kDiverged:
-                print_error("run diverged: " + why + "; results in " + dir);
-                return static_cast<int>(kExitDiverged);
-              case RunStatus::kCoincidence:
-                print_error("run stopped: " + why + "; results in " + dir);
-                return static_cast<int>(kExitCoincidence);
-            }
-            return static_cast<int>(kExitInternal);
-          }};
+        const RunSummary& s = result.summary;
+        if (!options->quiet || s.status != RunStatus::kOk) {
+          std::cout << describe_run(sc, s) << "\n";
+          std::cout << "results in " << dir << "\n";
+        }
+        std::string why = s.message;
+        if (why.empty()) {
+          why = "at t = " + seconds(s.failed_time.value_or(s.end_time)) + " s";
+          if (s.failed_robot) {
+            why += " (robot " + sc.setup.robots[static_cast<std::size_t>(*s.failed_robot)].name + ")";
+          }
+        }
+        switch (s.status) {
+          case RunStatus::kOk: return static_cast<int>(kExitOk);
+          case RunStatus::kDiverged:
+            print_error("run diverged: " + why + "; results in " + dir);
+            return static_cast<int>(kExitDiverged);
+          case RunStatus::kCoincidence:
+            print_error("run stopped: " + why + "; results in " + dir);
+            return static_cast<int>(kExitCoincidence);
+        }
+        return static_cast<int>(kExitInternal);
+      }};
 }
 
 }  // namespace rendezvous::cli

@@ -32,8 +32,8 @@ struct Layout {
 /// reference's sensing computes them (the norm: the squares summed in order, Eigen's
 /// squaredNorm() of a d <= 3 vector). Robot i's q is kin[i * stride + c], c < D.
 template <int D>
-void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, double* g,
-                   double* dist, int e0, int e1) {
+void edge_bearings(const double* kin, int stride, const Layout& l, double* rel, double* g, double* dist,
+                   int e0, int e1) {
   const int E = static_cast<int>(l.lo.size());
   const int* lo = l.lo.data();
   const int* hi = l.hi.data();
@@ -219,9 +219,8 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     // they are summed below in robot order, as the one-thread loop adds them: the same bits.
     const int parts = m.threads;
     auto run = [&](auto&& part) {
-      detail::parallel_for(static_cast<std::size_t>(parts), parts, [&](std::size_t k) {
-        part(static_cast<int>(k));
-      });
+      detail::parallel_for(static_cast<std::size_t>(parts), parts,
+                           [&](std::size_t k) { part(static_cast<int>(k)); });
     };
     auto store = [&](int i, double kinetic, double estimation) {
       m.kinetic[i] = kinetic;
@@ -233,16 +232,16 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     };
     if (d == 2) {
       run([&](int k) {
-        edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(),
-                         slice(num_edges, k), slice(num_edges, k + 1));
+        edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), slice(num_edges, k),
+                         slice(num_edges, k + 1));
       });
       run([&](int k) {
         robot_terms<2>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
       });
     } else {
       run([&](int k) {
-        edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(),
-                         slice(num_edges, k), slice(num_edges, k + 1));
+        edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), slice(num_edges, k),
+                         slice(num_edges, k + 1));
       });
       run([&](int k) {
         robot_terms<3>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);

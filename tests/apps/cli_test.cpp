@@ -175,10 +175,10 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
 TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
   const std::string big = std::string(RENDEZVOUS_SOURCE_DIR) + "/bench/scenarios/point_masses_1e5.yaml";
   auto team_of = [](const char* n) {
-    return std::vector<std::string>{"--set", std::string("team.count=") + n, "--set",
-                                    std::string("limits.robots=") + n, "--set",
-                                    "simulation.duration=0.003", "--set",
-                                    "simulation.output_rate_hz=1000"};
+    return std::vector<std::string>{"--set", std::string("team.count=") + n,
+                                    "--set", std::string("limits.robots=") + n,
+                                    "--set", "simulation.duration=0.003",
+                                    "--set", "simulation.output_rate_hz=1000"};
   };
   struct Case {
     std::string scenario;
@@ -192,8 +192,8 @@ TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
     std::vector<std::string> outs;
     for (const char* threads : c.threads) {
       const fs::path dir = tmp_ / ("threads" + std::string(threads));
-      std::vector<std::string> args = {"run", c.scenario, "--out", dir.string(), "--no-timing",
-                                       "--no-plots", "--quiet", "--force"};
+      std::vector<std::string> args = {"run",         c.scenario,   "--out",   dir.string(),
+                                       "--no-timing", "--no-plots", "--quiet", "--force"};
       args.insert(args.end(), c.sets.begin(), c.sets.end());
       if (*threads != '\0') args.insert(args.end(), {"--threads", threads});
       const Outcome o = run(args);
