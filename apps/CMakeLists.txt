@@ -28,6 +28,18 @@ if(RENDEZVOUS_BUILD_DEPLOY)
   # (measured: 7.1-7.3 ms of start-up with it, 2.9-3.0 ms without; bench/README.md).
   target_link_options(rendezvous_cli PRIVATE LINKER:--as-needed)
 endif()
+# The command's allocator: jemalloc with transparent huge pages (apps/rendezvous_main.cpp
+# sets its malloc_conf). On this project's VMs a page fault costs several microseconds, and
+# a recorded run touches much fresh memory: the 10^5-robot run took 145k faults with
+# glibc's malloc and 9k with this, experiment1.yaml's whole process 49 against 40 ms
+# (bench/README.md, session 15). The sanitizer builds keep their runtimes' allocator.
+option(RENDEZVOUS_USE_JEMALLOC "Link the rendezvous command with jemalloc (libjemalloc-dev)" ON)
+if(RENDEZVOUS_USE_JEMALLOC AND NOT RENDEZVOUS_SANITIZE)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(JEMALLOC REQUIRED IMPORTED_TARGET jemalloc)
+  target_link_libraries(rendezvous_cli PRIVATE PkgConfig::JEMALLOC)
+  target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_WITH_JEMALLOC=1)
+endif()
 if(TARGET rendezvous_mujoco)  # run renders figures/mujoco.mp4 (docs/physics.md)
   target_compile_definitions(rendezvous_cli PRIVATE RENDEZVOUS_WITH_MUJOCO=1)
 endif()

@@ -20,6 +20,15 @@
 #define RENDEZVOUS_VERSION "unknown"
 #endif
 
+#ifdef RENDEZVOUS_WITH_JEMALLOC
+// jemalloc's options, read at its first allocation (apps/CMakeLists.txt): its memory on
+// transparent huge pages (madvise(MADV_HUGEPAGE)), so a large run takes a fault per 2 MiB
+// instead of per 4 KiB. MALLOC_CONF in the environment still adds to or overrides it.
+extern "C" {
+const char* malloc_conf = "thp:always,metadata_thp:auto";
+}
+#endif
+
 namespace rendezvous::cli {
 
 void print_error(const std::string& message) {

@@ -16,6 +16,8 @@ packages=(
   # C++ libraries
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  # the rendezvous command's allocator, with transparent huge pages (apps/CMakeLists.txt)
+  libjemalloc-dev
   # the MuJoCo plant (docs/physics.md): Debian's MuJoCo 2.2.2; its CMake config needs
   # libqhull-dev's headers; its offscreen renderer runs on Mesa's headless EGL
   libmujoco-dev libqhull-dev libegl-dev libegl-mesa0 libgl1-mesa-dri

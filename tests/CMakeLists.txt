@@ -117,6 +117,14 @@ if(TARGET rendezvous_cli)
   set_tests_properties(safety.collision_study_script PROPERTIES LABELS safety TIMEOUT 300)
 endif()
 
+# The command's allocator (apps/CMakeLists.txt): jemalloc, configured by the binary's
+# malloc_conf for transparent huge pages; its statistics name the options in effect.
+if(TARGET rendezvous_cli AND RENDEZVOUS_USE_JEMALLOC AND NOT RENDEZVOUS_SANITIZE)
+  add_test(NAME apps.allocator_uses_huge_pages COMMAND $<TARGET_FILE:rendezvous_cli> --help)
+  set_tests_properties(apps.allocator_uses_huge_pages PROPERTIES LABELS apps
+    ENVIRONMENT "MALLOC_CONF=stats_print:true" PASS_REGULAR_EXPRESSION "opt\\.thp: \"always\"")
+endif()
+
 # The physics comparison's one command (scripts/physics_comparison.py, docs/physics.md),
 # shortened to 3 s of Experiment 1 and two sweep entries: both plants run and the
 # tables come out with a row per run.
