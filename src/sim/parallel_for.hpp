@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstddef>
 #include <exception>
+#include <system_error>
 #include <thread>
 #include <vector>
 
@@ -30,7 +31,11 @@ void parallel_for(std::size_t count, int threads, Fn&& fn) {
   const int n =
       static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), count));
   std::vector<std::thread> pool;
-  for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  try {
+    for (int t = 1; t < n; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // No thread to be had: the calling thread and those started take every item.
+  }
   worker();
   for (auto& t : pool) t.join();
   for (const auto& e : errors)
