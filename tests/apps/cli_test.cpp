@@ -206,7 +206,14 @@ TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
     for (std::size_t k = 1; k < outs.size(); ++k)
       EXPECT_TRUE(outs[k] == outs[0]) << c.scenario << ": run " << k << " differs";
   }
-  EXPECT_EQ(run({"run", kScenarios + "/experiment1.yaml", "--threads", "0"}).code, 2);
+  // A bad count: one error line that names the option, exit code 2.
+  for (const char* bad : {"0", "257", "abc"}) {
+    const auto o = run({"run", kScenarios + "/experiment1.yaml", "--threads", bad});
+    EXPECT_EQ(o.code, 2) << bad;
+    EXPECT_EQ(std::count(o.err.begin(), o.err.end(), '\n'), 1) << bad << ": " << o.err;
+    EXPECT_EQ(o.err.rfind("rendezvous: error: ", 0), 0u) << bad << ": " << o.err;
+    EXPECT_NE(o.err.find("--threads"), std::string::npos) << bad << ": " << o.err;
+  }
 }
 
 TEST_F(CliTest, OverridesAndDefaultOutputDirectory) {
