@@ -14,6 +14,7 @@
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/io/scenario.hpp"
+#include "sim/sim_fixtures.hpp"
 
 namespace rendezvous {
 namespace {
@@ -262,6 +263,25 @@ TEST(RunSimulation, SummaryWithoutRecordingMatchesRecordedRun) {
   EXPECT_EQ(bare.summary.peak_speed, rec.summary.peak_speed);
   EXPECT_EQ(bare.summary.end_time, rec.summary.end_time);
   EXPECT_EQ(bare.summary.edge_switches, rec.summary.edge_switches);
+}
+
+// A recorded optimised run of a team of 4096 point masses (TeamLyapunov's and the
+// recorder's threaded size) on two threads: the engine's stages, the V check, the set-up
+// beside the engine and each sample's closest pair and spread on the second thread give
+// the one-thread bits (also run under ThreadSanitizer: threads.sim_engine_test).
+TEST(RunSimulation, RecordedLargeTeamOnTwoThreadsHasTheOneThreadBits) {
+  const SimulationSetup s = testing::point_masses(4096, 11, 0.01, 0.02);
+  const RunResult one = run_simulation(s, {EngineKind::kOptimised, 1});
+  const RunResult two = run_simulation(s, {EngineKind::kOptimised, 2});
+  ASSERT_FALSE(one.samples.empty());
+  expect_identical(two, one);
+  for (std::size_t k = 0; k < one.samples.size(); ++k) {
+    EXPECT_EQ(two.samples[k].spread, one.samples[k].spread) << k;
+    EXPECT_EQ(two.samples[k].min_clearance, one.samples[k].min_clearance) << k;
+    EXPECT_EQ(two.samples[k].V.distance, one.samples[k].V.distance) << k;
+  }
+  EXPECT_EQ(two.summary.lyapunov_nonincreasing, one.summary.lyapunov_nonincreasing);
+  EXPECT_EQ(two.summary.min_clearance, one.summary.min_clearance);
 }
 
 TEST(RunSimulation, EngineNamesParse) {
