@@ -751,6 +751,36 @@ struct TeamLanes {
   }
 };
 
+/// Whether components [first, first + dim) of a lane team's n robots are the same at the
+/// step's end x[cur] as at its start x[1 - cur] (the loop flips cur instead of copying).
+/// This and lane_components() are inlined: they run after every step of every team.
+[[gnu::always_inline]] inline bool lane_centres_same(const LaneTeam& tm, int cur, int first, int dim,
+                                                     int n) {
+  const auto& now = tm.x[cur];
+  const auto& before = tm.x[1 - cur];
+  for (int c = first; c < first + dim; ++c)
+    for (int p = 0; p < n; ++p)
+      if (now[c][p] != before[c][p]) return false;
+  return true;
+}
+
+/// Components [first, first + count) of a lane team's end state x[cur], robot by robot
+/// (robot r from lane inv[r]) into out, count per robot.
+[[gnu::always_inline]] inline void lane_components(const LaneTeam& tm, int cur, const int* inv, int n,
+                                                   int first, int count, double* out) {
+  const auto& now = tm.x[cur];
+  if (count == 2) {  // planar centres (after every step of every team): the loop unrolled
+    const double *x0 = now[first], *x1 = now[first + 1];
+    for (int r = 0; r < n; ++r) {
+      out[2 * r] = x0[inv[r]];
+      out[2 * r + 1] = x1[inv[r]];
+    }
+    return;
+  }
+  for (int r = 0; r < n; ++r)
+    for (int c = 0; c < count; ++c) out[r * count + c] = now[first + c][inv[r]];
+}
+
 }  // namespace
 
 void FastEngine::Impl::build_lanes(const std::vector<int>& row, const std::vector<int>& ent) {
@@ -1538,15 +1568,13 @@ void FastEngine::team_components(int team, int first, int count, double* out) co
           first + count, ") out of the ", m.NS, " physical states");
   // internal(team * n + r) = team * n + inv_perm[r], without internal()'s divisions
   // (this runs after every step for every team).
+  if (m.lanes)
+    return lane_components(m.lt[static_cast<std::size_t>(team)], m.cur, m.inv_perm.data(), m.n, first,
+                           count, out);
   for (int r = 0; r < m.n; ++r) {
     const int p = m.inv_perm[static_cast<std::size_t>(r)];
     double* o = out + static_cast<std::size_t>(r) * count;
-    if (m.lanes) {
-      const auto& x = m.lt[static_cast<std::size_t>(team)].x[m.cur];
-      for (int c = 0; c < count; ++c) o[c] = x[first + c][p];
-    } else {
-      for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + team * m.n + p];
-    }
+    for (int c = 0; c < count; ++c) o[c] = m.st.y[(first + c) * m.R + team * m.n + p];
   }
 }
 
@@ -1582,32 +1610,11 @@ bool FastEngine::team_centres_moved(int team, int first, int dim, double* out) c
     team_components(team, first, dim, out);
     return true;
   }
-  // The lanes: team_centres_unchanged()'s comparison of the step's end x[cur] with its
-  // start x[1 - cur], then team_components()'s copy of the end, robot r from lane
-  // inv_perm[r], with the arrays' addresses read once (out may alias nothing of them).
+  // The lanes: team_centres_unchanged()'s comparison, then team_components()'s copy,
+  // without their checks (the caller passes the monitor's own slice and dimension).
   const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
-  const auto& now = tm.x[m.cur];
-  const auto& before = tm.x[1 - m.cur];
-  const int n = m.n;
-  auto same = [&](int c) {
-    for (int p = 0; p < n; ++p)
-      if (now[c][p] != before[c][p]) return false;
-    return true;
-  };
-  bool still = true;
-  for (int c = first; c < first + dim && still; ++c) still = same(c);
-  if (still) return false;
-  const int* inv = m.inv_perm.data();
-  if (dim == 2) {  // planar bodies: the coordinate loop unrolled
-    const double *x0 = now[first], *x1 = now[first + 1];
-    for (int r = 0; r < n; ++r) {
-      out[2 * r] = x0[inv[r]];
-      out[2 * r + 1] = x1[inv[r]];
-    }
-    return true;
-  }
-  for (int r = 0; r < n; ++r)
-    for (int c = 0; c < dim; ++c) out[r * dim + c] = now[first + c][inv[r]];
+  if (lane_centres_same(tm, m.cur, first, dim, m.n)) return false;
+  lane_components(tm, m.cur, m.inv_perm.data(), m.n, first, dim, out);
   return true;
 }
 
@@ -1617,16 +1624,11 @@ bool FastEngine::team_centres_unchanged(int team, int first, int dim) const {
   // After a step the end state is x[cur] (lanes) or y, its start x[1 - cur] or yn (the
   // loop flips or swaps instead of copying); an event after the step changes only the
   // former. Every robot of the team, in internal order (the order does not matter).
+  if (m.lanes) return lane_centres_same(m.lt[static_cast<std::size_t>(team)], m.cur, first, dim, m.n);
   for (int c = first; c < first + dim; ++c) {
-    if (m.lanes) {
-      const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
-      for (int p = 0; p < m.n; ++p)
-        if (tm.x[m.cur][c][p] != tm.x[1 - m.cur][c][p]) return false;
-    } else {
-      const std::size_t o = static_cast<std::size_t>(c) * m.R + static_cast<std::size_t>(team) * m.n;
-      for (int p = 0; p < m.n; ++p)
-        if (m.st.y[o + p] != m.st.yn[o + p]) return false;
-    }
+    const std::size_t o = static_cast<std::size_t>(c) * m.R + static_cast<std::size_t>(team) * m.n;
+    for (int p = 0; p < m.n; ++p)
+      if (m.st.y[o + p] != m.st.yn[o + p]) return false;
   }
   return true;
 }
