@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "rendezvous/error.hpp"
 #include "rendezvous/model/robot_model.hpp"
@@ -230,23 +231,18 @@ LyapunovValue TeamLyapunov::value(std::span<const double> y) {
     auto slice = [parts](int count, int k) {
       return static_cast<int>(static_cast<long>(count) * k / parts);
     };
-    if (d == 2) {
+    auto in_parts = [&](auto dim) {
+      constexpr int D = decltype(dim)::value;
       run([&](int k) {
-        edge_bearings<2>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), slice(num_edges, k),
+        edge_bearings<D>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), slice(num_edges, k),
                          slice(num_edges, k + 1));
       });
       run([&](int k) {
-        robot_terms<2>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
+        robot_terms<D>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
       });
-    } else {
-      run([&](int k) {
-        edge_bearings<3>(kin, stride, l_, m.rel.data(), m.g.data(), m.dist.data(), slice(num_edges, k),
-                         slice(num_edges, k + 1));
-      });
-      run([&](int k) {
-        robot_terms<3>(kin, stride, y, l_, m.g.data(), slice(n, k), slice(n, k + 1), store, none);
-      });
-    }
+    };
+    if (d == 2) in_parts(std::integral_constant<int, 2>{});
+    else in_parts(std::integral_constant<int, 3>{});
     for (int i = 0; i < n; ++i) {
       v.kinetic += m.kinetic[i];
       v.estimation += m.estimation[i];
