@@ -174,9 +174,11 @@ Subcommand add_run_command(CLI::App& parent) {
   app->add_flag("--force", options->force,
                 "Replace --out even if it holds files that are not an earlier run's output "
                 "(they are deleted)");
-  app->add_option("--threads", options->threads,
-                  "Threads inside the run (default: 2 for a team of at least 50000 robots on a "
-                  "machine with 2 or more cores, else 1; every count writes the same files)")
+  app->add_option(
+         "--threads", options->threads,
+         "Threads inside the run (default: 2 for a team of at least " +
+             std::to_string(kThreadedRunRobots) +
+             " robots on a machine with 2 or more cores, else 1; every count writes the same files)")
       ->type_name("N")
       ->check(CLI::Range(1, 256));
 
