@@ -1604,14 +1604,15 @@ bool FastEngine::team_bodies_apart(int team, int first, int dim, const double* r
 }
 
 bool FastEngine::team_centres_moved(int team, int first, int dim, double* out) const {
-  const Impl& m = *impl_;
-  if (velocity_ || !m.lanes) {
+  // impl_ is empty on the velocity path: test velocity_ before binding to it.
+  if (velocity_ || !impl_->lanes) {
     if (team_centres_unchanged(team, first, dim)) return false;
     team_components(team, first, dim, out);
     return true;
   }
   // The lanes: team_centres_unchanged()'s comparison, then team_components()'s copy,
   // without their checks (the caller passes the monitor's own slice and dimension).
+  const Impl& m = *impl_;
   const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
   if (lane_centres_same(tm, m.cur, first, dim, m.n)) return false;
   lane_components(tm, m.cur, m.inv_perm.data(), m.n, first, dim, out);
