@@ -269,8 +269,10 @@ struct FastEngine::Impl {
   int cur = 0;                 // lt[k].x[cur] is y, x[1 - cur] is yn
   std::vector<int> lane_edge;  // [team * E_team + edge lane] -> edge id in st
   // watch_centres(): lp.watch_dim > 0; the times of the steps before the last one of
-  // the last pass (advance_pass), when the running teams' centres did not move.
+  // the last pass (advance_pass), and the lane teams' logs of their centres at those
+  // steps (LaneTeam::log: kLaneLogSteps - 1 steps of watch_dim x kLanes per team).
   std::vector<double> inner_times;
+  std::vector<double> centre_log;
   // Sampled controller timing (controller_rate_hz > 0): ticks at k / rate_hz.
   double tick_period = 0.0;
   long next_tick = 1;
@@ -1343,9 +1345,15 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
     const auto [step, to_boundary] = clip_step(t, h0, boundary);
     if (step > 0.0) {
       if (lanes) {
-        const int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop);
-        if (lp.watch_dim > 0)
-          for (int k = 0; k < T; ++k) lt[static_cast<std::size_t>(k)].watch = !teams[k].done;
+        int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop);
+        if (lp.watch_dim > 0) {
+          want = std::min(want, kLaneLogSteps);  // one bit of LaneTeam::moved per inner step
+          for (int k = 0; k < T; ++k) {
+            LaneTeam& tm = lt[static_cast<std::size_t>(k)];
+            tm.watch = !teams[k].done;
+            tm.moved = 0;
+          }
+        }
         const int done = lane_pass(step, want);
         // Steps before the last one of a burst: committed by lane_step, with no mode
         // change and no flag, so the loop's bookkeeping for them is the step count.
@@ -1474,8 +1482,27 @@ void FastEngine::watch_centres(int first, int dim) {
   if (velocity_ || !impl_->lanes) return;  // one step per pass: nothing to watch
   require(first + dim <= impl_->NS, "fast: watch_centres: components [", first, ", ", first + dim,
           ") out of the ", impl_->NS, " physical states");
-  impl_->lp.watch_first = first;
-  impl_->lp.watch_dim = dim;
+  Impl& m = *impl_;
+  m.lp.watch_first = first;
+  m.lp.watch_dim = dim;
+  const std::size_t per_team = static_cast<std::size_t>(kLaneLogSteps - 1) * dim * kLanes;
+  m.centre_log.assign(per_team * m.lt.size(), 0.0);
+  for (std::size_t k = 0; k < m.lt.size(); ++k) m.lt[k].log = m.centre_log.data() + k * per_team;
+}
+bool FastEngine::inner_centres_moved(int team, std::size_t step, double* out) const {
+  if (velocity_) return false;  // (no inner steps)
+  const Impl& m = *impl_;
+  require(team >= 0 && team < m.T, "fast: team out of range");
+  require(step < m.inner_times.size(), "fast: inner step ", step, " out of the last pass's ",
+          m.inner_times.size());
+  const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
+  if (!(tm.moved >> step & 1)) return false;
+  const int dim = m.lp.watch_dim;
+  const double* log = tm.log + step * static_cast<std::size_t>(dim) * kLanes;
+  const int* inv = m.inv_perm.data();
+  for (int r = 0; r < m.n; ++r)
+    for (int c = 0; c < dim; ++c) out[r * dim + c] = log[c * kLanes + inv[r]];
+  return true;
 }
 std::span<const double> FastEngine::inner_step_times() const {
   if (velocity_) return {};

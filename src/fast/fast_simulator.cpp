@@ -65,19 +65,32 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
     monitors[k]->observe(engine.time(), y[k]);
   }
   const double T = setups.front().stop.duration;
-  // Bursts of steps where no running team's centres move (all teams share one model, so
-  // one slice): their inner steps are reported without looking at the state.
+  // Bursts of steps (all teams share one model, so one slice): the lane kernel logs each
+  // inner step's centres when the step moved them, and the report is shown them after
+  // the burst in their order; a run of inner steps that kept them is shown at once.
   if (slice.front() >= 0) engine.watch_centres(slice.front(), monitors.front()->dim());
   for (bool more = true; more;) {
     const double t0 = engine.time();
     more = engine.advance_pass();
     const double t = engine.time();
     if (t == t0) break;  // every team stopped before stepping
-    // The steps before the last one of a burst: every running team kept its centres
-    // and kept running (a team stops only in the bookkeeping after the last one).
+    // The steps before the last one of a burst: every running team kept running (a team
+    // stops only in the bookkeeping after the last one); its centres at each step that
+    // moved them are in the engine's log.
     if (const std::span<const double> inner = engine.inner_step_times(); !inner.empty())
-      for (std::size_t k = 0; k < teams; ++k)
-        if (running[k]) monitors[k]->observe_same_centres(inner);
+      for (std::size_t k = 0; k < teams; ++k) {
+        if (!running[k]) continue;
+        CollisionMonitor& m = *monitors[k];
+        const std::span<const double> team_centres(centres.data(), centres_size[k]);
+        std::size_t same = 0;  // the first inner step of the run that kept the centres
+        for (std::size_t s = 0; s < inner.size(); ++s) {
+          if (!engine.inner_centres_moved(static_cast<int>(k), s, centres.data())) continue;
+          m.observe_same_centres(inner.subspan(same, s - same));
+          m.observe_centres(inner[s], team_centres);
+          same = s + 1;
+        }
+        m.observe_same_centres(inner.subspan(same));
+      }
     for (std::size_t k = 0; k < teams; ++k) {
       if (!running[k]) continue;
       const bool still = engine.team_running(static_cast<int>(k));

@@ -68,10 +68,11 @@ struct LaneParams {
   ModelKind kind = ModelKind::kUnicycle;
   double delta = 0.6, bound = 1e6, gravity = 0.0, estimate_b = 0.0;
   bool zero_force = false;
-  /// watch_dim > 0: a burst also stops after a step in which components [watch_first,
-  /// watch_first + watch_dim) of some watched team's state (LaneTeam::watch), its body
-  /// centres, changed, so that every step before the last leaves them bit for bit as
-  /// they were (FastEngine::watch_centres, for the collision report of docs/bodies.md).
+  /// watch_dim > 0: after every step of a burst but the last, each watched team
+  /// (LaneTeam::watch) logs components [watch_first, watch_first + watch_dim) of its
+  /// state, its body centres, when that step changed their bits (LaneTeam::log, moved),
+  /// so that the collision report (docs/bodies.md) sees every inner step's centres
+  /// (FastEngine::watch_centres). A burst then has at most kLaneLogSteps steps.
   int watch_first = 0, watch_dim = 0;
 };
 
@@ -104,7 +105,17 @@ struct alignas(64) LaneTeam {
   /// terms of (5) are then +-0 and their sums exactly +0, so the later stages skip them.
   bool edges_off = false;
   bool watch = false;  ///< LaneParams::watch_dim applies to this team
+  /// A watched team's centres after inner step s of the burst (s < kLaneLogSteps - 1),
+  /// logged when that step changed their bits, all kLanes lanes: component
+  /// watch_first + c at log + (s * watch_dim + c) * kLanes. Bit s of `moved` says that
+  /// step s logged; the engine clears it before each burst. Set by the engine.
+  double* log = nullptr;
+  std::uint64_t moved = 0;
 };
+
+/// Steps per burst at most while LaneParams::watch_dim > 0: one bit of LaneTeam::moved
+/// per inner step.
+constexpr int kLaneLogSteps = 64;
 
 /// Whether a team of this shape fits the lane kernel.
 bool lane_kernel_fits(ModelKind kind, int robots, int edges);

@@ -88,20 +88,21 @@ constexpr int kMaxRG = kLanes / W;         ///< robot vectors at most
 constexpr int kMaxEG = kLaneMaxEdges / W;  ///< edge vectors at most
 
 /// What every step of one lane_step call reads: the graph, the parameters and the
-/// graph's lookups, prepared once.
+/// graph's lookups, prepared once per call for the EG edge vectors and RG robot vectors
+/// the team's shape uses (the kernel reads no entry past them).
 struct Run {
   const LaneGraph& g;
   const LaneParams& p;
   Lookup ei[kMaxEG], ej[kMaxEG];    ///< edge e's ends, W edges per entry
   Lookup slot[kLanes - 1][kMaxRG];  ///< slot k of robot vector r
-  Run(const LaneGraph& graph, const LaneParams& params) : g(graph), p(params) {
+  Run(const LaneGraph& graph, const LaneParams& params, int eg, int rg) : g(graph), p(params) {
     const bool known = g.width == W;  // `one` is for this width
-    for (int e = 0; e < kMaxEG; ++e) {
+    for (int e = 0; e < eg; ++e) {
       ei[e] = lookup(g.ei + e * W, known ? g.ei_one[e] : -1);
       ej[e] = lookup(g.ej + e * W, known ? g.ej_one[e] : -1);
     }
     for (int k = 0; k < g.K; ++k)
-      for (int r = 0; r < kMaxRG; ++r)
+      for (int r = 0; r < rg; ++r)
         slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
   }
 };
@@ -371,29 +372,33 @@ void step(const Run& x, LaneTeam* teams, int count, int cur, double h) {
   }
 }
 
-/// Whether a watched team's centres (LaneParams::watch_first, watch_dim) differ in
-/// their bits between x[from] and x[to]: all kLanes lanes of each component at once,
-/// padding included. A difference that is not one of value (+0 and -0) or a padding
-/// lane that moved only ends the burst early; equal bits are equal centres (a team with
-/// a non-finite state is `bad`, which ends the burst anyway).
-inline bool centres_moved(const LaneParams& p, const LaneTeam& t, int from, int to) {
-  if (!t.watch) return false;
-  for (int c = p.watch_first; c < p.watch_first + p.watch_dim; ++c)
-    if (std::memcmp(t.x[to][c], t.x[from][c], sizeof t.x[to][c]) != 0) return true;
-  return false;
+/// A watched team's log after inner step s of a burst (LaneParams::watch_dim): when
+/// its centres (watch_first, watch_dim) differ in their bits between x[from] and x[to],
+/// all kLanes lanes of each component at once, padding included, bit s of `moved` is set
+/// and x[to]'s centres are logged. A difference that is not one of value (+0 and -0, or
+/// a padding lane) only costs the report a full pass that finds what the unchanged
+/// centres give (a team with a non-finite state is `bad`, which ends the burst anyway).
+inline void log_centres(const LaneParams& p, LaneTeam& t, int from, int to, int s) {
+  if (!t.watch) return;
+  const std::size_t bytes = sizeof t.x[to][0] * static_cast<std::size_t>(p.watch_dim);
+  if (std::memcmp(t.x[to][p.watch_first], t.x[from][p.watch_first], bytes) == 0) return;
+  t.moved |= std::uint64_t{1} << s;
+  std::memcpy(t.log + static_cast<std::size_t>(s) * p.watch_dim * kLanes, t.x[to][p.watch_first], bytes);
 }
 
-/// lane_step(): steps back to back until `steps`, a mode change, a bad team or (with
-/// LaneParams::watch_dim) a watched team whose centres moved.
+/// lane_step(): steps back to back until `steps`, a mode change or a bad team; with
+/// LaneParams::watch_dim, each step before the last logs the watched teams' centres.
 template <int RG, int EG, ModelKind Kind>
-int steps_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
+int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps) {
+  const Run x(g, p, EG, RG);
   for (int done = 1;; ++done) {
     step<RG, EG, Kind>(x, teams, count, cur, h);
     bool stop = done >= steps;
     for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
-    if (x.p.watch_dim > 0)
-      for (int k = 0; k < count && !stop; ++k) stop = centres_moved(x.p, teams[k], cur, 1 - cur);
     if (stop) return done;
+    if (x.p.watch_dim > 0)
+      for (int k = 0; k < count; ++k) log_centres(x.p, teams[k], cur, 1 - cur, done - 1);
     cur = 1 - cur;
   }
 }
@@ -401,30 +406,31 @@ int steps_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int s
 /// The smallest power of two EG of edge vectors that holds the team's edges (lanes
 /// past g.E are zero edges, see LaneGraph), up to kLaneMaxEdges / W.
 template <int RG, int EG, ModelKind Kind>
-int by_edges(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
+int by_edges(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+             int steps) {
   if constexpr (EG * W < kLaneMaxEdges)
-    if (x.g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(x, teams, count, cur, h, steps);
-  return steps_run<RG, EG, Kind>(x, teams, count, cur, h, steps);
+    if (g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(g, p, teams, count, cur, h, steps);
+  return steps_run<RG, EG, Kind>(g, p, teams, count, cur, h, steps);
 }
 
 /// Likewise RG robot vectors, up to kLanes / W (lanes past g.n are robots at rest).
 template <int RG, ModelKind Kind>
-int by_robots(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps) {
+int by_robots(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps) {
   if constexpr (RG * W < kLanes)
-    if (x.g.n > RG * W) return by_robots<2 * RG, Kind>(x, teams, count, cur, h, steps);
-  return by_edges<RG, 1, Kind>(x, teams, count, cur, h, steps);
+    if (g.n > RG * W) return by_robots<2 * RG, Kind>(g, p, teams, count, cur, h, steps);
+  return by_edges<RG, 1, Kind>(g, p, teams, count, cur, h, steps);
 }
 
 }  // namespace
 
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
               int steps) {
-  const Run x(g, p);
   switch (p.kind) {
-    case ModelKind::kUnicycle: return by_robots<1, ModelKind::kUnicycle>(x, teams, count, cur, h, steps);
+    case ModelKind::kUnicycle: return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps);
     case ModelKind::kPointMass2:
-      return by_robots<1, ModelKind::kPointMass2>(x, teams, count, cur, h, steps);
-    default: return by_robots<1, ModelKind::kPointMass3>(x, teams, count, cur, h, steps);
+      return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps);
+    default: return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps);
   }
 }
 

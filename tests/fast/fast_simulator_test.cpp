@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -363,37 +366,67 @@ TEST(FastSimulator, BatchCollisionReportIsTheRecordedRunsAndAgreesWithTheReferen
   EXPECT_GT(longest_contact, 20.0);  // a team resting in contact for most of the run
 }
 
-// FastEngine::watch_centres ends bursts where a running team's centres move, so that
-// the report's inner steps see unchanged centres; the run itself is unchanged.
-TEST(FastSimulator, WatchingCentresKeepsTheBitsAndLeavesBurstsOfRestingTeams) {
-  const std::vector<SimulationSetup> setups = experiment1_ideal_seeds(1, 40.0);
+// FastEngine::watch_centres: the lane kernel's bursts log each inner step's centres
+// when the step moved them. Those logs, and "kept" for the other inner steps, are what
+// an engine stepped one step at a time shows after each step; the run itself is
+// unchanged, and the bursts go on while the teams move.
+TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
+  const std::vector<SimulationSetup> setups = experiment1_ideal_seeds(2, 40.0);
   FastProblem p = to_fast_problem(setups[0]);
+  append_team(p, to_fast_problem(setups[1]));
+  p.num_teams = 2;
   const int slice = CollisionMonitor(setups[0]).centre_slice();
   ASSERT_GE(slice, 0);
-  FastEngine plain(p), watched(p);
+  const int n = p.robots_per_team, teams = 2;
+  FastEngine plain(p), watched(p), single(p);
   plain.run();
   watched.watch_centres(slice, 2);
-  long passes = 0, inner = 0;
-  std::vector<double> before(2 * p.robots_per_team), after(before.size());
+  long passes = 0, inner = 0, moved = 0, kept = 0;
+  std::vector<double> logged(2 * n), now(2 * n), before(2 * teams * n);
+  for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   for (bool more = true; more;) {
-    watched.team_components(0, slice, 2, before.data());
     const double t0 = watched.time();
     more = watched.advance_pass();
     if (watched.time() == t0) break;
     ++passes;
-    inner += static_cast<long>(watched.inner_step_times().size());
-    if (!watched.inner_step_times().empty()) {  // the inner steps kept the centres
-      watched.team_components(0, slice, 2, after.data());
-      if (watched.team_centres_unchanged(0, slice, 2)) EXPECT_EQ(before, after);
+    const std::span<const double> times = watched.inner_step_times();
+    inner += static_cast<long>(times.size());
+    ASSERT_LE(times.size(), 63u);
+    for (std::size_t s = 0; s < times.size(); ++s) {
+      // The single-stepped engine takes exactly that step.
+      single.advance(std::nextafter(single.time(), std::numeric_limits<double>::infinity()));
+      ASSERT_EQ(single.time(), times[s]);
+      for (int k = 0; k < teams; ++k) {
+        if (!watched.team_running(k)) continue;  // (a team stops only after a burst's last step)
+        single.team_components(k, slice, 2, now.data());
+        double* last = before.data() + 2 * k * n;
+        if (watched.inner_centres_moved(k, s, logged.data())) {
+          ++moved;
+          EXPECT_EQ(std::memcmp(logged.data(), now.data(), sizeof(double) * now.size()), 0)
+              << "team " << k << " at t = " << times[s];
+        } else {
+          ++kept;
+          EXPECT_EQ(std::memcmp(last, now.data(), sizeof(double) * now.size()), 0)
+              << "team " << k << " at t = " << times[s];
+        }
+        std::copy(now.begin(), now.end(), last);
+      }
     }
+    single.advance(watched.time());  // the burst's last step
+    ASSERT_EQ(single.time(), watched.time());
+    for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   }
   EXPECT_GT(inner, passes) << passes;  // most steps ran inside bursts
-  const RunSummary a = plain.summaries().front(), b = watched.summaries().front();
-  EXPECT_EQ(a.steps, b.steps);
-  EXPECT_EQ(a.final_spread, b.final_spread);
-  EXPECT_EQ(a.peak_speed, b.peak_speed);
-  EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
-  EXPECT_EQ(a.end_time, b.end_time);
+  EXPECT_GT(moved, 1000) << kept;      // among them steps that moved the teams
+  EXPECT_GT(kept, 1000) << moved;      // and steps of teams at rest
+  for (int k = 0; k < teams; ++k) {
+    const RunSummary a = plain.summaries()[k], b = watched.summaries()[k];
+    EXPECT_EQ(a.steps, b.steps);
+    EXPECT_EQ(a.final_spread, b.final_spread);
+    EXPECT_EQ(a.peak_speed, b.peak_speed);
+    EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
+    EXPECT_EQ(a.end_time, b.end_time);
+  }
 }
 
 }  // namespace

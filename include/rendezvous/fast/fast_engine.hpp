@@ -47,20 +47,27 @@ class FastEngine {
   void run();
   /// One pass of the step loop: one step, or on the lane kernel a burst of steps as
   /// run() takes them (up to the next output time, event or mode change; see
-  /// burst_steps in src/fast/fast_engine.cpp), which with watch_centres() also ends after
-  /// the first step in which a running team's body centres moved. The times after the
-  /// steps before the last one are inner_step_times(); time() is after the last.
+  /// burst_steps in src/fast/fast_engine.cpp), of at most kLaneLogSteps (64) steps with
+  /// watch_centres(). The times after the steps before the last one are
+  /// inner_step_times(); time() is after the last.
   /// Returns true while some team is still running.
   bool advance_pass();
-  /// Bursts of advance_pass() end after a step that moved components [first, first +
-  /// dim) of a running team's physical state (its body centres, dim 1 to 3), so that in
-  /// every inner step all running teams' centres stay bit for bit the same: what
-  /// CollisionMonitor::observe_same_centres needs (docs/bodies.md). Results are
+  /// Components [first, first + dim) of a running team's physical state are its body
+  /// centres (dim 1 to 3): in every inner step of a burst of advance_pass() the lane
+  /// kernel logs them when that step changed them, for inner_centres_moved() (the
+  /// collision report of docs/bodies.md needs every step's centres). Results are
   /// unchanged (a burst gives the same bits as its steps one by one).
   void watch_centres(int first, int dim);
   /// The times after the steps before the last one of the last advance_pass() (empty
-  /// after a single step, and on the velocity path or the general kernels).
+  /// after a single step, on the velocity path or the general kernels, and without
+  /// watch_centres()).
   std::span<const double> inner_step_times() const;
+  /// After advance_pass() with watch_centres(): whether inner step `step` (the step
+  /// ending at inner_step_times()[step]) changed the bits of team `team`'s centres, and
+  /// then those centres into out (dim per robot, original numbering). False: they are
+  /// bit for bit the centres after the step before (or after the last pass), nothing is
+  /// copied. A team that was not running in the pass: false.
+  bool inner_centres_moved(int team, std::size_t step, double* out) const;
 
   double time() const;
   long steps() const;

@@ -56,8 +56,8 @@ class CollisionMonitor {
   /// observe_quiet() the centres last seen are also those of a quiet step, so the same holds.
   void observe_same_centres(double t);
   /// observe_same_centres(t) for each of `times` in turn (ascending; none: nothing), in one
-  /// call: the inner steps of an engine's burst (FastEngine::inner_step_times), where no
-  /// running team's centres moved. Each touching pair's contact time adds the steps one
+  /// call: a run of inner steps of an engine's burst (FastEngine::inner_step_times) that
+  /// kept the team's centres. Each touching pair's contact time adds the steps one
   /// by one, as the calls one by one would (the same bits).
   void observe_same_centres(std::span<const double> times);
   /// The bodies' radii, robot by robot (RobotSetup::footprint()).
