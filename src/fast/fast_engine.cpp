@@ -1489,20 +1489,21 @@ void FastEngine::watch_centres(int first, int dim) {
   m.centre_log.assign(per_team * m.lt.size(), 0.0);
   for (std::size_t k = 0; k < m.lt.size(); ++k) m.lt[k].log = m.centre_log.data() + k * per_team;
 }
-bool FastEngine::inner_centres_moved(int team, std::size_t step, double* out) const {
-  if (velocity_) return false;  // (no inner steps)
+std::uint64_t FastEngine::inner_steps_moved(int team) const {
+  if (velocity_) return 0;  // (no inner steps)
+  require(team >= 0 && team < impl_->T, "fast: team out of range");
+  return impl_->lt[static_cast<std::size_t>(team)].moved;
+}
+void FastEngine::inner_centres(int team, std::size_t step, double* out) const {
+  require(step < 64 && (inner_steps_moved(team) >> step & 1), "fast: inner_centres: inner step ", step,
+          " of team ", team, " did not move its centres");
   const Impl& m = *impl_;
-  require(team >= 0 && team < m.T, "fast: team out of range");
-  require(step < m.inner_times.size(), "fast: inner step ", step, " out of the last pass's ",
-          m.inner_times.size());
-  const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
-  if (!(tm.moved >> step & 1)) return false;
   const int dim = m.lp.watch_dim;
-  const double* log = tm.log + step * static_cast<std::size_t>(dim) * kLanes;
+  const double* log =
+      m.lt[static_cast<std::size_t>(team)].log + step * static_cast<std::size_t>(dim) * kLanes;
   const int* inv = m.inv_perm.data();
   for (int r = 0; r < m.n; ++r)
     for (int c = 0; c < dim; ++c) out[r * dim + c] = log[c * kLanes + inv[r]];
-  return true;
 }
 std::span<const double> FastEngine::inner_step_times() const {
   if (velocity_) return {};

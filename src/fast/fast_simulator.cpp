@@ -1,6 +1,7 @@
 #include "rendezvous/fast/fast_simulator.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -83,9 +84,11 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
         CollisionMonitor& m = *monitors[k];
         const std::span<const double> team_centres(centres.data(), centres_size[k]);
         std::size_t same = 0;  // the first inner step of the run that kept the centres
-        for (std::size_t s = 0; s < inner.size(); ++s) {
-          if (!engine.inner_centres_moved(static_cast<int>(k), s, centres.data())) continue;
+        for (std::uint64_t moved = engine.inner_steps_moved(static_cast<int>(k)); moved != 0;
+             moved &= moved - 1) {
+          const auto s = static_cast<std::size_t>(std::countr_zero(moved));
           m.observe_same_centres(inner.subspan(same, s - same));
+          engine.inner_centres(static_cast<int>(k), s, centres.data());
           m.observe_centres(inner[s], team_centres);
           same = s + 1;
         }

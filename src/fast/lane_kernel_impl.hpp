@@ -102,8 +102,7 @@ struct Run {
       ej[e] = lookup(g.ej + e * W, known ? g.ej_one[e] : -1);
     }
     for (int k = 0; k < g.K; ++k)
-      for (int r = 0; r < rg; ++r)
-        slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
+      for (int r = 0; r < rg; ++r) slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
   }
 };
 
@@ -380,10 +379,14 @@ void step(const Run& x, LaneTeam* teams, int count, int cur, double h) {
 /// centres give (a team with a non-finite state is `bad`, which ends the burst anyway).
 inline void log_centres(const LaneParams& p, LaneTeam& t, int from, int to, int s) {
   if (!t.watch) return;
-  const std::size_t bytes = sizeof t.x[to][0] * static_cast<std::size_t>(p.watch_dim);
-  if (std::memcmp(t.x[to][p.watch_first], t.x[from][p.watch_first], bytes) == 0) return;
+  const int first = p.watch_first, last = first + p.watch_dim;
+  bool moved = false;  // (one fixed-size compare per component: inlined)
+  for (int c = first; c < last && !moved; ++c)
+    moved = std::memcmp(t.x[to][c], t.x[from][c], sizeof t.x[to][c]) != 0;
+  if (!moved) return;
   t.moved |= std::uint64_t{1} << s;
-  std::memcpy(t.log + static_cast<std::size_t>(s) * p.watch_dim * kLanes, t.x[to][p.watch_first], bytes);
+  double* log = t.log + static_cast<std::size_t>(s) * p.watch_dim * kLanes;
+  for (int c = first; c < last; ++c, log += kLanes) std::memcpy(log, t.x[to][c], sizeof t.x[to][c]);
 }
 
 /// lane_step(): steps back to back until `steps`, a mode change or a bad team; with
@@ -427,7 +430,8 @@ int by_robots(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
               int steps) {
   switch (p.kind) {
-    case ModelKind::kUnicycle: return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps);
+    case ModelKind::kUnicycle:
+      return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps);
     case ModelKind::kPointMass2:
       return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps);
     default: return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps);

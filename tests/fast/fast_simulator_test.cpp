@@ -400,12 +400,14 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
         if (!watched.team_running(k)) continue;  // (a team stops only after a burst's last step)
         single.team_components(k, slice, 2, now.data());
         double* last = before.data() + 2 * k * n;
-        if (watched.inner_centres_moved(k, s, logged.data())) {
+        if (watched.inner_steps_moved(k) >> s & 1) {
+          watched.inner_centres(k, s, logged.data());
           ++moved;
           EXPECT_EQ(std::memcmp(logged.data(), now.data(), sizeof(double) * now.size()), 0)
               << "team " << k << " at t = " << times[s];
         } else {
           ++kept;
+          if (kept < 10) EXPECT_THROW(watched.inner_centres(k, s, logged.data()), InvalidArgument);
           EXPECT_EQ(std::memcmp(last, now.data(), sizeof(double) * now.size()), 0)
               << "team " << k << " at t = " << times[s];
         }

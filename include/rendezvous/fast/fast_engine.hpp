@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <span>
 #include <vector>
@@ -62,12 +63,15 @@ class FastEngine {
   /// after a single step, on the velocity path or the general kernels, and without
   /// watch_centres()).
   std::span<const double> inner_step_times() const;
-  /// After advance_pass() with watch_centres(): whether inner step `step` (the step
-  /// ending at inner_step_times()[step]) changed the bits of team `team`'s centres, and
-  /// then those centres into out (dim per robot, original numbering). False: they are
-  /// bit for bit the centres after the step before (or after the last pass), nothing is
-  /// copied. A team that was not running in the pass: false.
-  bool inner_centres_moved(int team, std::size_t step, double* out) const;
+  /// After advance_pass() with watch_centres(): bit s is set when inner step s (the
+  /// step ending at inner_step_times()[s]) changed the bits of team `team`'s centres;
+  /// a clear bit: they are bit for bit the centres after the step before (or after the
+  /// pass before). 0 for a team that was not running in the pass.
+  std::uint64_t inner_steps_moved(int team) const;
+  /// The centres of team `team` after inner step `step`, a step whose bit
+  /// inner_steps_moved() sets (else InvalidArgument), into out (dim per robot, original
+  /// numbering).
+  void inner_centres(int team, std::size_t step, double* out) const;
 
   double time() const;
   long steps() const;
