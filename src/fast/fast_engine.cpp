@@ -355,7 +355,9 @@ struct FastEngine::Impl {
   void build_lanes(const std::vector<int>& row, const std::vector<int>& ent);
   /// Up to `steps` lane-kernel steps (lane_step); returns how many ran.
   int lane_pass(double h, int steps);
-  int burst_steps(double step, double boundary, double t_stop) const;
+  /// At most `cap` steps.
+  int burst_steps(double step, double boundary, double t_stop, int cap) const;
+  static constexpr int kMaxBurst = 1 << 16;  ///< steps per burst at most
   void lanes_commit();
   /// st <- lt (state at both ends of the step, tracking, modes) for team k / all teams.
   void lanes_out(int k);
@@ -928,7 +930,7 @@ int FastEngine::Impl::lane_pass(double h, int steps) {
 /// with Delta of (23) set must have no event regain left to record and no rendezvous
 /// stop (hold) due at the start of an inner step. One thread only: threads must step
 /// in lockstep.
-int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop) const {
+int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, int cap) const {
   if (pool->size() != 1) return 1;
   bool hold = false;
   for (const TeamState& ts : teams) {
@@ -946,10 +948,9 @@ int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop) c
     return true;
   };
   const double limit = boundary - 1e-12 * std::max(1.0, std::abs(boundary));
-  constexpr int kMaxBurst = 1 << 16;
   int k = 1;
   if (!quiet(t)) return 1;
-  for (double tt = t + step; k < kMaxBurst && tt < P.duration && tt < t_stop && tt + step < limit;
+  for (double tt = t + step; k < cap && tt < P.duration && tt < t_stop && tt + step < limit;
        tt += step) {
     ++k;
     if (!quiet(tt)) break;
@@ -1345,9 +1346,10 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
     const auto [step, to_boundary] = clip_step(t, h0, boundary);
     if (step > 0.0) {
       if (lanes) {
-        int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop);
+        // With watch_centres: one bit of LaneTeam::moved per inner step.
+        const int cap = lp.watch_dim > 0 ? kLaneLogSteps : kMaxBurst;
+        const int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop, cap);
         if (lp.watch_dim > 0) {
-          want = std::min(want, kLaneLogSteps);  // one bit of LaneTeam::moved per inner step
           for (int k = 0; k < T; ++k) {
             LaneTeam& tm = lt[static_cast<std::size_t>(k)];
             tm.watch = !teams[k].done;
@@ -1490,7 +1492,7 @@ void FastEngine::watch_centres(int first, int dim) {
   for (std::size_t k = 0; k < m.lt.size(); ++k) m.lt[k].log = m.centre_log.data() + k * per_team;
 }
 std::uint64_t FastEngine::inner_steps_moved(int team) const {
-  if (velocity_) return 0;  // (no inner steps)
+  if (velocity_ || !impl_->lanes) return 0;  // no inner steps (and no lane teams)
   require(team >= 0 && team < impl_->T, "fast: team out of range");
   return impl_->lt[static_cast<std::size_t>(team)].moved;
 }

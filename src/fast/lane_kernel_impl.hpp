@@ -10,6 +10,7 @@
 // same operations whatever W is; only the permutes of (5) and (22) and the check of
 // the end state look across lanes.
 
+#include <algorithm>
 #include <cstring>
 #include <tuple>
 #include <type_traits>
@@ -395,6 +396,7 @@ template <int RG, int EG, ModelKind Kind>
 int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
               int steps) {
   const Run x(g, p, EG, RG);
+  if (p.watch_dim > 0) steps = std::min(steps, kLaneLogSteps);  // one bit of `moved` per inner step
   for (int done = 1;; ++done) {
     step<RG, EG, Kind>(x, teams, count, cur, h);
     bool stop = done >= steps;

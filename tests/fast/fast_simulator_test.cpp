@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "rendezvous/fast/fast_engine.hpp"
+#include "rendezvous/fast/spatial.hpp"
 #include "rendezvous/io/scenario.hpp"
 #include "rendezvous/sim/collision_monitor.hpp"
 #include "rendezvous/sim/engine.hpp"
@@ -330,8 +331,8 @@ std::vector<SimulationSetup> experiment1_ideal_seeds(int count, double duration)
   return setups;
 }
 
-// The batch path (run_reporting_bodies: bursts of steps in which no team's centres
-// move, short cuts for a team at rest or apart from all others) gives the collision
+// The batch path (run_reporting_bodies: bursts of steps whose inner steps' centres the
+// kernel logs, short cuts for a team at rest or apart from all others) gives the collision
 // report of the one-run recorded path, which shows the monitor every step's state, and
 // agrees with the reference. Experiment 1's robots collide and then rest in contact
 // (contact time of seconds), so all three ways of reporting a step are taken.
@@ -369,19 +370,32 @@ TEST(FastSimulator, BatchCollisionReportIsTheRecordedRunsAndAgreesWithTheReferen
 // FastEngine::watch_centres: the lane kernel's bursts log each inner step's centres
 // when the step moved them. Those logs, and "kept" for the other inner steps, are what
 // an engine stepped one step at a time shows after each step; the run itself is
-// unchanged, and the bursts go on while the teams move.
+// unchanged, and the bursts go on while the teams move, up to the cap of 64 steps (an
+// output rate of 1 Hz, so that bursts reach it). The robots are renumbered in the
+// engine (spatial_renumber), so the logs' lanes are not in the setup's order.
 TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
   const std::vector<SimulationSetup> setups = experiment1_ideal_seeds(2, 40.0);
   FastProblem p = to_fast_problem(setups[0]);
   append_team(p, to_fast_problem(setups[1]));
   p.num_teams = 2;
+  p.output_rate_hz = 1.0;
   const int slice = CollisionMonitor(setups[0]).centre_slice();
   ASSERT_GE(slice, 0);
   const int n = p.robots_per_team, teams = 2;
-  FastEngine plain(p), watched(p), single(p);
+  {
+    std::vector<double> xs(p.initial_state[0].begin(), p.initial_state[0].begin() + n),
+        ys(p.initial_state[1].begin(), p.initial_state[1].begin() + n);
+    const std::vector<int> order = morton_order(xs, ys);
+    bool identity = true;
+    for (int r = 0; r < n; ++r) identity = identity && order[r] == r;
+    ASSERT_FALSE(identity) << "team 0's robots keep their order in the engine";
+  }
+  FastOptions renumbered;
+  renumbered.spatial_renumber = 1;
+  FastEngine plain(p, renumbered), watched(p, renumbered), single(p, renumbered);
   plain.run();
   watched.watch_centres(slice, 2);
-  long passes = 0, inner = 0, moved = 0, kept = 0;
+  long passes = 0, inner = 0, moved = 0, kept = 0, longest = 0;
   std::vector<double> logged(2 * n), now(2 * n), before(2 * teams * n);
   for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   for (bool more = true; more;) {
@@ -391,6 +405,7 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
     ++passes;
     const std::span<const double> times = watched.inner_step_times();
     inner += static_cast<long>(times.size());
+    longest = std::max(longest, static_cast<long>(times.size()));
     ASSERT_LE(times.size(), 63u);
     for (std::size_t s = 0; s < times.size(); ++s) {
       // The single-stepped engine takes exactly that step.
@@ -419,6 +434,7 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
     for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   }
   EXPECT_GT(inner, passes) << passes;  // most steps ran inside bursts
+  EXPECT_EQ(longest, 63);              // bursts reached the cap
   EXPECT_GT(moved, 1000) << kept;      // among them steps that moved the teams
   EXPECT_GT(kept, 1000) << moved;      // and steps of teams at rest
   for (int k = 0; k < teams; ++k) {

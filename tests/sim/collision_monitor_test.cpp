@@ -359,8 +359,8 @@ TEST(CollisionMonitor, StepByStepReportEqualsEveryPairAtEveryStep) {
 }
 
 TEST(CollisionMonitor, InnerStepsInOneCallEqualEveryPairAtEveryStep) {
-  // An engine's bursts (src/fast/fast_simulator.cpp): after a step in which the centres
-  // moved, observe_centres(); for the steps of the next burst, where they stay put, one
+  // An engine's bursts (src/fast/fast_simulator.cpp): for a step in which the centres
+  // moved, observe_centres(); for a run of steps where they stay put, one
   // observe_same_centres(times) call. AllPairsReport is shown every time, one by one;
   // the contact times (sums of the steps, each added in turn) must agree bit for bit.
   // Dense teams, small (the every-pair loop of observe_small) and binned, so pairs touch,

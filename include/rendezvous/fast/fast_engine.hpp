@@ -55,15 +55,16 @@ class FastEngine {
   bool advance_pass();
   /// Components [first, first + dim) of a running team's physical state are its body
   /// centres (dim 1 to 3): in every inner step of a burst of advance_pass() the lane
-  /// kernel logs them when that step changed them, for inner_centres_moved() (the
-  /// collision report of docs/bodies.md needs every step's centres). Results are
+  /// kernel logs them when that step changed them, for inner_steps_moved() and
+  /// inner_centres() (the collision report of docs/bodies.md needs every step's centres). Results are
   /// unchanged (a burst gives the same bits as its steps one by one).
   void watch_centres(int first, int dim);
   /// The times after the steps before the last one of the last advance_pass() (empty
   /// after a single step, on the velocity path or the general kernels, and without
   /// watch_centres()).
   std::span<const double> inner_step_times() const;
-  /// After advance_pass() with watch_centres(): bit s is set when inner step s (the
+  /// After advance_pass() (not advance() or run(), whose passes each clear the bits)
+  /// with watch_centres(): bit s is set when inner step s (the
   /// step ending at inner_step_times()[s]) changed the bits of team `team`'s centres;
   /// a clear bit: they are bit for bit the centres after the step before (or after the
   /// pass before). 0 for a team that was not running in the pass.
