@@ -132,8 +132,15 @@ math(EXPR domain "${domain} + 1")
 # freed memory, 256 MB by default): there the memory check is LeakSanitizer's, at each
 # process's exit (docs/sanitizers.md), and the soak judges everything else.
 set(_soak_memory)
+# And there the soak runs alone: beside it (its 13 netns processes, veths and netfilter
+# queues, all under ASan), deploy.fleet.experiment2's agents received no bearing in 40 s,
+# in each of three runs on 2026-12-25 (ctest -j2 had ordered the soak first from its cost
+# data), while either test alone, the pair in the Release build, and experiment2 beside
+# four busy loops passed. Why is not known (docs/sanitizers.md).
+set(_soak_serial)
 if(RENDEZVOUS_SANITIZE MATCHES "address")
   set(_soak_memory --no-rss-check "AddressSanitizer build: quarantine")
+  set(_soak_serial RUN_SERIAL TRUE)
 endif()
 # A two-minute soak (tests/deploy/soak.py; the 30-minute run is documented in
 # docs/deployment.md, "A soak"): agents killed and restarted at random under 20 % loss
@@ -144,4 +151,4 @@ add_test(NAME deploy.soak.short
                  --source ${PROJECT_SOURCE_DIR} --workdir ${CMAKE_CURRENT_BINARY_DIR}/soak_short --domain ${domain}
                  ${_soak_memory})
 set_tests_properties(deploy.soak.short PROPERTIES LABELS deploy TIMEOUT 300 SKIP_RETURN_CODE 77
-                     ${_dds_fixture})
+                     ${_dds_fixture} ${_soak_serial})
