@@ -768,13 +768,12 @@ struct TeamLanes {
   return true;
 }
 
-/// Components [first, first + count) of a lane team's end state x[cur], robot by robot
-/// (robot r from lane inv[r]) into out, count per robot.
-[[gnu::always_inline]] inline void lane_components(const LaneTeam& tm, int cur, const int* inv, int n,
-                                                   int first, int count, double* out) {
-  const auto& now = tm.x[cur];
+/// `count` rows of kLanes lanes (a component each), robot by robot (robot r from lane
+/// inv[r]) into out, count per robot: a lane team's state or its log of centres.
+[[gnu::always_inline]] inline void lane_rows(const double (*rows)[kLanes], const int* inv, int n,
+                                             int count, double* out) {
   if (count == 2) {  // planar centres (after every step of every team): the loop unrolled
-    const double *x0 = now[first], *x1 = now[first + 1];
+    const double *x0 = rows[0], *x1 = rows[1];
     for (int r = 0; r < n; ++r) {
       out[2 * r] = x0[inv[r]];
       out[2 * r + 1] = x1[inv[r]];
@@ -782,7 +781,14 @@ struct TeamLanes {
     return;
   }
   for (int r = 0; r < n; ++r)
-    for (int c = 0; c < count; ++c) out[r * count + c] = now[first + c][inv[r]];
+    for (int c = 0; c < count; ++c) out[r * count + c] = rows[c][inv[r]];
+}
+
+/// Components [first, first + count) of a lane team's end state x[cur], robot by robot
+/// (robot r from lane inv[r]) into out, count per robot.
+[[gnu::always_inline]] inline void lane_components(const LaneTeam& tm, int cur, const int* inv, int n,
+                                                   int first, int count, double* out) {
+  lane_rows(tm.x[cur] + first, inv, n, count, out);
 }
 
 }  // namespace
@@ -1497,15 +1503,13 @@ std::uint64_t FastEngine::inner_steps_moved(int team) const {
   return impl_->lt[static_cast<std::size_t>(team)].moved;
 }
 void FastEngine::inner_centres(int team, std::size_t step, double* out) const {
-  require(step < 64 && (inner_steps_moved(team) >> step & 1), "fast: inner_centres: inner step ", step,
-          " of team ", team, " did not move its centres");
+  require(step < static_cast<std::size_t>(kLaneLogSteps) && (inner_steps_moved(team) >> step & 1),
+          "fast: inner_centres: inner step ", step, " of team ", team, " did not move its centres");
   const Impl& m = *impl_;
   const int dim = m.lp.watch_dim;
   const double* log =
       m.lt[static_cast<std::size_t>(team)].log + step * static_cast<std::size_t>(dim) * kLanes;
-  const int* inv = m.inv_perm.data();
-  for (int r = 0; r < m.n; ++r)
-    for (int c = 0; c < dim; ++c) out[r * dim + c] = log[c * kLanes + inv[r]];
+  lane_rows(reinterpret_cast<const double(*)[kLanes]>(log), m.inv_perm.data(), m.n, dim, out);
 }
 std::span<const double> FastEngine::inner_step_times() const {
   if (velocity_) return {};
