@@ -18,8 +18,10 @@ CollisionMonitor::CollisionMonitor(const SimulationSetup& setup) : setup_(setup)
   dim_ = setup.robots.empty() ? 2 : setup.robots.front().model->num_dofs();
   centres_.resize(radii_.size() * static_cast<std::size_t>(dim_));
   last_.resize(centres_.size());  // swapped with centres_ after every pass
-  if (radii_.size() <= static_cast<std::size_t>(BodyGrid::kDirect))
+  if (radii_.size() <= static_cast<std::size_t>(BodyGrid::kDirect)) {
     touching_pair_.assign(radii_.size() * (radii_.size() - (radii_.empty() ? 0 : 1)) / 2, nullptr);
+    pair_bound_.assign(touching_pair_.size(), 0.0);
+  }
   for (const RobotSetup& r : setup.robots) {
     const int n = r.model->num_states();
     Eigen::VectorXd p1(n), p2(n);
@@ -183,6 +185,14 @@ void CollisionMonitor::small_pass(double t) {
   CollisionPair** touching = touching_pair_.data();
   const double dt = seen_ ? t - t_last_ : 0.0;
   const double below = min_.gap, skip = std::max(below, 0.0);
+  // Each pair's bound of gap_at_least for this skip, worked out again when it changes
+  // (it stays 0 once a pair has overlapped).
+  double* bound = pair_bound_.data();
+  if (!(skip == bound_skip_)) {
+    for (int i = 0, q = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j, ++q) bound[q] = gap_at_least_bound(skip, r[i], r[j]);
+    bound_skip_ = skip;
+  }
   ClosestBodies best;
   double deepest = max_penetration_;
   record_next_.clear();
@@ -196,7 +206,7 @@ void CollisionMonitor::small_pass(double t) {
       }
       CollisionPair* q = touching[p];
       touching[p] = nullptr;
-      if (gap_at_least(d2, skip, r[i], r[j])) continue;
+      if (d2 > bound[p]) continue;  // gap_at_least(d2, skip, r[i], r[j])
       const double gap = std::sqrt(d2) - r[i] - r[j];
       if (gap < best.gap) best = {i, j, gap};
       if (!(gap < 0.0)) continue;

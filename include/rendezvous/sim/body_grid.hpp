@@ -22,6 +22,14 @@ struct ClosestBodies {
   double gap = std::numeric_limits<double>::infinity();
 };
 
+/// The bound that gap_at_least() compares d2 with, (skip + ri + rj)^2 (1 + 1e-10): a
+/// caller that tests many pairs against one skip works it out once per pair
+/// (CollisionMonitor::small_pass), with the same bits.
+inline double gap_at_least_bound(double skip, double ri, double rj) {
+  const double a = skip + ri + rj;
+  return a * a * (1.0 + 1e-10);
+}
+
 /// Whether two bodies of radii ri and rj whose centres are sqrt(d2) apart certainly
 /// have a gap >= skip (skip >= 0): d2 against (skip + ri + rj)^2 with a relative margin
 /// of 1e-10, far above the ~1e-16 relative rounding of a gap computed as
@@ -29,8 +37,7 @@ struct ClosestBodies {
 /// skips such pairs (closest_below_and_contacts); FastEngine::team_bodies_apart asks
 /// it of the engine's own state for CollisionMonitor::observe_quiet (docs/bodies.md).
 inline bool gap_at_least(double d2, double skip, double ri, double rj) {
-  const double a = skip + ri + rj;
-  return d2 > a * a * (1.0 + 1e-10);
+  return d2 > gap_at_least_bound(skip, ri, rj);
 }
 
 /// Contact detection between every pair of discs (d = 2) or spheres (d = 3; d = 1

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <map>
 #include <optional>
 #include <span>
@@ -119,6 +120,10 @@ class CollisionMonitor {
   /// per pair, in (i, j) order, its entry of pairs_ when it overlapped at the last time
   /// seen, else null.
   std::vector<CollisionPair*> touching_pair_;
+  /// The same pairs' bounds on d2 of gap_at_least (gap_at_least_bound) for the skip
+  /// bound_skip_ (NaN: none worked out yet).
+  std::vector<double> pair_bound_;
+  double bound_skip_ = std::numeric_limits<double>::quiet_NaN();
   std::map<std::pair<int, int>, CollisionPair> pairs_;
   bool seen_ = false;
   double t_last_ = 0.0;
