@@ -353,10 +353,12 @@ struct FastEngine::Impl {
   /// The step loop until t_stop; one_pass: one iteration only (a step or a burst).
   bool loop(double t_stop, bool one_pass = false);
   void build_lanes(const std::vector<int>& row, const std::vector<int>& ent);
-  /// Up to `steps` lane-kernel steps (lane_step); returns how many ran.
-  int lane_pass(double h, int steps);
-  /// At most `cap` steps.
-  int burst_steps(double step, double boundary, double t_stop, int cap) const;
+  /// Up to `steps` lane-kernel steps (lane_step), the last one of length h_last;
+  /// returns how many ran.
+  int lane_pass(double h, int steps, double h_last);
+  /// At most `cap` steps; *h_end > 0 when the last of them is the step clipped to the
+  /// boundary, of that length.
+  int burst_steps(double step, double boundary, double t_stop, int cap, double* h_end) const;
   static constexpr int kMaxBurst = 1 << 16;  ///< steps per burst at most
   void lanes_commit();
   /// st <- lt (state at both ends of the step, tracking, modes) for team k / all teams.
@@ -902,12 +904,12 @@ void FastEngine::Impl::lanes_in() {
   }
 }
 
-int FastEngine::Impl::lane_pass(double h, int steps) {
+int FastEngine::Impl::lane_pass(double h, int steps, double h_last) {
   int done = 1;
   auto body = [&](int tid) {
     const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
     for (int k = k0; k < k1; ++k) lt[k].clock = t;  // the first step's start
-    const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, isa);
+    const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, h_last, isa);
     if (tid == 0) done = d;
     auto bits = [](std::uint32_t x) {
       long c = 0;
@@ -931,12 +933,14 @@ int FastEngine::Impl::lane_pass(double h, int steps) {
 
 /// How many steps of length `step` the lane kernel may run back to back from t: the
 /// steps that, one by one, the loop would take as full steps before `boundary` (and
-/// before t_stop and the end), while the bookkeeping after each but the last one has
-/// nothing to do but count. lane_step itself stops after a mode change; here, a team
-/// with Delta of (23) set must have no event regain left to record and no rendezvous
-/// stop (hold) due at the start of an inner step. One thread only: threads must step
-/// in lockstep.
-int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, int cap) const {
+/// before t_stop and the end), and then the step it would clip to the boundary, while
+/// the bookkeeping after each but the last one has nothing to do but count. lane_step itself stops after
+/// a mode change; here, a team with Delta of (23) set must have no event regain left to record and no
+/// rendezvous stop (hold) due at the start of an inner step. One thread only: threads must step in
+/// lockstep.
+int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, int cap,
+                                  double* h_end) const {
+  *h_end = 0.0;
   if (pool->size() != 1) return 1;
   bool hold = false;
   for (const TeamState& ts : teams) {
@@ -956,10 +960,19 @@ int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, i
   const double limit = boundary - 1e-12 * std::max(1.0, std::abs(boundary));
   int k = 1;
   if (!quiet(t)) return 1;
-  for (double tt = t + step; k < cap && tt < P.duration && tt < t_stop && tt + step < limit;
-       tt += step) {
+  double tt = t + step;
+  for (; k < cap && tt < P.duration && tt < t_stop && tt + step < limit; tt += step) {
     ++k;
-    if (!quiet(tt)) break;
+    if (!quiet(tt)) return k;
+  }
+  // The loop's next step from tt would be clipped to the boundary: with room for it,
+  // the burst ends with it (a last step need not be quiet, as above).
+  if (k < cap && tt < P.duration && tt < t_stop && !(tt + step < limit)) {
+    const ClippedStep c = clip_step(tt, P.step, boundary);
+    if (c.to_boundary && c.step > 0.0) {
+      *h_end = c.step;
+      return k + 1;
+    }
   }
   return k;
 }
@@ -1349,12 +1362,18 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
     double boundary = std::min(Tend, static_cast<double>(next_out) * out_period);
     if (st.sampled) boundary = std::min(boundary, static_cast<double>(next_tick) * tick_period);
     if (next_event < P.events.size()) boundary = std::min(boundary, P.events[next_event].time);
-    const auto [step, to_boundary] = clip_step(t, h0, boundary);
+    const ClippedStep clip = clip_step(t, h0, boundary);
+    const double step = clip.step;
+    bool to_boundary = clip.to_boundary;
+    double last = step;  // the length of the pass's last step
     if (step > 0.0) {
       if (lanes) {
         // With watch_centres: one bit of LaneTeam::moved per inner step.
         const int cap = lp.watch_dim > 0 ? kLaneLogSteps : kMaxBurst;
-        const int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop, cap);
+        // The step clipped to the boundary after the burst's full steps joins it as its
+        // last step (h_end > 0), as the loop would take it next.
+        double h_end = 0.0;
+        const int want = to_boundary ? 1 : burst_steps(step, boundary, t_stop, cap, &h_end);
         if (lp.watch_dim > 0) {
           for (int k = 0; k < T; ++k) {
             LaneTeam& tm = lt[static_cast<std::size_t>(k)];
@@ -1362,7 +1381,11 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
             tm.moved = 0;
           }
         }
-        const int done = lane_pass(step, want);
+        const int done = lane_pass(step, want, h_end > 0.0 ? h_end : step);
+        if (h_end > 0.0 && done == want) {  // the burst reached the boundary
+          last = h_end;
+          to_boundary = true;
+        }
         // Steps before the last one of a burst: committed by lane_step, with no mode
         // change and no flag, so the loop's bookkeeping for them is the step count.
         for (int k = 1; k < done; ++k) {
@@ -1387,8 +1410,8 @@ bool FastEngine::Impl::loop(double t_stop, bool one_pass) {
         stage(2, step);
         stage(3, step);
       }
-      const double t_new = to_boundary ? boundary : t + step;
-      check_divergence(t + step);
+      const double t_new = to_boundary ? boundary : t + last;
+      check_divergence(t + last);
       if (lanes) lanes_commit();
       else std::swap(st.y, st.yn);
       t = t_new;

@@ -68,15 +68,15 @@ int lane_isa_resolve(int isa) {
 }
 
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, int isa) {
+              int steps, double h_last, int isa) {
   switch (isa < 0 ? lane_isa_resolve(isa) : isa) {
 #if defined(RENDEZVOUS_FAST_AVX512)
-    case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps);
+    case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps, h_last);
 #endif
 #if defined(RENDEZVOUS_FAST_V3)
-    case 1: return lane_isa_v3::lane_step(g, p, teams, count, cur, h, steps);
+    case 1: return lane_isa_v3::lane_step(g, p, teams, count, cur, h, steps, h_last);
 #endif
-    default: return lane_isa_base::lane_step(g, p, teams, count, cur, h, steps);
+    default: return lane_isa_base::lane_step(g, p, teams, count, cur, h, steps, h_last);
   }
 }
 

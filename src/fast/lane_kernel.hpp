@@ -127,10 +127,12 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 /// (the step is committed), and the run stops early after a step in which some team's
 /// modes changed or some team went bad, so that the caller sees that step as the last
 /// one. Returns the number of steps done (>= 1); the last one is left uncommitted
-/// (its end state in x[1 - cur] for the cur after the flips).
+/// (its end state in x[1 - cur] for the cur after the flips). Step number `steps`, when
+/// the run gets there, has length h_last instead (the step the engine clips to an
+/// output time or event: the same bits as a call of its own).
 /// `isa` picks the build as FastOptions::lane_isa (-1: the best available).
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, int isa = -1);
+              int steps, double h_last, int isa = -1);
 
 /// Doubles per vector of the build `isa` (0, 1 or 2, as lane_isa_resolve returns).
 inline int lane_width(int isa) { return kLaneWidth[isa]; }
@@ -142,15 +144,15 @@ int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps);
+              int steps, double h_last);
 }
 namespace lane_isa_v3 {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps);
+              int steps, double h_last);
 }
 namespace lane_isa_avx512 {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps);
+              int steps, double h_last);
 }
 
 }  // namespace rendezvous::fast

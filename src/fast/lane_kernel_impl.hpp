@@ -390,15 +390,19 @@ inline void log_centres(const LaneParams& p, LaneTeam& t, int from, int to, int 
   for (int c = first; c < last; ++c, log += kLanes) std::memcpy(log, t.x[to][c], sizeof t.x[to][c]);
 }
 
-/// lane_step(): steps back to back until `steps`, a mode change or a bad team; with
-/// LaneParams::watch_dim, each step before the last logs the watched teams' centres.
+/// lane_step(): steps back to back until `steps` (the last of length h_last), a mode
+/// change or a bad team; with LaneParams::watch_dim, each step before the last logs the
+/// watched teams' centres.
 template <int RG, int EG, ModelKind Kind>
 int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps) {
+              int steps, double h_last) {
   const Run x(g, p, EG, RG);
-  if (p.watch_dim > 0) steps = std::min(steps, kLaneLogSteps);  // one bit of `moved` per inner step
+  if (p.watch_dim > 0 && steps > kLaneLogSteps) {  // one bit of `moved` per inner step
+    steps = kLaneLogSteps;
+    h_last = h;  // (the step cut off was the one of length h_last)
+  }
   for (int done = 1;; ++done) {
-    step<RG, EG, Kind>(x, teams, count, cur, h);
+    step<RG, EG, Kind>(x, teams, count, cur, done == steps ? h_last : h);
     bool stop = done >= steps;
     for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
     if (stop) return done;
@@ -412,31 +416,31 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
 /// past g.E are zero edges, see LaneGraph), up to kLaneMaxEdges / W.
 template <int RG, int EG, ModelKind Kind>
 int by_edges(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-             int steps) {
+             int steps, double h_last) {
   if constexpr (EG * W < kLaneMaxEdges)
-    if (g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(g, p, teams, count, cur, h, steps);
-  return steps_run<RG, EG, Kind>(g, p, teams, count, cur, h, steps);
+    if (g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(g, p, teams, count, cur, h, steps, h_last);
+  return steps_run<RG, EG, Kind>(g, p, teams, count, cur, h, steps, h_last);
 }
 
 /// Likewise RG robot vectors, up to kLanes / W (lanes past g.n are robots at rest).
 template <int RG, ModelKind Kind>
 int by_robots(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps) {
+              int steps, double h_last) {
   if constexpr (RG * W < kLanes)
-    if (g.n > RG * W) return by_robots<2 * RG, Kind>(g, p, teams, count, cur, h, steps);
-  return by_edges<RG, 1, Kind>(g, p, teams, count, cur, h, steps);
+    if (g.n > RG * W) return by_robots<2 * RG, Kind>(g, p, teams, count, cur, h, steps, h_last);
+  return by_edges<RG, 1, Kind>(g, p, teams, count, cur, h, steps, h_last);
 }
 
 }  // namespace
 
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps) {
+              int steps, double h_last) {
   switch (p.kind) {
     case ModelKind::kUnicycle:
-      return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps);
+      return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps, h_last);
     case ModelKind::kPointMass2:
-      return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps);
-    default: return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps);
+      return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps, h_last);
+    default: return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps, h_last);
   }
 }
 

@@ -371,7 +371,8 @@ TEST(FastSimulator, BatchCollisionReportIsTheRecordedRunsAndAgreesWithTheReferen
 // when the step moved them. Those logs, and "kept" for the other inner steps, are what
 // an engine stepped one step at a time shows after each step; the run itself is
 // unchanged, and the bursts go on while the teams move, up to the cap of 64 steps (an
-// output rate of 1 Hz, so that bursts reach it). The robots are renumbered in the
+// output rate of 1 Hz, so that bursts reach it), and end with the step clipped to an
+// output time. The robots are renumbered in the
 // engine (spatial_renumber), so the logs' lanes are not in the setup's order.
 TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
   const std::vector<SimulationSetup> setups = experiment1_ideal_seeds(2, 40.0);
@@ -395,7 +396,7 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
   FastEngine plain(p, renumbered), watched(p, renumbered), single(p, renumbered);
   plain.run();
   watched.watch_centres(slice, 2);
-  long passes = 0, inner = 0, moved = 0, kept = 0, longest = 0;
+  long passes = 0, inner = 0, moved = 0, kept = 0, longest = 0, joined = 0;
   std::vector<double> logged(2 * n), now(2 * n), before(2 * teams * n);
   for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   for (bool more = true; more;) {
@@ -431,12 +432,16 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
     }
     single.advance(watched.time());  // the burst's last step
     ASSERT_EQ(single.time(), watched.time());
+    // A burst whose last step is the one clipped to an output time (1 Hz: the whole
+    // seconds) after full steps.
+    if (!times.empty() && watched.time() == std::round(watched.time())) ++joined;
     for (int k = 0; k < teams; ++k) single.team_components(k, slice, 2, before.data() + 2 * k * n);
   }
   EXPECT_GT(inner, passes) << passes;  // most steps ran inside bursts
   EXPECT_EQ(longest, 63);              // bursts reached the cap
   EXPECT_GT(moved, 1000) << kept;      // among them steps that moved the teams
   EXPECT_GT(kept, 1000) << moved;      // and steps of teams at rest
+  EXPECT_GT(joined, 20) << passes;     // the clipped step ends a burst
   for (int k = 0; k < teams; ++k) {
     const RunSummary a = plain.summaries()[k], b = watched.summaries()[k];
     EXPECT_EQ(a.steps, b.steps);

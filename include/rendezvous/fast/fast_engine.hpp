@@ -47,8 +47,9 @@ class FastEngine {
   /// advance() to the end.
   void run();
   /// One pass of the step loop: one step, or on the lane kernel a burst of steps as
-  /// run() takes them (up to the next output time, event or mode change; see
-  /// burst_steps in src/fast/fast_engine.cpp), of at most kLaneLogSteps (64) steps with
+  /// run() takes them (up to a mode change, or to the next output time or event, the
+  /// step clipped to it included; see burst_steps in src/fast/fast_engine.cpp), of at
+  /// most kLaneLogSteps (64) steps with
   /// watch_centres(). The times after the steps before the last one are
   /// inner_step_times(); time() is after the last.
   /// Returns true while some team is still running.
