@@ -104,7 +104,8 @@ struct alignas(64) LaneTeam {
   /// Every edge is inactive in this step (on all 0, decided at its first stage): the
   /// terms of (5) are then +-0 and their sums exactly +0, so the later stages skip them.
   bool edges_off = false;
-  bool watch = false;  ///< LaneParams::watch_dim applies to this team
+  bool watch = false;       ///< LaneParams::watch_dim applies to this team
+  bool step_moved = false;  ///< a watched team's last step changed its centres' bits
   /// A watched team's centres after inner step s of the burst (s < kLaneLogSteps - 1),
   /// logged when that step changed their bits, all kLanes lanes: component
   /// watch_first + c at log + (s * watch_dim + c) * kLanes. Bit s of `moved` says that

@@ -294,7 +294,24 @@ RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c,
   if constexpr (Stage == 3) check<S>(x.g, o, out, p.bound, viol);
 }
 
-/// The robots of one team, RG vectors of W; after the last stage, `bad`.
+/// Whether components [watch_first, watch_first + watch_dim) of the step's end state
+/// x[1 - cur] differ in their bits from those of its start x[cur], in any lane of the
+/// RG robot vectors (the lanes past them are never written, so they do not differ).
+template <int RG>
+RDV_INLINE bool centres_moved(const LaneParams& p, const LaneTeam& t, int cur) {
+  M diff = M{};
+  for (int c = p.watch_first; c < p.watch_first + p.watch_dim; ++c)
+    for (int r = 0; r < RG; ++r) {
+      M a, b;
+      std::memcpy(&a, t.x[1 - cur][c] + r * W, sizeof a);
+      std::memcpy(&b, t.x[cur][c] + r * W, sizeof b);
+      diff |= a ^ b;
+    }
+  return law::lane_max(diff != 0 ? splat(1.0) : splat(0.0)) > 0.0;
+}
+
+/// The robots of one team, RG vectors of W; after the last stage, `bad`, and for a
+/// watched team `moved` (centres_moved).
 template <int RG, int EG, int Stage, ModelKind Kind>
 RDV_INLINE void nodes(const Run& x, LaneTeam& t, int cur, double c) {
   V viol = splat(0.0);
@@ -307,6 +324,7 @@ RDV_INLINE void nodes(const Run& x, LaneTeam& t, int cur, double c) {
     double any = 0.0;
     for (int w = 0; w < W; ++w) any += viol[w];
     t.bad = any > 0.0;
+    if (t.watch) t.step_moved = centres_moved<RG>(x.p, t, cur);
   }
 }
 
@@ -373,18 +391,15 @@ void step(const Run& x, LaneTeam* teams, int count, int cur, double h) {
 }
 
 /// A watched team's log after inner step s of a burst (LaneParams::watch_dim): when
-/// its centres (watch_first, watch_dim) differ in their bits between x[from] and x[to],
-/// all kLanes lanes of each component at once, padding included, bit s of `moved` is set
-/// and x[to]'s centres are logged. A difference that is not one of value (+0 and -0, or
-/// a padding lane) only costs the report a full pass that finds what the unchanged
-/// centres give (a team with a non-finite state is `bad`, which ends the burst anyway).
-inline void log_centres(const LaneParams& p, LaneTeam& t, int from, int to, int s) {
-  if (!t.watch) return;
+/// the step changed the bits of its centres (watch_first, watch_dim) in some lane
+/// (LaneTeam::step_moved, which the kernel's last stage found: centres_moved), bit s of
+/// `moved` is set and x[to]'s centres are logged, all kLanes lanes. A difference that
+/// is not one of value (+0 and -0, or a padding lane) only costs the report a full pass
+/// that finds what the unchanged centres give (a team with a non-finite state is `bad`,
+/// which ends the burst anyway).
+inline void log_centres(const LaneParams& p, LaneTeam& t, int to, int s) {
+  if (!t.watch || !t.step_moved) return;
   const int first = p.watch_first, last = first + p.watch_dim;
-  bool moved = false;  // (one fixed-size compare per component: inlined)
-  for (int c = first; c < last && !moved; ++c)
-    moved = std::memcmp(t.x[to][c], t.x[from][c], sizeof t.x[to][c]) != 0;
-  if (!moved) return;
   t.moved |= std::uint64_t{1} << s;
   double* log = t.log + static_cast<std::size_t>(s) * p.watch_dim * kLanes;
   for (int c = first; c < last; ++c, log += kLanes) std::memcpy(log, t.x[to][c], sizeof t.x[to][c]);
@@ -407,7 +422,7 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
     for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
     if (stop) return done;
     if (x.p.watch_dim > 0)
-      for (int k = 0; k < count; ++k) log_centres(x.p, teams[k], cur, 1 - cur, done - 1);
+      for (int k = 0; k < count; ++k) log_centres(x.p, teams[k], 1 - cur, done - 1);
     cur = 1 - cur;
   }
 }
