@@ -68,8 +68,11 @@ Subcommand add_run_command(CLI::App& parent);
 /// `rendezvous run`'s threads without --threads: 2 for a team of at least
 /// kThreadedRunRobots robots when `cores` (std::thread::hardware_concurrency) is 2 or
 /// more, else 1. The optimised engine's stages and the per-step V check are then split
-/// over the two; the outputs have the same bytes for every count (docs/cli.md).
-inline constexpr std::size_t kThreadedRunRobots = 50000;
+/// over the two; the outputs have the same bytes for every count (docs/cli.md). The
+/// threshold is where two threads began to win for planar point masses on an idle
+/// 2-core machine: equal walls at 2.5 x 10^4 robots, 13 % less at 3 x 10^4, 28 % less at
+/// 4 x 10^4, more time at 10^4 and 2 x 10^4 (bench/README.md, session 17).
+inline constexpr std::size_t kThreadedRunRobots = 30000;
 int run_threads(std::size_t robots, unsigned cores);
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);

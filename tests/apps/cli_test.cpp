@@ -168,7 +168,7 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
   }
 }
 
-// `run --threads N` and its default (2 threads from 5 x 10^4 robots on a machine with two
+// `run --threads N` and its default (2 threads from 3 x 10^4 robots on a machine with two
 // or more cores, apps/commands.hpp's run_threads): the same files for every count, on a
 // team at the threshold (the default against one thread), on a 10^4 team given 1, 2 and 3
 // threads (its V check, set-up and write split too) and on Experiment 1.
@@ -185,7 +185,7 @@ TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
     std::vector<std::string> sets;
     std::vector<const char*> threads;  // "": the default
   };
-  const Case cases[] = {{big, team_of("50000"), {"", "1"}},
+  const Case cases[] = {{big, team_of("30000"), {"", "1"}},
                         {big, team_of("10000"), {"1", "2", "3"}},
                         {kScenarios + "/experiment1.yaml", {}, {"", "2"}}};
   for (const Case& c : cases) {
