@@ -112,11 +112,11 @@ std::vector<RunSummary> run_reporting_bodies(FastEngine& engine,
           running[k] = still;
           continue;
         }
-        // (A team of at most BodyGrid::kDirect bodies skips the quiet test: its full pass,
-        // CollisionMonitor::observe_small, makes the same test pair by pair on the centres
+        // (A team whose full pass compares every pair, CollisionMonitor::observe_small,
+        // skips the quiet test: that pass makes the same test pair by pair on the centres
         // just copied, and for a quiet step gives what observe_quiet() gives.)
         const double skip = m.quiet_above();
-        if (skip >= 0.0 && m.radii().size() > static_cast<std::size_t>(BodyGrid::kDirect) &&
+        if (skip >= 0.0 && !m.every_pair() &&
             engine.team_bodies_apart(team, slice[k], m.dim(), m.radii().data(), skip)) {
           m.observe_quiet(t);
           running[k] = still;

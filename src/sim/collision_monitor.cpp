@@ -238,7 +238,7 @@ void CollisionMonitor::observe_small(double t) {
 }
 
 void CollisionMonitor::observe_loaded(double t) {
-  if (!touching_pair_.empty() || radii_.size() < 2) return observe_small(t);
+  if (every_pair()) return observe_small(t);
   const ClosestBodies c = within_budget() ? candidates_pass() : full_pass();
   // The centres seen become last_; centres_ is overwritten by the next load or copy
   // before it is read again (and the grid is built anew at every full pass).

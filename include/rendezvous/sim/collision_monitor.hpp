@@ -61,6 +61,9 @@ class CollisionMonitor {
   /// kept the team's centres. Each touching pair's contact time adds the steps one
   /// by one, as the calls one by one would (the same bits).
   void observe_same_centres(std::span<const double> times);
+  /// Whether a full pass compares every pair directly, in one loop (a team of at most
+  /// BodyGrid::kDirect bodies: observe_small()), rather than through the grid.
+  bool every_pair() const { return !touching_pair_.empty() || radii_.size() < 2; }
   /// The bodies' radii, robot by robot (RobotSetup::footprint()).
   std::span<const double> radii() const { return radii_; }
   /// k when every robot's body_centre(x) is x.segment(k, num_dofs()) of its physical

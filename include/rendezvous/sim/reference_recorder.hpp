@@ -27,7 +27,7 @@ class ReferenceRecorder {
  public:
   /// A team of kThreadedRobots or more samples with `threads` > 1 forms the closest pair
   /// and the spread (9) on a second thread beside the rest of the sample (the same values).
-  static constexpr int kThreadedRobots = 4096;
+  static constexpr int kThreadedRobots = kThreadedTeamRobots;
   explicit ReferenceRecorder(const SimulationSetup& setup, int threads = 1);
   ~ReferenceRecorder();
   ReferenceRecorder(const ReferenceRecorder&) = delete;

@@ -31,7 +31,7 @@ class TeamLyapunov {
   /// A team of point masses alone (planar or spatial, at most 2 parameters each) of at
   /// least this many robots is evaluated on `threads` threads when threads > 1; any
   /// other team on one.
-  static constexpr int kThreadedRobots = 4096;
+  static constexpr int kThreadedRobots = kThreadedTeamRobots;
 
   /// `threads` > 1: value() splits the edges and the robots of a large point-mass team
   /// (kThreadedRobots) into `threads` contiguous parts and sums the robots' terms in
