@@ -73,7 +73,9 @@ Subcommand add_run_command(CLI::App& parent);
 /// 2-core machine: equal walls at 2.5 x 10^4 robots, 13 % less at 3 x 10^4, 28 % less at
 /// 4 x 10^4, more time at 10^4 and 2 x 10^4 (bench/README.md, session 17).
 inline constexpr std::size_t kThreadedRunRobots = 30000;
-int run_threads(std::size_t robots, unsigned cores);
+inline int run_threads(std::size_t robots, unsigned cores) {
+  return robots >= kThreadedRunRobots && cores >= 2 ? 2 : 1;
+}
 Subcommand add_validate_command(CLI::App& parent);
 Subcommand add_plot_command(CLI::App& parent);
 Subcommand add_sweep_command(CLI::App& parent);

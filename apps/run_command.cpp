@@ -124,10 +124,6 @@ void stop_if_signalled(OutputFolder& folder) {
 
 }  // namespace
 
-int run_threads(std::size_t robots, unsigned cores) {
-  return robots >= kThreadedRunRobots && cores >= 2 ? 2 : 1;
-}
-
 Subcommand add_run_command(CLI::App& parent) {
   struct Options {
     std::string scenario;

@@ -834,7 +834,9 @@ void FastEngine::Impl::build_lanes(const std::vector<int>& row, const std::vecto
     const int k = team_of(st.ei[e]);
     lane_edge[static_cast<std::size_t>(k) * E_team + lane_of[st.ei[e] % n][st.ej[e] % n]] = e;
   }
-  // Teams: lanes >= n are robots at rest with no neighbour (as st's padding).
+  // Teams: lanes >= n are robots at rest with no neighbour (as st's padding). The kernel
+  // never writes a lane past its RG robot vectors, so those stay as set here in both
+  // x[0] and x[1] (its test of moved centres, centres_moved, leaves them out).
   lt.assign(T, LaneTeam{});
   for (int k = 0; k < T; ++k) {
     LaneTeam& tm = lt[k];

@@ -18,10 +18,12 @@
 #include <nlohmann/json.hpp>
 
 #include "cli_fixture.hpp"
+#include "commands.hpp"
 
 namespace {
 
 using namespace rendezvous::cli_testing;
+namespace cli = rendezvous::cli;
 
 std::vector<std::string> shipped() {
   std::vector<std::string> files;
@@ -168,6 +170,16 @@ TEST_F(CliTest, RerunOfTheResolvedScenarioIsByteIdentical) {
   }
 }
 
+// The default thread count at its threshold (the files are the same for every count, so
+// the test below cannot see it).
+TEST(RunThreads, TwoFromTheThresholdOnTwoOrMoreCores) {
+  EXPECT_EQ(cli::run_threads(cli::kThreadedRunRobots - 1, 2), 1);
+  EXPECT_EQ(cli::run_threads(cli::kThreadedRunRobots, 2), 2);
+  EXPECT_EQ(cli::run_threads(cli::kThreadedRunRobots, 64), 2);
+  EXPECT_EQ(cli::run_threads(cli::kThreadedRunRobots, 1), 1);
+  EXPECT_EQ(cli::run_threads(10, 2), 1);
+}
+
 // `run --threads N` and its default (2 threads from 3 x 10^4 robots on a machine with two
 // or more cores, apps/commands.hpp's run_threads): the same files for every count, on a
 // team at the threshold (the default against one thread), on a 10^4 team given 1, 2 and 3
@@ -185,7 +197,8 @@ TEST_F(CliTest, RunWritesTheSameFilesForEveryThreadCount) {
     std::vector<std::string> sets;
     std::vector<const char*> threads;  // "": the default
   };
-  const Case cases[] = {{big, team_of("30000"), {"", "1"}},
+  const std::string at_threshold = std::to_string(cli::kThreadedRunRobots);
+  const Case cases[] = {{big, team_of(at_threshold.c_str()), {"", "1"}},
                         {big, team_of("10000"), {"1", "2", "3"}},
                         {kScenarios + "/experiment1.yaml", {}, {"", "2"}}};
   for (const Case& c : cases) {

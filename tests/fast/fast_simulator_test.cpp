@@ -442,14 +442,16 @@ TEST(FastSimulator, WatchedBurstsLogTheCentresOfEveryInnerStepAndKeepTheBits) {
   EXPECT_GT(moved, 1000) << kept;      // among them steps that moved the teams
   EXPECT_GT(kept, 1000) << moved;      // and steps of teams at rest
   EXPECT_GT(joined, 20) << passes;     // the clipped step ends a burst
-  for (int k = 0; k < teams; ++k) {
-    const RunSummary a = plain.summaries()[k], b = watched.summaries()[k];
-    EXPECT_EQ(a.steps, b.steps);
-    EXPECT_EQ(a.final_spread, b.final_spread);
-    EXPECT_EQ(a.peak_speed, b.peak_speed);
-    EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
-    EXPECT_EQ(a.end_time, b.end_time);
-  }
+  for (int k = 0; k < teams; ++k)
+    for (const FastEngine* e : {&watched, &single}) {
+      const RunSummary a = plain.summaries()[k], b = e->summaries()[k];
+      EXPECT_EQ(a.steps, b.steps);
+      EXPECT_EQ(a.final_spread, b.final_spread);
+      EXPECT_EQ(a.peak_speed, b.peak_speed);
+      EXPECT_EQ(a.max_theta_hat_norm, b.max_theta_hat_norm);
+      EXPECT_EQ(a.control_effort, b.control_effort);
+      EXPECT_EQ(a.end_time, b.end_time);
+    }
 }
 
 }  // namespace

@@ -99,9 +99,10 @@ struct OutputSettings {
   bool record = true;     ///< false: keep only the summary (sweeps)
 };
 
-/// Teams of at least this many robots split the work of a recorded run's samples and of
-/// its per-step check of V over the run's threads when it has more than one
-/// (ReferenceRecorder, TeamLyapunov; `rendezvous run --threads`). Smaller teams use one.
+/// Teams of at least this many robots split the work of a recorded run's samples
+/// (ReferenceRecorder) and, for a team of point masses, its per-step check of V
+/// (TeamLyapunov) over the run's threads when it has more than one (`rendezvous run
+/// --threads`). Smaller teams use one.
 inline constexpr int kThreadedTeamRobots = 4096;
 
 /// Everything that defines a closed-loop run. Plain data; validate() checks it and
