@@ -936,10 +936,10 @@ int FastEngine::Impl::lane_pass(double h, int steps, double h_last) {
 /// How many steps of length `step` the lane kernel may run back to back from t: the
 /// steps that, one by one, the loop would take as full steps before `boundary` (and
 /// before t_stop and the end), and then the step it would clip to the boundary, while
-/// the bookkeeping after each but the last one has nothing to do but count. lane_step itself stops after
-/// a mode change; here, a team with Delta of (23) set must have no event regain left to record and no
-/// rendezvous stop (hold) due at the start of an inner step. One thread only: threads must step in
-/// lockstep.
+/// the bookkeeping after each but the last one has nothing to do but count. lane_step
+/// itself stops after a mode change; here, a team with Delta of (23) set must have no
+/// event regain left to record and no rendezvous stop (hold) due at the start of an
+/// inner step. One thread only: threads must step in lockstep.
 int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, int cap,
                                   double* h_end) const {
   *h_end = 0.0;
@@ -970,7 +970,7 @@ int FastEngine::Impl::burst_steps(double step, double boundary, double t_stop, i
   // The loop's next step from tt would be clipped to the boundary: with room for it,
   // the burst ends with it (a last step need not be quiet, as above).
   if (k < cap && tt < P.duration && tt < t_stop && !(tt + step < limit)) {
-    const ClippedStep c = clip_step(tt, P.step, boundary);
+    const ClippedStep c = clip_step(tt, step, boundary);  // as the loop clips it from tt
     if (c.to_boundary && c.step > 0.0) {
       *h_end = c.step;
       return k + 1;

@@ -297,6 +297,9 @@ RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c,
 /// Whether components [watch_first, watch_first + watch_dim) of the step's end state
 /// x[1 - cur] differ in their bits from those of its start x[cur], in any lane of the
 /// RG robot vectors (the lanes past them are never written, so they do not differ).
+/// Bits, not values: a change of +0 to -0 counts, as the log's memcmp it replaced did.
+/// (The engine's lane_centres_same compares values after a burst's last step, events
+/// included; this build of the kernel may share no inline function with the engine.)
 template <int RG>
 RDV_INLINE bool centres_moved(const LaneParams& p, const LaneTeam& t, int cur) {
   M diff = M{};
