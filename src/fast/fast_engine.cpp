@@ -312,6 +312,7 @@ struct FastEngine::Impl {
   void robot_state(int k, int r, double* x) const {
     const Slot sl = slots[static_cast<std::size_t>(r)];
     if (lanes) {
+      lanes_sync();
       const auto& xs = lt[static_cast<std::size_t>(k)].x[cur];
       for (int c = 0; c < sl.width; ++c) x[c] = xs[c][sl.p];
     } else {
@@ -366,6 +367,15 @@ struct FastEngine::Impl {
   void lanes_out();
   /// lt <- st (y, its kinematics, tracking, modes) for every team, after measure().
   void lanes_in();
+  /// Where lane_step keeps whole groups of teams between passes, one per thread
+  /// (LaneKeep): while one is live, lt holds only what each pass writes back, and
+  /// lanes_sync() brings lt up to date; lanes_stale() after writing lt.
+  mutable std::vector<LaneKeep> keeps;
+  void lanes_sync() const;
+  void lanes_stale();
+  /// lanes_sync() unless components [first, first + count) of x are the watched ones
+  /// (LaneParams::watch_dim), which every pass writes back.
+  void lanes_read(int first, int count) const;
 };
 
 void FastEngine::Impl::build() {
@@ -604,6 +614,7 @@ void FastEngine::Impl::build() {
   st.uniform_params = st.uniform_params && R >= 4 && P.kinds.empty();
 
   pool = std::make_unique<Pool>(threads);
+  keeps = std::vector<LaneKeep>(static_cast<std::size_t>(threads));
   partial.assign(threads, Partial{});
   team_active.assign(T, 0);
   team_switch.assign(T, 0);
@@ -855,7 +866,22 @@ void FastEngine::Impl::build_lanes(const std::vector<int>& row, const std::vecto
   }
 }
 
+void FastEngine::Impl::lanes_sync() const {
+  for (LaneKeep& keep : keeps) lane_sync(lg, lp, keep);
+}
+
+void FastEngine::Impl::lanes_stale() {
+  for (LaneKeep& keep : keeps) keep.live = false;
+}
+
+void FastEngine::Impl::lanes_read(int first, int count) const {
+  if (lp.watch_dim > 0 && first >= lp.watch_first && first + count <= lp.watch_first + lp.watch_dim)
+    return;
+  lanes_sync();
+}
+
 void FastEngine::Impl::lanes_out(int k) {
+  lanes_sync();
   LaneTeam& tm = lt[k];
   for (int p = 0; p < n; ++p) {
     const int i = k * n + p;
@@ -880,6 +906,8 @@ void FastEngine::Impl::lanes_out() {
 }
 
 void FastEngine::Impl::lanes_in() {
+  lanes_sync();  // (lt's fields that st does not hold)
+  lanes_stale();
   for (int k = 0; k < T; ++k) {
     LaneTeam& tm = lt[k];
     for (int p = 0; p < n; ++p) {
@@ -911,7 +939,8 @@ int FastEngine::Impl::lane_pass(double h, int steps, double h_last) {
   auto body = [&](int tid) {
     const int k0 = std::min(T, blk[tid] / n), k1 = std::min(T, blk[tid + 1] / n);
     for (int k = k0; k < k1; ++k) lt[k].clock = t;  // the first step's start
-    const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, h_last, isa);
+    const int d = lane_step(lg, lp, lt.data() + k0, k1 - k0, cur, h, steps, h_last, isa,
+                            &keeps[static_cast<std::size_t>(tid)]);
     if (tid == 0) done = d;
     auto bits = [](std::uint32_t x) {
       long c = 0;
@@ -1203,7 +1232,10 @@ void FastEngine::Impl::check_divergence(double t_new) {
       const int i = k * n + rr;
       for (int c = 0; c < S; ++c) st.yn[c * R + i] = st.y[c * R + i];
     }
-    if (lanes) std::memcpy(lt[k].x[1 - cur], lt[k].x[cur], sizeof lt[k].x[cur]);
+    if (lanes) {  // (lanes_out(k) synced lt)
+      std::memcpy(lt[k].x[1 - cur], lt[k].x[cur], sizeof lt[k].x[cur]);
+      lanes_stale();
+    }
   }
 }
 
@@ -1516,6 +1548,7 @@ void FastEngine::watch_centres(int first, int dim) {
   require(first + dim <= impl_->NS, "fast: watch_centres: components [", first, ", ", first + dim,
           ") out of the ", impl_->NS, " physical states");
   Impl& m = *impl_;
+  m.lanes_sync();  // what the passes wrote back depends on the watched components
   m.lp.watch_first = first;
   m.lp.watch_dim = dim;
   const std::size_t per_team = static_cast<std::size_t>(kLaneLogSteps - 1) * dim * kLanes;
@@ -1627,9 +1660,11 @@ void FastEngine::team_components(int team, int first, int count, double* out) co
           first + count, ") out of the ", m.NS, " physical states");
   // internal(team * n + r) = team * n + inv_perm[r], without internal()'s divisions
   // (this runs after every step for every team).
-  if (m.lanes)
+  if (m.lanes) {
+    m.lanes_read(first, count);
     return lane_components(m.lt[static_cast<std::size_t>(team)], m.cur, m.inv_perm.data(), m.n, first,
                            count, out);
+  }
   for (int r = 0; r < m.n; ++r) {
     const int p = m.inv_perm[static_cast<std::size_t>(r)];
     double* o = out + static_cast<std::size_t>(r) * count;
@@ -1643,6 +1678,7 @@ bool FastEngine::team_bodies_apart(int team, int first, int dim, const double* r
   const Impl& m = *impl_;
   // Called after every step for every running team (src/fast/fast_simulator.cpp): no
   // require() here; the caller passes the monitor's own slice and dimension.
+  if (m.lanes) m.lanes_read(first, dim);
   auto coord = [&](int c, int p) {
     return m.lanes ? m.lt[static_cast<std::size_t>(team)].x[m.cur][first + c][p]
                    : m.st.y[(first + c) * m.R + team * m.n + p];
@@ -1672,6 +1708,7 @@ bool FastEngine::team_centres_moved(int team, int first, int dim, double* out) c
   // The lanes: team_centres_unchanged()'s comparison, then team_components()'s copy,
   // without their checks (the caller passes the monitor's own slice and dimension).
   const Impl& m = *impl_;
+  m.lanes_read(first, dim);
   const LaneTeam& tm = m.lt[static_cast<std::size_t>(team)];
   if (lane_centres_same(tm, m.cur, first, dim, m.n)) return false;
   lane_components(tm, m.cur, m.inv_perm.data(), m.n, first, dim, out);
@@ -1684,7 +1721,10 @@ bool FastEngine::team_centres_unchanged(int team, int first, int dim) const {
   // After a step the end state is x[cur] (lanes) or y, its start x[1 - cur] or yn (the
   // loop flips or swaps instead of copying); an event after the step changes only the
   // former. Every robot of the team, in internal order (the order does not matter).
-  if (m.lanes) return lane_centres_same(m.lt[static_cast<std::size_t>(team)], m.cur, first, dim, m.n);
+  if (m.lanes) {
+    m.lanes_read(first, dim);
+    return lane_centres_same(m.lt[static_cast<std::size_t>(team)], m.cur, first, dim, m.n);
+  }
   for (int c = first; c < first + dim; ++c) {
     const std::size_t o = static_cast<std::size_t>(c) * m.R + static_cast<std::size_t>(team) * m.n;
     for (int p = 0; p < m.n; ++p)

@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <cstring>
+#include <new>
 #include <string>
 
 #include "rendezvous/error.hpp"
@@ -68,15 +70,50 @@ int lane_isa_resolve(int isa) {
 }
 
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last, int isa) {
-  switch (isa < 0 ? lane_isa_resolve(isa) : isa) {
+              int steps, double h_last, int isa, LaneKeep* keep) {
+  isa = isa < 0 ? lane_isa_resolve(isa) : isa;
+  if (keep != nullptr && keep->isa != isa) {  // Blocks of another width: back, then anew
+    lane_sync(g, p, *keep);
+    keep->live = false;
+    keep->isa = isa;
+  }
+  switch (isa) {
 #if defined(RENDEZVOUS_FAST_AVX512)
-    case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps, h_last);
+    case 2: return lane_isa_avx512::lane_step(g, p, teams, count, cur, h, steps, h_last, keep);
 #endif
 #if defined(RENDEZVOUS_FAST_V3)
-    case 1: return lane_isa_v3::lane_step(g, p, teams, count, cur, h, steps, h_last);
+    case 1: return lane_isa_v3::lane_step(g, p, teams, count, cur, h, steps, h_last, keep);
 #endif
-    default: return lane_isa_base::lane_step(g, p, teams, count, cur, h, steps, h_last);
+    default: return lane_isa_base::lane_step(g, p, teams, count, cur, h, steps, h_last, keep);
+  }
+}
+
+LaneKeep::~LaneKeep() {
+  if (mem != nullptr) ::operator delete (mem, std::align_val_t{64});
+}
+
+void* lane_keep_memory(LaneKeep& keep, std::size_t bytes) {
+  if (keep.bytes < bytes) {
+    if (keep.mem != nullptr) ::operator delete (keep.mem, std::align_val_t{64});
+    keep.mem = nullptr;
+    keep.bytes = 0;
+    keep.mem = ::operator new (bytes, std::align_val_t{64});
+    std::memset(keep.mem, 0, bytes);
+    keep.bytes = bytes;
+  }
+  return keep.mem;
+}
+
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep) {
+  if (!keep.live) return;
+  switch (keep.isa) {
+#if defined(RENDEZVOUS_FAST_AVX512)
+    case 2: return lane_isa_avx512::lane_sync(g, p, keep);
+#endif
+#if defined(RENDEZVOUS_FAST_V3)
+    case 1: return lane_isa_v3::lane_sync(g, p, keep);
+#endif
+    default: return lane_isa_base::lane_sync(g, p, keep);
   }
 }
 

@@ -5,6 +5,11 @@
 // whole RK4 step runs on a handful of registers with no gather through memory.
 // The bearings of the team's edges fill a few more vectors (each edge once, used by
 // both ends); the sums (5) over N_i are permutes of those vectors.
+// A call with at least W teams (a sweep's chunk, a batch) also runs whole groups of W
+// teams as Blocks (lane_kernel_impl.hpp): team w of a group in lane w of every vector,
+// each robot's quantity a vector of its own, so no lane is padding and the sums (5)
+// index their edges' vectors instead of permuting. The caller's LaneKeep holds the
+// Blocks between calls. A Block's lane does a LaneTeam lane's operations.
 //
 // It performs, lane by lane, exactly the IEEE operations of the general kernels in
 // fast_kernels.cpp (same formulas, same order, neighbours summed in increasing order
@@ -18,6 +23,7 @@
 // which could then run on a processor without those instructions): what they use is
 // in unnamed namespaces, and `nm` lists only their lane_step as defined.
 
+#include <cstddef>
 #include <cstdint>
 
 #include "rendezvous/fast/fast_problem.hpp"
@@ -118,6 +124,38 @@ struct alignas(64) LaneTeam {
 /// per inner step.
 constexpr int kLaneLogSteps = 64;
 
+/// Where lane_step keeps a caller's teams between calls, in its own team-major form
+/// (Blocks of W teams: lane_kernel_impl.hpp), so that a run's steps need not move every
+/// team's whole state in and out at each call. One per thread that calls lane_step, owned
+/// by the caller. While `live`, the Blocks hold teams[0, count / W * W) of the last call,
+/// and those LaneTeams hold only what every call writes back: mode, last_mode, bad,
+/// step_moved, moved and the log, and, with LaneParams::watch_dim > 0, the watched
+/// components of both halves of x. lane_sync() writes the rest back (the Blocks stay
+/// live). A caller that writes one of those LaneTeams calls lane_sync() before and sets
+/// live = false after; a call for other teams or another count syncs the old ones first.
+/// The caller sets LaneTeam::clock, watch and moved before each call, as without one.
+/// Plain data, with functions defined in lane_kernel.cpp only: the kernel's builds for
+/// other instruction sets may share no inline function (see the first comment above).
+struct LaneKeep {
+  LaneKeep() = default;
+  LaneKeep(const LaneKeep&) = delete;
+  LaneKeep& operator=(const LaneKeep&) = delete;
+  ~LaneKeep();
+  void* mem = nullptr;  ///< the Blocks (lane_keep_memory)
+  std::size_t bytes = 0;
+  bool live = false;
+  LaneTeam* teams = nullptr;  ///< the last call's teams and count, and its build
+  int count = 0, isa = -1;
+};
+
+/// keep.mem with room for `bytes`, 64-byte aligned: the same memory while it is large
+/// enough, else new memory, zeroed.
+void* lane_keep_memory(LaneKeep& keep, std::size_t bytes);
+
+/// Writes back into keep.teams what the Blocks of a live `keep` hold (nothing when it is
+/// not live). g and p as for the calls that filled it.
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep);
+
 /// Whether a team of this shape fits the lane kernel.
 bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 
@@ -131,9 +169,12 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 /// (its end state in x[1 - cur] for the cur after the flips). Step number `steps`, when
 /// the run gets there, has length h_last instead (the step the engine clips to an
 /// output time or event: the same bits as a call of its own).
-/// `isa` picks the build as FastOptions::lane_isa (-1: the best available).
+/// `isa` picks the build as FastOptions::lane_isa (-1: the best available). With `keep`
+/// (see LaneKeep) whole groups of the build's width W of teams stay in the kernel's own
+/// form between calls; without one they are moved in and out at each call. The bits are
+/// the same either way. Without `keep`, every team runs one per vector.
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last, int isa = -1);
+              int steps, double h_last, int isa = -1, LaneKeep* keep = nullptr);
 
 /// Doubles per vector of the build `isa` (0, 1 or 2, as lane_isa_resolve returns).
 inline int lane_width(int isa) { return kLaneWidth[isa]; }
@@ -145,15 +186,18 @@ int lane_isa_resolve(int isa);
 
 namespace lane_isa_base {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last);
-}
+              int steps, double h_last, LaneKeep* keep);
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep);
+}  // namespace lane_isa_base
 namespace lane_isa_v3 {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last);
-}
+              int steps, double h_last, LaneKeep* keep);
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep);
+}  // namespace lane_isa_v3
 namespace lane_isa_avx512 {
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last);
-}
+              int steps, double h_last, LaneKeep* keep);
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep);
+}  // namespace lane_isa_avx512
 
 }  // namespace rendezvous::fast

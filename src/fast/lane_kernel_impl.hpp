@@ -14,6 +14,7 @@
 #include <cstring>
 #include <tuple>
 #include <type_traits>
+#include <utility>
 
 #include "lane_kernel.hpp"
 #include "law_terms.hpp"
@@ -96,6 +97,11 @@ struct Run {
   const LaneParams& p;
   Lookup ei[kMaxEG], ej[kMaxEG];    ///< edge e's ends, W edges per entry
   Lookup slot[kLanes - 1][kMaxRG];  ///< slot k of robot vector r
+  /// For Blocks: robot r's neighbour slots that hold an edge (the others add +-0 in a
+  /// LaneTeam, see LaneGraph::slot), in order: edge nb[r][k] with sign sg[r][k].
+  int deg[kLanes] = {};
+  int nb[kLanes][kLanes - 1] = {};
+  double sg[kLanes][kLanes - 1] = {};
   Run(const LaneGraph& graph, const LaneParams& params, int eg, int rg) : g(graph), p(params) {
     const bool known = g.width == W;  // `one` is for this width
     for (int e = 0; e < eg; ++e) {
@@ -104,8 +110,47 @@ struct Run {
     }
     for (int k = 0; k < g.K; ++k)
       for (int r = 0; r < rg; ++r) slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
+    for (int r = 0; r < g.n; ++r)
+      for (int k = 0; k < g.K; ++k)
+        if (g.sgn[k][r] != 0.0 && g.slot[k][r] < g.E) {
+          nb[r][deg[r]] = static_cast<int>(g.slot[k][r]);
+          sg[r][deg[r]++] = g.sgn[k][r];
+        }
   }
 };
+
+/// W teams of one shape in team-major form: team w of the block in lane w of every
+/// vector, robot r's quantity in the vector at offset r * W of its row and edge e's at
+/// e * W. The fields are LaneTeam's, with rows W times as long, so unicycle(),
+/// point_mass() and rk() read and write both with ld(row + rv * W); here each of a
+/// team's robots is a vector of its own, and the sums (5) and the bearings (22) index
+/// the vectors of a robot's edges and an edge's ends instead of permuting lanes. Every
+/// lane does the operations a LaneTeam's lane does, so the bits are the same; what a
+/// block saves is the permutes, the padding lanes and the reductions across lanes.
+struct alignas(64) Block {
+  static constexpr int kRow = kLanes * W, kEdgeRow = kLaneMaxEdges * W;
+  double x[2][kLaneStates][kRow];
+  double ys[kLaneStates][kRow];
+  double acc[kLaneStates][kRow];
+  double kin[6][kRow];
+  double trig[2][kRow];
+  double base[2][kRow];
+  double eg[6][kEdgeRow];
+  double on[kEdgeRow];
+  double m[kRow], I[kRow], l[kRow], kc[kRow], gam[kRow], inv_m[kRow], inv_I[kRow];
+  double peak[kRow], thmax[kRow], peak_v[kRow], peak_w[kRow];
+  double tau2[kRow];
+  double effort[W], effort_t[W], clock[W];
+  double off[W];         ///< 1 where every edge of the team is inactive (LaneTeam::edges_off)
+  bool all_off = false;  ///< off in every lane
+  std::int64_t mode[W], last_mode[W];
+  bool bad[W], moved[W];  ///< LaneTeam::bad, step_moved
+};
+
+/// The lanes a robot vector's end state is checked on: a LaneTeam's robots (not its
+/// padding lanes), every lane of a Block (each a team).
+RDV_INLINE V valid(const Run& x, const LaneTeam&, int o) { return ld(x.g.valid + o); }
+RDV_INLINE V valid(const Run&, const Block&, int) { return splat(1.0); }
 
 template <int T>
 RDV_INLINE V pick(const double* table, const Lookup& l) {
@@ -201,10 +246,38 @@ RDV_INLINE void sums(const Run& x, const LaneTeam& t, int rv, V* qr, V* qdr, V& 
   keep = zero_force ? (na == 0.0 ? splat(0.0) : splat(1.0)) : splat(1.0);
 }
 
+/// (5) for robot r of a Block: its edges' terms in the order of its slots, as sums()
+/// adds them for a LaneTeam (the slots that hold no edge add +-0 there, which leaves a
+/// finite sum's bits unchanged). A lane whose team has every edge inactive (off) gets
+/// the +0 sums a LaneTeam with edges_off gets.
+template <int D, int EG>
+RDV_INLINE void sums(const Run& x, const Block& t, int r, V* qr, V* qdr, V& keep) {
+  const bool zero_force = x.p.zero_force;
+  for (int c = 0; c < D; ++c) qr[c] = qdr[c] = splat(0.0);
+  V na = splat(0.0);
+  if (!t.all_off) {
+    for (int k = 0; k < x.deg[r]; ++k) {
+      const int o = x.nb[r][k] * W;
+      const V sg = splat(x.sg[r][k]);
+      for (int c = 0; c < D; ++c) {
+        qr[c] = mul_add(sg, ld(t.eg[c] + o), qr[c]);
+        qdr[c] = mul_add(sg, ld(t.eg[D + c] + o), qdr[c]);
+      }
+      if (zero_force) na += ld(t.on + o);
+    }
+    const auto off = ld(t.off) != 0.0;
+    for (int c = 0; c < D; ++c) {
+      qr[c] = off ? splat(0.0) : qr[c];
+      qdr[c] = off ? splat(0.0) : qdr[c];
+    }
+  }
+  keep = zero_force ? (na == 0.0 ? splat(0.0) : splat(1.0)) : splat(1.0);
+}
+
 /// The RK4 stage update of rk_lanes() for the robots in lanes o..o+W-1: running sum
 /// in acc, next stage state in out.
-template <int Stage, int N>
-RDV_INLINE void rk(LaneTeam& t, int o, int cur, const V* kx, double c, V* out) {
+template <int Stage, int N, class Team>
+RDV_INLINE void rk(Team& t, int o, int cur, const V* kx, double c, V* out) {
   for (int cc = 0; cc < N; ++cc) {
     V acc = Stage == 0 ? V{} : ld(t.acc[cc] + o);
     out[cc] = law::rk4_stage<Stage>(ld(t.x[cur][cc] + o), acc, kx[cc], c);
@@ -214,21 +287,23 @@ RDV_INLINE void rk(LaneTeam& t, int o, int cur, const V* kx, double c, V* out) {
 }
 
 /// Adds to viol, lane by lane, how many components of the end state `out` of the
-/// robots in lanes o..o+W-1 are non-finite or beyond the bound (0 on padding lanes).
+/// robots in lanes o..o+W-1 are non-finite or beyond the bound, times `valid` (0 on a
+/// LaneTeam's padding lanes, 1 on a Block's).
 template <int N>
-RDV_INLINE void check(const LaneGraph& g, int o, const V* out, double bound, V& viol) {
+RDV_INLINE void check(V valid, const V* out, double bound, V& viol) {
   V n = splat(0.0);
   for (int cc = 0; cc < N; ++cc) n += vabs(out[cc]) <= bound ? splat(0.0) : splat(1.0);
-  viol += n * ld(g.valid + o);
+  viol += n * valid;
 }
 
 /// Law (4)-(5), (9)-(10) and RK4 stage `Stage` of the unicycles of robot vector rv:
-/// unicycle_lanes().
-template <int EG, int Stage>
-RDV_INLINE void unicycle(const Run& x, LaneTeam& t, int rv, int cur, double c, V& viol) {
+/// unicycle_lanes(). Team is LaneTeam (rv: robot vector) or Block (rv: robot); both
+/// keep robot vector rv at offset rv * W of their rows.
+template <int EG, int Stage, class Team>
+RDV_INLINE void unicycle(const Run& x, Team& t, int rv, int cur, double c, V& viol) {
   const LaneParams& p = x.p;
   const int o = rv * W;  // first lane
-  const double(*src)[kLanes] = Stage == 0 ? t.x[cur] : t.ys;
+  const auto* src = Stage == 0 ? t.x[cur] : t.ys;
   const V v = ld(src[3] + o), w = ld(src[4] + o);
   const V t0 = ld(src[5] + o), t1 = ld(src[6] + o);
   const V sn = ld(t.trig[0] + o), cs = ld(t.trig[1] + o);
@@ -262,17 +337,17 @@ RDV_INLINE void unicycle(const Run& x, LaneTeam& t, int rv, int cur, double c, V
   st(t.trig[0] + o, sn2);
   st(t.trig[1] + o, cs2);
   for (int cc = 0; cc < 4; ++cc) st(t.kin[cc] + o, kin[cc]);
-  if constexpr (Stage == 3) check<7>(x.g, o, out, p.bound, viol);
+  if constexpr (Stage == 3) check<7>(valid(x, t, o), out, p.bound, viol);
 }
 
 /// Law (4)-(5) and RK4 stage `Stage` of the point masses in R^D of robot vector rv:
-/// point_mass_lanes().
-template <int D, int EG, int Stage>
-RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c, V& viol) {
+/// point_mass_lanes(). Team as for unicycle().
+template <int D, int EG, int Stage, class Team>
+RDV_INLINE void point_mass(const Run& x, Team& t, int rv, int cur, double c, V& viol) {
   const LaneParams& p = x.p;
   const int o = rv * W;  // first lane
   constexpr int S = 2 * D + 2;
-  const double(*src)[kLanes] = Stage == 0 ? t.x[cur] : t.ys;
+  const auto* src = Stage == 0 ? t.x[cur] : t.ys;
   V v[D];
   for (int cc = 0; cc < D; ++cc) v[cc] = ld(src[D + cc] + o);
   const V t0 = ld(src[2 * D] + o), t1 = ld(src[2 * D + 1] + o);
@@ -291,7 +366,7 @@ RDV_INLINE void point_mass(const Run& x, LaneTeam& t, int rv, int cur, double c,
   V out[S];
   rk<Stage, S>(t, o, cur, kx, c, out);
   for (int cc = 0; cc < 2 * D; ++cc) st(t.kin[cc] + o, out[cc]);
-  if constexpr (Stage == 3) check<S>(x.g, o, out, p.bound, viol);
+  if constexpr (Stage == 3) check<S>(valid(x, t, o), out, p.bound, viol);
 }
 
 /// Whether components [watch_first, watch_first + watch_dim) of the step's end state
@@ -328,6 +403,193 @@ RDV_INLINE void nodes(const Run& x, LaneTeam& t, int cur, double c) {
     for (int w = 0; w < W; ++w) any += viol[w];
     t.bad = any > 0.0;
     if (t.watch) t.step_moved = centres_moved<RG>(x.p, t, cur);
+  }
+}
+
+/// edges() for a Block: edge e's ends are robot vectors g.ei[e] and g.ej[e]. The first
+/// stage decides the modes and each lane's `off`; when every lane is off (all_off), the
+/// terms are left alone, as a LaneTeam's.
+template <int D, bool Decide>
+RDV_INLINE void block_edges(const Run& x, Block& t) {
+  if constexpr (!Decide)
+    if (t.all_off) return;
+  const int E = x.g.E;
+  auto ends = [&](int e, V* dx, V* rel, V& d2) {
+    const int i = static_cast<int>(x.g.ei[e]) * W, j = static_cast<int>(x.g.ej[e]) * W;
+    d2 = splat(0.0);
+    for (int c = 0; c < D; ++c) {
+      dx[c] = ld(t.kin[c] + j) - ld(t.kin[c] + i);
+      rel[c] = ld(t.kin[D + c] + j) - ld(t.kin[D + c] + i);
+      d2 = mul_add(dx[c], dx[c], d2);
+    }
+  };
+  V dist[kLaneMaxEdges];
+  if constexpr (Decide) {  // the modes first: when every lane is off, no term is needed
+    V any_on = splat(0.0);
+    for (int e = 0; e < E; ++e) {
+      V dx[D], rel[D], d2;
+      ends(e, dx, rel, d2);
+      dist[e] = vsqrt(d2);
+      const V on = dist[e] > x.p.delta ? splat(1.0) : splat(0.0);  // (22): |q_j - q_i| > delta
+      st(t.on + e * W, on);
+      any_on += on;
+    }
+    st(t.off, any_on == 0.0 ? splat(1.0) : splat(0.0));
+    t.all_off = law::lane_max(any_on) == 0.0;
+    if (t.all_off) return;
+  }
+  for (int e = 0; e < E; ++e) {
+    V dx[D], rel[D], d2;
+    ends(e, dx, rel, d2);
+    if constexpr (!Decide) dist[e] = vsqrt(d2);
+    V ag[D], agd[D];
+    law::edge_terms<V, D>(dx, rel, d2, dist[e], ld(t.on + e * W), splat(x.g.w[e]), ag, agd);
+    for (int c = 0; c < D; ++c) {
+      st(t.eg[c] + e * W, ag[c]);
+      st(t.eg[D + c] + e * W, agd[c]);
+    }
+  }
+}
+
+/// One RK4 step of a Block: what group() does for the W teams of its lanes, and after
+/// the last stage each lane's bad, mode and control effort, and (watched) moved.
+template <ModelKind Kind>
+RDV_INLINE void block_step(const Run& x, Block& t, int cur, double h) {
+  constexpr int D = Kind == ModelKind::kPointMass3 ? 3 : 2;
+  const int n = x.g.n;
+  V viol = splat(0.0);
+  auto one_stage = [&]<int Stage>(double c) {
+    block_edges<D, Stage == 0>(x, t);
+    for (int r = 0; r < n; ++r) {
+      if constexpr (Kind == ModelKind::kUnicycle) unicycle<0, Stage>(x, t, r, cur, c, viol);
+      else point_mass<D, 0, Stage>(x, t, r, cur, c, viol);
+    }
+  };
+  one_stage.template operator()<0>(0.5 * h);
+  one_stage.template operator()<1>(0.5 * h);
+  one_stage.template operator()<2>(h);
+  one_stage.template operator()<3>(h / 6.0);
+  // bad (nodes()), the modes (group()) and the control effort (track_effort()) lane by lane.
+  M bits = M{};
+  for (int e = 0; e < x.g.E; ++e) bits |= (ld(t.on + e * W) != 0.0) & (M{} + (std::int64_t{1} << e));
+  std::memcpy(t.last_mode, t.mode, sizeof t.mode);
+  std::memcpy(t.mode, &bits, sizeof bits);
+  for (int w = 0; w < W; ++w) t.bad[w] = viol[w] > 0.0;
+  V tau2 = splat(0.0);
+  for (int r = 0; r < n; ++r) tau2 += ld(t.tau2 + x.g.order[r] * W);
+  const V clock = ld(t.clock);
+  st(t.effort, ld(t.effort) + (clock - ld(t.effort_t)) * tau2);
+  st(t.effort_t, clock);
+  st(t.clock, clock + h);
+  if (x.p.watch_dim > 0) {  // centres_moved(), lane by lane
+    M diff = M{};
+    for (int c = x.p.watch_first; c < x.p.watch_first + x.p.watch_dim; ++c)
+      for (int r = 0; r < n; ++r) {
+        M a, b;
+        std::memcpy(&a, t.x[1 - cur][c] + r * W, sizeof a);
+        std::memcpy(&b, t.x[cur][c] + r * W, sizeof b);
+        diff |= a ^ b;
+      }
+    for (int w = 0; w < W; ++w) t.moved[w] = diff[w] != 0;
+  }
+}
+
+/// Transposes the W x W matrix whose rows are v[0..W-1] (v[i][j] -> v[j][i]): log2(W)
+/// rounds, each exchanging the off-diagonal d x d blocks of 2d x 2d tiles.
+RDV_INLINE void transpose(V* v) {
+  auto mask = [](int d, bool upper) {
+    M m;
+    for (int j = 0; j < W; ++j) m[j] = upper ? ((j & d) ? W + j : j + d) : ((j & d) ? W + j - d : j);
+    return m;
+  };
+  for (int d = W / 2; d >= 1; d /= 2)
+    for (int i = 0; i < W; ++i)
+      if ((i & d) == 0) {
+        const V a = v[i], b = v[i + d];
+        v[i] = __builtin_shuffle(a, b, mask(d, false));
+        v[i + d] = __builtin_shuffle(a, b, mask(d, true));
+      }
+}
+
+/// `rows` rows of the W LaneTeams teams[0..W-1] into a Block (Out: back), `len` lanes
+/// each (a multiple of W): lane q of row c of team w is lrow(teams[w], c)[q], and the
+/// Block holds it at brow(c)[q * W + w], so each W x W tile of (team, lane) is a transpose.
+template <bool Out, class LaneRow, class BlockRow>
+RDV_INLINE void move_rows(LaneTeam* teams, int rows, int len, LaneRow lrow, BlockRow brow) {
+  for (int c = 0; c < rows; ++c)
+    for (int q = 0; q < len; q += W) {
+      V v[W];
+      double* block = brow(c) + q * W;
+      for (int w = 0; w < W; ++w) v[w] = Out ? ld(block + w * W) : ld(lrow(teams[w], c) + q);
+      transpose(v);
+      for (int w = 0; w < W; ++w) st(Out ? lrow(teams[w], c) + q : block + w * W, v[w]);
+    }
+}
+
+/// The W teams teams[0..W-1] into the lanes of a Block, or (Out) back: the fields the
+/// kernel reads, or those it writes. Whole rows move, the LaneTeams' padding lanes too
+/// (which no step changes).
+template <bool Out, ModelKind Kind>
+void block_copy(const LaneGraph& g, Block& b, LaneTeam* teams) {
+  constexpr int D = Kind == ModelKind::kPointMass3 ? 3 : 2;
+  constexpr bool unicycle = Kind == ModelKind::kUnicycle;
+  auto rows = [&](int count, auto lmem, auto bmem) {
+    move_rows<Out>(
+        teams, count, kLanes, [&](LaneTeam& t, int c) { return (t.*lmem)[c]; },
+        [&](int c) { return (b.*bmem)[c]; });
+  };
+  auto row = [&](auto lmem, auto bmem) {
+    move_rows<Out>(
+        teams, 1, kLanes, [&](LaneTeam& t, int) { return t.*lmem; }, [&](int) { return b.*bmem; });
+  };
+  // x: both halves (the committed state and the last step's end; in, so that the
+  // Block's padding lanes are the LaneTeams' when they go back).
+  constexpr int S = unicycle ? 7 : 2 * D + 2;
+  for (int s = 0; s < 2; ++s)
+    move_rows<Out>(
+        teams, S, kLanes, [&](LaneTeam& t, int c) { return t.x[s][c]; },
+        [&](int c) { return b.x[s][c]; });
+  rows(2 * D, &LaneTeam::kin, &Block::kin);
+  rows(unicycle ? 2 : 0, &LaneTeam::trig, &Block::trig);
+  rows(unicycle ? 2 : 0, &LaneTeam::base, &Block::base);
+  row(&LaneTeam::peak, &Block::peak);
+  row(&LaneTeam::thmax, &Block::thmax);
+  row(&LaneTeam::peak_v, &Block::peak_v);
+  row(&LaneTeam::peak_w, &Block::peak_w);
+  row(&LaneTeam::tau2, &Block::tau2);
+  for (int w = 0; w < W; ++w) {
+    LaneTeam& t = teams[w];
+    if constexpr (Out) {
+      t.effort = b.effort[w];
+      t.effort_t = b.effort_t[w];
+      t.clock = b.clock[w];
+      t.mode = static_cast<std::uint32_t>(b.mode[w]);
+      t.last_mode = static_cast<std::uint32_t>(b.last_mode[w]);
+      t.edges_off = b.off[w] != 0.0;
+      t.bad = b.bad[w];
+      t.step_moved = b.moved[w];
+    } else {
+      b.effort[w] = t.effort;
+      b.effort_t[w] = t.effort_t;
+      b.clock[w] = t.clock;
+      b.mode[w] = t.mode;
+    }
+  }
+  if constexpr (Out) {
+    // The edges' vectors up to a multiple of W: those past g.E are 0, as a LaneTeam's
+    // padding edges are after a step.
+    move_rows<Out>(
+        teams, 1, (g.E + W - 1) / W * W, [&](LaneTeam& t, int) { return t.on; },
+        [&](int) { return b.on; });
+  } else {
+    for (int e = g.E; e < (g.E + W - 1) / W * W; ++e) st(b.on + e * W, splat(0.0));
+    row(&LaneTeam::m, &Block::m);
+    row(&LaneTeam::I, &Block::I);
+    row(&LaneTeam::l, &Block::l);
+    row(&LaneTeam::kc, &Block::kc);
+    row(&LaneTeam::gam, &Block::gam);
+    row(&LaneTeam::inv_m, &Block::inv_m);
+    row(&LaneTeam::inv_I, &Block::inv_I);
   }
 }
 
@@ -411,21 +673,97 @@ inline void log_centres(const LaneParams& p, LaneTeam& t, int to, int s) {
 /// lane_step(): steps back to back until `steps` (the last of length h_last), a mode
 /// change or a bad team; with LaneParams::watch_dim, each step before the last logs the
 /// watched teams' centres.
+/// A Block's team in lane w after inner step s: log_centres() from the Block's rows.
+inline void log_block_centres(const LaneParams& p, const LaneGraph& g, const Block& b, int w,
+                              LaneTeam& t, int to, int s) {
+  if (!t.watch || !b.moved[w]) return;
+  t.moved |= std::uint64_t{1} << s;
+  double* log = t.log + static_cast<std::size_t>(s) * p.watch_dim * kLanes;
+  for (int c = p.watch_first; c < p.watch_first + p.watch_dim; ++c, log += kLanes)
+    for (int r = 0; r < g.n; ++r) log[r] = b.x[to][c][r * W + w];
+}
+
+/// `count` Blocks in the caller's LaneKeep.
+inline Block* blocks(LaneKeep& keep, int count) {
+  return static_cast<Block*>(lane_keep_memory(keep, static_cast<std::size_t>(count) * sizeof(Block)));
+}
+
+/// What every call of a live LaneKeep writes back (see LaneKeep): the Block's lanes
+/// into teams[0..W-1].
+template <ModelKind Kind>
+void block_call_out(const LaneParams& p, Block& b, LaneTeam* teams) {
+  for (int w = 0; w < W; ++w) {
+    LaneTeam& t = teams[w];
+    t.mode = static_cast<std::uint32_t>(b.mode[w]);
+    t.last_mode = static_cast<std::uint32_t>(b.last_mode[w]);
+    t.bad = b.bad[w];
+    t.step_moved = b.moved[w];
+  }
+  for (int s = 0; s < 2; ++s)
+    move_rows<true>(
+        teams, p.watch_dim, kLanes, [&](LaneTeam& t, int c) { return t.x[s][p.watch_first + c]; },
+        [&](int c) { return b.x[s][p.watch_first + c]; });
+}
+
+/// Every Block of a live keep back into its teams.
+template <ModelKind Kind>
+void keep_out(const LaneGraph& g, LaneKeep& keep) {
+  Block* blk = static_cast<Block*>(keep.mem);
+  for (int b = 0; b < keep.count / W; ++b) block_copy<true, Kind>(g, blk[b], keep.teams + b * W);
+}
+
+/// lane_step(): steps back to back until `steps` (the last of length h_last), a mode
+/// change or a bad team; with LaneParams::watch_dim, each step before the last logs the
+/// watched teams' centres. Whole groups of W teams run as Blocks, moved into that form
+/// at the call's start and back at its end; the rest (fewer than W) as LaneTeams.
 template <int RG, int EG, ModelKind Kind>
 int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last) {
+              int steps, double h_last, LaneKeep* keep) {
   const Run x(g, p, EG, RG);
   if (p.watch_dim > 0 && steps > kLaneLogSteps) {  // one bit of `moved` per inner step
     steps = kLaneLogSteps;
     h_last = h;  // (the step cut off was the one of length h_last)
   }
+  // Blocks (with a keep), and the first team after them
+  const int nb = keep != nullptr ? count / W : 0, rest = nb * W;
+  if (keep != nullptr && keep->live && (keep->teams != teams || keep->count != count)) {
+    keep_out<Kind>(g, *keep);  // another call's teams
+    keep->live = false;
+  }
+  Block* blk = nb > 0 ? blocks(*keep, nb) : nullptr;
+  if (keep != nullptr && keep->live) {
+    for (int b = 0; b < nb; ++b)
+      for (int w = 0; w < W; ++w) blk[b].clock[w] = teams[b * W + w].clock;
+  } else {
+    for (int b = 0; b < nb; ++b) block_copy<false, Kind>(g, blk[b], teams + b * W);
+    if (keep != nullptr) {
+      keep->live = nb > 0;
+      keep->teams = teams;
+      keep->count = count;
+    }
+  }
   for (int done = 1;; ++done) {
-    step<RG, EG, Kind>(x, teams, count, cur, done == steps ? h_last : h);
+    const double hs = done == steps ? h_last : h;
+    for (int b = 0; b < nb; ++b) block_step<Kind>(x, blk[b], cur, hs);
+    step<RG, EG, Kind>(x, teams + rest, count - rest, cur, hs);
     bool stop = done >= steps;
-    for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
-    if (stop) return done;
-    if (x.p.watch_dim > 0)
-      for (int k = 0; k < count; ++k) log_centres(x.p, teams[k], 1 - cur, done - 1);
+    for (int b = 0; b < nb && !stop; ++b)
+      for (int w = 0; w < W; ++w) stop = stop || blk[b].mode[w] != blk[b].last_mode[w] || blk[b].bad[w];
+    for (int k = rest; k < count && !stop; ++k)
+      stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
+    if (stop) {
+      for (int b = 0; b < nb; ++b) {
+        if (keep != nullptr) block_call_out<Kind>(p, blk[b], teams + b * W);
+        else block_copy<true, Kind>(g, blk[b], teams + b * W);
+      }
+      return done;
+    }
+    if (x.p.watch_dim > 0) {
+      for (int b = 0; b < nb; ++b)
+        for (int w = 0; w < W; ++w)
+          log_block_centres(x.p, g, blk[b], w, teams[b * W + w], 1 - cur, done - 1);
+      for (int k = rest; k < count; ++k) log_centres(x.p, teams[k], 1 - cur, done - 1);
+    }
     cur = 1 - cur;
   }
 }
@@ -434,31 +772,40 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
 /// past g.E are zero edges, see LaneGraph), up to kLaneMaxEdges / W.
 template <int RG, int EG, ModelKind Kind>
 int by_edges(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-             int steps, double h_last) {
+             int steps, double h_last, LaneKeep* keep) {
   if constexpr (EG * W < kLaneMaxEdges)
-    if (g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(g, p, teams, count, cur, h, steps, h_last);
-  return steps_run<RG, EG, Kind>(g, p, teams, count, cur, h, steps, h_last);
+    if (g.E > EG * W) return by_edges<RG, 2 * EG, Kind>(g, p, teams, count, cur, h, steps, h_last, keep);
+  return steps_run<RG, EG, Kind>(g, p, teams, count, cur, h, steps, h_last, keep);
 }
 
 /// Likewise RG robot vectors, up to kLanes / W (lanes past g.n are robots at rest).
 template <int RG, ModelKind Kind>
 int by_robots(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last) {
+              int steps, double h_last, LaneKeep* keep) {
   if constexpr (RG * W < kLanes)
-    if (g.n > RG * W) return by_robots<2 * RG, Kind>(g, p, teams, count, cur, h, steps, h_last);
-  return by_edges<RG, 1, Kind>(g, p, teams, count, cur, h, steps, h_last);
+    if (g.n > RG * W) return by_robots<2 * RG, Kind>(g, p, teams, count, cur, h, steps, h_last, keep);
+  return by_edges<RG, 1, Kind>(g, p, teams, count, cur, h, steps, h_last, keep);
 }
 
 }  // namespace
 
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last) {
+              int steps, double h_last, LaneKeep* keep) {
   switch (p.kind) {
     case ModelKind::kUnicycle:
-      return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps, h_last);
+      return by_robots<1, ModelKind::kUnicycle>(g, p, teams, count, cur, h, steps, h_last, keep);
     case ModelKind::kPointMass2:
-      return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps, h_last);
-    default: return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps, h_last);
+      return by_robots<1, ModelKind::kPointMass2>(g, p, teams, count, cur, h, steps, h_last, keep);
+    default:
+      return by_robots<1, ModelKind::kPointMass3>(g, p, teams, count, cur, h, steps, h_last, keep);
+  }
+}
+
+void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep) {
+  switch (p.kind) {
+    case ModelKind::kUnicycle: return keep_out<ModelKind::kUnicycle>(g, keep);
+    case ModelKind::kPointMass2: return keep_out<ModelKind::kPointMass2>(g, keep);
+    default: return keep_out<ModelKind::kPointMass3>(g, keep);
   }
 }
 

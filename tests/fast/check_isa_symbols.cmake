@@ -1,6 +1,6 @@
 # ctest -R lane_kernel_isa_objects: the external symbols that the x86-64-v3 and AVX-512
 # objects of the lane kernel, of the general kernels and of the velocity path define
-# must be their entry points alone. A shared inline
+# must be their entry points alone (the lane kernel's: lane_step and lane_sync). A shared inline
 # function compiled there could be the copy the linker keeps for baseline callers.
 # Data that holds no code, the same whatever the ISA, is allowed (below).
 # Arguments: NM, OBJECTS (list), UNITS (comma-separated: the units built for their
@@ -10,10 +10,10 @@ string(REPLACE "," ";" units "${UNITS}")
 foreach(unit IN LISTS units)
   if(unit STREQUAL "lane_kernel_v3")
     set(isa lane_isa_v3)
-    set(entries "lane_step")
+    set(entries "lane_step|lane_sync")
   elseif(unit STREQUAL "lane_kernel_avx512")
     set(isa lane_isa_avx512)
-    set(entries "lane_step")
+    set(entries "lane_step|lane_sync")
   elseif(unit STREQUAL "velocity_path_kernel_v3" OR unit STREQUAL "velocity_path_kernel_avx512")
     string(REPLACE "velocity_path_kernel_" "velocity_isa_" isa "${unit}")
     set(entries "velocity_kinematics|velocity_command|velocity_apply_exact|velocity_plant_step")

@@ -151,14 +151,15 @@ bool build_runs(int isa) {
 /// exactly or over several vectors: robot counts that are not multiples of 4 (3, 5, 7)
 /// or fill vectors of 2 and 4 exactly (4, 8); edge counts that fill the vectors of 2
 /// and 4 exactly (4, 8: missing slots with sign 0 there, a zero edge lane at width 8)
-/// or not (3, 5, 9, 12, 13); batches of 1, 3 and 6 teams (a group of 4 and a rest).
+/// or not (3, 5, 9, 12, 13); batches of 1, 3, 6 and 11 teams (a group of 4 and a rest;
+/// Blocks of W teams, lane_kernel_impl.hpp, and a rest: 1 x 8 + 3, 2 x 4 + 3, 5 x 2 + 1).
 std::vector<FastProblem> width_cases() {
   std::vector<FastProblem> out;
   const std::vector<std::pair<int, int>> shapes{{3, 3},  {4, 4},  {5, 5}, {5, 9},
                                                 {7, 12}, {7, 13}, {8, 8}};
   int seed = 40;
   for (const auto& [n, E] : shapes)
-    for (const int teams : {1, 3, 6}) {
+    for (const int teams : {1, 3, 6, 11}) {
       const ModelKind kind = seed % 2 == 0 ? ModelKind::kUnicycle : ModelKind::kPointMass2;
       FastProblem p = batch_of(shaped(n, E, kind, 2.0, seed++), teams);
       EXPECT_EQ(static_cast<int>(p.edges.size()), E);
@@ -264,6 +265,79 @@ TEST(LaneKernel, StepsRunBackToBackMatchTheGeneralKernelWhenAdvancedInPieces) {
   }
 }
 
+/// Whether a and b hold the same bits, any two NaNs matching (as expect_same_bits).
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(std::isnan(a[i]) && std::isnan(b[i])) && std::memcmp(&a[i], &b[i], sizeof a[i]) != 0)
+      return false;
+  return true;
+}
+
+TEST(LaneKernel, KeptBlocksGiveEveryReadWhatTheGeneralKernelGives) {
+  // A batch of 11 teams keeps its Blocks between passes (LaneKeep, lane_kernel.hpp): the
+  // engine's lane teams then hold only what each pass writes back (the modes and, when
+  // watched, the centres), and every other read must bring them up to date first.
+  // Advanced pass by pass with the centres watched (as the collision report runs), read
+  // through every accessor at stops on and off the step grid, across Experiment 2's
+  // relocation (an event, which writes the teams) and a team's divergence, the lane
+  // kernel gives what the general kernel gives, bit for bit, at every build.
+  FastProblem b = batch_of(shipped("experiment2_ideal", 29.0), 11);
+  const int n = b.robots_per_team;
+  for (int r = 0; r < n; ++r) b.k_c[9 * n + r] = 1e9;  // team 9 diverges at once
+  b.divergence_bound = 1e3;
+  for (int isa : {0, 1, 2}) {
+    if (!build_runs(isa)) continue;
+    SCOPED_TRACE("lane_isa " + std::to_string(isa));
+    FastOptions lo, go;
+    lo.lane_kernel = 1;
+    lo.lane_isa = isa;
+    go.lane_kernel = 0;
+    FastEngine lanes(b, lo), general(b, go);
+    lanes.watch_centres(0, 2);
+    int passes = 0;
+    for (const double stop : {0.0137, 0.25, 0.61, 5.0, 27.99, 28.3, 100.0}) {
+      // Pass by pass up to the stop, reading the watched centres after each (what every
+      // pass writes back), then everything else.
+      while (lanes.time() < std::min(stop, b.duration) && lanes.advance_pass()) {
+        ++passes;
+        general.advance(lanes.time());
+        ASSERT_EQ(lanes.steps(), general.steps()) << "pass " << passes;
+        for (int k = 0; k < b.num_teams; ++k) {
+          std::vector<double> c(2 * static_cast<std::size_t>(n)), d(c.size());
+          lanes.team_components(k, 0, 2, c.data());
+          general.team_components(k, 0, 2, d.data());
+          ASSERT_TRUE(same_bits(c, d))
+              << "centres of team " << k << " after pass " << passes << ": " << c[0] << " vs " << d[0];
+        }
+      }
+      general.advance(lanes.time());
+      ASSERT_EQ(lanes.steps(), general.steps()) << "stop " << stop;
+      ASSERT_EQ(lanes.time(), general.time()) << "stop " << stop;
+      for (int k = 0; k < b.num_teams; ++k) {
+        std::vector<double> a(2 * static_cast<std::size_t>(n)), g(a.size());
+        lanes.team_components(k, 0, 2, a.data());
+        general.team_components(k, 0, 2, g.data());
+        EXPECT_TRUE(same_bits(a, g)) << "centres of team " << k << " at stop " << stop;
+        std::vector<double> va(static_cast<std::size_t>(n)), vg(va.size());
+        lanes.team_components(k, 3, 1, va.data());  // v: not watched, so a sync
+        general.team_components(k, 3, 1, vg.data());
+        EXPECT_TRUE(same_bits(va, vg)) << "v of team " << k << " at stop " << stop;
+      }
+      for (int i = 0; i < lanes.num_robots(); ++i) {
+        EXPECT_TRUE(same_bits(lanes.state(i), general.state(i))) << "robot " << i << " at stop " << stop;
+      }
+    }
+    EXPECT_GT(passes, 100);
+    Outcome a, g;
+    a.summary = lanes.summaries();
+    g.summary = general.summaries();
+    EXPECT_EQ(a.summary[9].status, RunStatus::kDiverged);
+    ASSERT_EQ(a.summary[0].events.size(), 1u);
+    expect_same_bits(a, g);
+  }
+}
+
 TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {
   FastProblem p = team(6, ModelKind::kUnicycle, false, 3.0, 21);
   // Three teams with different gains and poses; the third diverges.
@@ -313,17 +387,18 @@ Outcome team_part(const Outcome& o, int k, int n, double duration) {
 }
 
 TEST(LaneKernel, EachTeamOfAGroupGivesTheBitsItGivesAlone) {
-  // 7 teams: a group of 4 stepped together (lane_kernel_impl.hpp, step()), then the
-  // rest of 3. Partners stop at different times: team 1 diverges at once (team 5, with
-  // high gains, may diverge later), teams 3 and 6 (low gains) run to the end, the others stop after
-  // holding rendezvous for 0.3 s, each at its own time. Each team must give the bits
-  // it gives alone, in the batch's order, in the reverse order (other partners) and on
-  // two threads (other groups), at every build. (Not against the general kernel: for
-  // teams 3 and 6, which do not meet, its max_theta_hat_norm differs from the lane
-  // kernel's in the last digits even for one team alone, a difference this test found
-  // and left open.)
+  // 11 teams: Blocks of W teams in the lanes of each vector (lane_kernel_impl.hpp: one
+  // Block of 8 at AVX-512, two of 4 at x86-64-v3, five of 2 at the baseline), then the
+  // rest (3, 3, 1) one team per vector, in a group of 4 or alone (step()). Two threads
+  // split them into other Blocks and rests. Partners stop at different times: team 1 diverges at once
+  // (team 5, with high gains, may diverge later), teams 3 and 6 (low gains) run to the end, the others
+  // stop after holding rendezvous for 0.3 s, each at its own time. Each team must give the bits it gives
+  // alone, in the batch's order, in the reverse order (other partners) and on two threads (other
+  // groups), at every build. (Not against the general kernel: for teams 3 and 6, which do not meet, its
+  // max_theta_hat_norm differs from the lane kernel's in the last digits even for one team alone, a
+  // difference this test found and left open.)
   for (const ModelKind kind : {ModelKind::kUnicycle, ModelKind::kPointMass2}) {
-    FastProblem b = batch_of(team(6, kind, false, 4.0, 31), 7);
+    FastProblem b = batch_of(team(6, kind, false, 4.0, 31), 11);
     const int n = b.robots_per_team, T = b.num_teams;
     for (int r = 0; r < n; ++r) {
       b.k_c[1 * n + r] = 1e9;                               // diverges at once
