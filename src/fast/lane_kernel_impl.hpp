@@ -670,9 +670,6 @@ inline void log_centres(const LaneParams& p, LaneTeam& t, int to, int s) {
   for (int c = first; c < last; ++c, log += kLanes) std::memcpy(log, t.x[to][c], sizeof t.x[to][c]);
 }
 
-/// lane_step(): steps back to back until `steps` (the last of length h_last), a mode
-/// change or a bad team; with LaneParams::watch_dim, each step before the last logs the
-/// watched teams' centres.
 /// A Block's team in lane w after inner step s: log_centres() from the Block's rows.
 inline void log_block_centres(const LaneParams& p, const LaneGraph& g, const Block& b, int w,
                               LaneTeam& t, int to, int s) {
@@ -712,35 +709,39 @@ void keep_out(const LaneGraph& g, LaneKeep& keep) {
   for (int b = 0; b < keep.count / W; ++b) block_copy<true, Kind>(g, blk[b], keep.teams + b * W);
 }
 
-/// lane_step(): steps back to back until `steps` (the last of length h_last), a mode
-/// change or a bad team; with LaneParams::watch_dim, each step before the last logs the
-/// watched teams' centres. Whole groups of W teams run as Blocks, moved into that form
-/// at the call's start and back at its end; the rest (fewer than W) as LaneTeams.
+/// The loop of lane_step() for LaneTeams alone (fewer than W teams, or no LaneKeep): steps
+/// back to back until `steps` (the last of length h_last), a mode change or a bad team;
+/// with LaneParams::watch_dim, each step before the last logs the watched teams' centres.
 template <int RG, int EG, ModelKind Kind>
-int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
-              int steps, double h_last, LaneKeep* keep) {
-  const Run x(g, p, EG, RG);
-  if (p.watch_dim > 0 && steps > kLaneLogSteps) {  // one bit of `moved` per inner step
-    steps = kLaneLogSteps;
-    h_last = h;  // (the step cut off was the one of length h_last)
+int teams_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps, double h_last) {
+  for (int done = 1;; ++done) {
+    step<RG, EG, Kind>(x, teams, count, cur, done == steps ? h_last : h);
+    bool stop = done >= steps;
+    for (int k = 0; k < count && !stop; ++k) stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
+    if (stop) return done;
+    if (x.p.watch_dim > 0)
+      for (int k = 0; k < count; ++k) log_centres(x.p, teams[k], 1 - cur, done - 1);
+    cur = 1 - cur;
   }
-  // Blocks (with a keep), and the first team after them
-  const int nb = keep != nullptr ? count / W : 0, rest = nb * W;
-  if (keep != nullptr && keep->live && (keep->teams != teams || keep->count != count)) {
-    keep_out<Kind>(g, *keep);  // another call's teams
-    keep->live = false;
-  }
-  Block* blk = nb > 0 ? blocks(*keep, nb) : nullptr;
-  if (keep != nullptr && keep->live) {
+}
+
+/// The same loop with the first nb * W teams as the keep's Blocks (live after the
+/// call) and the rest as LaneTeams. A function of its own, so that teams_run() compiles
+/// as it would alone.
+template <int RG, int EG, ModelKind Kind>
+[[gnu::noinline]] int blocks_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int steps,
+                                 double h_last, LaneKeep& keep) {
+  const LaneGraph& g = x.g;
+  const int nb = count / W, rest = nb * W;  // Blocks, and the first team after them
+  Block* blk = blocks(keep, nb);
+  if (keep.live) {  // the same teams as the last call's
     for (int b = 0; b < nb; ++b)
       for (int w = 0; w < W; ++w) blk[b].clock[w] = teams[b * W + w].clock;
   } else {
     for (int b = 0; b < nb; ++b) block_copy<false, Kind>(g, blk[b], teams + b * W);
-    if (keep != nullptr) {
-      keep->live = nb > 0;
-      keep->teams = teams;
-      keep->count = count;
-    }
+    keep.live = true;
+    keep.teams = teams;
+    keep.count = count;
   }
   for (int done = 1;; ++done) {
     const double hs = done == steps ? h_last : h;
@@ -752,10 +753,7 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
     for (int k = rest; k < count && !stop; ++k)
       stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
     if (stop) {
-      for (int b = 0; b < nb; ++b) {
-        if (keep != nullptr) block_call_out<Kind>(p, blk[b], teams + b * W);
-        else block_copy<true, Kind>(g, blk[b], teams + b * W);
-      }
+      for (int b = 0; b < nb; ++b) block_call_out<Kind>(x.p, blk[b], teams + b * W);
       return done;
     }
     if (x.p.watch_dim > 0) {
@@ -766,6 +764,25 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
     }
     cur = 1 - cur;
   }
+}
+
+/// lane_step(): teams_run(), or with a keep and at least W teams blocks_run(). A keep
+/// that holds other teams (or another count) gives them back first.
+template <int RG, int EG, ModelKind Kind>
+int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
+              int steps, double h_last, LaneKeep* keep) {
+  const Run x(g, p, EG, RG);
+  if (p.watch_dim > 0 && steps > kLaneLogSteps) {  // one bit of `moved` per inner step
+    steps = kLaneLogSteps;
+    h_last = h;  // (the step cut off was the one of length h_last)
+  }
+  if (keep != nullptr && keep->live && (keep->teams != teams || keep->count != count)) {
+    keep_out<Kind>(g, *keep);
+    keep->live = false;
+  }
+  if (keep == nullptr || count < W)
+    return teams_run<RG, EG, Kind>(x, teams, count, cur, h, steps, h_last);
+  return blocks_run<RG, EG, Kind>(x, teams, count, cur, h, steps, h_last, *keep);
 }
 
 /// The smallest power of two EG of edge vectors that holds the team's edges (lanes
