@@ -105,7 +105,8 @@ void* lane_keep_memory(LaneKeep& keep, std::size_t bytes) {
 }
 
 void lane_sync(const LaneGraph& g, const LaneParams& p, LaneKeep& keep) {
-  if (!keep.live) return;
+  if (!keep.live || !keep.dirty) return;
+  keep.dirty = false;
   switch (keep.isa) {
 #if defined(RENDEZVOUS_FAST_AVX512)
     case 2: return lane_isa_avx512::lane_sync(g, p, keep);

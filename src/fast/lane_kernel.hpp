@@ -131,11 +131,11 @@ constexpr int kLaneLogSteps = 64;
 /// and those LaneTeams hold only what every call writes back: mode, last_mode, bad,
 /// step_moved, moved and the log, and, with LaneParams::watch_dim > 0, the watched
 /// components of both halves of x. lane_sync() writes the rest back (the Blocks stay
-/// live). A caller that writes one of those LaneTeams calls lane_sync() before and sets
-/// live = false after; a call for other teams or another count syncs the old ones first.
-/// The caller sets LaneTeam::clock, watch and moved before each call, as without one.
-/// Plain data, with functions defined in lane_kernel.cpp only: the kernel's builds for
-/// other instruction sets may share no inline function (see the first comment above).
+/// live; once after the calls since the last sync, `dirty`). A caller that writes one of those LaneTeams
+/// calls lane_sync() before and sets live = false after; a call for other teams or another count syncs
+/// the old ones first. The caller sets LaneTeam::clock, watch and moved before each call, as without
+/// one. Plain data, with functions defined in lane_kernel.cpp only: the kernel's builds for other
+/// instruction sets may share no inline function (see the first comment above).
 struct LaneKeep {
   LaneKeep() = default;
   LaneKeep(const LaneKeep&) = delete;
@@ -144,6 +144,7 @@ struct LaneKeep {
   void* mem = nullptr;  ///< the Blocks (lane_keep_memory)
   std::size_t bytes = 0;
   bool live = false;
+  bool dirty = false;         ///< a call stepped the Blocks since the last lane_sync
   LaneTeam* teams = nullptr;  ///< the last call's teams and count, and its build
   int count = 0, isa = -1;
 };

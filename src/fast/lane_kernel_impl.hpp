@@ -240,7 +240,10 @@ RDV_INLINE void sums(const Run& x, const LaneTeam& t, int rv, V* qr, V* qdr, V& 
       qr[c] = mul_add(sg, pick<EG>(t.eg[c], idx), qr[c]);
       qdr[c] = mul_add(sg, pick<EG>(t.eg[D + c], idx), qdr[c]);
     }
-    if (zero_force) na += pick<EG>(t.on, idx);  // (off the dependency chain)
+    // (off the dependency chain) A slot with sign 0 points at a real edge lane, whose
+    // `on` is not this robot's: it counts only through |sg| (the general kernels count
+    // the robot's own edges alone, fast_kernels.cpp: nact).
+    if (zero_force) na += vabs(sg) * pick<EG>(t.on, idx);
   }
   // IsolatedPolicy::kZeroForce: tau = 0 and theta_hat frozen when no bearing is active.
   keep = zero_force ? (na == 0.0 ? splat(0.0) : splat(1.0)) : splat(1.0);
@@ -734,7 +737,8 @@ template <int RG, int EG, ModelKind Kind>
   const LaneGraph& g = x.g;
   const int nb = count / W, rest = nb * W;  // Blocks, and the first team after them
   Block* blk = blocks(keep, nb);
-  if (keep.live) {  // the same teams as the last call's
+  keep.dirty = true;  // (lane_sync: the LaneTeams are behind the Blocks)
+  if (keep.live) {    // the same teams as the last call's
     for (int b = 0; b < nb; ++b)
       for (int w = 0; w < W; ++w) blk[b].clock[w] = teams[b * W + w].clock;
   } else {
@@ -777,8 +781,8 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
     h_last = h;  // (the step cut off was the one of length h_last)
   }
   if (keep != nullptr && keep->live && (keep->teams != teams || keep->count != count)) {
-    keep_out<Kind>(g, *keep);
-    keep->live = false;
+    if (keep->dirty) keep_out<Kind>(g, *keep);
+    keep->live = keep->dirty = false;
   }
   if (keep == nullptr || count < W)
     return teams_run<RG, EG, Kind>(x, teams, count, cur, h, steps, h_last);

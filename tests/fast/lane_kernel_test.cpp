@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -220,6 +221,46 @@ TEST(LaneKernel, BitIdenticalWithSixteenEdgesAndNoPaddingLane) {
   p.edges.erase(p.edges.begin() + 4);
   ASSERT_EQ(p.edges.size(), 16u);
   expect_same_bits(run(p, 1), run(p, 0));
+  // In a batch of 11 (Blocks, whose lanes hold one team each, and a rest), every build.
+  const FastProblem b = batch_of(p, 11);
+  const Outcome general = run(b, 0);
+  for (int isa : {0, 1, 2})
+    if (build_runs(isa)) expect_same_bits(run(b, 1, isa), general);
+}
+
+TEST(LaneKernel, BitIdenticalInABatchOfPointMassesIn3D) {
+  const FastProblem b = batch_of(shipped("multirotor3d", 3.0), 11);
+  const Outcome general = run(b, 0);
+  for (int isa : {0, 1, 2})
+    if (build_runs(isa)) {
+      SCOPED_TRACE("lane_isa " + std::to_string(isa));
+      expect_same_bits(run(b, 1, isa), general);
+    }
+}
+
+TEST(LaneKernel, ZeroForcePolicyCountsOnlyARobotsOwnEdgesInEveryForm) {
+  // A star of 5 (E = 4) and a path of 3 (E = 2): their edges fill the vectors of 4 and
+  // 2 exactly, so a leaf's missing neighbour slots point at a real edge lane with sign 0
+  // (LaneGraph::slot). Under the zero-force policy a leaf whose own edge is inactive
+  // gets tau = 0 whatever that other edge is (the general kernels count the robot's own
+  // edges); the LaneTeam form once counted the other edge's mode there. Alone and in a
+  // batch of 11 (Blocks and a rest), every build, against the general kernel.
+  for (const bool star : {true, false}) {
+    SCOPED_TRACE(star ? "star of 5" : "path of 3");
+    FastProblem p = team(star ? 5 : 3, ModelKind::kUnicycle, false, 12.0, 17);
+    p.edges.clear();
+    for (int j = 1; j < (star ? 5 : 3); ++j) p.edges.push_back({star ? 0 : j - 1, j, 1.0});
+    p.isolated = IsolatedPolicy::kZeroForce;
+    for (const int teams : {1, 11}) {
+      const FastProblem b = batch_of(p, teams);
+      const Outcome general = run(b, 0);
+      for (int isa : {0, 1, 2})
+        if (build_runs(isa)) {
+          SCOPED_TRACE("lane_isa " + std::to_string(isa) + ", teams " + std::to_string(teams));
+          expect_same_bits(run(b, 1, isa), general);
+        }
+    }
+  }
 }
 
 TEST(LaneKernel, BitIdenticalUnderTheZeroForcePolicyAndARendezvousStop) {
@@ -281,61 +322,90 @@ TEST(LaneKernel, KeptBlocksGiveEveryReadWhatTheGeneralKernelGives) {
   // Advanced pass by pass with the centres watched (as the collision report runs), read
   // through every accessor at stops on and off the step grid, across Experiment 2's
   // relocation (an event, which writes the teams) and a team's divergence, the lane
-  // kernel gives what the general kernel gives, bit for bit, at every build.
-  FastProblem b = batch_of(shipped("experiment2_ideal", 29.0), 11);
-  const int n = b.robots_per_team;
-  for (int r = 0; r < n; ++r) b.k_c[9 * n + r] = 1e9;  // team 9 diverges at once
-  b.divergence_bound = 1e3;
-  for (int isa : {0, 1, 2}) {
-    if (!build_runs(isa)) continue;
-    SCOPED_TRACE("lane_isa " + std::to_string(isa));
-    FastOptions lo, go;
-    lo.lane_kernel = 1;
-    lo.lane_isa = isa;
-    go.lane_kernel = 0;
-    FastEngine lanes(b, lo), general(b, go);
-    lanes.watch_centres(0, 2);
-    int passes = 0;
-    for (const double stop : {0.0137, 0.25, 0.61, 5.0, 27.99, 28.3, 100.0}) {
-      // Pass by pass up to the stop, reading the watched centres after each (what every
-      // pass writes back), then everything else.
-      while (lanes.time() < std::min(stop, b.duration) && lanes.advance_pass()) {
-        ++passes;
+  // kernel gives what the general kernel gives, bit for bit, at every build. And on
+  // Experiment 1 (no event, so passes are bursts of steps) so do the centres the Blocks
+  // log after each inner step.
+  FastProblem e2 = batch_of(shipped("experiment2_ideal", 29.0), 11);
+  const int n = e2.robots_per_team;
+  for (int r = 0; r < n; ++r) e2.k_c[2 * n + r] = 1e9;  // team 2 (in a Block at every width) diverges
+  e2.divergence_bound = 1e3;
+  const FastProblem e1 = batch_of(shipped("experiment1_ideal", 4.0), 11);
+  for (int isa : {0, 1, 2})
+    for (const bool second : {false, true}) {
+      if (!build_runs(isa)) continue;
+      SCOPED_TRACE("lane_isa " + std::to_string(isa) + (second ? ", experiment 1" : ", experiment 2"));
+      const FastProblem& b = second ? e1 : e2;
+      FastOptions lo, go;
+      lo.lane_kernel = 1;
+      lo.lane_isa = isa;
+      go.lane_kernel = 0;
+      FastEngine lanes(b, lo), general(b, go);
+      lanes.watch_centres(0, 2);
+      int passes = 0;
+      long logged = 0;
+      for (const double stop : {0.0137, 0.25, 0.61, 5.0, 27.99, 28.3, 100.0}) {
+        // Pass by pass up to the stop, reading the watched centres after each (what every
+        // pass writes back), then everything else.
+        while (lanes.time() < std::min(stop, b.duration) && lanes.advance_pass()) {
+          ++passes;
+          // The centres the pass logged after each inner step (the Blocks' log), against
+          // the general kernel's at that step.
+          const std::span<const double> inner = lanes.inner_step_times();
+          for (std::size_t s = 0; s < inner.size(); ++s) {
+            general.advance(inner[s]);
+            ASSERT_EQ(general.time(), inner[s]);
+            for (int k = 0; k < b.num_teams; ++k) {
+              if (!(lanes.inner_steps_moved(k) >> s & 1)) continue;
+              std::vector<double> c(2 * static_cast<std::size_t>(n)), d(c.size());
+              lanes.inner_centres(k, s, c.data());
+              general.team_components(k, 0, 2, d.data());
+              ASSERT_TRUE(same_bits(c, d))
+                  << "inner step " << s << " of pass " << passes << ", team " << k;
+              ++logged;
+            }
+          }
+          general.advance(lanes.time());
+          ASSERT_EQ(lanes.steps(), general.steps()) << "pass " << passes;
+          for (int k = 0; k < b.num_teams; ++k) {
+            std::vector<double> c(2 * static_cast<std::size_t>(n)), d(c.size());
+            lanes.team_components(k, 0, 2, c.data());
+            general.team_components(k, 0, 2, d.data());
+            ASSERT_TRUE(same_bits(c, d))
+                << "centres of team " << k << " after pass " << passes << ": " << c[0] << " vs " << d[0];
+            ASSERT_EQ(lanes.team_centres_unchanged(k, 0, 2), general.team_centres_unchanged(k, 0, 2))
+                << "team " << k << " after pass " << passes;
+          }
+        }
         general.advance(lanes.time());
-        ASSERT_EQ(lanes.steps(), general.steps()) << "pass " << passes;
+        ASSERT_EQ(lanes.steps(), general.steps()) << "stop " << stop;
+        ASSERT_EQ(lanes.time(), general.time()) << "stop " << stop;
         for (int k = 0; k < b.num_teams; ++k) {
-          std::vector<double> c(2 * static_cast<std::size_t>(n)), d(c.size());
-          lanes.team_components(k, 0, 2, c.data());
-          general.team_components(k, 0, 2, d.data());
-          ASSERT_TRUE(same_bits(c, d))
-              << "centres of team " << k << " after pass " << passes << ": " << c[0] << " vs " << d[0];
+          std::vector<double> a(2 * static_cast<std::size_t>(n)), g(a.size());
+          lanes.team_components(k, 0, 2, a.data());
+          general.team_components(k, 0, 2, g.data());
+          EXPECT_TRUE(same_bits(a, g)) << "centres of team " << k << " at stop " << stop;
+          std::vector<double> va(static_cast<std::size_t>(n)), vg(va.size());
+          lanes.team_components(k, 3, 1, va.data());  // v: not watched, so a sync
+          general.team_components(k, 3, 1, vg.data());
+          EXPECT_TRUE(same_bits(va, vg)) << "v of team " << k << " at stop " << stop;
+        }
+        for (int i = 0; i < lanes.num_robots(); ++i) {
+          EXPECT_TRUE(same_bits(lanes.state(i), general.state(i)))
+              << "robot " << i << " at stop " << stop;
         }
       }
-      general.advance(lanes.time());
-      ASSERT_EQ(lanes.steps(), general.steps()) << "stop " << stop;
-      ASSERT_EQ(lanes.time(), general.time()) << "stop " << stop;
-      for (int k = 0; k < b.num_teams; ++k) {
-        std::vector<double> a(2 * static_cast<std::size_t>(n)), g(a.size());
-        lanes.team_components(k, 0, 2, a.data());
-        general.team_components(k, 0, 2, g.data());
-        EXPECT_TRUE(same_bits(a, g)) << "centres of team " << k << " at stop " << stop;
-        std::vector<double> va(static_cast<std::size_t>(n)), vg(va.size());
-        lanes.team_components(k, 3, 1, va.data());  // v: not watched, so a sync
-        general.team_components(k, 3, 1, vg.data());
-        EXPECT_TRUE(same_bits(va, vg)) << "v of team " << k << " at stop " << stop;
+      EXPECT_GT(passes, 100);
+      Outcome a, g;
+      a.summary = lanes.summaries();
+      g.summary = general.summaries();
+      if (second) {
+        EXPECT_GT(logged, 1000);
+      } else {
+        EXPECT_EQ(a.summary[2].status, RunStatus::kDiverged);
+        ASSERT_EQ(a.summary[0].events.size(), 1u);
       }
-      for (int i = 0; i < lanes.num_robots(); ++i) {
-        EXPECT_TRUE(same_bits(lanes.state(i), general.state(i))) << "robot " << i << " at stop " << stop;
-      }
+      expect_same_bits(a, g);
     }
-    EXPECT_GT(passes, 100);
-    Outcome a, g;
-    a.summary = lanes.summaries();
-    g.summary = general.summaries();
-    EXPECT_EQ(a.summary[9].status, RunStatus::kDiverged);
-    ASSERT_EQ(a.summary[0].events.size(), 1u);
-    expect_same_bits(a, g);
-  }
 }
 
 TEST(LaneKernel, BitIdenticalInABatchOfTeamsAndWhenATeamDiverges) {

@@ -25,6 +25,8 @@ namespace rendezvous::fast {
 /// not shorter than the coincidence radius, with the stop or merge policy), frozen
 /// within a step and re-evaluated after it.
 /// The Lyapunov fields of RunSummary are not computed (left at their defaults).
+/// Not for concurrent calls, const ones included: on the lane kernel a read of the state
+/// may first bring the engine's copy of it up to date (src/fast/lane_kernel.hpp, LaneKeep).
 ///
 /// With FastProblem::velocity.enabled it runs Section V's velocity path instead
 /// (src/fast/velocity_path_loop.hpp): law (21) on a virtual unicycle (10) whose saturated
