@@ -728,6 +728,14 @@ int teams_run(const Run& x, LaneTeam* teams, int count, int cur, double h, int s
   }
 }
 
+/// One step of nb Blocks: a template of the model alone, not inlined, so that each build
+/// holds one copy per model whatever shapes the rest's LaneTeams take (the baseline
+/// build's 3 x 4 x 4 of them already make it the slowest object to compile).
+template <ModelKind Kind>
+[[gnu::noinline]] void blocks_step(const Run& x, Block* blk, int nb, int cur, double h) {
+  for (int b = 0; b < nb; ++b) block_step<Kind>(x, blk[b], cur, h);
+}
+
 /// The same loop with the first nb * W teams as the keep's Blocks (live after the
 /// call) and the rest as LaneTeams. A function of its own, so that teams_run() compiles
 /// as it would alone.
@@ -749,7 +757,7 @@ template <int RG, int EG, ModelKind Kind>
   }
   for (int done = 1;; ++done) {
     const double hs = done == steps ? h_last : h;
-    for (int b = 0; b < nb; ++b) block_step<Kind>(x, blk[b], cur, hs);
+    blocks_step<Kind>(x, blk, nb, cur, hs);
     step<RG, EG, Kind>(x, teams + rest, count - rest, cur, hs);
     bool stop = done >= steps;
     for (int b = 0; b < nb && !stop; ++b)
