@@ -74,7 +74,7 @@ int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
   isa = isa < 0 ? lane_isa_resolve(isa) : isa;
   if (keep != nullptr && keep->isa != isa) {  // Blocks of another width: back, then anew
     lane_sync(g, p, *keep);
-    keep->live = false;
+    keep->live = keep->dirty = false;
     keep->isa = isa;
   }
   switch (isa) {

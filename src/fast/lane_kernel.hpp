@@ -21,7 +21,7 @@
 // bits. The v3 and AVX-512 objects must not
 // share any inline function with other objects (the linker keeps one copy of each,
 // which could then run on a processor without those instructions): what they use is
-// in unnamed namespaces, and `nm` lists only their lane_step as defined.
+// in unnamed namespaces, and `nm` lists only their lane_step and lane_sync as defined.
 
 #include <cstddef>
 #include <cstdint>
@@ -171,9 +171,9 @@ bool lane_kernel_fits(ModelKind kind, int robots, int edges);
 /// the run gets there, has length h_last instead (the step the engine clips to an
 /// output time or event: the same bits as a call of its own).
 /// `isa` picks the build as FastOptions::lane_isa (-1: the best available). With `keep`
-/// (see LaneKeep) whole groups of the build's width W of teams stay in the kernel's own
-/// form between calls; without one they are moved in and out at each call. The bits are
-/// the same either way. Without `keep`, every team runs one per vector.
+/// (see LaneKeep) whole groups of the build's width W of teams run as Blocks, which stay
+/// in the keep between calls; without one every team runs one per vector. The bits are
+/// the same either way.
 int lane_step(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
               int steps, double h_last, int isa = -1, LaneKeep* keep = nullptr);
 
