@@ -97,11 +97,12 @@ struct Run {
   const LaneParams& p;
   Lookup ei[kMaxEG], ej[kMaxEG];    ///< edge e's ends, W edges per entry
   Lookup slot[kLanes - 1][kMaxRG];  ///< slot k of robot vector r
-  /// For Blocks: robot r's neighbour slots that hold an edge (the others add +-0 in a
-  /// LaneTeam, see LaneGraph::slot), in order: edge nb[r][k] with sign sg[r][k].
-  int deg[kLanes] = {};
-  int nb[kLanes][kLanes - 1] = {};
-  double sg[kLanes][kLanes - 1] = {};
+  /// For Blocks (block_slots(), not for a call without them): robot r's neighbour slots
+  /// that hold an edge (the others add +-0 in a LaneTeam, see LaneGraph::slot), in
+  /// order: edge nb[r][k] with sign sg[r][k].
+  int deg[kLanes];
+  int nb[kLanes][kLanes - 1];
+  double sg[kLanes][kLanes - 1];
   Run(const LaneGraph& graph, const LaneParams& params, int eg, int rg) : g(graph), p(params) {
     const bool known = g.width == W;  // `one` is for this width
     for (int e = 0; e < eg; ++e) {
@@ -110,12 +111,16 @@ struct Run {
     }
     for (int k = 0; k < g.K; ++k)
       for (int r = 0; r < rg; ++r) slot[k][r] = lookup(g.slot[k] + r * W, known ? g.slot_one[k][r] : -1);
-    for (int r = 0; r < g.n; ++r)
+  }
+  void block_slots() {
+    for (int r = 0; r < g.n; ++r) {
+      deg[r] = 0;
       for (int k = 0; k < g.K; ++k)
         if (g.sgn[k][r] != 0.0 && g.slot[k][r] < g.E) {
           nb[r][deg[r]] = static_cast<int>(g.slot[k][r]);
           sg[r][deg[r]++] = g.sgn[k][r];
         }
+    }
   }
 };
 
@@ -690,8 +695,7 @@ inline Block* blocks(LaneKeep& keep, int count) {
 
 /// What every call of a live LaneKeep writes back (see LaneKeep): the Block's lanes
 /// into teams[0..W-1].
-template <ModelKind Kind>
-void block_call_out(const LaneParams& p, Block& b, LaneTeam* teams) {
+inline void block_call_out(const LaneParams& p, Block& b, LaneTeam* teams) {
   for (int w = 0; w < W; ++w) {
     LaneTeam& t = teams[w];
     t.mode = static_cast<std::uint32_t>(b.mode[w]);
@@ -765,7 +769,7 @@ template <int RG, int EG, ModelKind Kind>
     for (int k = rest; k < count && !stop; ++k)
       stop = teams[k].mode != teams[k].last_mode || teams[k].bad;
     if (stop) {
-      for (int b = 0; b < nb; ++b) block_call_out<Kind>(x.p, blk[b], teams + b * W);
+      for (int b = 0; b < nb; ++b) block_call_out(x.p, blk[b], teams + b * W);
       return done;
     }
     if (x.p.watch_dim > 0) {
@@ -783,7 +787,7 @@ template <int RG, int EG, ModelKind Kind>
 template <int RG, int EG, ModelKind Kind>
 int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int count, int cur, double h,
               int steps, double h_last, LaneKeep* keep) {
-  const Run x(g, p, EG, RG);
+  Run x(g, p, EG, RG);
   if (p.watch_dim > 0 && steps > kLaneLogSteps) {  // one bit of `moved` per inner step
     steps = kLaneLogSteps;
     h_last = h;  // (the step cut off was the one of length h_last)
@@ -794,6 +798,7 @@ int steps_run(const LaneGraph& g, const LaneParams& p, LaneTeam* teams, int coun
   }
   if (keep == nullptr || count < W)
     return teams_run<RG, EG, Kind>(x, teams, count, cur, h, steps, h_last);
+  x.block_slots();
   return blocks_run<RG, EG, Kind>(x, teams, count, cur, h, steps, h_last, *keep);
 }
 
