@@ -187,7 +187,10 @@ TEST(DdsFaults, AgentCountsWrongSizeForeignAndUndecodableMessagesAndStopsOnTimeo
   const auto c = config(dir);
   rd::ProcessOptions o;
   o.domain = kDomain + 1;
-  o.duration = 4.0;
+  // Discovery, 0.3 s, the 0.5 s of samples and the 0.6 s past the input timeout must fit
+  // before the agent's run ends: discovery took about 3 s under ThreadSanitizer beside
+  // another test (session 18), which a 4 s run did not leave room for.
+  o.duration = 8.0;
   rd::Participant p("test_injector", c.transport, kDomain + 1);
   fdds::TypeSupport bearing_ts(new rendezvous_msgs::msg::BearingMeasurementsPubSubType());
   fdds::TypeSupport cmd_ts(new geometry_msgs::msg::TwistPubSubType());
